@@ -1,0 +1,2 @@
+//! Analyses built on the solver: static mesh, steady-state run, speed sweep, modes (eqs 41–43),
+//! friction estimate (eqs 44–47).

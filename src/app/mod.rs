@@ -1,0 +1,1 @@
+//! The interactive explorer (eframe/egui, feature `gui`).

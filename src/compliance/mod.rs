@@ -1,0 +1,29 @@
+//! Mesh compliance: a 2-D finite-element model of each gear plus the analytical Hertz
+//! near-contact term, and the contact forces of eqs 30–31.
+
+use crate::contact::{BearingDeflection, Contact};
+
+/// A contact with its normal force F_i from eqs 30–31 (F_i ≥ 0).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct LoadedContact {
+    pub contact: Contact,
+    /// Normal tooth force F_i [N]; 0 for a contact whose overlap is taken up by its neighbours.
+    pub force: f64,
+}
+
+/// Maps a configuration of the gear pair to its contacts and their normal forces: the contact
+/// kinematics (eqs 1–17) followed by the compliance solve (eqs 30–31).
+///
+/// The dynamics and the static analysis depend only on this trait, so that a simple model can
+/// stand in for the finite-element one in their tests.
+pub trait MeshForceModel: Send + Sync {
+    /// Fills `out` (cleared first) with every contact at rotations Γ_p, Γ_g [rad] and the bearing
+    /// deflections, each with its force.
+    fn loaded_contacts(
+        &self,
+        gamma_pinion: f64,
+        gamma_gear: f64,
+        deflection: &BearingDeflection,
+        out: &mut Vec<LoadedContact>,
+    ) -> crate::Result<()>;
+}

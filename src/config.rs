@@ -1,0 +1,1 @@
+//! TOML configuration (engineering units in the key names) → validated SI [`crate::Params`].

@@ -1,0 +1,1 @@
+//! Rerun recordings of the scene and traces (feature `rerun`).
