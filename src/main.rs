@@ -1,1 +1,112 @@
-fn main() {}
+//! The `gearscope` command line: solver subcommands, headless recording and the explorer.
+
+mod cli;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "gearscope",
+    version,
+    about = "Dynamic loads on spur gear teeth and elastic bearings (Vedmar & Andersson 2003)"
+)]
+struct Cli {
+    /// Configuration file (TOML); default: the paper's Table 1 (assets/presets/vedmar_andersson_2003.toml).
+    #[arg(long, global = true, value_name = "FILE")]
+    config: Option<PathBuf>,
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Derived gear geometry: radii, contact ratio, base pitch, active profile.
+    Geometry(cli::geometry::Args),
+    /// Tooth contacts at one position (eqs 1–17).
+    Contact(cli::contact::Args),
+    /// Single-pair and mesh stiffness from the finite-element model, with the ISO 6336-1 cross-check.
+    Stiffness(cli::stiffness::Args),
+    /// Static analysis through one tooth mesh (paper Fig. 6).
+    Static(cli::static_mesh::Args),
+    /// Approximate natural frequencies and critical speeds (eqs 41–43).
+    Modes(cli::modes::Args),
+    /// Frictional-direction bearing force estimate from the static force (eqs 44–47).
+    FrictionEstimate(cli::friction_estimate::Args),
+    /// Steady-state dynamic run at one speed (paper Fig. 7).
+    Run(cli::run::Args),
+    /// Speed sweep of peak-to-peak forces (paper Figs 8–15).
+    Sweep(cli::sweep::Args),
+    /// Save or stream a Rerun recording of a run.
+    #[cfg(feature = "rerun")]
+    Record(cli::record::Args),
+    /// Open the interactive explorer (the default with no subcommand).
+    #[cfg(feature = "gui")]
+    Explore(cli::explore::Args),
+    /// Render the scene offscreen to a PNG.
+    #[cfg(feature = "gui")]
+    Snapshot(cli::snapshot::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let params = match gearscope::config::load_or_default(cli.config.as_deref()) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("gearscope: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let result = match &cli.command {
+        Some(Command::Geometry(a)) => cli::geometry::run(a, &params),
+        Some(Command::Contact(a)) => cli::contact::run(a, &params),
+        Some(Command::Stiffness(a)) => cli::stiffness::run(a, &params),
+        Some(Command::Static(a)) => cli::static_mesh::run(a, &params),
+        Some(Command::Modes(a)) => cli::modes::run(a, &params),
+        Some(Command::FrictionEstimate(a)) => cli::friction_estimate::run(a, &params),
+        Some(Command::Run(a)) => cli::run::run(a, &params),
+        Some(Command::Sweep(a)) => cli::sweep::run(a, &params),
+        #[cfg(feature = "rerun")]
+        Some(Command::Record(a)) => cli::record::run(a, &params),
+        #[cfg(feature = "gui")]
+        Some(Command::Explore(a)) => cli::explore::run(a, &params),
+        #[cfg(feature = "gui")]
+        Some(Command::Snapshot(a)) => cli::snapshot::run(a, &params),
+        None => no_subcommand(&params),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("gearscope: {e:#}");
+            // Bad input (a value out of range, a malformed file) is exit code 2; solver failures 1.
+            if e.downcast_ref::<gearscope::Error>().is_some_and(|e| {
+                matches!(
+                    e,
+                    gearscope::Error::FieldOutOfRange { .. } | gearscope::Error::Config(_)
+                )
+            }) {
+                ExitCode::from(2)
+            } else {
+                ExitCode::FAILURE
+            }
+        }
+    }
+}
+
+#[cfg(feature = "gui")]
+fn no_subcommand(params: &gearscope::Params) -> anyhow::Result<()> {
+    cli::explore::run(&cli::explore::Args::default(), params)
+}
+
+#[cfg(not(feature = "gui"))]
+fn no_subcommand(_params: &gearscope::Params) -> anyhow::Result<()> {
+    anyhow::bail!("built without the `gui` feature: run a subcommand (see --help)")
+}
