@@ -1,9 +1,63 @@
-//! Placeholder: the owning engineer replaces this file.
+//! `gearscope snapshot`: the scene rendered offscreen to a PNG, without a window.
+
+use anyhow::Context;
+use gearscope::app::snapshot::{render_snapshot, SnapshotSpec};
+use gearscope::app::source::SceneSource;
+use gearscope::render::{Headless, View};
+use std::path::PathBuf;
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Pinion angle Γ_p from the pitch-point position [deg].
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub pinion_angle: f64,
+    /// `mesh` (the path of contact and the teeth around it) or `pair` (both gears whole).
+    #[arg(long, default_value = "mesh", value_parser = ["mesh", "pair"])]
+    pub view: String,
+    /// Output PNG.
+    #[arg(long, value_name = "FILE.png")]
+    pub out: PathBuf,
+    /// Image width [px].
+    #[arg(long, default_value_t = 1280, value_parser = clap::value_parser!(u32).range(16..=16384))]
+    pub width: u32,
+    /// Image height [px].
+    #[arg(long, default_value_t = 800, value_parser = clap::value_parser!(u32).range(16..=16384))]
+    pub height: u32,
+    /// Bearing-deflection exaggeration (1–2000).
+    #[arg(long, default_value_t = 1.0)]
+    pub exaggeration: f64,
+}
 
-pub fn run(_args: &Args, _params: &gearscope::Params) -> anyhow::Result<()> {
-    anyhow::bail!("not implemented yet")
+pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
+    if !args.pinion_angle.is_finite() {
+        return Err(gearscope::Error::out_of_range("--pinion-angle", args.pinion_angle, "a finite angle in degrees").into());
+    }
+    if !(1.0..=2000.0).contains(&args.exaggeration) {
+        return Err(gearscope::Error::out_of_range("--exaggeration", args.exaggeration, "1 to 2000").into());
+    }
+    let view = View::parse(&args.view).unwrap_or_default();
+    let source = SceneSource::new(params).context("building the gear geometry")?;
+    let mut headless = Headless::new()?;
+    let mut spec = SnapshotSpec {
+        pinion_angle: args.pinion_angle.to_radians(),
+        view,
+        width: args.width,
+        height: args.height,
+        ..SnapshotSpec::default()
+    };
+    spec.options.exaggeration = args.exaggeration;
+    let shot = render_snapshot(&source, &spec, &mut headless)?;
+    shot.image.write_png(&args.out)?;
+    println!(
+        "wrote {} ({}×{} px, {} contact(s), adapter {} [{:?}], {}× MSAA)",
+        args.out.display(),
+        args.width,
+        args.height,
+        shot.frame.contacts.len(),
+        headless.adapter_info.name,
+        headless.adapter_info.device_type,
+        headless.sample_count()
+    );
+    Ok(())
 }

@@ -1,0 +1,174 @@
+//! Live plots of the current run (egui_plot) and their CSV export.
+//!
+//! Tooth forces per tooth pair against the pinion angle (as the paper's Figs 6–7), bearing forces
+//! of pinion and gear in the normal and frictional directions, overlap per tooth pair and the
+//! transmission error; a vertical cursor line marks the frame shown in the scene.
+
+use crate::scene::SceneFrame;
+use eframe::egui;
+use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::Path;
+
+/// Which plot the bottom panel shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlotTab {
+    ToothForces,
+    BearingForces,
+    Overlap,
+    TransmissionError,
+    Sweep,
+}
+
+/// Plot series of a run, x = pinion angle [deg].
+#[derive(Debug, Clone, Default)]
+pub struct Traces {
+    /// Per pinion tooth: contiguous runs of (angle, force [N]).
+    pub tooth_force: BTreeMap<i32, Vec<Vec<[f64; 2]>>>,
+    /// Per pinion tooth: contiguous runs of (angle, overlap [µm]).
+    pub overlap: BTreeMap<i32, Vec<Vec<[f64; 2]>>>,
+    /// Pinion normal, pinion frictional, gear normal, gear frictional [N].
+    pub bearing: [Vec<[f64; 2]>; 4],
+    /// Transmission error [µm].
+    pub transmission_error: Vec<[f64; 2]>,
+}
+
+impl Traces {
+    pub fn from_frames(frames: &[SceneFrame]) -> Self {
+        let mut t = Traces::default();
+        let mut last_seen: BTreeMap<i32, usize> = BTreeMap::new();
+        for (i, f) in frames.iter().enumerate() {
+            let x = f.pinion_angle.to_degrees();
+            for c in &f.contacts {
+                let contiguous = last_seen.get(&c.pinion_tooth).is_some_and(|&j| j + 1 == i);
+                for (map, y) in [(&mut t.tooth_force, c.force), (&mut t.overlap, c.overlap * 1e6)] {
+                    let runs = map.entry(c.pinion_tooth).or_default();
+                    if !contiguous || runs.is_empty() {
+                        runs.push(Vec::new());
+                    }
+                    if let Some(run) = runs.last_mut() {
+                        run.push([x, y]);
+                    }
+                }
+                last_seen.insert(c.pinion_tooth, i);
+            }
+            for (k, v) in [
+                f.pinion_bearing_force_normal,
+                f.pinion_bearing_force_frictional,
+                f.gear_bearing_force_normal,
+                f.gear_bearing_force_frictional,
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                t.bearing[k].push([x, v]);
+            }
+            t.transmission_error.push([x, f.transmission_error * 1e6]);
+        }
+        t
+    }
+}
+
+fn tooth_lines<'a>(plot: &mut egui_plot::PlotUi<'a>, map: &BTreeMap<i32, Vec<Vec<[f64; 2]>>>) {
+    for (tooth, runs) in map {
+        let colour = tooth_colour(*tooth);
+        for run in runs {
+            plot.line(Line::new(format!("pair {tooth}"), PlotPoints::from(run.clone())).color(colour));
+        }
+    }
+}
+
+fn tooth_colour(tooth: i32) -> egui::Color32 {
+    const C: [egui::Color32; 4] = [
+        egui::Color32::from_rgb(90, 170, 255),
+        egui::Color32::from_rgb(255, 160, 70),
+        egui::Color32::from_rgb(120, 220, 120),
+        egui::Color32::from_rgb(230, 110, 200),
+    ];
+    C[tooth.rem_euclid(4) as usize]
+}
+
+/// Draws the plot panel. Returns a speed [rpm] when the user clicks one on the sweep plot.
+pub fn plots_ui(ui: &mut egui::Ui, tab: &mut PlotTab, traces: &Traces, cursor_deg: Option<f64>) -> Option<f64> {
+    ui.horizontal(|ui| {
+        ui.selectable_value(tab, PlotTab::ToothForces, "Tooth forces");
+        ui.selectable_value(tab, PlotTab::BearingForces, "Bearing forces");
+        ui.selectable_value(tab, PlotTab::Overlap, "Overlap δ");
+        ui.selectable_value(tab, PlotTab::TransmissionError, "Transmission error");
+        ui.selectable_value(tab, PlotTab::Sweep, "Speed sweep");
+    });
+    let cursor = |plot: &mut egui_plot::PlotUi<'_>| {
+        if let Some(x) = cursor_deg {
+            plot.vline(VLine::new("frame", x).color(egui::Color32::from_gray(200)));
+        }
+    };
+    match *tab {
+        PlotTab::ToothForces => {
+            Plot::new("tooth_forces").legend(Legend::default()).x_axis_label("pinion angle Γp [°]").y_axis_label("tooth force F [N]").show(ui, |p| {
+                tooth_lines(p, &traces.tooth_force);
+                cursor(p);
+            });
+        }
+        PlotTab::Overlap => {
+            Plot::new("overlap").legend(Legend::default()).x_axis_label("pinion angle Γp [°]").y_axis_label("overlap δ [µm]").show(ui, |p| {
+                tooth_lines(p, &traces.overlap);
+                cursor(p);
+            });
+        }
+        PlotTab::BearingForces => {
+            Plot::new("bearing").legend(Legend::default()).x_axis_label("pinion angle Γp [°]").y_axis_label("bearing force [N]").show(ui, |p| {
+                for (k, name) in ["pinion normal", "pinion frictional", "gear normal", "gear frictional"].iter().enumerate() {
+                    p.line(Line::new(*name, PlotPoints::from(traces.bearing[k].clone())));
+                }
+                cursor(p);
+            });
+        }
+        PlotTab::TransmissionError => {
+            Plot::new("te").legend(Legend::default()).x_axis_label("pinion angle Γp [°]").y_axis_label("TE = g_p Γ_p − g_g Γ_g [µm]").show(ui, |p| {
+                p.line(Line::new("transmission error", PlotPoints::from(traces.transmission_error.clone())));
+                cursor(p);
+            });
+        }
+        PlotTab::Sweep => {
+            ui.label("The speed sweep needs `analysis::sweep`, which is not in this build yet.");
+        }
+    }
+    None
+}
+
+/// Writes the run's traces as CSV: one row per frame, up to three tooth contacts per row.
+pub fn write_csv(path: &Path, frames: &[SceneFrame]) -> std::io::Result<()> {
+    let mut w = std::io::BufWriter::new(std::fs::File::create(path)?);
+    write!(
+        w,
+        "time_s,pinion_angle_deg,transmission_error_m,mesh_stiffness_n_per_m,\
+         pinion_bearing_normal_n,pinion_bearing_frictional_n,gear_bearing_normal_n,gear_bearing_frictional_n"
+    )?;
+    for i in 0..3 {
+        write!(w, ",pair{i}_pinion_tooth,pair{i}_kind,pair{i}_force_n,pair{i}_overlap_m,pair{i}_off_line_m")?;
+    }
+    writeln!(w)?;
+    for f in frames {
+        write!(
+            w,
+            "{},{},{},{},{},{},{},{}",
+            f.time,
+            f.pinion_angle.to_degrees(),
+            f.transmission_error,
+            f.mesh_stiffness,
+            f.pinion_bearing_force_normal,
+            f.pinion_bearing_force_frictional,
+            f.gear_bearing_force_normal,
+            f.gear_bearing_force_frictional
+        )?;
+        for i in 0..3 {
+            match f.contacts.get(i) {
+                Some(c) => write!(w, ",{},{},{},{},{}", c.pinion_tooth, c.kind.name(), c.force, c.overlap, c.distance_from_line_of_action)?,
+                None => write!(w, ",,,,,")?,
+            }
+        }
+        writeln!(w)?;
+    }
+    w.flush()
+}

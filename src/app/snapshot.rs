@@ -1,0 +1,81 @@
+//! One scene rendered offscreen (what `gearscope snapshot` writes and the render tests check).
+
+use super::source::SceneSource;
+use crate::render::{Builder, Camera, Headless, Image, RenderError, RenderOptions, SceneInput, View};
+use crate::scene::{ContactFrame, SceneFrame};
+
+/// What to render.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SnapshotSpec {
+    /// Pinion angle Γ_p [rad].
+    pub pinion_angle: f64,
+    pub view: View,
+    /// Image size [px].
+    pub width: u32,
+    pub height: u32,
+    /// Samples of the traced path of contact over one mesh cycle (0: no trace).
+    pub trace_samples: usize,
+    pub options: RenderOptions,
+}
+
+impl Default for SnapshotSpec {
+    fn default() -> Self {
+        Self {
+            pinion_angle: 0.0,
+            view: View::Mesh,
+            width: 1280,
+            height: 800,
+            trace_samples: 240,
+            options: RenderOptions::default(),
+        }
+    }
+}
+
+/// A rendered scene with what it was drawn from.
+#[derive(Debug, Clone)]
+pub struct Snapshot {
+    pub image: Image,
+    pub camera: Camera,
+    pub frame: SceneFrame,
+}
+
+/// Contacts collected over one mesh cycle (for the traced path of contact).
+pub fn trace_cycle(source: &SceneSource, samples: usize) -> Vec<ContactFrame> {
+    if samples == 0 {
+        return Vec::new();
+    }
+    source
+        .kinematic_cycle(0.0, samples)
+        .into_iter()
+        .flat_map(|f| f.contacts)
+        .collect()
+}
+
+/// Renders the rigid kinematic scene at `spec.pinion_angle`.
+pub fn render_snapshot(
+    source: &SceneSource,
+    spec: &SnapshotSpec,
+    headless: &mut Headless,
+) -> Result<Snapshot, RenderError> {
+    let frame = source.kinematic_frame(spec.pinion_angle);
+    let trace = trace_cycle(source, spec.trace_samples);
+    let size = [f64::from(spec.width), f64::from(spec.height)];
+    let camera = Camera::framing(spec.view, &source.scene, size);
+    let mut builder = Builder::new();
+    let list = builder.build(
+        &SceneInput {
+            scene: &source.scene,
+            frame: &frame,
+            trace: &trace,
+            camera: &camera,
+            options: &spec.options,
+        },
+        [spec.width, spec.height],
+    );
+    let image = headless.render(list)?;
+    Ok(Snapshot {
+        image,
+        camera,
+        frame,
+    })
+}

@@ -1,0 +1,120 @@
+//! Scenes from the solver: what the explorer and `gearscope snapshot` draw.
+//!
+//! Everything here goes through the solver's public API ([`crate::contact`] for the geometry,
+//! the contact search and the poses), so the explorer never computes physics of its own.
+
+use crate::contact::{self, BearingDeflection, Contact, MeshKinematics};
+use crate::geometry::GearPair;
+use crate::scene::{ContactFrame, SceneFrame, SceneStatic};
+use crate::{Params, Result};
+
+/// Longest outline segment asked of the geometry [m]; the renderer refines on screen beyond it.
+pub const OUTLINE_MAX_SEGMENT: f64 = 0.2e-3;
+/// Contacts within this gap [m] are shown (as unloaded, geometric contacts) in kinematic scenes:
+/// with rigid teeth the tip roundings never touch, so entry and exit show only with a margin.
+pub const KINEMATIC_MARGIN: f64 = 20.0e-6;
+
+/// The solver objects a scene is drawn from.
+pub struct SceneSource {
+    pub params: Params,
+    pub kinematics: MeshKinematics,
+    pub scene: SceneStatic,
+}
+
+impl SceneSource {
+    /// Builds the geometry of the pair (errors when the parameters give an impossible gear).
+    pub fn new(params: &Params) -> Result<Self> {
+        let pair = GearPair::new(params);
+        let kinematics = MeshKinematics::new(&pair)?;
+        let scene = contact::scene_static(&kinematics, OUTLINE_MAX_SEGMENT);
+        Ok(Self {
+            params: *params,
+            kinematics,
+            scene,
+        })
+    }
+
+    /// Angular pitch of the pinion 2π/z_p [rad]: one mesh cycle.
+    pub fn mesh_cycle_angle(&self) -> f64 {
+        std::f64::consts::TAU / f64::from(self.params.pinion.teeth)
+    }
+
+    /// Rigid kinematic gear angle Γ_g = Γ_p z_p / z_g.
+    pub fn rigid_gear_angle(&self, gamma_pinion: f64) -> f64 {
+        gamma_pinion * f64::from(self.params.pinion.teeth) / f64::from(self.params.gear.teeth)
+    }
+
+    /// The rigid, unloaded state at pinion angle Γ_p [rad]: no deflection, contacts found with
+    /// [`KINEMATIC_MARGIN`], every force 0.
+    pub fn kinematic_frame(&self, gamma_pinion: f64) -> SceneFrame {
+        let gamma_gear = self.rigid_gear_angle(gamma_pinion);
+        let deflection = BearingDeflection::default();
+        let mut contacts = Vec::new();
+        contact::find_contacts(
+            &self.kinematics,
+            gamma_pinion,
+            gamma_gear,
+            &deflection,
+            KINEMATIC_MARGIN,
+            &mut contacts,
+        );
+        let pair = self.kinematics.pair();
+        SceneFrame {
+            time: 0.0,
+            pinion_angle: gamma_pinion,
+            pinion_pose: contact::pinion_pose(&self.kinematics, gamma_pinion, &deflection),
+            gear_pose: contact::gear_pose(&self.kinematics, gamma_gear, &deflection),
+            pinion_deflection: [0.0; 2],
+            gear_deflection: [0.0; 2],
+            contacts: contacts
+                .iter()
+                .map(|c| contact_frame(&self.scene, c, 0.0))
+                .collect(),
+            pinion_bearing_force_normal: 0.0,
+            pinion_bearing_force_frictional: 0.0,
+            gear_bearing_force_normal: 0.0,
+            gear_bearing_force_frictional: 0.0,
+            transmission_error: pair.pinion.base_radius * gamma_pinion
+                - pair.gear.base_radius * gamma_gear,
+            mesh_stiffness: 0.0,
+        }
+    }
+
+    /// `samples` kinematic frames over one mesh cycle starting at Γ_p = `start` [rad].
+    pub fn kinematic_cycle(&self, start: f64, samples: usize) -> Vec<SceneFrame> {
+        let step = self.mesh_cycle_angle() / samples.max(1) as f64;
+        (0..samples.max(1))
+            .map(|k| self.kinematic_frame(start + step * k as f64))
+            .collect()
+    }
+}
+
+/// Signed distance of `p` from the straight line of action [m], positive to the left of the
+/// direction T_p → T_g.
+pub fn distance_from_line_of_action(scene: &SceneStatic, p: [f64; 2]) -> f64 {
+    let [a, b] = scene.line_of_action;
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let l = d[0].hypot(d[1]);
+    if l == 0.0 {
+        return 0.0;
+    }
+    (d[0] * (p[1] - a[1]) - d[1] * (p[0] - a[0])) / l
+}
+
+/// A solver contact as the scene draws it: the point midway between the two surfaces.
+pub fn contact_frame(scene: &SceneStatic, c: &Contact, force: f64) -> ContactFrame {
+    let point = [
+        0.5 * (c.point_pinion[0] + c.point_gear[0]),
+        0.5 * (c.point_pinion[1] + c.point_gear[1]),
+    ];
+    ContactFrame {
+        pinion_tooth: c.pinion_tooth,
+        gear_tooth: c.gear_tooth,
+        kind: c.kind,
+        point,
+        normal: c.normal,
+        force,
+        overlap: c.overlap,
+        distance_from_line_of_action: distance_from_line_of_action(scene, point),
+    }
+}
