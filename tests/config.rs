@@ -1,0 +1,275 @@
+//! The configuration file: the preset is the paper's Table 1, and every malformed input is rejected
+//! with an error that names the offending field.
+
+use gearscope::config::{self, PAPER_PRESET_TOML};
+use gearscope::{Error, Params};
+
+fn rel_close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
+}
+
+#[test]
+fn preset_file_is_the_papers_table_1() {
+    let p = config::parse(PAPER_PRESET_TOML).expect("preset parses");
+    let d = Params::default();
+    // mm/deg/GPa → SI conversions round at the last bit, so compare relatively.
+    assert!(rel_close(p.geometry.module, 5e-3));
+    assert!(rel_close(p.geometry.tip_rounding_radius, 0.05 * 5e-3));
+    assert!(rel_close(p.geometry.normal_backlash, 0.0725 * 5e-3));
+    assert!(rel_close(
+        p.geometry.pressure_angle,
+        d.geometry.pressure_angle
+    ));
+    assert_eq!(p.pinion.teeth, 20);
+    assert_eq!(p.gear.teeth, 20);
+    assert!(rel_close(p.pinion.bearing_stiffness, 2e8));
+    assert!(rel_close(p.gear.bearing_stiffness, 3e8));
+    assert!(rel_close(p.drive.input_stiffness, 7596.0));
+    assert!(rel_close(p.drive.brake_torque, 1000.0));
+    assert!(rel_close(p.mesh.damping, 700.0));
+    assert!(rel_close(p.material.youngs_modulus, 206e9));
+    assert_eq!(
+        config::to_toml(&p).map(|t| config::parse(&t).is_ok()).ok(),
+        Some(true)
+    );
+}
+
+#[test]
+fn the_papers_parameters_validate() {
+    config::validate(&Params::default()).expect("Table 1 is valid");
+}
+
+#[test]
+fn keys_left_out_take_the_papers_values() {
+    let p = config::parse("[pinion]\nteeth = 25\n").expect("partial config");
+    assert_eq!(p.pinion.teeth, 25);
+    assert_eq!(p.gear.teeth, 20);
+    assert!(rel_close(p.pinion.bearing_stiffness, 2e8));
+    assert!(rel_close(p.gear.bearing_stiffness, 3e8));
+}
+
+#[test]
+fn saved_toml_round_trips() {
+    let mut params = Params::default();
+    params.gear.teeth = 43;
+    params.pinion.teeth = 17;
+    params.pinion.profile_shift = 0.3;
+    params.gear.profile_shift = -0.1;
+    let back = config::parse(&config::to_toml(&params).unwrap()).unwrap();
+    assert_eq!(back.gear.teeth, 43);
+    assert!(rel_close(back.pinion.profile_shift, 0.3));
+    assert!(rel_close(back.geometry.module, params.geometry.module));
+}
+
+/// (description, TOML, text the error must contain: the field's key).
+const MALFORMED: &[(&str, &str, &str)] = &[
+    (
+        "negative module",
+        "[geometry]\nmodule_mm = -5.0",
+        "geometry.module_mm",
+    ),
+    (
+        "zero module",
+        "[geometry]\nmodule_mm = 0.0",
+        "geometry.module_mm",
+    ),
+    (
+        "NaN module",
+        "[geometry]\nmodule_mm = nan",
+        "geometry.module_mm",
+    ),
+    (
+        "infinite face width",
+        "[geometry]\nface_width_mm = inf",
+        "geometry.face_width_mm",
+    ),
+    (
+        "zero face width",
+        "[geometry]\nface_width_mm = 0",
+        "geometry.face_width_mm",
+    ),
+    (
+        "pressure angle too small",
+        "[geometry]\npressure_angle_deg = 2.0",
+        "geometry.pressure_angle_deg",
+    ),
+    (
+        "pressure angle too large",
+        "[geometry]\npressure_angle_deg = 60.0",
+        "geometry.pressure_angle_deg",
+    ),
+    (
+        "zero tip rounding",
+        "[geometry]\ntip_rounding_radius_mm = 0.0",
+        "geometry.tip_rounding_radius_mm",
+    ),
+    (
+        "tip rounding too large",
+        "[geometry]\ntip_rounding_radius_mm = 3.0",
+        "geometry.tip_rounding_radius_mm",
+    ),
+    (
+        "negative backlash",
+        "[geometry]\nnormal_backlash_mm = -0.1",
+        "geometry.normal_backlash_mm",
+    ),
+    (
+        "dedendum below addendum",
+        "[geometry]\nrack_dedendum_factor = 0.9",
+        "geometry.rack_dedendum_factor",
+    ),
+    (
+        "rack root radius too big",
+        "[geometry]\nrack_root_radius_factor = 0.9",
+        "geometry.rack_root_radius_factor",
+    ),
+    ("undercut pinion", "[pinion]\nteeth = 12", "pinion.teeth"),
+    (
+        "undercut gear with negative shift",
+        "[gear]\nteeth = 18\nprofile_shift = -0.5",
+        "gear.teeth",
+    ),
+    ("too few teeth", "[pinion]\nteeth = 3", "pinion.teeth"),
+    ("negative teeth", "[pinion]\nteeth = -20", "teeth"),
+    (
+        "zero pinion mass",
+        "[pinion]\nmass_kg = 0.0",
+        "pinion.mass_kg",
+    ),
+    (
+        "negative gear inertia",
+        "[gear]\ninertia_kg_m2 = -0.0019",
+        "gear.inertia_kg_m2",
+    ),
+    (
+        "zero bearing stiffness",
+        "[pinion]\nbearing_stiffness_n_per_m = 0.0",
+        "pinion.bearing_stiffness_n_per_m",
+    ),
+    (
+        "negative bearing damping",
+        "[gear]\nbearing_damping_n_s_per_m = -1.0",
+        "gear.bearing_damping_n_s_per_m",
+    ),
+    (
+        "shaft larger than root",
+        "[gear]\nshaft_radius_mm = 45.0",
+        "gear.shaft_radius_mm",
+    ),
+    (
+        "zero shaft radius",
+        "[pinion]\nshaft_radius_mm = 0.0",
+        "pinion.shaft_radius_mm",
+    ),
+    (
+        "Poisson ratio 0.5",
+        "[material]\npoisson_ratio = 0.5",
+        "material.poisson_ratio",
+    ),
+    (
+        "negative Young's modulus",
+        "[material]\nyoungs_modulus_gpa = -206",
+        "material.youngs_modulus_gpa",
+    ),
+    (
+        "unknown plane model",
+        "[material]\nplane_model = \"axisymmetric\"",
+        "plane_model",
+    ),
+    (
+        "zero input stiffness",
+        "[drive]\ninput_stiffness_n_m_per_rad = 0",
+        "drive.input_stiffness_n_m_per_rad",
+    ),
+    (
+        "zero output inertia",
+        "[drive]\noutput_inertia_kg_m2 = 0",
+        "drive.output_inertia_kg_m2",
+    ),
+    (
+        "negative shaft damping",
+        "[drive]\noutput_damping_n_m_s_per_rad = -0.04",
+        "drive.output_damping_n_m_s_per_rad",
+    ),
+    (
+        "zero brake torque",
+        "[drive]\nbrake_torque_n_m = 0",
+        "drive.brake_torque_n_m",
+    ),
+    (
+        "NaN brake torque",
+        "[drive]\nbrake_torque_n_m = nan",
+        "drive.brake_torque_n_m",
+    ),
+    (
+        "negative mesh damping",
+        "[mesh]\ndamping_n_s_per_m = -700",
+        "mesh.damping_n_s_per_m",
+    ),
+    (
+        "friction coefficient 1.5",
+        "[mesh]\nfriction_coefficient = 1.5",
+        "mesh.friction_coefficient",
+    ),
+    (
+        "negative friction",
+        "[mesh]\nfriction_coefficient = -0.05",
+        "mesh.friction_coefficient",
+    ),
+    ("unknown key", "[mesh]\nfriction = 0.05", "friction"),
+    ("unknown section", "[bearings]\nstiffness = 1e8", "bearings"),
+    (
+        "string for a number",
+        "[pinion]\nmass_kg = \"heavy\"",
+        "mass_kg",
+    ),
+    ("section as a value", "pinion = 20", "pinion"),
+    (
+        "contact ratio below 1",
+        "[geometry]\nrack_addendum_factor = 0.5\nrack_dedendum_factor = 0.8",
+        "contact ratio",
+    ),
+    (
+        "profile shift too large",
+        "[gear]\nprofile_shift = 2.0",
+        "gear.profile_shift",
+    ),
+    ("TOML syntax error", "[geometry\nmodule_mm = 5", "geometry"),
+];
+
+#[test]
+fn every_malformed_config_is_rejected_naming_its_field() {
+    assert!(MALFORMED.len() >= 25);
+    let mut failures = Vec::new();
+    for (what, toml, field) in MALFORMED {
+        match config::parse(toml) {
+            Ok(_) => failures.push(format!("{what}: accepted")),
+            Err(e) => {
+                let msg = e.to_string();
+                if !msg.contains(field) {
+                    failures.push(format!("{what}: error does not name `{field}`: {msg}"));
+                }
+                if let Error::FieldOutOfRange { allowed, .. } = &e {
+                    assert!(!allowed.is_empty(), "{what}: no allowed range in {msg}");
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn out_of_range_errors_state_value_and_allowed_range() {
+    let err = config::parse("[mesh]\nfriction_coefficient = 1.5").unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "mesh.friction_coefficient = 1.5 is out of range: [0, 1)"
+    );
+    // Undercut limit by hand: z_min = 2 (h_f* − ρ_f* (1 − sin α) + e/m − x) / sin² α with the
+    // backlash infeed e = (j_n/2)/(2 sin α): 2 (1.25 − 0.38·0.65798 + 0.05299)/0.116978 = 18.006.
+    let err = config::parse("[pinion]\nteeth = 18")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains(">= 19 (undercut limit"), "{err}");
+    assert!(config::parse("[pinion]\nteeth = 19").is_ok());
+}
