@@ -106,7 +106,7 @@ fn mesh_view_shows_the_tip_contact_the_line_of_action_and_both_bodies_where_the_
             img.pixel(px.0, px.1)
         );
     }
-    // ... and 12 px to either side across the line of action it is not (the marker is 3.5 px).
+    // ... and 12 px to either side across the line of action it is not (the unloaded marker is 5 px).
     for c in &tip {
         let n = [c.normal[1], -c.normal[0]];
         for side in [-1.0, 1.0] {
@@ -172,6 +172,7 @@ fn pair_view_shows_every_tooth_and_gap_at_the_solver_pose() {
     // it (empty unless the other gear's tooth is there, i.e. within 40° of the line of centres).
     let m = params.geometry.module;
     use std::f64::consts::PI;
+    let mut checked = 0;
     let psi = |g: &gearscope::geometry::GearGeometry| g.thickness_at_pitch / (2.0 * g.pitch_radius);
     for (geo, pose, step_sign, centre0, fill, toward_mesh) in [
         (&pair.pinion, shot.frame.pinion_pose, 1.0, -psi(&pair.pinion), pal.pinion_fill, 0.0),
@@ -181,24 +182,29 @@ fn pair_view_shows_every_tooth_and_gap_at_the_solver_pose() {
         for k in 0..geo.teeth as i32 {
             let tooth = pose.angle + centre0 + step_sign * f64::from(k) * pitch;
             let gap = tooth + step_sign * 0.5 * pitch;
-            let p = polar(pose.centre, geo.pitch_radius - 0.4 * m, tooth);
-            assert!(
-                has_colour(img, pixel_of(cam, img, p), fill, 3),
-                "tooth {k}: pixel {:?} is {:?}",
-                pixel_of(cam, img, p),
-                img.pixel(pixel_of(cam, img, p).0, pixel_of(cam, img, p).1)
-            );
-            let rel = (gap - toward_mesh).sin().atan2((gap - toward_mesh).cos()).abs();
-            if rel > 40f64.to_radians() {
+            // Near the mesh the contact markers and the line of action cover the teeth and the
+            // other gear fills the gaps; the mesh-view test checks that zone.
+            let near_mesh = |a: f64| (a - toward_mesh).sin().atan2((a - toward_mesh).cos()).abs() < 40f64.to_radians();
+            if !near_mesh(tooth) {
+                let p = polar(pose.centre, geo.pitch_radius - 0.4 * m, tooth);
+                let px = pixel_of(cam, img, p);
+                assert!(has_colour(img, px, fill, 3), "tooth {k}: pixel {px:?} is {:?}", img.pixel(px.0, px.1));
+                checked += 1;
+            }
+            if !near_mesh(gap) {
                 let q = polar(pose.centre, geo.pitch_radius + 0.5 * m, gap);
                 assert!(
                     has_colour(img, pixel_of(cam, img, q), pal.background, 3),
                     "gap after tooth {k}: {:?}",
                     img.pixel(pixel_of(cam, img, q).0, pixel_of(cam, img, q).1)
                 );
+                checked += 1;
             }
         }
     }
+    // 20 teeth per gear at 18° pitch: at least 14 teeth and 14 gaps of each lie outside the ±40°
+    // band around the line of centres.
+    assert!(checked >= 2 * 2 * 14, "only {checked} samples checked");
 }
 
 #[test]

@@ -338,6 +338,7 @@ impl ExplorerApp {
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
         let ppp = f64::from(ui.ctx().pixels_per_point());
         let size_px = [(f64::from(rect.width()) * ppp).round().max(1.0), (f64::from(rect.height()) * ppp).round().max(1.0)];
+        let idx = self.current_index();
         let Some(run) = &self.run else {
             ui.painter().rect_filled(rect, 0.0, egui::Color32::from_rgb(24, 27, 33));
             let text = self.busy.clone().map_or("waiting for the solver…".to_string(), |b| format!("{b}…"));
@@ -365,7 +366,6 @@ impl ExplorerApp {
         if response.double_clicked() {
             self.pending_view = Some(View::Pair);
         }
-        let idx = self.current_index();
         let frame = &run.frames[idx];
         if self.has_wgpu {
             let list = self.builder.build(

@@ -21,12 +21,10 @@ pub struct Field {
     pub set: fn(&mut Params, f64),
     /// Whole numbers only (tooth counts).
     pub integer: bool,
-    /// Allowed range of the SI value and its explanation.
-    pub allowed: (f64, f64, &'static str),
 }
 
 macro_rules! field {
-    ($key:literal, $label:literal, $unit:literal, $scale:expr, $($path:ident).+, ($lo:expr, $hi:expr, $why:literal)) => {
+    ($key:literal, $label:literal, $unit:literal, $scale:expr, $($path:ident).+) => {
         Field {
             key: $key,
             label: $label,
@@ -35,7 +33,6 @@ macro_rules! field {
             get: |p| p.$($path).+,
             set: |p, v| p.$($path).+ = v,
             integer: false,
-            allowed: ($lo, $hi, $why),
         }
     };
 }
@@ -51,7 +48,6 @@ pub fn fields() -> Vec<(&'static str, Vec<Field>)> {
         get,
         set,
         integer: true,
-        allowed: (8.0, 400.0, "8 to 400 teeth"),
     };
     let gear = |who: &'static str| -> Vec<Field> {
         let pinion = who == "pinion";
@@ -77,18 +73,18 @@ pub fn fields() -> Vec<(&'static str, Vec<Field>)> {
             match (pinion, name) {
                 (true, "teeth") => "pinion.teeth",
                 (true, "x") => "pinion.profile_shift",
-                (true, "J") => "pinion.inertia",
-                (true, "m") => "pinion.mass",
-                (true, "c") => "pinion.bearing_stiffness",
-                (true, "d") => "pinion.bearing_damping",
-                (true, "shaft") => "pinion.shaft_radius",
+                (true, "J") => "pinion.inertia_kg_m2",
+                (true, "m") => "pinion.mass_kg",
+                (true, "c") => "pinion.bearing_stiffness_n_per_m",
+                (true, "d") => "pinion.bearing_damping_n_s_per_m",
+                (true, "shaft") => "pinion.shaft_radius_mm",
                 (false, "teeth") => "gear.teeth",
                 (false, "x") => "gear.profile_shift",
-                (false, "J") => "gear.inertia",
-                (false, "m") => "gear.mass",
-                (false, "c") => "gear.bearing_stiffness",
-                (false, "d") => "gear.bearing_damping",
-                _ => "gear.shaft_radius",
+                (false, "J") => "gear.inertia_kg_m2",
+                (false, "m") => "gear.mass_kg",
+                (false, "c") => "gear.bearing_stiffness_n_per_m",
+                (false, "d") => "gear.bearing_damping_n_s_per_m",
+                _ => "gear.shaft_radius_mm",
             }
         };
         vec![
@@ -102,26 +98,26 @@ pub fn fields() -> Vec<(&'static str, Vec<Field>)> {
                     |p: &mut Params, v: f64| p.gear.teeth = v.round().clamp(0.0, 1e6) as u32
                 },
             ),
-            Field { key: k("x"), label: "profile shift x", unit: "", scale: 1.0, get: g!(profile_shift), set: s!(profile_shift), integer: false, allowed: (-1.0, 1.5, "−1 to 1.5") },
-            Field { key: k("J"), label: "inertia J", unit: "kg m²", scale: 1.0, get: g!(inertia), set: s!(inertia), integer: false, allowed: (1e-9, 1e3, "> 0") },
-            Field { key: k("m"), label: "mass", unit: "kg", scale: 1.0, get: g!(mass), set: s!(mass), integer: false, allowed: (1e-6, 1e5, "> 0") },
-            Field { key: k("c"), label: "bearing stiffness c", unit: "N/m", scale: 1.0, get: g!(bearing_stiffness), set: s!(bearing_stiffness), integer: false, allowed: (1e3, 1e14, "1e3 to 1e14 N/m") },
-            Field { key: k("d"), label: "bearing damping d", unit: "N s/m", scale: 1.0, get: g!(bearing_damping), set: s!(bearing_damping), integer: false, allowed: (0.0, 1e9, "≥ 0") },
-            Field { key: k("shaft"), label: "shaft seat radius", unit: "mm", scale: 1e3, get: g!(shaft_radius), set: s!(shaft_radius), integer: false, allowed: (1e-4, 10.0, "> 0, below the root circle") },
+            Field { key: k("x"), label: "profile shift x", unit: "", scale: 1.0, get: g!(profile_shift), set: s!(profile_shift), integer: false },
+            Field { key: k("J"), label: "inertia J", unit: "kg m²", scale: 1.0, get: g!(inertia), set: s!(inertia), integer: false },
+            Field { key: k("m"), label: "mass", unit: "kg", scale: 1.0, get: g!(mass), set: s!(mass), integer: false },
+            Field { key: k("c"), label: "bearing stiffness c", unit: "N/m", scale: 1.0, get: g!(bearing_stiffness), set: s!(bearing_stiffness), integer: false },
+            Field { key: k("d"), label: "bearing damping d", unit: "N s/m", scale: 1.0, get: g!(bearing_damping), set: s!(bearing_damping), integer: false },
+            Field { key: k("shaft"), label: "shaft seat radius", unit: "mm", scale: 1e3, get: g!(shaft_radius), set: s!(shaft_radius), integer: false },
         ]
     };
     vec![
         (
             "Geometry",
             vec![
-                field!("geometry.module", "module m", "mm", 1e3, geometry.module, (1e-5, 1.0, "> 0")),
-                field!("geometry.pressure_angle", "pressure angle α", "°", deg, geometry.pressure_angle, (10f64.to_radians(), 35f64.to_radians(), "10° to 35°")),
-                field!("geometry.face_width", "face width L", "mm", 1e3, geometry.face_width, (1e-5, 10.0, "> 0")),
-                field!("geometry.tip_rounding_radius", "tip rounding r", "mm", 1e3, geometry.tip_rounding_radius, (0.0, 1.0, "≥ 0, smaller than the addendum")),
-                field!("geometry.normal_backlash", "normal backlash j_n", "mm", 1e3, geometry.normal_backlash, (0.0, 1.0, "≥ 0")),
-                field!("geometry.rack.addendum_factor", "rack addendum h_a*", "", 1.0, geometry.rack.addendum_factor, (0.3, 2.0, "0.3 to 2")),
-                field!("geometry.rack.dedendum_factor", "rack dedendum h_f*", "", 1.0, geometry.rack.dedendum_factor, (0.5, 2.5, "0.5 to 2.5, above h_a*")),
-                field!("geometry.rack.root_radius_factor", "rack root radius ρ_f*", "", 1.0, geometry.rack.root_radius_factor, (0.0, 0.6, "0 to 0.6")),
+                field!("geometry.module_mm", "module m", "mm", 1e3, geometry.module),
+                field!("geometry.pressure_angle_deg", "pressure angle α", "°", deg, geometry.pressure_angle),
+                field!("geometry.face_width_mm", "face width L", "mm", 1e3, geometry.face_width),
+                field!("geometry.tip_rounding_radius_mm", "tip rounding r", "mm", 1e3, geometry.tip_rounding_radius),
+                field!("geometry.normal_backlash_mm", "normal backlash j_n", "mm", 1e3, geometry.normal_backlash),
+                field!("geometry.rack_addendum_factor", "rack addendum h_a*", "", 1.0, geometry.rack.addendum_factor),
+                field!("geometry.rack_dedendum_factor", "rack dedendum h_f*", "", 1.0, geometry.rack.dedendum_factor),
+                field!("geometry.rack_root_radius_factor", "rack root radius ρ_f*", "", 1.0, geometry.rack.root_radius_factor),
             ],
         ),
         ("Pinion", gear("pinion")),
@@ -129,88 +125,59 @@ pub fn fields() -> Vec<(&'static str, Vec<Field>)> {
         (
             "Material",
             vec![
-                field!("material.youngs_modulus", "Young's modulus E", "GPa", 1e-9, material.youngs_modulus, (1e6, 1e13, "> 0")),
-                field!("material.poisson_ratio", "Poisson's ratio ν", "", 1.0, material.poisson_ratio, (0.0, 0.499, "0 to 0.499")),
+                field!("material.youngs_modulus_gpa", "Young's modulus E", "GPa", 1e-9, material.youngs_modulus),
+                field!("material.poisson_ratio", "Poisson's ratio ν", "", 1.0, material.poisson_ratio),
             ],
         ),
         (
             "Drive",
             vec![
-                field!("drive.input_inertia", "input inertia J₁", "kg m²", 1.0, drive.input_inertia, (1e-9, 1e6, "> 0")),
-                field!("drive.output_inertia", "output inertia J₂", "kg m²", 1.0, drive.output_inertia, (1e-9, 1e6, "> 0")),
-                field!("drive.input_stiffness", "input shaft c₁", "N m/rad", 1.0, drive.input_stiffness, (1e-3, 1e12, "> 0")),
-                field!("drive.output_stiffness", "output shaft c₂", "N m/rad", 1.0, drive.output_stiffness, (1e-3, 1e12, "> 0")),
-                field!("drive.input_damping", "input damping d₁", "N m s/rad", 1.0, drive.input_damping, (0.0, 1e9, "≥ 0")),
-                field!("drive.output_damping", "output damping d₂", "N m s/rad", 1.0, drive.output_damping, (0.0, 1e9, "≥ 0")),
-                field!("drive.brake_torque", "brake torque M", "N m", 1.0, drive.brake_torque, (0.0, 1e7, "≥ 0")),
+                field!("drive.input_inertia_kg_m2", "input inertia J₁", "kg m²", 1.0, drive.input_inertia),
+                field!("drive.output_inertia_kg_m2", "output inertia J₂", "kg m²", 1.0, drive.output_inertia),
+                field!("drive.input_stiffness_n_m_per_rad", "input shaft c₁", "N m/rad", 1.0, drive.input_stiffness),
+                field!("drive.output_stiffness_n_m_per_rad", "output shaft c₂", "N m/rad", 1.0, drive.output_stiffness),
+                field!("drive.input_damping_n_m_s_per_rad", "input damping d₁", "N m s/rad", 1.0, drive.input_damping),
+                field!("drive.output_damping_n_m_s_per_rad", "output damping d₂", "N m s/rad", 1.0, drive.output_damping),
+                field!("drive.brake_torque_n_m", "brake torque M", "N m", 1.0, drive.brake_torque),
             ],
         ),
         (
             "Mesh",
             vec![
-                field!("mesh.damping", "mesh damping d", "N s/m", 1.0, mesh.damping, (0.0, 1e9, "≥ 0")),
-                field!("mesh.friction_coefficient", "friction μ", "", 1.0, mesh.friction_coefficient, (0.0, 1.0, "0 to 1")),
+                field!("mesh.damping_n_s_per_m", "mesh damping d", "N s/m", 1.0, mesh.damping),
+                field!("mesh.friction_coefficient", "friction μ", "", 1.0, mesh.friction_coefficient),
             ],
         ),
     ]
 }
 
-/// Problems with `params`: (field key, explanation). Empty when valid.
+/// Problems with `params`: (config key, explanation); empty when valid.
 ///
-/// Range checks per field, then the crate's own checks: the geometry must build (undercut,
-/// a tip rounding too large for the tooth…), which is what the solver would reject.
+/// The same validation as a configuration file ([`crate::config::validate`]: ranges per field,
+/// then the feasibility of the pair), then the geometry build the solver starts with.
 pub fn validate(params: &Params) -> Vec<(String, String)> {
-    let mut errors = Vec::new();
-    for (_, group) in fields() {
-        for f in group {
-            let v = (f.get)(params);
-            let (lo, hi, why) = f.allowed;
-            if !v.is_finite() || v < lo || v > hi {
-                errors.push((f.key.to_string(), format!("{} = {} {} is out of range: {why}", f.label, fmt_value(v * f.scale), f.unit)));
-            }
-        }
+    let key_of = |e: &crate::Error| match e {
+        crate::Error::FieldOutOfRange { field, .. } => field.clone(),
+        _ => "geometry".to_string(),
+    };
+    if let Err(e) = crate::config::validate(params) {
+        return vec![(key_of(&e), e.to_string())];
     }
-    let r = &params.geometry.rack;
-    if r.dedendum_factor <= r.addendum_factor {
-        errors.push(("geometry.rack.dedendum_factor".into(), "the rack dedendum h_f* must exceed its addendum h_a* (tip clearance)".into()));
-    }
-    if errors.is_empty() {
-        let pair = crate::geometry::GearPair::new(params);
-        if let Err(e) = crate::contact::MeshKinematics::new(&pair) {
-            let key = match &e {
-                crate::Error::FieldOutOfRange { field, .. } => field.clone(),
-                _ => "geometry".into(),
-            };
-            errors.push((key, e.to_string()));
-        }
-    }
-    errors
-}
-
-fn fmt_value(v: f64) -> String {
-    if v != 0.0 && (v.abs() >= 1e5 || v.abs() < 1e-3) {
-        format!("{v:.4e}")
-    } else {
-        format!("{v:.6}").trim_end_matches('0').trim_end_matches('.').to_string()
+    let pair = crate::geometry::GearPair::new(params);
+    match crate::contact::MeshKinematics::new(&pair) {
+        Ok(_) => Vec::new(),
+        Err(e) => vec![(key_of(&e), e.to_string())],
     }
 }
 
-/// Loads parameters from a TOML file: the project's configuration format, or a plain
-/// serialisation of [`Params`] in SI units (what [`save_toml`] writes).
+/// Loads parameters from a configuration file (TOML, units in the keys).
 pub fn load_toml(path: &Path) -> Result<Params, String> {
-    match crate::config::load_or_default(Some(path)) {
-        Ok(p) => Ok(p),
-        Err(config_err) => {
-            let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-            toml::from_str::<Params>(&text).map_err(|e| format!("{}: not a gearscope configuration ({config_err}) nor SI parameters ({e})", path.display()))
-        }
-    }
+    crate::config::load(path).map_err(|e| e.to_string())
 }
 
-/// Saves parameters as TOML (SI units, the field names of [`Params`]).
+/// Saves parameters as a configuration file (TOML, units in the keys).
 pub fn save_toml(path: &Path, params: &Params) -> Result<(), String> {
-    let body = toml::to_string_pretty(params).map_err(|e| e.to_string())?;
-    let text = format!("# gearscope parameters, SI units (m, rad, kg, N, s), written by the explorer\n{body}");
+    let text = crate::config::to_toml(params).map_err(|e| e.to_string())?;
     std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
@@ -253,7 +220,8 @@ impl ParamsPanel {
                         let error = self.errors.iter().find(|(k, _)| k == f.key).map(|(_, m)| m.clone());
                         let label = ui.label(f.label);
                         let mut shown = (f.get)(&self.draft) * f.scale;
-                        let mut dv = egui::DragValue::new(&mut shown).speed(drag_speed(shown, f.integer));
+                        let speed = drag_speed(shown, f.integer);
+                        let mut dv = egui::DragValue::new(&mut shown).speed(speed);
                         if f.integer {
                             dv = dv.fixed_decimals(0);
                         } else {
@@ -357,11 +325,11 @@ mod tests {
     }
 
     #[test]
-    fn a_negative_module_is_marked_on_its_field() {
+    fn a_negative_module_is_marked_on_its_config_key() {
         let mut p = Params::default();
         p.geometry.module = -5e-3;
         let e = validate(&p);
-        assert!(e.iter().any(|(k, _)| k == "geometry.module"), "{e:?}");
+        assert!(e.iter().any(|(k, _)| k == "geometry.module_mm"), "{e:?}");
     }
 
     #[test]

@@ -3,9 +3,9 @@
 //! Everything here goes through the solver's public API ([`crate::contact`] for the geometry,
 //! the contact search and the poses), so the explorer never computes physics of its own.
 
-use crate::contact::{self, BearingDeflection, Contact, MeshKinematics};
+use crate::contact::{self, BearingDeflection, MeshKinematics};
 use crate::geometry::GearPair;
-use crate::scene::{ContactFrame, SceneFrame, SceneStatic};
+use crate::scene::{SceneFrame, SceneStatic};
 use crate::{Params, Result};
 
 /// Longest outline segment asked of the geometry [m]; the renderer refines on screen beyond it.
@@ -41,7 +41,7 @@ impl SceneSource {
 
     /// Rigid kinematic gear angle Γ_g = Γ_p z_p / z_g.
     pub fn rigid_gear_angle(&self, gamma_pinion: f64) -> f64 {
-        gamma_pinion * f64::from(self.params.pinion.teeth) / f64::from(self.params.gear.teeth)
+        self.kinematics.rigid_gear_angle(gamma_pinion)
     }
 
     /// The rigid, unloaded state at pinion angle Γ_p [rad]: no deflection, contacts found with
@@ -68,7 +68,7 @@ impl SceneSource {
             gear_deflection: [0.0; 2],
             contacts: contacts
                 .iter()
-                .map(|c| contact_frame(&self.scene, c, 0.0))
+                .map(|c| contact::contact_frame(&self.kinematics, c, 0.0))
                 .collect(),
             pinion_bearing_force_normal: 0.0,
             pinion_bearing_force_frictional: 0.0,
@@ -86,35 +86,5 @@ impl SceneSource {
         (0..samples.max(1))
             .map(|k| self.kinematic_frame(start + step * k as f64))
             .collect()
-    }
-}
-
-/// Signed distance of `p` from the straight line of action [m], positive to the left of the
-/// direction T_p → T_g.
-pub fn distance_from_line_of_action(scene: &SceneStatic, p: [f64; 2]) -> f64 {
-    let [a, b] = scene.line_of_action;
-    let d = [b[0] - a[0], b[1] - a[1]];
-    let l = d[0].hypot(d[1]);
-    if l == 0.0 {
-        return 0.0;
-    }
-    (d[0] * (p[1] - a[1]) - d[1] * (p[0] - a[0])) / l
-}
-
-/// A solver contact as the scene draws it: the point midway between the two surfaces.
-pub fn contact_frame(scene: &SceneStatic, c: &Contact, force: f64) -> ContactFrame {
-    let point = [
-        0.5 * (c.point_pinion[0] + c.point_gear[0]),
-        0.5 * (c.point_pinion[1] + c.point_gear[1]),
-    ];
-    ContactFrame {
-        pinion_tooth: c.pinion_tooth,
-        gear_tooth: c.gear_tooth,
-        kind: c.kind,
-        point,
-        normal: c.normal,
-        force,
-        overlap: c.overlap,
-        distance_from_line_of_action: distance_from_line_of_action(scene, point),
     }
 }

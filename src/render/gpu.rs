@@ -271,7 +271,7 @@ impl SceneRenderer {
 
         let pipeline = |label: &str,
                         shader: &wgpu::ShaderModule,
-                        buffers: &[wgpu::VertexBufferLayout<'_>],
+                        buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
                         write_mask: wgpu::ColorWrites,
                         depth_stencil: wgpu::DepthStencilState| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -308,11 +308,11 @@ impl SceneRenderer {
         let stencil_pipeline = pipeline(
             "gearscope fill stencil pipeline",
             &stencil_shader,
-            &[wgpu::VertexBufferLayout {
+            &[Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<FanVertex>() as u64,
                 step_mode: wgpu::VertexStepMode::Vertex,
                 attributes: &wgpu::vertex_attr_array![0 => Float32x2],
-            }],
+            })],
             wgpu::ColorWrites::empty(),
             stencil_with(wgpu::StencilFaceState {
                 compare: wgpu::CompareFunction::Always,
@@ -324,11 +324,11 @@ impl SceneRenderer {
         let cover_pipeline = pipeline(
             "gearscope fill cover pipeline",
             &cover_shader,
-            &[wgpu::VertexBufferLayout {
+            &[Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<CoverVertex>() as u64,
                 step_mode: wgpu::VertexStepMode::Vertex,
                 attributes: &wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x4],
-            }],
+            })],
             wgpu::ColorWrites::ALL,
             stencil_with(wgpu::StencilFaceState {
                 compare: wgpu::CompareFunction::NotEqual,
@@ -340,26 +340,26 @@ impl SceneRenderer {
         let line_pipeline = pipeline(
             "gearscope line pipeline",
             &line_shader,
-            &[wgpu::VertexBufferLayout {
+            &[Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<LineInstance>() as u64,
                 step_mode: wgpu::VertexStepMode::Instance,
                 attributes: &wgpu::vertex_attr_array![
                     0 => Float32x2, 1 => Float32x2, 2 => Float32, 3 => Float32x4
                 ],
-            }],
+            })],
             wgpu::ColorWrites::ALL,
             stencil_ignored(),
         );
         let disc_pipeline = pipeline(
             "gearscope disc pipeline",
             &disc_shader,
-            &[wgpu::VertexBufferLayout {
+            &[Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<DiscInstance>() as u64,
                 step_mode: wgpu::VertexStepMode::Instance,
                 attributes: &wgpu::vertex_attr_array![
                     0 => Float32x2, 1 => Float32, 2 => Float32, 3 => Float32x4, 4 => Float32x4
                 ],
-            }],
+            })],
             wgpu::ColorWrites::ALL,
             stencil_ignored(),
         );

@@ -130,9 +130,9 @@ impl Default for RenderOptions {
 
 impl RenderOptions {
     /// Marker radius [px] of a contact carrying `force` [N]: the area grows with the force, from
-    /// 3.5 px (no load) to 12 px at 2.5 × the reference force.
+    /// 5 px (no load) to 14 px at 2.5 × the reference force.
     pub fn marker_radius_px(&self, force: f64) -> f64 {
         let f = (force / self.reference_force.max(1e-9)).clamp(0.0, 2.5);
-        3.5 + 5.4 * f.sqrt()
+        5.0 + 5.7 * f.sqrt()
     }
 }
