@@ -222,3 +222,70 @@ fn offscreen_render_of_the_paper_set_is_deterministic() {
     let b = render_snapshot(&source, &spec, &mut gpu).expect("render");
     assert_eq!(a.image, b.image);
 }
+
+#[test]
+fn a_tip_rounding_zoomed_to_2000_px_radius_is_drawn_on_the_true_circle() {
+    let Some(mut gpu) = headless_or_skip("tip_rounding_zoom") else {
+        return;
+    };
+    use gearscope::render::{Builder, SceneInput};
+    let params = Params::default();
+    let source = SceneSource::new(&params).expect("paper geometry");
+    let frame = source.kinematic_frame(0.0);
+    let profile = source.kinematics.pinion_profile();
+    let limits = profile.flank_limits();
+    // Pinion tooth 5, a quarter turn from the mesh: nothing else is drawn near its tip.
+    let tooth = 5;
+    let on_rounding = |u: f64| {
+        let s = limits.involute_end + u * (limits.tip_rounding_end - limits.involute_end);
+        let fp = profile.flank_point(tooth, s);
+        (frame.pinion_pose.apply(fp.position), fp.normal, fp.curvature_radius)
+    };
+    let r = params.geometry.tip_rounding_radius;
+    // 2000 px for the 0.25 mm radius: the arc's curvature is visible across the 800 px image.
+    let (mid, _, rc) = on_rounding(0.5);
+    assert!((rc - r).abs() < 1e-12, "the flank point at mid-rounding has radius r");
+    let camera = Camera { centre: mid, pixels_per_metre: 2000.0 / r };
+    let mut options = RenderOptions::default();
+    options.show_circles = false;
+    let trace = [];
+    let mut builder = Builder::new();
+    let list = builder
+        .build(&SceneInput { scene: &source.scene, frame: &frame, trace: &trace, camera: &camera, options: &options }, [800, 800])
+        .clone();
+    let img = gpu.render(&list).expect("render");
+    let fill = options.palette.pinion_fill;
+    let rot = |v: [f64; 2]| {
+        let (s, c) = frame.pinion_pose.angle.sin_cos();
+        [c * v[0] - s * v[1], s * v[0] + c * v[1]]
+    };
+    // Along the true (analytic) outward normal at 41 points of the rounding: the last pixel of
+    // solid fill must lie within the stroke's half width (0.65 px) plus one pixel of the true
+    // edge. Drawn as the straight polyline of the solver's outline points (refinement switched
+    // off with `max_segment_px = 1e9`), the same check finds the edge 3.4 px off: the chords'
+    // sagitta at this zoom.
+    let mut worst: f64 = 0.0;
+    let mut checked = 0;
+    for k in 0..=40 {
+        let (p, n_local, _) = on_rounding(0.05 + 0.9 * k as f64 / 40.0);
+        let n = rot(n_local);
+        let (px, _) = pixel_of(&camera, &img, p);
+        if !(40..760).contains(&px) || !(40..760).contains(&pixel_of(&camera, &img, p).1) {
+            continue;
+        }
+        // Walk from 8 px inside to 8 px outside in 0.1 px steps; find the last fill pixel.
+        let mut edge = None;
+        for i in 0..=160 {
+            let t = -8.0 + 0.1 * f64::from(i);
+            let q = [p[0] + n[0] * t / camera.pixels_per_metre, p[1] + n[1] * t / camera.pixels_per_metre];
+            if has_colour(&img, pixel_of(&camera, &img, q), fill, 3) {
+                edge = Some(t);
+            }
+        }
+        let edge = edge.expect("fill inside the rounding");
+        worst = worst.max(edge.abs());
+        checked += 1;
+    }
+    assert!(checked >= 10, "only {checked} rounding points in view");
+    assert!(worst < 2.0, "the drawn edge strays {worst} px from the true tip rounding");
+}

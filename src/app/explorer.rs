@@ -188,10 +188,10 @@ impl ExplorerApp {
         ui.horizontal_wrapped(|ui| {
             ui.strong("gearscope");
             ui.separator();
-            if ui.button("⛶ Whole pair").clicked() {
+            if ui.button("Whole pair").clicked() {
                 self.pending_view = Some(View::Pair);
             }
-            if ui.button("🔍 Mesh zone").clicked() {
+            if ui.button("Mesh zone").clicked() {
                 self.pending_view = Some(View::Mesh);
             }
             ui.separator();
@@ -253,15 +253,15 @@ impl ExplorerApp {
             ui.end_row();
         });
         ui.horizontal(|ui| {
-            if ui.button(if self.playing { "⏸ Pause" } else { "▶ Play" }).clicked() {
+            if ui.button(if self.playing { "Pause" } else { "Play" }).clicked() {
                 self.playing = !self.playing;
             }
             let n = self.frame_count();
-            if ui.button("⏮").on_hover_text("step back").clicked() && n > 0 {
+            if ui.button("< step").on_hover_text("step back").clicked() && n > 0 {
                 self.playing = false;
                 self.cursor = (self.current_index() as f64 - 1.0).rem_euclid(n as f64);
             }
-            if ui.button("⏭").on_hover_text("single step").clicked() && n > 0 {
+            if ui.button("step >").on_hover_text("single step").clicked() && n > 0 {
                 self.playing = false;
                 self.cursor = (self.current_index() as f64 + 1.0).rem_euclid(n as f64);
             }
