@@ -13,7 +13,7 @@
 //! pipelines in `shaders/` attribute by attribute (vertex buffers need no uniform padding).
 
 use super::camera::Camera;
-use super::refine::refine_closed;
+use super::refine::{decimate_closed, refine_closed};
 use super::style::{RenderOptions, Rgba};
 use crate::scene::{ContactFrame, Pose, SceneFrame, SceneStatic};
 use bytemuck::{Pod, Zeroable};
@@ -124,14 +124,26 @@ pub fn exaggerated_contact_point(frame: &SceneFrame, point: [f64; 2], exaggerati
     ]
 }
 
+/// Shortest outline segment kept on screen [px] (see [`decimate_closed`]).
+const MIN_SEGMENT_PX: f64 = 0.75;
+
 impl Builder {
     pub fn new() -> Self {
         Self::default()
     }
 
+    /// `outline` (local frame) posed, in pixels, decimated and refined into `self.refined`.
+    fn outline_px(&mut self, outline: &[[f64; 2]], pose: &Pose, cam: &Camera, size: [f64; 2], viewport: [f64; 4], max_segment_px: f64) {
+        self.refined.clear();
+        self.refined.extend(outline.iter().map(|&p| cam.world_to_px(pose.apply(p), size)));
+        decimate_closed(&self.refined, MIN_SEGMENT_PX, &mut self.px);
+        refine_closed(&self.px, viewport, max_segment_px, &mut self.refined);
+    }
+
     /// Builds the draw list of one frame in a viewport of `size_px`.
     pub fn build(&mut self, input: &SceneInput<'_>, size_px: [u32; 2]) -> &DrawList {
-        let list = &mut self.list;
+        let mut taken = std::mem::take(&mut self.list);
+        let list = &mut taken;
         list.size_px = size_px;
         list.background = input.options.palette.background;
         list.fan.clear();
@@ -163,9 +175,7 @@ impl Builder {
                 (&scene.gear_outline, scene.gear_centre, frame.gear_pose.angle),
             ] {
                 let pose = Pose { centre, angle };
-                self.px.clear();
-                self.px.extend(outline.iter().map(|&p| cam.world_to_px(pose.apply(p), size)));
-                refine_closed(&self.px, viewport, opt.max_segment_px, &mut self.refined);
+                self.outline_px(outline, &pose, cam, size, viewport, opt.max_segment_px);
                 push_polyline(list, &self.refined, true, stroke, pal.ghost, viewport);
             }
         }
@@ -175,12 +185,10 @@ impl Builder {
             (&scene.pinion_outline, &pinion_pose, pal.pinion_fill, scene.pinion_circles.tip_radius),
             (&scene.gear_outline, &gear_pose, pal.gear_fill, scene.gear_circles.tip_radius),
         ] {
-            self.px.clear();
-            self.px.extend(outline.iter().map(|&p| cam.world_to_px(pose.apply(p), size)));
-            refine_closed(&self.px, viewport, opt.max_segment_px, &mut self.refined);
+            self.outline_px(outline, pose, cam, size, viewport, opt.max_segment_px);
             let centre = cam.world_to_px(pose.centre, size);
             let r = tip * cam.pixels_per_metre * 1.02 + 2.0;
-            push_fill(list, centre, &self.refined, [centre[0] - r, centre[1] - r, centre[0] + r, centre[1] + r], viewport, colour);
+            push_fill(list, centre, &self.refined, [centre[0] - r, centre[1] - r, centre[0] + r, centre[1] + r], viewport, colour, &mut self.px);
         }
 
         // Reference circles, about the displaced centres.
@@ -206,9 +214,7 @@ impl Builder {
 
         // Outlines on top of fills and circles.
         for (outline, pose) in [(&scene.pinion_outline, &pinion_pose), (&scene.gear_outline, &gear_pose)] {
-            self.px.clear();
-            self.px.extend(outline.iter().map(|&p| cam.world_to_px(pose.apply(p), size)));
-            refine_closed(&self.px, viewport, opt.max_segment_px, &mut self.refined);
+            self.outline_px(outline, pose, cam, size, viewport, opt.max_segment_px);
             push_polyline(list, &self.refined, true, stroke, pal.outline, viewport);
         }
 
@@ -267,6 +273,7 @@ impl Builder {
                 push_disc(list, p, 1.5, 0.0, colour, colour, viewport);
             }
         }
+        self.list = taken;
         &self.list
     }
 }
@@ -421,21 +428,68 @@ fn push_disc(list: &mut DrawList, centre: [f64; 2], radius: f64, border: f64, fi
     }
 }
 
-/// A filled polygon: fan from `centre` over the closed `outline`, cover quad `bounds`.
-fn push_fill(list: &mut DrawList, centre: [f64; 2], outline: &[[f64; 2]], bounds: [f64; 4], viewport: [f64; 4], colour: Rgba) {
+/// Sectors of the fill decomposition (see [`fill_triangles`]).
+const FILL_SECTORS: usize = 64;
+
+/// Triangles whose even–odd coverage is exactly the interior of the closed `outline`, for any
+/// simple outline (convex or not, star-shaped about `centre` or not), appended to `out`.
+///
+/// A fan from `centre` would do, but on a gear its triangles are slivers as long as the radius,
+/// which a software rasteriser pays for by their bounding boxes. Instead each outline segment
+/// p_i p_{i+1} is fanned from a point Q_j of a coarse inner polygon (one per 1/64 of a turn, on a
+/// circle inside the outline) chosen by the sector of p_i; where the sector changes at p_i from
+/// j to k a connector triangle (Q_j, p_i, Q_k) is added, and the fan (centre, Q_j, Q_k) closes the
+/// chain. As 1-chains mod 2 the boundaries of these triangles sum to the outline itself (every
+/// added edge appears twice), so the stencil's parity equals the polygon's even–odd interior.
+pub fn fill_triangles(centre: [f64; 2], outline: &[[f64; 2]], out: &mut Vec<[f64; 2]>) {
+    let n = outline.len();
+    if n < 3 {
+        return;
+    }
+    let r_in = 0.9
+        * outline
+            .iter()
+            .map(|p| (p[0] - centre[0]).hypot(p[1] - centre[1]))
+            .fold(f64::INFINITY, f64::min);
+    let sector_angle = std::f64::consts::TAU / FILL_SECTORS as f64;
+    let sector = |p: [f64; 2]| {
+        let a = (p[1] - centre[1]).atan2(p[0] - centre[0]).rem_euclid(std::f64::consts::TAU);
+        ((a / sector_angle) as usize).min(FILL_SECTORS - 1)
+    };
+    let q = |j: usize| {
+        let a = (j as f64 + 0.5) * sector_angle;
+        [centre[0] + r_in * a.cos(), centre[1] + r_in * a.sin()]
+    };
+    let first = sector(outline[0]);
+    let mut current = first;
+    for i in 0..n {
+        let a = outline[i];
+        let b = outline[(i + 1) % n];
+        let j = sector(a);
+        if j != current {
+            out.extend_from_slice(&[q(current), a, q(j)]);
+            out.extend_from_slice(&[centre, q(current), q(j)]);
+            current = j;
+        }
+        out.extend_from_slice(&[q(j), a, b]);
+    }
+    // Close the chain at p_0 (the loop started in `first`).
+    if current != first {
+        out.extend_from_slice(&[q(current), outline[0], q(first)]);
+        out.extend_from_slice(&[centre, q(current), q(first)]);
+    }
+}
+
+/// A filled polygon: [`fill_triangles`] into the stencil, then a cover quad over `bounds`.
+fn push_fill(list: &mut DrawList, centre: [f64; 2], outline: &[[f64; 2]], bounds: [f64; 4], viewport: [f64; 4], colour: Rgba, scratch: &mut Vec<[f64; 2]>) {
     let n = outline.len();
     if n < 3 || !bbox_hits([bounds[0], bounds[1]], [bounds[2], bounds[3]], 0.0, viewport) {
         return;
     }
     let f0 = list.fan.len() as u32;
-    let c = FanVertex { position_px: to_f32(centre) };
-    for i in 0..n {
-        let a = outline[i];
-        let b = outline[(i + 1) % n];
-        list.fan.push(c);
-        list.fan.push(FanVertex { position_px: to_f32(a) });
-        list.fan.push(FanVertex { position_px: to_f32(b) });
-    }
+    scratch.clear();
+    fill_triangles(centre, outline, scratch);
+    list.fan.extend(scratch.iter().map(|&p| FanVertex { position_px: to_f32(p) }));
     let f1 = list.fan.len() as u32;
     // The cover quad only needs to span the visible part.
     let b = [
@@ -461,6 +515,60 @@ mod tests {
         let (a, b) = clip_to_box([-10.0, 5.0], [20.0, 5.0], [0.0, 0.0, 10.0, 10.0]).unwrap();
         assert_eq!((a, b), ([0.0, 5.0], [10.0, 5.0]));
         assert!(clip_to_box([-10.0, 50.0], [20.0, 50.0], [0.0, 0.0, 10.0, 10.0]).is_none());
+    }
+
+    /// Even–odd point-in-polygon by ray casting (the independent reference).
+    fn inside_even_odd(poly: &[[f64; 2]], p: [f64; 2]) -> bool {
+        let mut inside = false;
+        let n = poly.len();
+        for i in 0..n {
+            let (a, b) = (poly[i], poly[(i + 1) % n]);
+            if (a[1] > p[1]) != (b[1] > p[1]) {
+                let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+                if x > p[0] {
+                    inside = !inside;
+                }
+            }
+        }
+        inside
+    }
+
+    fn in_triangle(t: &[[f64; 2]], p: [f64; 2]) -> bool {
+        let cross = |a: [f64; 2], b: [f64; 2]| (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+        let (d1, d2, d3) = (cross(t[0], t[1]), cross(t[1], t[2]), cross(t[2], t[0]));
+        let neg = d1 < 0.0 || d2 < 0.0 || d3 < 0.0;
+        let pos = d1 > 0.0 || d2 > 0.0 || d3 > 0.0;
+        !(neg && pos)
+    }
+
+    #[test]
+    fn fill_triangles_cover_exactly_the_even_odd_interior_of_a_non_star_shaped_outline() {
+        // A "gear" whose teeth curl back (polar angle not monotonic along the outline, so a plain
+        // fan from the centre is not a triangulation) and a centre off the middle.
+        let mut poly = Vec::new();
+        for k in 0..12 {
+            let a0 = std::f64::consts::TAU * k as f64 / 12.0;
+            for (r, da) in [(60.0, 0.0), (95.0, 0.05), (100.0, 0.30), (80.0, 0.12), (60.0, 0.4)] {
+                let a = a0 + da;
+                poly.push([r * a.cos(), r * a.sin()]);
+            }
+        }
+        let centre = [7.0, -3.0];
+        let mut tris = Vec::new();
+        fill_triangles(centre, &poly, &mut tris);
+        assert_eq!(tris.len() % 3, 0);
+        // 101 × 101 sample points on an irrational offset grid (never exactly on an edge).
+        let mut mismatches = 0;
+        for i in 0..101 {
+            for j in 0..101 {
+                let p = [-110.0 + 2.2 * i as f64 + 0.013, -110.0 + 2.2 * j as f64 + 0.0071];
+                let count = tris.chunks_exact(3).filter(|t| in_triangle(t, p)).count();
+                if (count % 2 == 1) != inside_even_odd(&poly, p) {
+                    mismatches += 1;
+                }
+            }
+        }
+        assert_eq!(mismatches, 0);
     }
 
     #[test]

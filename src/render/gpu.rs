@@ -26,8 +26,13 @@ pub struct ViewUniform {
     pub _pad: [f32; 2],
 }
 
-/// The sample count to use on `adapter`: [`PREFERRED_SAMPLES`] if both formats support it, else 1.
+/// The sample count to use on `adapter`: [`PREFERRED_SAMPLES`] if both formats support it, else 1;
+/// also 1 on a software rasteriser (lavapipe), where 4× multisampling costs about 2.5× the frame
+/// time and buys little: every fill edge is covered by an analytically anti-aliased outline.
 pub fn supported_sample_count(adapter: &wgpu::Adapter) -> u32 {
+    if adapter.get_info().device_type == wgpu::DeviceType::Cpu {
+        return 1;
+    }
     let ok = |f: wgpu::TextureFormat| {
         adapter
             .get_texture_format_features(f)

@@ -29,6 +29,8 @@ pub struct Headless {
     pub queue: wgpu::Queue,
     pub adapter_info: wgpu::AdapterInfo,
     renderer: SceneRenderer,
+    /// The last target, reused while the size stays the same.
+    target: Option<Target>,
     max_side: u32,
 }
 
@@ -73,8 +75,14 @@ pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<()
 }
 
 impl Headless {
-    /// Opens the first adapter that works, hardware first, then the software fallback.
+    /// Opens the first adapter that works, hardware first, then the software fallback, with
+    /// 4× multisampling where the adapter has it.
     pub fn new() -> Result<Self, RenderError> {
+        Self::with_samples(super::gpu::PREFERRED_SAMPLES)
+    }
+
+    /// As [`Self::new`] with at most `samples` samples per pixel (1 turns multisampling off).
+    pub fn with_samples(samples: u32) -> Result<Self, RenderError> {
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
         let mut adapter = None;
         let mut last_err = String::from("no adapter offered");
@@ -105,12 +113,13 @@ impl Headless {
             reason: e.to_string(),
         })?;
         let max_side = device.limits().max_texture_dimension_2d;
-        let renderer = SceneRenderer::new(&device, supported_sample_count(&adapter));
+        let renderer = SceneRenderer::new(&device, supported_sample_count(&adapter).min(samples.max(1)));
         Ok(Self {
             device,
             queue,
             adapter_info,
             renderer,
+            target: None,
             max_side,
         })
     }
@@ -130,14 +139,19 @@ impl Headless {
                 max: self.max_side,
             });
         }
-        let target = Target::new(&self.device, [width, height], self.renderer.sample_count());
+        if self.target.as_ref().is_none_or(|t| t.size != [width, height]) {
+            self.target = Some(Target::new(&self.device, [width, height], self.renderer.sample_count()));
+        }
+        let Some(target) = self.target.as_ref() else {
+            return Err(RenderError::Readback("no render target".into()));
+        };
         let mut encoder = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("gearscope offscreen encoder"),
             });
         self.renderer
-            .record(&self.device, &self.queue, &mut encoder, &target, list);
+            .record(&self.device, &self.queue, &mut encoder, target, list);
         // Rows of a texture→buffer copy are padded to 256 bytes.
         let unpadded = 4 * width;
         let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;

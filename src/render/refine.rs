@@ -58,6 +58,23 @@ pub fn refine_closed(points: &[[f64; 2]], viewport: [f64; 4], max_len: f64, out:
     }
 }
 
+/// Copies the closed polyline `points` into `out` (cleared first) without the points closer than
+/// `min_len` to the last point kept: at a coarse zoom the solver's outline has several points per
+/// pixel, which cost line instances and fill triangles and show nothing.
+pub fn decimate_closed(points: &[[f64; 2]], min_len: f64, out: &mut Vec<[f64; 2]>) {
+    out.clear();
+    for &p in points {
+        match out.last() {
+            Some(&q) if dist(p, q) < min_len => {}
+            _ => out.push(p),
+        }
+    }
+    // The closing segment may be short too.
+    while out.len() > 3 && dist(out[out.len() - 1], out[0]) < min_len {
+        out.pop();
+    }
+}
+
 /// Point at fraction `u` ∈ [0, 1] of the way from `p1` to `p2` on the centripetal (α = ½)
 /// Catmull–Rom spline through `p0, p1, p2, p3`.
 pub fn catmull_rom_centripetal(
@@ -156,6 +173,18 @@ mod tests {
             .map(|i| dist(out[i], out[(i + 1) % n]))
             .fold(0.0, f64::max);
         assert!(longest <= 3.0 * 1.05, "longest {longest}");
+    }
+
+    #[test]
+    fn decimation_keeps_points_at_least_the_asked_distance_apart() {
+        let pts = circle(100.0, 3600); // 0.17 px apart
+        let mut out = Vec::new();
+        decimate_closed(&pts, 1.0, &mut out);
+        let n = out.len();
+        let shortest = (0..n).map(|i| dist(out[i], out[(i + 1) % n])).fold(f64::INFINITY, f64::min);
+        assert!(shortest >= 1.0, "{shortest}");
+        // Every dropped point lies within 1 px of a kept one: about 2π·100 / 1 ≈ 628 remain.
+        assert!((600..=640).contains(&n), "{n}");
     }
 
     #[test]
