@@ -23,21 +23,35 @@ fn bench_render(c: &mut Criterion) {
         }
     };
     if let Some(g) = &gpu {
-        eprintln!("adapter: {} ({:?}), {}× MSAA", g.adapter_info.name, g.adapter_info.device_type, g.sample_count());
+        eprintln!(
+            "adapter: {} ({:?}), {}× MSAA",
+            g.adapter_info.name,
+            g.adapter_info.device_type,
+            g.sample_count()
+        );
     }
     for view in [View::Pair, View::Mesh] {
         let camera = Camera::framing(view, &source.scene, [1280.0, 800.0]);
-        let input = SceneInput { scene: &source.scene, frame: &frame, trace: &trace, camera: &camera, options: &options };
+        let input = SceneInput {
+            scene: &source.scene,
+            frame: &frame,
+            trace: &trace,
+            camera: &camera,
+            options: &options,
+        };
         c.bench_function(&format!("draw list build 1280x800 {view:?}"), |b| {
             b.iter(|| builder.build(&input, size).lines.len())
         });
         if let Some(g) = gpu.as_mut() {
-            c.bench_function(&format!("frame 1280x800 {view:?} (build + render + readback)"), |b| {
-                b.iter(|| {
-                    let list = builder.build(&input, size).clone();
-                    g.render(&list).expect("render").rgba.len()
-                })
-            });
+            c.bench_function(
+                &format!("frame 1280x800 {view:?} (build + render + readback)"),
+                |b| {
+                    b.iter(|| {
+                        let list = builder.build(&input, size).clone();
+                        g.render(&list).expect("render").rgba.len()
+                    })
+                },
+            );
         }
     }
 }

@@ -46,7 +46,10 @@ fn has_colour(img: &Image, (x, y): (i64, i64), colour: [f32; 4], tol: i32) -> bo
 }
 
 fn polar(centre: [f64; 2], radius: f64, angle: f64) -> [f64; 2] {
-    [centre[0] + radius * angle.cos(), centre[1] + radius * angle.sin()]
+    [
+        centre[0] + radius * angle.cos(),
+        centre[1] + radius * angle.sin(),
+    ]
 }
 
 /// The first pinion angle (scanning one mesh cycle in 0.05° steps) where the solver reports a
@@ -76,9 +79,11 @@ fn mesh_view_shows_the_tip_contact_the_line_of_action_and_both_bodies_where_the_
     let params = Params::default();
     let source = SceneSource::new(&params).expect("paper geometry");
     let (angle, kind) = angle_with_tip_contact(&source);
-    let mut options = RenderOptions::default();
     // The trace runs along the line of action and would hide it; checked in another test.
-    options.show_trace = false;
+    let options = RenderOptions {
+        show_trace: false,
+        ..RenderOptions::default()
+    };
     let spec = SnapshotSpec {
         pinion_angle: angle,
         view: View::Mesh,
@@ -94,7 +99,12 @@ fn mesh_view_shows_the_tip_contact_the_line_of_action_and_both_bodies_where_the_
     // Contact markers: the pixel holding each contact point has its type's colour (the unloaded
     // marker's centre dot, 1.5 px radius, covers the pixel whose centre is ≤ 0.71 px away);
     // 3 levels of tolerance for the 8-bit blend.
-    let tip: Vec<_> = shot.frame.contacts.iter().filter(|c| c.kind == kind).collect();
+    let tip: Vec<_> = shot
+        .frame
+        .contacts
+        .iter()
+        .filter(|c| c.kind == kind)
+        .collect();
     assert!(!tip.is_empty());
     for c in &shot.frame.contacts {
         let px = pixel_of(cam, img, c.point);
@@ -112,7 +122,12 @@ fn mesh_view_shows_the_tip_contact_the_line_of_action_and_both_bodies_where_the_
         for side in [-1.0, 1.0] {
             let off = 12.0 / cam.pixels_per_metre * side;
             let q = [c.point[0] + off * n[0], c.point[1] + off * n[1]];
-            assert!(!has_colour(img, pixel_of(cam, img, q), pal.contact(c.kind), 3));
+            assert!(!has_colour(
+                img,
+                pixel_of(cam, img, q),
+                pal.contact(c.kind),
+                3
+            ));
         }
     }
 
@@ -121,17 +136,36 @@ fn mesh_view_shows_the_tip_contact_the_line_of_action_and_both_bodies_where_the_
     let [a, b] = source.scene.path_of_contact;
     let d = [b[0] - a[0], b[1] - a[1]];
     let len = d[0].hypot(d[1]);
-    let side = [-d[1] / len * 8.0 / cam.pixels_per_metre, d[0] / len * 8.0 / cam.pixels_per_metre];
+    let side = [
+        -d[1] / len * 8.0 / cam.pixels_per_metre,
+        d[0] / len * 8.0 / cam.pixels_per_metre,
+    ];
     let (mut on, mut off) = (0, 0);
     for k in 1..=200 {
         let t = k as f64 / 201.0;
         let p = [a[0] + t * d[0], a[1] + t * d[1]];
-        on += usize::from(has_colour(img, pixel_of(cam, img, p), pal.line_of_action, 3));
+        on += usize::from(has_colour(
+            img,
+            pixel_of(cam, img, p),
+            pal.line_of_action,
+            3,
+        ));
         let q = [p[0] + side[0], p[1] + side[1]];
-        off += usize::from(has_colour(img, pixel_of(cam, img, q), pal.line_of_action, 3));
+        off += usize::from(has_colour(
+            img,
+            pixel_of(cam, img, q),
+            pal.line_of_action,
+            3,
+        ));
     }
-    assert!(on >= 160, "only {on}/200 points of the path of contact have its colour");
-    assert!(off <= 10, "{off}/200 points 8 px beside the path have its colour");
+    assert!(
+        on >= 160,
+        "only {on}/200 points of the path of contact have its colour"
+    );
+    assert!(
+        off <= 10,
+        "{off}/200 points 8 px beside the path have its colour"
+    );
 
     // Bodies: 1 mm inside each root circle on the line of centres (solid material, no line there).
     let pair = GearPair::new(&params);
@@ -139,8 +173,14 @@ fn mesh_view_shows_the_tip_contact_the_line_of_action_and_both_bodies_where_the_
     let gear = shot.frame.gear_pose.centre;
     let p_in = polar(pin, pair.pinion.root_radius - 1e-3, 0.0);
     let g_in = polar(gear, pair.gear.root_radius - 1e-3, std::f64::consts::PI);
-    assert!(has_colour(img, pixel_of(cam, img, p_in), pal.pinion_fill, 3), "pinion body");
-    assert!(has_colour(img, pixel_of(cam, img, g_in), pal.gear_fill, 3), "gear body");
+    assert!(
+        has_colour(img, pixel_of(cam, img, p_in), pal.pinion_fill, 3),
+        "pinion body"
+    );
+    assert!(
+        has_colour(img, pixel_of(cam, img, g_in), pal.gear_fill, 3),
+        "gear body"
+    );
 }
 
 #[test]
@@ -175,8 +215,22 @@ fn pair_view_shows_every_tooth_and_gap_at_the_solver_pose() {
     let mut checked = 0;
     let psi = |g: &gearscope::geometry::GearGeometry| g.thickness_at_pitch / (2.0 * g.pitch_radius);
     for (geo, pose, step_sign, centre0, fill, toward_mesh) in [
-        (&pair.pinion, shot.frame.pinion_pose, 1.0, -psi(&pair.pinion), pal.pinion_fill, 0.0),
-        (&pair.gear, shot.frame.gear_pose, -1.0, PI - psi(&pair.gear), pal.gear_fill, PI),
+        (
+            &pair.pinion,
+            shot.frame.pinion_pose,
+            1.0,
+            -psi(&pair.pinion),
+            pal.pinion_fill,
+            0.0,
+        ),
+        (
+            &pair.gear,
+            shot.frame.gear_pose,
+            -1.0,
+            PI - psi(&pair.gear),
+            pal.gear_fill,
+            PI,
+        ),
     ] {
         let pitch = geo.angular_pitch();
         for k in 0..geo.teeth as i32 {
@@ -184,11 +238,17 @@ fn pair_view_shows_every_tooth_and_gap_at_the_solver_pose() {
             let gap = tooth + step_sign * 0.5 * pitch;
             // Near the mesh the contact markers and the line of action cover the teeth and the
             // other gear fills the gaps; the mesh-view test checks that zone.
-            let near_mesh = |a: f64| (a - toward_mesh).sin().atan2((a - toward_mesh).cos()).abs() < 40f64.to_radians();
+            let near_mesh = |a: f64| {
+                (a - toward_mesh).sin().atan2((a - toward_mesh).cos()).abs() < 40f64.to_radians()
+            };
             if !near_mesh(tooth) {
                 let p = polar(pose.centre, geo.pitch_radius - 0.4 * m, tooth);
                 let px = pixel_of(cam, img, p);
-                assert!(has_colour(img, px, fill, 3), "tooth {k}: pixel {px:?} is {:?}", img.pixel(px.0, px.1));
+                assert!(
+                    has_colour(img, px, fill, 3),
+                    "tooth {k}: pixel {px:?} is {:?}",
+                    img.pixel(px.0, px.1)
+                );
                 checked += 1;
             }
             if !near_mesh(gap) {
@@ -239,19 +299,40 @@ fn a_tip_rounding_zoomed_to_2000_px_radius_is_drawn_on_the_true_circle() {
     let on_rounding = |u: f64| {
         let s = limits.involute_end + u * (limits.tip_rounding_end - limits.involute_end);
         let fp = profile.flank_point(tooth, s);
-        (frame.pinion_pose.apply(fp.position), fp.normal, fp.curvature_radius)
+        (
+            frame.pinion_pose.apply(fp.position),
+            fp.normal,
+            fp.curvature_radius,
+        )
     };
     let r = params.geometry.tip_rounding_radius;
     // 2000 px for the 0.25 mm radius: the arc's curvature is visible across the 800 px image.
     let (mid, _, rc) = on_rounding(0.5);
-    assert!((rc - r).abs() < 1e-12, "the flank point at mid-rounding has radius r");
-    let camera = Camera { centre: mid, pixels_per_metre: 2000.0 / r };
-    let mut options = RenderOptions::default();
-    options.show_circles = false;
+    assert!(
+        (rc - r).abs() < 1e-12,
+        "the flank point at mid-rounding has radius r"
+    );
+    let camera = Camera {
+        centre: mid,
+        pixels_per_metre: 2000.0 / r,
+    };
+    let options = RenderOptions {
+        show_circles: false,
+        ..RenderOptions::default()
+    };
     let trace = [];
     let mut builder = Builder::new();
     let list = builder
-        .build(&SceneInput { scene: &source.scene, frame: &frame, trace: &trace, camera: &camera, options: &options }, [800, 800])
+        .build(
+            &SceneInput {
+                scene: &source.scene,
+                frame: &frame,
+                trace: &trace,
+                camera: &camera,
+                options: &options,
+            },
+            [800, 800],
+        )
         .clone();
     let img = gpu.render(&list).expect("render");
     let fill = options.palette.pinion_fill;
@@ -277,7 +358,10 @@ fn a_tip_rounding_zoomed_to_2000_px_radius_is_drawn_on_the_true_circle() {
         let mut edge = None;
         for i in 0..=160 {
             let t = -8.0 + 0.1 * f64::from(i);
-            let q = [p[0] + n[0] * t / camera.pixels_per_metre, p[1] + n[1] * t / camera.pixels_per_metre];
+            let q = [
+                p[0] + n[0] * t / camera.pixels_per_metre,
+                p[1] + n[1] * t / camera.pixels_per_metre,
+            ];
             if has_colour(&img, pixel_of(&camera, &img, q), fill, 3) {
                 edge = Some(t);
             }
@@ -287,5 +371,8 @@ fn a_tip_rounding_zoomed_to_2000_px_radius_is_drawn_on_the_true_circle() {
         checked += 1;
     }
     assert!(checked >= 10, "only {checked} rounding points in view");
-    assert!(worst < 2.0, "the drawn edge strays {worst} px from the true tip rounding");
+    assert!(
+        worst < 2.0,
+        "the drawn edge strays {worst} px from the true tip rounding"
+    );
 }

@@ -59,7 +59,9 @@ fn explore_under_xvfb_writes_a_non_blank_screenshot_of_the_window_size() {
         }
         panic!("explore failed:\n{log}");
     }
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&png_path).expect("open png")));
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(&png_path).expect("open png"),
+    ));
     let mut reader = decoder.read_info().expect("png header");
     let mut buf = vec![0; reader.output_buffer_size().expect("png size")];
     let info = reader.next_frame(&mut buf).expect("png data");
@@ -76,7 +78,10 @@ fn explore_under_xvfb_writes_a_non_blank_screenshot_of_the_window_size() {
     let total = (info.width * info.height) as usize;
     let biggest = counts.values().copied().max().unwrap_or(0);
     assert!(counts.len() > 50, "only {} colours", counts.len());
-    assert!(biggest < total * 9 / 10, "one colour covers {biggest} of {total} px");
+    assert!(
+        biggest < total * 9 / 10,
+        "one colour covers {biggest} of {total} px"
+    );
 }
 
 #[test]
@@ -89,6 +94,9 @@ fn explore_without_a_display_explains_how_to_run_headless() {
         .expect("run gearscope");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
-    assert!(stderr.contains("xvfb-run") && stderr.contains("snapshot"), "{stderr}");
+    assert!(
+        stderr.contains("xvfb-run") && stderr.contains("snapshot"),
+        "{stderr}"
+    );
     assert!(!stderr.contains("panicked"), "{stderr}");
 }

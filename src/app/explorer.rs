@@ -130,7 +130,9 @@ impl ExplorerApp {
         let latest = w.latest();
         for ev in w.poll() {
             match ev {
-                WorkerEvent::Busy { generation, what } if generation == latest => self.busy = Some(what),
+                WorkerEvent::Busy { generation, what } if generation == latest => {
+                    self.busy = Some(what)
+                }
                 WorkerEvent::Run(r) if r.generation == latest => {
                     self.busy = None;
                     self.error = None;
@@ -168,7 +170,10 @@ impl ExplorerApp {
 
     fn advance_playback(&mut self) {
         let now = Instant::now();
-        let dt = self.last_tick.map_or(0.0, |t| now.duration_since(t).as_secs_f64()).min(0.1);
+        let dt = self
+            .last_tick
+            .map_or(0.0, |t| now.duration_since(t).as_secs_f64())
+            .min(0.1);
         self.last_tick = Some(now);
         let Some(run) = &self.run else { return };
         let n = run.frames.len();
@@ -177,7 +182,7 @@ impl ExplorerApp {
         }
         // Simulated time per frame.
         let dt_frame = (run.frames[n - 1].time - run.frames[0].time) / (n - 1) as f64;
-        if !(dt_frame > 0.0) {
+        if dt_frame.is_nan() || dt_frame <= 0.0 {
             return;
         }
         self.cursor += dt / self.slow_motion.max(1.0) / dt_frame;
@@ -197,11 +202,16 @@ impl ExplorerApp {
             ui.separator();
             ui.label("deflection ×");
             ui.add(
-                egui::Slider::new(&mut self.options.exaggeration, EXAGGERATION_LIMITS.0..=EXAGGERATION_LIMITS.1)
-                    .logarithmic(true)
-                    .max_decimals(0),
+                egui::Slider::new(
+                    &mut self.options.exaggeration,
+                    EXAGGERATION_LIMITS.0..=EXAGGERATION_LIMITS.1,
+                )
+                .logarithmic(true)
+                .max_decimals(0),
             )
-            .on_hover_text("bearing deflections drawn this many times their size; ghost = undeflected");
+            .on_hover_text(
+                "bearing deflections drawn this many times their size; ghost = undeflected",
+            );
             ui.separator();
             ui.checkbox(&mut self.options.show_circles, "circles");
             ui.checkbox(&mut self.options.show_line_of_action, "line of action");
@@ -227,18 +237,32 @@ impl ExplorerApp {
             egui::ComboBox::from_id_salt("mode")
                 .selected_text("rigid kinematics")
                 .show_ui(ui, |ui| {
-                    restart |= ui.selectable_value(&mut self.mode, RunMode::Kinematic, "rigid kinematics").changed();
+                    restart |= ui
+                        .selectable_value(&mut self.mode, RunMode::Kinematic, "rigid kinematics")
+                        .changed();
                 });
             ui.end_row();
             ui.label("speed [rpm]");
             restart |= ui
-                .add(egui::DragValue::new(&mut self.speed_rpm).range(1.0..=20_000.0).speed(10.0))
+                .add(
+                    egui::DragValue::new(&mut self.speed_rpm)
+                        .range(1.0..=20_000.0)
+                        .speed(10.0),
+                )
                 .on_hover_text("pinion speed")
                 .changed();
             ui.end_row();
             ui.label("friction μ");
             let mut mu = self.params.mesh.friction_coefficient;
-            if ui.add(egui::DragValue::new(&mut mu).range(0.0..=1.0).speed(0.005).max_decimals(3)).changed() {
+            if ui
+                .add(
+                    egui::DragValue::new(&mut mu)
+                        .range(0.0..=1.0)
+                        .speed(0.005)
+                        .max_decimals(3),
+                )
+                .changed()
+            {
                 self.params.mesh.friction_coefficient = mu;
                 self.params_panel.draft.mesh.friction_coefficient = mu;
                 restart = true;
@@ -248,12 +272,19 @@ impl ExplorerApp {
             restart |= ui.checkbox(&mut self.stiff_bearings, "").changed();
             ui.end_row();
             ui.label("slow motion ×");
-            ui.add(egui::Slider::new(&mut self.slow_motion, 1.0..=100_000.0).logarithmic(true).max_decimals(0))
-                .on_hover_text("wall-clock seconds per simulated second");
+            ui.add(
+                egui::Slider::new(&mut self.slow_motion, 1.0..=100_000.0)
+                    .logarithmic(true)
+                    .max_decimals(0),
+            )
+            .on_hover_text("wall-clock seconds per simulated second");
             ui.end_row();
         });
         ui.horizontal(|ui| {
-            if ui.button(if self.playing { "Pause" } else { "Play" }).clicked() {
+            if ui
+                .button(if self.playing { "Pause" } else { "Play" })
+                .clicked()
+            {
                 self.playing = !self.playing;
             }
             let n = self.frame_count();
@@ -269,7 +300,10 @@ impl ExplorerApp {
         let n = self.frame_count();
         if n > 1 {
             let mut idx = self.current_index();
-            if ui.add(egui::Slider::new(&mut idx, 0..=n - 1).text("frame")).changed() {
+            if ui
+                .add(egui::Slider::new(&mut idx, 0..=n - 1).text("frame"))
+                .changed()
+            {
                 self.playing = false;
                 self.cursor = idx as f64;
             }
@@ -280,16 +314,27 @@ impl ExplorerApp {
     }
 
     fn display_controls(&mut self, ui: &mut egui::Ui) {
-        ui.add(egui::Slider::new(&mut self.options.trace_magnification, 1.0..=1000.0).logarithmic(true).text("trace off-line ×"))
-            .on_hover_text("the trace's distance from the line of action, magnified");
+        ui.add(
+            egui::Slider::new(&mut self.options.trace_magnification, 1.0..=1000.0)
+                .logarithmic(true)
+                .text("trace off-line ×"),
+        )
+        .on_hover_text("the trace's distance from the line of action, magnified");
         let mut show_overlap = self.options.overlap_magnification > 0.0;
         ui.horizontal(|ui| {
             ui.checkbox(&mut show_overlap, "overlap δ ×");
             let mut m = self.options.overlap_magnification.max(1.0);
-            ui.add_enabled(show_overlap, egui::DragValue::new(&mut m).range(1.0..=1e5).speed(10.0));
+            ui.add_enabled(
+                show_overlap,
+                egui::DragValue::new(&mut m).range(1.0..=1e5).speed(10.0),
+            );
             self.options.overlap_magnification = if show_overlap { m } else { 0.0 };
         });
-        ui.add(egui::Slider::new(&mut self.options.reference_force, 100.0..=100_000.0).logarithmic(true).text("reference force [N]"));
+        ui.add(
+            egui::Slider::new(&mut self.options.reference_force, 100.0..=100_000.0)
+                .logarithmic(true)
+                .text("reference force [N]"),
+        );
     }
 
     fn export_controls(&mut self, ui: &mut egui::Ui) {
@@ -300,7 +345,10 @@ impl ExplorerApp {
         ui.horizontal(|ui| {
             if ui.button("Traces → CSV").clicked() {
                 self.export_message = Some(match &self.run {
-                    Some(r) => match super::plots::write_csv(std::path::Path::new(&self.export_path), &r.frames) {
+                    Some(r) => match super::plots::write_csv(
+                        std::path::Path::new(&self.export_path),
+                        &r.frames,
+                    ) {
                         Ok(()) => format!("wrote {}", self.export_path),
                         Err(e) => format!("⚠ {e}"),
                     },
@@ -324,32 +372,55 @@ impl ExplorerApp {
         let repaint = ctx.clone();
         ctx.request_screenshot(move |image| {
             let [w, h] = image.size;
-            let rgba: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_srgba_unmultiplied()).collect();
+            let rgba: Vec<u8> = image
+                .pixels
+                .iter()
+                .flat_map(|c| c.to_srgba_unmultiplied())
+                .collect();
             let ok = crate::render::offscreen::write_png(&path, w as u32, h as u32, &rgba);
             if let Err(e) = &ok {
                 eprintln!("gearscope: screenshot: {e}");
             }
-            state.store(if ok.is_ok() { SHOT_SAVED } else { SHOT_FAILED }, Ordering::Release);
+            state.store(
+                if ok.is_ok() { SHOT_SAVED } else { SHOT_FAILED },
+                Ordering::Release,
+            );
             repaint.request_repaint();
         });
     }
 
     fn scene(&mut self, ui: &mut egui::Ui) {
-        let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
+        let (rect, response) =
+            ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
         let ppp = f64::from(ui.ctx().pixels_per_point());
-        let size_px = [(f64::from(rect.width()) * ppp).round().max(1.0), (f64::from(rect.height()) * ppp).round().max(1.0)];
+        let size_px = [
+            (f64::from(rect.width()) * ppp).round().max(1.0),
+            (f64::from(rect.height()) * ppp).round().max(1.0),
+        ];
         let idx = self.current_index();
         let Some(run) = &self.run else {
-            ui.painter().rect_filled(rect, 0.0, egui::Color32::from_rgb(24, 27, 33));
-            let text = self.busy.clone().map_or("waiting for the solver…".to_string(), |b| format!("{b}…"));
-            ui.painter().text(rect.center(), egui::Align2::CENTER_CENTER, text, egui::FontId::proportional(18.0), egui::Color32::LIGHT_GRAY);
+            ui.painter()
+                .rect_filled(rect, 0.0, egui::Color32::from_rgb(24, 27, 33));
+            let text = self
+                .busy
+                .clone()
+                .map_or("waiting for the solver…".to_string(), |b| format!("{b}…"));
+            ui.painter().text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                text,
+                egui::FontId::proportional(18.0),
+                egui::Color32::LIGHT_GRAY,
+            );
             return;
         };
         let scene = &run.source.scene;
         if let Some(v) = self.pending_view.take() {
             self.camera = Some(Camera::framing(v, scene, size_px));
         }
-        let cam = self.camera.get_or_insert_with(|| Camera::framing(View::Pair, scene, size_px));
+        let cam = self
+            .camera
+            .get_or_insert_with(|| Camera::framing(View::Pair, scene, size_px));
         // Pan with a drag, zoom with the wheel or a pinch about the cursor.
         if response.dragged() {
             let d = response.drag_delta();
@@ -359,7 +430,10 @@ impl ExplorerApp {
             let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
             let factor = (f64::from(scroll) * 0.003).exp() * f64::from(zoom);
             if (factor - 1.0).abs() > 1e-6 {
-                let anchor = [f64::from(pos.x - rect.left()) * ppp, f64::from(pos.y - rect.top()) * ppp];
+                let anchor = [
+                    f64::from(pos.x - rect.left()) * ppp,
+                    f64::from(pos.y - rect.top()) * ppp,
+                ];
                 cam.zoom_about(anchor, factor, size_px);
             }
         }
@@ -369,24 +443,64 @@ impl ExplorerApp {
         let frame = &run.frames[idx];
         if self.has_wgpu {
             let list = self.builder.build(
-                &crate::render::SceneInput { scene, frame, trace: &self.trace, camera: cam, options: &self.options },
+                &crate::render::SceneInput {
+                    scene,
+                    frame,
+                    trace: &self.trace,
+                    camera: cam,
+                    options: &self.options,
+                },
                 [size_px[0] as u32, size_px[1] as u32],
             );
-            ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, SceneCallback { list: Arc::new(list.clone()) }));
+            ui.painter().add(egui_wgpu::Callback::new_paint_callback(
+                rect,
+                SceneCallback {
+                    list: Arc::new(list.clone()),
+                },
+            ));
         } else {
-            ui.painter().rect_filled(rect, 0.0, egui::Color32::from_rgb(24, 27, 33));
-            ui.painter().text(rect.center(), egui::Align2::CENTER_CENTER, "the scene needs the wgpu renderer", egui::FontId::proportional(18.0), egui::Color32::LIGHT_GRAY);
+            ui.painter()
+                .rect_filled(rect, 0.0, egui::Color32::from_rgb(24, 27, 33));
+            ui.painter().text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "the scene needs the wgpu renderer",
+                egui::FontId::proportional(18.0),
+                egui::Color32::LIGHT_GRAY,
+            );
         }
         // Overlay: readouts, legend and a scale bar.
         let painter = ui.painter_at(rect);
         let mut y = rect.top() + 8.0;
         let mut line = |text: String, colour: egui::Color32| {
-            painter.text(egui::pos2(rect.left() + 10.0, y), egui::Align2::LEFT_TOP, text, egui::FontId::monospace(13.0), colour);
+            painter.text(
+                egui::pos2(rect.left() + 10.0, y),
+                egui::Align2::LEFT_TOP,
+                text,
+                egui::FontId::monospace(13.0),
+                colour,
+            );
             y += 17.0;
         };
         let grey = egui::Color32::from_gray(220);
-        line(format!("Γp = {:8.3}°   t = {:.5} s   frame {}/{}", frame.pinion_angle.to_degrees(), frame.time, idx + 1, run.frames.len()), grey);
-        line(format!("deflection × {:.0}   TE = {:+.3} µm", self.options.exaggeration, frame.transmission_error * 1e6), grey);
+        line(
+            format!(
+                "Γp = {:8.3}°   t = {:.5} s   frame {}/{}",
+                frame.pinion_angle.to_degrees(),
+                frame.time,
+                idx + 1,
+                run.frames.len()
+            ),
+            grey,
+        );
+        line(
+            format!(
+                "deflection × {:.0}   TE = {:+.3} µm",
+                self.options.exaggeration,
+                frame.transmission_error * 1e6
+            ),
+            grey,
+        );
         for c in &frame.contacts {
             let col = self.options.palette.contact(c.kind);
             line(
@@ -406,25 +520,55 @@ impl ExplorerApp {
         let m_per_pt = 1.0 / (cam.pixels_per_metre / ppp);
         let target = 120.0 * m_per_pt;
         let pow = 10f64.powf(target.log10().floor());
-        let nice = [1.0, 2.0, 5.0, 10.0].iter().map(|k| k * pow).filter(|v| *v <= target).fold(pow, f64::max);
+        let nice = [1.0, 2.0, 5.0, 10.0]
+            .iter()
+            .map(|k| k * pow)
+            .filter(|v| *v <= target)
+            .fold(pow, f64::max);
         let w = (nice / m_per_pt) as f32;
         let base = egui::pos2(rect.right() - 20.0 - w, rect.bottom() - 20.0);
-        painter.line_segment([base, base + egui::vec2(w, 0.0)], egui::Stroke::new(2.0, grey));
-        painter.text(base + egui::vec2(w / 2.0, -4.0), egui::Align2::CENTER_BOTTOM, fmt_length(nice), egui::FontId::monospace(12.0), grey);
+        painter.line_segment(
+            [base, base + egui::vec2(w, 0.0)],
+            egui::Stroke::new(2.0, grey),
+        );
+        painter.text(
+            base + egui::vec2(w / 2.0, -4.0),
+            egui::Align2::CENTER_BOTTOM,
+            fmt_length(nice),
+            egui::FontId::monospace(12.0),
+            grey,
+        );
         let legend = [
             ("involute–involute", self.options.palette.involute_contact),
-            ("pinion tip on gear flank", self.options.palette.pinion_tip_contact),
-            ("gear tip on pinion flank", self.options.palette.gear_tip_contact),
+            (
+                "pinion tip on gear flank",
+                self.options.palette.pinion_tip_contact,
+            ),
+            (
+                "gear tip on pinion flank",
+                self.options.palette.gear_tip_contact,
+            ),
         ];
         for (k, (name, col)) in legend.iter().enumerate() {
-            let p = egui::pos2(rect.left() + 16.0, rect.bottom() - 20.0 - 17.0 * (2 - k) as f32);
+            let p = egui::pos2(
+                rect.left() + 16.0,
+                rect.bottom() - 20.0 - 17.0 * (2 - k) as f32,
+            );
             painter.circle_filled(p, 5.0, rgba_to_color32(*col));
-            painter.text(p + egui::vec2(10.0, 0.0), egui::Align2::LEFT_CENTER, *name, egui::FontId::proportional(13.0), grey);
+            painter.text(
+                p + egui::vec2(10.0, 0.0),
+                egui::Align2::LEFT_CENTER,
+                *name,
+                egui::FontId::proportional(13.0),
+                grey,
+            );
         }
     }
 
     fn handle_screenshot_mode(&mut self, ctx: &egui::Context) {
-        let Some((path, frames)) = self.shot.clone() else { return };
+        let Some((path, frames)) = self.shot.clone() else {
+            return;
+        };
         ctx.request_repaint();
         match self.shot_state.load(Ordering::Acquire) {
             SHOT_NONE => {
@@ -449,7 +593,12 @@ impl ExplorerApp {
 }
 
 fn rgba_to_color32(c: [f32; 4]) -> egui::Color32 {
-    egui::Color32::from_rgba_unmultiplied((c[0] * 255.0) as u8, (c[1] * 255.0) as u8, (c[2] * 255.0) as u8, (c[3] * 255.0) as u8)
+    egui::Color32::from_rgba_unmultiplied(
+        (c[0] * 255.0) as u8,
+        (c[1] * 255.0) as u8,
+        (c[2] * 255.0) as u8,
+        (c[3] * 255.0) as u8,
+    )
 }
 
 fn fmt_length(m: f64) -> String {
@@ -471,27 +620,46 @@ impl eframe::App for ExplorerApp {
             ctx.request_repaint();
         }
         egui::Panel::top("top").show(ui, |ui| self.top_bar(ui));
-        egui::Panel::left("controls").resizable(true).default_size(330.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                egui::CollapsingHeader::new("Run").default_open(true).show(ui, |ui| self.run_controls(ui));
-                egui::CollapsingHeader::new("Display").default_open(true).show(ui, |ui| self.display_controls(ui));
-                egui::CollapsingHeader::new("Parameters").default_open(false).show(ui, |ui| {
-                    if let Some(p) = self.params_panel.ui(ui, &self.params) {
-                        self.params = p;
-                        self.pending_view = Some(View::Pair);
-                        self.restart();
-                    }
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(330.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    egui::CollapsingHeader::new("Run")
+                        .default_open(true)
+                        .show(ui, |ui| self.run_controls(ui));
+                    egui::CollapsingHeader::new("Display")
+                        .default_open(true)
+                        .show(ui, |ui| self.display_controls(ui));
+                    egui::CollapsingHeader::new("Parameters")
+                        .default_open(false)
+                        .show(ui, |ui| {
+                            if let Some(p) = self.params_panel.ui(ui, &self.params) {
+                                self.params = p;
+                                self.pending_view = Some(View::Pair);
+                                self.restart();
+                            }
+                        });
+                    egui::CollapsingHeader::new("Export")
+                        .default_open(false)
+                        .show(ui, |ui| self.export_controls(ui));
                 });
-                egui::CollapsingHeader::new("Export").default_open(false).show(ui, |ui| self.export_controls(ui));
             });
-        });
-        let cursor_angle = self.run.as_ref().map(|r| r.frames[self.current_index()].pinion_angle.to_degrees());
-        egui::Panel::bottom("plots").resizable(true).default_size(250.0).show(ui, |ui| {
-            if let Some(speed) = super::plots::plots_ui(ui, &mut self.plot_tab, &self.traces, cursor_angle) {
-                self.speed_rpm = speed;
-                self.restart();
-            }
-        });
+        let cursor_angle = self
+            .run
+            .as_ref()
+            .map(|r| r.frames[self.current_index()].pinion_angle.to_degrees());
+        egui::Panel::bottom("plots")
+            .resizable(true)
+            .default_size(250.0)
+            .show(ui, |ui| {
+                if let Some(speed) =
+                    super::plots::plots_ui(ui, &mut self.plot_tab, &self.traces, cursor_angle)
+                {
+                    self.speed_rpm = speed;
+                    self.restart();
+                }
+            });
         egui::CentralPanel::no_frame().show(ui, |ui| self.scene(ui));
         self.handle_screenshot_mode(&ctx);
     }
@@ -499,7 +667,9 @@ impl eframe::App for ExplorerApp {
 
 /// Opens the explorer window. Without a display it says how to run headless instead.
 pub fn run_native(params: Params, opts: ExploreOptions) -> anyhow::Result<()> {
-    let has_display = ["DISPLAY", "WAYLAND_DISPLAY"].iter().any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()));
+    let has_display = ["DISPLAY", "WAYLAND_DISPLAY"]
+        .iter()
+        .any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()));
     if !has_display {
         anyhow::bail!(
             "no display (neither DISPLAY nor WAYLAND_DISPLAY is set). To run the explorer headless use a \

@@ -91,19 +91,71 @@ pub fn fields() -> Vec<(&'static str, Vec<Field>)> {
             teeth(
                 k("teeth"),
                 "teeth z",
-                if pinion { |p: &Params| f64::from(p.pinion.teeth) } else { |p: &Params| f64::from(p.gear.teeth) },
+                if pinion {
+                    |p: &Params| f64::from(p.pinion.teeth)
+                } else {
+                    |p: &Params| f64::from(p.gear.teeth)
+                },
                 if pinion {
                     |p: &mut Params, v: f64| p.pinion.teeth = v.round().clamp(0.0, 1e6) as u32
                 } else {
                     |p: &mut Params, v: f64| p.gear.teeth = v.round().clamp(0.0, 1e6) as u32
                 },
             ),
-            Field { key: k("x"), label: "profile shift x", unit: "", scale: 1.0, get: g!(profile_shift), set: s!(profile_shift), integer: false },
-            Field { key: k("J"), label: "inertia J", unit: "kg m²", scale: 1.0, get: g!(inertia), set: s!(inertia), integer: false },
-            Field { key: k("m"), label: "mass", unit: "kg", scale: 1.0, get: g!(mass), set: s!(mass), integer: false },
-            Field { key: k("c"), label: "bearing stiffness c", unit: "N/m", scale: 1.0, get: g!(bearing_stiffness), set: s!(bearing_stiffness), integer: false },
-            Field { key: k("d"), label: "bearing damping d", unit: "N s/m", scale: 1.0, get: g!(bearing_damping), set: s!(bearing_damping), integer: false },
-            Field { key: k("shaft"), label: "shaft seat radius", unit: "mm", scale: 1e3, get: g!(shaft_radius), set: s!(shaft_radius), integer: false },
+            Field {
+                key: k("x"),
+                label: "profile shift x",
+                unit: "",
+                scale: 1.0,
+                get: g!(profile_shift),
+                set: s!(profile_shift),
+                integer: false,
+            },
+            Field {
+                key: k("J"),
+                label: "inertia J",
+                unit: "kg m²",
+                scale: 1.0,
+                get: g!(inertia),
+                set: s!(inertia),
+                integer: false,
+            },
+            Field {
+                key: k("m"),
+                label: "mass",
+                unit: "kg",
+                scale: 1.0,
+                get: g!(mass),
+                set: s!(mass),
+                integer: false,
+            },
+            Field {
+                key: k("c"),
+                label: "bearing stiffness c",
+                unit: "N/m",
+                scale: 1.0,
+                get: g!(bearing_stiffness),
+                set: s!(bearing_stiffness),
+                integer: false,
+            },
+            Field {
+                key: k("d"),
+                label: "bearing damping d",
+                unit: "N s/m",
+                scale: 1.0,
+                get: g!(bearing_damping),
+                set: s!(bearing_damping),
+                integer: false,
+            },
+            Field {
+                key: k("shaft"),
+                label: "shaft seat radius",
+                unit: "mm",
+                scale: 1e3,
+                get: g!(shaft_radius),
+                set: s!(shaft_radius),
+                integer: false,
+            },
         ]
     };
     vec![
@@ -111,13 +163,55 @@ pub fn fields() -> Vec<(&'static str, Vec<Field>)> {
             "Geometry",
             vec![
                 field!("geometry.module_mm", "module m", "mm", 1e3, geometry.module),
-                field!("geometry.pressure_angle_deg", "pressure angle α", "°", deg, geometry.pressure_angle),
-                field!("geometry.face_width_mm", "face width L", "mm", 1e3, geometry.face_width),
-                field!("geometry.tip_rounding_radius_mm", "tip rounding r", "mm", 1e3, geometry.tip_rounding_radius),
-                field!("geometry.normal_backlash_mm", "normal backlash j_n", "mm", 1e3, geometry.normal_backlash),
-                field!("geometry.rack_addendum_factor", "rack addendum h_a*", "", 1.0, geometry.rack.addendum_factor),
-                field!("geometry.rack_dedendum_factor", "rack dedendum h_f*", "", 1.0, geometry.rack.dedendum_factor),
-                field!("geometry.rack_root_radius_factor", "rack root radius ρ_f*", "", 1.0, geometry.rack.root_radius_factor),
+                field!(
+                    "geometry.pressure_angle_deg",
+                    "pressure angle α",
+                    "°",
+                    deg,
+                    geometry.pressure_angle
+                ),
+                field!(
+                    "geometry.face_width_mm",
+                    "face width L",
+                    "mm",
+                    1e3,
+                    geometry.face_width
+                ),
+                field!(
+                    "geometry.tip_rounding_radius_mm",
+                    "tip rounding r",
+                    "mm",
+                    1e3,
+                    geometry.tip_rounding_radius
+                ),
+                field!(
+                    "geometry.normal_backlash_mm",
+                    "normal backlash j_n",
+                    "mm",
+                    1e3,
+                    geometry.normal_backlash
+                ),
+                field!(
+                    "geometry.rack_addendum_factor",
+                    "rack addendum h_a*",
+                    "",
+                    1.0,
+                    geometry.rack.addendum_factor
+                ),
+                field!(
+                    "geometry.rack_dedendum_factor",
+                    "rack dedendum h_f*",
+                    "",
+                    1.0,
+                    geometry.rack.dedendum_factor
+                ),
+                field!(
+                    "geometry.rack_root_radius_factor",
+                    "rack root radius ρ_f*",
+                    "",
+                    1.0,
+                    geometry.rack.root_radius_factor
+                ),
             ],
         ),
         ("Pinion", gear("pinion")),
@@ -125,27 +219,93 @@ pub fn fields() -> Vec<(&'static str, Vec<Field>)> {
         (
             "Material",
             vec![
-                field!("material.youngs_modulus_gpa", "Young's modulus E", "GPa", 1e-9, material.youngs_modulus),
-                field!("material.poisson_ratio", "Poisson's ratio ν", "", 1.0, material.poisson_ratio),
+                field!(
+                    "material.youngs_modulus_gpa",
+                    "Young's modulus E",
+                    "GPa",
+                    1e-9,
+                    material.youngs_modulus
+                ),
+                field!(
+                    "material.poisson_ratio",
+                    "Poisson's ratio ν",
+                    "",
+                    1.0,
+                    material.poisson_ratio
+                ),
             ],
         ),
         (
             "Drive",
             vec![
-                field!("drive.input_inertia_kg_m2", "input inertia J₁", "kg m²", 1.0, drive.input_inertia),
-                field!("drive.output_inertia_kg_m2", "output inertia J₂", "kg m²", 1.0, drive.output_inertia),
-                field!("drive.input_stiffness_n_m_per_rad", "input shaft c₁", "N m/rad", 1.0, drive.input_stiffness),
-                field!("drive.output_stiffness_n_m_per_rad", "output shaft c₂", "N m/rad", 1.0, drive.output_stiffness),
-                field!("drive.input_damping_n_m_s_per_rad", "input damping d₁", "N m s/rad", 1.0, drive.input_damping),
-                field!("drive.output_damping_n_m_s_per_rad", "output damping d₂", "N m s/rad", 1.0, drive.output_damping),
-                field!("drive.brake_torque_n_m", "brake torque M", "N m", 1.0, drive.brake_torque),
+                field!(
+                    "drive.input_inertia_kg_m2",
+                    "input inertia J₁",
+                    "kg m²",
+                    1.0,
+                    drive.input_inertia
+                ),
+                field!(
+                    "drive.output_inertia_kg_m2",
+                    "output inertia J₂",
+                    "kg m²",
+                    1.0,
+                    drive.output_inertia
+                ),
+                field!(
+                    "drive.input_stiffness_n_m_per_rad",
+                    "input shaft c₁",
+                    "N m/rad",
+                    1.0,
+                    drive.input_stiffness
+                ),
+                field!(
+                    "drive.output_stiffness_n_m_per_rad",
+                    "output shaft c₂",
+                    "N m/rad",
+                    1.0,
+                    drive.output_stiffness
+                ),
+                field!(
+                    "drive.input_damping_n_m_s_per_rad",
+                    "input damping d₁",
+                    "N m s/rad",
+                    1.0,
+                    drive.input_damping
+                ),
+                field!(
+                    "drive.output_damping_n_m_s_per_rad",
+                    "output damping d₂",
+                    "N m s/rad",
+                    1.0,
+                    drive.output_damping
+                ),
+                field!(
+                    "drive.brake_torque_n_m",
+                    "brake torque M",
+                    "N m",
+                    1.0,
+                    drive.brake_torque
+                ),
             ],
         ),
         (
             "Mesh",
             vec![
-                field!("mesh.damping_n_s_per_m", "mesh damping d", "N s/m", 1.0, mesh.damping),
-                field!("mesh.friction_coefficient", "friction μ", "", 1.0, mesh.friction_coefficient),
+                field!(
+                    "mesh.damping_n_s_per_m",
+                    "mesh damping d",
+                    "N s/m",
+                    1.0,
+                    mesh.damping
+                ),
+                field!(
+                    "mesh.friction_coefficient",
+                    "friction μ",
+                    "",
+                    1.0,
+                    mesh.friction_coefficient
+                ),
             ],
         ),
     ]
@@ -204,64 +364,104 @@ impl ParamsPanel {
         let mut apply = None;
         let mut changed = false;
         ui.horizontal(|ui| {
-            if ui.button("Paper preset (Table 1)").on_hover_text("Vedmar & Andersson (2003), Table 1").clicked() {
+            if ui
+                .button("Paper preset (Table 1)")
+                .on_hover_text("Vedmar & Andersson (2003), Table 1")
+                .clicked()
+            {
                 self.draft = Params::default();
                 changed = true;
             }
-            if ui.button("Revert").on_hover_text("Back to the parameters in use").clicked() {
+            if ui
+                .button("Revert")
+                .on_hover_text("Back to the parameters in use")
+                .clicked()
+            {
                 self.draft = *applied;
                 changed = true;
             }
         });
         for (group, list) in fields() {
-            egui::CollapsingHeader::new(group).default_open(group == "Geometry").show(ui, |ui| {
-                egui::Grid::new(("params", group)).num_columns(3).striped(true).show(ui, |ui| {
-                    for f in &list {
-                        let error = self.errors.iter().find(|(k, _)| k == f.key).map(|(_, m)| m.clone());
-                        let label = ui.label(f.label);
-                        let mut shown = (f.get)(&self.draft) * f.scale;
-                        let speed = drag_speed(shown, f.integer);
-                        let mut dv = egui::DragValue::new(&mut shown).speed(speed);
-                        if f.integer {
-                            dv = dv.fixed_decimals(0);
-                        } else {
-                            dv = dv.max_decimals(6);
-                        }
-                        let mut resp = ui.add(dv);
-                        if resp.changed() {
-                            (f.set)(&mut self.draft, shown / f.scale);
-                            changed = true;
-                        }
-                        if let Some(msg) = &error {
-                            resp = resp.on_hover_text(msg);
-                            ui.painter().rect_stroke(resp.rect.expand(1.0), 2.0, egui::Stroke::new(1.5, egui::Color32::from_rgb(235, 70, 70)), egui::StrokeKind::Outside);
-                        }
-                        label.on_hover_text(f.key);
-                        ui.label(f.unit);
-                        ui.end_row();
-                    }
-                    if group == "Material" {
-                        ui.label("plane model");
-                        egui::ComboBox::from_id_salt("plane_model")
-                            .selected_text(match self.draft.material.plane_model {
-                                PlaneModel::PlaneStrain => "plane strain",
-                                PlaneModel::PlaneStress => "plane stress",
-                            })
-                            .show_ui(ui, |ui| {
-                                changed |= ui.selectable_value(&mut self.draft.material.plane_model, PlaneModel::PlaneStrain, "plane strain").changed();
-                                changed |= ui.selectable_value(&mut self.draft.material.plane_model, PlaneModel::PlaneStress, "plane stress").changed();
-                            });
-                        ui.label("");
-                        ui.end_row();
-                    }
+            egui::CollapsingHeader::new(group)
+                .default_open(group == "Geometry")
+                .show(ui, |ui| {
+                    egui::Grid::new(("params", group))
+                        .num_columns(3)
+                        .striped(true)
+                        .show(ui, |ui| {
+                            for f in &list {
+                                let error = self
+                                    .errors
+                                    .iter()
+                                    .find(|(k, _)| k == f.key)
+                                    .map(|(_, m)| m.clone());
+                                let label = ui.label(f.label);
+                                let mut shown = (f.get)(&self.draft) * f.scale;
+                                let speed = drag_speed(shown, f.integer);
+                                let mut dv = egui::DragValue::new(&mut shown).speed(speed);
+                                if f.integer {
+                                    dv = dv.fixed_decimals(0);
+                                } else {
+                                    dv = dv.max_decimals(6);
+                                }
+                                let mut resp = ui.add(dv);
+                                if resp.changed() {
+                                    (f.set)(&mut self.draft, shown / f.scale);
+                                    changed = true;
+                                }
+                                if let Some(msg) = &error {
+                                    resp = resp.on_hover_text(msg);
+                                    ui.painter().rect_stroke(
+                                        resp.rect.expand(1.0),
+                                        2.0,
+                                        egui::Stroke::new(
+                                            1.5,
+                                            egui::Color32::from_rgb(235, 70, 70),
+                                        ),
+                                        egui::StrokeKind::Outside,
+                                    );
+                                }
+                                label.on_hover_text(f.key);
+                                ui.label(f.unit);
+                                ui.end_row();
+                            }
+                            if group == "Material" {
+                                ui.label("plane model");
+                                egui::ComboBox::from_id_salt("plane_model")
+                                    .selected_text(match self.draft.material.plane_model {
+                                        PlaneModel::PlaneStrain => "plane strain",
+                                        PlaneModel::PlaneStress => "plane stress",
+                                    })
+                                    .show_ui(ui, |ui| {
+                                        changed |= ui
+                                            .selectable_value(
+                                                &mut self.draft.material.plane_model,
+                                                PlaneModel::PlaneStrain,
+                                                "plane strain",
+                                            )
+                                            .changed();
+                                        changed |= ui
+                                            .selectable_value(
+                                                &mut self.draft.material.plane_model,
+                                                PlaneModel::PlaneStress,
+                                                "plane stress",
+                                            )
+                                            .changed();
+                                    });
+                                ui.label("");
+                                ui.end_row();
+                            }
+                        });
                 });
-            });
         }
         if changed {
             self.errors = validate(&self.draft);
         }
         if !self.errors.is_empty() {
-            ui.colored_label(egui::Color32::from_rgb(235, 90, 90), "Not applied — fix first:");
+            ui.colored_label(
+                egui::Color32::from_rgb(235, 90, 90),
+                "Not applied — fix first:",
+            );
             for (_, msg) in &self.errors {
                 ui.colored_label(egui::Color32::from_rgb(235, 120, 120), format!("• {msg}"));
             }
@@ -269,7 +469,15 @@ impl ParamsPanel {
         let dirty = self.draft != *applied;
         ui.horizontal(|ui| {
             let ok = self.errors.is_empty() && dirty;
-            if ui.add_enabled(ok, egui::Button::new("Apply")).on_disabled_hover_text(if dirty { "invalid values are never applied" } else { "nothing changed" }).clicked() {
+            if ui
+                .add_enabled(ok, egui::Button::new("Apply"))
+                .on_disabled_hover_text(if dirty {
+                    "invalid values are never applied"
+                } else {
+                    "nothing changed"
+                })
+                .clicked()
+            {
                 apply = Some(self.draft);
             }
             if dirty {
@@ -287,12 +495,17 @@ impl ParamsPanel {
                     Ok(p) => {
                         self.draft = p;
                         self.errors = validate(&p);
-                        self.file_message = Some((true, format!("loaded {} (press Apply)", self.file)));
+                        self.file_message =
+                            Some((true, format!("loaded {} (press Apply)", self.file)));
                     }
                     Err(e) => self.file_message = Some((false, e)),
                 }
             }
-            if ui.button("Save").on_hover_text("saves the parameters in use").clicked() {
+            if ui
+                .button("Save")
+                .on_hover_text("saves the parameters in use")
+                .clicked()
+            {
                 self.file_message = Some(match save_toml(Path::new(&self.file), applied) {
                     Ok(()) => (true, format!("saved {}", self.file)),
                     Err(e) => (false, e),
@@ -300,7 +513,11 @@ impl ParamsPanel {
             }
         });
         if let Some((ok, msg)) = &self.file_message {
-            let c = if *ok { egui::Color32::from_rgb(120, 200, 120) } else { egui::Color32::from_rgb(235, 110, 110) };
+            let c = if *ok {
+                egui::Color32::from_rgb(120, 200, 120)
+            } else {
+                egui::Color32::from_rgb(235, 110, 110)
+            };
             ui.colored_label(c, msg);
         }
         apply
@@ -321,7 +538,11 @@ mod tests {
 
     #[test]
     fn the_paper_parameters_are_valid() {
-        assert!(validate(&Params::default()).is_empty(), "{:?}", validate(&Params::default()));
+        assert!(
+            validate(&Params::default()).is_empty(),
+            "{:?}",
+            validate(&Params::default())
+        );
     }
 
     #[test]

@@ -42,7 +42,10 @@ impl Traces {
             let x = f.pinion_angle.to_degrees();
             for c in &f.contacts {
                 let contiguous = last_seen.get(&c.pinion_tooth).is_some_and(|&j| j + 1 == i);
-                for (map, y) in [(&mut t.tooth_force, c.force), (&mut t.overlap, c.overlap * 1e6)] {
+                for (map, y) in [
+                    (&mut t.tooth_force, c.force),
+                    (&mut t.overlap, c.overlap * 1e6),
+                ] {
                     let runs = map.entry(c.pinion_tooth).or_default();
                     if !contiguous || runs.is_empty() {
                         runs.push(Vec::new());
@@ -74,7 +77,9 @@ fn tooth_lines<'a>(plot: &mut egui_plot::PlotUi<'a>, map: &BTreeMap<i32, Vec<Vec
     for (tooth, runs) in map {
         let colour = tooth_colour(*tooth);
         for run in runs {
-            plot.line(Line::new(format!("pair {tooth}"), PlotPoints::from(run.clone())).color(colour));
+            plot.line(
+                Line::new(format!("pair {tooth}"), PlotPoints::from(run.clone())).color(colour),
+            );
         }
     }
 }
@@ -90,7 +95,12 @@ fn tooth_colour(tooth: i32) -> egui::Color32 {
 }
 
 /// Draws the plot panel. Returns a speed [rpm] when the user clicks one on the sweep plot.
-pub fn plots_ui(ui: &mut egui::Ui, tab: &mut PlotTab, traces: &Traces, cursor_deg: Option<f64>) -> Option<f64> {
+pub fn plots_ui(
+    ui: &mut egui::Ui,
+    tab: &mut PlotTab,
+    traces: &Traces,
+    cursor_deg: Option<f64>,
+) -> Option<f64> {
     ui.horizontal(|ui| {
         ui.selectable_value(tab, PlotTab::ToothForces, "Tooth forces");
         ui.selectable_value(tab, PlotTab::BearingForces, "Bearing forces");
@@ -105,30 +115,60 @@ pub fn plots_ui(ui: &mut egui::Ui, tab: &mut PlotTab, traces: &Traces, cursor_de
     };
     match *tab {
         PlotTab::ToothForces => {
-            Plot::new("tooth_forces").legend(Legend::default()).x_axis_label("pinion angle Γp [°]").y_axis_label("tooth force F [N]").show(ui, |p| {
-                tooth_lines(p, &traces.tooth_force);
-                cursor(p);
-            });
+            Plot::new("tooth_forces")
+                .legend(Legend::default())
+                .x_axis_label("pinion angle Γp [°]")
+                .y_axis_label("tooth force F [N]")
+                .show(ui, |p| {
+                    tooth_lines(p, &traces.tooth_force);
+                    cursor(p);
+                });
         }
         PlotTab::Overlap => {
-            Plot::new("overlap").legend(Legend::default()).x_axis_label("pinion angle Γp [°]").y_axis_label("overlap δ [µm]").show(ui, |p| {
-                tooth_lines(p, &traces.overlap);
-                cursor(p);
-            });
+            Plot::new("overlap")
+                .legend(Legend::default())
+                .x_axis_label("pinion angle Γp [°]")
+                .y_axis_label("overlap δ [µm]")
+                .show(ui, |p| {
+                    tooth_lines(p, &traces.overlap);
+                    cursor(p);
+                });
         }
         PlotTab::BearingForces => {
-            Plot::new("bearing").legend(Legend::default()).x_axis_label("pinion angle Γp [°]").y_axis_label("bearing force [N]").show(ui, |p| {
-                for (k, name) in ["pinion normal", "pinion frictional", "gear normal", "gear frictional"].iter().enumerate() {
-                    p.line(Line::new(*name, PlotPoints::from(traces.bearing[k].clone())));
-                }
-                cursor(p);
-            });
+            Plot::new("bearing")
+                .legend(Legend::default())
+                .x_axis_label("pinion angle Γp [°]")
+                .y_axis_label("bearing force [N]")
+                .show(ui, |p| {
+                    for (k, name) in [
+                        "pinion normal",
+                        "pinion frictional",
+                        "gear normal",
+                        "gear frictional",
+                    ]
+                    .iter()
+                    .enumerate()
+                    {
+                        p.line(Line::new(
+                            *name,
+                            PlotPoints::from(traces.bearing[k].clone()),
+                        ));
+                    }
+                    cursor(p);
+                });
         }
         PlotTab::TransmissionError => {
-            Plot::new("te").legend(Legend::default()).x_axis_label("pinion angle Γp [°]").y_axis_label("TE = g_p Γ_p − g_g Γ_g [µm]").show(ui, |p| {
-                p.line(Line::new("transmission error", PlotPoints::from(traces.transmission_error.clone())));
-                cursor(p);
-            });
+            Plot::new("te")
+                .legend(Legend::default())
+                .x_axis_label("pinion angle Γp [°]")
+                .y_axis_label("TE = g_p Γ_p − g_g Γ_g [µm]")
+                .show(ui, |p| {
+                    p.line(Line::new(
+                        "transmission error",
+                        PlotPoints::from(traces.transmission_error.clone()),
+                    ));
+                    cursor(p);
+                });
         }
         PlotTab::Sweep => {
             ui.label("The speed sweep needs `analysis::sweep`, which is not in this build yet.");
@@ -164,7 +204,15 @@ pub fn write_csv(path: &Path, frames: &[SceneFrame]) -> std::io::Result<()> {
         )?;
         for i in 0..3 {
             match f.contacts.get(i) {
-                Some(c) => write!(w, ",{},{},{},{},{}", c.pinion_tooth, c.kind.name(), c.force, c.overlap, c.distance_from_line_of_action)?,
+                Some(c) => write!(
+                    w,
+                    ",{},{},{},{},{}",
+                    c.pinion_tooth,
+                    c.kind.name(),
+                    c.force,
+                    c.overlap,
+                    c.distance_from_line_of_action
+                )?,
                 None => write!(w, ",,,,,")?,
             }
         }

@@ -1,7 +1,9 @@
 //! One scene rendered offscreen (what `gearscope snapshot` writes and the render tests check).
 
 use super::source::SceneSource;
-use crate::render::{Builder, Camera, Headless, Image, RenderError, RenderOptions, SceneInput, View};
+use crate::render::{
+    Builder, Camera, Headless, Image, RenderError, RenderOptions, SceneInput, View,
+};
 use crate::scene::{ContactFrame, SceneFrame};
 
 /// What to render.

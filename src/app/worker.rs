@@ -48,9 +48,15 @@ pub struct RunResult {
 /// A message from the worker.
 pub enum WorkerEvent {
     /// Work started (show a spinner with this text).
-    Busy { generation: u64, what: String },
+    Busy {
+        generation: u64,
+        what: String,
+    },
     Run(Box<RunResult>),
-    Failed { generation: u64, error: String },
+    Failed {
+        generation: u64,
+        error: String,
+    },
 }
 
 enum Job {

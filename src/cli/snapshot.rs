@@ -31,10 +31,20 @@ pub struct Args {
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     if !args.pinion_angle.is_finite() {
-        return Err(gearscope::Error::out_of_range("--pinion-angle", args.pinion_angle, "a finite angle in degrees").into());
+        return Err(gearscope::Error::out_of_range(
+            "--pinion-angle",
+            args.pinion_angle,
+            "a finite angle in degrees",
+        )
+        .into());
     }
     if !(1.0..=2000.0).contains(&args.exaggeration) {
-        return Err(gearscope::Error::out_of_range("--exaggeration", args.exaggeration, "1 to 2000").into());
+        return Err(gearscope::Error::out_of_range(
+            "--exaggeration",
+            args.exaggeration,
+            "1 to 2000",
+        )
+        .into());
     }
     let view = View::parse(&args.view).unwrap_or_default();
     let source = SceneSource::new(params).context("building the gear geometry")?;

@@ -116,7 +116,11 @@ pub fn exaggerated_pose(pose: &Pose, deflection: [f64; 2], exaggeration: f64) ->
 
 /// Where a contact point is drawn: moved with the two gears' exaggerated displacement, half of
 /// each (the solver puts it midway between the two surfaces).
-pub fn exaggerated_contact_point(frame: &SceneFrame, point: [f64; 2], exaggeration: f64) -> [f64; 2] {
+pub fn exaggerated_contact_point(
+    frame: &SceneFrame,
+    point: [f64; 2],
+    exaggeration: f64,
+) -> [f64; 2] {
     let k = 0.5 * (exaggeration - 1.0);
     [
         point[0] + k * (frame.pinion_deflection[0] + frame.gear_deflection[0]),
@@ -133,9 +137,21 @@ impl Builder {
     }
 
     /// `outline` (local frame) posed, in pixels, decimated and refined into `self.refined`.
-    fn outline_px(&mut self, outline: &[[f64; 2]], pose: &Pose, cam: &Camera, size: [f64; 2], viewport: [f64; 4], max_segment_px: f64) {
+    fn outline_px(
+        &mut self,
+        outline: &[[f64; 2]],
+        pose: &Pose,
+        cam: &Camera,
+        size: [f64; 2],
+        viewport: [f64; 4],
+        max_segment_px: f64,
+    ) {
         self.refined.clear();
-        self.refined.extend(outline.iter().map(|&p| cam.world_to_px(pose.apply(p), size)));
+        self.refined.extend(
+            outline
+                .iter()
+                .map(|&p| cam.world_to_px(pose.apply(p), size)),
+        );
         decimate_closed(&self.refined, MIN_SEGMENT_PX, &mut self.px);
         refine_closed(&self.px, viewport, max_segment_px, &mut self.refined);
     }
@@ -168,11 +184,20 @@ impl Builder {
 
         // Ghosts: the undeflected gears (nominal centres, same rotation).
         let deflected = |d: [f64; 2]| d[0].hypot(d[1]) * e * cam.pixels_per_metre > 0.5;
-        if opt.show_ghost && (deflected(frame.pinion_deflection) || deflected(frame.gear_deflection))
+        if opt.show_ghost
+            && (deflected(frame.pinion_deflection) || deflected(frame.gear_deflection))
         {
             for (outline, centre, angle) in [
-                (&scene.pinion_outline, scene.pinion_centre, frame.pinion_pose.angle),
-                (&scene.gear_outline, scene.gear_centre, frame.gear_pose.angle),
+                (
+                    &scene.pinion_outline,
+                    scene.pinion_centre,
+                    frame.pinion_pose.angle,
+                ),
+                (
+                    &scene.gear_outline,
+                    scene.gear_centre,
+                    frame.gear_pose.angle,
+                ),
             ] {
                 let pose = Pose { centre, angle };
                 self.outline_px(outline, &pose, cam, size, viewport, opt.max_segment_px);
@@ -182,24 +207,52 @@ impl Builder {
 
         // Bodies.
         for (outline, pose, colour, tip) in [
-            (&scene.pinion_outline, &pinion_pose, pal.pinion_fill, scene.pinion_circles.tip_radius),
-            (&scene.gear_outline, &gear_pose, pal.gear_fill, scene.gear_circles.tip_radius),
+            (
+                &scene.pinion_outline,
+                &pinion_pose,
+                pal.pinion_fill,
+                scene.pinion_circles.tip_radius,
+            ),
+            (
+                &scene.gear_outline,
+                &gear_pose,
+                pal.gear_fill,
+                scene.gear_circles.tip_radius,
+            ),
         ] {
             self.outline_px(outline, pose, cam, size, viewport, opt.max_segment_px);
             let centre = cam.world_to_px(pose.centre, size);
             let r = tip * cam.pixels_per_metre * 1.02 + 2.0;
-            push_fill(list, centre, &self.refined, [centre[0] - r, centre[1] - r, centre[0] + r, centre[1] + r], viewport, colour, &mut self.px);
+            push_fill(
+                list,
+                centre,
+                &self.refined,
+                [centre[0] - r, centre[1] - r, centre[0] + r, centre[1] + r],
+                viewport,
+                colour,
+                &mut self.px,
+            );
         }
 
         // Reference circles, about the displaced centres.
         if opt.show_circles {
-            for (pose, c) in [(&pinion_pose, &scene.pinion_circles), (&gear_pose, &scene.gear_circles)] {
+            for (pose, c) in [
+                (&pinion_pose, &scene.pinion_circles),
+                (&gear_pose, &scene.gear_circles),
+            ] {
                 for (radius, colour) in [
                     (c.base_radius, pal.base_circle),
                     (c.pitch_radius, pal.pitch_circle),
                     (c.tip_radius, pal.tip_circle),
                 ] {
-                    push_circle(list, cam.world_to_px(pose.centre, size), radius * cam.pixels_per_metre, 0.6, colour, viewport);
+                    push_circle(
+                        list,
+                        cam.world_to_px(pose.centre, size),
+                        radius * cam.pixels_per_metre,
+                        0.6,
+                        colour,
+                        viewport,
+                    );
                 }
             }
         }
@@ -207,22 +260,56 @@ impl Builder {
         // The theoretical line of action and its active part.
         if opt.show_line_of_action {
             let [a, b] = scene.line_of_action;
-            push_segment(list, cam.world_to_px(a, size), cam.world_to_px(b, size), 0.9, pal.line_of_action, viewport);
+            push_segment(
+                list,
+                cam.world_to_px(a, size),
+                cam.world_to_px(b, size),
+                0.9,
+                pal.line_of_action,
+                viewport,
+            );
             let [a, b] = scene.path_of_contact;
-            push_segment(list, cam.world_to_px(a, size), cam.world_to_px(b, size), 1.8, pal.line_of_action, viewport);
+            push_segment(
+                list,
+                cam.world_to_px(a, size),
+                cam.world_to_px(b, size),
+                1.8,
+                pal.line_of_action,
+                viewport,
+            );
         }
 
         // Outlines on top of fills and circles.
-        for (outline, pose) in [(&scene.pinion_outline, &pinion_pose), (&scene.gear_outline, &gear_pose)] {
+        for (outline, pose) in [
+            (&scene.pinion_outline, &pinion_pose),
+            (&scene.gear_outline, &gear_pose),
+        ] {
             self.outline_px(outline, pose, cam, size, viewport, opt.max_segment_px);
             push_polyline(list, &self.refined, true, stroke, pal.outline, viewport);
         }
 
         // Centres: the true (displaced) one as a disc, a cross at the nominal one.
-        for (pose, nominal) in [(&pinion_pose, scene.pinion_centre), (&gear_pose, scene.gear_centre)] {
+        for (pose, nominal) in [
+            (&pinion_pose, scene.pinion_centre),
+            (&gear_pose, scene.gear_centre),
+        ] {
             let n = cam.world_to_px(nominal, size);
-            push_segment(list, [n[0] - 6.0, n[1]], [n[0] + 6.0, n[1]], 0.6, pal.centre_mark, viewport);
-            push_segment(list, [n[0], n[1] - 6.0], [n[0], n[1] + 6.0], 0.6, pal.centre_mark, viewport);
+            push_segment(
+                list,
+                [n[0] - 6.0, n[1]],
+                [n[0] + 6.0, n[1]],
+                0.6,
+                pal.centre_mark,
+                viewport,
+            );
+            push_segment(
+                list,
+                [n[0], n[1] - 6.0],
+                [n[0], n[1] + 6.0],
+                0.6,
+                pal.centre_mark,
+                viewport,
+            );
             let c = cam.world_to_px(pose.centre, size);
             push_disc(list, c, 3.0, 1.0, pal.outline, pal.centre_mark, viewport);
         }
@@ -243,7 +330,15 @@ impl Builder {
                 ];
                 let mut colour = pal.contact(c.kind);
                 colour[3] = 0.8;
-                push_disc(list, cam.world_to_px(q, size), 1.6, 0.0, colour, colour, viewport);
+                push_disc(
+                    list,
+                    cam.world_to_px(q, size),
+                    1.6,
+                    0.0,
+                    colour,
+                    colour,
+                    viewport,
+                );
             }
         }
 
@@ -254,7 +349,14 @@ impl Builder {
             let n = [c.normal[0], -c.normal[1]];
             if opt.overlap_magnification > 0.0 && c.overlap > 0.0 {
                 let half = 0.5 * c.overlap * opt.overlap_magnification * cam.pixels_per_metre;
-                push_segment(list, [p[0] - half * n[0], p[1] - half * n[1]], [p[0] + half * n[0], p[1] + half * n[1]], 2.0, pal.overlap_bar, viewport);
+                push_segment(
+                    list,
+                    [p[0] - half * n[0], p[1] - half * n[1]],
+                    [p[0] + half * n[0], p[1] + half * n[1]],
+                    2.0,
+                    pal.overlap_bar,
+                    viewport,
+                );
             }
             if opt.show_force_arrows && c.force > 0.0 {
                 let len = opt.arrow_length_px * (c.force / opt.reference_force.max(1e-9)).min(3.0);
@@ -298,7 +400,13 @@ fn bbox_hits(a: [f64; 2], b: [f64; 2], pad: f64, viewport: [f64; 4]) -> bool {
         && a[1].max(b[1]) + pad >= viewport[1]
 }
 
-fn push_line_instance(list: &mut DrawList, a: [f64; 2], b: [f64; 2], half_width: f64, colour: Rgba) {
+fn push_line_instance(
+    list: &mut DrawList,
+    a: [f64; 2],
+    b: [f64; 2],
+    half_width: f64,
+    colour: Rgba,
+) {
     let i = list.lines.len() as u32;
     list.lines.push(LineInstance {
         a_px: to_f32(a),
@@ -313,8 +421,17 @@ fn push_line_instance(list: &mut DrawList, a: [f64; 2], b: [f64; 2], half_width:
 }
 
 /// A segment, culled when off screen.
-fn push_segment(list: &mut DrawList, a: [f64; 2], b: [f64; 2], half_width: f64, colour: Rgba, viewport: [f64; 4]) {
-    if a.iter().chain(b.iter()).all(|v| v.is_finite()) && bbox_hits(a, b, half_width + 1.0, viewport) {
+fn push_segment(
+    list: &mut DrawList,
+    a: [f64; 2],
+    b: [f64; 2],
+    half_width: f64,
+    colour: Rgba,
+    viewport: [f64; 4],
+) {
+    if a.iter().chain(b.iter()).all(|v| v.is_finite())
+        && bbox_hits(a, b, half_width + 1.0, viewport)
+    {
         // Clip very long segments to a generous box around the viewport so f32 keeps precision.
         let (a, b) = clip_to_box(a, b, expand(viewport, 64.0)).unwrap_or((a, b));
         push_line_instance(list, a, b, half_width, colour);
@@ -356,7 +473,14 @@ fn clip_to_box(a: [f64; 2], b: [f64; 2], bx: [f64; 4]) -> Option<([f64; 2], [f64
     })
 }
 
-fn push_polyline(list: &mut DrawList, pts: &[[f64; 2]], closed: bool, half_width: f64, colour: Rgba, viewport: [f64; 4]) {
+fn push_polyline(
+    list: &mut DrawList,
+    pts: &[[f64; 2]],
+    closed: bool,
+    half_width: f64,
+    colour: Rgba,
+    viewport: [f64; 4],
+) {
     let n = pts.len();
     if n < 2 {
         return;
@@ -368,12 +492,22 @@ fn push_polyline(list: &mut DrawList, pts: &[[f64; 2]], closed: bool, half_width
 }
 
 /// A circle of `radius` px about `centre`, as a polyline fine enough for a sagitta below 0.05 px.
-fn push_circle(list: &mut DrawList, centre: [f64; 2], radius: f64, half_width: f64, colour: Rgba, viewport: [f64; 4]) {
+fn push_circle(
+    list: &mut DrawList,
+    centre: [f64; 2],
+    radius: f64,
+    half_width: f64,
+    colour: Rgba,
+    viewport: [f64; 4],
+) {
     if !(radius > 0.0 && radius.is_finite()) {
         return;
     }
     // Entirely outside, or the viewport entirely inside the circle: nothing to draw.
-    let nearest = [centre[0].clamp(viewport[0], viewport[2]), centre[1].clamp(viewport[1], viewport[3])];
+    let nearest = [
+        centre[0].clamp(viewport[0], viewport[2]),
+        centre[1].clamp(viewport[1], viewport[3]),
+    ];
     let near = (nearest[0] - centre[0]).hypot(nearest[1] - centre[1]);
     let far = [viewport[0], viewport[2]]
         .iter()
@@ -394,8 +528,16 @@ fn push_circle(list: &mut DrawList, centre: [f64; 2], radius: f64, half_width: f
     }
 }
 
-fn push_arrow(list: &mut DrawList, from: [f64; 2], dir: [f64; 2], len: f64, half_width: f64, colour: Rgba, viewport: [f64; 4]) {
-    if !(len > 1.0) {
+fn push_arrow(
+    list: &mut DrawList,
+    from: [f64; 2],
+    dir: [f64; 2],
+    len: f64,
+    half_width: f64,
+    colour: Rgba,
+    viewport: [f64; 4],
+) {
+    if len.is_nan() || len <= 1.0 {
         return;
     }
     let tip = [from[0] + len * dir[0], from[1] + len * dir[1]];
@@ -406,12 +548,30 @@ fn push_arrow(list: &mut DrawList, from: [f64; 2], dir: [f64; 2], len: f64, half
         let (s, c) = (side * 25f64.to_radians()).sin_cos();
         let back = [-dir[0], -dir[1]];
         let w = [c * back[0] - s * back[1], s * back[0] + c * back[1]];
-        push_segment(list, tip, [tip[0] + head * w[0], tip[1] + head * w[1]], half_width, colour, viewport);
+        push_segment(
+            list,
+            tip,
+            [tip[0] + head * w[0], tip[1] + head * w[1]],
+            half_width,
+            colour,
+            viewport,
+        );
     }
 }
 
-fn push_disc(list: &mut DrawList, centre: [f64; 2], radius: f64, border: f64, fill: Rgba, stroke: Rgba, viewport: [f64; 4]) {
-    if !(centre[0].is_finite() && centre[1].is_finite()) || !bbox_hits(centre, centre, radius + 1.0, viewport) {
+fn push_disc(
+    list: &mut DrawList,
+    centre: [f64; 2],
+    radius: f64,
+    border: f64,
+    fill: Rgba,
+    stroke: Rgba,
+    viewport: [f64; 4],
+) {
+    if !centre[0].is_finite()
+        || !centre[1].is_finite()
+        || !bbox_hits(centre, centre, radius + 1.0, viewport)
+    {
         return;
     }
     let i = list.discs.len() as u32;
@@ -453,7 +613,9 @@ pub fn fill_triangles(centre: [f64; 2], outline: &[[f64; 2]], out: &mut Vec<[f64
             .fold(f64::INFINITY, f64::min);
     let sector_angle = std::f64::consts::TAU / FILL_SECTORS as f64;
     let sector = |p: [f64; 2]| {
-        let a = (p[1] - centre[1]).atan2(p[0] - centre[0]).rem_euclid(std::f64::consts::TAU);
+        let a = (p[1] - centre[1])
+            .atan2(p[0] - centre[0])
+            .rem_euclid(std::f64::consts::TAU);
         ((a / sector_angle) as usize).min(FILL_SECTORS - 1)
     };
     let q = |j: usize| {
@@ -481,15 +643,32 @@ pub fn fill_triangles(centre: [f64; 2], outline: &[[f64; 2]], out: &mut Vec<[f64
 }
 
 /// A filled polygon: [`fill_triangles`] into the stencil, then a cover quad over `bounds`.
-fn push_fill(list: &mut DrawList, centre: [f64; 2], outline: &[[f64; 2]], bounds: [f64; 4], viewport: [f64; 4], colour: Rgba, scratch: &mut Vec<[f64; 2]>) {
+fn push_fill(
+    list: &mut DrawList,
+    centre: [f64; 2],
+    outline: &[[f64; 2]],
+    bounds: [f64; 4],
+    viewport: [f64; 4],
+    colour: Rgba,
+    scratch: &mut Vec<[f64; 2]>,
+) {
     let n = outline.len();
-    if n < 3 || !bbox_hits([bounds[0], bounds[1]], [bounds[2], bounds[3]], 0.0, viewport) {
+    if n < 3
+        || !bbox_hits(
+            [bounds[0], bounds[1]],
+            [bounds[2], bounds[3]],
+            0.0,
+            viewport,
+        )
+    {
         return;
     }
     let f0 = list.fan.len() as u32;
     scratch.clear();
     fill_triangles(centre, outline, scratch);
-    list.fan.extend(scratch.iter().map(|&p| FanVertex { position_px: to_f32(p) }));
+    list.fan.extend(scratch.iter().map(|&p| FanVertex {
+        position_px: to_f32(p),
+    }));
     let f1 = list.fan.len() as u32;
     // The cover quad only needs to span the visible part.
     let b = [
@@ -499,11 +678,24 @@ fn push_fill(list: &mut DrawList, centre: [f64; 2], outline: &[[f64; 2]], bounds
         bounds[3].min(viewport[3]),
     ];
     let c0 = list.cover.len() as u32;
-    for p in [[b[0], b[1]], [b[2], b[1]], [b[2], b[3]], [b[0], b[1]], [b[2], b[3]], [b[0], b[3]]] {
-        list.cover.push(CoverVertex { position_px: to_f32(p), colour });
+    for p in [
+        [b[0], b[1]],
+        [b[2], b[1]],
+        [b[2], b[3]],
+        [b[0], b[1]],
+        [b[2], b[3]],
+        [b[0], b[3]],
+    ] {
+        list.cover.push(CoverVertex {
+            position_px: to_f32(p),
+            colour,
+        });
     }
     let c1 = list.cover.len() as u32;
-    list.commands.push(DrawCommand::Fill { fan: f0..f1, cover: c0..c1 });
+    list.commands.push(DrawCommand::Fill {
+        fan: f0..f1,
+        cover: c0..c1,
+    });
 }
 
 #[cfg(test)]
@@ -534,7 +726,9 @@ mod tests {
     }
 
     fn in_triangle(t: &[[f64; 2]], p: [f64; 2]) -> bool {
-        let cross = |a: [f64; 2], b: [f64; 2]| (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+        let cross = |a: [f64; 2], b: [f64; 2]| {
+            (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
+        };
         let (d1, d2, d3) = (cross(t[0], t[1]), cross(t[1], t[2]), cross(t[2], t[0]));
         let neg = d1 < 0.0 || d2 < 0.0 || d3 < 0.0;
         let pos = d1 > 0.0 || d2 > 0.0 || d3 > 0.0;
@@ -548,7 +742,13 @@ mod tests {
         let mut poly = Vec::new();
         for k in 0..12 {
             let a0 = std::f64::consts::TAU * k as f64 / 12.0;
-            for (r, da) in [(60.0, 0.0), (95.0, 0.05), (100.0, 0.30), (80.0, 0.12), (60.0, 0.4)] {
+            for (r, da) in [
+                (60.0, 0.0),
+                (95.0, 0.05),
+                (100.0, 0.30),
+                (80.0, 0.12),
+                (60.0, 0.4),
+            ] {
                 let a = a0 + da;
                 poly.push([r * a.cos(), r * a.sin()]);
             }
@@ -561,7 +761,10 @@ mod tests {
         let mut mismatches = 0;
         for i in 0..101 {
             for j in 0..101 {
-                let p = [-110.0 + 2.2 * i as f64 + 0.013, -110.0 + 2.2 * j as f64 + 0.0071];
+                let p = [
+                    -110.0 + 2.2 * i as f64 + 0.013,
+                    -110.0 + 2.2 * j as f64 + 0.0071,
+                ];
                 let count = tris.chunks_exact(3).filter(|t| in_triangle(t, p)).count();
                 if (count % 2 == 1) != inside_even_odd(&poly, p) {
                     mismatches += 1;
@@ -573,7 +776,10 @@ mod tests {
 
     #[test]
     fn exaggeration_one_leaves_the_true_pose() {
-        let pose = Pose { centre: [0.1, 1e-5], angle: 0.3 };
+        let pose = Pose {
+            centre: [0.1, 1e-5],
+            angle: 0.3,
+        };
         assert_eq!(exaggerated_pose(&pose, [0.0, 1e-5], 1.0), pose);
         // × 1000: the displacement from nominal (0.1, 0) becomes 1000 × 1e-5.
         let p = exaggerated_pose(&pose, [0.0, 1e-5], 1000.0);

@@ -271,8 +271,14 @@ impl SceneRenderer {
             "gearscope fill_cover.wgsl",
             include_str!("../../shaders/fill_cover.wgsl"),
         );
-        let line_shader = module("gearscope line.wgsl", include_str!("../../shaders/line.wgsl"));
-        let disc_shader = module("gearscope disc.wgsl", include_str!("../../shaders/disc.wgsl"));
+        let line_shader = module(
+            "gearscope line.wgsl",
+            include_str!("../../shaders/line.wgsl"),
+        );
+        let disc_shader = module(
+            "gearscope disc.wgsl",
+            include_str!("../../shaders/disc.wgsl"),
+        );
 
         let pipeline = |label: &str,
                         shader: &wgpu::ShaderModule,
@@ -406,10 +412,14 @@ impl SceneRenderer {
                 _pad: [0.0; 2],
             }),
         );
-        self.fan.upload(device, queue, bytemuck::cast_slice(&list.fan));
-        self.cover.upload(device, queue, bytemuck::cast_slice(&list.cover));
-        self.lines.upload(device, queue, bytemuck::cast_slice(&list.lines));
-        self.discs.upload(device, queue, bytemuck::cast_slice(&list.discs));
+        self.fan
+            .upload(device, queue, bytemuck::cast_slice(&list.fan));
+        self.cover
+            .upload(device, queue, bytemuck::cast_slice(&list.cover));
+        self.lines
+            .upload(device, queue, bytemuck::cast_slice(&list.lines));
+        self.discs
+            .upload(device, queue, bytemuck::cast_slice(&list.discs));
 
         let bg = list.background;
         let (view, resolve_target) = match &target.msaa_view {

@@ -49,7 +49,12 @@ impl Image {
             return None;
         }
         let i = 4 * (y as usize * self.width as usize + x as usize);
-        Some([self.rgba[i], self.rgba[i + 1], self.rgba[i + 2], self.rgba[i + 3]])
+        Some([
+            self.rgba[i],
+            self.rgba[i + 1],
+            self.rgba[i + 2],
+            self.rgba[i + 3],
+        ])
     }
 
     /// Writes the image as an 8-bit RGBA PNG.
@@ -83,7 +88,8 @@ impl Headless {
 
     /// As [`Self::new`] with at most `samples` samples per pixel (1 turns multisampling off).
     pub fn with_samples(samples: u32) -> Result<Self, RenderError> {
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
         let mut adapter = None;
         let mut last_err = String::from("no adapter offered");
         for force_fallback_adapter in [false, true] {
@@ -113,7 +119,10 @@ impl Headless {
             reason: e.to_string(),
         })?;
         let max_side = device.limits().max_texture_dimension_2d;
-        let renderer = SceneRenderer::new(&device, supported_sample_count(&adapter).min(samples.max(1)));
+        let renderer = SceneRenderer::new(
+            &device,
+            supported_sample_count(&adapter).min(samples.max(1)),
+        );
         Ok(Self {
             device,
             queue,
@@ -139,8 +148,16 @@ impl Headless {
                 max: self.max_side,
             });
         }
-        if self.target.as_ref().is_none_or(|t| t.size != [width, height]) {
-            self.target = Some(Target::new(&self.device, [width, height], self.renderer.sample_count()));
+        if self
+            .target
+            .as_ref()
+            .is_none_or(|t| t.size != [width, height])
+        {
+            self.target = Some(Target::new(
+                &self.device,
+                [width, height],
+                self.renderer.sample_count(),
+            ));
         }
         let Some(target) = self.target.as_ref() else {
             return Err(RenderError::Readback("no render target".into()));

@@ -16,7 +16,12 @@ pub const MAX_PIECES: usize = 512;
 /// into `viewport` = `[xmin, ymin, xmax, ymax]` and are longer than `max_len` pixels are
 /// subdivided along a centripetal Catmull–Rom spline; the others are kept. The result is closed
 /// (last point ≠ first) and starts with `points[0]`.
-pub fn refine_closed(points: &[[f64; 2]], viewport: [f64; 4], max_len: f64, out: &mut Vec<[f64; 2]>) {
+pub fn refine_closed(
+    points: &[[f64; 2]],
+    viewport: [f64; 4],
+    max_len: f64,
+    out: &mut Vec<[f64; 2]>,
+) {
     out.clear();
     let n = points.len();
     if n < 3 {
@@ -29,7 +34,7 @@ pub fn refine_closed(points: &[[f64; 2]], viewport: [f64; 4], max_len: f64, out:
         let p2 = points[(i + 1) % n];
         out.push(p1);
         let len = dist(p1, p2);
-        if !(len > max_len) || !segment_near(p1, p2, viewport, len) {
+        if len.is_nan() || len <= max_len || !segment_near(p1, p2, viewport, len) {
             continue;
         }
         let p0 = points[(i + n - 1) % n];
@@ -157,8 +162,15 @@ mod tests {
             .iter()
             .map(|p| (p[0].hypot(p[1]) - r).abs())
             .fold(0.0, f64::max);
-        assert!(out.len() > 36 * 50, "refined to ≤ 2 px: {} points", out.len());
-        assert!(worst < 0.01 * chord_error, "worst deviation {worst} px vs chord {chord_error} px");
+        assert!(
+            out.len() > 36 * 50,
+            "refined to ≤ 2 px: {} points",
+            out.len()
+        );
+        assert!(
+            worst < 0.01 * chord_error,
+            "worst deviation {worst} px vs chord {chord_error} px"
+        );
     }
 
     #[test]
@@ -181,7 +193,9 @@ mod tests {
         let mut out = Vec::new();
         decimate_closed(&pts, 1.0, &mut out);
         let n = out.len();
-        let shortest = (0..n).map(|i| dist(out[i], out[(i + 1) % n])).fold(f64::INFINITY, f64::min);
+        let shortest = (0..n)
+            .map(|i| dist(out[i], out[(i + 1) % n]))
+            .fold(f64::INFINITY, f64::min);
         assert!(shortest >= 1.0, "{shortest}");
         // Every dropped point lies within 1 px of a kept one: about 2π·100 / 1 ≈ 628 remain.
         assert!((600..=640).contains(&n), "{n}");
