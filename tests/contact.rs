@@ -521,6 +521,17 @@ fn contact_points_lie_on_both_posed_flanks_and_are_overlap_apart_along_the_norma
                     assert!((np[0] - c.normal[0]).hypot(np[1] - c.normal[1]) < 1e-9);
                     assert!((ng[0] + c.normal[0]).hypot(ng[1] + c.normal[1]) < 1e-9);
                     assert!((fp.curvature_radius - c.curvature_radius_pinion).abs() < 1e-12);
+                    // The normal is the eq-level slope: n = (sin(α+τ), cos(α+τ)); the normal lever
+                    // arms are the distances of the deflected centres from the normal line.
+                    let (sn, cn) = (c.normal_angle + c.tau).sin_cos();
+                    assert!((c.normal[0] - sn).abs() < 1e-15 && (c.normal[1] - cn).abs() < 1e-15);
+                    let dist = |o: [f64; 2], x: [f64; 2]| (x[0] - o[0]) * cn - (x[1] - o[1]) * sn;
+                    assert!(
+                        (dist(pp.centre, c.point_pinion) - c.lever_arm_normal_pinion).abs() < 1e-15
+                    );
+                    assert!(
+                        (-dist(pg.centre, c.point_gear) - c.lever_arm_normal_gear).abs() < 1e-15
+                    );
                     assert!((fg.curvature_radius - c.curvature_radius_gear).abs() < 1e-12);
                 }
             }

@@ -227,7 +227,7 @@ fn wrap(x: f64) -> f64 {
 fn tangent_from(q: [f64; 2], c: [f64; 2], g: f64) -> Option<(f64, f64, [f64; 2])> {
     let w = sub(q, c);
     let d2 = dot(w, w);
-    if !(d2 > g * g) {
+    if d2.is_nan() || d2 <= g * g {
         return None;
     }
     let l = (d2 - g * g).sqrt();
@@ -303,7 +303,7 @@ pub fn find_contacts(
             None
         };
         let Some(geo) = contact else { continue };
-        if !(geo.overlap > -margin) {
+        if geo.overlap.is_nan() || geo.overlap <= -margin {
             continue;
         }
         let dp = sub(geo.xp, c.cp);

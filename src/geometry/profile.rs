@@ -148,14 +148,14 @@ impl ToothProfile {
                 "0° < α < 90°",
             ));
         }
-        if !(r_round > 0.0) {
+        if r_round <= 0.0 {
             return Err(Error::out_of_range(
                 "tip_rounding_radius",
                 r_round,
                 "> 0 (a sharp corner has zero curvature radius)",
             ));
         }
-        if !(rho_f >= 0.0) {
+        if rho_f < 0.0 {
             return Err(Error::out_of_range(
                 "rack.root_radius_factor",
                 rho_f / m,
@@ -430,7 +430,7 @@ impl ToothProfile {
         let root_start = self.root_land_start;
         // Each piece: a parametric curve on t ∈ [0, 1], the angle its tangent turns, and whether
         // to emit its first point.
-        let pieces: [(&dyn Fn(f64) -> [f64; 2], f64); 5] = [
+        let pieces: [Piece<'_>; 5] = [
             (
                 &|t| [r_tip * (t * tip_end).cos(), r_tip * (t * tip_end).sin()],
                 tip_end,
@@ -507,6 +507,9 @@ impl ToothProfile {
         out
     }
 }
+
+/// A parametric piece of the outline on t ∈ [0, 1] and the angle its tangent turns [rad].
+type Piece<'a> = (&'a dyn Fn(f64) -> [f64; 2], f64);
 
 /// Number of equal parameter steps so that no chord exceeds `max_segment` and the tangent turns
 /// at most 5° per step.
