@@ -571,3 +571,32 @@ fn the_search_does_not_allocate_when_the_buffer_has_capacity() {
     assert_eq!(out.as_ptr(), ptr);
     assert_eq!(out.capacity(), 8);
 }
+
+#[test]
+fn the_rest_angle_of_the_tip_rounding_centre_is_eq_8() {
+    // Eq 8 (closed form from γ_p, r, α_0) against the rounding centre of the built profile, which
+    // comes from the tooth thickness and the involute (an independent route).
+    use gearscope::geometry::Member;
+    for params in [paper(), shifted()] {
+        let k = kin(&params);
+        // Polar angles about each gear's own centre, in the world-aligned local frame at Γ = 0.
+        for (member, prof) in [
+            (Member::Pinion, k.pinion_profile()),
+            (Member::Gear, k.gear_profile()),
+        ] {
+            let gamma = k.tip_rounding_rest_angle(member);
+            let q = prof.tip_rounding_centre();
+            let turn = prof.tooth_angle(0);
+            let (s, c) = turn.sin_cos();
+            let q = [c * q[0] - s * q[1], s * q[0] + c * q[1]];
+            let angle = q[1].atan2(q[0]);
+            let expected = match member {
+                Member::Pinion => -gamma,
+                Member::Gear => std::f64::consts::PI - gamma,
+            };
+            let pi = std::f64::consts::PI;
+            let diff = (angle - expected + pi).rem_euclid(2.0 * pi) - pi;
+            assert!(diff.abs() < 1e-14, "{member:?}: {angle} vs {expected}");
+        }
+    }
+}

@@ -155,6 +155,19 @@ impl MeshKinematics {
         gamma_pinion * self.p.teeth as f64 / self.g.teeth as f64
     }
 
+    /// Angle γ of eq 8: at Γ = 0 the centre of `member`'s tooth-0 tip rounding lies at this angle
+    /// from the line of centres, γ = tan γ_m + r/g_m − tan α_0 + α_0 − γ_m (γ_m of eq 7) [rad]
+    /// (pinion: below the line, polar angle −γ; gear: above it, polar angle π − γ about its centre).
+    pub fn tip_rounding_rest_angle(&self, member: crate::geometry::Member) -> f64 {
+        let (side, profile) = match member {
+            crate::geometry::Member::Pinion => (&self.p, &self.pinion),
+            crate::geometry::Member::Gear => (&self.g, &self.gear),
+        };
+        let gm = profile.tip_rounding_centre_angle();
+        let a0 = self.pair.working_pressure_angle;
+        gm.tan() + side.r / side.base - a0.tan() + a0 - gm
+    }
+
     /// Rigid active path on the line of action (undeflected), with and without the tip roundings.
     pub fn active_path(&self) -> ActivePath {
         let l0 = self.pair.center_distance * self.pair.working_pressure_angle.sin();

@@ -117,6 +117,7 @@ impl ToothProfile {
         let r_round = gear.tip_rounding_radius;
         let rho_f = gear.rack_root_radius;
         let m = gear.module;
+        let who = gear.member.name();
         let finite = [
             g,
             r_ref,
@@ -129,35 +130,35 @@ impl ToothProfile {
         ];
         if finite.iter().any(|v| !v.is_finite()) || !gear.working_pressure_angle.is_finite() {
             return Err(Error::out_of_range(
-                "geometry",
+                format!("geometry ({who})"),
                 "non-finite",
                 "finite module, pressure angle, radii",
             ));
         }
         if !(g > 0.0 && m > 0.0 && gear.teeth >= 3) {
             return Err(Error::out_of_range(
-                "teeth / module",
+                format!("{}.teeth / geometry.module", who),
                 format!("z = {}, m = {m}", gear.teeth),
                 "z ≥ 3 and m > 0",
             ));
         }
         if !(alpha > 0.0 && alpha < FRAC_PI_2) {
             return Err(Error::out_of_range(
-                "pressure_angle",
+                format!("geometry.pressure_angle ({who})"),
                 alpha.to_degrees(),
                 "0° < α < 90°",
             ));
         }
         if r_round <= 0.0 {
             return Err(Error::out_of_range(
-                "tip_rounding_radius",
+                format!("geometry.tip_rounding_radius ({who})"),
                 r_round,
                 "> 0 (a sharp corner has zero curvature radius)",
             ));
         }
         if rho_f < 0.0 {
             return Err(Error::out_of_range(
-                "rack.root_radius_factor",
+                format!("geometry.rack.root_radius_factor ({who})"),
                 rho_f / m,
                 "≥ 0",
             ));
@@ -167,7 +168,7 @@ impl ToothProfile {
         // Tip rounding, eq 7.
         if r_tip - r_round <= g {
             return Err(Error::out_of_range(
-                "tip_rounding_radius",
+                format!("geometry.tip_rounding_radius ({who})"),
                 r_round,
                 format!(
                     "< R_tip − g = {:.6e} m (the rounding centre must lie outside the base circle)",
@@ -185,7 +186,7 @@ impl ToothProfile {
         let tip_land_end = rounding_centre[1].atan2(rounding_centre[0]);
         if tip_land_end <= 0.0 {
             return Err(Error::out_of_range(
-                "tip_rounding_radius",
+                format!("geometry.tip_rounding_radius ({who})"),
                 r_round,
                 "small enough that the two roundings of a tooth tip do not overlap (the tip land \
                  would be negative)",
@@ -204,7 +205,7 @@ impl ToothProfile {
         let rho_form = r_ref * alpha.sin() + u_l / alpha.sin();
         if rho_form < 0.0 {
             return Err(Error::out_of_range(
-                "teeth",
+                format!("{}.teeth", who),
                 gear.teeth,
                 format!(
                     "enough for no undercut with profile shift x = {} (the rack flank ends \
@@ -216,14 +217,14 @@ impl ToothProfile {
         }
         if v_c >= PI * m / 2.0 {
             return Err(Error::out_of_range(
-                "rack.root_radius_factor",
+                format!("geometry.rack.root_radius_factor ({who})"),
                 rho_f / m,
                 "small enough that the rack tooth's two tip roundings do not overlap",
             ));
         }
         if rho_form >= rho_end {
             return Err(Error::out_of_range(
-                "tip_rounding_radius",
+                format!("geometry.tip_rounding_radius ({who})"),
                 r_round,
                 "small enough to leave an involute between the form point and the rounding",
             ));
@@ -254,7 +255,7 @@ impl ToothProfile {
         profile.root_land_start = root_point[1].atan2(root_point[0]);
         if profile.root_land_start >= PI / f64::from(gear.teeth) {
             return Err(Error::out_of_range(
-                "rack.root_radius_factor",
+                format!("geometry.rack.root_radius_factor ({who})"),
                 rho_f / m,
                 "small enough that the root fillets of neighbouring teeth do not cross",
             ));
@@ -428,8 +429,8 @@ impl ToothProfile {
         let rounding = self.rounding_angle;
         let theta_max = self.fillet_theta_max;
         let root_start = self.root_land_start;
-        // Each piece: a parametric curve on t ∈ [0, 1], the angle its tangent turns, and whether
-        // to emit its first point.
+        // Each piece: a parametric curve on t ∈ [0, 1] and the angle its tangent turns. Each
+        // piece's first point is the previous one's last and is emitted once.
         let pieces: [Piece<'_>; 5] = [
             (
                 &|t| [r_tip * (t * tip_end).cos(), r_tip * (t * tip_end).sin()],
@@ -453,8 +454,13 @@ impl ToothProfile {
             ),
         ];
         for (i, (curve, turn)) in pieces.iter().enumerate() {
+            let (a, b) = (curve(0.0), curve(1.0));
+            if (a[0] - b[0]).hypot(a[1] - b[1]) < 1e-12 * self.gear.module {
+                // A degenerate piece (e.g. no root land left): its end is the next one's start.
+                continue;
+            }
             let n = segments(curve, *turn, max_segment, if i == 1 { 6 } else { 2 });
-            let first = if i == 0 { 0 } else { 1 };
+            let first = if pts.is_empty() { 0 } else { 1 };
             for j in first..=n {
                 if i == pieces.len() - 1 && j == n {
                     break;
