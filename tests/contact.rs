@@ -600,3 +600,97 @@ fn the_rest_angle_of_the_tip_rounding_centre_is_eq_8() {
         }
     }
 }
+
+#[test]
+fn bearing_frame_forces_of_eqs_26_to_29_point_along_the_contact_normal() {
+    // Eqs 26–29: the tooth force F acts as (−F cos(α+τ), F sin(α+τ)) in *both* bearing frames;
+    // mapped to the world it must be −F n on the pinion and +F n on the gear.
+    use gearscope::contact::{bearing_to_world, world_to_bearing};
+    use gearscope::geometry::Member;
+    let k = kin(&shifted());
+    let d = BearingDeflection {
+        pinion_x: 5e-6,
+        pinion_y: -2e-6,
+        gear_x: 3e-6,
+        gear_y: 1e-6,
+    };
+    let mut n_checked = 0;
+    for i in 0..100 {
+        let gp = -0.3 + 0.006 * f64::from(i);
+        for c in contacts(&k, gp, k.rigid_gear_angle(gp) - 1e-4, &d, 1e-5) {
+            let ang = c.normal_angle + c.tau;
+            let fb = (-ang.cos(), ang.sin());
+            let on_pinion = bearing_to_world(Member::Pinion, fb.0, fb.1);
+            let on_gear = bearing_to_world(Member::Gear, fb.0, fb.1);
+            assert!(
+                (on_pinion[0] + c.normal[0]).abs() < 1e-15
+                    && (on_pinion[1] + c.normal[1]).abs() < 1e-15
+            );
+            assert!(
+                (on_gear[0] - c.normal[0]).abs() < 1e-15
+                    && (on_gear[1] - c.normal[1]).abs() < 1e-15
+            );
+            for m in [Member::Pinion, Member::Gear] {
+                let (x, y) = world_to_bearing(m, bearing_to_world(m, fb.0, fb.1));
+                assert!((x - fb.0).abs() < 1e-16 && (y - fb.1).abs() < 1e-16);
+            }
+            n_checked += 1;
+        }
+    }
+    assert!(n_checked > 100);
+}
+
+#[test]
+fn the_static_scene_carries_the_line_of_action_and_the_sharp_tip_path_of_contact() {
+    // |T_p T_g| = a_0 sin α_0 and the path between the tip circles is ε·p_b (closed form in
+    // basic.rs); both along (sin α_0, cos α_0).
+    use gearscope::contact::{distance_from_line_of_action, scene_static};
+    for params in [paper(), shifted()] {
+        let k = kin(&params);
+        let pair = *k.pair();
+        let sc = scene_static(&k, 1e-3);
+        let len = |s: [[f64; 2]; 2]| (s[1][0] - s[0][0]).hypot(s[1][1] - s[0][1]);
+        let a0 = pair.working_pressure_angle;
+        assert!((len(sc.line_of_action) - pair.center_distance * a0.sin()).abs() < 1e-15);
+        assert!((len(sc.path_of_contact) - pair.contact_ratio() * pair.base_pitch()).abs() < 1e-15);
+        for p in sc.path_of_contact {
+            assert!(distance_from_line_of_action(&k, p).abs() < 1e-16);
+        }
+        // The pitch point lies on the line; a point 1 mm along (cos α_0, −sin α_0) is +1 mm off.
+        let rw = pair.pinion.working_pitch_radius();
+        assert!(distance_from_line_of_action(&k, [rw, 0.0]).abs() < 1e-16);
+        let off = [rw + 1e-3 * a0.cos(), -1e-3 * a0.sin()];
+        assert!((distance_from_line_of_action(&k, off) - 1e-3).abs() < 1e-15);
+        assert_eq!(sc.pinion_teeth, pair.pinion.teeth);
+        assert!(sc.pinion_outline.len() > 10 * pair.pinion.teeth as usize);
+    }
+}
+
+#[test]
+fn tooth_boundaries_run_from_space_middle_to_space_middle_and_tile_the_outline() {
+    use gearscope::geometry::ToothProfile;
+    let pair = GearPair::new(&shifted());
+    for g in [pair.pinion, pair.gear] {
+        let prof = ToothProfile::new(&g).unwrap();
+        let outline = prof.gear_outline(0.5e-3);
+        let b = prof.tooth_boundary(3, 0.5e-3);
+        let half = std::f64::consts::PI / f64::from(g.teeth);
+        let ends = [b[0], b[b.len() - 1]];
+        let centre = prof.tooth_angle(3);
+        for (p, sign) in ends.iter().zip([-1.0, 1.0]) {
+            assert!((p[0].hypot(p[1]) - g.root_radius).abs() < 1e-15);
+            let rel = (p[1].atan2(p[0]) - centre - sign * half).rem_euclid(std::f64::consts::TAU);
+            assert!(rel < 1e-12 || rel > std::f64::consts::TAU - 1e-12, "{rel}");
+        }
+        // z boundaries (minus their shared end points) are exactly the outline's point count.
+        assert_eq!(outline.len(), g.teeth as usize * (b.len() - 1));
+        // Every boundary point is an outline point (same construction, turned by whole pitches).
+        for p in &b {
+            let nearest = outline
+                .iter()
+                .map(|q| (q[0] - p[0]).hypot(q[1] - p[1]))
+                .fold(f64::INFINITY, f64::min);
+            assert!(nearest < 1e-12);
+        }
+    }
+}
