@@ -679,8 +679,9 @@ fn tooth_boundaries_run_from_space_middle_to_space_middle_and_tile_the_outline()
         let centre = prof.tooth_angle(3);
         for (p, sign) in ends.iter().zip([-1.0, 1.0]) {
             assert!((p[0].hypot(p[1]) - g.root_radius).abs() < 1e-15);
-            let rel = (p[1].atan2(p[0]) - centre - sign * half).rem_euclid(std::f64::consts::TAU);
-            assert!(rel < 1e-12 || rel > std::f64::consts::TAU - 1e-12, "{rel}");
+            let pi = std::f64::consts::PI;
+            let rel = (p[1].atan2(p[0]) - centre - sign * half + pi).rem_euclid(2.0 * pi) - pi;
+            assert!(rel.abs() < 1e-12, "{rel}");
         }
         // z boundaries (minus their shared end points) are exactly the outline's point count.
         assert_eq!(outline.len(), g.teeth as usize * (b.len() - 1));
