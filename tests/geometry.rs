@@ -266,3 +266,49 @@ fn impossible_teeth_are_refused_with_the_field_named() {
     let err = ToothProfile::new(&pair.pinion).unwrap_err().to_string();
     assert!(err.contains("tip_rounding_radius"), "{err}");
 }
+
+fn segments_cross(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
+    let orient = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| {
+        (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
+    };
+    let (o1, o2) = (orient(a, b, c), orient(a, b, d));
+    let (o3, o4) = (orient(c, d, a), orient(c, d, b));
+    o1 * o2 < 0.0 && o3 * o4 < 0.0
+}
+
+#[test]
+fn a_tooth_boundary_is_simple_and_its_radius_falls_monotonically_from_tip_to_root() {
+    // A loop in the fillet (undercut) or a rounding that overshoots would break either property.
+    let mut near_limit = Params::default();
+    // Just above the undercut limit 2 (1 + e/m) / sin²α = 18.0 (the backlash infeed e deepens the
+    // cut; z = 18 is refused by 0.8 µm).
+    near_limit.pinion.teeth = 19;
+    for params in [Params::default(), near_limit] {
+        let pair = GearPair::new(&params);
+        let mut shifted_params = params;
+        shifted_params.pinion.teeth = 17;
+        shifted_params.pinion.profile_shift = 0.3;
+        for gear in [
+            pair.pinion,
+            pair.gear,
+            GearPair::new(&shifted_params).pinion,
+        ] {
+            let prof = ToothProfile::new(&gear).unwrap();
+            let b = prof.tooth_boundary(0, 0.1e-3);
+            for i in 0..b.len() - 1 {
+                for j in i + 2..b.len() - 1 {
+                    assert!(
+                        !segments_cross(b[i], b[i + 1], b[j], b[j + 1]),
+                        "z = {}: segments {i} and {j} cross",
+                        gear.teeth
+                    );
+                }
+            }
+            // Upper half: from the tip centre (middle index) to the space middle (last point).
+            let mid = b.len() / 2;
+            for w in b[mid..].windows(2) {
+                assert!(norm(w[1]) <= norm(w[0]) + 1e-15, "z = {}", gear.teeth);
+            }
+        }
+    }
+}
