@@ -263,6 +263,20 @@ pub fn find_contacts(
     out: &mut Vec<Contact>,
 ) {
     out.clear();
+    search(kin, gamma_pinion, gamma_gear, deflection, margin, |c| {
+        out.push(c)
+    });
+}
+
+/// The search behind [`find_contacts`]: hands every contact within the margin to `emit`.
+fn search(
+    kin: &MeshKinematics,
+    gamma_pinion: f64,
+    gamma_gear: f64,
+    deflection: &BearingDeflection,
+    margin: f64,
+    mut emit: impl FnMut(Contact),
+) {
     if !(gamma_pinion.is_finite() && gamma_gear.is_finite() && margin.is_finite()) {
         return;
     }
@@ -321,7 +335,7 @@ pub fn find_contacts(
         }
         let dp = sub(geo.xp, c.cp);
         let dg = sub(geo.xg, c.cg);
-        out.push(Contact {
+        emit(Contact {
             pinion_tooth,
             gear_tooth,
             kind: geo.kind,
@@ -429,50 +443,34 @@ fn tip_contact(
 /// the backlash has closed (back-flank interpenetration). At rigid, undeflected positions it is
 /// the normal backlash j_n.
 ///
-/// The back flanks are mirror images of the working flanks (teeth are symmetric), so the
-/// clearance is the working-flank involute overlap of the configuration mirrored in the world x
-/// axis, with the sign reversed. Only involute–involute pairs are considered (tip roundings on the
-/// back flanks are ignored: near the ends of the back path this overestimates the clearance by at
-/// most the rounding's recess, well under r). Returns +∞ when no back pair lies on the involutes
-/// (a configuration without a line of action).
+/// The teeth are symmetric, so the back flanks are the mirror images of the working flanks: in
+/// the world mirrored in its x axis (y → −y) the back flanks are working flanks of the mirrored
+/// gears, which are the same gears at Γ'_p = −Γ_p − 2 o_p and Γ'_g = −Γ_g + 2 o_g (o the local
+/// angle of tooth 0's centre line) with the bearing x components reversed. The clearance is minus
+/// the largest overlap [`find_contacts`] finds there, tip roundings included. Returns +∞ when no
+/// back pair lies within the flanks: a configuration without a line of action, or non-finite
+/// input (which [`find_contacts`] likewise answers with no contacts).
 pub fn back_flank_clearance(
     kin: &MeshKinematics,
     gamma_pinion: f64,
     gamma_gear: f64,
     deflection: &BearingDeflection,
 ) -> f64 {
-    // Mirror y → −y: world deflections (x, y) → (x, −y), i.e. bearing x components change sign;
-    // a tooth at world angle A goes to −A, and its back flank becomes a working-type flank.
     let mirrored = BearingDeflection {
         pinion_x: -deflection.pinion_x,
         pinion_y: deflection.pinion_y,
         gear_x: -deflection.gear_x,
         gear_y: deflection.gear_y,
     };
-    let Some(c) = centres(kin, &mirrored) else {
-        return f64::INFINITY;
-    };
-    if !(gamma_pinion.is_finite() && gamma_gear.is_finite()) {
-        return f64::INFINITY;
-    }
-    let (p, g) = (&kin.p, &kin.g);
-    let (_, rem_p) = p.reduce(gamma_pinion);
-    let (_, rem_g) = g.reduce(gamma_gear);
-    // Mirrored tooth angles: −(rem_p + o_p + kl P_p) and −(−rem_g + o_g − jl P_g).
-    let base_p = p.base * (-(rem_p + p.orientation) + p.eta - c.phi);
-    let base_g = g.base * (rem_g - g.orientation + g.eta - c.phi - PI);
-    // ρ_p decreases by p_b per kl here; scan the pinion roll lengths with both involutes present.
-    let lo = c.length - g.rho_end;
-    let hi = p.rho_end;
-    let k_lo = ((base_p - hi) / p.base_pitch).ceil() as i64;
-    let k_hi = ((base_p - lo) / p.base_pitch).floor() as i64;
-    let mut clearance = f64::INFINITY;
-    for kl in k_lo..=k_hi {
-        let rho_p = base_p - kl as f64 * p.base_pitch;
-        // Mirrored gear teeth: ρ_g grows by p_b per jl.
-        let jl = ((c.length - rho_p - base_g) / g.base_pitch).round();
-        let rho_g = base_g + jl * g.base_pitch;
-        clearance = clearance.min(c.length - rho_p - rho_g);
-    }
-    clearance
+    // Reduce first so that the mirrored angles stay small for any Γ.
+    let (_, rem_p) = kin.p.reduce(gamma_pinion);
+    let (_, rem_g) = kin.g.reduce(gamma_gear);
+    let gp = -rem_p - 2.0 * kin.p.orientation;
+    let gg = -rem_g + 2.0 * kin.g.orientation;
+    let mut worst = f64::NEG_INFINITY;
+    // Every candidate pair on the flanks (the margin only filters; 1 m admits all).
+    search(kin, gp, gg, &mirrored, 1.0, |c| {
+        worst = worst.max(c.overlap)
+    });
+    -worst
 }
