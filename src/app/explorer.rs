@@ -189,6 +189,33 @@ impl ExplorerApp {
         self.cursor = self.cursor.rem_euclid(n as f64);
     }
 
+    /// Space: play/pause; ← →: single step; P / M: whole pair / mesh zone.
+    fn keyboard(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let n = self.frame_count();
+        ctx.input(|i| {
+            if i.key_pressed(egui::Key::Space) {
+                self.playing = !self.playing;
+            }
+            if n > 0 && i.key_pressed(egui::Key::ArrowRight) {
+                self.playing = false;
+                self.cursor = (self.cursor.floor() + 1.0).rem_euclid(n as f64);
+            }
+            if n > 0 && i.key_pressed(egui::Key::ArrowLeft) {
+                self.playing = false;
+                self.cursor = (self.cursor.floor() - 1.0).rem_euclid(n as f64);
+            }
+            if i.key_pressed(egui::Key::P) {
+                self.pending_view = Some(View::Pair);
+            }
+            if i.key_pressed(egui::Key::M) {
+                self.pending_view = Some(View::Mesh);
+            }
+        });
+    }
+
     fn top_bar(&mut self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
             ui.strong("gearscope");
@@ -516,6 +543,19 @@ impl ExplorerApp {
                 rgba_to_color32(col),
             );
         }
+        if let Some(pos) = response.hover_pos() {
+            let w = cam.px_to_world(
+                [f64::from(pos.x - rect.left()) * ppp, f64::from(pos.y - rect.top()) * ppp],
+                size_px,
+            );
+            painter.text(
+                egui::pos2(rect.right() - 10.0, rect.top() + 8.0),
+                egui::Align2::RIGHT_TOP,
+                format!("x = {:9.4} mm  y = {:9.4} mm", w[0] * 1e3, w[1] * 1e3),
+                egui::FontId::monospace(12.0),
+                grey,
+            );
+        }
         // Scale bar: a round length of about 120 px.
         let m_per_pt = 1.0 / (cam.pixels_per_metre / ppp);
         let target = 120.0 * m_per_pt;
@@ -615,6 +655,7 @@ impl eframe::App for ExplorerApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         self.poll_worker();
+        self.keyboard(&ctx);
         self.advance_playback();
         if self.playing || self.busy.is_some() {
             ctx.request_repaint();
