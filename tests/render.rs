@@ -10,6 +10,15 @@
 //! `GEARSCOPE_REQUIRE_GPU_TESTS=1` is set (CI), when they fail.
 #![cfg(feature = "gui")]
 
+/// Prints past the test harness's output capture (straight to the process's stderr), so that
+/// a plain `cargo test` shows which rendering tests were skipped.
+macro_rules! skipped_note {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($t)*);
+    }};
+}
+
 use gearscope::app::snapshot::{render_snapshot, SnapshotSpec};
 use gearscope::app::source::SceneSource;
 use gearscope::contact::ContactKind;
@@ -24,7 +33,7 @@ fn headless_or_skip(test: &str) -> Option<Headless> {
             if std::env::var("GEARSCOPE_REQUIRE_GPU_TESTS").as_deref() == Ok("1") {
                 panic!("render test {test}: {e} (GEARSCOPE_REQUIRE_GPU_TESTS=1)");
             }
-            eprintln!("SKIPPED render test {test}: {e}");
+            skipped_note!("SKIPPED render test {test}: {e}");
             None
         }
     }

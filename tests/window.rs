@@ -6,6 +6,15 @@
 //! unless `GEARSCOPE_REQUIRE_GPU_TESTS=1` is set (CI), when it fails.
 #![cfg(feature = "gui")]
 
+/// Prints past the test harness's output capture (straight to the process's stderr), so that
+/// a plain `cargo test` shows which rendering tests were skipped.
+macro_rules! skipped_note {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($t)*);
+    }};
+}
+
 use std::process::Command;
 
 fn require() -> bool {
@@ -16,7 +25,7 @@ fn skip(why: &str) {
     if require() {
         panic!("window test: {why} (GEARSCOPE_REQUIRE_GPU_TESTS=1)");
     }
-    eprintln!("SKIPPED render test explore_window_screenshot: {why}");
+    skipped_note!("SKIPPED render test explore_window_screenshot: {why}");
 }
 
 fn xdg_runtime_dir() -> std::path::PathBuf {
