@@ -467,7 +467,9 @@ impl ExplorerApp {
         if response.double_clicked() {
             self.pending_view = Some(View::Pair);
         }
-        let frame = &run.frames[idx];
+        let Some(frame) = run.frames.get(idx) else {
+            return;
+        };
         if self.has_wgpu {
             let list = self.builder.build(
                 &crate::render::SceneInput {
@@ -689,7 +691,8 @@ impl eframe::App for ExplorerApp {
         let cursor_angle = self
             .run
             .as_ref()
-            .map(|r| r.frames[self.current_index()].pinion_angle.to_degrees());
+            .and_then(|r| r.frames.get(self.current_index()))
+            .map(|f| f.pinion_angle.to_degrees());
         egui::Panel::bottom("plots")
             .resizable(true)
             .default_size(250.0)
