@@ -547,7 +547,10 @@ impl ExplorerApp {
         }
         if let Some(pos) = response.hover_pos() {
             let w = cam.px_to_world(
-                [f64::from(pos.x - rect.left()) * ppp, f64::from(pos.y - rect.top()) * ppp],
+                [
+                    f64::from(pos.x - rect.left()) * ppp,
+                    f64::from(pos.y - rect.top()) * ppp,
+                ],
                 size_px,
             );
             painter.text(

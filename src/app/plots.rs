@@ -220,3 +220,82 @@ pub fn write_csv(path: &Path, frames: &[SceneFrame]) -> std::io::Result<()> {
     }
     w.flush()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::ContactKind;
+    use crate::scene::{ContactFrame, Pose};
+
+    fn frame(angle_deg: f64, teeth: &[(i32, f64)]) -> SceneFrame {
+        SceneFrame {
+            time: angle_deg * 1e-3,
+            pinion_angle: angle_deg.to_radians(),
+            pinion_pose: Pose::default(),
+            gear_pose: Pose::default(),
+            pinion_deflection: [0.0; 2],
+            gear_deflection: [0.0; 2],
+            contacts: teeth
+                .iter()
+                .map(|&(t, f)| ContactFrame {
+                    pinion_tooth: t,
+                    gear_tooth: t,
+                    kind: ContactKind::InvoluteInvolute,
+                    point: [0.05, 0.0],
+                    normal: [0.342, 0.940],
+                    force: f,
+                    overlap: f * 1e-10,
+                    distance_from_line_of_action: 0.0,
+                })
+                .collect(),
+            pinion_bearing_force_normal: 1.0,
+            pinion_bearing_force_frictional: 2.0,
+            gear_bearing_force_normal: 3.0,
+            gear_bearing_force_frictional: 4.0,
+            transmission_error: 1e-6,
+            mesh_stiffness: 0.0,
+        }
+    }
+
+    #[test]
+    fn a_tooth_pair_that_leaves_and_re_enters_contact_gets_two_separate_curves() {
+        let frames = vec![
+            frame(0.0, &[(0, 10.0)]),
+            frame(1.0, &[(0, 20.0), (1, 5.0)]),
+            frame(2.0, &[(1, 6.0)]),
+            frame(3.0, &[(0, 30.0), (1, 7.0)]),
+        ];
+        let t = Traces::from_frames(&frames);
+        // Two runs for tooth 0 (frames 0–1 and 3), one of three points for tooth 1; forces
+        // exact, angles back from radians to degrees to round-off.
+        let runs = &t.tooth_force[&0];
+        assert_eq!(runs.len(), 2);
+        assert_eq!((runs[0].len(), runs[1].len()), (2, 1));
+        assert_eq!((runs[0][1][1], runs[1][0][1]), (20.0, 30.0));
+        assert!((runs[1][0][0] - 3.0).abs() < 1e-12);
+        assert_eq!(t.tooth_force[&1].len(), 1);
+        assert_eq!(t.tooth_force[&1][0].len(), 3);
+        // Overlap in µm: 20 N · 1e-10 m/N = 2e-9 m = 0.002 µm.
+        assert!((t.overlap[&0][0][1][1] - 0.002).abs() < 1e-12);
+        assert_eq!(t.transmission_error.len(), 4);
+        assert!((t.transmission_error[0][1] - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_csv_has_one_row_per_frame_and_the_frames_values() {
+        let frames = vec![frame(0.0, &[(0, 10.0)]), frame(1.0, &[(0, 20.0), (1, 5.0)])];
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("t.csv");
+        write_csv(&path, &frames).expect("csv");
+        let text = std::fs::read_to_string(&path).expect("read");
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 3);
+        let header: Vec<&str> = lines[0].split(',').collect();
+        let row: Vec<&str> = lines[2].split(',').collect();
+        assert_eq!(header.len(), row.len());
+        let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
+        assert_eq!(row[col("pair1_force_n")].parse::<f64>().expect("f"), 5.0);
+        assert_eq!(row[col("pinion_angle_deg")].parse::<f64>().expect("f"), 1.0);
+        assert_eq!(row[col("pair0_kind")], "involute_involute");
+    }
+}

@@ -193,3 +193,45 @@ fn compute_run(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::{Duration, Instant};
+
+    #[test]
+    fn the_result_that_arrives_last_answers_the_newest_request() {
+        let worker = Worker::spawn(|| {}).expect("thread");
+        let mut last = 0;
+        for rpm in [500.0, 1000.0, 1500.0] {
+            last = worker.submit(RunRequest {
+                params: Params::default(),
+                mode: RunMode::Kinematic,
+                speed_rpm: rpm,
+                stiff_bearings: false,
+                samples_per_cycle: 16,
+                cycles: 1,
+            });
+        }
+        let start = Instant::now();
+        let mut newest = None;
+        while start.elapsed() < Duration::from_secs(60) && newest.is_none() {
+            for ev in worker.poll() {
+                match ev {
+                    WorkerEvent::Run(r) if r.generation == last => newest = Some(r),
+                    WorkerEvent::Failed { error, .. } => panic!("{error}"),
+                    _ => {}
+                }
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        let r = newest.expect("a result for the last request within 60 s");
+        assert_eq!(r.request.speed_rpm, 1500.0);
+        assert_eq!(r.frames.len(), 16);
+        // Kinematic time stamps follow Γ_p = ω t at 1500 rpm (exact up to round-off).
+        let omega = 1500.0 * std::f64::consts::TAU / 60.0;
+        let (a, b) = (&r.frames[0], &r.frames[15]);
+        let dt = (b.pinion_angle - a.pinion_angle) / omega;
+        assert!(((b.time - a.time) - dt).abs() < 1e-12 * dt.abs().max(1.0));
+    }
+}
