@@ -1,5 +1,15 @@
 //! Mesh compliance: a 2-D finite-element model of each gear plus the analytical Hertz
 //! near-contact term, and the contact forces of eqs 30–31.
+//!
+//! - [`fe`]: 2-D linear elasticity, quadratic triangles, sparse Cholesky (faer).
+//! - [`mesh`]: constrained Delaunay meshing with quality refinement (spade).
+//! - [`hertz`]: the near-contact compression u_c(F).
+//! - [`solve`]: the complementarity solve of eqs 30–31.
+
+pub mod fe;
+pub mod hertz;
+pub mod mesh;
+pub mod solve;
 
 use crate::contact::{BearingDeflection, Contact};
 

@@ -1,0 +1,304 @@
+//! The contact forces of eqs 30–31: for k simultaneous contacts with overlaps δ_i,
+//!
+//! u_p,c,i(F_i) + u_g,c,i(F_i) + Σ_j (α_p,i,j + α_g,i,j) F_j = δ_i  for every loaded contact,
+//! F_i ≥ 0, and for an unloaded one (F_i = 0) the gap Σ_j α_ij F_j − δ_i ≥ 0.
+//!
+//! This is a monotone nonlinear complementarity problem (u_c increasing, α symmetric positive
+//! definite), with a unique solution. It is solved by Newton's method on an active set: Newton
+//! on the loaded contacts (u_c extended oddly through F = 0), then the contact with the most
+//! negative force leaves the set or the most penetrating unloaded one joins it, until neither
+//! happens. Everything lives on the stack: no allocation.
+
+use super::hertz::{compression, HertzMaterial};
+use crate::{Error, Result};
+
+/// The most contacts one solve handles.
+pub const MAX_CONTACTS: usize = 8;
+
+/// The near-contact law u_p,c(F) + u_g,c(F) of one contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NearContactLaw {
+    /// Effective radius R, 1/R = 1/ρ_p + 1/ρ_g [m].
+    pub radius: f64,
+    /// Evaluation depths h of the pinion's and the gear's tables [m].
+    pub depth_pinion: f64,
+    pub depth_gear: f64,
+    /// Face width L [m].
+    pub face_width: f64,
+    pub material: HertzMaterial,
+}
+
+impl NearContactLaw {
+    /// u_p,c(F) + u_g,c(F) [m] and its derivative [m/N].
+    #[inline]
+    pub fn eval(&self, force: f64) -> (f64, f64) {
+        let (up, dp) = compression(
+            force,
+            self.depth_pinion,
+            self.radius,
+            &self.material,
+            self.face_width,
+        );
+        let (ug, dg) = compression(
+            force,
+            self.depth_gear,
+            self.radius,
+            &self.material,
+            self.face_width,
+        );
+        (up + ug, dp + dg)
+    }
+}
+
+/// Tolerances of the force solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceSolveSettings {
+    /// Relative tolerance on the forces and on the residual of eq 30 (default 1e-9).
+    pub relative_tolerance: f64,
+    /// Newton iterations per active set (default 60).
+    pub max_newton_iterations: usize,
+}
+
+impl Default for ForceSolveSettings {
+    fn default() -> Self {
+        Self {
+            relative_tolerance: 1e-9,
+            max_newton_iterations: 60,
+        }
+    }
+}
+
+/// Solves eqs 30–31. `overlap[i]` = δ_i [m], `flexibility[i][j]` = α_p,i,j + α_g,i,j [m/N] for
+/// i, j < k = overlap.len(), `laws[i]` the near-contact law of contact i. Writes F_i ≥ 0 [N]
+/// into `forces[..k]`.
+pub fn solve_contact_forces(
+    overlap: &[f64],
+    flexibility: &[[f64; MAX_CONTACTS]; MAX_CONTACTS],
+    laws: &[NearContactLaw],
+    settings: &ForceSolveSettings,
+    forces: &mut [f64],
+) -> Result<()> {
+    let k = overlap.len();
+    if k > MAX_CONTACTS || laws.len() < k || forces.len() < k {
+        return Err(Error::out_of_range(
+            "number of simultaneous contacts",
+            k,
+            format!("at most {MAX_CONTACTS}, with a law and a force slot for each"),
+        ));
+    }
+    for i in 0..k {
+        if !overlap[i].is_finite() || (0..k).any(|j| !flexibility[i][j].is_finite()) {
+            return Err(Error::NonFinite {
+                quantity: format!("overlap or flexibility of contact {i} in the force solve"),
+                time_s: f64::NAN,
+                pinion_angle_deg: f64::NAN,
+            });
+        }
+        if !(flexibility[i][i] > 0.0) {
+            return Err(Error::out_of_range(
+                format!("flexibility α_{i}{i}"),
+                flexibility[i][i],
+                "> 0 m/N",
+            ));
+        }
+    }
+    let mut f = [0.0f64; MAX_CONTACTS];
+    let mut active = [false; MAX_CONTACTS];
+    for i in 0..k {
+        active[i] = overlap[i] > 0.0;
+    }
+    let delta_scale = overlap[..k].iter().fold(0.0f64, |m, d| m.max(d.abs()));
+    if delta_scale == 0.0 {
+        forces[..k].fill(0.0);
+        return Ok(());
+    }
+    // Each active-set change either removes a contact with negative force or adds the most
+    // penetrating one; for a monotone problem this terminates in a few rounds.
+    for _round in 0..(4 * MAX_CONTACTS) {
+        newton_on_active_set(overlap, flexibility, laws, settings, &active, k, &mut f)?;
+        // Most negative loaded force.
+        let mut worst: Option<(usize, f64)> = None;
+        for i in 0..k {
+            if active[i] && f[i] <= 0.0 && worst.is_none_or(|(_, w)| f[i] < w) {
+                worst = Some((i, f[i]));
+            }
+        }
+        if let Some((i, _)) = worst {
+            active[i] = false;
+            f[i] = 0.0;
+            continue;
+        }
+        // Most penetrating unloaded contact: gap_i = Σ_j α_ij F_j − δ_i < 0.
+        let mut worst: Option<(usize, f64)> = None;
+        for i in 0..k {
+            if !active[i] {
+                let gap: f64 =
+                    (0..k).map(|j| flexibility[i][j] * f[j]).sum::<f64>() - overlap[i];
+                if gap < -settings.relative_tolerance * delta_scale
+                    && worst.is_none_or(|(_, w)| gap < w)
+                {
+                    worst = Some((i, gap));
+                }
+            }
+        }
+        match worst {
+            Some((i, _)) => active[i] = true,
+            None => {
+                for i in 0..k {
+                    forces[i] = if active[i] { f[i].max(0.0) } else { 0.0 };
+                }
+                return Ok(());
+            }
+        }
+    }
+    Err(Error::NoConvergence {
+        what: "active set of the contact-force solve (eqs 30–31)",
+        iterations: 4 * MAX_CONTACTS,
+        residual: f64::NAN,
+    })
+}
+
+/// Newton on G(F_A) = u_c(F_A) + α_AA F_A − δ_A = 0 with F = 0 off the active set.
+fn newton_on_active_set(
+    overlap: &[f64],
+    flexibility: &[[f64; MAX_CONTACTS]; MAX_CONTACTS],
+    laws: &[NearContactLaw],
+    settings: &ForceSolveSettings,
+    active: &[bool; MAX_CONTACTS],
+    k: usize,
+    f: &mut [f64; MAX_CONTACTS],
+) -> Result<()> {
+    let mut idx = [0usize; MAX_CONTACTS];
+    let mut n = 0;
+    for i in 0..k {
+        if active[i] {
+            idx[n] = i;
+            n += 1;
+        } else {
+            f[i] = 0.0;
+        }
+    }
+    if n == 0 {
+        return Ok(());
+    }
+    // Start from the linear solve with the Hertz term replaced by its secant at the force the
+    // contact would carry alone, unless a previous round left positive forces.
+    if (0..n).all(|a| f[idx[a]] <= 0.0) {
+        let mut m = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
+        let mut rhs = [0.0; MAX_CONTACTS];
+        for a in 0..n {
+            let i = idx[a];
+            let f_alone = overlap[i].max(0.0) / flexibility[i][i];
+            let (u, _) = laws[i].eval(f_alone.max(1e-3));
+            let secant = u / f_alone.max(1e-3);
+            for b in 0..n {
+                m[a][b] = flexibility[i][idx[b]];
+            }
+            m[a][a] += secant;
+            rhs[a] = overlap[i];
+        }
+        dense_solve(&mut m, &mut rhs, n)?;
+        for a in 0..n {
+            f[idx[a]] = rhs[a];
+        }
+    }
+    let residual = |f: &[f64; MAX_CONTACTS], g: &mut [f64; MAX_CONTACTS], d: &mut [f64; MAX_CONTACTS]| {
+        let mut norm = 0.0f64;
+        for a in 0..n {
+            let i = idx[a];
+            let (u, du) = laws[i].eval(f[i]);
+            let s: f64 = (0..n).map(|b| flexibility[i][idx[b]] * f[idx[b]]).sum();
+            g[a] = u + s - overlap[i];
+            d[a] = du;
+            norm = norm.max(g[a].abs());
+        }
+        norm
+    };
+    let delta_scale = (0..n).fold(0.0f64, |m, a| m.max(overlap[idx[a]].abs()));
+    let mut g = [0.0; MAX_CONTACTS];
+    let mut du = [0.0; MAX_CONTACTS];
+    let mut norm = residual(f, &mut g, &mut du);
+    for _ in 0..settings.max_newton_iterations {
+        let mut m = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
+        let mut step = [0.0; MAX_CONTACTS];
+        for a in 0..n {
+            for b in 0..n {
+                m[a][b] = flexibility[idx[a]][idx[b]];
+            }
+            m[a][a] += du[a];
+            step[a] = -g[a];
+        }
+        dense_solve(&mut m, &mut step, n)?;
+        // Backtracking on the max-norm of the residual.
+        let mut lambda = 1.0;
+        let mut trial = *f;
+        let mut gt = [0.0; MAX_CONTACTS];
+        let mut dt = [0.0; MAX_CONTACTS];
+        let mut nt;
+        loop {
+            for a in 0..n {
+                trial[idx[a]] = f[idx[a]] + lambda * step[a];
+            }
+            nt = residual(&trial, &mut gt, &mut dt);
+            if nt < norm || lambda < 1e-4 {
+                break;
+            }
+            lambda *= 0.5;
+        }
+        let f_scale = (0..n).fold(0.0f64, |m, a| m.max(trial[idx[a]].abs()));
+        let step_max = (0..n).fold(0.0f64, |m, a| m.max((lambda * step[a]).abs()));
+        *f = trial;
+        g = gt;
+        du = dt;
+        norm = nt;
+        if !norm.is_finite() {
+            break;
+        }
+        if step_max <= settings.relative_tolerance * f_scale.max(f64::MIN_POSITIVE)
+            && norm <= settings.relative_tolerance * delta_scale
+        {
+            return Ok(());
+        }
+        if norm <= 1e-3 * settings.relative_tolerance * delta_scale {
+            return Ok(());
+        }
+    }
+    Err(Error::NoConvergence {
+        what: "Newton iteration of the contact-force solve (eq 30)",
+        iterations: settings.max_newton_iterations,
+        residual: norm,
+    })
+}
+
+/// Gaussian elimination with partial pivoting on the leading n × n block; the solution replaces
+/// `rhs`.
+fn dense_solve(
+    m: &mut [[f64; MAX_CONTACTS]; MAX_CONTACTS],
+    rhs: &mut [f64; MAX_CONTACTS],
+    n: usize,
+) -> Result<()> {
+    for c in 0..n {
+        let p = (c..n)
+            .max_by(|&a, &b| m[a][c].abs().total_cmp(&m[b][c].abs()))
+            .unwrap_or(c);
+        if !(m[p][c].abs() > 0.0) || !m[p][c].is_finite() {
+            return Err(Error::FiniteElement(format!(
+                "singular flexibility matrix in the contact-force solve (column {c})"
+            )));
+        }
+        m.swap(c, p);
+        rhs.swap(c, p);
+        for r in (c + 1)..n {
+            let l = m[r][c] / m[c][c];
+            for j in c..n {
+                m[r][j] -= l * m[c][j];
+            }
+            rhs[r] -= l * rhs[c];
+        }
+    }
+    for c in (0..n).rev() {
+        let s: f64 = ((c + 1)..n).map(|j| m[c][j] * rhs[j]).sum();
+        rhs[c] = (rhs[c] - s) / m[c][c];
+    }
+    Ok(())
+}
