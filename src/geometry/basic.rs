@@ -66,6 +66,14 @@ pub struct GearGeometry {
     pub thickness_at_pitch: f64,
     /// Base pitch p_b = 2π g / z [m].
     pub base_pitch: f64,
+    /// Working pressure angle α_0 of the pair this gear runs in [rad]. It fixes the orientation of
+    /// the gear's local frame (tooth 0's working flank passes through the pitch point at Γ = 0).
+    /// [`GearGeometry::new`] sets the rack angle (right for x_p + x_g = 0); [`GearPair::new`] sets α_0.
+    pub working_pressure_angle: f64,
+    /// Which member of the pair this gear is: the pinion's tooth 0 lies just below its local +x
+    /// axis, the gear's just above its local −x axis. [`GearGeometry::new`] sets `Pinion`;
+    /// [`GearPair::new`] sets `Gear` for the gear.
+    pub member: Member,
 }
 
 impl GearGeometry {
@@ -101,6 +109,8 @@ impl GearGeometry {
                 * (std::f64::consts::FRAC_PI_2 + 2.0 * profile_shift * alpha.tan())
                 - thinning_normal / alpha.cos(),
             base_pitch: 2.0 * std::f64::consts::PI * base_radius / f64::from(teeth),
+            working_pressure_angle: alpha,
+            member: Member::Pinion,
         }
     }
 
@@ -115,6 +125,11 @@ impl GearGeometry {
         let alpha_r = (self.base_radius / radius).clamp(-1.0, 1.0).acos();
         self.thickness_at_pitch / (2.0 * self.pitch_radius) + inv(self.pressure_angle)
             - inv(alpha_r)
+    }
+
+    /// Working pitch radius r_w = g / cos α_0 [m].
+    pub fn working_pitch_radius(&self) -> f64 {
+        self.base_radius / self.working_pressure_angle.cos()
     }
 
     /// Pressure angle γ at which the centre of the tip rounding lies: cos γ = g/(R_tip − r) (eq 7).
@@ -160,6 +175,12 @@ impl GearPair {
         let working_pressure_angle = inv_inverse(inv(alpha) + 2.0 * alpha.tan() * xsum / zsum);
         let center_distance =
             (pinion.base_radius + gear.base_radius) / working_pressure_angle.cos();
+        let mut pinion = pinion;
+        let mut gear = gear;
+        pinion.working_pressure_angle = working_pressure_angle;
+        pinion.member = Member::Pinion;
+        gear.working_pressure_angle = working_pressure_angle;
+        gear.member = Member::Gear;
         Self {
             pinion,
             gear,
