@@ -314,3 +314,22 @@ fn three_contacts_share_the_load_and_an_overlapped_but_shielded_one_carries_none
 
 #[allow(dead_code)]
 fn _mesh_type_is_public(_: Mesh) {}
+
+#[test]
+#[ignore = "exploration"]
+fn explore_paper_pinion_table() {
+    use gearscope::compliance::table::build_table;
+    use gearscope::compliance::ComplianceSettings;
+    use gearscope::geometry::{GearPair, ToothProfile};
+    let params = gearscope::Params::default();
+    let pair = GearPair::new(&params);
+    let profile = ToothProfile::new(&pair.pinion).unwrap();
+    let st = ComplianceSettings::default();
+    let t0 = std::time::Instant::now();
+    let b = build_table(&profile, &params.material, 0.025, 0.02, &st).unwrap();
+    println!("build {:?} nodes {} elems {} dofs {}", t0.elapsed(), b.table.nodes, b.table.elements, b.table.free_dofs);
+    let n = b.table.grid.len();
+    for (i, s) in b.table.grid.positions().iter().enumerate() {
+        println!("s {:.3} mm diag {:.4e} +1 {:.4e} -1 {:.4e} +2 {:.3e}", s*1e3, b.table.loaded_tooth[i*n+i], b.table.neighbours[2][i*n+i], b.table.neighbours[1][i*n+i], b.table.neighbours[3][i*n+i]);
+    }
+}

@@ -25,37 +25,55 @@ pub struct PolygonMesh {
 /// Meshes the closed simple polygon `polygon` (counter-clockwise, last point ≠ first) with
 /// quality triangles (smallest angle ≥ `min_angle_deg`) of area ≤ `max_area` [m²].
 pub fn mesh_polygon(polygon: &[[f64; 2]], max_area: f64, min_angle_deg: f64) -> Result<PolygonMesh> {
-    if polygon.len() < 3 {
-        return Err(Error::FiniteElement(format!(
-            "polygon with {} vertices cannot be meshed",
-            polygon.len()
-        )));
-    }
-    if polygon.iter().any(|p| !(p[0].is_finite() && p[1].is_finite())) {
-        return Err(Error::FiniteElement("polygon has a non-finite vertex".into()));
-    }
+    let mut m = mesh_region(&[polygon], max_area, min_angle_deg)?;
+    m.pop().ok_or_else(|| Error::FiniteElement("meshing returned no loop".into()))
+}
+
+/// Meshes the region bounded by closed loops (an outer boundary and holes; a point is inside
+/// when its winding number is odd). Returns one [`PolygonMesh`] per loop, all sharing the same
+/// mesh (cloned; use the first's).
+pub fn mesh_region(
+    loops: &[&[[f64; 2]]],
+    max_area: f64,
+    min_angle_deg: f64,
+) -> Result<Vec<PolygonMesh>> {
     let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
-    let mut handles = Vec::with_capacity(polygon.len());
-    for p in polygon {
-        let h = cdt
-            .insert(Point2::new(p[0], p[1]))
-            .map_err(|e| Error::FiniteElement(format!("inserting boundary vertex {p:?}: {e:?}")))?;
-        handles.push(h);
+    let mut all_handles = Vec::with_capacity(loops.len());
+    for polygon in loops {
+        if polygon.len() < 3 {
+            return Err(Error::FiniteElement(format!(
+                "polygon with {} vertices cannot be meshed",
+                polygon.len()
+            )));
+        }
+        if polygon.iter().any(|p| !(p[0].is_finite() && p[1].is_finite())) {
+            return Err(Error::FiniteElement("polygon has a non-finite vertex".into()));
+        }
+        let mut handles = Vec::with_capacity(polygon.len());
+        for p in polygon.iter() {
+            let h = cdt.insert(Point2::new(p[0], p[1])).map_err(|e| {
+                Error::FiniteElement(format!("inserting boundary vertex {p:?}: {e:?}"))
+            })?;
+            handles.push(h);
+        }
+        all_handles.push(handles);
     }
-    for i in 0..handles.len() {
-        let (a, b) = (handles[i], handles[(i + 1) % handles.len()]);
-        if a == b {
-            return Err(Error::FiniteElement(format!(
-                "boundary vertices {i} and {} coincide",
-                (i + 1) % handles.len()
-            )));
+    for handles in &all_handles {
+        for i in 0..handles.len() {
+            let (a, b) = (handles[i], handles[(i + 1) % handles.len()]);
+            if a == b {
+                return Err(Error::FiniteElement(format!(
+                    "boundary vertices {i} and {} coincide",
+                    (i + 1) % handles.len()
+                )));
+            }
+            if !cdt.can_add_constraint(a, b) {
+                return Err(Error::FiniteElement(format!(
+                    "boundary segment {i} crosses another one (self-intersecting outline)"
+                )));
+            }
+            cdt.add_constraint(a, b);
         }
-        if !cdt.can_add_constraint(a, b) {
-            return Err(Error::FiniteElement(format!(
-                "boundary segment {i} crosses another one (self-intersecting outline)"
-            )));
-        }
-        cdt.add_constraint(a, b);
     }
     let result = cdt.refine(
         RefinementParameters::<f64>::new()
@@ -103,18 +121,26 @@ pub fn mesh_polygon(polygon: &[[f64; 2]], max_area: f64, min_angle_deg: f64) -> 
     if elements.is_empty() {
         return Err(Error::FiniteElement("meshing produced no elements".into()));
     }
-    let boundary_nodes: Vec<usize> = handles.iter().map(|h| h.index()).collect();
-    let mut boundary_mid_nodes = Vec::with_capacity(boundary_nodes.len());
-    for i in 0..boundary_nodes.len() {
-        let (a, b) = (boundary_nodes[i], boundary_nodes[(i + 1) % boundary_nodes.len()]);
-        let m = mid.get(&(a.min(b), a.max(b))).copied().ok_or_else(|| {
-            Error::FiniteElement(format!("boundary segment {i} is not an element edge"))
-        })?;
-        boundary_mid_nodes.push(m);
+    let mesh = Mesh { nodes, elements };
+    let mut out = Vec::with_capacity(all_handles.len());
+    for handles in &all_handles {
+        let boundary_nodes: Vec<usize> = handles.iter().map(|h| h.index()).collect();
+        let mut boundary_mid_nodes = Vec::with_capacity(boundary_nodes.len());
+        for i in 0..boundary_nodes.len() {
+            let (a, b) = (boundary_nodes[i], boundary_nodes[(i + 1) % boundary_nodes.len()]);
+            let m = mid.get(&(a.min(b), a.max(b))).copied().ok_or_else(|| {
+                Error::FiniteElement(format!("boundary segment {i} is not an element edge"))
+            })?;
+            boundary_mid_nodes.push(m);
+        }
+        out.push(PolygonMesh {
+            mesh: Mesh::default(),
+            boundary_nodes,
+            boundary_mid_nodes,
+        });
     }
-    Ok(PolygonMesh {
-        mesh: Mesh { nodes, elements },
-        boundary_nodes,
-        boundary_mid_nodes,
-    })
+    if let Some(first) = out.first_mut() {
+        first.mesh = mesh;
+    }
+    Ok(out)
 }

@@ -5,11 +5,18 @@
 //! - [`mesh`]: constrained Delaunay meshing with quality refinement (spade).
 //! - [`hertz`]: the near-contact compression u_c(F).
 //! - [`solve`]: the complementarity solve of eqs 30–31.
+//! - [`table`]: the flexibility tables α(Δ, s_load, s_eval) of one gear.
+//! - [`settings`]: mesh, grid, depth and cache settings.
 
 pub mod fe;
 pub mod hertz;
 pub mod mesh;
+pub mod settings;
 pub mod solve;
+pub mod table;
+
+pub use settings::ComplianceSettings;
+pub use table::FlexibilityTable;
 
 use crate::contact::{BearingDeflection, Contact};
 

@@ -1,0 +1,473 @@
+//! Flexibility tables α(Δ, s_load, s_eval) of one gear from its finite-element model (paper §3).
+//!
+//! # Frame
+//! The FE model is built in the *tooth frame* of [`ToothProfile`]: the loaded tooth 0 symmetric
+//! about +x, its working flank on the upper side; tooth k of the sector is tooth 0 turned by
+//! +k·2π/z. So Δ = +1 is the neighbour on the side the working flank faces. For the pinion that
+//! is the tooth ahead in the direction of rotation (Δ = t_i − t_j in its tooth numbering); for
+//! the gear, whose working flank faces backwards, it is the tooth behind (Δ = −(t_i − t_j)). See
+//! [`super::model`].
+//!
+//! # Load cases
+//! A unit force [N] acts at the surface point s_load of tooth 0's working flank, along the inward
+//! normal (as the mating tooth pushes). The table holds the displacement along the inward normal
+//! of the point at depth h below s_eval on tooth Δ, [m/N]. The compression of the top layer
+//! (surface to depth h) is the Hertz term u_c (see [`super::hertz`]), so that
+//! α(0, s, s)·F + u_c(F) does not depend on h (checked in the tests).
+//!
+//! # Grid and interpolation
+//! Load and evaluation positions share one grid in s: `involute_points` equally spaced from
+//! just above the form point to the end of the involute, then `rounding_points` equally spaced
+//! over the tip rounding. With the piecewise-linear map u(s) onto grid indices, values are
+//! interpolated by uniform Catmull–Rom cubics in u (bicubic in (s_load, s_eval)).
+
+use super::fe::{FeModel, MeshPoint};
+use super::mesh::mesh_region;
+use super::settings::ComplianceSettings;
+use crate::geometry::ToothProfile;
+use crate::params::MaterialParams;
+use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Neighbour offsets stored besides Δ = 0.
+pub const NEIGHBOURS: [i32; 4] = [-2, -1, 1, 2];
+
+/// The flank grid shared by load and evaluation positions.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FlankGrid {
+    /// Lowest position (just above the form point) [m].
+    pub s_start: f64,
+    /// End of the involute = start of the tip rounding [m].
+    pub s_involute_end: f64,
+    /// End of the tip rounding [m].
+    pub s_end: f64,
+    pub involute_points: usize,
+    pub rounding_points: usize,
+}
+
+impl FlankGrid {
+    /// Number of grid positions.
+    pub fn len(&self) -> usize {
+        self.involute_points + self.rounding_points - 1
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The grid positions s_i [m].
+    pub fn positions(&self) -> Vec<f64> {
+        (0..self.len()).map(|i| self.position(i)).collect()
+    }
+
+    /// Position i [m].
+    pub fn position(&self, i: usize) -> f64 {
+        let ni = self.involute_points - 1;
+        if i <= ni {
+            self.s_start + (self.s_involute_end - self.s_start) * i as f64 / ni as f64
+        } else {
+            let nr = self.rounding_points - 1;
+            self.s_involute_end + (self.s_end - self.s_involute_end) * (i - ni) as f64 / nr as f64
+        }
+    }
+
+    /// Continuous grid coordinate u(s) (piecewise linear, u = i at position i), clamped to the grid.
+    #[inline]
+    pub fn coordinate(&self, s: f64) -> f64 {
+        let ni = (self.involute_points - 1) as f64;
+        let nr = (self.rounding_points - 1) as f64;
+        let u = if s <= self.s_involute_end {
+            (s - self.s_start) / (self.s_involute_end - self.s_start) * ni
+        } else {
+            ni + (s - self.s_involute_end) / (self.s_end - self.s_involute_end) * nr
+        };
+        u.clamp(0.0, ni + nr)
+    }
+}
+
+/// Catmull–Rom weights of the 4 points around u ∈ [i, i+1] (index of the first = i − 1),
+/// with linearly extrapolated ghost points at the ends. Returns (first index, weights over
+/// indices first..first+4 after folding ghosts in).
+#[inline]
+fn cubic_stencil(u: f64, n: usize) -> ([usize; 4], [f64; 4]) {
+    let i = (u.floor() as usize).min(n - 2);
+    let t = u - i as f64;
+    let (t2, t3) = (t * t, t * t * t);
+    let w = [
+        0.5 * (-t3 + 2.0 * t2 - t),
+        0.5 * (3.0 * t3 - 5.0 * t2 + 2.0),
+        0.5 * (-3.0 * t3 + 4.0 * t2 + t),
+        0.5 * (t3 - t2),
+    ];
+    // Ghosts: p_{-1} = 2 p_0 − p_1, p_n = 2 p_{n−1} − p_{n−2}.
+    let mut idx = [0usize; 4];
+    let mut wt = [0.0; 4];
+    let mut k = 0;
+    let add = |j: usize, w: f64, idx: &mut [usize; 4], wt: &mut [f64; 4], k: &mut usize| {
+        if let Some(p) = idx[..*k].iter().position(|&x| x == j) {
+            wt[p] += w;
+        } else {
+            idx[*k] = j;
+            wt[*k] = w;
+            *k += 1;
+        }
+    };
+    for (m, wm) in w.iter().enumerate() {
+        let j = i as isize - 1 + m as isize;
+        if j < 0 {
+            add(0, 2.0 * wm, &mut idx, &mut wt, &mut k);
+            add(1, -wm, &mut idx, &mut wt, &mut k);
+        } else if j as usize >= n {
+            add(n - 1, 2.0 * wm, &mut idx, &mut wt, &mut k);
+            add(n - 2, -wm, &mut idx, &mut wt, &mut k);
+        } else {
+            add(j as usize, *wm, &mut idx, &mut wt, &mut k);
+        }
+    }
+    for m in k..4 {
+        idx[m] = idx[0];
+        wt[m] = 0.0;
+    }
+    (idx, wt)
+}
+
+/// The flexibilities of one gear (see the module docs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FlexibilityTable {
+    pub grid: FlankGrid,
+    /// Evaluation depth h [m].
+    pub depth: f64,
+    /// α(0, s_i, s_j) [m/N], row-major [load i][eval j].
+    pub loaded_tooth: Vec<f64>,
+    /// α(Δ, s_i, s_j) for Δ in [`NEIGHBOURS`] order, row-major [load i][eval j].
+    pub neighbours: [Vec<f64>; 4],
+    /// Size of the FE model: nodes, elements, free dofs.
+    pub nodes: usize,
+    pub elements: usize,
+    pub free_dofs: usize,
+}
+
+impl FlexibilityTable {
+    /// α(Δ, s_load, s_eval) [m/N] by cubic interpolation; Δ = 0 and s_load = s_eval reads the
+    /// diagonal along itself (the function is smooth there, not across it). |Δ| > 2 gives 0.
+    #[inline]
+    pub fn flexibility(&self, delta: i32, s_load: f64, s_eval: f64) -> f64 {
+        let data = match delta {
+            0 => &self.loaded_tooth,
+            -2 => &self.neighbours[0],
+            -1 => &self.neighbours[1],
+            1 => &self.neighbours[2],
+            2 => &self.neighbours[3],
+            _ => return 0.0,
+        };
+        let n = self.grid.len();
+        let (il, wl) = cubic_stencil(self.grid.coordinate(s_load), n);
+        let (ie, we) = cubic_stencil(self.grid.coordinate(s_eval), n);
+        let mut v = 0.0;
+        for a in 0..4 {
+            for b in 0..4 {
+                v += wl[a] * we[b] * data[il[a] * n + ie[b]];
+            }
+        }
+        v
+    }
+
+    /// α(0, s, s) [m/N]: the loaded point's own flexibility, interpolated along the diagonal.
+    #[inline]
+    pub fn self_flexibility(&self, s: f64) -> f64 {
+        let n = self.grid.len();
+        let (i, w) = cubic_stencil(self.grid.coordinate(s), n);
+        (0..4).map(|a| w[a] * self.loaded_tooth[i[a] * n + i[a]]).sum()
+    }
+}
+
+/// Boundary of the whole gear in the tooth frame, with the indices a load needs.
+#[derive(Debug, Clone)]
+pub struct GearBoundary {
+    /// Closed outline of all teeth, counter-clockwise.
+    pub outline: Vec<[f64; 2]>,
+    /// Outline index of each load position of tooth 0's working flank (grid order).
+    pub load_vertices: Vec<usize>,
+    /// The shaft circle (a hole; clamped).
+    pub shaft: Vec<[f64; 2]>,
+}
+
+#[inline]
+fn rot(p: [f64; 2], a: f64) -> [f64; 2] {
+    let (s, c) = a.sin_cos();
+    [c * p[0] - s * p[1], s * p[0] + c * p[1]]
+}
+
+#[inline]
+fn polar(p: [f64; 2]) -> f64 {
+    p[1].atan2(p[0])
+}
+
+/// Samples `curve` on t ∈ [0, 1] with chords ≤ `seg`, returning the points for t ∈ (0, 1]
+/// (the start is the previous piece's end).
+fn sample(curve: &dyn Fn(f64) -> [f64; 2], seg: f64, out: &mut Vec<[f64; 2]>) {
+    const PROBE: usize = 64;
+    let mut len = 0.0;
+    let mut prev = curve(0.0);
+    for i in 1..=PROBE {
+        let p = curve(i as f64 / PROBE as f64);
+        len += (p[0] - prev[0]).hypot(p[1] - prev[1]);
+        prev = p;
+    }
+    let n = ((len / seg).ceil() as usize).clamp(1, 100_000);
+    for j in 1..=n {
+        out.push(curve(j as f64 / n as f64));
+    }
+}
+
+/// Builds the boundary of the whole gear in the tooth frame: teeth 0..z, tooth k turned by
+/// k·2π/z, and the shaft circle. Tooth 0's working flank carries the load grid as vertices,
+/// refined to `settings.flank_segment`; the rest of the outline uses `settings.surface_segment`.
+pub fn gear_boundary(
+    profile: &ToothProfile,
+    grid: &FlankGrid,
+    settings: &ComplianceSettings,
+    shaft_radius: f64,
+) -> Result<GearBoundary> {
+    let gear = profile.gear();
+    let z = gear.teeth;
+    let pitch = 2.0 * PI / f64::from(z);
+    let half_space = pitch / 2.0;
+    let r_root = gear.root_radius;
+    if !(shaft_radius > 0.0 && shaft_radius < 0.9 * r_root) {
+        return Err(Error::out_of_range(
+            "shaft_radius",
+            shaft_radius,
+            format!("0 < r_shaft < 0.9 · root radius = {:e} m", 0.9 * r_root),
+        ));
+    }
+    let g = gear.base_radius;
+    let limits = profile.flank_limits();
+    let rounding = profile.tip_rounding_angle();
+    let theta_max = profile.fillet_parameter_range();
+    let tip_end_angle = polar(profile.rounding_point(rounding).0);
+    let root_start_angle = polar(profile.fillet_point(0.0));
+    let r_tip = gear.tip_radius;
+    let (fine, coarse) = (settings.flank_segment, settings.surface_segment);
+
+    // The upper (working) half of one tooth, tooth frame, from the tip centre to the space
+    // middle: tip land, rounding, involute, fillet, root land. `loaded` puts the grid in.
+    let upper_half = |loaded: bool, out: &mut Vec<[f64; 2]>, loads: &mut Vec<usize>| {
+        out.push([r_tip, 0.0]);
+        sample(
+            &|t| [r_tip * (t * tip_end_angle).cos(), r_tip * (t * tip_end_angle).sin()],
+            coarse.min(0.3 * r_tip * tip_end_angle.max(1e-9)),
+            out,
+        );
+        if loaded {
+            // Grid positions from the top down, each interval subdivided to `fine`.
+            let m = grid.len();
+            loads.resize(m, 0);
+            loads[m - 1] = out.len() - 1;
+            for i in (0..m - 1).rev() {
+                let (s0, s1) = (grid.position(i + 1), grid.position(i));
+                let k = (((s0 - s1) / fine).ceil() as usize).max(1);
+                for j in 1..=k {
+                    let s = s0 + (s1 - s0) * j as f64 / k as f64;
+                    out.push(profile.flank_point_tooth_frame(s).position);
+                }
+                loads[i] = out.len() - 1;
+            }
+            // Below the lowest grid point down to the form point.
+            let s_lo = grid.position(0);
+            if s_lo > limits.form {
+                let (ra, rb) = ((2.0 * g * s_lo).sqrt(), limits.form_roll_length);
+                sample(
+                    &|t| profile.involute_point(ra + t * (rb - ra)).0,
+                    fine,
+                    out,
+                );
+            }
+        } else {
+            sample(
+                &|t| profile.rounding_point(rounding * (1.0 - t)).0,
+                coarse.min(gear.tip_rounding_radius * rounding / 4.0),
+                out,
+            );
+            let (ra, rb) = (limits.involute_end_roll_length, limits.form_roll_length);
+            sample(&|t| profile.involute_point(ra + t * (rb - ra)).0, coarse, out);
+        }
+        sample(&|t| profile.fillet_point(theta_max * (1.0 - t)), coarse.min(fine * 3.0), out);
+        sample(
+            &|t| {
+                let a = root_start_angle + t * (half_space - root_start_angle);
+                [r_root * a.cos(), r_root * a.sin()]
+            },
+            coarse,
+            out,
+        );
+    };
+
+    let mut polygon: Vec<[f64; 2]> = Vec::new();
+    let mut load_vertices = Vec::new();
+    // Start at the space middle before tooth 0, then tooth 0, 1, …, z − 1 counter-clockwise.
+    polygon.push([r_root * half_space.cos(), -r_root * half_space.sin()]);
+    for k in 0..z {
+        let turn = f64::from(k) * pitch;
+        let mut upper = Vec::new();
+        let mut loads = Vec::new();
+        upper_half(k == 0, &mut upper, &mut loads);
+        let mut lower = Vec::new();
+        upper_half(false, &mut lower, &mut Vec::new());
+        // Lower half: mirror, from the space middle (excluded: already in the polygon) up to the tip.
+        for p in lower.iter().rev().skip(1) {
+            polygon.push(rot([p[0], -p[1]], turn));
+        }
+        let base = polygon.len();
+        // Upper half from the tip centre (skip: it is the lower half's last point).
+        for p in upper.iter().skip(1) {
+            polygon.push(rot(*p, turn));
+        }
+        if k == 0 {
+            load_vertices = loads.iter().map(|&i| base + i - 1).collect();
+        }
+    }
+    // The last tooth ends on the first point.
+    polygon.pop();
+    let n_shaft = ((2.0 * PI * shaft_radius / (2.0 * coarse)).ceil() as usize).max(24);
+    let shaft = (0..n_shaft)
+        .map(|i| {
+            let a = 2.0 * PI * i as f64 / n_shaft as f64;
+            [shaft_radius * a.cos(), shaft_radius * a.sin()]
+        })
+        .collect();
+    Ok(GearBoundary {
+        outline: polygon,
+        load_vertices,
+        shaft,
+    })
+}
+
+/// The flank grid of a gear from the settings.
+pub fn flank_grid(profile: &ToothProfile, settings: &ComplianceSettings) -> Result<FlankGrid> {
+    let limits = profile.flank_limits();
+    if settings.involute_points < 4 || settings.rounding_points < 3 {
+        return Err(Error::out_of_range(
+            "compliance.involute_points / rounding_points",
+            format!("{} / {}", settings.involute_points, settings.rounding_points),
+            "≥ 4 / ≥ 3",
+        ));
+    }
+    // Start a little above the form point so that the grid's first point is on the involute.
+    let s_start = limits.form + 0.02 * (limits.involute_end - limits.form);
+    Ok(FlankGrid {
+        s_start,
+        s_involute_end: limits.involute_end,
+        s_end: limits.tip_rounding_end,
+        involute_points: settings.involute_points,
+        rounding_points: settings.rounding_points,
+    })
+}
+
+/// Everything the table build produces besides the table: the FE model, for checks.
+pub struct BuiltModel {
+    pub table: FlexibilityTable,
+    pub model: FeModel,
+    pub boundary: GearBoundary,
+    /// Located evaluation points [Δ index in −2..=2 + 2][grid j].
+    pub eval_points: Vec<Vec<MeshPoint>>,
+    /// Load node of each grid position.
+    pub load_nodes: Vec<usize>,
+}
+
+/// Builds the FE model of one gear and its flexibility table (see the module docs).
+pub fn build_table(
+    profile: &ToothProfile,
+    material: &MaterialParams,
+    face_width: f64,
+    shaft_radius: f64,
+    settings: &ComplianceSettings,
+) -> Result<BuiltModel> {
+    settings.validate()?;
+    let grid = flank_grid(profile, settings)?;
+    let boundary = gear_boundary(profile, &grid, settings, shaft_radius)?;
+    let mut loops = mesh_region(
+        &[&boundary.outline, &boundary.shaft],
+        settings.max_element_area,
+        settings.min_angle_deg,
+    )?;
+    let (outer, shaft) = match (loops.len(), loops.pop()) {
+        (2, Some(shaft)) => (loops.remove(0), shaft),
+        _ => return Err(Error::FiniteElement("meshing lost a boundary loop".into())),
+    };
+    let mut clamped = shaft.boundary_nodes.clone();
+    clamped.extend(&shaft.boundary_mid_nodes);
+    let load_nodes: Vec<usize> = boundary
+        .load_vertices
+        .iter()
+        .map(|&i| outer.boundary_nodes[i])
+        .collect();
+    let model = FeModel::new(outer.mesh, material, face_width, &clamped)?;
+    let n = grid.len();
+    let positions = grid.positions();
+    let pitch = 2.0 * PI / f64::from(profile.gear().teeth);
+    // Load cases: unit force along the inward normal at each grid position of tooth 0.
+    let mut u = model.zero_loads(n);
+    for (i, &s) in positions.iter().enumerate() {
+        let fp = profile.flank_point_tooth_frame(s);
+        model.add_nodal_force(&mut u, i, load_nodes[i], [-fp.normal[0], -fp.normal[1]]);
+    }
+    model.solve_in_place(&mut u);
+    if (0..n).any(|c| (0..model.free_dofs()).any(|r| !u[(r, c)].is_finite())) {
+        return Err(Error::FiniteElement("non-finite displacement in the load cases".into()));
+    }
+    let mut eval_points = Vec::with_capacity(5);
+    let mut values: Vec<Vec<f64>> = Vec::with_capacity(5);
+    for delta in -2..=2i32 {
+        let turn = f64::from(delta) * pitch;
+        let mut pts = Vec::with_capacity(n);
+        let mut normals = Vec::with_capacity(n);
+        for &s in &positions {
+            let fp = profile.flank_point_tooth_frame(s);
+            let p = [
+                fp.position[0] - settings.depth * fp.normal[0],
+                fp.position[1] - settings.depth * fp.normal[1],
+            ];
+            let p = rot(p, turn);
+            let mp = model.mesh.locate(p).ok_or_else(|| {
+                Error::FiniteElement(format!(
+                    "evaluation point at depth {} m below s = {s} m on tooth {delta} is outside the mesh",
+                    settings.depth
+                ))
+            })?;
+            pts.push(mp);
+            normals.push(rot(fp.normal, turn));
+        }
+        let mut v = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                let d = model.displacement_at(&u, i, &pts[j]);
+                v[i * n + j] = -(d[0] * normals[j][0] + d[1] * normals[j][1]);
+            }
+        }
+        eval_points.push(pts);
+        values.push(v);
+    }
+    let mut it = values.into_iter();
+    let (m2, m1, l0, p1, p2) = match (it.next(), it.next(), it.next(), it.next(), it.next()) {
+        (Some(a), Some(b), Some(c), Some(d), Some(e)) => (a, b, c, d, e),
+        _ => return Err(Error::FiniteElement("missing table rows".into())),
+    };
+    let table = FlexibilityTable {
+        grid,
+        depth: settings.depth,
+        loaded_tooth: l0,
+        neighbours: [m2, m1, p1, p2],
+        nodes: model.mesh.nodes.len(),
+        elements: model.mesh.elements.len(),
+        free_dofs: model.free_dofs(),
+    };
+    Ok(BuiltModel {
+        table,
+        model,
+        boundary,
+        eval_points,
+        load_nodes,
+    })
+}
