@@ -5,6 +5,35 @@
 //! points. Contact may leave the straight line of action at entry and exit, where a rounded tip
 //! corner meets the other gear's involute flank.
 
+//!
+//! - [`kinematics`]: [`MeshKinematics`], [`find_contacts`], [`back_flank_clearance`].
+//! - [`frames`]: bearing frames ↔ world, poses, the line of action, the static scene.
+//!
+//! # Frames and signs (fixed for the whole crate)
+//! - World: x right, y up [m]; pinion centre at (0, 0), gear centre at (a_0, 0) (undeflected).
+//!   The pinion drives counter-clockwise, the gear turns clockwise; the pitch point is
+//!   P = (g_p / cos α_0, 0). The force on the gear acts along n = (sin(α+τ), cos(α+τ)), at rest
+//!   (sin α_0, cos α_0); the line of action runs from T_p = g_p (cos α_0, −sin α_0) up to
+//!   T_g = (a_0, 0) − g_g (cos α_0, −sin α_0). Contact starts near T_p (pinion root, gear tip).
+//! - Poses: pinion `{centre: deflection, angle: +Γ_p}`, gear `{centre: (a_0, 0) + deflection,
+//!   angle: −Γ_g}`. Rigid motion: Γ_g = Γ_p z_p / z_g. Γ is never wrapped by the caller.
+//! - Bearing frames: pinion x_b = +y, y_b = −x; gear x_b = −y, y_b = +x (each y_b away from the
+//!   other gear), so a = √((δ_p,x+δ_g,x)² + (a_0+δ_p,y+δ_g,y)²) (eq 1) and sin τ =
+//!   (δ_p,x+δ_g,x)/a (eq 2): τ > 0 turns the line of centres clockwise.
+//! - Normal angle α: n = (sin(α+τ), cos(α+τ)); the paper's bearing forces (eqs 26–29) then are
+//!   (−F cos(α+τ), F sin(α+τ)) in both bearing frames.
+//! - Flank coordinate: see [`crate::geometry::profile`].
+
+pub mod frames;
+pub mod kinematics;
+
+pub use frames::{
+    bearing_to_world, contact_frame, distance_from_line_of_action, gear_deflection_world,
+    gear_pose, line_of_action, pinion_deflection_world, pinion_pose, scene_static,
+    world_to_bearing,
+};
+pub use kinematics::{back_flank_clearance, find_contacts, ActivePath, MeshKinematics};
+
 use serde::{Deserialize, Serialize};
 
 /// Which surfaces touch.

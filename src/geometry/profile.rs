@@ -117,7 +117,16 @@ impl ToothProfile {
         let r_round = gear.tip_rounding_radius;
         let rho_f = gear.rack_root_radius;
         let m = gear.module;
-        let finite = [g, r_ref, alpha, r_tip, r_round, rho_f, m, gear.thinning_normal];
+        let finite = [
+            g,
+            r_ref,
+            alpha,
+            r_tip,
+            r_round,
+            rho_f,
+            m,
+            gear.thinning_normal,
+        ];
         if finite.iter().any(|v| !v.is_finite()) || !gear.working_pressure_angle.is_finite() {
             return Err(Error::out_of_range(
                 "geometry",
@@ -200,7 +209,8 @@ impl ToothProfile {
                 format!(
                     "enough for no undercut with profile shift x = {} (the rack flank ends \
                      {:.3e} m below the interference point)",
-                    gear.profile_shift, -rho_form * alpha.sin()
+                    gear.profile_shift,
+                    -rho_form * alpha.sin()
                 ),
             ));
         }
@@ -218,8 +228,8 @@ impl ToothProfile {
                 "small enough to leave an involute between the form point and the rounding",
             ));
         }
-        let orientation_pinion =
-            -(gear.thickness_at_pitch / (2.0 * r_ref) + inv(alpha) - inv(gear.working_pressure_angle));
+        let orientation_pinion = -(gear.thickness_at_pitch / (2.0 * r_ref) + inv(alpha)
+            - inv(gear.working_pressure_angle));
         let (orientation, tooth_step) = match gear.member {
             Member::Pinion => (orientation_pinion, gear.angular_pitch()),
             Member::Gear => (PI + orientation_pinion, -gear.angular_pitch()),
@@ -421,10 +431,16 @@ impl ToothProfile {
         // Each piece: a parametric curve on t ∈ [0, 1], the angle its tangent turns, and whether
         // to emit its first point.
         let pieces: [(&dyn Fn(f64) -> [f64; 2], f64); 5] = [
-            (&|t| [r_tip * (t * tip_end).cos(), r_tip * (t * tip_end).sin()], tip_end),
+            (
+                &|t| [r_tip * (t * tip_end).cos(), r_tip * (t * tip_end).sin()],
+                tip_end,
+            ),
             (&|t| self.rounding_point(rounding * (1.0 - t)).0, rounding),
             (
-                &|t| self.involute_point((2.0 * g * (s_end + t * (s_form - s_end))).sqrt()).0,
+                &|t| {
+                    self.involute_point((2.0 * g * (s_end + t * (s_form - s_end))).sqrt())
+                        .0
+                },
                 (self.rho_end - self.rho_form) / g,
             ),
             (&|t| self.fillet_point(theta_max * (1.0 - t)), FRAC_PI_2),

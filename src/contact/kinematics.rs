@@ -1,0 +1,465 @@
+//! The contact search at a deformed position (paper §2, eqs 1–17 and the mirrored case).
+//!
+//! # Method
+//! Both gears' working flanks are involutes whose normals are tangent to the base circles. With
+//! the deflected centres C_p, C_g (D = C_g − C_p, a = |D|, eq 1; τ the clockwise turn of D, eq 2)
+//! the common normal of two involutes is the internal tangent of the base circles: it touches the
+//! pinion's base circle at polar angle φ_p = arg D − α with cos α = (g_p + g_g)/a (eq 5) and runs
+//! along n = (sin(α+τ), cos(α+τ)), the direction of the force on the gear. The roll lengths of
+//! the two flanks on it are (eqs 3–4)
+//!   ρ_p = g_p (η_p,w − φ_p),   ρ_g = g_g (η_g,w − φ_p − π),
+//! η_·,w the world polar angles of the involutes' origins, and the overlap is (eq 6)
+//!   δ = ρ_p + ρ_g − a sin α.
+//! A rounded tip corner (centre Q, radius r) on the other gear's involute (eqs 7–17): the normal
+//! through Q is the tangent from Q to that gear's base circle, of length ℓ = √(|Q − C|² − g²) =
+//! g tan γ_g (eq 11), and δ = ρ + r − ℓ (eq 15), ρ the roll length of the flank point on it.
+//! The paper's angles κ_p, κ_g, γ_g are not formed; the same quantities follow from the vectors,
+//! and the integration tests check them against eqs 8–17 directly.
+//!
+//! Which surfaces touch: the pair's involute contact is computed first; if the pinion's roll
+//! length there is past the start of its tip rounding (ρ_p > ρ_e,p) the pinion's rounding touches
+//! the gear flank, if the gear's is (ρ_g > ρ_e,g) the gear's rounding touches the pinion flank.
+//! At ρ_p = ρ_e,p both formulas give the same line, the same overlap and — the rounding being
+//! tangent to the involute — the same derivative, so δ is C¹ across the switch.
+//!
+//! Lever arms, for contact points X_p, X_g and normal n (eqs 3–4, 13–14, 16–17):
+//! h_p,n = (X_p − C_p) × n, h_g,n = −(X_g − C_g) × n, h_p,f = (X_p − C_p)·n,
+//! h_g,f = −(X_g − C_g)·n. For an involute point these are g and the roll length ρ.
+
+use super::frames::{gear_deflection_world, pinion_deflection_world};
+use super::{BearingDeflection, Contact, ContactKind};
+use crate::geometry::profile::{rotate, unit};
+use crate::geometry::{GearPair, ToothProfile};
+use crate::Result;
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+/// Per-gear constants of the search.
+#[derive(Debug, Clone, PartialEq)]
+struct Side {
+    /// Base radius g [m], base pitch p_b [m], angular pitch 2π/z [rad], z.
+    base: f64,
+    base_pitch: f64,
+    pitch_angle: f64,
+    teeth: i64,
+    /// Local-frame angle of tooth 0's centre line, and its working involute origin in the tooth
+    /// frame η [rad].
+    orientation: f64,
+    eta: f64,
+    /// Roll lengths: form point, involute end, sharp tip [m].
+    rho_form: f64,
+    rho_end: f64,
+    rho_tip: f64,
+    /// Tip rounding: radius r, centre (tooth frame), turn π/2 − γ, start-normal angle (tooth
+    /// frame), flank coordinate at its start.
+    r: f64,
+    centre: [f64; 2],
+    psi_max: f64,
+    start_normal: f64,
+    s_end: f64,
+}
+
+impl Side {
+    fn new(p: &ToothProfile) -> Self {
+        let g = p.gear();
+        let (rho_form, rho_end) = p.involute_roll_range();
+        Side {
+            base: g.base_radius,
+            base_pitch: g.base_pitch,
+            pitch_angle: g.angular_pitch(),
+            teeth: i64::from(g.teeth),
+            orientation: p.tooth_angle(0),
+            eta: p.involute_origin_angle(),
+            rho_form,
+            rho_end,
+            rho_tip: p.sharp_tip_roll_length(),
+            r: g.tip_rounding_radius,
+            centre: p.tip_rounding_centre(),
+            psi_max: p.tip_rounding_angle(),
+            start_normal: p.rounding_start_normal_angle(),
+            s_end: p.flank_limits().involute_end,
+        }
+    }
+
+    /// Γ = n·(2π/z) + rem with rem ∈ [0, 2π/z): keeps angles small for any Γ.
+    fn reduce(&self, gamma: f64) -> (i64, f64) {
+        let n = (gamma / self.pitch_angle).floor();
+        let rem = gamma - n * self.pitch_angle;
+        // `as` saturates; |Γ| beyond 1e18 rad is no physical state.
+        (n as i64, rem)
+    }
+
+    fn physical(&self, local: i64, n: i64) -> i32 {
+        // rem_euclid lies in [0, z), z < 2³¹.
+        (local - n).rem_euclid(self.teeth) as i32
+    }
+}
+
+/// Everything the contact search needs, precomputed from the pair and both tooth profiles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshKinematics {
+    pair: GearPair,
+    pinion: ToothProfile,
+    gear: ToothProfile,
+    p: Side,
+    g: Side,
+}
+
+/// Rigid start and end of the active profile, as pinion roll lengths on the line of action [m].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct ActivePath {
+    /// With the tip roundings: from the gear's involute end to the pinion's.
+    pub start_pinion_roll_length: f64,
+    pub end_pinion_roll_length: f64,
+    /// With sharp tips (tip circles), for comparison: length ε·p_b.
+    pub start_pinion_roll_length_sharp: f64,
+    pub end_pinion_roll_length_sharp: f64,
+}
+
+impl ActivePath {
+    pub fn length(&self) -> f64 {
+        self.end_pinion_roll_length - self.start_pinion_roll_length
+    }
+    pub fn length_sharp(&self) -> f64 {
+        self.end_pinion_roll_length_sharp - self.start_pinion_roll_length_sharp
+    }
+}
+
+impl MeshKinematics {
+    /// Builds both tooth profiles (errors as [`ToothProfile::new`]).
+    pub fn new(pair: &GearPair) -> Result<Self> {
+        let pinion = ToothProfile::new(&pair.pinion)?;
+        let gear = ToothProfile::new(&pair.gear)?;
+        Ok(Self {
+            pair: *pair,
+            p: Side::new(&pinion),
+            g: Side::new(&gear),
+            pinion,
+            gear,
+        })
+    }
+
+    pub fn pair(&self) -> &GearPair {
+        &self.pair
+    }
+
+    pub fn pinion_profile(&self) -> &ToothProfile {
+        &self.pinion
+    }
+
+    pub fn gear_profile(&self) -> &ToothProfile {
+        &self.gear
+    }
+
+    /// Rigid gear angle for a pinion angle: Γ_g = Γ_p z_p / z_g.
+    pub fn rigid_gear_angle(&self, gamma_pinion: f64) -> f64 {
+        gamma_pinion * self.p.teeth as f64 / self.g.teeth as f64
+    }
+
+    /// Rigid active path on the line of action (undeflected), with and without the tip roundings.
+    pub fn active_path(&self) -> ActivePath {
+        let l0 = self.pair.center_distance * self.pair.working_pressure_angle.sin();
+        ActivePath {
+            start_pinion_roll_length: (l0 - self.g.rho_end).max(self.p.rho_form),
+            end_pinion_roll_length: self.p.rho_end,
+            start_pinion_roll_length_sharp: l0 - self.g.rho_tip,
+            end_pinion_roll_length_sharp: self.p.rho_tip,
+        }
+    }
+}
+
+/// The line of centres at a deflected position.
+#[derive(Debug, Clone, Copy)]
+struct Centres {
+    cp: [f64; 2],
+    cg: [f64; 2],
+    /// Centre distance a (eq 1) and τ (eq 2).
+    a: f64,
+    tau: f64,
+    /// Pinion base tangent angle φ_p of the involute normal, and its length a sin α.
+    phi: f64,
+    length: f64,
+}
+
+fn centres(kin: &MeshKinematics, deflection: &BearingDeflection) -> Option<Centres> {
+    let dp = pinion_deflection_world(deflection);
+    let dg = gear_deflection_world(deflection);
+    let cp = dp;
+    let cg = [kin.pair.center_distance + dg[0], dg[1]];
+    let d = [cg[0] - cp[0], cg[1] - cp[1]];
+    let a = d[0].hypot(d[1]);
+    let sum = kin.p.base + kin.g.base;
+    if !(a.is_finite() && a > sum) {
+        return None;
+    }
+    let tau = -d[1].atan2(d[0]);
+    let alpha = (sum / a).acos();
+    Some(Centres {
+        cp,
+        cg,
+        a,
+        tau,
+        phi: -tau - alpha,
+        length: (a * a - sum * sum).sqrt(),
+    })
+}
+
+#[inline]
+fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] - b[0], a[1] - b[1]]
+}
+#[inline]
+fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+#[inline]
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+/// Wraps an angle into (−π, π].
+#[inline]
+fn wrap(x: f64) -> f64 {
+    x - TAU * ((x + PI) / TAU).ceil() + TAU
+}
+
+/// Tangent from a point `q` to the base circle (centre `c`, radius `g`) along which the circle's
+/// working involutes have their normal: returns the tangent point's polar angle φ, the tangent
+/// length ℓ and the unit direction u = e(φ + π/2) from the tangent point towards `q`.
+fn tangent_from(q: [f64; 2], c: [f64; 2], g: f64) -> Option<(f64, f64, [f64; 2])> {
+    let w = sub(q, c);
+    let d2 = dot(w, w);
+    if !(d2 > g * g) {
+        return None;
+    }
+    let l = (d2 - g * g).sqrt();
+    let phi = w[1].atan2(w[0]) - l.atan2(g);
+    Some((phi, l, unit(phi + FRAC_PI_2)))
+}
+
+/// Every tooth pair in contact or within `margin` [m] of it (overlap > −margin), for any Γ_p, Γ_g
+/// and bearing deflections (eqs 1–17 and the mirrored case). `out` is cleared first; no
+/// allocation when it has capacity (five contacts suffice for any contact ratio below 4).
+///
+/// Tooth indices are the physical teeth, in [0, z). A configuration without a line of action
+/// (non-finite input, or centres closer than g_p + g_g) gives no contacts.
+pub fn find_contacts(
+    kin: &MeshKinematics,
+    gamma_pinion: f64,
+    gamma_gear: f64,
+    deflection: &BearingDeflection,
+    margin: f64,
+    out: &mut Vec<Contact>,
+) {
+    out.clear();
+    if !(gamma_pinion.is_finite() && gamma_gear.is_finite() && margin.is_finite()) {
+        return;
+    }
+    let Some(c) = centres(kin, deflection) else {
+        return;
+    };
+    let (p, g) = (&kin.p, &kin.g);
+    let (np, rem_p) = p.reduce(gamma_pinion);
+    let (ng, rem_g) = g.reduce(gamma_gear);
+    // World angle of pinion tooth `kl` (local index) and of gear tooth `jl`.
+    let ang_p = |kl: i64| rem_p + p.orientation + kl as f64 * p.pitch_angle;
+    let ang_g = |jl: i64| -rem_g + g.orientation - jl as f64 * g.pitch_angle;
+    let base_p = p.base * (ang_p(0) + p.eta - c.phi);
+    let base_g = g.base * (ang_g(0) + g.eta - c.phi - PI);
+    let rho_lo = c.length - g.rho_tip - p.base_pitch;
+    let rho_hi = p.rho_tip + p.base_pitch;
+    let k_lo = ((rho_lo - base_p) / p.base_pitch).ceil() as i64;
+    let k_hi = ((rho_hi - base_p) / p.base_pitch).floor() as i64;
+    let n_inv = unit(c.phi + FRAC_PI_2);
+    for kl in k_lo..=k_hi {
+        let rho_p = base_p + kl as f64 * p.base_pitch;
+        let jl = ((rho_p + base_g - c.length) / g.base_pitch).round() as i64;
+        let rho_g = base_g - jl as f64 * g.base_pitch;
+        let pinion_tooth = p.physical(kl, np);
+        let gear_tooth = g.physical(jl, ng);
+        let contact = if rho_p > p.rho_end {
+            tip_contact(kin, &c, TipOf::Pinion, ang_p(kl), ang_g(jl), rho_g)
+        } else if rho_g > g.rho_end {
+            tip_contact(kin, &c, TipOf::Gear, ang_g(jl), ang_p(kl), rho_p)
+        } else if rho_p >= p.rho_form && rho_g >= g.rho_form {
+            let xp = [
+                c.cp[0] + p.base * c.phi.cos() + rho_p * n_inv[0],
+                c.cp[1] + p.base * c.phi.sin() + rho_p * n_inv[1],
+            ];
+            let xg = [
+                c.cg[0] - g.base * c.phi.cos() - rho_g * n_inv[0],
+                c.cg[1] - g.base * c.phi.sin() - rho_g * n_inv[1],
+            ];
+            Some(Geometric {
+                kind: ContactKind::InvoluteInvolute,
+                overlap: rho_p + rho_g - c.length,
+                xp,
+                xg,
+                n: n_inv,
+                flank_p: rho_p * rho_p / (2.0 * p.base),
+                flank_g: rho_g * rho_g / (2.0 * g.base),
+                curv_p: rho_p,
+                curv_g: rho_g,
+            })
+        } else {
+            None
+        };
+        let Some(geo) = contact else { continue };
+        if !(geo.overlap > -margin) {
+            continue;
+        }
+        let dp = sub(geo.xp, c.cp);
+        let dg = sub(geo.xg, c.cg);
+        out.push(Contact {
+            pinion_tooth,
+            gear_tooth,
+            kind: geo.kind,
+            overlap: geo.overlap,
+            normal_angle: geo.n[0].atan2(geo.n[1]) - c.tau,
+            tau: c.tau,
+            center_distance: c.a,
+            lever_arm_normal_pinion: cross(dp, geo.n),
+            lever_arm_normal_gear: -cross(dg, geo.n),
+            lever_arm_friction_pinion: dot(dp, geo.n),
+            lever_arm_friction_gear: -dot(dg, geo.n),
+            point_pinion: geo.xp,
+            point_gear: geo.xg,
+            normal: geo.n,
+            flank_pinion: geo.flank_p,
+            flank_gear: geo.flank_g,
+            curvature_radius_pinion: geo.curv_p,
+            curvature_radius_gear: geo.curv_g,
+        });
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum TipOf {
+    Pinion,
+    Gear,
+}
+
+struct Geometric {
+    kind: ContactKind,
+    overlap: f64,
+    xp: [f64; 2],
+    xg: [f64; 2],
+    n: [f64; 2],
+    flank_p: f64,
+    flank_g: f64,
+    curv_p: f64,
+    curv_g: f64,
+}
+
+/// A rounded tip corner of `tip` (tooth at world angle `tip_angle`) on the other gear's working
+/// involute (tooth at world angle `flank_angle`); `rho_guess` is the flank's roll length of the
+/// involute contact, which picks the branch of the flank's roll angle (eqs 7–17 and mirror).
+fn tip_contact(
+    kin: &MeshKinematics,
+    c: &Centres,
+    tip: TipOf,
+    tip_angle: f64,
+    flank_angle: f64,
+    rho_guess: f64,
+) -> Option<Geometric> {
+    let (ts, fs, tip_centre, flank_centre) = match tip {
+        TipOf::Pinion => (&kin.p, &kin.g, c.cp, c.cg),
+        TipOf::Gear => (&kin.g, &kin.p, c.cg, c.cp),
+    };
+    let qc = rotate(ts.centre, tip_angle);
+    let q = [tip_centre[0] + qc[0], tip_centre[1] + qc[1]];
+    let (phi, l, u) = tangent_from(q, flank_centre, fs.base)?;
+    let mut x = flank_angle + fs.eta - phi;
+    x -= TAU * ((x - rho_guess / fs.base) / TAU).round();
+    let rho = fs.base * x;
+    if !(rho >= fs.rho_form && rho <= fs.rho_end) {
+        return None;
+    }
+    let overlap = rho + ts.r - l;
+    let x_flank = [
+        flank_centre[0] + fs.base * phi.cos() + rho * u[0],
+        flank_centre[1] + fs.base * phi.sin() + rho * u[1],
+    ];
+    let x_tip = [q[0] - ts.r * u[0], q[1] - ts.r * u[1]];
+    // The tip's outward normal is −u; its turn from the rounding's start, clockwise positive.
+    let psi = wrap(tip_angle + ts.start_normal - (-u[1]).atan2(-u[0]));
+    if psi > ts.psi_max {
+        return None;
+    }
+    let s_tip = ts.s_end + ts.r * psi.max(0.0);
+    let s_flank = rho * rho / (2.0 * fs.base);
+    Some(match tip {
+        TipOf::Pinion => Geometric {
+            kind: ContactKind::PinionTipOnGearFlank,
+            overlap,
+            xp: x_tip,
+            xg: x_flank,
+            n: [-u[0], -u[1]],
+            flank_p: s_tip,
+            flank_g: s_flank,
+            curv_p: ts.r,
+            curv_g: rho,
+        },
+        TipOf::Gear => Geometric {
+            kind: ContactKind::GearTipOnPinionFlank,
+            overlap,
+            xp: x_flank,
+            xg: x_tip,
+            n: u,
+            flank_p: s_flank,
+            flank_g: s_tip,
+            curv_p: rho,
+            curv_g: ts.r,
+        },
+    })
+}
+
+/// Minimum clearance between the non-working (back) flanks at a configuration [m]; negative when
+/// the backlash has closed (back-flank interpenetration). At rigid, undeflected positions it is
+/// the normal backlash j_n.
+///
+/// The back flanks are mirror images of the working flanks (teeth are symmetric), so the
+/// clearance is the working-flank involute overlap of the configuration mirrored in the world x
+/// axis, with the sign reversed. Only involute–involute pairs are considered (tip roundings on the
+/// back flanks are ignored: near the ends of the back path this overestimates the clearance by at
+/// most the rounding's recess, well under r). Returns +∞ when no back pair lies on the involutes
+/// (a configuration without a line of action).
+pub fn back_flank_clearance(
+    kin: &MeshKinematics,
+    gamma_pinion: f64,
+    gamma_gear: f64,
+    deflection: &BearingDeflection,
+) -> f64 {
+    // Mirror y → −y: world deflections (x, y) → (x, −y), i.e. bearing x components change sign;
+    // a tooth at world angle A goes to −A, and its back flank becomes a working-type flank.
+    let mirrored = BearingDeflection {
+        pinion_x: -deflection.pinion_x,
+        pinion_y: deflection.pinion_y,
+        gear_x: -deflection.gear_x,
+        gear_y: deflection.gear_y,
+    };
+    let Some(c) = centres(kin, &mirrored) else {
+        return f64::INFINITY;
+    };
+    if !(gamma_pinion.is_finite() && gamma_gear.is_finite()) {
+        return f64::INFINITY;
+    }
+    let (p, g) = (&kin.p, &kin.g);
+    let (_, rem_p) = p.reduce(gamma_pinion);
+    let (_, rem_g) = g.reduce(gamma_gear);
+    // Mirrored tooth angles: −(rem_p + o_p + kl P_p) and −(−rem_g + o_g − jl P_g).
+    let base_p = p.base * (-(rem_p + p.orientation) + p.eta - c.phi);
+    let base_g = g.base * (rem_g - g.orientation + g.eta - c.phi - PI);
+    // ρ_p decreases by p_b per kl here; scan the pinion roll lengths with both involutes present.
+    let lo = c.length - g.rho_end;
+    let hi = p.rho_end;
+    let k_lo = ((base_p - hi) / p.base_pitch).ceil() as i64;
+    let k_hi = ((base_p - lo) / p.base_pitch).floor() as i64;
+    let mut clearance = f64::INFINITY;
+    for kl in k_lo..=k_hi {
+        let rho_p = base_p - kl as f64 * p.base_pitch;
+        // Mirrored gear teeth: ρ_g grows by p_b per jl.
+        let jl = ((c.length - rho_p - base_g) / g.base_pitch).round();
+        let rho_g = base_g + jl * g.base_pitch;
+        clearance = clearance.min(c.length - rho_p - rho_g);
+    }
+    clearance
+}
