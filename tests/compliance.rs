@@ -333,3 +333,58 @@ fn explore_paper_pinion_table() {
         println!("s {:.3} mm diag {:.4e} +1 {:.4e} -1 {:.4e} +2 {:.3e}", s*1e3, b.table.loaded_tooth[i*n+i], b.table.neighbours[2][i*n+i], b.table.neighbours[1][i*n+i], b.table.neighbours[3][i*n+i]);
     }
 }
+
+#[test]
+#[ignore = "exploration"]
+fn explore_mesh_cycle() {
+    use gearscope::compliance::stiffness::*;
+    use gearscope::compliance::{ComplianceSettings, FeMesh};
+    let params = gearscope::Params::default();
+    let mut st = ComplianceSettings::default();
+    st.use_cache = false;
+    let t0 = std::time::Instant::now();
+    let m = FeMesh::new(&params, &st).unwrap();
+    println!("build {:?}", t0.elapsed());
+    let pts = mesh_cycle(&m, 1000.0, 24).unwrap();
+    for p in &pts {
+        println!("Γp {:7.3}° te {:.3} µm F {:8.1} k {:.4e} contacts {:?}", p.pinion_angle.to_degrees(), p.transmission_error*1e6, p.total_force, p.mesh_stiffness,
+          p.contacts.iter().map(|c| (c.contact.pinion_tooth, c.contact.kind.name(), (c.force*10.0).round()/10.0, (c.contact.overlap*1e9).round()/1e3)).collect::<Vec<_>>());
+    }
+    println!("summary {:?}", stiffness_summary(&pts));
+    println!("iso {:?}", iso6336_stiffness(m.kinematics().pair(), 1.25));
+}
+
+#[test]
+#[ignore = "exploration"]
+fn explore_convergence() {
+    use gearscope::compliance::hertz::*;
+    use gearscope::compliance::table::build_table;
+    use gearscope::compliance::ComplianceSettings;
+    use gearscope::geometry::{GearPair, ToothProfile};
+    let params = gearscope::Params::default();
+    let pair = GearPair::new(&params);
+    let profile = ToothProfile::new(&pair.pinion).unwrap();
+    let s_pitch = {
+        let rho = pair.pinion.base_radius * pair.working_pressure_angle.tan();
+        rho * rho / (2.0 * pair.pinion.base_radius)
+    };
+    let rho = pair.pinion.base_radius * pair.working_pressure_angle.tan();
+    let f = 21283.6;
+    let hm = HertzMaterial::new(&params.material);
+    for (seg, area, depth, plane) in [(0.2e-3, 4e-6, 0.5e-3, 0), (0.1e-3, 2e-6, 0.5e-3, 0), (0.05e-3, 1e-6, 0.5e-3, 0), (0.1e-3, 2e-6, 0.3e-3, 0), (0.1e-3, 2e-6, 0.8e-3, 0), (0.1e-3, 2e-6, 0.5e-3, 1)] {
+        let mut st = ComplianceSettings::default();
+        st.flank_segment = seg;
+        st.max_element_area = area;
+        st.depth = depth;
+        let mut mat = params.material;
+        if plane == 1 { mat.plane_model = gearscope::params::PlaneModel::PlaneStress; }
+        let hm = if plane == 1 { HertzMaterial::new(&mat) } else { hm };
+        let t0 = std::time::Instant::now();
+        let b = build_table(&profile, &mat, 0.025, 0.02, &st).unwrap();
+        let a = b.table.self_flexibility(s_pitch);
+        let r = effective_radius(rho, rho);
+        let u = compression(f, depth, r, &hm, 0.025).0;
+        let total = 2.0 * (a + u / f);
+        println!("seg {seg:e} area {area:e} h {depth:e} plane {plane}: α {a:.5e} u_c/F {:.4e} pair compliance {total:.5e} -> k {:.4e}  ({:?}, {} dofs)", u / f, 1.0 / total, t0.elapsed(), b.table.free_dofs);
+    }
+}

@@ -7,14 +7,21 @@
 //! - [`solve`]: the complementarity solve of eqs 30–31.
 //! - [`table`]: the flexibility tables α(Δ, s_load, s_eval) of one gear.
 //! - [`settings`]: mesh, grid, depth and cache settings.
+//! - [`cache`]: the disk cache of the tables (hash key + checksum).
+//! - [`model`]: [`FeMesh`], the finite-element [`MeshForceModel`].
+//! - [`stiffness`]: static mesh stiffness over a mesh cycle, ISO 6336-1 cross-check.
 
+pub mod cache;
 pub mod fe;
 pub mod hertz;
 pub mod mesh;
+pub mod model;
 pub mod settings;
 pub mod solve;
+pub mod stiffness;
 pub mod table;
 
+pub use model::FeMesh;
 pub use settings::ComplianceSettings;
 pub use table::FlexibilityTable;
 

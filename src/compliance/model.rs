@@ -1,0 +1,237 @@
+//! [`FeMesh`]: the finite-element [`MeshForceModel`] — contact kinematics (eqs 1–17) followed
+//! by the coupled force solve of eqs 30–31 with both gears' flexibility tables.
+//!
+//! Tooth offsets: contact i lies on pinion tooth t_i and gear tooth t_i' (physical indices in
+//! [0, z), tooth k ahead of tooth k−1 in each gear's direction of rotation). The pinion's
+//! working flank faces its direction of rotation, so its table offset is Δ_p = t_j → t_i wrapped
+//! to (−z/2, z/2]; the gear's working flank faces backwards, so Δ_g = −(t_i' − t_j') wrapped
+//! (see [`super::table`] for the tables' frame). Then α_p,i,j = α_p(Δ_p, s_p,j, s_p,i), and for
+//! i = j the table's diagonal α_p(0, s, s).
+
+use super::cache;
+use super::hertz::{effective_radius, HertzMaterial};
+use super::settings::ComplianceSettings;
+use super::solve::{solve_contact_forces, NearContactLaw, MAX_CONTACTS};
+use super::table::FlexibilityTable;
+use super::{LoadedContact, MeshForceModel};
+use crate::contact::{find_contacts, BearingDeflection, Contact, MeshKinematics};
+use crate::geometry::{GearPair, Member};
+use crate::params::Params;
+use crate::{Error, Result};
+use std::cell::RefCell;
+use std::time::Duration;
+
+/// Wraps a tooth-index difference into (−z/2, z/2].
+#[inline]
+fn wrap(d: i32, z: i32) -> i32 {
+    let r = d.rem_euclid(z);
+    if 2 * r > z {
+        r - z
+    } else {
+        r
+    }
+}
+
+/// How a table was obtained.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TableOrigin {
+    /// Read from the disk cache (else built).
+    pub from_cache: bool,
+    /// Build or load time.
+    pub time: Duration,
+}
+
+/// The finite-element mesh-force model of a gear pair.
+#[derive(Debug, Clone)]
+pub struct FeMesh {
+    kin: MeshKinematics,
+    pinion: FlexibilityTable,
+    gear: FlexibilityTable,
+    hertz: HertzMaterial,
+    face_width: f64,
+    settings: ComplianceSettings,
+    /// Where each table came from.
+    pub origin: [TableOrigin; 2],
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Vec<Contact>> = RefCell::new(Vec::with_capacity(2 * MAX_CONTACTS));
+}
+
+impl FeMesh {
+    /// Builds (or loads from the cache) both gears' tables for `params`.
+    pub fn new(params: &Params, settings: &ComplianceSettings) -> Result<Self> {
+        settings.validate()?;
+        let pair = GearPair::new(params);
+        let kin = MeshKinematics::new(&pair)?;
+        let (pinion, op) = cache::table_for(&kin, Member::Pinion, params, settings)?;
+        let (gear, og) = cache::table_for(&kin, Member::Gear, params, settings)?;
+        Ok(Self::from_tables(
+            kin,
+            pinion,
+            gear,
+            params,
+            settings,
+            [op, og],
+        ))
+    }
+
+    /// Assembles the model from given tables.
+    pub fn from_tables(
+        kin: MeshKinematics,
+        pinion: FlexibilityTable,
+        gear: FlexibilityTable,
+        params: &Params,
+        settings: &ComplianceSettings,
+        origin: [TableOrigin; 2],
+    ) -> Self {
+        Self {
+            face_width: kin.pair().face_width,
+            kin,
+            pinion,
+            gear,
+            hertz: HertzMaterial::new(&params.material),
+            settings: settings.clone(),
+            origin,
+        }
+    }
+
+    pub fn kinematics(&self) -> &MeshKinematics {
+        &self.kin
+    }
+
+    pub fn table(&self, member: Member) -> &FlexibilityTable {
+        match member {
+            Member::Pinion => &self.pinion,
+            Member::Gear => &self.gear,
+        }
+    }
+
+    pub fn settings(&self) -> &ComplianceSettings {
+        &self.settings
+    }
+
+    /// The coupled flexibility α_p,i,j + α_g,i,j [m/N] of contacts i and j (eq 30).
+    #[inline]
+    pub fn flexibility(&self, ci: &Contact, cj: &Contact) -> f64 {
+        let zp = self.kin.pair().pinion.teeth as i32;
+        let zg = self.kin.pair().gear.teeth as i32;
+        let dp = wrap(ci.pinion_tooth - cj.pinion_tooth, zp);
+        let dg = -wrap(ci.gear_tooth - cj.gear_tooth, zg);
+        let ap = if dp == 0 {
+            self.pinion.self_flexibility(ci.flank_pinion)
+        } else {
+            self.pinion.flexibility(dp, cj.flank_pinion, ci.flank_pinion)
+        };
+        let ag = if dg == 0 {
+            self.gear.self_flexibility(ci.flank_gear)
+        } else {
+            self.gear.flexibility(dg, cj.flank_gear, ci.flank_gear)
+        };
+        ap + ag
+    }
+
+    /// The near-contact law of a contact (Hertz term of both gears).
+    #[inline]
+    pub fn near_contact_law(&self, c: &Contact) -> NearContactLaw {
+        NearContactLaw {
+            radius: effective_radius(c.curvature_radius_pinion, c.curvature_radius_gear),
+            depth_pinion: self.pinion.depth,
+            depth_gear: self.gear.depth,
+            face_width: self.face_width,
+            material: self.hertz,
+        }
+    }
+
+    /// Forces of given contacts (eqs 30–31), appended to `out` in the same order.
+    pub fn solve_forces(&self, contacts: &[Contact], out: &mut Vec<LoadedContact>) -> Result<()> {
+        let k = contacts.len();
+        if k > MAX_CONTACTS {
+            return Err(Error::out_of_range(
+                "simultaneous contacts",
+                k,
+                format!("≤ {MAX_CONTACTS}"),
+            ));
+        }
+        let mut flex = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
+        let mut overlap = [0.0; MAX_CONTACTS];
+        let mut laws = [NearContactLaw {
+            radius: 1.0,
+            depth_pinion: 1.0,
+            depth_gear: 1.0,
+            face_width: 1.0,
+            material: self.hertz,
+        }; MAX_CONTACTS];
+        for (i, ci) in contacts.iter().enumerate() {
+            let finite = [
+                ci.overlap,
+                ci.flank_pinion,
+                ci.flank_gear,
+                ci.curvature_radius_pinion,
+                ci.curvature_radius_gear,
+            ];
+            if finite.iter().any(|v| !v.is_finite()) {
+                return Err(Error::NonFinite {
+                    quantity: format!(
+                        "contact of pinion tooth {} / gear tooth {} (overlap, flank or curvature)",
+                        ci.pinion_tooth, ci.gear_tooth
+                    ),
+                    time_s: f64::NAN,
+                    pinion_angle_deg: f64::NAN,
+                });
+            }
+            overlap[i] = ci.overlap;
+            laws[i] = self.near_contact_law(ci);
+            for (j, cj) in contacts.iter().enumerate() {
+                flex[i][j] = self.flexibility(ci, cj);
+            }
+        }
+        let mut forces = [0.0; MAX_CONTACTS];
+        solve_contact_forces(
+            &overlap[..k],
+            &flex,
+            &laws[..k],
+            &self.settings.force_solve,
+            &mut forces[..k],
+        )?;
+        out.extend(
+            contacts
+                .iter()
+                .zip(forces.iter())
+                .map(|(c, &force)| LoadedContact { contact: *c, force }),
+        );
+        Ok(())
+    }
+}
+
+impl MeshForceModel for FeMesh {
+    fn loaded_contacts(
+        &self,
+        gamma_pinion: f64,
+        gamma_gear: f64,
+        deflection: &BearingDeflection,
+        out: &mut Vec<LoadedContact>,
+    ) -> Result<()> {
+        out.clear();
+        SCRATCH.with(|cell| {
+            let mut contacts = cell.borrow_mut();
+            find_contacts(
+                &self.kin,
+                gamma_pinion,
+                gamma_gear,
+                deflection,
+                self.settings.contact_margin,
+                &mut contacts,
+            );
+            self.solve_forces(&contacts, out)
+        })
+        .map_err(|e| match e {
+            Error::NonFinite { quantity, .. } => Error::NonFinite {
+                quantity,
+                time_s: f64::NAN,
+                pinion_angle_deg: gamma_pinion.to_degrees(),
+            },
+            other => other,
+        })
+    }
+}
