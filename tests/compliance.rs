@@ -315,76 +315,258 @@ fn three_contacts_share_the_load_and_an_overlapped_but_shielded_one_carries_none
 #[allow(dead_code)]
 fn _mesh_type_is_public(_: Mesh) {}
 
-#[test]
-#[ignore = "exploration"]
-fn explore_paper_pinion_table() {
-    use gearscope::compliance::table::build_table;
-    use gearscope::compliance::ComplianceSettings;
-    use gearscope::geometry::{GearPair, ToothProfile};
-    let params = gearscope::Params::default();
-    let pair = GearPair::new(&params);
-    let profile = ToothProfile::new(&pair.pinion).unwrap();
-    let st = ComplianceSettings::default();
-    let t0 = std::time::Instant::now();
-    let b = build_table(&profile, &params.material, 0.025, 0.02, &st).unwrap();
-    println!("build {:?} nodes {} elems {} dofs {}", t0.elapsed(), b.table.nodes, b.table.elements, b.table.free_dofs);
-    let n = b.table.grid.len();
-    for (i, s) in b.table.grid.positions().iter().enumerate() {
-        println!("s {:.3} mm diag {:.4e} +1 {:.4e} -1 {:.4e} +2 {:.3e}", s*1e3, b.table.loaded_tooth[i*n+i], b.table.neighbours[2][i*n+i], b.table.neighbours[1][i*n+i], b.table.neighbours[3][i*n+i]);
+// ---------------------------------------------------------------------------------------------
+// The gear model (paper set, Table 1).
+
+use gearscope::compliance::hertz::effective_radius;
+use gearscope::compliance::stiffness::{
+    iso6336_stiffness, mesh_cycle, static_mesh_point, stiffness_summary,
+};
+use gearscope::compliance::table::{build_table, BuiltModel};
+use gearscope::compliance::{ComplianceSettings, FeMesh, MeshForceModel};
+use gearscope::contact::BearingDeflection;
+use gearscope::geometry::{GearPair, ToothProfile};
+use gearscope::Params;
+
+fn no_cache() -> ComplianceSettings {
+    ComplianceSettings {
+        use_cache: false,
+        ..ComplianceSettings::default()
     }
 }
 
-#[test]
-#[ignore = "exploration"]
-fn explore_mesh_cycle() {
-    use gearscope::compliance::stiffness::*;
-    use gearscope::compliance::{ComplianceSettings, FeMesh};
-    let params = gearscope::Params::default();
-    let mut st = ComplianceSettings::default();
-    st.use_cache = false;
-    let t0 = std::time::Instant::now();
-    let m = FeMesh::new(&params, &st).unwrap();
-    println!("build {:?}", t0.elapsed());
-    let pts = mesh_cycle(&m, 1000.0, 24).unwrap();
-    for p in &pts {
-        println!("Γp {:7.3}° te {:.3} µm F {:8.1} k {:.4e} contacts {:?}", p.pinion_angle.to_degrees(), p.transmission_error*1e6, p.total_force, p.mesh_stiffness,
-          p.contacts.iter().map(|c| (c.contact.pinion_tooth, c.contact.kind.name(), (c.force*10.0).round()/10.0, (c.contact.overlap*1e9).round()/1e3)).collect::<Vec<_>>());
+/// A coarse mesh for tests that check bookkeeping, not accuracy.
+fn coarse() -> ComplianceSettings {
+    ComplianceSettings {
+        flank_segment: 0.3e-3,
+        surface_segment: 1.0e-3,
+        max_element_area: 8e-6,
+        involute_points: 13,
+        rounding_points: 4,
+        ..no_cache()
     }
-    println!("summary {:?}", stiffness_summary(&pts));
-    println!("iso {:?}", iso6336_stiffness(m.kinematics().pair(), 1.25));
 }
 
-#[test]
-#[ignore = "exploration"]
-fn explore_convergence() {
-    use gearscope::compliance::hertz::*;
-    use gearscope::compliance::table::build_table;
-    use gearscope::compliance::ComplianceSettings;
-    use gearscope::geometry::{GearPair, ToothProfile};
-    let params = gearscope::Params::default();
-    let pair = GearPair::new(&params);
+fn paper_pinion(settings: &ComplianceSettings, params: &Params) -> (ToothProfile, BuiltModel) {
+    let pair = GearPair::new(params);
     let profile = ToothProfile::new(&pair.pinion).unwrap();
-    let s_pitch = {
-        let rho = pair.pinion.base_radius * pair.working_pressure_angle.tan();
-        rho * rho / (2.0 * pair.pinion.base_radius)
-    };
-    let rho = pair.pinion.base_radius * pair.working_pressure_angle.tan();
-    let f = 21283.6;
+    let built = build_table(
+        &profile,
+        &params.material,
+        pair.face_width,
+        params.pinion.shaft_radius,
+        settings,
+    )
+    .unwrap();
+    (profile, built)
+}
+
+/// Pitch-point flank coordinate and roll length of the pinion.
+fn pitch_point(params: &Params) -> (f64, f64) {
+    let pair = GearPair::new(params);
+    let g = pair.pinion.base_radius;
+    let rho = g * pair.working_pressure_angle.tan();
+    (rho * rho / (2.0 * g), rho)
+}
+
+/// Single-pair compliance at the pitch point for force F: 2 (α(0,s,s) + u_c(F)/F) (identical gears).
+fn pitch_pair_compliance(params: &Params, settings: &ComplianceSettings, force: f64) -> f64 {
+    let (_, built) = paper_pinion(settings, params);
+    let (s, rho) = pitch_point(params);
     let hm = HertzMaterial::new(&params.material);
-    for (seg, area, depth, plane) in [(0.2e-3, 4e-6, 0.5e-3, 0), (0.1e-3, 2e-6, 0.5e-3, 0), (0.05e-3, 1e-6, 0.5e-3, 0), (0.1e-3, 2e-6, 0.3e-3, 0), (0.1e-3, 2e-6, 0.8e-3, 0), (0.1e-3, 2e-6, 0.5e-3, 1)] {
-        let mut st = ComplianceSettings::default();
-        st.flank_segment = seg;
-        st.max_element_area = area;
-        st.depth = depth;
-        let mut mat = params.material;
-        if plane == 1 { mat.plane_model = gearscope::params::PlaneModel::PlaneStress; }
-        let hm = if plane == 1 { HertzMaterial::new(&mat) } else { hm };
-        let t0 = std::time::Instant::now();
-        let b = build_table(&profile, &mat, 0.025, 0.02, &st).unwrap();
-        let a = b.table.self_flexibility(s_pitch);
-        let r = effective_radius(rho, rho);
-        let u = compression(f, depth, r, &hm, 0.025).0;
-        let total = 2.0 * (a + u / f);
-        println!("seg {seg:e} area {area:e} h {depth:e} plane {plane}: α {a:.5e} u_c/F {:.4e} pair compliance {total:.5e} -> k {:.4e}  ({:?}, {} dofs)", u / f, 1.0 / total, t0.elapsed(), b.table.free_dofs);
+    let u = compression(force, settings.depth, effective_radius(rho, rho), &hm, 0.025).0;
+    2.0 * (built.table.self_flexibility(s) + u / force)
+}
+
+#[test]
+fn flexibilities_obey_maxwell_betti_reciprocity_to_1e_6() {
+    // Betti: the depth-h displacement at j along n_j under a unit surface force at i equals the
+    // surface displacement at i along n_i under a unit force at the depth point j. Both come
+    // from K⁻¹ (symmetric), so they agree to the solver's round-off; 1e-6 relative leaves room
+    // for the interpolation weights of the depth point (exact arithmetic otherwise).
+    let params = Params::default();
+    let (profile, b) = paper_pinion(&coarse(), &params);
+    let n = b.table.grid.len();
+    let pitch = 2.0 * std::f64::consts::PI / 20.0;
+    let positions = b.table.grid.positions();
+    let cases = [(1i32, 2usize, 9usize), (0, 3, 8), (-1, 10, 1), (2, 6, 6), (-2, 0, n - 1)];
+    let mut loads = b.model.zero_loads(cases.len());
+    for (c, &(delta, _, j)) in cases.iter().enumerate() {
+        let nrm = profile.flank_point_tooth_frame(positions[j]).normal;
+        let (sn, cs) = (f64::from(delta) * pitch).sin_cos();
+        let nrm = [cs * nrm[0] - sn * nrm[1], sn * nrm[0] + cs * nrm[1]];
+        let at = &b.eval_points[(delta + 2) as usize][j];
+        b.model.add_point_force(&mut loads, c, at, [-nrm[0], -nrm[1]]);
     }
+    b.model.solve_in_place(&mut loads);
+    for (c, &(delta, i, j)) in cases.iter().enumerate() {
+        let nrm = profile.flank_point_tooth_frame(positions[i]).normal;
+        let d = b.model.nodal_displacement(&loads, c, b.load_nodes[i]);
+        let reciprocal = -(d[0] * nrm[0] + d[1] * nrm[1]);
+        let table = b.table.flexibility(delta, positions[i], positions[j]);
+        let rel = (table - reciprocal).abs() / table.abs();
+        assert!(
+            rel < 1e-6,
+            "Δ = {delta}, i = {i}, j = {j}: α = {table:e} vs reciprocal {reciprocal:e} ({rel:e})"
+        );
+    }
+}
+
+#[test]
+fn single_pair_compliance_changes_less_than_one_percent_between_the_two_finest_meshes() {
+    // Default mesh (flank segments 0.1 mm, body ≤ 2 mm²) against one halved in size (0.05 mm,
+    // ≤ 1 mm²), at the pitch point under the paper's load M_brake / g = 21.3 kN.
+    let params = Params::default();
+    let fine = no_cache();
+    let finer = ComplianceSettings {
+        flank_segment: 0.05e-3,
+        surface_segment: 0.25e-3,
+        max_element_area: 1e-6,
+        ..no_cache()
+    };
+    let f = 1000.0 / GearPair::new(&params).gear.base_radius;
+    let (c1, c2) = (
+        pitch_pair_compliance(&params, &fine, f),
+        pitch_pair_compliance(&params, &finer, f),
+    );
+    let rel = (c1 - c2).abs() / c2;
+    assert!(rel < 0.01, "compliance {c1:e} vs {c2:e} m/N ({rel:e})");
+}
+
+#[test]
+fn total_compliance_is_independent_of_the_evaluation_depth_within_two_percent() {
+    // FE at depth h plus u_c(h): the top layer moves from one to the other as h changes. At the
+    // paper load b = 0.28 mm at the pitch point; h from 0.3 mm (≈ b, where the FE still resolves
+    // the near field with 0.1 mm elements) to 0.8 mm (≈ a tenth of the 7.7 mm tooth thickness).
+    let params = Params::default();
+    let f = 1000.0 / GearPair::new(&params).gear.base_radius;
+    let c: Vec<f64> = [0.3e-3, 0.5e-3, 0.8e-3]
+        .iter()
+        .map(|&h| {
+            let st = ComplianceSettings {
+                depth: h,
+                ..no_cache()
+            };
+            pitch_pair_compliance(&params, &st, f)
+        })
+        .collect();
+    let (lo, hi) = c.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+    assert!((hi - lo) / lo < 0.02, "compliances over h: {c:?}");
+}
+
+#[test]
+fn interpolated_flexibilities_match_a_table_built_on_the_midpoints() {
+    // Cubic interpolation on the default grid (31 + 10 points) against FE values computed at the
+    // mid-points (a 2N−1 grid on the same mesh settings, whose meshes differ only by the
+    // extra load vertices). Catmull–Rom error is O(Δs³ α'''); 1 % bounds it where α rises
+    // fastest, at the top of the involute.
+    let params = Params::default();
+    let st = no_cache();
+    let fine_grid = ComplianceSettings {
+        involute_points: 2 * st.involute_points - 1,
+        rounding_points: 2 * st.rounding_points - 1,
+        ..st.clone()
+    };
+    let (_, a) = paper_pinion(&st, &params);
+    let (_, b) = paper_pinion(&fine_grid, &params);
+    let pos = b.table.grid.positions();
+    let mut worst = 0.0f64;
+    for (k, &s) in pos.iter().enumerate().filter(|(k, _)| k % 2 == 1) {
+        let direct = b.table.self_flexibility(s);
+        let e = (a.table.self_flexibility(s) - direct).abs() / direct;
+        worst = worst.max(e);
+        let s2 = pos[(k + 7) % pos.len()];
+        for delta in [-1, 1] {
+            let direct = b.table.flexibility(delta, s, s2);
+            worst = worst.max((a.table.flexibility(delta, s, s2) - direct).abs() / direct);
+        }
+    }
+    assert!(worst < 0.01, "worst relative interpolation error {worst:e}");
+}
+
+#[test]
+fn the_paper_set_mean_mesh_stiffness_is_within_twenty_percent_of_3e8() {
+    // Paper §5: "a mean value of approximately c = 3 × 10⁸ N/m". Plane strain, shaft seat
+    // radius 15 mm (the paper gives none; its mass and inertia describe solid discs). With the
+    // 20 mm default the mean is 4.0e8, the ISO 6336-1 c_γα of this set (4.07e8): see the report.
+    let mut params = Params::default();
+    params.pinion.shaft_radius = 15e-3;
+    params.gear.shaft_radius = 15e-3;
+    let model = FeMesh::new(&params, &no_cache()).unwrap();
+    let points = mesh_cycle(&model, 1000.0, 24).unwrap();
+    let (min, mean, max) = stiffness_summary(&points);
+    assert!((mean - 3e8).abs() < 0.2 * 3e8, "mean {mean:e} (min {min:e}, max {max:e})");
+    // Every position balances the brake torque (the solve's own tolerance is 1e-11).
+    for p in &points {
+        let m: f64 = p
+            .contacts
+            .iter()
+            .map(|c| c.force * c.contact.lever_arm_normal_gear)
+            .sum();
+        assert!((m - 1000.0).abs() < 1e-6 * 1000.0, "Σ F h_g = {m} N m");
+        assert!(p.contacts.iter().all(|c| c.force >= 0.0));
+    }
+    // The ISO figures are a cross-check only (printed by `gearscope stiffness`).
+    let (c_prime, c_ga) = iso6336_stiffness(model.kinematics().pair(), 1.25);
+    assert!(c_prime > 5.0 && c_ga > c_prime);
+}
+
+#[test]
+fn single_contact_force_from_the_model_equals_the_scalar_solve_of_eq_30() {
+    // At the pitch point only one pair touches: F solves α(F) F + u_c(F) = δ alone. Check the
+    // model's force against that equation's residual computed here from the tables.
+    let params = Params::default();
+    let model = FeMesh::new(&params, &coarse()).unwrap();
+    let p = static_mesh_point(&model, 0.0, 1000.0).unwrap();
+    let loaded: Vec<_> = p.contacts.iter().filter(|c| c.force > 0.0).collect();
+    assert_eq!(loaded.len(), 1);
+    let c = loaded[0];
+    let a = model.flexibility(&c.contact, &c.contact);
+    let u = model.near_contact_law(&c.contact).eval(c.force).0;
+    let r = a * c.force + u - c.contact.overlap;
+    assert!(r.abs() < 1e-9 * c.contact.overlap, "residual {r:e}");
+    // And through the trait, at the same configuration with the rigid gear lag.
+    let kin = model.kinematics();
+    let lag = p.transmission_error / kin.pair().gear.base_radius;
+    let mut out = Vec::new();
+    model
+        .loaded_contacts(0.0, kin.rigid_gear_angle(0.0) - lag, &BearingDeflection::default(), &mut out)
+        .unwrap();
+    let f: f64 = out.iter().map(|c| c.force).sum();
+    assert!((f - c.force).abs() < 1e-6 * c.force);
+}
+
+#[test]
+fn the_cache_returns_the_built_table_and_rebuilds_a_corrupt_or_stale_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let params = Params::default();
+    let st = ComplianceSettings {
+        use_cache: true,
+        cache_dir: Some(dir.path().to_path_buf()),
+        ..coarse()
+    };
+    let first = FeMesh::new(&params, &st).unwrap();
+    assert!(!first.origin[0].from_cache);
+    let second = FeMesh::new(&params, &st).unwrap();
+    assert!(second.origin[0].from_cache && second.origin[1].from_cache);
+    use gearscope::geometry::Member;
+    let (t1, t2) = (first.table(Member::Pinion), second.table(Member::Pinion));
+    for (a, b) in t1.loaded_tooth.iter().zip(&t2.loaded_tooth) {
+        assert!((a - b).abs() <= 1e-15 * a.abs(), "cached {b:e} vs built {a:e}");
+    }
+    // Corrupt every file: flip one byte in the payload.
+    for e in std::fs::read_dir(dir.path()).unwrap() {
+        let p = e.unwrap().path();
+        let mut bytes = std::fs::read(&p).unwrap();
+        let k = bytes.len() - 10;
+        bytes[k] ^= 0x20;
+        std::fs::write(&p, bytes).unwrap();
+    }
+    let third = FeMesh::new(&params, &st).unwrap();
+    assert!(!third.origin[0].from_cache, "a corrupt file is not trusted");
+    assert!(FeMesh::new(&params, &st).unwrap().origin[0].from_cache, "and it was rewritten");
+    // A changed input (material) is a different key: built, not read.
+    let mut stiffer = params;
+    stiffer.material.youngs_modulus *= 1.1;
+    assert!(!FeMesh::new(&stiffer, &st).unwrap().origin[0].from_cache);
 }

@@ -19,7 +19,7 @@ pub struct ComplianceSettings {
     /// Load/evaluation positions on the involute, from just above the form point to the start of
     /// the tip rounding (default 31).
     pub involute_points: usize,
-    /// Positions on the tip rounding, including its start (default 7).
+    /// Positions on the tip rounding, including its start (default 10).
     pub rounding_points: usize,
     /// Depth h below the surface where the FE displacement is read [m] (default 0.5 mm; the
     /// Hertz term covers the layer above it).
@@ -44,7 +44,7 @@ impl Default for ComplianceSettings {
             max_element_area: 2.0e-6,
             min_angle_deg: 25.0,
             involute_points: 31,
-            rounding_points: 7,
+            rounding_points: 10,
             depth: 0.5e-3,
             cache_dir: None,
             use_cache: true,

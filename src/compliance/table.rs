@@ -19,7 +19,8 @@
 //! Load and evaluation positions share one grid in s: `involute_points` equally spaced from
 //! just above the form point to the end of the involute, then `rounding_points` equally spaced
 //! over the tip rounding. With the piecewise-linear map u(s) onto grid indices, values are
-//! interpolated by uniform Catmull–Rom cubics in u (bicubic in (s_load, s_eval)).
+//! interpolated by uniform Catmull–Rom cubics in u (bicubic in (s_load, s_eval)), separately on
+//! the involute and on the rounding.
 
 use super::fe::{FeModel, MeshPoint};
 use super::mesh::mesh_region;
@@ -70,6 +71,23 @@ impl FlankGrid {
             let nr = self.rounding_points - 1;
             self.s_involute_end + (self.s_end - self.s_involute_end) * (i - ni) as f64 / nr as f64
         }
+    }
+
+    /// Cubic stencil at s: grid indices and weights. The involute and the rounding are separate
+    /// pieces (the flexibility has a kink where the normal starts to turn), each with its own
+    /// Catmull–Rom cubic.
+    #[inline]
+    pub fn stencil(&self, s: f64) -> ([usize; 4], [f64; 4]) {
+        let u = self.coordinate(s);
+        let ni = self.involute_points - 1;
+        let (offset, len, local) = if u <= ni as f64 {
+            (0, self.involute_points, u)
+        } else {
+            (ni, self.rounding_points, u - ni as f64)
+        };
+        let (mut idx, w) = cubic_stencil(local, len);
+        idx.iter_mut().for_each(|i| *i += offset);
+        (idx, w)
     }
 
     /// Continuous grid coordinate u(s) (piecewise linear, u = i at position i), clamped to the grid.
@@ -162,8 +180,8 @@ impl FlexibilityTable {
             _ => return 0.0,
         };
         let n = self.grid.len();
-        let (il, wl) = cubic_stencil(self.grid.coordinate(s_load), n);
-        let (ie, we) = cubic_stencil(self.grid.coordinate(s_eval), n);
+        let (il, wl) = self.grid.stencil(s_load);
+        let (ie, we) = self.grid.stencil(s_eval);
         let mut v = 0.0;
         for a in 0..4 {
             for b in 0..4 {
@@ -177,7 +195,7 @@ impl FlexibilityTable {
     #[inline]
     pub fn self_flexibility(&self, s: f64) -> f64 {
         let n = self.grid.len();
-        let (i, w) = cubic_stencil(self.grid.coordinate(s), n);
+        let (i, w) = self.grid.stencil(s);
         (0..4).map(|a| w[a] * self.loaded_tooth[i[a] * n + i[a]]).sum()
     }
 }
