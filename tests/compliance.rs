@@ -133,8 +133,14 @@ fn uniform_tension_is_reproduced_exactly_on_an_irregular_quadratic_mesh() {
                 .max((u[0] - p * x[0] / e).abs() / scale)
                 .max((u[1] + nu * p * x[1] / e).abs() / scale);
         }
-        assert!(model.mesh.elements.len() > 50, "mesh is irregular and not trivial");
-        assert!(worst < 1e-9, "{plane:?}: worst relative nodal error {worst:e}");
+        assert!(
+            model.mesh.elements.len() > 50,
+            "mesh is irregular and not trivial"
+        );
+        assert!(
+            worst < 1e-9,
+            "{plane:?}: worst relative nodal error {worst:e}"
+        );
     }
 }
 
@@ -188,7 +194,10 @@ fn cantilever_tip_deflection_matches_timoshenko_beam_theory_within_one_percent()
     // plate by O(ν H/L)·(shear part) – both far inside the 1 % the issue asks for.
     let (v, reference) = cantilever_tip_deflection(0.02, 4);
     let rel = (v - reference).abs() / reference;
-    assert!(rel < 0.01, "FE {v:e} m vs Timoshenko {reference:e} m ({rel:e})");
+    assert!(
+        rel < 0.01,
+        "FE {v:e} m vs Timoshenko {reference:e} m ({rel:e})"
+    );
 }
 
 #[test]
@@ -199,7 +208,12 @@ fn hertz_compression_equals_quadrature_of_the_hertz_axis_strains() {
     let material = steel(PlaneModel::PlaneStrain);
     let hm = HertzMaterial::new(&material);
     let (face, radius) = (0.025, 8.5e-3);
-    for (force, depth) in [(21_000.0, 0.5e-3), (500.0, 0.5e-3), (21_000.0, 2e-3), (5.0, 0.1e-3)] {
+    for (force, depth) in [
+        (21_000.0, 0.5e-3),
+        (500.0, 0.5e-3),
+        (21_000.0, 2e-3),
+        (5.0, 0.1e-3),
+    ] {
         let b = half_width(force, radius, &hm, face);
         let p0 = 2.0 * force / (std::f64::consts::PI * b * face);
         let (e, nu) = (206e9, 0.3);
@@ -221,7 +235,10 @@ fn hertz_compression_equals_quadrature_of_the_hertz_axis_strains() {
         let m = 400;
         let mut integral = 0.0;
         for k in 0..m {
-            let (w0, w1) = (w_max * k as f64 / m as f64, w_max * (k + 1) as f64 / m as f64);
+            let (w0, w1) = (
+                w_max * k as f64 / m as f64,
+                w_max * (k + 1) as f64 / m as f64,
+            );
             for (x, wt) in nodes {
                 let w = 0.5 * (w0 + w1) + 0.5 * (w1 - w0) * x;
                 integral += 0.5 * (w1 - w0) * wt * strain(b * w.sinh()) * b * w.cosh();
@@ -237,7 +254,10 @@ fn hertz_compression_equals_quadrature_of_the_hertz_axis_strains() {
         let fd = (compression(force + d_force, depth, radius, &hm, face).0
             - compression(force - d_force, depth, radius, &hm, face).0)
             / (2.0 * d_force);
-        assert!((du - fd).abs() < 1e-6 * fd, "du/d_force {du:e} vs difference {fd:e}");
+        assert!(
+            (du - fd).abs() < 1e-6 * fd,
+            "du/d_force {du:e} vs difference {fd:e}"
+        );
     }
 }
 
@@ -264,7 +284,10 @@ fn residual_check(overlap: &[f64], flex: &[[f64; MAX_CONTACTS]; MAX_CONTACTS], f
                 "eq 30 residual of loaded contact {i}: {r:e}"
             );
         } else {
-            assert!(s - overlap[i] >= -1e-9 * overlap[i].abs(), "unloaded contact {i} penetrates");
+            assert!(
+                s - overlap[i] >= -1e-9 * overlap[i].abs(),
+                "unloaded contact {i} penetrates"
+            );
         }
     }
 }
@@ -275,8 +298,14 @@ fn one_contact_force_satisfies_eq_30_to_1e_9() {
     flex[0][0] = 3.0e-9; // m/N, of the order of a tooth pair
     let mut f = [0.0; 1];
     for delta in [1e-8, 1e-6, 7e-5] {
-        solve_contact_forces(&[delta], &flex, &[law()], &ForceSolveSettings::default(), &mut f)
-            .unwrap();
+        solve_contact_forces(
+            &[delta],
+            &flex,
+            &[law()],
+            &ForceSolveSettings::default(),
+            &mut f,
+        )
+        .unwrap();
         residual_check(&[delta], &flex, &f);
         assert!(f[0] > 0.0);
     }
@@ -286,7 +315,11 @@ fn one_contact_force_satisfies_eq_30_to_1e_9() {
 fn three_contacts_share_the_load_and_an_overlapped_but_shielded_one_carries_none() {
     // Coupled flexibilities (symmetric, diagonally dominant as neighbour teeth give them).
     let mut flex = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
-    let a = [[3.0e-9, 0.8e-9, 0.1e-9], [0.8e-9, 2.5e-9, 0.9e-9], [0.1e-9, 0.9e-9, 3.2e-9]];
+    let a = [
+        [3.0e-9, 0.8e-9, 0.1e-9],
+        [0.8e-9, 2.5e-9, 0.9e-9],
+        [0.1e-9, 0.9e-9, 3.2e-9],
+    ];
     for i in 0..3 {
         for j in 0..3 {
             flex[i][j] = a[i][j];
@@ -374,7 +407,14 @@ fn pitch_pair_compliance(params: &Params, settings: &ComplianceSettings, force: 
     let (_, built) = paper_pinion(settings, params);
     let (s, rho) = pitch_point(params);
     let hm = HertzMaterial::new(&params.material);
-    let u = compression(force, settings.depth, effective_radius(rho, rho), &hm, 0.025).0;
+    let u = compression(
+        force,
+        settings.depth,
+        effective_radius(rho, rho),
+        &hm,
+        0.025,
+    )
+    .0;
     2.0 * (built.table.self_flexibility(s) + u / force)
 }
 
@@ -389,14 +429,21 @@ fn flexibilities_obey_maxwell_betti_reciprocity_to_1e_6() {
     let n = b.table.grid.len();
     let pitch = 2.0 * std::f64::consts::PI / 20.0;
     let positions = b.table.grid.positions();
-    let cases = [(1i32, 2usize, 9usize), (0, 3, 8), (-1, 10, 1), (2, 6, 6), (-2, 0, n - 1)];
+    let cases = [
+        (1i32, 2usize, 9usize),
+        (0, 3, 8),
+        (-1, 10, 1),
+        (2, 6, 6),
+        (-2, 0, n - 1),
+    ];
     let mut loads = b.model.zero_loads(cases.len());
     for (c, &(delta, _, j)) in cases.iter().enumerate() {
         let nrm = profile.flank_point_tooth_frame(positions[j]).normal;
         let (sn, cs) = (f64::from(delta) * pitch).sin_cos();
         let nrm = [cs * nrm[0] - sn * nrm[1], sn * nrm[0] + cs * nrm[1]];
         let at = &b.eval_points[(delta + 2) as usize][j];
-        b.model.add_point_force(&mut loads, c, at, [-nrm[0], -nrm[1]]);
+        b.model
+            .add_point_force(&mut loads, c, at, [-nrm[0], -nrm[1]]);
     }
     b.model.solve_in_place(&mut loads);
     for (c, &(delta, i, j)) in cases.iter().enumerate() {
@@ -450,7 +497,9 @@ fn total_compliance_is_independent_of_the_evaluation_depth_within_two_percent() 
             pitch_pair_compliance(&params, &st, f)
         })
         .collect();
-    let (lo, hi) = c.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+    let (lo, hi) = c
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
     assert!((hi - lo) / lo < 0.02, "compliances over h: {c:?}");
 }
 
@@ -495,7 +544,10 @@ fn the_paper_set_mean_mesh_stiffness_is_within_twenty_percent_of_3e8() {
     let model = FeMesh::new(&params, &no_cache()).unwrap();
     let points = mesh_cycle(&model, 1000.0, 24).unwrap();
     let (min, mean, max) = stiffness_summary(&points);
-    assert!((mean - 3e8).abs() < 0.2 * 3e8, "mean {mean:e} (min {min:e}, max {max:e})");
+    assert!(
+        (mean - 3e8).abs() < 0.2 * 3e8,
+        "mean {mean:e} (min {min:e}, max {max:e})"
+    );
     // Every position balances the brake torque (the solve's own tolerance is 1e-11).
     for p in &points {
         let m: f64 = p
@@ -530,7 +582,12 @@ fn single_contact_force_from_the_model_equals_the_scalar_solve_of_eq_30() {
     let lag = p.transmission_error / kin.pair().gear.base_radius;
     let mut out = Vec::new();
     model
-        .loaded_contacts(0.0, kin.rigid_gear_angle(0.0) - lag, &BearingDeflection::default(), &mut out)
+        .loaded_contacts(
+            0.0,
+            kin.rigid_gear_angle(0.0) - lag,
+            &BearingDeflection::default(),
+            &mut out,
+        )
         .unwrap();
     let f: f64 = out.iter().map(|c| c.force).sum();
     assert!((f - c.force).abs() < 1e-6 * c.force);
@@ -552,7 +609,10 @@ fn the_cache_returns_the_built_table_and_rebuilds_a_corrupt_or_stale_file() {
     use gearscope::geometry::Member;
     let (t1, t2) = (first.table(Member::Pinion), second.table(Member::Pinion));
     for (a, b) in t1.loaded_tooth.iter().zip(&t2.loaded_tooth) {
-        assert!((a - b).abs() <= 1e-15 * a.abs(), "cached {b:e} vs built {a:e}");
+        assert!(
+            (a - b).abs() <= 1e-15 * a.abs(),
+            "cached {b:e} vs built {a:e}"
+        );
     }
     // Corrupt every file: flip one byte in the payload.
     for e in std::fs::read_dir(dir.path()).unwrap() {
@@ -564,7 +624,10 @@ fn the_cache_returns_the_built_table_and_rebuilds_a_corrupt_or_stale_file() {
     }
     let third = FeMesh::new(&params, &st).unwrap();
     assert!(!third.origin[0].from_cache, "a corrupt file is not trusted");
-    assert!(FeMesh::new(&params, &st).unwrap().origin[0].from_cache, "and it was rewritten");
+    assert!(
+        FeMesh::new(&params, &st).unwrap().origin[0].from_cache,
+        "and it was rewritten"
+    );
     // A changed input (material) is a different key: built, not read.
     let mut stiffer = params;
     stiffer.material.youngs_modulus *= 1.1;

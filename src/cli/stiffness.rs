@@ -92,8 +92,18 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let per_m = pair.face_width * 1e9;
     let mut fe_model = std::collections::BTreeMap::new();
     for (name, member, origin, shaft) in [
-        ("pinion", Member::Pinion, model.origin[0], params.pinion.shaft_radius),
-        ("gear", Member::Gear, model.origin[1], params.gear.shaft_radius),
+        (
+            "pinion",
+            Member::Pinion,
+            model.origin[0],
+            params.pinion.shaft_radius,
+        ),
+        (
+            "gear",
+            Member::Gear,
+            model.origin[1],
+            params.gear.shaft_radius,
+        ),
     ] {
         let t = model.table(member);
         fe_model.insert(

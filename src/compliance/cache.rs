@@ -25,7 +25,11 @@ pub fn cache_dir(settings: &ComplianceSettings) -> Option<PathBuf> {
     if let Some(d) = &settings.cache_dir {
         return Some(d.clone());
     }
-    let env = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty()).map(PathBuf::from);
+    let env = |k: &str| {
+        std::env::var_os(k)
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+    };
     env("GEARSCOPE_CACHE_DIR")
         .or_else(|| env("XDG_CACHE_HOME").map(|d| d.join("gearscope")))
         .or_else(|| env("HOME").map(|d| d.join(".cache").join("gearscope")))

@@ -85,10 +85,9 @@ pub fn shape_functions(l: [f64; 3]) -> [f64; 6] {
 #[inline]
 pub fn area_coordinates(c: [[f64; 2]; 3], p: [f64; 2]) -> ([f64; 3], f64) {
     let a2 = (c[1][0] - c[0][0]) * (c[2][1] - c[0][1]) - (c[2][0] - c[0][0]) * (c[1][1] - c[0][1]);
-    let l1 = ((c[2][0] - c[0][0]) * (p[1] - c[0][1]) - (c[2][1] - c[0][1]) * (p[0] - c[0][0]))
-        / -a2;
-    let l2 = ((c[1][0] - c[0][0]) * (p[1] - c[0][1]) - (c[1][1] - c[0][1]) * (p[0] - c[0][0]))
-        / a2;
+    let l1 =
+        ((c[2][0] - c[0][0]) * (p[1] - c[0][1]) - (c[2][1] - c[0][1]) * (p[0] - c[0][0])) / -a2;
+    let l2 = ((c[1][0] - c[0][0]) * (p[1] - c[0][1]) - (c[1][1] - c[0][1]) * (p[0] - c[0][0])) / a2;
     ([1.0 - l1 - l2, l1, l2], a2)
 }
 
@@ -103,7 +102,7 @@ pub fn element_stiffness(
         [xy[0][1], xy[1][1], xy[2][1]],
     );
     let a2 = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
-    if !(a2 > 0.0) {
+    if a2.is_nan() || a2 <= 0.0 {
         return Err(Error::FiniteElement(format!(
             "element with corners {:?} has non-positive area {a2:e}",
             [xy[0], xy[1], xy[2]]
@@ -235,7 +234,11 @@ impl FeModel {
     ) -> Result<Self> {
         check_material(material)?;
         if !(thickness.is_finite() && thickness > 0.0) {
-            return Err(Error::out_of_range("thickness", thickness, "finite and > 0 m"));
+            return Err(Error::out_of_range(
+                "thickness",
+                thickness,
+                "finite and > 0 m",
+            ));
         }
         let d = elasticity_matrix(material);
         let n_dof = 2 * mesh.nodes.len();

@@ -24,9 +24,14 @@ pub struct PolygonMesh {
 
 /// Meshes the closed simple polygon `polygon` (counter-clockwise, last point ≠ first) with
 /// quality triangles (smallest angle ≥ `min_angle_deg`) of area ≤ `max_area` [m²].
-pub fn mesh_polygon(polygon: &[[f64; 2]], max_area: f64, min_angle_deg: f64) -> Result<PolygonMesh> {
+pub fn mesh_polygon(
+    polygon: &[[f64; 2]],
+    max_area: f64,
+    min_angle_deg: f64,
+) -> Result<PolygonMesh> {
     let mut m = mesh_region(&[polygon], max_area, min_angle_deg)?;
-    m.pop().ok_or_else(|| Error::FiniteElement("meshing returned no loop".into()))
+    m.pop()
+        .ok_or_else(|| Error::FiniteElement("meshing returned no loop".into()))
 }
 
 /// Meshes the region bounded by closed loops (an outer boundary and holes; a point is inside
@@ -46,8 +51,13 @@ pub fn mesh_region(
                 polygon.len()
             )));
         }
-        if polygon.iter().any(|p| !(p[0].is_finite() && p[1].is_finite())) {
-            return Err(Error::FiniteElement("polygon has a non-finite vertex".into()));
+        if polygon
+            .iter()
+            .any(|p| !(p[0].is_finite() && p[1].is_finite()))
+        {
+            return Err(Error::FiniteElement(
+                "polygon has a non-finite vertex".into(),
+            ));
         }
         let mut handles = Vec::with_capacity(polygon.len());
         for p in polygon.iter() {
@@ -108,7 +118,10 @@ pub fn mesh_region(
             c.swap(1, 2);
         }
         let mut m = [0usize; 3];
-        for (k, (i, j)) in [(c[0], c[1]), (c[1], c[2]), (c[2], c[0])].into_iter().enumerate() {
+        for (k, (i, j)) in [(c[0], c[1]), (c[1], c[2]), (c[2], c[0])]
+            .into_iter()
+            .enumerate()
+        {
             let key = (i.min(j), i.max(j));
             m[k] = *mid.entry(key).or_insert_with(|| {
                 let (p, q) = (nodes[i], nodes[j]);
@@ -127,7 +140,10 @@ pub fn mesh_region(
         let boundary_nodes: Vec<usize> = handles.iter().map(|h| h.index()).collect();
         let mut boundary_mid_nodes = Vec::with_capacity(boundary_nodes.len());
         for i in 0..boundary_nodes.len() {
-            let (a, b) = (boundary_nodes[i], boundary_nodes[(i + 1) % boundary_nodes.len()]);
+            let (a, b) = (
+                boundary_nodes[i],
+                boundary_nodes[(i + 1) % boundary_nodes.len()],
+            );
             let m = mid.get(&(a.min(b), a.max(b))).copied().ok_or_else(|| {
                 Error::FiniteElement(format!("boundary segment {i} is not an element edge"))
             })?;

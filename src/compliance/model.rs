@@ -121,7 +121,8 @@ impl FeMesh {
         let ap = if dp == 0 {
             self.pinion.self_flexibility(ci.flank_pinion)
         } else {
-            self.pinion.flexibility(dp, cj.flank_pinion, ci.flank_pinion)
+            self.pinion
+                .flexibility(dp, cj.flank_pinion, ci.flank_pinion)
         };
         let ag = if dg == 0 {
             self.gear.self_flexibility(ci.flank_gear)
@@ -213,25 +214,26 @@ impl MeshForceModel for FeMesh {
         out: &mut Vec<LoadedContact>,
     ) -> Result<()> {
         out.clear();
-        SCRATCH.with(|cell| {
-            let mut contacts = cell.borrow_mut();
-            find_contacts(
-                &self.kin,
-                gamma_pinion,
-                gamma_gear,
-                deflection,
-                self.settings.contact_margin,
-                &mut contacts,
-            );
-            self.solve_forces(&contacts, out)
-        })
-        .map_err(|e| match e {
-            Error::NonFinite { quantity, .. } => Error::NonFinite {
-                quantity,
-                time_s: f64::NAN,
-                pinion_angle_deg: gamma_pinion.to_degrees(),
-            },
-            other => other,
-        })
+        SCRATCH
+            .with(|cell| {
+                let mut contacts = cell.borrow_mut();
+                find_contacts(
+                    &self.kin,
+                    gamma_pinion,
+                    gamma_gear,
+                    deflection,
+                    self.settings.contact_margin,
+                    &mut contacts,
+                );
+                self.solve_forces(&contacts, out)
+            })
+            .map_err(|e| match e {
+                Error::NonFinite { quantity, .. } => Error::NonFinite {
+                    quantity,
+                    time_s: f64::NAN,
+                    pinion_angle_deg: gamma_pinion.to_degrees(),
+                },
+                other => other,
+            })
     }
 }

@@ -94,7 +94,7 @@ pub fn solve_contact_forces(
                 pinion_angle_deg: f64::NAN,
             });
         }
-        if !(flexibility[i][i] > 0.0) {
+        if flexibility[i][i] <= 0.0 {
             return Err(Error::out_of_range(
                 format!("flexibility α_{i}{i}"),
                 flexibility[i][i],
@@ -132,8 +132,7 @@ pub fn solve_contact_forces(
         let mut worst: Option<(usize, f64)> = None;
         for i in 0..k {
             if !active[i] {
-                let gap: f64 =
-                    (0..k).map(|j| flexibility[i][j] * f[j]).sum::<f64>() - overlap[i];
+                let gap: f64 = (0..k).map(|j| flexibility[i][j] * f[j]).sum::<f64>() - overlap[i];
                 if gap < -settings.relative_tolerance * delta_scale
                     && worst.is_none_or(|(_, w)| gap < w)
                 {
@@ -202,18 +201,19 @@ fn newton_on_active_set(
             f[idx[a]] = rhs[a];
         }
     }
-    let residual = |f: &[f64; MAX_CONTACTS], g: &mut [f64; MAX_CONTACTS], d: &mut [f64; MAX_CONTACTS]| {
-        let mut norm = 0.0f64;
-        for a in 0..n {
-            let i = idx[a];
-            let (u, du) = laws[i].eval(f[i]);
-            let s: f64 = (0..n).map(|b| flexibility[i][idx[b]] * f[idx[b]]).sum();
-            g[a] = u + s - overlap[i];
-            d[a] = du;
-            norm = norm.max(g[a].abs());
-        }
-        norm
-    };
+    let residual =
+        |f: &[f64; MAX_CONTACTS], g: &mut [f64; MAX_CONTACTS], d: &mut [f64; MAX_CONTACTS]| {
+            let mut norm = 0.0f64;
+            for a in 0..n {
+                let i = idx[a];
+                let (u, du) = laws[i].eval(f[i]);
+                let s: f64 = (0..n).map(|b| flexibility[i][idx[b]] * f[idx[b]]).sum();
+                g[a] = u + s - overlap[i];
+                d[a] = du;
+                norm = norm.max(g[a].abs());
+            }
+            norm
+        };
     let delta_scale = (0..n).fold(0.0f64, |m, a| m.max(overlap[idx[a]].abs()));
     let mut g = [0.0; MAX_CONTACTS];
     let mut du = [0.0; MAX_CONTACTS];
@@ -281,19 +281,21 @@ fn dense_solve(
         let p = (c..n)
             .max_by(|&a, &b| m[a][c].abs().total_cmp(&m[b][c].abs()))
             .unwrap_or(c);
-        if !(m[p][c].abs() > 0.0) || !m[p][c].is_finite() {
+        if m[p][c] == 0.0 || !m[p][c].is_finite() {
             return Err(Error::FiniteElement(format!(
                 "singular flexibility matrix in the contact-force solve (column {c})"
             )));
         }
         m.swap(c, p);
         rhs.swap(c, p);
-        for r in (c + 1)..n {
-            let l = m[r][c] / m[c][c];
-            for j in c..n {
-                m[r][j] -= l * m[c][j];
+        let (top, bottom) = m.split_at_mut(c + 1);
+        let pivot = &top[c];
+        for (k, row) in bottom[..n - c - 1].iter_mut().enumerate() {
+            let l = row[c] / pivot[c];
+            for (x, p) in row[c..n].iter_mut().zip(&pivot[c..n]) {
+                *x -= l * p;
             }
-            rhs[r] -= l * rhs[c];
+            rhs[c + 1 + k] -= l * rhs[c];
         }
     }
     for c in (0..n).rev() {

@@ -151,7 +151,9 @@ pub fn stiffness_summary(points: &[StaticMeshPoint]) -> (f64, f64, f64) {
 pub fn iso6336_stiffness(pair: &GearPair, dedendum_factor: f64) -> (f64, f64) {
     let (z1, z2) = (f64::from(pair.pinion.teeth), f64::from(pair.gear.teeth));
     let (x1, x2) = (pair.pinion.profile_shift, pair.gear.profile_shift);
-    let q = 0.04723 + 0.15551 / z1 + 0.25791 / z2 - 0.00635 * x1 - 0.11654 * x1 / z1
+    let q = 0.04723 + 0.15551 / z1 + 0.25791 / z2
+        - 0.00635 * x1
+        - 0.11654 * x1 / z1
         - 0.00193 * x2
         - 0.24188 * x2 / z2
         + 0.00529 * x1 * x1

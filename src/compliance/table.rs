@@ -196,7 +196,9 @@ impl FlexibilityTable {
     pub fn self_flexibility(&self, s: f64) -> f64 {
         let n = self.grid.len();
         let (i, w) = self.grid.stencil(s);
-        (0..4).map(|a| w[a] * self.loaded_tooth[i[a] * n + i[a]]).sum()
+        (0..4)
+            .map(|a| w[a] * self.loaded_tooth[i[a] * n + i[a]])
+            .sum()
     }
 }
 
@@ -274,7 +276,12 @@ pub fn gear_boundary(
     let upper_half = |loaded: bool, out: &mut Vec<[f64; 2]>, loads: &mut Vec<usize>| {
         out.push([r_tip, 0.0]);
         sample(
-            &|t| [r_tip * (t * tip_end_angle).cos(), r_tip * (t * tip_end_angle).sin()],
+            &|t| {
+                [
+                    r_tip * (t * tip_end_angle).cos(),
+                    r_tip * (t * tip_end_angle).sin(),
+                ]
+            },
             coarse.min(0.3 * r_tip * tip_end_angle.max(1e-9)),
             out,
         );
@@ -296,11 +303,7 @@ pub fn gear_boundary(
             let s_lo = grid.position(0);
             if s_lo > limits.form {
                 let (ra, rb) = ((2.0 * g * s_lo).sqrt(), limits.form_roll_length);
-                sample(
-                    &|t| profile.involute_point(ra + t * (rb - ra)).0,
-                    fine,
-                    out,
-                );
+                sample(&|t| profile.involute_point(ra + t * (rb - ra)).0, fine, out);
             }
         } else {
             sample(
@@ -309,9 +312,17 @@ pub fn gear_boundary(
                 out,
             );
             let (ra, rb) = (limits.involute_end_roll_length, limits.form_roll_length);
-            sample(&|t| profile.involute_point(ra + t * (rb - ra)).0, coarse, out);
+            sample(
+                &|t| profile.involute_point(ra + t * (rb - ra)).0,
+                coarse,
+                out,
+            );
         }
-        sample(&|t| profile.fillet_point(theta_max * (1.0 - t)), coarse.min(fine * 3.0), out);
+        sample(
+            &|t| profile.fillet_point(theta_max * (1.0 - t)),
+            coarse.min(fine * 3.0),
+            out,
+        );
         sample(
             &|t| {
                 let a = root_start_angle + t * (half_space - root_start_angle);
@@ -368,7 +379,10 @@ pub fn flank_grid(profile: &ToothProfile, settings: &ComplianceSettings) -> Resu
     if settings.involute_points < 4 || settings.rounding_points < 3 {
         return Err(Error::out_of_range(
             "compliance.involute_points / rounding_points",
-            format!("{} / {}", settings.involute_points, settings.rounding_points),
+            format!(
+                "{} / {}",
+                settings.involute_points, settings.rounding_points
+            ),
             "≥ 4 / ≥ 3",
         ));
     }
@@ -433,7 +447,9 @@ pub fn build_table(
     }
     model.solve_in_place(&mut u);
     if (0..n).any(|c| (0..model.free_dofs()).any(|r| !u[(r, c)].is_finite())) {
-        return Err(Error::FiniteElement("non-finite displacement in the load cases".into()));
+        return Err(Error::FiniteElement(
+            "non-finite displacement in the load cases".into(),
+        ));
     }
     let mut eval_points = Vec::with_capacity(5);
     let mut values: Vec<Vec<f64>> = Vec::with_capacity(5);
