@@ -9,6 +9,36 @@ use gearscope::compliance::solve::{
     solve_contact_forces, ForceSolveSettings, NearContactLaw, MAX_CONTACTS,
 };
 use gearscope::params::{MaterialParams, PlaneModel};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+/// Counts heap allocations per thread, so a test can show a hot path allocates nothing.
+struct CountingAllocator;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: CountingAllocator = CountingAllocator;
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(|n| n.get())
+}
 
 /// Closed rectangle [0, lx] × [−ly/2, ly/2] polygon with `nx`, `ny` segments per side, CCW.
 fn rectangle(lx: f64, ly: f64, nx: usize, ny: usize) -> Vec<[f64; 2]> {
@@ -632,4 +662,37 @@ fn the_cache_returns_the_built_table_and_rebuilds_a_corrupt_or_stale_file() {
     let mut stiffer = params;
     stiffer.material.youngs_modulus *= 1.1;
     assert!(!FeMesh::new(&stiffer, &st).unwrap().origin[0].from_cache);
+}
+
+#[test]
+fn loaded_contacts_allocates_nothing_in_steady_use() {
+    // The dynamics calls it at every Runge–Kutta stage: after the first call (thread-local
+    // scratch, output capacity) no call may touch the heap.
+    let model = FeMesh::new(&Params::default(), &coarse()).unwrap();
+    let kin = model.kinematics();
+    let lag = 50e-6 / kin.pair().gear.base_radius;
+    let mut out = Vec::with_capacity(8);
+    let d = BearingDeflection {
+        pinion_x: 1e-6,
+        pinion_y: -2e-6,
+        gear_x: 0.5e-6,
+        gear_y: 1e-6,
+    };
+    model
+        .loaded_contacts(0.1, kin.rigid_gear_angle(0.1) - lag, &d, &mut out)
+        .unwrap();
+    let before = allocations();
+    let mut loaded = 0;
+    for i in 0..200 {
+        let gp = -0.5 + 0.005 * i as f64;
+        model
+            .loaded_contacts(gp, kin.rigid_gear_angle(gp) - lag, &d, &mut out)
+            .unwrap();
+        loaded += out.iter().filter(|c| c.force > 0.0).count();
+    }
+    assert_eq!(allocations() - before, 0, "heap allocations in steady use");
+    assert!(
+        loaded >= 200,
+        "every position carries load ({loaded} loaded contacts)"
+    );
 }

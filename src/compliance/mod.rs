@@ -10,6 +10,24 @@
 //! - [`cache`]: the disk cache of the tables (hash key + checksum).
 //! - [`model`]: [`FeMesh`], the finite-element [`MeshForceModel`].
 //! - [`stiffness`]: static mesh stiffness over a mesh cycle, ISO 6336-1 cross-check.
+//!
+//! # Frames and signs
+//! - Each gear's FE model is built in the *tooth frame* of
+//!   [`crate::geometry::ToothProfile`]: loaded tooth 0 symmetric about +x with its working flank
+//!   on the upper side, tooth k turned by +k·2π/z, the shaft seat (radius
+//!   [`crate::params::GearParams::shaft_radius`]) clamped. The whole gear is modelled, so there
+//!   are no sector cut faces.
+//! - Load: unit force at flank coordinate s (arc length from the involute's origin on the base
+//!   circle, continued over the tip rounding; the index of [`crate::contact::Contact`]'s
+//!   `flank_pinion`/`flank_gear`) along the inward normal. Flexibility: the displacement along the
+//!   inward normal at depth h below the evaluation point [m/N], positive when it closes the
+//!   contact.
+//! - Tooth offsets Δ: +1 is the neighbour the working flank faces. The pinion's working flank
+//!   faces its rotation (counter-clockwise; tooth k + 1 is ahead), the gear's faces backwards,
+//!   so Δ_p = t_i − t_j and Δ_g = −(t_i − t_j) for contacts i, j on physical teeth t (wrapped to
+//!   (−z/2, z/2]).
+//! - Forces: F_i ≥ 0 [N] is the normal force on the gear along the contact normal (and its
+//!   opposite on the pinion), eqs 30–31.
 
 pub mod cache;
 pub mod fe;
