@@ -327,7 +327,7 @@ fn one_contact_force_satisfies_eq_30_to_1e_9() {
     let mut flex = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
     flex[0][0] = 3.0e-9; // m/N, of the order of a tooth pair
     let mut f = [0.0; 1];
-    for delta in [1e-8, 1e-6, 7e-5] {
+    for delta in [1e-12, 1e-10, 1e-8, 1e-6, 7e-5] {
         solve_contact_forces(
             &[delta],
             &flex,
@@ -507,6 +507,7 @@ fn single_pair_compliance_changes_less_than_one_percent_between_the_two_finest_m
         pitch_pair_compliance(&params, &finer, f),
     );
     let rel = (c1 - c2).abs() / c2;
+    eprintln!("pitch-point pair compliance: {c1:e} vs {c2:e} m/N ({rel:e})");
     assert!(rel < 0.01, "compliance {c1:e} vs {c2:e} m/N ({rel:e})");
 }
 
@@ -530,6 +531,7 @@ fn total_compliance_is_independent_of_the_evaluation_depth_within_two_percent() 
     let (lo, hi) = c
         .iter()
         .fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+    eprintln!("compliance at h = 0.3, 0.5, 0.8 mm: {c:?} (spread {:e})", (hi - lo) / lo);
     assert!((hi - lo) / lo < 0.02, "compliances over h: {c:?}");
 }
 
@@ -560,6 +562,7 @@ fn interpolated_flexibilities_match_a_table_built_on_the_midpoints() {
             worst = worst.max((a.table.flexibility(delta, s, s2) - direct).abs() / direct);
         }
     }
+    eprintln!("worst relative interpolation error {worst:e}");
     assert!(worst < 0.01, "worst relative interpolation error {worst:e}");
 }
 
@@ -587,6 +590,22 @@ fn the_paper_set_mean_mesh_stiffness_is_within_twenty_percent_of_3e8() {
             .sum();
         assert!((m - 1000.0).abs() < 1e-6 * 1000.0, "Σ F h_g = {m} N m");
         assert!(p.contacts.iter().all(|c| c.force >= 0.0));
+        // Every contact of the loaded cycle lies on the tables' grids (no clamping).
+        use gearscope::geometry::Member;
+        for c in &p.contacts {
+            for (m, s) in [
+                (Member::Pinion, c.contact.flank_pinion),
+                (Member::Gear, c.contact.flank_gear),
+            ] {
+                let g = &model.table(m).grid;
+                assert!(
+                    s >= g.s_start && s <= g.s_end + 1e-12,
+                    "{m:?} contact at s = {s:e} outside [{:e}, {:e}]",
+                    g.s_start,
+                    g.s_end
+                );
+            }
+        }
     }
     // The ISO figures are a cross-check only (printed by `gearscope stiffness`).
     let (c_prime, c_ga) = iso6336_stiffness(model.kinematics().pair(), 1.25);
