@@ -531,7 +531,10 @@ fn total_compliance_is_independent_of_the_evaluation_depth_within_two_percent() 
     let (lo, hi) = c
         .iter()
         .fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
-    eprintln!("compliance at h = 0.3, 0.5, 0.8 mm: {c:?} (spread {:e})", (hi - lo) / lo);
+    eprintln!(
+        "compliance at h = 0.3, 0.5, 0.8 mm: {c:?} (spread {:e})",
+        (hi - lo) / lo
+    );
     assert!((hi - lo) / lo < 0.02, "compliances over h: {c:?}");
 }
 

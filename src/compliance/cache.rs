@@ -58,6 +58,7 @@ pub fn table_key(
     for v in [
         s.flank_segment,
         s.surface_segment,
+        s.far_teeth_coarsening,
         s.max_element_area,
         s.min_angle_deg,
         s.depth,

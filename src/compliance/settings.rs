@@ -12,6 +12,9 @@ pub struct ComplianceSettings {
     pub flank_segment: f64,
     /// Boundary segment length elsewhere on the outline [m] (default 0.5 mm).
     pub surface_segment: f64,
+    /// Factor on `surface_segment` for teeth more than three teeth away from the loaded one
+    /// (default 3; 1 = uniform).
+    pub far_teeth_coarsening: f64,
     /// Largest element area in the body [m²] (default 2 mm²).
     pub max_element_area: f64,
     /// Smallest element angle the Delaunay refinement aims for [deg] (default 25).
@@ -41,6 +44,7 @@ impl Default for ComplianceSettings {
         Self {
             flank_segment: 0.1e-3,
             surface_segment: 0.5e-3,
+            far_teeth_coarsening: 3.0,
             max_element_area: 2.0e-6,
             min_angle_deg: 25.0,
             involute_points: 31,
@@ -71,6 +75,13 @@ impl ComplianceSettings {
         pos("flank_segment", self.flank_segment)?;
         pos("surface_segment", self.surface_segment)?;
         pos("max_element_area", self.max_element_area)?;
+        if !(self.far_teeth_coarsening.is_finite() && self.far_teeth_coarsening >= 1.0) {
+            return Err(Error::out_of_range(
+                "compliance.far_teeth_coarsening",
+                self.far_teeth_coarsening,
+                "finite and ≥ 1",
+            ));
+        }
         pos("depth", self.depth)?;
         if !(self.min_angle_deg > 0.0 && self.min_angle_deg <= 30.0) {
             return Err(Error::out_of_range(

@@ -273,65 +273,66 @@ pub fn gear_boundary(
 
     // The upper (working) half of one tooth, tooth frame, from the tip centre to the space
     // middle: tip land, rounding, involute, fillet, root land. `loaded` puts the grid in.
-    let upper_half = |loaded: bool, out: &mut Vec<[f64; 2]>, loads: &mut Vec<usize>| {
-        out.push([r_tip, 0.0]);
-        sample(
-            &|t| {
-                [
-                    r_tip * (t * tip_end_angle).cos(),
-                    r_tip * (t * tip_end_angle).sin(),
-                ]
-            },
-            coarse.min(0.3 * r_tip * tip_end_angle.max(1e-9)),
-            out,
-        );
-        if loaded {
-            // Grid positions from the top down, each interval subdivided to `fine`.
-            let m = grid.len();
-            loads.resize(m, 0);
-            loads[m - 1] = out.len() - 1;
-            for i in (0..m - 1).rev() {
-                let (s0, s1) = (grid.position(i + 1), grid.position(i));
-                let k = (((s0 - s1) / fine).ceil() as usize).max(1);
-                for j in 1..=k {
-                    let s = s0 + (s1 - s0) * j as f64 / k as f64;
-                    out.push(profile.flank_point_tooth_frame(s).position);
-                }
-                loads[i] = out.len() - 1;
-            }
-            // Below the lowest grid point down to the form point.
-            let s_lo = grid.position(0);
-            if s_lo > limits.form {
-                let (ra, rb) = ((2.0 * g * s_lo).sqrt(), limits.form_roll_length);
-                sample(&|t| profile.involute_point(ra + t * (rb - ra)).0, fine, out);
-            }
-        } else {
+    let upper_half =
+        |loaded: bool, coarse: f64, out: &mut Vec<[f64; 2]>, loads: &mut Vec<usize>| {
+            out.push([r_tip, 0.0]);
             sample(
-                &|t| profile.rounding_point(rounding * (1.0 - t)).0,
-                coarse.min(gear.tip_rounding_radius * rounding / 4.0),
+                &|t| {
+                    [
+                        r_tip * (t * tip_end_angle).cos(),
+                        r_tip * (t * tip_end_angle).sin(),
+                    ]
+                },
+                coarse.min(0.3 * r_tip * tip_end_angle.max(1e-9)),
                 out,
             );
-            let (ra, rb) = (limits.involute_end_roll_length, limits.form_roll_length);
+            if loaded {
+                // Grid positions from the top down, each interval subdivided to `fine`.
+                let m = grid.len();
+                loads.resize(m, 0);
+                loads[m - 1] = out.len() - 1;
+                for i in (0..m - 1).rev() {
+                    let (s0, s1) = (grid.position(i + 1), grid.position(i));
+                    let k = (((s0 - s1) / fine).ceil() as usize).max(1);
+                    for j in 1..=k {
+                        let s = s0 + (s1 - s0) * j as f64 / k as f64;
+                        out.push(profile.flank_point_tooth_frame(s).position);
+                    }
+                    loads[i] = out.len() - 1;
+                }
+                // Below the lowest grid point down to the form point.
+                let s_lo = grid.position(0);
+                if s_lo > limits.form {
+                    let (ra, rb) = ((2.0 * g * s_lo).sqrt(), limits.form_roll_length);
+                    sample(&|t| profile.involute_point(ra + t * (rb - ra)).0, fine, out);
+                }
+            } else {
+                sample(
+                    &|t| profile.rounding_point(rounding * (1.0 - t)).0,
+                    coarse.min(gear.tip_rounding_radius * rounding / 4.0),
+                    out,
+                );
+                let (ra, rb) = (limits.involute_end_roll_length, limits.form_roll_length);
+                sample(
+                    &|t| profile.involute_point(ra + t * (rb - ra)).0,
+                    coarse,
+                    out,
+                );
+            }
             sample(
-                &|t| profile.involute_point(ra + t * (rb - ra)).0,
+                &|t| profile.fillet_point(theta_max * (1.0 - t)),
+                coarse.min(fine * 3.0 * coarse / settings.surface_segment),
+                out,
+            );
+            sample(
+                &|t| {
+                    let a = root_start_angle + t * (half_space - root_start_angle);
+                    [r_root * a.cos(), r_root * a.sin()]
+                },
                 coarse,
                 out,
             );
-        }
-        sample(
-            &|t| profile.fillet_point(theta_max * (1.0 - t)),
-            coarse.min(fine * 3.0),
-            out,
-        );
-        sample(
-            &|t| {
-                let a = root_start_angle + t * (half_space - root_start_angle);
-                [r_root * a.cos(), r_root * a.sin()]
-            },
-            coarse,
-            out,
-        );
-    };
+        };
 
     let mut polygon: Vec<[f64; 2]> = Vec::new();
     let mut load_vertices = Vec::new();
@@ -341,9 +342,16 @@ pub fn gear_boundary(
         let turn = f64::from(k) * pitch;
         let mut upper = Vec::new();
         let mut loads = Vec::new();
-        upper_half(k == 0, &mut upper, &mut loads);
+        // Teeth beyond the stored neighbours (±2) only carry the body: coarser outline.
+        let distance = k.min(z - k);
+        let seg = if distance <= 3 {
+            coarse
+        } else {
+            coarse * settings.far_teeth_coarsening
+        };
+        upper_half(k == 0, seg, &mut upper, &mut loads);
         let mut lower = Vec::new();
-        upper_half(false, &mut lower, &mut Vec::new());
+        upper_half(false, seg, &mut lower, &mut Vec::new());
         // Lower half: mirror, from the space middle (excluded: already in the polygon) up to the tip.
         for p in lower.iter().rev().skip(1) {
             polygon.push(rot([p[0], -p[1]], turn));
