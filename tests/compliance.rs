@@ -718,3 +718,17 @@ fn loaded_contacts_allocates_nothing_in_steady_use() {
         "every position carries load ({loaded} loaded contacts)"
     );
 }
+
+#[test]
+fn a_shaft_seat_outside_the_root_circle_or_a_bad_setting_is_reported_not_meshed() {
+    let mut params = Params::default();
+    params.pinion.shaft_radius = 0.06;
+    let e = FeMesh::new(&params, &coarse()).unwrap_err().to_string();
+    assert!(e.contains("shaft_radius"), "{e}");
+    let bad = ComplianceSettings {
+        depth: f64::NAN,
+        ..coarse()
+    };
+    let e = FeMesh::new(&Params::default(), &bad).unwrap_err().to_string();
+    assert!(e.contains("compliance.depth"), "{e}");
+}
