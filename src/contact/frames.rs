@@ -63,10 +63,7 @@ pub fn line_of_action(kin: &MeshKinematics) -> [[f64; 2]; 2] {
     let pair = kin.pair();
     let (s, c) = pair.working_pressure_angle.sin_cos();
     let (gp, gg) = (pair.pinion.base_radius, pair.gear.base_radius);
-    [
-        [gp * c, -gp * s],
-        [pair.center_distance - gg * c, gg * s],
-    ]
+    [[gp * c, -gp * s], [pair.center_distance - gg * c, gg * s]]
 }
 
 /// Signed distance of a world point from the theoretical straight line of action [m], positive on
@@ -103,7 +100,10 @@ pub fn scene_static(kin: &MeshKinematics, max_segment: f64) -> SceneStatic {
         gear_centre: [pair.center_distance, 0.0],
         line_of_action: loa,
         path_of_contact: [
-            [loa[0][0] + (length - rho_g) * n[0], loa[0][1] + (length - rho_g) * n[1]],
+            [
+                loa[0][0] + (length - rho_g) * n[0],
+                loa[0][1] + (length - rho_g) * n[1],
+            ],
             [loa[0][0] + rho_p * n[0], loa[0][1] + rho_p * n[1]],
         ],
         pinion_teeth: pair.pinion.teeth,
