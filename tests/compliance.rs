@@ -224,6 +224,7 @@ fn cantilever_tip_deflection_matches_timoshenko_beam_theory_within_one_percent()
     // plate by O(ν H/L)·(shear part) – both far inside the 1 % the issue asks for.
     let (v, reference) = cantilever_tip_deflection(0.02, 4);
     let rel = (v - reference).abs() / reference;
+    eprintln!("cantilever: FE {v:e} m, Timoshenko {reference:e} m, relative {rel:e}");
     assert!(
         rel < 0.01,
         "FE {v:e} m vs Timoshenko {reference:e} m ({rel:e})"
@@ -580,6 +581,7 @@ fn the_paper_set_mean_mesh_stiffness_is_within_twenty_percent_of_3e8() {
     let model = FeMesh::new(&params, &no_cache()).unwrap();
     let points = mesh_cycle(&model, 1000.0, 24).unwrap();
     let (min, mean, max) = stiffness_summary(&points);
+    eprintln!("shaft 15 mm, plane strain: min {min:e} mean {mean:e} max {max:e} N/m");
     assert!(
         (mean - 3e8).abs() < 0.2 * 3e8,
         "mean {mean:e} (min {min:e}, max {max:e})"
