@@ -64,8 +64,12 @@ impl FeMesh {
         settings.validate()?;
         let pair = GearPair::new(params);
         let kin = MeshKinematics::new(&pair)?;
-        let (pinion, op) = cache::table_for(&kin, Member::Pinion, params, settings)?;
-        let (gear, og) = cache::table_for(&kin, Member::Gear, params, settings)?;
+        // The two gears' models are independent: build them side by side.
+        let (p, g) = rayon::join(
+            || cache::table_for(&kin, Member::Pinion, params, settings),
+            || cache::table_for(&kin, Member::Gear, params, settings),
+        );
+        let ((pinion, op), (gear, og)) = (p?, g?);
         Ok(Self::from_tables(
             kin,
             pinion,
