@@ -736,3 +736,38 @@ fn a_shaft_seat_outside_the_root_circle_or_a_bad_setting_is_reported_not_meshed(
         .to_string();
     assert!(e.contains("compliance.depth"), "{e}");
 }
+
+#[test]
+fn an_entering_tooth_pair_takes_up_load_from_zero_on_its_tip_rounding() {
+    // Vedmar's smooth entry: the new pair's force starts at 0 (no jump) where the gear's tip
+    // rounding first meets the pinion's flank under load, off the straight line of action.
+    // Bisect in Γ_p for the first loaded position of the entering pair (between the single-pair
+    // zone at 2.25° and 3.0°, see the mesh cycle), then check its force just after it.
+    let model = FeMesh::new(&Params::default(), &coarse()).unwrap();
+    let total = 1000.0 / model.kinematics().pair().gear.base_radius;
+    let entering = |gp: f64| -> Option<(f64, gearscope::contact::ContactKind)> {
+        let p = static_mesh_point(&model, gp, 1000.0).unwrap();
+        p.contacts
+            .iter()
+            .find(|c| c.contact.pinion_tooth != 0 && c.force > 0.0)
+            .map(|c| (c.force, c.contact.kind))
+    };
+    let (mut lo, mut hi) = (2.25f64.to_radians(), 3.0f64.to_radians());
+    assert!(entering(lo).is_none() && entering(hi).is_some());
+    while hi - lo > 1e-7 {
+        let mid = 0.5 * (lo + hi);
+        if entering(mid).is_some() {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    // 1e-7 rad after the onset the pinion has turned 5 nm along the line of action: the new
+    // pair can carry at most a few N (mesh stiffness × 5 nm ≈ 2 N); 0.1 % of the load bounds it.
+    let (f, kind) = entering(hi).unwrap();
+    assert!(f < 1e-3 * total, "force {f} N at the onset of contact");
+    assert_eq!(kind, gearscope::contact::ContactKind::GearTipOnPinionFlank);
+    // And it grows from there.
+    let (f_later, _) = entering(hi + 0.2f64.to_radians()).unwrap();
+    assert!(f_later > 100.0 * f.max(1e-9));
+}
