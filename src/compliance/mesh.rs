@@ -35,8 +35,8 @@ pub fn mesh_polygon(
 }
 
 /// Meshes the region bounded by closed loops (an outer boundary and holes; a point is inside
-/// when its winding number is odd). Returns one [`PolygonMesh`] per loop, all sharing the same
-/// mesh (cloned; use the first's).
+/// when its winding number is odd). Returns one [`PolygonMesh`] per loop with that loop's
+/// boundary nodes; the mesh itself is in the first one (the others hold an empty mesh).
 pub fn mesh_region(
     loops: &[&[[f64; 2]]],
     max_area: f64,

@@ -2,7 +2,7 @@
 //!
 //! # Frame
 //! The FE model is built in the *tooth frame* of [`ToothProfile`]: the loaded tooth 0 symmetric
-//! about +x, its working flank on the upper side; tooth k of the sector is tooth 0 turned by
+//! about +x, its working flank on the upper side; tooth k of the gear is tooth 0 turned by
 //! +k·2π/z. So Δ = +1 is the neighbour on the side the working flank faces. For the pinion that
 //! is the tooth ahead in the direction of rotation (Δ = t_i − t_j in its tooth numbering); for
 //! the gear, whose working flank faces backwards, it is the tooth behind (Δ = −(t_i − t_j)). See
