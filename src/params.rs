@@ -74,7 +74,9 @@ pub struct GearParams {
     /// Bearing damping d_p / d_g [N s/m]. Paper: 1400.
     pub bearing_damping: f64,
     /// Radius of the shaft seat [m], where the finite-element model is clamped.
-    /// Not in the paper; default 0.4 × pitch radius (20 mm for the paper set).
+    /// Not in the paper; default 15 mm (0.3 × pitch radius): the paper's m and J match a solid
+    /// steel disc (ρπL·r² = 1.53 kg at r ≈ 49.8 mm), so the body is modelled solid down to a
+    /// 30 mm shaft seat.
     pub shaft_radius: f64,
 }
 
@@ -87,7 +89,7 @@ impl GearParams {
             mass: 1.53,
             bearing_stiffness,
             bearing_damping: 1400.0,
-            shaft_radius: 20.0e-3,
+            shaft_radius: 15.0e-3,
         }
     }
 }
