@@ -1,2 +1,6 @@
 //! Analyses built on the solver: static mesh, steady-state run, speed sweep, modes (eqs 41–43),
 //! friction estimate (eqs 44–47).
+
+pub mod scene_frames;
+pub mod static_mesh;
+pub mod steady_state;

@@ -1,0 +1,366 @@
+//! The steady-state run at one pinion speed (paper Fig. 7).
+//!
+//! 1. Solve the static equilibrium ([`super::static_mesh::static_equilibrium`]) at the start
+//!    position and give every body its rigid-body speed (bearings at rest).
+//! 2. Integrate eqs 18–29 with fixed-step RK4 ([`crate::dynamics::Rk4`]); the input is driven
+//!    at the constant speed Ω = rpm·2π/60 (see [`crate::dynamics`] for why and for its effect on
+//!    the external modes), so the mean pinion speed is Ω.
+//! 3. After every window of [`RunSettings::window_cycles`] mesh cycles compare the peak-to-peak
+//!    values ([`PeakToPeak`]) with the previous window's; the run has converged when every one
+//!    changes by less than [`RunSettings::tolerance`] (relative to the larger of itself and 1 %
+//!    of the nominal tooth force M_brake/g_g) for [`RunSettings::settle_windows`] windows in a
+//!    row. A run that reaches [`RunSettings::max_cycles`] first is returned with
+//!    `converged = false`, never as a steady state.
+//! 4. Record [`RunSettings::output_cycles`] further mesh cycles as the [`TimeHistory`]; its
+//!    peak-to-peak values are the result.
+//!
+//! Loss of contact (no tooth force at all) is physics: it is counted, not an error. A
+//! non-finite state stops the run with [`crate::Error::NonFinite`].
+
+use super::static_mesh::{bearing_components, static_equilibrium, StaticSettings};
+use crate::compliance::MeshForceModel;
+use crate::dynamics::{ContactForce, DynamicsOptions, Forces, GearTrain, InputDrive, Rk4, State};
+use crate::dynamics::state::idx;
+use crate::error::{Error, Result};
+use crate::geometry::GearPair;
+use crate::params::Params;
+use std::f64::consts::TAU;
+
+/// Settings of a steady-state run.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RunSettings {
+    /// Pinion speed n_p [rpm] (> 0).
+    pub rpm: f64,
+    /// Rigid bearings (removes the four bearing freedoms). Default false.
+    pub stiff_bearings: bool,
+    /// Least number of RK4 steps per mesh cycle. Default 64.
+    pub steps_per_mesh_cycle: usize,
+    /// Largest time step [s]; the step count per mesh cycle is raised to respect it. Default
+    /// 5 µs (≈ 1/37 of the period of the highest mode, ω_n,3 z_p ≈ 3.4e4 rad/s, for the paper set).
+    pub max_time_step: f64,
+    /// Mesh cycles allowed before the run gives up (not counting the output cycles). Default 600.
+    pub max_cycles: usize,
+    /// Relative change of the peak-to-peak values between windows that counts as steady.
+    /// Default 0.005.
+    pub tolerance: f64,
+    /// Mesh cycles recorded into the history after convergence. Default 2.
+    pub output_cycles: usize,
+    /// Mesh cycles per comparison window. Default 1.
+    pub window_cycles: usize,
+    /// Consecutive windows that must agree within the tolerance. Default 2.
+    pub settle_windows: usize,
+    /// Velocity scale v_ε of the regularised friction sign [m/s]. Default 0.01.
+    pub friction_velocity_scale: f64,
+    /// Pinion angle Γ_p at the start [rad]. Default −π/z_p (half a pitch before the pitch point,
+    /// inside the double-contact zone for the paper set).
+    pub start_pinion_angle: Option<f64>,
+    /// Store every n-th step in the history. Default 1.
+    pub output_every: usize,
+}
+
+impl Default for RunSettings {
+    fn default() -> Self {
+        Self {
+            rpm: 2000.0,
+            stiff_bearings: false,
+            steps_per_mesh_cycle: 64,
+            max_time_step: 5e-6,
+            max_cycles: 600,
+            tolerance: 0.005,
+            output_cycles: 2,
+            window_cycles: 1,
+            settle_windows: 2,
+            friction_velocity_scale: 0.01,
+            start_pinion_angle: None,
+            output_every: 1,
+        }
+    }
+}
+
+/// Peak-to-peak values over a window [N].
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct PeakToPeak {
+    /// Bearing force of the pinion in the normal / frictional direction (eqs 39–40).
+    pub pinion_normal: f64,
+    pub pinion_frictional: f64,
+    /// Bearing force of the gear in the normal / frictional direction.
+    pub gear_normal: f64,
+    pub gear_frictional: f64,
+    /// The largest elastic tooth normal force F_i in the window (a peak, not a peak-to-peak).
+    pub max_tooth_force: f64,
+}
+
+/// One output sample.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct HistorySample {
+    /// Time since the start of the run [s].
+    pub time: f64,
+    /// Γ_1, Γ_p, Γ_g, Γ_2, bearing deflections and their rates.
+    pub state: State,
+    /// Every contact with its forces and relative velocities.
+    pub contacts: Vec<ContactForce>,
+    /// Bearing forces (force of the bearing on the gear, eqs 39–40 directions) [N].
+    pub pinion_bearing_force_normal: f64,
+    pub pinion_bearing_force_frictional: f64,
+    pub gear_bearing_force_normal: f64,
+    pub gear_bearing_force_frictional: f64,
+    /// Transmission error g_p Γ_p − g_g Γ_g [m].
+    pub transmission_error: f64,
+}
+
+/// Output samples over the last `output_cycles` mesh cycles.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct TimeHistory {
+    pub samples: Vec<HistorySample>,
+}
+
+/// Result of [`steady_state`].
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SteadyState {
+    /// Whether the peak-to-peak values settled within the tolerance.
+    pub converged: bool,
+    /// Mesh cycles run before the output window.
+    pub cycles: usize,
+    /// Peak-to-peak values over the output window (the last window if `output_cycles` = 0).
+    pub peak_to_peak: PeakToPeak,
+    pub history: TimeHistory,
+    /// Largest relative change between the last two windows.
+    pub last_change: f64,
+    /// Mean pinion speed over the output window [rad/s] and the requested one.
+    pub mean_pinion_speed: f64,
+    pub requested_pinion_speed: f64,
+    /// Time step [s] and steps per mesh cycle used.
+    pub time_step: f64,
+    pub steps_per_mesh_cycle: usize,
+    /// Fraction of the output window's samples without any loaded tooth (loss of contact).
+    pub contact_loss_fraction: f64,
+}
+
+/// Running extremes of the window quantities.
+#[derive(Debug, Clone, Copy)]
+struct Extremes {
+    min: [f64; 4],
+    max: [f64; 4],
+    max_force: f64,
+}
+
+impl Extremes {
+    fn new() -> Self {
+        Self {
+            min: [f64::INFINITY; 4],
+            max: [f64::NEG_INFINITY; 4],
+            max_force: 0.0,
+        }
+    }
+    fn add(&mut self, values: [f64; 4], max_force: f64) {
+        for i in 0..4 {
+            self.min[i] = self.min[i].min(values[i]);
+            self.max[i] = self.max[i].max(values[i]);
+        }
+        self.max_force = self.max_force.max(max_force);
+    }
+    fn peak_to_peak(&self) -> PeakToPeak {
+        let pp = |i: usize| self.max[i] - self.min[i];
+        PeakToPeak {
+            pinion_normal: pp(0),
+            pinion_frictional: pp(1),
+            gear_normal: pp(2),
+            gear_frictional: pp(3),
+            max_tooth_force: self.max_force,
+        }
+    }
+}
+
+impl PeakToPeak {
+    fn values(&self) -> [f64; 5] {
+        [
+            self.pinion_normal,
+            self.pinion_frictional,
+            self.gear_normal,
+            self.gear_frictional,
+            self.max_tooth_force,
+        ]
+    }
+    /// Largest relative change from `previous`, each relative to the larger of its value and
+    /// `floor`.
+    pub fn relative_change(&self, previous: &PeakToPeak, floor: f64) -> f64 {
+        self.values()
+            .iter()
+            .zip(previous.values())
+            .map(|(a, b)| (a - b).abs() / a.abs().max(b.abs()).max(floor))
+            .fold(0.0, f64::max)
+    }
+}
+
+/// Bearing force components (pinion n, f, gear n, f) of a force evaluation.
+pub fn bearing_force_components(forces: &Forces, alpha0: f64) -> [f64; 4] {
+    let (pn, pf) = bearing_components(forces.bearing_force_pinion, alpha0);
+    let (gn, gf) = bearing_components(forces.bearing_force_gear, alpha0);
+    [pn, pf, gn, gf]
+}
+
+/// Runs the gear train at `settings.rpm` to steady state (see the module docs).
+pub fn steady_state(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    settings: &RunSettings,
+) -> Result<SteadyState> {
+    if !(settings.rpm.is_finite() && settings.rpm > 0.0) {
+        return Err(Error::out_of_range("rpm", settings.rpm, "finite and > 0"));
+    }
+    if !(settings.max_time_step.is_finite() && settings.max_time_step > 0.0) {
+        return Err(Error::out_of_range(
+            "max_time_step",
+            settings.max_time_step,
+            "finite and > 0",
+        ));
+    }
+    if settings.steps_per_mesh_cycle == 0 || settings.window_cycles == 0 || settings.output_every == 0 {
+        return Err(Error::out_of_range(
+            "steps_per_mesh_cycle / window_cycles / output_every",
+            format!(
+                "{} / {} / {}",
+                settings.steps_per_mesh_cycle, settings.window_cycles, settings.output_every
+            ),
+            "≥ 1",
+        ));
+    }
+    if !(settings.tolerance.is_finite() && settings.tolerance > 0.0) {
+        return Err(Error::out_of_range("tolerance", settings.tolerance, "> 0"));
+    }
+    let pair = GearPair::new(params);
+    let alpha0 = pair.working_pressure_angle;
+    let zp = f64::from(params.pinion.teeth);
+    let speed = settings.rpm * TAU / 60.0;
+    let mesh_period = TAU / (speed * zp);
+    let steps = settings
+        .steps_per_mesh_cycle
+        .max((mesh_period / settings.max_time_step).ceil() as usize);
+    let dt = mesh_period / steps as f64;
+
+    let start = settings.start_pinion_angle.unwrap_or(-std::f64::consts::PI / zp);
+    let static_settings = StaticSettings {
+        stiff_bearings: settings.stiff_bearings,
+        ..StaticSettings::default()
+    };
+    let initial = static_equilibrium(model, params, start, &static_settings, None)?;
+    let mut y = initial.to_state(params, speed);
+    let options = DynamicsOptions {
+        stiff_bearings: settings.stiff_bearings,
+        input: InputDrive::ConstantSpeed { speed_rad_s: speed },
+        friction_velocity_scale: settings.friction_velocity_scale,
+    };
+    let mut train = GearTrain::new(model, params, options)?;
+    let mut rk = Rk4::new();
+    let floor = 0.01 * params.drive.brake_torque.abs() / pair.gear.base_radius;
+
+    let mut t = 0.0;
+    let mut step_index: u64 = 0;
+    let mut cycles = 0;
+    let mut previous: Option<PeakToPeak> = None;
+    let mut agreeing = 0;
+    let mut last_change = f64::INFINITY;
+    let mut last_pp = PeakToPeak::default();
+    let mut converged = false;
+    let mut window_speed = speed;
+    while cycles + settings.window_cycles <= settings.max_cycles.max(settings.window_cycles) {
+        let mut ext = Extremes::new();
+        let (gamma_p0, t0) = (y.q(idx::GAMMA_P), t);
+        for _ in 0..settings.window_cycles * steps {
+            rk.step_observed(&mut train, t, dt, &mut y, |f| {
+                let max_force = f.contacts.iter().map(|c| c.elastic_force).fold(0.0, f64::max);
+                ext.add(bearing_force_components(f, alpha0), max_force);
+            })?;
+            step_index += 1;
+            t = step_index as f64 * dt;
+        }
+        cycles += settings.window_cycles;
+        window_speed = (y.q(idx::GAMMA_P) - gamma_p0) / (t - t0);
+        let pp = ext.peak_to_peak();
+        if let Some(prev) = previous {
+            last_change = pp.relative_change(&prev, floor);
+            if last_change < settings.tolerance {
+                agreeing += 1;
+            } else {
+                agreeing = 0;
+            }
+        }
+        previous = Some(pp);
+        last_pp = pp;
+        if agreeing >= settings.settle_windows.max(1) {
+            converged = true;
+            break;
+        }
+        if cycles >= settings.max_cycles {
+            break;
+        }
+    }
+
+    // Output window.
+    let mut history = TimeHistory::default();
+    let mut ext = Extremes::new();
+    let output_steps = settings.output_cycles * steps;
+    let gamma_p_start = y.q(idx::GAMMA_P);
+    let t_start = t;
+    let mut unloaded = 0usize;
+    let mut sampled = 0usize;
+    for i in 0..output_steps {
+        let keep = i % settings.output_every == 0;
+        let state_before = y;
+        let time_before = t;
+        let mut sample: Option<HistorySample> = None;
+        rk.step_observed(&mut train, t, dt, &mut y, |f| {
+            let comps = bearing_force_components(f, alpha0);
+            let max_force = f.contacts.iter().map(|c| c.elastic_force).fold(0.0, f64::max);
+            ext.add(comps, max_force);
+            if keep {
+                sample = Some(HistorySample {
+                    time: time_before,
+                    state: state_before,
+                    contacts: f.contacts.clone(),
+                    pinion_bearing_force_normal: comps[0],
+                    pinion_bearing_force_frictional: comps[1],
+                    gear_bearing_force_normal: comps[2],
+                    gear_bearing_force_frictional: comps[3],
+                    transmission_error: pair.pinion.base_radius
+                        * state_before.q(idx::GAMMA_P)
+                        - pair.gear.base_radius
+                            * state_before.q(idx::GAMMA_G),
+                });
+            }
+        })?;
+        if let Some(s) = sample {
+            sampled += 1;
+            if s.contacts.iter().all(|c| c.elastic_force <= 0.0) {
+                unloaded += 1;
+            }
+            history.samples.push(s);
+        }
+        step_index += 1;
+        t = step_index as f64 * dt;
+    }
+    let (peak_to_peak, mean_pinion_speed) = if output_steps > 0 {
+        (
+            ext.peak_to_peak(),
+            (y.q(idx::GAMMA_P) - gamma_p_start) / (t - t_start),
+        )
+    } else {
+        (last_pp, window_speed)
+    };
+    Ok(SteadyState {
+        converged,
+        cycles,
+        peak_to_peak,
+        history,
+        last_change,
+        mean_pinion_speed,
+        requested_pinion_speed: speed,
+        time_step: dt,
+        steps_per_mesh_cycle: steps,
+        contact_loss_fraction: if sampled > 0 {
+            unloaded as f64 / sampled as f64
+        } else {
+            0.0
+        },
+    })
+}
