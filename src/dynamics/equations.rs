@@ -73,8 +73,8 @@ pub struct Forces {
     pub tooth_force_pinion: [f64; 2],
     pub tooth_force_gear: [f64; 2],
     /// Forces in the bearings, c δ + d δ̇ in each bearing frame [N] (with stiff bearings: the
-    /// reaction, minus the tooth force sum). The force the bearing exerts on the gear is the
-    /// negative of this.
+    /// tooth force sum, which the rigid bearing carries). The force the bearing exerts on the
+    /// gear is the negative of this.
     pub bearing_force_pinion: [f64; 2],
     pub bearing_force_gear: [f64; 2],
 }
@@ -279,9 +279,9 @@ impl<'a> GearTrain<'a> {
             });
         }
         if self.options.stiff_bearings {
-            // The rigid bearing carries the tooth forces.
-            f.bearing_force_pinion = [-f.tooth_force_pinion[0], -f.tooth_force_pinion[1]];
-            f.bearing_force_gear = [-f.tooth_force_gear[0], -f.tooth_force_gear[1]];
+            // The rigid bearing carries the tooth forces (what c δ would be in equilibrium).
+            f.bearing_force_pinion = f.tooth_force_pinion;
+            f.bearing_force_gear = f.tooth_force_gear;
         } else {
             let (cp, dp) = (p.pinion.bearing_stiffness, p.pinion.bearing_damping);
             let (cg, dg) = (p.gear.bearing_stiffness, p.gear.bearing_damping);

@@ -28,6 +28,10 @@ pub struct InvoluteLinearMesh {
     /// Contact stiffness k [N/m] of each tooth pair.
     pub stiffness: f64,
     pub limits: ContactLimits,
+    /// With [`ContactLimits::SharpTips`]: length [m] over which the pair stiffness ramps
+    /// smoothly (C¹) from 0 at a tip to k, so that the force has no jump when a pair enters or
+    /// leaves (the real model gets this from the tip rounding). 0 = abrupt. Not conservative.
+    pub tip_ramp: f64,
 }
 
 impl InvoluteLinearMesh {
@@ -36,6 +40,7 @@ impl InvoluteLinearMesh {
             pair: GearPair::new(params),
             stiffness,
             limits,
+            tip_ramp: 0.0,
         }
     }
 
@@ -141,10 +146,14 @@ impl MeshForceModel for InvoluteLinearMesh {
                         && c.lever_arm_friction_gear > 0.0
                         && c.lever_arm_friction_gear <= rho_g;
                     if on_flanks {
-                        out.push(LoadedContact {
-                            force: force(&c),
-                            contact: c,
-                        });
+                        let mut f = force(&c);
+                        if self.tip_ramp > 0.0 {
+                            let margin = (rho_p - c.lever_arm_friction_pinion)
+                                .min(rho_g - c.lever_arm_friction_gear);
+                            let w = (margin / self.tip_ramp).clamp(0.0, 1.0);
+                            f *= w * w * (3.0 - 2.0 * w);
+                        }
+                        out.push(LoadedContact { force: f, contact: c });
                     }
                 }
             }

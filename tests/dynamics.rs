@@ -1,0 +1,389 @@
+//! The equations of motion (eqs 18–29), their RK4 integration and the steady-state run.
+//!
+//! Physics checked here, each against a number that does not come from the code under test:
+//! - With μ = 0, no damping and no external torques the system is conservative: kinetic +
+//!   bearing + shaft + mesh strain energy stays constant (the linear involute mesh of eqs 1–6 is
+//!   exactly conservative: dδ/dt = Δv_n of eq 20).
+//! - The RK4 solution converges: halving the step changes the peak-to-peak forces < 0.5 %.
+//! - The regularised friction sign's velocity scale does not matter.
+//! - At 10 rpm the dynamic tooth force is the static one.
+//! - Over a steady-state window the bearings carry the mean tooth force (momentum balance).
+//! - The constant-speed input keeps the mean pinion speed within 0.1 %.
+//! - The low external modes match the closed forms of the torsional chain.
+
+use gearscope::analysis::static_mesh::{
+    bearing_components, static_equilibrium, StaticSettings,
+};
+use gearscope::analysis::steady_state::{steady_state, RunSettings};
+use gearscope::compliance::{LoadedContact, MeshForceModel};
+use gearscope::contact::BearingDeflection;
+use gearscope::dynamics::equations::contact_load;
+use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
+use gearscope::dynamics::state::idx;
+use gearscope::dynamics::{
+    external_mode_frequencies, DynamicsOptions, GearTrain, InputDrive, Rk4, State,
+};
+use gearscope::geometry::GearPair;
+use gearscope::{Error, Params};
+use std::f64::consts::TAU;
+
+/// Single-pair stiffness of the stand-in mesh [N/m].
+const K: f64 = 2.0e8;
+
+/// The stand-in mesh for dynamic runs: sharp-tip limits with a 0.5 mm stiffness ramp so that
+/// the force has no jump at entry and exit (as the real tip-rounding contact has none).
+fn ramped_mesh(params: &Params) -> InvoluteLinearMesh {
+    let mut m = InvoluteLinearMesh::new(params, K, ContactLimits::SharpTips);
+    m.tip_ramp = 0.5e-3;
+    m
+}
+
+fn conservative_params() -> Params {
+    let mut params = Params::default();
+    params.mesh.friction_coefficient = 0.0;
+    params.mesh.damping = 0.0;
+    params.pinion.bearing_damping = 0.0;
+    params.gear.bearing_damping = 0.0;
+    params.drive.input_damping = 0.0;
+    params.drive.output_damping = 0.0;
+    params
+}
+
+/// Integrates 100 mesh periods (at speed `w`) from `y` and returns the largest relative energy
+/// change, relative to the initial kinetic + elastic energy, and the largest mesh strain energy.
+/// The constant torques M_drive (on Γ_1) and M_brake (on Γ_2) enter through their potentials
+/// −M_drive Γ_1 + M_brake Γ_2.
+fn energy_drift(params: &Params, mut y: State, w: f64, drive: f64) -> (f64, f64) {
+    let model = InvoluteLinearMesh::new(params, K, ContactLimits::Perpetual);
+    let options = DynamicsOptions {
+        stiff_bearings: false,
+        input: InputDrive::Torque {
+            drive_torque_n_m: drive,
+        },
+        friction_velocity_scale: 0.0,
+    };
+    let mut train = GearTrain::new(&model, params, options).unwrap();
+    let mesh = |y: &State| model.strain_energy(y.q(idx::GAMMA_P), y.q(idx::GAMMA_G), &y.deflection());
+    let potential =
+        |y: &State| -drive * y.q(idx::GAMMA_1) + params.drive.brake_torque * y.q(idx::GAMMA_2);
+    let scale = train.mechanical_energy(&y) + mesh(&y);
+    let e0 = scale + potential(&y);
+    let mesh_period = TAU / (w * 20.0);
+    let dt = 5e-6;
+    let steps = (100.0 * mesh_period / dt).ceil() as usize;
+    let mut rk = Rk4::new();
+    let (mut worst, mut max_mesh): (f64, f64) = (0.0, 0.0);
+    for i in 0..steps {
+        rk.step(&mut train, i as f64 * dt, dt, &mut y).unwrap();
+        let m = mesh(&y);
+        let e = train.mechanical_energy(&y) + m + potential(&y);
+        worst = worst.max((e - e0).abs() / scale);
+        max_mesh = max_mesh.max(m);
+    }
+    (worst, max_mesh)
+}
+
+// RK4 with ω dt ≤ 0.17 on the fastest mode loses ≈ (ω dt)^6/72 ≈ 3e-7 of that mode's energy per
+// step, and that mode holds a small part of the total: 1e-4 (the bound) has margin.
+
+#[test]
+fn without_friction_damping_and_torques_the_total_energy_is_conserved_over_100_mesh_periods() {
+    let mut params = conservative_params();
+    params.drive.brake_torque = 0.0;
+    // Spin at 100 rpm, both shafts twisted by 0.05 rad so that the teeth are pressed together
+    // (≈ 8 kN), and the bearings displaced: every kind of energy is present. (The twist
+    // oscillates about zero, so the teeth part and meet again.)
+    let w = 100.0 * TAU / 60.0;
+    let mut y = State::default();
+    y.set_q(idx::GAMMA_1, 0.05);
+    y.set_q(idx::GAMMA_G, -2e-4);
+    y.set_q(idx::GAMMA_2, -2e-4 - 0.05);
+    y.set_q(idx::PINION_X, -2e-5);
+    y.set_q(idx::GEAR_Y, 1e-5);
+    for i in [idx::GAMMA_1, idx::GAMMA_P, idx::GAMMA_G, idx::GAMMA_2] {
+        y.set_v(i, w);
+    }
+    let (worst, max_mesh) = energy_drift(&params, y, w, 0.0);
+    eprintln!("free: drift {worst:e}, max mesh energy {max_mesh} J");
+    assert!(max_mesh > 0.1, "the mesh carried load (max strain energy {max_mesh} J)");
+    assert!(worst < 1e-4, "energy drift {worst:e}");
+}
+
+#[test]
+fn under_balanced_constant_torques_without_friction_the_energy_with_their_potential_is_conserved() {
+    // M_drive = M_brake = 1000 N m (z_p = z_g) keep the teeth loaded through all 100 pitches, at
+    // 2000 rpm, starting from the static equilibrium with the bearings pushed off it.
+    let params = conservative_params();
+    let model = InvoluteLinearMesh::new(&params, K, ContactLimits::Perpetual);
+    let w = 2000.0 * TAU / 60.0;
+    let st = static_equilibrium(&model, &params, 0.0, &StaticSettings::default(), None).unwrap();
+    let mut y = st.to_state(&params, w);
+    y.set_q(idx::PINION_X, y.q(idx::PINION_X) + 2e-5);
+    y.set_q(idx::GEAR_Y, y.q(idx::GEAR_Y) - 1e-5);
+    let (worst, max_mesh) = energy_drift(&params, y, w, params.drive.brake_torque);
+    eprintln!("loaded: drift {worst:e}, max mesh energy {max_mesh} J");
+    assert!(max_mesh > 0.5, "the mesh carried load (max strain energy {max_mesh} J)");
+    assert!(worst < 1e-4, "energy drift {worst:e}");
+}
+
+fn quick(rpm: f64) -> RunSettings {
+    RunSettings {
+        rpm,
+        output_cycles: 2,
+        ..RunSettings::default()
+    }
+}
+
+#[test]
+fn at_2000_rpm_the_run_settles_and_keeps_the_mean_pinion_speed_within_0_1_percent() {
+    let params = Params::default();
+    let r = steady_state(&ramped_mesh(&params), &params, &quick(2000.0)).unwrap();
+    assert!(r.converged, "not converged after {} cycles (change {})", r.cycles, r.last_change);
+    let speed_error = (r.mean_pinion_speed / r.requested_pinion_speed - 1.0).abs();
+    assert!(speed_error < 1e-3, "mean pinion speed off by {speed_error}");
+    assert!(r.peak_to_peak.pinion_normal > 0.0 && r.peak_to_peak.max_tooth_force > 0.0);
+    eprintln!(
+        "2000 rpm: {} cycles, dt {:e}, pp {:?}, speed error {speed_error:e}",
+        r.cycles, r.time_step, r.peak_to_peak
+    );
+}
+
+#[test]
+fn halving_the_time_step_changes_the_peak_to_peak_forces_by_less_than_half_a_percent() {
+    let params = Params::default();
+    let model = ramped_mesh(&params);
+    let coarse = steady_state(&model, &params, &quick(2000.0)).unwrap();
+    let fine = steady_state(
+        &model,
+        &params,
+        &RunSettings {
+            max_time_step: 0.5 * coarse.time_step,
+            ..quick(2000.0)
+        },
+    )
+    .unwrap();
+    assert!(coarse.converged && fine.converged);
+    let floor = 0.01 * params.drive.brake_torque / GearPair::new(&params).gear.base_radius;
+    let change = fine.peak_to_peak.relative_change(&coarse.peak_to_peak, floor);
+    eprintln!("coarse {:?}\nfine {:?}\nchange {change:e}", coarse.peak_to_peak, fine.peak_to_peak);
+    assert!(change < 5e-3, "step halving changed the peak-to-peak by {change}");
+}
+
+#[test]
+fn halving_the_friction_velocity_scale_changes_the_peak_to_peak_forces_by_less_than_half_a_percent()
+{
+    // v_ε = 0.01 → 0.005 m/s, both at a step small enough for the stiffer band (2.5 µs).
+    let params = Params::default();
+    let model = ramped_mesh(&params);
+    let base = RunSettings {
+        max_time_step: 2.5e-6,
+        ..quick(2000.0)
+    };
+    let a = steady_state(&model, &params, &base).unwrap();
+    let b = steady_state(
+        &model,
+        &params,
+        &RunSettings {
+            friction_velocity_scale: 0.005,
+            ..base
+        },
+    )
+    .unwrap();
+    let floor = 0.01 * params.drive.brake_torque / GearPair::new(&params).gear.base_radius;
+    let change = b.peak_to_peak.relative_change(&a.peak_to_peak, floor);
+    eprintln!("v_eps 0.01 {:?}\nv_eps 0.005 {:?}\nchange {change:e}", a.peak_to_peak, b.peak_to_peak);
+    assert!(change < 5e-3, "v_ε halving changed the peak-to-peak by {change}");
+}
+
+#[test]
+fn over_a_steady_window_the_bearings_carry_the_mean_tooth_force() {
+    // Momentum balance of eqs 26–29: mean(c δ + d δ̇) = mean(Σ tooth force) − m·Δδ̇/T; over a
+    // periodic window the last term vanishes. 0.5 % of the mean covers a residual transient of
+    // Δδ̇ ≈ 0.01 m/s.
+    let params = Params::default();
+    let r = steady_state(&ramped_mesh(&params), &params, &quick(2000.0)).unwrap();
+    let alpha0 = GearPair::new(&params).working_pressure_angle;
+    let n = r.history.samples.len() as f64;
+    let (mut bearing_n, mut bearing_f, mut tooth_n, mut tooth_f) = (0.0, 0.0, 0.0, 0.0);
+    for s in &r.history.samples {
+        let mut sum = [0.0; 2];
+        for c in &s.contacts {
+            let l = contact_load(&c.contact, c.normal_force, c.friction_force);
+            sum[0] += l.force[0];
+            sum[1] += l.force[1];
+        }
+        let (tn, tf) = bearing_components(sum, alpha0);
+        tooth_n += tn / n;
+        tooth_f += tf / n;
+        bearing_n += s.pinion_bearing_force_normal / n;
+        bearing_f += s.pinion_bearing_force_frictional / n;
+    }
+    assert!((bearing_n - tooth_n).abs() < 5e-3 * tooth_n, "{bearing_n} vs {tooth_n}");
+    assert!((bearing_f - tooth_f).abs() < 5e-3 * tooth_n, "{bearing_f} vs {tooth_f}");
+}
+
+/// Tooth force of the sample's pair `k`, or 0.
+fn pair_force(contacts: &[LoadedContact], k: i32) -> f64 {
+    contacts
+        .iter()
+        .filter(|c| c.contact.pinion_tooth == k)
+        .map(|c| c.force)
+        .sum()
+}
+
+#[test]
+#[ignore = "long: run in release by .ci/run"]
+fn at_10_rpm_the_dynamic_tooth_force_is_the_static_one_within_1_percent() {
+    for mu in [0.0, 0.05] {
+        let mut params = Params::default();
+        params.mesh.friction_coefficient = mu;
+        let model = ramped_mesh(&params);
+        let r = steady_state(
+            &model,
+            &params,
+            &RunSettings {
+                rpm: 10.0,
+                output_cycles: 1,
+                output_every: 500,
+                max_cycles: 10,
+                // A 10× narrower friction band (|Δv_f| < 1 mm/s, i.e. ±0.5 mm of the path at
+                // 10 rpm, inside the excluded ±1.5 mm) at a step that keeps it stable
+                // (μ N dt / (v_ε m_eff) ≈ 1.4 < 2.78).
+                friction_velocity_scale: 1e-3,
+                max_time_step: 1e-6,
+                ..RunSettings::default()
+            },
+        )
+        .unwrap();
+        let f_nom = params.drive.brake_torque / GearPair::new(&params).gear.base_radius;
+        let mut compared = 0;
+        for s in &r.history.samples {
+            let gp = s.state.q(idx::GAMMA_P);
+            let st = static_equilibrium(&model, &params, gp, &StaticSettings::default(), None)
+                .unwrap();
+            // Within ±1.5 mm of the point where sliding reverses the static analysis (kinematic
+            // sliding sign) cannot hold: the elastic bearings let the teeth stick while the
+            // friction force reverses over √(2μF g / c_eff) ≈ 0.9 mm of the path.
+            let near_reversal = st.contacts.iter().any(|c| {
+                let l = &c.loaded.contact;
+                c.loaded.force > 0.0
+                    && (l.lever_arm_friction_gear - l.lever_arm_friction_pinion).abs() < 3.0e-3
+            });
+            if mu > 0.0 && near_reversal {
+                continue;
+            }
+            let statics: Vec<LoadedContact> = st.contacts.iter().map(|c| c.loaded).collect();
+            let dynamics: Vec<LoadedContact> = s
+                .contacts
+                .iter()
+                .map(|c| LoadedContact {
+                    contact: c.contact,
+                    force: c.elastic_force,
+                })
+                .collect();
+            for c in &statics {
+                let k = c.contact.pinion_tooth;
+                let diff = pair_force(&dynamics, k) - pair_force(&statics, k);
+                assert!(
+                    diff.abs() < 0.01 * f_nom,
+                    "μ = {mu}, Γp = {gp}: pair {k} dynamic − static = {diff} N"
+                );
+            }
+            compared += 1;
+        }
+        assert!(compared > 20, "only {compared} samples compared");
+    }
+}
+
+/// A mesh that returns a non-finite force past a given pinion angle.
+struct Poisoned {
+    inner: InvoluteLinearMesh,
+    from_angle: f64,
+}
+
+impl MeshForceModel for Poisoned {
+    fn loaded_contacts(
+        &self,
+        gp: f64,
+        gg: f64,
+        d: &BearingDeflection,
+        out: &mut Vec<LoadedContact>,
+    ) -> gearscope::Result<()> {
+        self.inner.loaded_contacts(gp, gg, d, out)?;
+        if gp > self.from_angle {
+            for c in out.iter_mut() {
+                c.force = f64::NAN;
+            }
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn a_non_finite_tooth_force_stops_the_run_saying_when_and_where() {
+    let params = Params::default();
+    let model = Poisoned {
+        inner: ramped_mesh(&params),
+        from_angle: 0.05,
+    };
+    let err = steady_state(&model, &params, &quick(2000.0)).unwrap_err();
+    match err {
+        Error::NonFinite {
+            time_s,
+            pinion_angle_deg,
+            quantity,
+        } => {
+            // Γ_p starts at −π/20 and turns at 209.4 rad/s: it passes 0.05 rad at
+            // t = (0.05 + 0.157)/209.4 ≈ 0.99 ms.
+            assert!((pinion_angle_deg - 0.05f64.to_degrees()).abs() < 0.01, "{pinion_angle_deg}");
+            assert!((time_s - (0.05 + std::f64::consts::PI / 20.0) / 209.44).abs() < 2e-5);
+            assert!(quantity.contains("tooth force"));
+        }
+        other => panic!("expected NonFinite, got {other}"),
+    }
+}
+
+#[test]
+fn the_external_modes_match_the_closed_forms_of_the_torsional_chain() {
+    // Free input, z_p = z_g: chain J – c – J_m – c – J with J_m = J_p + J_g. Antisymmetric mode
+    // ω² = c/J, symmetric ω² = c (1/J + 2/J_m).
+    let p = Params::default();
+    let (c, j, jm): (f64, f64, f64) = (7596.0, 0.62, 0.0038);
+    let w = external_mode_frequencies(&p, &InputDrive::Torque { drive_torque_n_m: 0.0 }).unwrap();
+    assert_eq!(w.len(), 2);
+    assert!((w[0] / (c / j).sqrt() - 1.0).abs() < 1e-9);
+    assert!((w[1] / (c * (1.0 / j + 2.0 / jm)).sqrt() - 1.0).abs() < 1e-9);
+    // Held input: [[2c, −c], [−c, c]] on diag(J_m, J): ω² = roots of
+    // J_m J ω⁴ − c (J_m + 2 J) ω² + c² = 0.
+    let w = external_mode_frequencies(&p, &InputDrive::ConstantSpeed { speed_rad_s: 1.0 }).unwrap();
+    let (a, b, cc): (f64, f64, f64) = (jm * j, -c * (jm + 2.0 * j), c * c);
+    let disc = (b * b - 4.0 * a * cc).sqrt();
+    let lo = ((-b - disc) / (2.0 * a)).sqrt();
+    let hi = ((-b + disc) / (2.0 * a)).sqrt();
+    assert!((w[0] / lo - 1.0).abs() < 1e-9 && (w[1] / hi - 1.0).abs() < 1e-9);
+    eprintln!("held-input external modes: {w:?} rad/s");
+}
+
+#[test]
+fn with_stiff_bearings_the_bearing_force_is_the_tooth_force_sum() {
+    let params = Params::default();
+    let settings = RunSettings {
+        stiff_bearings: true,
+        ..quick(2000.0)
+    };
+    let r = steady_state(&ramped_mesh(&params), &params, &settings).unwrap();
+    assert!(r.converged);
+    let alpha0 = GearPair::new(&params).working_pressure_angle;
+    for s in &r.history.samples {
+        assert_eq!(s.state.q(idx::PINION_X), 0.0);
+        let mut sum = [0.0; 2];
+        for c in &s.contacts {
+            let l = contact_load(&c.contact, c.normal_force, c.friction_force);
+            sum[0] += l.force[0];
+            sum[1] += l.force[1];
+        }
+        let (tn, _) = bearing_components(sum, alpha0);
+        assert!((s.pinion_bearing_force_normal - tn).abs() < 1e-9 * tn.abs().max(1.0));
+        assert!((s.gear_bearing_force_normal - tn).abs() < 1e-9 * tn.abs().max(1.0));
+    }
+}
