@@ -11,9 +11,7 @@
 //! - The constant-speed input keeps the mean pinion speed within 0.1 %.
 //! - The low external modes match the closed forms of the torsional chain.
 
-use gearscope::analysis::static_mesh::{
-    bearing_components, static_equilibrium, StaticSettings,
-};
+use gearscope::analysis::static_mesh::{bearing_components, static_equilibrium, StaticSettings};
 use gearscope::analysis::steady_state::{steady_state, RunSettings};
 use gearscope::compliance::{LoadedContact, MeshForceModel};
 use gearscope::contact::BearingDeflection;
@@ -63,7 +61,8 @@ fn energy_drift(params: &Params, mut y: State, w: f64, drive: f64) -> (f64, f64)
         friction_velocity_scale: 0.0,
     };
     let mut train = GearTrain::new(&model, params, options).unwrap();
-    let mesh = |y: &State| model.strain_energy(y.q(idx::GAMMA_P), y.q(idx::GAMMA_G), &y.deflection());
+    let mesh =
+        |y: &State| model.strain_energy(y.q(idx::GAMMA_P), y.q(idx::GAMMA_G), &y.deflection());
     let potential =
         |y: &State| -drive * y.q(idx::GAMMA_1) + params.drive.brake_torque * y.q(idx::GAMMA_2);
     let scale = train.mechanical_energy(&y) + mesh(&y);
@@ -105,7 +104,10 @@ fn without_friction_damping_and_torques_the_total_energy_is_conserved_over_100_m
     }
     let (worst, max_mesh) = energy_drift(&params, y, w, 0.0);
     eprintln!("free: drift {worst:e}, max mesh energy {max_mesh} J");
-    assert!(max_mesh > 0.1, "the mesh carried load (max strain energy {max_mesh} J)");
+    assert!(
+        max_mesh > 0.1,
+        "the mesh carried load (max strain energy {max_mesh} J)"
+    );
     assert!(worst < 1e-4, "energy drift {worst:e}");
 }
 
@@ -122,7 +124,10 @@ fn under_balanced_constant_torques_without_friction_the_energy_with_their_potent
     y.set_q(idx::GEAR_Y, y.q(idx::GEAR_Y) - 1e-5);
     let (worst, max_mesh) = energy_drift(&params, y, w, params.drive.brake_torque);
     eprintln!("loaded: drift {worst:e}, max mesh energy {max_mesh} J");
-    assert!(max_mesh > 0.5, "the mesh carried load (max strain energy {max_mesh} J)");
+    assert!(
+        max_mesh > 0.5,
+        "the mesh carried load (max strain energy {max_mesh} J)"
+    );
     assert!(worst < 1e-4, "energy drift {worst:e}");
 }
 
@@ -138,7 +143,11 @@ fn quick(rpm: f64) -> RunSettings {
 fn at_2000_rpm_the_run_settles_and_keeps_the_mean_pinion_speed_within_0_1_percent() {
     let params = Params::default();
     let r = steady_state(&ramped_mesh(&params), &params, &quick(2000.0)).unwrap();
-    assert!(r.converged, "not converged after {} cycles (change {})", r.cycles, r.last_change);
+    assert!(
+        r.converged,
+        "not converged after {} cycles (change {})",
+        r.cycles, r.last_change
+    );
     let speed_error = (r.mean_pinion_speed / r.requested_pinion_speed - 1.0).abs();
     assert!(speed_error < 1e-3, "mean pinion speed off by {speed_error}");
     assert!(r.peak_to_peak.pinion_normal > 0.0 && r.peak_to_peak.max_tooth_force > 0.0);
@@ -164,9 +173,17 @@ fn halving_the_time_step_changes_the_peak_to_peak_forces_by_less_than_half_a_per
     .unwrap();
     assert!(coarse.converged && fine.converged);
     let floor = 0.01 * params.drive.brake_torque / GearPair::new(&params).gear.base_radius;
-    let change = fine.peak_to_peak.relative_change(&coarse.peak_to_peak, floor);
-    eprintln!("coarse {:?}\nfine {:?}\nchange {change:e}", coarse.peak_to_peak, fine.peak_to_peak);
-    assert!(change < 5e-3, "step halving changed the peak-to-peak by {change}");
+    let change = fine
+        .peak_to_peak
+        .relative_change(&coarse.peak_to_peak, floor);
+    eprintln!(
+        "coarse {:?}\nfine {:?}\nchange {change:e}",
+        coarse.peak_to_peak, fine.peak_to_peak
+    );
+    assert!(
+        change < 5e-3,
+        "step halving changed the peak-to-peak by {change}"
+    );
 }
 
 #[test]
@@ -191,8 +208,14 @@ fn halving_the_friction_velocity_scale_changes_the_peak_to_peak_forces_by_less_t
     .unwrap();
     let floor = 0.01 * params.drive.brake_torque / GearPair::new(&params).gear.base_radius;
     let change = b.peak_to_peak.relative_change(&a.peak_to_peak, floor);
-    eprintln!("v_eps 0.01 {:?}\nv_eps 0.005 {:?}\nchange {change:e}", a.peak_to_peak, b.peak_to_peak);
-    assert!(change < 5e-3, "v_ε halving changed the peak-to-peak by {change}");
+    eprintln!(
+        "v_eps 0.01 {:?}\nv_eps 0.005 {:?}\nchange {change:e}",
+        a.peak_to_peak, b.peak_to_peak
+    );
+    assert!(
+        change < 5e-3,
+        "v_ε halving changed the peak-to-peak by {change}"
+    );
 }
 
 #[test]
@@ -218,8 +241,14 @@ fn over_a_steady_window_the_bearings_carry_the_mean_tooth_force() {
         bearing_n += s.pinion_bearing_force_normal / n;
         bearing_f += s.pinion_bearing_force_frictional / n;
     }
-    assert!((bearing_n - tooth_n).abs() < 5e-3 * tooth_n, "{bearing_n} vs {tooth_n}");
-    assert!((bearing_f - tooth_f).abs() < 5e-3 * tooth_n, "{bearing_f} vs {tooth_f}");
+    assert!(
+        (bearing_n - tooth_n).abs() < 5e-3 * tooth_n,
+        "{bearing_n} vs {tooth_n}"
+    );
+    assert!(
+        (bearing_f - tooth_f).abs() < 5e-3 * tooth_n,
+        "{bearing_f} vs {tooth_f}"
+    );
 }
 
 /// Tooth force of the sample's pair `k`, or 0.
@@ -259,8 +288,8 @@ fn at_10_rpm_the_dynamic_tooth_force_is_the_static_one_within_1_percent() {
         let mut compared = 0;
         for s in &r.history.samples {
             let gp = s.state.q(idx::GAMMA_P);
-            let st = static_equilibrium(&model, &params, gp, &StaticSettings::default(), None)
-                .unwrap();
+            let st =
+                static_equilibrium(&model, &params, gp, &StaticSettings::default(), None).unwrap();
             // Within ±1.5 mm of the point where sliding reverses the static analysis (kinematic
             // sliding sign) cannot hold: the elastic bearings let the teeth stick while the
             // friction force reverses over √(2μF g / c_eff) ≈ 0.9 mm of the path.
@@ -324,7 +353,7 @@ fn a_non_finite_tooth_force_stops_the_run_saying_when_and_where() {
     let params = Params::default();
     let model = Poisoned {
         inner: ramped_mesh(&params),
-        from_angle: 0.05,
+        from_angle: 0.5,
     };
     let err = steady_state(&model, &params, &quick(2000.0)).unwrap_err();
     match err {
@@ -333,10 +362,14 @@ fn a_non_finite_tooth_force_stops_the_run_saying_when_and_where() {
             pinion_angle_deg,
             quantity,
         } => {
-            // Γ_p starts at −π/20 and turns at 209.4 rad/s: it passes 0.05 rad at
-            // t = (0.05 + 0.157)/209.4 ≈ 0.99 ms.
-            assert!((pinion_angle_deg - 0.05f64.to_degrees()).abs() < 0.01, "{pinion_angle_deg}");
-            assert!((time_s - (0.05 + std::f64::consts::PI / 20.0) / 209.44).abs() < 2e-5);
+            // Γ_p starts at −π/20 and turns at 209.4 rad/s: it passes 0.5 rad (beyond the
+            // static positions of the start, which span one pitch) at
+            // t = (0.5 + 0.157)/209.4 ≈ 3.14 ms; the step is 5 µs ≈ 0.06°.
+            assert!(
+                (pinion_angle_deg - 0.5f64.to_degrees()).abs() < 0.1,
+                "{pinion_angle_deg}"
+            );
+            assert!((time_s - (0.5 + std::f64::consts::PI / 20.0) / 209.44).abs() < 2e-5);
             assert!(quantity.contains("tooth force"));
         }
         other => panic!("expected NonFinite, got {other}"),
@@ -349,7 +382,13 @@ fn the_external_modes_match_the_closed_forms_of_the_torsional_chain() {
     // ω² = c/J, symmetric ω² = c (1/J + 2/J_m).
     let p = Params::default();
     let (c, j, jm): (f64, f64, f64) = (7596.0, 0.62, 0.0038);
-    let w = external_mode_frequencies(&p, &InputDrive::Torque { drive_torque_n_m: 0.0 }).unwrap();
+    let w = external_mode_frequencies(
+        &p,
+        &InputDrive::Torque {
+            drive_torque_n_m: 0.0,
+        },
+    )
+    .unwrap();
     assert_eq!(w.len(), 2);
     assert!((w[0] / (c / j).sqrt() - 1.0).abs() < 1e-9);
     assert!((w[1] / (c * (1.0 / j + 2.0 / jm)).sqrt() - 1.0).abs() < 1e-9);

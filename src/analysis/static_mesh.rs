@@ -283,9 +283,8 @@ pub fn static_equilibrium(
         return Err(Error::out_of_range("pinion angle", pinion_angle, "finite"));
     }
     let pair = GearPair::new(params);
-    if !settings.stiff_bearings
-        && !(params.pinion.bearing_stiffness > 0.0 && params.gear.bearing_stiffness > 0.0)
-    {
+    let elastic_ok = params.pinion.bearing_stiffness > 0.0 && params.gear.bearing_stiffness > 0.0;
+    if !(settings.stiff_bearings || elastic_ok) {
         return Err(Error::out_of_range(
             "bearing_stiffness",
             format!(

@@ -19,8 +19,8 @@
 
 use super::static_mesh::{bearing_components, static_equilibrium, StaticSettings};
 use crate::compliance::MeshForceModel;
-use crate::dynamics::{ContactForce, DynamicsOptions, Forces, GearTrain, InputDrive, Rk4, State};
 use crate::dynamics::state::idx;
+use crate::dynamics::{ContactForce, DynamicsOptions, Forces, GearTrain, InputDrive, Rk4, State};
 use crate::error::{Error, Result};
 use crate::geometry::GearPair;
 use crate::params::Params;
@@ -56,6 +56,9 @@ pub struct RunSettings {
     pub start_pinion_angle: Option<f64>,
     /// Store every n-th step in the history. Default 1.
     pub output_every: usize,
+    /// Static positions over one mesh cycle whose mean drive torque sets the initial input
+    /// shaft twist (0: the start position's own). Default 16.
+    pub mean_torque_positions: usize,
 }
 
 impl Default for RunSettings {
@@ -73,6 +76,7 @@ impl Default for RunSettings {
             friction_velocity_scale: 0.01,
             start_pinion_angle: None,
             output_every: 1,
+            mean_torque_positions: 16,
         }
     }
 }
@@ -153,9 +157,9 @@ impl Extremes {
         }
     }
     fn add(&mut self, values: [f64; 4], max_force: f64) {
-        for i in 0..4 {
-            self.min[i] = self.min[i].min(values[i]);
-            self.max[i] = self.max[i].max(values[i]);
+        for ((lo, hi), v) in self.min.iter_mut().zip(self.max.iter_mut()).zip(values) {
+            *lo = lo.min(v);
+            *hi = hi.max(v);
         }
         self.max_force = self.max_force.max(max_force);
     }
@@ -215,7 +219,10 @@ pub fn steady_state(
             "finite and > 0",
         ));
     }
-    if settings.steps_per_mesh_cycle == 0 || settings.window_cycles == 0 || settings.output_every == 0 {
+    if settings.steps_per_mesh_cycle == 0
+        || settings.window_cycles == 0
+        || settings.output_every == 0
+    {
         return Err(Error::out_of_range(
             "steps_per_mesh_cycle / window_cycles / output_every",
             format!(
@@ -238,13 +245,35 @@ pub fn steady_state(
         .max((mesh_period / settings.max_time_step).ceil() as usize);
     let dt = mesh_period / steps as f64;
 
-    let start = settings.start_pinion_angle.unwrap_or(-std::f64::consts::PI / zp);
+    let start = settings
+        .start_pinion_angle
+        .unwrap_or(-std::f64::consts::PI / zp);
     let static_settings = StaticSettings {
         stiff_bearings: settings.stiff_bearings,
         ..StaticSettings::default()
     };
     let initial = static_equilibrium(model, params, start, &static_settings, None)?;
     let mut y = initial.to_state(params, speed);
+    // The input shaft is twisted by the cycle-mean static drive torque rather than the one at
+    // the start position: a mismatch ΔM would set the nearly undamped low external mode
+    // (≈ 78 rad/s, ζ ≈ 4e-4) ringing with amplitude ΔM, which never settles.
+    if params.drive.input_stiffness > 0.0 && settings.mean_torque_positions > 0 {
+        let n = settings.mean_torque_positions;
+        let pitch = TAU / zp;
+        let mut previous = initial.clone();
+        let mut sum = 0.0;
+        for i in 0..n {
+            let angle = start + pitch * i as f64 / n as f64;
+            let sol = static_equilibrium(model, params, angle, &static_settings, Some(&previous))?;
+            sum += sol.pinion_torque;
+            previous = sol;
+        }
+        let mean_torque = sum / n as f64;
+        y.set_q(
+            idx::GAMMA_1,
+            initial.pinion_angle + mean_torque / params.drive.input_stiffness,
+        );
+    }
     let options = DynamicsOptions {
         stiff_bearings: settings.stiff_bearings,
         input: InputDrive::ConstantSpeed { speed_rad_s: speed },
@@ -268,7 +297,11 @@ pub fn steady_state(
         let (gamma_p0, t0) = (y.q(idx::GAMMA_P), t);
         for _ in 0..settings.window_cycles * steps {
             rk.step_observed(&mut train, t, dt, &mut y, |f| {
-                let max_force = f.contacts.iter().map(|c| c.elastic_force).fold(0.0, f64::max);
+                let max_force = f
+                    .contacts
+                    .iter()
+                    .map(|c| c.elastic_force)
+                    .fold(0.0, f64::max);
                 ext.add(bearing_force_components(f, alpha0), max_force);
             })?;
             step_index += 1;
@@ -311,7 +344,11 @@ pub fn steady_state(
         let mut sample: Option<HistorySample> = None;
         rk.step_observed(&mut train, t, dt, &mut y, |f| {
             let comps = bearing_force_components(f, alpha0);
-            let max_force = f.contacts.iter().map(|c| c.elastic_force).fold(0.0, f64::max);
+            let max_force = f
+                .contacts
+                .iter()
+                .map(|c| c.elastic_force)
+                .fold(0.0, f64::max);
             ext.add(comps, max_force);
             if keep {
                 sample = Some(HistorySample {
@@ -322,10 +359,8 @@ pub fn steady_state(
                     pinion_bearing_force_frictional: comps[1],
                     gear_bearing_force_normal: comps[2],
                     gear_bearing_force_frictional: comps[3],
-                    transmission_error: pair.pinion.base_radius
-                        * state_before.q(idx::GAMMA_P)
-                        - pair.gear.base_radius
-                            * state_before.q(idx::GAMMA_G),
+                    transmission_error: pair.pinion.base_radius * state_before.q(idx::GAMMA_P)
+                        - pair.gear.base_radius * state_before.q(idx::GAMMA_G),
                 });
             }
         })?;

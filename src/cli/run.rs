@@ -1,9 +1,341 @@
-//! Placeholder: the owning engineer replaces this file.
+//! `gearscope run`: the steady-state time history at one speed (paper Fig. 7).
+
+use gearscope::analysis::steady_state::{steady_state, RunSettings, SteadyState};
+use gearscope::compliance::MeshForceModel;
+use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
+use gearscope::dynamics::state::idx;
+use serde::Serialize;
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Which mesh force model the solver subcommands use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModelKind {
+    /// The finite-element compliance model with the Hertz near-contact term (the method).
+    Fe,
+    /// A stand-in for checks: a linear spring per tooth pair on the involute contact of eqs
+    /// 1–6, sharp tips (no tip-rounding contact, no extended contact).
+    LinearInvolute,
+}
+
+/// Model selection shared by `run` and `static`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ModelArgs {
+    /// Mesh force model.
+    #[arg(long, value_enum, default_value_t = ModelKind::Fe)]
+    pub model: ModelKind,
+    /// Pair stiffness of `--model linear-involute` [N/m].
+    #[arg(long, default_value_t = 2.0e8, value_name = "N_PER_M")]
+    pub pair_stiffness: f64,
+}
+
+/// Builds the selected model, with a name for the output.
+pub fn build_model(
+    args: &ModelArgs,
+    params: &gearscope::Params,
+) -> anyhow::Result<(Box<dyn MeshForceModel>, String)> {
+    match args.model {
+        ModelKind::Fe => anyhow::bail!(
+            "the finite-element mesh model is not available in this build yet; \
+             use --model linear-involute for the stand-in"
+        ),
+        ModelKind::LinearInvolute => {
+            if !(args.pair_stiffness.is_finite() && args.pair_stiffness > 0.0) {
+                return Err(gearscope::Error::out_of_range(
+                    "--pair-stiffness",
+                    args.pair_stiffness,
+                    "finite and > 0",
+                )
+                .into());
+            }
+            let mut m =
+                InvoluteLinearMesh::new(params, args.pair_stiffness, ContactLimits::SharpTips);
+            m.tip_ramp = 0.5e-3;
+            Ok((
+                Box::new(m),
+                format!(
+                    "linear involute stand-in, {:.3e} N/m per pair",
+                    args.pair_stiffness
+                ),
+            ))
+        }
+    }
+}
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Pinion speed [rpm].
+    #[arg(long, default_value_t = 2000.0)]
+    pub rpm: f64,
+    /// Friction coefficient μ (default: the configuration's).
+    #[arg(long)]
+    pub mu: Option<f64>,
+    /// Rigid bearings (removes the four bearing freedoms).
+    #[arg(long)]
+    pub stiff_bearings: bool,
+    /// Mesh cycles of steady-state history to output.
+    #[arg(long, default_value_t = 2)]
+    pub cycles: usize,
+    /// Largest number of mesh cycles to reach steady state.
+    #[arg(long, default_value_t = 600)]
+    pub max_cycles: usize,
+    /// Largest time step [s].
+    #[arg(long, default_value_t = 5e-6)]
+    pub max_time_step: f64,
+    /// Write the history as CSV to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Print JSON instead of the human summary.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub model: ModelArgs,
+}
 
-pub fn run(_args: &Args, _params: &gearscope::Params) -> anyhow::Result<()> {
-    anyhow::bail!("not implemented yet")
+#[derive(Serialize)]
+struct ContactJson {
+    pinion_tooth: i32,
+    gear_tooth: i32,
+    contact_type: &'static str,
+    force_n: f64,
+    normal_force_n: f64,
+    friction_force_n: f64,
+    overlap_m: f64,
+    point_m: [f64; 2],
+}
+
+#[derive(Serialize)]
+struct SampleJson {
+    time_s: f64,
+    pinion_angle_deg: f64,
+    gear_angle_deg: f64,
+    transmission_error_m: f64,
+    pinion_bearing_force_normal_n: f64,
+    pinion_bearing_force_frictional_n: f64,
+    gear_bearing_force_normal_n: f64,
+    gear_bearing_force_frictional_n: f64,
+    contacts: Vec<ContactJson>,
+}
+
+#[derive(Serialize)]
+struct PeakToPeakJson {
+    pinion_normal_pp_n: f64,
+    pinion_frictional_pp_n: f64,
+    gear_normal_pp_n: f64,
+    gear_frictional_pp_n: f64,
+    max_tooth_force_n: f64,
+}
+
+#[derive(Serialize)]
+struct OutputJson {
+    rpm: f64,
+    friction_coefficient: f64,
+    stiff_bearings: bool,
+    model: String,
+    converged: bool,
+    cycles: usize,
+    last_change: f64,
+    time_step_s: f64,
+    steps_per_mesh_cycle: usize,
+    mean_pinion_speed_rad_s: f64,
+    requested_pinion_speed_rad_s: f64,
+    contact_loss_fraction: f64,
+    peak_to_peak: PeakToPeakJson,
+    samples: Vec<SampleJson>,
+}
+
+fn midpoint(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
+}
+
+fn output_json(r: &SteadyState, args: &Args, mu: f64, model: String) -> OutputJson {
+    OutputJson {
+        rpm: args.rpm,
+        friction_coefficient: mu,
+        stiff_bearings: args.stiff_bearings,
+        model,
+        converged: r.converged,
+        cycles: r.cycles,
+        last_change: r.last_change,
+        time_step_s: r.time_step,
+        steps_per_mesh_cycle: r.steps_per_mesh_cycle,
+        mean_pinion_speed_rad_s: r.mean_pinion_speed,
+        requested_pinion_speed_rad_s: r.requested_pinion_speed,
+        contact_loss_fraction: r.contact_loss_fraction,
+        peak_to_peak: PeakToPeakJson {
+            pinion_normal_pp_n: r.peak_to_peak.pinion_normal,
+            pinion_frictional_pp_n: r.peak_to_peak.pinion_frictional,
+            gear_normal_pp_n: r.peak_to_peak.gear_normal,
+            gear_frictional_pp_n: r.peak_to_peak.gear_frictional,
+            max_tooth_force_n: r.peak_to_peak.max_tooth_force,
+        },
+        samples: r
+            .history
+            .samples
+            .iter()
+            .map(|s| SampleJson {
+                time_s: s.time,
+                pinion_angle_deg: s.state.q(idx::GAMMA_P).to_degrees(),
+                gear_angle_deg: s.state.q(idx::GAMMA_G).to_degrees(),
+                transmission_error_m: s.transmission_error,
+                pinion_bearing_force_normal_n: s.pinion_bearing_force_normal,
+                pinion_bearing_force_frictional_n: s.pinion_bearing_force_frictional,
+                gear_bearing_force_normal_n: s.gear_bearing_force_normal,
+                gear_bearing_force_frictional_n: s.gear_bearing_force_frictional,
+                contacts: s
+                    .contacts
+                    .iter()
+                    .map(|c| ContactJson {
+                        pinion_tooth: c.contact.pinion_tooth,
+                        gear_tooth: c.contact.gear_tooth,
+                        contact_type: c.contact.kind.name(),
+                        force_n: c.elastic_force,
+                        normal_force_n: c.normal_force,
+                        friction_force_n: c.friction_force,
+                        overlap_m: c.contact.overlap,
+                        point_m: midpoint(c.contact.point_pinion, c.contact.point_gear),
+                    })
+                    .collect(),
+            })
+            .collect(),
+    }
+}
+
+fn write_csv(path: &PathBuf, r: &SteadyState) -> anyhow::Result<()> {
+    let samples = &r.history.samples;
+    let max_contacts = samples.iter().map(|s| s.contacts.len()).max().unwrap_or(0);
+    let mut f = std::io::BufWriter::new(
+        std::fs::File::create(path).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?,
+    );
+    write!(
+        f,
+        "time_s,pinion_angle_deg,gear_angle_deg,transmission_error_m,\
+         pinion_bearing_force_normal_n,pinion_bearing_force_frictional_n,\
+         gear_bearing_force_normal_n,gear_bearing_force_frictional_n"
+    )?;
+    for i in 0..max_contacts {
+        write!(
+            f,
+            ",c{i}_pinion_tooth,c{i}_contact_type,c{i}_force_n,c{i}_overlap_m,c{i}_x_m,c{i}_y_m"
+        )?;
+    }
+    writeln!(f)?;
+    for s in samples {
+        write!(
+            f,
+            "{:e},{},{},{:e},{},{},{},{}",
+            s.time,
+            s.state.q(idx::GAMMA_P).to_degrees(),
+            s.state.q(idx::GAMMA_G).to_degrees(),
+            s.transmission_error,
+            s.pinion_bearing_force_normal,
+            s.pinion_bearing_force_frictional,
+            s.gear_bearing_force_normal,
+            s.gear_bearing_force_frictional
+        )?;
+        for i in 0..max_contacts {
+            match s.contacts.get(i) {
+                Some(c) => {
+                    let p = midpoint(c.contact.point_pinion, c.contact.point_gear);
+                    write!(
+                        f,
+                        ",{},{},{},{:e},{},{}",
+                        c.contact.pinion_tooth,
+                        c.contact.kind.name(),
+                        c.elastic_force,
+                        c.contact.overlap,
+                        p[0],
+                        p[1]
+                    )?
+                }
+                None => write!(f, ",,,,,,")?,
+            }
+        }
+        writeln!(f)?;
+    }
+    f.flush()?;
+    Ok(())
+}
+
+pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
+    let mut params = *params;
+    if let Some(mu) = args.mu {
+        if !(mu.is_finite() && mu >= 0.0) {
+            return Err(gearscope::Error::out_of_range("--mu", mu, "finite and ≥ 0").into());
+        }
+        params.mesh.friction_coefficient = mu;
+    }
+    let (model, model_name) = build_model(&args.model, &params)?;
+    let settings = RunSettings {
+        rpm: args.rpm,
+        stiff_bearings: args.stiff_bearings,
+        output_cycles: args.cycles,
+        max_cycles: args.max_cycles,
+        max_time_step: args.max_time_step,
+        ..RunSettings::default()
+    };
+    let r = steady_state(model.as_ref(), &params, &settings)?;
+    if let Some(path) = &args.csv {
+        write_csv(path, &r)?;
+    }
+    if args.json {
+        let out = output_json(&r, args, params.mesh.friction_coefficient, model_name);
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    let pp = &r.peak_to_peak;
+    println!(
+        "steady-state run at {} rpm ({model_name}), μ = {}, {} bearings",
+        args.rpm,
+        params.mesh.friction_coefficient,
+        if args.stiff_bearings {
+            "stiff"
+        } else {
+            "elastic"
+        }
+    );
+    if r.converged {
+        println!(
+            "  converged after {} mesh cycles (last change {:.2e})",
+            r.cycles, r.last_change
+        );
+    } else {
+        println!(
+            "  NOT CONVERGED after {} mesh cycles (last change {:.2e}): the values below are a transient",
+            r.cycles, r.last_change
+        );
+    }
+    println!(
+        "  time step {:.3e} s ({} per mesh cycle); mean pinion speed {:.4} rad/s (requested {:.4})",
+        r.time_step, r.steps_per_mesh_cycle, r.mean_pinion_speed, r.requested_pinion_speed
+    );
+    println!("  peak-to-peak over {} output cycles:", args.cycles);
+    println!("    pinion bearing, normal     {:10.1} N", pp.pinion_normal);
+    println!(
+        "    pinion bearing, frictional {:10.1} N",
+        pp.pinion_frictional
+    );
+    println!("    gear bearing, normal       {:10.1} N", pp.gear_normal);
+    println!(
+        "    gear bearing, frictional   {:10.1} N",
+        pp.gear_frictional
+    );
+    println!(
+        "  largest tooth force          {:10.1} N",
+        pp.max_tooth_force
+    );
+    if r.contact_loss_fraction > 0.0 {
+        println!(
+            "  loss of contact during {:.1} % of the output window",
+            100.0 * r.contact_loss_fraction
+        );
+    }
+    if let Some(path) = &args.csv {
+        println!("  history written to {}", path.display());
+    }
+    if !r.converged {
+        anyhow::bail!("no steady state within {} mesh cycles", r.cycles);
+    }
+    Ok(())
 }

@@ -1,9 +1,225 @@
-//! Placeholder: the owning engineer replaces this file.
+//! `gearscope static`: the static analysis through one tooth mesh (paper Fig. 6).
+
+use super::run::{build_model, ModelArgs};
+use gearscope::analysis::static_mesh::{static_mesh, StaticSettings, StaticSolution};
+use serde::Serialize;
+use std::io::Write;
+use std::path::PathBuf;
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Friction coefficient μ (default: the configuration's, 0.05 for the paper set).
+    #[arg(long)]
+    pub mu: Option<f64>,
+    /// Rigid bearings.
+    #[arg(long)]
+    pub stiff_bearings: bool,
+    /// Number of pinion positions from entry to exit.
+    #[arg(long, default_value_t = 241)]
+    pub positions: usize,
+    /// Write the rows as CSV to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Print JSON instead of the human summary.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub model: ModelArgs,
+}
 
-pub fn run(_args: &Args, _params: &gearscope::Params) -> anyhow::Result<()> {
-    anyhow::bail!("not implemented yet")
+#[derive(Serialize)]
+struct ToothForceJson {
+    pinion_tooth: i32,
+    gear_tooth: i32,
+    force_n: f64,
+    overlap_m: f64,
+    contact_type: &'static str,
+    point_m: [f64; 2],
+    distance_from_line_of_action_m: f64,
+}
+
+#[derive(Serialize)]
+struct RowJson {
+    pinion_angle_deg: f64,
+    gear_angle_deg: f64,
+    tooth_forces_n: Vec<ToothForceJson>,
+    bearing_force_normal_n: f64,
+    bearing_force_frictional_n: f64,
+    pinion_torque_n_m: f64,
+    transmission_error_m: f64,
+    mesh_stiffness_n_per_m: f64,
+}
+
+#[derive(Serialize)]
+struct OutputJson {
+    friction_coefficient: f64,
+    stiff_bearings: bool,
+    model: String,
+    largest_distance_from_line_of_action_m: f64,
+    rows: Vec<RowJson>,
+}
+
+fn row_json(r: &StaticSolution) -> RowJson {
+    RowJson {
+        pinion_angle_deg: r.pinion_angle.to_degrees(),
+        gear_angle_deg: r.gear_angle.to_degrees(),
+        tooth_forces_n: r
+            .contacts
+            .iter()
+            .map(|c| ToothForceJson {
+                pinion_tooth: c.loaded.contact.pinion_tooth,
+                gear_tooth: c.loaded.contact.gear_tooth,
+                force_n: c.loaded.force,
+                overlap_m: c.loaded.contact.overlap,
+                contact_type: c.loaded.contact.kind.name(),
+                point_m: c.point,
+                distance_from_line_of_action_m: c.distance_from_line_of_action,
+            })
+            .collect(),
+        bearing_force_normal_n: r.pinion_bearing_force_normal,
+        bearing_force_frictional_n: r.pinion_bearing_force_frictional,
+        pinion_torque_n_m: r.pinion_torque,
+        transmission_error_m: r.transmission_error,
+        mesh_stiffness_n_per_m: r.mesh_stiffness,
+    }
+}
+
+/// Largest |distance from the line of action| among loaded contacts [m].
+fn largest_distance(rows: &[StaticSolution]) -> f64 {
+    rows.iter()
+        .flat_map(|r| r.contacts.iter())
+        .filter(|c| c.loaded.force > 0.0)
+        .map(|c| c.distance_from_line_of_action.abs())
+        .fold(0.0, f64::max)
+}
+
+fn write_csv(path: &PathBuf, rows: &[StaticSolution]) -> anyhow::Result<()> {
+    let max_contacts = rows.iter().map(|r| r.contacts.len()).max().unwrap_or(0);
+    let mut f = std::io::BufWriter::new(
+        std::fs::File::create(path).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?,
+    );
+    write!(
+        f,
+        "pinion_angle_deg,gear_angle_deg,bearing_force_normal_n,bearing_force_frictional_n,\
+         pinion_torque_n_m,transmission_error_m,mesh_stiffness_n_per_m"
+    )?;
+    for i in 0..max_contacts {
+        write!(
+            f,
+            ",c{i}_pinion_tooth,c{i}_contact_type,c{i}_force_n,c{i}_overlap_m,c{i}_x_m,c{i}_y_m,\
+             c{i}_distance_from_line_of_action_m"
+        )?;
+    }
+    writeln!(f)?;
+    for r in rows {
+        write!(
+            f,
+            "{},{},{},{},{},{:e},{}",
+            r.pinion_angle.to_degrees(),
+            r.gear_angle.to_degrees(),
+            r.pinion_bearing_force_normal,
+            r.pinion_bearing_force_frictional,
+            r.pinion_torque,
+            r.transmission_error,
+            r.mesh_stiffness
+        )?;
+        for i in 0..max_contacts {
+            match r.contacts.get(i) {
+                Some(c) => write!(
+                    f,
+                    ",{},{},{},{:e},{},{},{:e}",
+                    c.loaded.contact.pinion_tooth,
+                    c.loaded.contact.kind.name(),
+                    c.loaded.force,
+                    c.loaded.contact.overlap,
+                    c.point[0],
+                    c.point[1],
+                    c.distance_from_line_of_action
+                )?,
+                None => write!(f, ",,,,,,,")?,
+            }
+        }
+        writeln!(f)?;
+    }
+    f.flush()?;
+    Ok(())
+}
+
+pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
+    let mut params = *params;
+    if let Some(mu) = args.mu {
+        if !(mu.is_finite() && mu >= 0.0) {
+            return Err(gearscope::Error::out_of_range("--mu", mu, "finite and ≥ 0").into());
+        }
+        params.mesh.friction_coefficient = mu;
+    }
+    let (model, model_name) = build_model(&args.model, &params)?;
+    let settings = StaticSettings {
+        stiff_bearings: args.stiff_bearings,
+        positions: args.positions,
+        ..StaticSettings::default()
+    };
+    let rows = static_mesh(model.as_ref(), &params, &settings)?;
+    if let Some(path) = &args.csv {
+        write_csv(path, &rows)?;
+    }
+    let largest = largest_distance(&rows);
+    if args.json {
+        let out = OutputJson {
+            friction_coefficient: params.mesh.friction_coefficient,
+            stiff_bearings: args.stiff_bearings,
+            model: model_name,
+            largest_distance_from_line_of_action_m: largest,
+            rows: rows.iter().map(row_json).collect(),
+        };
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    let max_total = rows
+        .iter()
+        .map(|r| r.total_tooth_force())
+        .fold(0.0, f64::max);
+    let max_single = rows
+        .iter()
+        .flat_map(|r| r.contacts.iter())
+        .map(|c| c.loaded.force)
+        .fold(0.0, f64::max);
+    let (bn_min, bn_max) = rows
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, r| {
+            (
+                a.0.min(r.pinion_bearing_force_normal),
+                a.1.max(r.pinion_bearing_force_normal),
+            )
+        });
+    let (bf_min, bf_max) = rows
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, r| {
+            (
+                a.0.min(r.pinion_bearing_force_frictional),
+                a.1.max(r.pinion_bearing_force_frictional),
+            )
+        });
+    let loaded: Vec<&StaticSolution> = rows.iter().filter(|r| r.mesh_stiffness > 0.0).collect();
+    let mean_k = loaded.iter().map(|r| r.mesh_stiffness).sum::<f64>() / loaded.len().max(1) as f64;
+    println!(
+        "static mesh ({model_name}), μ = {}, M_brake = {} N m, {} bearings, {} positions from Γp = {:.3}° to {:.3}°",
+        params.mesh.friction_coefficient,
+        params.drive.brake_torque,
+        if args.stiff_bearings { "stiff" } else { "elastic" },
+        rows.len(),
+        rows.first().map_or(0.0, |r| r.pinion_angle.to_degrees()),
+        rows.last().map_or(0.0, |r| r.pinion_angle.to_degrees()),
+    );
+    println!("  largest single tooth force   {max_single:10.1} N");
+    println!("  largest total tooth force    {max_total:10.1} N");
+    println!("  bearing force, normal        {bn_min:10.1} … {bn_max:.1} N");
+    println!("  bearing force, frictional    {bf_min:10.1} … {bf_max:.1} N");
+    println!("  mean mesh stiffness (loaded) {mean_k:10.4e} N/m");
+    println!("  largest distance of a loaded contact from the line of action {largest:.3e} m");
+    if let Some(path) = &args.csv {
+        println!("  rows written to {}", path.display());
+    }
+    Ok(())
 }
