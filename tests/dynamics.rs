@@ -286,6 +286,7 @@ fn at_10_rpm_the_dynamic_tooth_force_is_the_static_one_within_1_percent() {
         .unwrap();
         let f_nom = params.drive.brake_torque / GearPair::new(&params).gear.base_radius;
         let mut compared = 0;
+        let mut worst: f64 = 0.0;
         for s in &r.history.samples {
             let gp = s.state.q(idx::GAMMA_P);
             let st =
@@ -313,6 +314,7 @@ fn at_10_rpm_the_dynamic_tooth_force_is_the_static_one_within_1_percent() {
             for c in &statics {
                 let k = c.contact.pinion_tooth;
                 let diff = pair_force(&dynamics, k) - pair_force(&statics, k);
+                worst = worst.max(diff.abs() / f_nom);
                 assert!(
                     diff.abs() < 0.01 * f_nom,
                     "μ = {mu}, Γp = {gp}: pair {k} dynamic − static = {diff} N"
@@ -320,6 +322,7 @@ fn at_10_rpm_the_dynamic_tooth_force_is_the_static_one_within_1_percent() {
             }
             compared += 1;
         }
+        eprintln!("μ = {mu}: {compared} samples, largest |dynamic − static| = {worst:.2e} F_nom");
         assert!(compared > 20, "only {compared} samples compared");
     }
 }

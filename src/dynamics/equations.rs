@@ -218,7 +218,17 @@ impl<'a> GearTrain<'a> {
         );
         let d = y.deflection();
         let dv = y.deflection_rate();
-        self.model.loaded_contacts(gp, gg, &d, &mut self.loaded)?;
+        self.model
+            .loaded_contacts(gp, gg, &d, &mut self.loaded)
+            .map_err(|e| match e {
+                // The mesh model does not know the time: say when.
+                Error::NonFinite { quantity, .. } => Error::NonFinite {
+                    quantity,
+                    time_s: t,
+                    pinion_angle_deg: gp.to_degrees(),
+                },
+                other => other,
+            })?;
 
         let f = &mut self.forces;
         f.contacts.clear();
