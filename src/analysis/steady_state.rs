@@ -6,11 +6,14 @@
 //!    at the constant speed Ω = rpm·2π/60 (see [`crate::dynamics`] for why and for its effect on
 //!    the external modes), so the mean pinion speed is Ω.
 //! 3. After every window of [`RunSettings::window_cycles`] mesh cycles compare the peak-to-peak
-//!    values ([`PeakToPeak`]) with the previous window's; the run has converged when every one
-//!    changes by less than [`RunSettings::tolerance`] (relative to the larger of itself and 1 %
-//!    of the nominal tooth force M_brake/g_g) for [`RunSettings::settle_windows`] windows in a
-//!    row. A run that reaches [`RunSettings::max_cycles`] first is returned with
-//!    `converged = false`, never as a steady state.
+//!    values ([`PeakToPeak`]) with the previous windows'; the run has converged when the last
+//!    [`RunSettings::settle_windows`] + 1 windows all agree pairwise within
+//!    [`RunSettings::tolerance`] (relative to the larger value and at least 1 % of the nominal
+//!    tooth force M_brake/g_g). Comparing a span of windows, not only neighbours, keeps a slow
+//!    beat of the nearly undamped low external modes (which changes little from one window to
+//!    the next near its extremes) from passing as steady. A run that reaches
+//!    [`RunSettings::max_cycles`] first is returned with `converged = false`, never as a steady
+//!    state.
 //! 4. Record [`RunSettings::output_cycles`] further mesh cycles as the [`TimeHistory`]; its
 //!    peak-to-peak values are the result.
 //!
@@ -47,7 +50,8 @@ pub struct RunSettings {
     pub output_cycles: usize,
     /// Mesh cycles per comparison window. Default 1.
     pub window_cycles: usize,
-    /// Consecutive windows that must agree within the tolerance. Default 2.
+    /// The last `settle_windows + 1` windows must agree pairwise within the tolerance.
+    /// Default 3.
     pub settle_windows: usize,
     /// Velocity scale v_ε of the regularised friction sign [m/s]. Default 0.01.
     pub friction_velocity_scale: f64,
@@ -72,7 +76,7 @@ impl Default for RunSettings {
             tolerance: 0.005,
             output_cycles: 2,
             window_cycles: 1,
-            settle_windows: 2,
+            settle_windows: 3,
             friction_velocity_scale: 0.01,
             start_pinion_angle: None,
             output_every: 1,
@@ -128,7 +132,7 @@ pub struct SteadyState {
     /// Peak-to-peak values over the output window (the last window if `output_cycles` = 0).
     pub peak_to_peak: PeakToPeak,
     pub history: TimeHistory,
-    /// Largest relative change between the last two windows.
+    /// Largest relative change among the last `settle_windows + 1` windows.
     pub last_change: f64,
     /// Mean pinion speed over the output window [rad/s] and the requested one.
     pub mean_pinion_speed: f64,
@@ -286,8 +290,9 @@ pub fn steady_state(
     let mut t = 0.0;
     let mut step_index: u64 = 0;
     let mut cycles = 0;
-    let mut previous: Option<PeakToPeak> = None;
-    let mut agreeing = 0;
+    let span = settings.settle_windows.max(1) + 1;
+    let mut recent: std::collections::VecDeque<PeakToPeak> =
+        std::collections::VecDeque::with_capacity(span + 1);
     let mut last_change = f64::INFINITY;
     let mut last_pp = PeakToPeak::default();
     let mut converged = false;
@@ -310,19 +315,26 @@ pub fn steady_state(
         cycles += settings.window_cycles;
         window_speed = (y.q(idx::GAMMA_P) - gamma_p0) / (t - t0);
         let pp = ext.peak_to_peak();
-        if let Some(prev) = previous {
-            last_change = pp.relative_change(&prev, floor);
-            if last_change < settings.tolerance {
-                agreeing += 1;
-            } else {
-                agreeing = 0;
-            }
+        recent.push_back(pp);
+        if recent.len() > span {
+            recent.pop_front();
         }
-        previous = Some(pp);
         last_pp = pp;
-        if agreeing >= settings.settle_windows.max(1) {
-            converged = true;
-            break;
+        if recent.len() == span {
+            last_change = recent
+                .iter()
+                .enumerate()
+                .flat_map(|(i, a)| {
+                    recent
+                        .iter()
+                        .skip(i + 1)
+                        .map(move |b| a.relative_change(b, floor))
+                })
+                .fold(0.0, f64::max);
+            if last_change < settings.tolerance {
+                converged = true;
+                break;
+            }
         }
         if cycles >= settings.max_cycles {
             break;
