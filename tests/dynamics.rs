@@ -16,7 +16,7 @@ use gearscope::analysis::steady_state::{steady_state, RunSettings};
 use gearscope::compliance::{LoadedContact, MeshForceModel};
 use gearscope::contact::BearingDeflection;
 use gearscope::dynamics::equations::contact_load;
-use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
+use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh, LinearMesh};
 use gearscope::dynamics::state::idx;
 use gearscope::dynamics::{
     external_mode_frequencies, DynamicsOptions, GearTrain, InputDrive, Rk4, State,
@@ -51,8 +51,26 @@ fn conservative_params() -> Params {
 /// change, relative to the initial kinetic + elastic energy, and the largest mesh strain energy.
 /// The constant torques M_drive (on Γ_1) and M_brake (on Γ_2) enter through their potentials
 /// −M_drive Γ_1 + M_brake Γ_2.
-fn energy_drift(params: &Params, mut y: State, w: f64, drive: f64) -> (f64, f64) {
+fn energy_drift(params: &Params, y: State, w: f64, drive: f64) -> (f64, f64) {
     let model = InvoluteLinearMesh::new(params, K, ContactLimits::Perpetual);
+    energy_drift_with(
+        &model,
+        &|y: &State| model.strain_energy(y.q(idx::GAMMA_P), y.q(idx::GAMMA_G), &y.deflection()),
+        params,
+        y,
+        w,
+        drive,
+    )
+}
+
+fn energy_drift_with(
+    model: &dyn MeshForceModel,
+    mesh: &dyn Fn(&State) -> f64,
+    params: &Params,
+    mut y: State,
+    w: f64,
+    drive: f64,
+) -> (f64, f64) {
     let options = DynamicsOptions {
         stiff_bearings: false,
         input: InputDrive::Torque {
@@ -60,9 +78,7 @@ fn energy_drift(params: &Params, mut y: State, w: f64, drive: f64) -> (f64, f64)
         },
         friction_velocity_scale: 0.0,
     };
-    let mut train = GearTrain::new(&model, params, options).unwrap();
-    let mesh =
-        |y: &State| model.strain_energy(y.q(idx::GAMMA_P), y.q(idx::GAMMA_G), &y.deflection());
+    let mut train = GearTrain::new(model, params, options).unwrap();
     let potential =
         |y: &State| -drive * y.q(idx::GAMMA_1) + params.drive.brake_torque * y.q(idx::GAMMA_2);
     let scale = train.mechanical_energy(&y) + mesh(&y);
@@ -109,6 +125,9 @@ fn without_friction_damping_and_torques_the_total_energy_is_conserved_over_100_m
         "the mesh carried load (max strain energy {max_mesh} J)"
     );
     assert!(worst < 1e-4, "energy drift {worst:e}");
+    // (Not repeated on the full contact kinematics: once the twist reverses, the free gears
+    // part and the back flanks close, which eqs 1–17 do not cover; the torque-loaded test below
+    // runs the real kinematics instead.)
 }
 
 #[test]
@@ -124,6 +143,30 @@ fn under_balanced_constant_torques_without_friction_the_energy_with_their_potent
     y.set_q(idx::GEAR_Y, y.q(idx::GEAR_Y) - 1e-5);
     let (worst, max_mesh) = energy_drift(&params, y, w, params.drive.brake_torque);
     eprintln!("loaded: drift {worst:e}, max mesh energy {max_mesh} J");
+    assert!(
+        max_mesh > 0.5,
+        "the mesh carried load (max strain energy {max_mesh} J)"
+    );
+    assert!(worst < 1e-4, "energy drift {worst:e}");
+}
+
+#[test]
+fn with_the_real_contact_kinematics_a_linear_mesh_conserves_energy_through_entry_and_exit() {
+    // The linear spring on geo's contacts (tip-rounding contact at entry and exit included),
+    // balanced torques, μ = 0, no damping: 100 pitches pass through the mesh, each pair entering
+    // and leaving under load. Conservation then checks that the lever arms of every contact kind
+    // are the derivatives of its overlap (eq 20 = dδ/dt).
+    let params = conservative_params();
+    let model = LinearMesh::new(&params, K).unwrap();
+    let w = 2000.0 * TAU / 60.0;
+    let st = static_equilibrium(&model, &params, 0.0, &StaticSettings::default(), None).unwrap();
+    let mut y = st.to_state(&params, w);
+    y.set_q(idx::PINION_X, y.q(idx::PINION_X) + 2e-5);
+    let mesh =
+        |y: &State| model.strain_energy(y.q(idx::GAMMA_P), y.q(idx::GAMMA_G), &y.deflection());
+    let (worst, max_mesh) =
+        energy_drift_with(&model, &mesh, &params, y, w, params.drive.brake_torque);
+    eprintln!("linear mesh on find_contacts: drift {worst:e}, max mesh energy {max_mesh} J");
     assert!(
         max_mesh > 0.5,
         "the mesh carried load (max strain energy {max_mesh} J)"

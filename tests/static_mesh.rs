@@ -6,6 +6,7 @@ use gearscope::analysis::static_mesh::{
     kinematic_sliding_sign, static_equilibrium, static_mesh, StaticSettings,
 };
 use gearscope::compliance::MeshForceModel;
+use gearscope::contact::ContactKind;
 use gearscope::dynamics::equations::contact_load;
 use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
 use gearscope::geometry::GearPair;
@@ -138,4 +139,81 @@ fn stiff_bearing_single_pair_overlap_is_force_over_stiffness() {
     assert!((sol.total_tooth_force() / f - 1.0).abs() < 1e-9);
     assert!((sol.transmission_error / (f / K) - 1.0).abs() < 1e-6);
     assert!((sol.mesh_stiffness / K - 1.0).abs() < 1e-6);
+}
+
+/// The real contact kinematics (tip roundings, contact off the line of action) with a linear
+/// spring per pair.
+fn real_kinematics(params: &Params) -> gearscope::dynamics::reference_models::LinearMesh {
+    gearscope::dynamics::reference_models::LinearMesh::new(params, K).unwrap()
+}
+
+#[test]
+fn tooth_force_builds_up_from_zero_at_entry_and_ends_at_zero_at_exit_off_the_line_of_action() {
+    // Tooth pair 0 through its whole mesh: its force must start at 0 (first loaded position
+    // small compared with the nominal M_brake/g_g ≈ 21.3 kN) and end at 0, and the loaded
+    // contacts at entry/exit (tip rounding on involute) lie off the theoretical line of action.
+    let params = Params::default();
+    let m = real_kinematics(&params);
+    let rows = static_mesh(
+        &m,
+        &params,
+        &StaticSettings {
+            positions: 401,
+            ..StaticSettings::default()
+        },
+    )
+    .unwrap();
+    let f_nom = params.drive.brake_torque / GearPair::new(&params).gear.base_radius;
+    let force_of_0: Vec<f64> = rows
+        .iter()
+        .map(|r| {
+            r.contacts
+                .iter()
+                .filter(|c| c.loaded.contact.pinion_tooth == 0)
+                .map(|c| c.loaded.force)
+                .sum()
+        })
+        .collect();
+    let first = force_of_0
+        .iter()
+        .position(|f| *f > 0.0)
+        .expect("pair 0 loaded");
+    let last = force_of_0
+        .iter()
+        .rposition(|f| *f > 0.0)
+        .expect("pair 0 loaded");
+    assert!(
+        first > 0 && last < rows.len() - 1,
+        "the range covers the whole mesh"
+    );
+    // With 401 positions over ≈ 35°, one step is 0.09° ≈ 0.07 mm of roll; a linear build-up over
+    // the ≈ 3 mm of extended contact reaches ≈ 2 % of F_nom in one step, so 5 % bounds the first
+    // and last loaded values.
+    assert!(
+        force_of_0[first] < 0.05 * f_nom,
+        "entry force {}",
+        force_of_0[first]
+    );
+    assert!(
+        force_of_0[last] < 0.05 * f_nom,
+        "exit force {}",
+        force_of_0[last]
+    );
+    let peak = force_of_0.iter().cloned().fold(0.0, f64::max);
+    assert!(peak > 0.9 * f_nom);
+    let mut largest: f64 = 0.0;
+    for r in &rows {
+        for c in &r.contacts {
+            if c.loaded.force > 0.0 && c.loaded.contact.kind != ContactKind::InvoluteInvolute {
+                largest = largest.max(c.distance_from_line_of_action.abs());
+            }
+        }
+    }
+    eprintln!(
+        "entry {:.1} N, exit {:.1} N, largest distance from the line of action {largest:.3e} m",
+        force_of_0[first], force_of_0[last]
+    );
+    // Tip contact lies off the straight line by more than the bearing-induced shift of the
+    // involute contacts (≈ a few µm here).
+    assert!(largest > 1e-5, "largest tip-contact distance {largest:e} m");
 }

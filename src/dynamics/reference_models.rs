@@ -172,3 +172,75 @@ impl MeshForceModel for InvoluteLinearMesh {
         Ok(())
     }
 }
+
+/// Linear spring F = k·δ (δ > 0) on every contact that [`crate::contact::find_contacts`] finds:
+/// the real contact kinematics (tip-rounding contact outside the line of action, extended
+/// contact at entry and exit) without the finite-element compliance. Conservative with the
+/// strain energy ½ Σ k max(δ_i, 0)² when the kinematics' lever arms are the derivatives of the
+/// overlaps (which the energy test checks).
+#[derive(Debug, Clone)]
+pub struct LinearMesh {
+    pub kinematics: crate::contact::MeshKinematics,
+    /// Contact stiffness k [N/m] of each tooth pair.
+    pub stiffness: f64,
+    /// Search margin of `find_contacts` [m] (contacts with overlap > −margin are listed).
+    pub margin: f64,
+}
+
+impl LinearMesh {
+    pub fn new(params: &Params, stiffness: f64) -> crate::Result<Self> {
+        Ok(Self {
+            kinematics: crate::contact::MeshKinematics::new(&GearPair::new(params))?,
+            stiffness,
+            margin: 1e-5,
+        })
+    }
+
+    /// Mesh strain energy ½ Σ k max(δ_i, 0)² [J].
+    pub fn strain_energy(&self, gamma_pinion: f64, gamma_gear: f64, d: &BearingDeflection) -> f64 {
+        let mut out = Vec::new();
+        crate::contact::find_contacts(
+            &self.kinematics,
+            gamma_pinion,
+            gamma_gear,
+            d,
+            self.margin,
+            &mut out,
+        );
+        out.iter()
+            .map(|c| 0.5 * self.stiffness * c.overlap.max(0.0).powi(2))
+            .sum()
+    }
+}
+
+thread_local! {
+    static CONTACTS: std::cell::RefCell<Vec<Contact>> = std::cell::RefCell::new(Vec::with_capacity(8));
+}
+
+impl MeshForceModel for LinearMesh {
+    fn loaded_contacts(
+        &self,
+        gamma_pinion: f64,
+        gamma_gear: f64,
+        deflection: &BearingDeflection,
+        out: &mut Vec<LoadedContact>,
+    ) -> crate::Result<()> {
+        out.clear();
+        CONTACTS.with(|cell| {
+            let mut contacts = cell.borrow_mut();
+            crate::contact::find_contacts(
+                &self.kinematics,
+                gamma_pinion,
+                gamma_gear,
+                deflection,
+                self.margin,
+                &mut contacts,
+            );
+            out.extend(contacts.iter().map(|c| LoadedContact {
+                contact: *c,
+                force: (self.stiffness * c.overlap).max(0.0),
+            }));
+        });
+        Ok(())
+    }
+}
