@@ -13,7 +13,10 @@ use crate::scene::{ContactFrame, Pose, SceneFrame};
 
 /// World-frame deflections (pinion, gear) [m] of the bearing-frame deflections.
 pub fn world_deflections(d: &BearingDeflection) -> ([f64; 2], [f64; 2]) {
-    ([-d.pinion_y, d.pinion_x], [d.gear_y, -d.gear_x])
+    (
+        crate::contact::pinion_deflection_world(d),
+        crate::contact::gear_deflection_world(d),
+    )
 }
 
 /// The deflected poses of pinion and gear.
@@ -124,4 +127,26 @@ pub fn frames_from_history(pair: &GearPair, samples: &[HistorySample]) -> Vec<Sc
 /// Frames of a static mesh.
 pub fn frames_from_static(pair: &GearPair, rows: &[StaticSolution]) -> Vec<SceneFrame> {
     rows.iter().map(|s| frame_from_static(pair, s)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::{gear_pose, pinion_pose, MeshKinematics};
+    use crate::Params;
+
+    #[test]
+    fn poses_agree_with_the_contact_modules_poses() {
+        let pair = GearPair::new(&Params::default());
+        let kin = MeshKinematics::new(&pair).unwrap();
+        let d = BearingDeflection {
+            pinion_x: 1e-5,
+            pinion_y: -2e-5,
+            gear_x: 3e-5,
+            gear_y: 4e-6,
+        };
+        let (p, g) = poses(&pair, 0.3, 0.2, &d);
+        assert_eq!(p, pinion_pose(&kin, 0.3, &d));
+        assert_eq!(g, gear_pose(&kin, 0.2, &d));
+    }
 }

@@ -17,11 +17,14 @@
 //! 4. Record [`RunSettings::output_cycles`] further mesh cycles as the [`TimeHistory`]; its
 //!    peak-to-peak values are the result.
 //!
-//! Loss of contact (no tooth force at all) is physics: it is counted, not an error. A
-//! non-finite state stops the run with [`crate::Error::NonFinite`].
+//! Loss of contact (no tooth force at all) is physics: it is counted, not an error. Contact of
+//! the back flanks (the backlash closed), which eqs 1–17 do not cover, is checked at every step
+//! and reported ([`SteadyState::back_flank_contact`]); it is not modelled. A non-finite state
+//! stops the run with [`crate::Error::NonFinite`].
 
 use super::static_mesh::{bearing_components, static_equilibrium, StaticSettings};
 use crate::compliance::MeshForceModel;
+use crate::contact::{back_flank_clearance, MeshKinematics};
 use crate::dynamics::state::idx;
 use crate::dynamics::{ContactForce, DynamicsOptions, Forces, GearTrain, InputDrive, Rk4, State};
 use crate::error::{Error, Result};
@@ -122,6 +125,16 @@ pub struct TimeHistory {
     pub samples: Vec<HistorySample>,
 }
 
+/// The first instant at which the back flanks touched (the backlash closed), which eqs 1–17 do
+/// not model: the forces on the back flanks are missing from the result after it.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BackFlankContact {
+    pub time: f64,
+    pub pinion_angle: f64,
+    /// Back-flank clearance there [m] (< 0: interpenetration).
+    pub clearance: f64,
+}
+
 /// Result of [`steady_state`].
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SteadyState {
@@ -142,6 +155,11 @@ pub struct SteadyState {
     pub steps_per_mesh_cycle: usize,
     /// Fraction of the output window's samples without any loaded tooth (loss of contact).
     pub contact_loss_fraction: f64,
+    /// Smallest back-flank clearance over the whole run [m] (the normal backlash when the
+    /// teeth never part), checked at every step with [`crate::contact::back_flank_clearance`].
+    pub min_back_flank_clearance: f64,
+    /// The first back-flank contact, if the backlash closed at any time of the run.
+    pub back_flank_contact: Option<BackFlankContact>,
 }
 
 /// Running extremes of the window quantities.
@@ -285,6 +303,8 @@ pub fn steady_state(
     };
     let mut train = GearTrain::new(model, params, options)?;
     let mut rk = Rk4::new();
+    let kinematics = MeshKinematics::new(&pair)?;
+    let mut back = BackFlankWatch::default();
     let floor = 0.01 * params.drive.brake_torque.abs() / pair.gear.base_radius;
 
     let mut t = 0.0;
@@ -301,6 +321,7 @@ pub fn steady_state(
         let mut ext = Extremes::new();
         let (gamma_p0, t0) = (y.q(idx::GAMMA_P), t);
         for _ in 0..settings.window_cycles * steps {
+            back.check(&kinematics, t, &y);
             rk.step_observed(&mut train, t, dt, &mut y, |f| {
                 let max_force = f
                     .contacts
@@ -354,6 +375,7 @@ pub fn steady_state(
         let state_before = y;
         let time_before = t;
         let mut sample: Option<HistorySample> = None;
+        back.check(&kinematics, t, &y);
         rk.step_observed(&mut train, t, dt, &mut y, |f| {
             let comps = bearing_force_components(f, alpha0);
             let max_force = f
@@ -409,5 +431,66 @@ pub fn steady_state(
         } else {
             0.0
         },
+        min_back_flank_clearance: back.min_clearance,
+        back_flank_contact: back.first,
     })
+}
+
+/// Watches the back-flank clearance at every step.
+struct BackFlankWatch {
+    min_clearance: f64,
+    first: Option<BackFlankContact>,
+}
+
+impl Default for BackFlankWatch {
+    fn default() -> Self {
+        Self {
+            min_clearance: f64::INFINITY,
+            first: None,
+        }
+    }
+}
+
+impl BackFlankWatch {
+    fn check(&mut self, kin: &MeshKinematics, t: f64, y: &State) {
+        let gp = y.q(idx::GAMMA_P);
+        let clearance = back_flank_clearance(kin, gp, y.q(idx::GAMMA_G), &y.deflection());
+        self.min_clearance = self.min_clearance.min(clearance);
+        if clearance < 0.0 && self.first.is_none() {
+            self.first = Some(BackFlankContact {
+                time: t,
+                pinion_angle: gp,
+                clearance,
+            });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_gear_turned_ahead_by_more_than_the_backlash_is_reported_as_back_flank_contact() {
+        // At the pitch position the back flanks are j_n apart along their line of action; turning
+        // the gear ahead by (j_n + 10 µm)/g_g closes them by 10 µm more than the backlash.
+        let params = Params::default();
+        let pair = GearPair::new(&params);
+        let kin = MeshKinematics::new(&pair).unwrap();
+        let jn = params.geometry.normal_backlash;
+        let mut watch = BackFlankWatch::default();
+        let mut y = State::default();
+        watch.check(&kin, 0.0, &y);
+        assert!(
+            (watch.min_clearance - jn).abs() < 1e-9,
+            "{}",
+            watch.min_clearance
+        );
+        assert!(watch.first.is_none());
+        y.set_q(idx::GAMMA_G, (jn + 1e-5) / pair.gear.base_radius);
+        watch.check(&kin, 1.5, &y);
+        let first = watch.first.expect("back-flank contact reported");
+        assert_eq!(first.time, 1.5);
+        assert!((first.clearance + 1e-5).abs() < 1e-8, "{}", first.clearance);
+    }
 }

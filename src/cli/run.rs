@@ -128,6 +128,13 @@ struct PeakToPeakJson {
 }
 
 #[derive(Serialize)]
+struct BackFlankJson {
+    time_s: f64,
+    pinion_angle_deg: f64,
+    clearance_m: f64,
+}
+
+#[derive(Serialize)]
 struct OutputJson {
     rpm: f64,
     friction_coefficient: f64,
@@ -141,6 +148,8 @@ struct OutputJson {
     mean_pinion_speed_rad_s: f64,
     requested_pinion_speed_rad_s: f64,
     contact_loss_fraction: f64,
+    min_back_flank_clearance_m: f64,
+    back_flank_contact: Option<BackFlankJson>,
     peak_to_peak: PeakToPeakJson,
     samples: Vec<SampleJson>,
 }
@@ -163,6 +172,12 @@ fn output_json(r: &SteadyState, args: &Args, mu: f64, model: String) -> OutputJs
         mean_pinion_speed_rad_s: r.mean_pinion_speed,
         requested_pinion_speed_rad_s: r.requested_pinion_speed,
         contact_loss_fraction: r.contact_loss_fraction,
+        min_back_flank_clearance_m: r.min_back_flank_clearance,
+        back_flank_contact: r.back_flank_contact.map(|b| BackFlankJson {
+            time_s: b.time,
+            pinion_angle_deg: b.pinion_angle.to_degrees(),
+            clearance_m: b.clearance,
+        }),
         peak_to_peak: PeakToPeakJson {
             pinion_normal_pp_n: r.peak_to_peak.pinion_normal,
             pinion_frictional_pp_n: r.peak_to_peak.pinion_frictional,
@@ -330,6 +345,19 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             "  loss of contact during {:.1} % of the output window",
             100.0 * r.contact_loss_fraction
         );
+    }
+    match &r.back_flank_contact {
+        Some(b) => println!(
+            "  WARNING: the back flanks touched (backlash closed) at t = {:.4e} s, Γp = {:.3}° \
+             (clearance {:.3e} m); back-flank forces are not modelled",
+            b.time,
+            b.pinion_angle.to_degrees(),
+            b.clearance
+        ),
+        None => println!(
+            "  smallest back-flank clearance {:.3e} m (no back-flank contact)",
+            r.min_back_flank_clearance
+        ),
     }
     if let Some(path) = &args.csv {
         println!("  history written to {}", path.display());
