@@ -28,12 +28,10 @@ use std::f64::consts::TAU;
 /// Single-pair stiffness of the stand-in mesh [N/m].
 const K: f64 = 2.0e8;
 
-/// The stand-in mesh for dynamic runs: sharp-tip limits with a 0.5 mm stiffness ramp so that
-/// the force has no jump at entry and exit (as the real tip-rounding contact has none).
-fn ramped_mesh(params: &Params) -> InvoluteLinearMesh {
-    let mut m = InvoluteLinearMesh::new(params, K, ContactLimits::SharpTips);
-    m.tip_ramp = 0.5e-3;
-    m
+/// The stand-in mesh for dynamic runs: a linear spring per pair on the real contact kinematics
+/// (find_contacts: tip-rounding contact at entry and exit, where the force starts and ends at 0).
+fn ramped_mesh(params: &Params) -> LinearMesh {
+    LinearMesh::new(params, K).unwrap()
 }
 
 fn conservative_params() -> Params {
@@ -182,6 +180,16 @@ fn quick(rpm: f64) -> RunSettings {
     }
 }
 
+/// Settings for comparing two runs: settled to 0.1 %, five times tighter than the 0.5 % the
+/// comparison allows, so that the comparison measures the step (or v_ε), not the settling.
+fn tight(rpm: f64) -> RunSettings {
+    RunSettings {
+        tolerance: 1e-3,
+        max_cycles: 1500,
+        ..quick(rpm)
+    }
+}
+
 #[test]
 fn at_2000_rpm_the_run_settles_and_keeps_the_mean_pinion_speed_within_0_1_percent() {
     let params = Params::default();
@@ -204,13 +212,13 @@ fn at_2000_rpm_the_run_settles_and_keeps_the_mean_pinion_speed_within_0_1_percen
 fn halving_the_time_step_changes_the_peak_to_peak_forces_by_less_than_half_a_percent() {
     let params = Params::default();
     let model = ramped_mesh(&params);
-    let coarse = steady_state(&model, &params, &quick(2000.0)).unwrap();
+    let coarse = steady_state(&model, &params, &tight(2000.0)).unwrap();
     let fine = steady_state(
         &model,
         &params,
         &RunSettings {
             max_time_step: 0.5 * coarse.time_step,
-            ..quick(2000.0)
+            ..tight(2000.0)
         },
     )
     .unwrap();
@@ -237,7 +245,7 @@ fn halving_the_friction_velocity_scale_changes_the_peak_to_peak_forces_by_less_t
     let model = ramped_mesh(&params);
     let base = RunSettings {
         max_time_step: 2.5e-6,
-        ..quick(2000.0)
+        ..tight(2000.0)
     };
     let a = steady_state(&model, &params, &base).unwrap();
     let b = steady_state(
@@ -372,7 +380,7 @@ fn at_10_rpm_the_dynamic_tooth_force_is_the_static_one_within_1_percent() {
 
 /// A mesh that returns a non-finite force past a given pinion angle.
 struct Poisoned {
-    inner: InvoluteLinearMesh,
+    inner: LinearMesh,
     from_angle: f64,
 }
 
