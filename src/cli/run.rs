@@ -2,7 +2,7 @@
 
 use gearscope::analysis::steady_state::{steady_state, RunSettings, SteadyState};
 use gearscope::compliance::MeshForceModel;
-use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
+use gearscope::dynamics::reference_models::LinearMesh;
 use gearscope::dynamics::state::idx;
 use serde::Serialize;
 use std::io::Write;
@@ -13,9 +13,10 @@ use std::path::PathBuf;
 pub enum ModelKind {
     /// The finite-element compliance model with the Hertz near-contact term (the method).
     Fe,
-    /// A stand-in for checks: a linear spring per tooth pair on the involute contact of eqs
-    /// 1–6, sharp tips (no tip-rounding contact, no extended contact).
-    LinearInvolute,
+    /// A stand-in for checks: a linear spring per tooth pair (`--pair-stiffness`) on the real
+    /// contact kinematics (eqs 1–17, tip-rounding contact), without the finite-element
+    /// compliance.
+    Linear,
 }
 
 /// Model selection shared by `run` and `static`.
@@ -24,7 +25,7 @@ pub struct ModelArgs {
     /// Mesh force model.
     #[arg(long, value_enum, default_value_t = ModelKind::Fe)]
     pub model: ModelKind,
-    /// Pair stiffness of `--model linear-involute` [N/m].
+    /// Pair stiffness of `--model linear` [N/m].
     #[arg(long, default_value_t = 2.0e8, value_name = "N_PER_M")]
     pub pair_stiffness: f64,
 }
@@ -37,9 +38,9 @@ pub fn build_model(
     match args.model {
         ModelKind::Fe => anyhow::bail!(
             "the finite-element mesh model is not available in this build yet; \
-             use --model linear-involute for the stand-in"
+             use --model linear for the stand-in"
         ),
-        ModelKind::LinearInvolute => {
+        ModelKind::Linear => {
             if !(args.pair_stiffness.is_finite() && args.pair_stiffness > 0.0) {
                 return Err(gearscope::Error::out_of_range(
                     "--pair-stiffness",
@@ -48,15 +49,10 @@ pub fn build_model(
                 )
                 .into());
             }
-            let mut m =
-                InvoluteLinearMesh::new(params, args.pair_stiffness, ContactLimits::SharpTips);
-            m.tip_ramp = 0.5e-3;
+            let m = LinearMesh::new(params, args.pair_stiffness)?;
             Ok((
                 Box::new(m),
-                format!(
-                    "linear involute stand-in, {:.3e} N/m per pair",
-                    args.pair_stiffness
-                ),
+                format!("linear stand-in, {:.3e} N/m per pair", args.pair_stiffness),
             ))
         }
     }
