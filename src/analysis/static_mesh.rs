@@ -35,6 +35,10 @@ pub struct StaticSettings {
     pub stiff_bearings: bool,
     /// Newton stops when the largest relative residual is below this. Default 1e-10.
     pub tolerance: f64,
+    /// A residual at which Newton may stop when no step decreases it any more (the noise floor
+    /// of an iterative mesh force solve). Default 1e-8, far inside the 1e-6 moment balance
+    /// the analysis must show.
+    pub acceptable_residual: f64,
     /// Newton iteration limit. Default 60.
     pub max_iterations: usize,
     /// Central-difference step of the Jacobian [m] (on g_g Γ_g and the deflections). Default 1e-10 m.
@@ -49,6 +53,7 @@ impl Default for StaticSettings {
         Self {
             stiff_bearings: false,
             tolerance: 1e-10,
+            acceptable_residual: 1e-8,
             max_iterations: 60,
             jacobian_step: 1e-10,
             positions: 241,
@@ -325,6 +330,9 @@ pub fn static_equilibrium(
     let h = settings.jacobian_step;
     while norm > settings.tolerance {
         if iterations >= settings.max_iterations {
+            if norm <= settings.acceptable_residual {
+                break;
+            }
             return Err(Error::NoConvergence {
                 what: "static equilibrium (Newton)",
                 iterations,
@@ -342,28 +350,49 @@ pub fn static_equilibrium(
             let (rm, _, _) = problem.residual(&xm)?;
             jac.set_column(j, &((rp - rm) / (2.0 * h)));
         }
-        let step = match jac.clone().lu().solve(&(-&r)) {
-            Some(s) if s.iter().all(|v| v.is_finite()) => s,
+        let (step, gap_closing) = match jac.clone().lu().solve(&(-&r)) {
+            Some(s) if s.iter().all(|v| v.is_finite()) => (s, false),
             _ => {
-                // No contact (zero Jacobian row): close the gap along Γ_g.
+                // No loaded contact (singular Jacobian): turn the gear back by 10 µm of its base
+                // circle, which increases every overlap (δ = g_p Γ_p − g_g Γ_g + …).
                 let mut s = DVector::zeros(n);
-                s[0] = -1e-5 * r[0].signum();
-                s
+                s[0] = 1e-5 * r[0].signum();
+                (s, true)
             }
         };
+        if gap_closing {
+            x += step;
+            let (rt, _, _) = problem.residual(&x)?;
+            r = rt;
+            norm = r.amax();
+            continue;
+        }
         // Backtracking line search on the largest residual.
         let mut lambda = 1.0;
-        loop {
+        let mut improved = false;
+        while lambda >= 1e-4 {
             let trial = &x + lambda * &step;
             let (rt, _, _) = problem.residual(&trial)?;
             let nt = rt.amax();
-            if nt < norm || lambda < 1e-4 {
+            if nt < norm {
                 x = trial;
                 r = rt;
                 norm = nt;
+                improved = true;
                 break;
             }
             lambda *= 0.5;
+        }
+        if !improved {
+            // No descent left: the residual is at the noise floor of the mesh model.
+            if norm <= settings.acceptable_residual {
+                break;
+            }
+            return Err(Error::NoConvergence {
+                what: "static equilibrium (Newton, no descent)",
+                iterations,
+                residual: norm,
+            });
         }
     }
     let (_, pinion_torque, force) = problem.residual(&x)?;
