@@ -1,37 +1,30 @@
 //! One simulated mesh cycle at 2000 rpm (300 RK4 steps of 5 µs, 1200 right-hand-side
-//! evaluations), with the linear involute stand-in mesh (`dynamics::reference_models`); the
-//! finite-element model's cost per evaluation adds to this.
+//! evaluations), with the two stand-in meshes of `dynamics::reference_models`: the eqs 1–6
+//! involute pair and the linear spring on the real contact kinematics (`find_contacts`). The
+//! finite-element model's force solve adds to the latter.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearscope::analysis::static_mesh::{static_equilibrium, StaticSettings};
-use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
+use gearscope::compliance::MeshForceModel;
+use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh, LinearMesh};
 use gearscope::dynamics::{DynamicsOptions, GearTrain, InputDrive, Rk4};
 use gearscope::Params;
 use std::f64::consts::TAU;
 
-fn one_mesh_cycle(c: &mut Criterion) {
-    let params = Params::default();
-    let mut model = InvoluteLinearMesh::new(&params, 2.0e8, ContactLimits::SharpTips);
-    model.tip_ramp = 0.5e-3;
+fn bench_model(c: &mut Criterion, name: &str, model: &dyn MeshForceModel, params: &Params) {
     let speed = 2000.0 * TAU / 60.0;
-    let st = static_equilibrium(
-        &model,
-        &params,
-        -TAU / 40.0,
-        &StaticSettings::default(),
-        None,
-    )
-    .expect("static start");
-    let y0 = st.to_state(&params, speed);
+    let st = static_equilibrium(model, params, -TAU / 40.0, &StaticSettings::default(), None)
+        .expect("static start");
+    let y0 = st.to_state(params, speed);
     let options = DynamicsOptions {
         input: InputDrive::ConstantSpeed { speed_rad_s: speed },
         ..DynamicsOptions::default()
     };
-    let mut train = GearTrain::new(&model, &params, options).expect("train");
+    let mut train = GearTrain::new(model, params, options).expect("train");
     let steps = 300;
     let dt = TAU / (speed * 20.0) / steps as f64;
     let mut rk = Rk4::new();
-    c.bench_function("mesh cycle at 2000 rpm (linear stand-in mesh)", |b| {
+    c.bench_function(name, |b| {
         b.iter(|| {
             let mut y = y0;
             for i in 0..steps {
@@ -41,6 +34,25 @@ fn one_mesh_cycle(c: &mut Criterion) {
             y
         })
     });
+}
+
+fn one_mesh_cycle(c: &mut Criterion) {
+    let params = Params::default();
+    let mut involute = InvoluteLinearMesh::new(&params, 2.0e8, ContactLimits::SharpTips);
+    involute.tip_ramp = 0.5e-3;
+    bench_model(
+        c,
+        "mesh cycle at 2000 rpm, eqs 1-6 involute pair",
+        &involute,
+        &params,
+    );
+    let linear = LinearMesh::new(&params, 2.0e8).expect("kinematics");
+    bench_model(
+        c,
+        "mesh cycle at 2000 rpm, linear spring on find_contacts",
+        &linear,
+        &params,
+    );
 }
 
 criterion_group!(benches, one_mesh_cycle);
