@@ -313,7 +313,14 @@ fn pair_force(contacts: &[LoadedContact], k: i32) -> f64 {
 
 #[test]
 #[ignore = "long: run in release by .ci/run"]
-fn at_10_rpm_the_dynamic_tooth_force_is_the_static_one_within_1_percent() {
+fn at_10_rpm_the_dynamic_tooth_force_is_the_static_one_at_the_same_shaft_torque_within_1_percent() {
+    // At 10 rpm the mesh is quasi-static, but the output inertia is not: the held-input
+    // external mode (J_2 on the shafts, 78 rad/s, ζ ≈ 4e-4) lies near the 4th mesh harmonic
+    // (4 · 20.9 rad/s) and the load transfers at entry/exit set it ringing, so the output shaft
+    // torque M_g = c_2(Γ_g − Γ_2) + d_2(Γ̇_g − Γ̇_2) departs from M_brake by up to ≈ 3 %, and
+    // the tooth force with it (that deviation is printed). The static analysis is therefore
+    // solved at each sample's instantaneous shaft torque M_g in place of M_brake: what remains
+    // is the dynamics of the mesh and bearings, which must vanish at this speed.
     for mu in [0.0, 0.05] {
         let mut params = Params::default();
         params.mesh.friction_coefficient = mu;
@@ -337,10 +344,17 @@ fn at_10_rpm_the_dynamic_tooth_force_is_the_static_one_within_1_percent() {
         .unwrap();
         let f_nom = params.drive.brake_torque / GearPair::new(&params).gear.base_radius;
         let mut compared = 0;
-        let mut worst: f64 = 0.0;
+        let (mut worst, mut worst_plain, mut worst_torque): (f64, f64, f64) = (0.0, 0.0, 0.0);
         for s in &r.history.samples {
             let gp = s.state.q(idx::GAMMA_P);
-            let st =
+            let y = &s.state;
+            let m_g = params.drive.output_stiffness * (y.q(idx::GAMMA_G) - y.q(idx::GAMMA_2))
+                + params.drive.output_damping * (y.v(idx::GAMMA_G) - y.v(idx::GAMMA_2));
+            let mut at_torque = params;
+            at_torque.drive.brake_torque = m_g;
+            let st = static_equilibrium(&model, &at_torque, gp, &StaticSettings::default(), None)
+                .unwrap();
+            let plain =
                 static_equilibrium(&model, &params, gp, &StaticSettings::default(), None).unwrap();
             // Within ±1.5 mm of the point where sliding reverses the static analysis (kinematic
             // sliding sign) cannot hold: the elastic bearings let the teeth stick while the
@@ -354,6 +368,7 @@ fn at_10_rpm_the_dynamic_tooth_force_is_the_static_one_within_1_percent() {
                 continue;
             }
             let statics: Vec<LoadedContact> = st.contacts.iter().map(|c| c.loaded).collect();
+            let plains: Vec<LoadedContact> = plain.contacts.iter().map(|c| c.loaded).collect();
             let dynamics: Vec<LoadedContact> = s
                 .contacts
                 .iter()
@@ -366,14 +381,20 @@ fn at_10_rpm_the_dynamic_tooth_force_is_the_static_one_within_1_percent() {
                 let k = c.contact.pinion_tooth;
                 let diff = pair_force(&dynamics, k) - pair_force(&statics, k);
                 worst = worst.max(diff.abs() / f_nom);
+                let plain_diff = pair_force(&dynamics, k) - pair_force(&plains, k);
+                worst_plain = worst_plain.max(plain_diff.abs() / f_nom);
                 assert!(
                     diff.abs() < 0.01 * f_nom,
                     "μ = {mu}, Γp = {gp}: pair {k} dynamic − static = {diff} N"
                 );
             }
+            worst_torque = worst_torque.max((m_g / params.drive.brake_torque - 1.0).abs());
             compared += 1;
         }
-        eprintln!("μ = {mu}: {compared} samples, largest |dynamic − static| = {worst:.2e} F_nom");
+        eprintln!(
+            "μ = {mu}: {compared} samples; |dynamic − static at M_g| ≤ {worst:.2e} F_nom; \
+             against M_brake ≤ {worst_plain:.2e} F_nom; |M_g/M_brake − 1| ≤ {worst_torque:.2e}"
+        );
         assert!(compared > 20, "only {compared} samples compared");
     }
 }
