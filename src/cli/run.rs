@@ -1,7 +1,7 @@
 //! `gearscope run`: the steady-state time history at one speed (paper Fig. 7).
 
 use gearscope::analysis::steady_state::{steady_state, RunSettings, SteadyState};
-use gearscope::compliance::MeshForceModel;
+use gearscope::compliance::{ComplianceSettings, FeMesh, MeshForceModel};
 use gearscope::dynamics::reference_models::LinearMesh;
 use gearscope::dynamics::state::idx;
 use serde::Serialize;
@@ -28,6 +28,13 @@ pub struct ModelArgs {
     /// Pair stiffness of `--model linear` [N/m].
     #[arg(long, default_value_t = 2.0e8, value_name = "N_PER_M")]
     pub pair_stiffness: f64,
+    /// Build the FE tables even if a cached copy exists (and do not write one).
+    #[arg(long)]
+    pub no_cache: bool,
+    /// Directory of the FE table cache (default: $GEARSCOPE_CACHE_DIR, $XDG_CACHE_HOME/gearscope,
+    /// ~/.cache/gearscope).
+    #[arg(long, value_name = "DIR")]
+    pub cache_dir: Option<PathBuf>,
 }
 
 /// Builds the selected model, with a name for the output.
@@ -36,10 +43,18 @@ pub fn build_model(
     params: &gearscope::Params,
 ) -> anyhow::Result<(Box<dyn MeshForceModel>, String)> {
     match args.model {
-        ModelKind::Fe => anyhow::bail!(
-            "the finite-element mesh model is not available in this build yet; \
-             use --model linear for the stand-in"
-        ),
+        ModelKind::Fe => {
+            let settings = ComplianceSettings {
+                use_cache: !args.no_cache,
+                cache_dir: args.cache_dir.clone(),
+                ..ComplianceSettings::default()
+            };
+            let m = FeMesh::new(params, &settings)?;
+            Ok((
+                Box::new(m),
+                "finite-element compliance + Hertz near-contact term".to_string(),
+            ))
+        }
         ModelKind::Linear => {
             if !(args.pair_stiffness.is_finite() && args.pair_stiffness > 0.0) {
                 return Err(gearscope::Error::out_of_range(
