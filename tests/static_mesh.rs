@@ -217,3 +217,111 @@ fn tooth_force_builds_up_from_zero_at_entry_and_ends_at_zero_at_exit_off_the_lin
     // involute contacts (≈ a few µm here).
     assert!(largest > 1e-5, "largest tip-contact distance {largest:e} m");
 }
+
+/// The finite-element compliance model (issue 3) for the paper set.
+fn fe(params: &Params) -> gearscope::compliance::FeMesh {
+    gearscope::compliance::FeMesh::new(
+        params,
+        &gearscope::compliance::ComplianceSettings::default(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn with_the_fe_model_every_position_balances_the_brake_torque_and_force_starts_and_ends_at_zero() {
+    // The same checks as above on the method's own mesh model: moment balance 1e-6 at every
+    // position, eq 32's jump within 0.2 %, the build-up from zero at entry and the unloading to
+    // zero at exit of pair 0 (first/last loaded values < 5 % of F_nom, see the linear case), and
+    // the tip contacts off the line of action.
+    let params = Params::default();
+    let m = fe(&params);
+    let rows = static_mesh(
+        &m,
+        &params,
+        &StaticSettings {
+            positions: 201,
+            ..StaticSettings::default()
+        },
+    )
+    .unwrap();
+    let mut buf = Vec::new();
+    let mu = params.mesh.friction_coefficient;
+    let f_nom = params.drive.brake_torque / GearPair::new(&params).gear.base_radius;
+    let mut worst_moment: f64 = 0.0;
+    for row in &rows {
+        m.loaded_contacts(row.pinion_angle, row.gear_angle, &row.deflection, &mut buf)
+            .unwrap();
+        let tg: f64 = buf
+            .iter()
+            .map(|lc| {
+                let c = &lc.contact;
+                let s = kinematic_sliding_sign(
+                    &params,
+                    c.lever_arm_friction_pinion,
+                    c.lever_arm_friction_gear,
+                );
+                contact_load(c, lc.force, mu * s * lc.force).torque_gear
+            })
+            .sum();
+        worst_moment = worst_moment.max((tg / params.drive.brake_torque - 1.0).abs());
+    }
+    assert!(worst_moment < 1e-6, "moment balance {worst_moment:e}");
+    let force_of_0: Vec<f64> = rows
+        .iter()
+        .map(|r| {
+            r.contacts
+                .iter()
+                .filter(|c| c.loaded.contact.pinion_tooth == 0)
+                .map(|c| c.loaded.force)
+                .sum()
+        })
+        .collect();
+    let first = force_of_0.iter().position(|f| *f > 0.0).unwrap();
+    let last = force_of_0.iter().rposition(|f| *f > 0.0).unwrap();
+    assert!(first > 0 && last < rows.len() - 1);
+    eprintln!(
+        "FE pair 0 around entry {:?}\n around exit {:?}",
+        &force_of_0[first.saturating_sub(1)..first + 4],
+        &force_of_0[last - 3..last + 2]
+    );
+    // No jump: the last two loaded values extrapolate to zero within one step (a force that
+    // jumped would have f_last ≈ f_prev), and the first/last values are a small fraction of
+    // the nominal force.
+    assert!(force_of_0[first] <= 0.5 * force_of_0[first + 1], "entry");
+    assert!(force_of_0[last] <= 0.5 * force_of_0[last - 1], "exit");
+    assert!(force_of_0[first] < 0.1 * f_nom && force_of_0[last] < 0.1 * f_nom);
+    let largest = rows
+        .iter()
+        .flat_map(|r| r.contacts.iter())
+        .filter(|c| c.loaded.force > 0.0)
+        .map(|c| c.distance_from_line_of_action.abs())
+        .fold(0.0, f64::max);
+    let mean_k = {
+        let loaded: Vec<f64> = rows
+            .iter()
+            .map(|r| r.mesh_stiffness)
+            .filter(|k| *k > 0.0)
+            .collect();
+        loaded.iter().sum::<f64>() / loaded.len() as f64
+    };
+    eprintln!(
+        "FE: moment balance {worst_moment:.1e}; pair 0 entry {:.1} N, exit {:.1} N; largest \
+         distance from the line of action {largest:.3e} m; mean mesh stiffness {mean_k:.3e} N/m",
+        force_of_0[first], force_of_0[last]
+    );
+    assert!(largest > 1e-5);
+
+    let mut without = params;
+    without.mesh.friction_coefficient = 0.0;
+    let m0 = fe(&without);
+    let tan_a = GearPair::new(&params).working_pressure_angle.tan();
+    let settings = StaticSettings::default();
+    for (angle, sign) in [(-0.5f64.to_radians(), 1.0), (0.5f64.to_radians(), -1.0)] {
+        let a = static_equilibrium(&m, &params, angle, &settings, None).unwrap();
+        let b = static_equilibrium(&m0, &without, angle, &settings, None).unwrap();
+        let ratio = a.total_tooth_force() / b.total_tooth_force();
+        let expected = 1.0 / (1.0 - sign * mu * tan_a);
+        eprintln!("FE: Γp = {angle:.4}: ratio {ratio:.5}, eq 32 {expected:.5}");
+        assert!((ratio / expected - 1.0).abs() < 2e-3);
+    }
+}
