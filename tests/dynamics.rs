@@ -501,3 +501,50 @@ fn with_stiff_bearings_the_bearing_force_is_the_tooth_force_sum() {
         assert!((s.gear_bearing_force_normal - tn).abs() < 1e-9 * tn.abs().max(1.0));
     }
 }
+
+/// The finite-element compliance model (issue 3) for the paper set.
+fn fe(params: &Params) -> gearscope::compliance::FeMesh {
+    gearscope::compliance::FeMesh::new(
+        params,
+        &gearscope::compliance::ComplianceSettings::default(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn with_the_fe_model_halving_the_step_or_the_friction_scale_changes_the_peak_to_peak_below_half_a_percent(
+) {
+    // The method's own mesh model at 2000 rpm (paper Fig. 7): 5 µs → 2.5 µs, and at 2.5 µs
+    // v_ε = 0.01 → 0.005 m/s; both comparisons settled to 0.1 %.
+    let params = Params::default();
+    let model = fe(&params);
+    let floor = 0.01 * params.drive.brake_torque / GearPair::new(&params).gear.base_radius;
+    let coarse = steady_state(&model, &params, &tight(2000.0)).unwrap();
+    let fine_settings = RunSettings {
+        max_time_step: 0.5 * coarse.time_step,
+        ..tight(2000.0)
+    };
+    let fine = steady_state(&model, &params, &fine_settings).unwrap();
+    let narrow = steady_state(
+        &model,
+        &params,
+        &RunSettings {
+            friction_velocity_scale: 0.005,
+            ..fine_settings
+        },
+    )
+    .unwrap();
+    assert!(coarse.converged && fine.converged && narrow.converged);
+    let step_change = fine
+        .peak_to_peak
+        .relative_change(&coarse.peak_to_peak, floor);
+    let scale_change = narrow
+        .peak_to_peak
+        .relative_change(&fine.peak_to_peak, floor);
+    eprintln!(
+        "FE 2000 rpm: {} cycles, pp {:?}\n step halving {step_change:.2e}, v_ε halving {scale_change:.2e}, back-flank min {:.3e} m",
+        coarse.cycles, coarse.peak_to_peak, coarse.min_back_flank_clearance
+    );
+    assert!(step_change < 5e-3 && scale_change < 5e-3);
+    assert!(coarse.back_flank_contact.is_none());
+}
