@@ -1,7 +1,7 @@
 //! One simulated mesh cycle at 2000 rpm (300 RK4 steps of 5 µs, 1200 right-hand-side
 //! evaluations), with the two stand-in meshes of `dynamics::reference_models`: the eqs 1–6
-//! involute pair and the linear spring on the real contact kinematics (`find_contacts`). The
-//! finite-element model's force solve adds to the latter.
+//! involute pair, the linear spring on the real contact kinematics (`find_contacts`), and the
+//! finite-element compliance model (`FeMesh`, tables from the cache or built once).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearscope::analysis::static_mesh::{static_equilibrium, StaticSettings};
@@ -53,6 +53,12 @@ fn one_mesh_cycle(c: &mut Criterion) {
         &linear,
         &params,
     );
+    let fe = gearscope::compliance::FeMesh::new(
+        &params,
+        &gearscope::compliance::ComplianceSettings::default(),
+    )
+    .expect("FE model");
+    bench_model(c, "mesh cycle at 2000 rpm, FE model", &fe, &params);
 }
 
 criterion_group!(benches, one_mesh_cycle);
