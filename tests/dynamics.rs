@@ -548,3 +548,32 @@ fn with_the_fe_model_halving_the_step_or_the_friction_scale_changes_the_peak_to_
     assert!(step_change < 5e-3 && scale_change < 5e-3);
     assert!(coarse.back_flank_contact.is_none());
 }
+
+#[test]
+fn starting_on_the_forced_orbit_reaches_the_same_steady_state_in_fewer_cycles() {
+    // The start only shortens the transient: with and without it the settled peak-to-peak
+    // values agree within the settling tolerance (0.1 % each, so 0.5 % apart at most).
+    let params = Params::default();
+    let model = fe(&params);
+    let floor = 0.01 * params.drive.brake_torque / GearPair::new(&params).gear.base_radius;
+    for rpm in [600.0, 2000.0] {
+        let on = steady_state(&model, &params, &tight(rpm)).unwrap();
+        let off = steady_state(
+            &model,
+            &params,
+            &RunSettings {
+                start_on_forced_orbit: false,
+                ..tight(rpm)
+            },
+        )
+        .unwrap();
+        let change = on.peak_to_peak.relative_change(&off.peak_to_peak, floor);
+        eprintln!(
+            "{rpm} rpm: {} cycles on the forced orbit, {} from rest; pp differ by {change:.2e}",
+            on.cycles, off.cycles
+        );
+        assert!(on.converged && off.converged);
+        assert!(change < 5e-3);
+        assert!(on.cycles <= off.cycles);
+    }
+}

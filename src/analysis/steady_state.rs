@@ -66,6 +66,9 @@ pub struct RunSettings {
     /// Static positions over one mesh cycle whose mean drive torque sets the initial input
     /// shaft twist (0: the start position's own). Default 16.
     pub mean_torque_positions: usize,
+    /// Start the gears' common rotation on its forced response to that torque fluctuation
+    /// (see [`steady_state`]'s source). Default true.
+    pub start_on_forced_orbit: bool,
 }
 
 impl Default for RunSettings {
@@ -84,6 +87,7 @@ impl Default for RunSettings {
             start_pinion_angle: None,
             output_every: 1,
             mean_torque_positions: 16,
+            start_on_forced_orbit: true,
         }
     }
 }
@@ -283,18 +287,55 @@ pub fn steady_state(
         let n = settings.mean_torque_positions;
         let pitch = TAU / zp;
         let mut previous = initial.clone();
-        let mut sum = 0.0;
+        let mut torques = Vec::with_capacity(n);
         for i in 0..n {
             let angle = start + pitch * i as f64 / n as f64;
             let sol = static_equilibrium(model, params, angle, &static_settings, Some(&previous))?;
-            sum += sol.pinion_torque;
+            torques.push(sol.pinion_torque);
             previous = sol;
         }
-        let mean_torque = sum / n as f64;
+        let mean_torque = torques.iter().sum::<f64>() / n as f64;
         y.set_q(
             idx::GAMMA_1,
             initial.pinion_angle + mean_torque / params.drive.input_stiffness,
         );
+        if settings.start_on_forced_orbit {
+            // Start the common rotation of the two gears (mesh rigid; the "2001 rad/s" external
+            // mode) on its periodic forced response rather than at rest: J_m q̈ + D q̇ + K q =
+            // −(M_p(θ) − M̄_p), with the static drive-torque fluctuation M_p(θ) over the cycle
+            // as the excitation the soft shafts cannot deliver. Otherwise its free oscillation,
+            // damped only by d_1, d_2 (≈ 0.1 s per e-fold), sets the settling time.
+            let ratio = zp / f64::from(params.gear.teeth);
+            let jm = params.pinion.inertia + params.gear.inertia * ratio * ratio;
+            let k = params.drive.input_stiffness + params.drive.output_stiffness * ratio * ratio;
+            let dmp = params.drive.input_damping + params.drive.output_damping * ratio * ratio;
+            let w_mesh = speed * zp;
+            let (mut q0, mut v0) = (0.0, 0.0);
+            for h in 1..=(n - 1) / 2 {
+                // Harmonic h of the excitation, e(t) = Re(E_h e^{i h ω t}), sampled at the n
+                // positions (t = 0 at the start).
+                let (mut re, mut im) = (0.0, 0.0);
+                for (j, m) in torques.iter().enumerate() {
+                    let phase = TAU * (h * j) as f64 / n as f64;
+                    re += -(m - mean_torque) * phase.cos();
+                    im -= -(m - mean_torque) * phase.sin();
+                }
+                let (e_re, e_im) = (2.0 * re / n as f64, 2.0 * im / n as f64);
+                let w = h as f64 * w_mesh;
+                // X = E / (K − J_m w² + i w D)
+                let (a, b) = (k - jm * w * w, w * dmp);
+                let den = a * a + b * b;
+                if den > 0.0 {
+                    let (x_re, x_im) = ((e_re * a + e_im * b) / den, (e_im * a - e_re * b) / den);
+                    q0 += x_re;
+                    v0 += -w * x_im;
+                }
+            }
+            for (i, scale) in [(idx::GAMMA_P, 1.0), (idx::GAMMA_G, ratio)] {
+                y.set_q(i, y.q(i) + scale * q0);
+                y.set_v(i, y.v(i) + scale * v0);
+            }
+        }
     }
     let options = DynamicsOptions {
         stiff_bearings: settings.stiff_bearings,
