@@ -1,7 +1,11 @@
 //! The steady-state run at one pinion speed (paper Fig. 7).
 //!
 //! 1. Solve the static equilibrium ([`super::static_mesh::static_equilibrium`]) at the start
-//!    position and give every body its rigid-body speed (bearings at rest).
+//!    position and give every body its rigid-body speed (bearings at rest). The input shaft is
+//!    twisted by the cycle-mean static drive torque, and the gears' common rotation (the
+//!    lightly damped 2001 rad/s external mode) starts on its forced response to the static
+//!    drive-torque fluctuation ([`RunSettings::start_on_forced_orbit`]): both only shorten the
+//!    transient (a test shows the settled values unchanged).
 //! 2. Integrate eqs 18–29 with fixed-step RK4 ([`crate::dynamics::Rk4`]); the input is driven
 //!    at the constant speed Ω = rpm·2π/60 (see [`crate::dynamics`] for why and for its effect on
 //!    the external modes), so the mean pinion speed is Ω.
