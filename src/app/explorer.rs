@@ -6,7 +6,8 @@
 
 use super::params_panel::ParamsPanel;
 use super::plots::{PlotTab, Traces};
-use super::worker::{RunMode, RunRequest, RunResult, Worker, WorkerEvent};
+use super::sweep_panel::{SweepAction, SweepPanel};
+use super::worker::{ModelChoice, RunMode, RunRequest, RunResult, Worker, WorkerEvent};
 use crate::render::callback::{SceneCallback, SceneRenderResources};
 use crate::render::style::EXAGGERATION_LIMITS;
 use crate::render::{Builder, Camera, RenderOptions, View};
@@ -24,6 +25,12 @@ pub struct ExploreOptions {
     /// Take a screenshot to this PNG after `frames` frames (once the first run is shown) and exit.
     pub screenshot: Option<PathBuf>,
     pub frames: u32,
+    /// Initial view (default: the whole pair).
+    pub view: Option<View>,
+    /// Initial deflection exaggeration.
+    pub exaggeration: Option<f64>,
+    /// Initial pinion speed [rpm].
+    pub rpm: Option<f64>,
 }
 
 /// Screenshot progress, shared with egui's screenshot callback.
@@ -43,6 +50,10 @@ pub struct ExplorerApp {
     traces: Traces,
     // Run controls.
     mode: RunMode,
+    model: ModelChoice,
+    /// Pair stiffness of the linear stand-in model [N/m].
+    linear_stiffness: f64,
+    sweep: SweepPanel,
     speed_rpm: f64,
     stiff_bearings: bool,
     playing: bool,
@@ -82,16 +93,22 @@ impl ExplorerApp {
             run: None,
             trace: Vec::new(),
             traces: Traces::default(),
-            mode: RunMode::Kinematic,
-            speed_rpm: 1000.0,
+            mode: RunMode::Dynamic,
+            model: ModelChoice::FiniteElement,
+            linear_stiffness: 2.0e8,
+            sweep: SweepPanel::default(),
+            speed_rpm: opts.rpm.unwrap_or(2000.0),
             stiff_bearings: false,
             playing: true,
             slow_motion: 2000.0,
             cursor: 0.0,
             last_tick: None,
             camera: None,
-            pending_view: Some(View::Pair),
-            options: RenderOptions::default(),
+            pending_view: Some(opts.view.unwrap_or(View::Pair)),
+            options: RenderOptions {
+                exaggeration: opts.exaggeration.unwrap_or(1.0),
+                ..RenderOptions::default()
+            },
             builder: Builder::new(),
             has_wgpu,
             plot_tab: PlotTab::ToothForces,
@@ -112,17 +129,19 @@ impl ExplorerApp {
             self.error = Some("the solver thread could not be started".into());
             return;
         };
-        let mut params = self.params;
-        params.mesh.friction_coefficient = self.params.mesh.friction_coefficient;
-        w.submit(RunRequest {
-            params,
+        w.submit(self.request());
+        self.busy = Some("queued".into());
+    }
+
+    fn request(&self) -> RunRequest {
+        RunRequest {
+            params: self.params,
             mode: self.mode,
+            model: self.model,
             speed_rpm: self.speed_rpm,
             stiff_bearings: self.stiff_bearings,
-            samples_per_cycle: 180,
-            cycles: 2,
-        });
-        self.busy = Some("queued".into());
+            samples_per_cycle: 120,
+        }
     }
 
     fn poll_worker(&mut self) {
@@ -136,19 +155,46 @@ impl ExplorerApp {
                 WorkerEvent::Run(r) if r.generation == latest => {
                     self.busy = None;
                     self.error = None;
+                    // One mesh cycle of contact points traces the whole path of contact.
+                    let cycle = r.source.mesh_cycle_angle();
+                    let first = r.frames.first().map_or(0.0, |f| f.pinion_angle);
                     self.trace = r
                         .frames
                         .iter()
-                        .take(r.request.samples_per_cycle)
+                        .take_while(|f| f.pinion_angle - first < cycle)
                         .flat_map(|f| f.contacts.iter().copied())
                         .collect();
                     self.traces = Traces::from_frames(&r.frames);
                     self.cursor = self.cursor.min(r.frames.len().saturating_sub(1) as f64);
+                    if !r.critical_speeds.is_empty() {
+                        self.sweep.critical_speeds = r.critical_speeds.clone();
+                    }
                     self.run = Some(*r);
                 }
                 WorkerEvent::Failed { generation, error } if generation == latest => {
                     self.busy = None;
                     self.error = Some(error);
+                }
+                WorkerEvent::SweepProgress(p) => self.sweep.progress = Some(p),
+                WorkerEvent::SweepDone {
+                    rows,
+                    cancelled,
+                    critical_speeds,
+                } => {
+                    self.sweep.running = false;
+                    self.sweep.message = Some(format!(
+                        "{} speeds{}",
+                        rows.len(),
+                        if cancelled { " (cancelled)" } else { "" }
+                    ));
+                    self.sweep.rows = rows;
+                    if !critical_speeds.is_empty() {
+                        self.sweep.critical_speeds = critical_speeds;
+                    }
+                }
+                WorkerEvent::SweepFailed(e) => {
+                    self.sweep.running = false;
+                    self.sweep.message = Some(format!("⚠ {e}"));
                 }
                 _ => {}
             }
@@ -262,13 +308,47 @@ impl ExplorerApp {
         egui::Grid::new("run").num_columns(2).show(ui, |ui| {
             ui.label("solver");
             egui::ComboBox::from_id_salt("mode")
-                .selected_text("rigid kinematics")
+                .selected_text(self.mode.name())
                 .show_ui(ui, |ui| {
-                    restart |= ui
-                        .selectable_value(&mut self.mode, RunMode::Kinematic, "rigid kinematics")
-                        .changed();
+                    for m in [RunMode::Dynamic, RunMode::Static, RunMode::Kinematic] {
+                        restart |= ui.selectable_value(&mut self.mode, m, m.name()).changed();
+                    }
                 });
             ui.end_row();
+            ui.label("mesh model");
+            let is_fe = matches!(self.model, ModelChoice::FiniteElement);
+            egui::ComboBox::from_id_salt("model")
+                .selected_text(if is_fe {
+                    "finite element + Hertz"
+                } else {
+                    "linear stand-in"
+                })
+                .show_ui(ui, |ui| {
+                    if ui
+                        .selectable_label(is_fe, "finite element + Hertz")
+                        .clicked()
+                        && !is_fe
+                    {
+                        self.model = ModelChoice::FiniteElement;
+                        restart = true;
+                    }
+                    if ui.selectable_label(!is_fe, "linear stand-in").clicked() && is_fe {
+                        self.model = ModelChoice::Linear(self.linear_stiffness);
+                        restart = true;
+                    }
+                });
+            ui.end_row();
+            if let ModelChoice::Linear(k) = &mut self.model {
+                ui.label("pair stiffness [N/m]");
+                if ui
+                    .add(egui::DragValue::new(k).range(1e6..=1e11).speed(1e6))
+                    .changed()
+                {
+                    self.linear_stiffness = *k;
+                    restart = true;
+                }
+                ui.end_row();
+            }
             ui.label("speed [rpm]");
             restart |= ui
                 .add(
@@ -337,6 +417,30 @@ impl ExplorerApp {
         }
         if restart {
             self.restart();
+        }
+    }
+
+    fn sweep_ui(&mut self, ui: &mut egui::Ui) {
+        match self.sweep.ui(ui, self.stiff_bearings) {
+            Some(SweepAction::Start(settings)) => {
+                if let Some(w) = &self.worker {
+                    self.sweep.running = true;
+                    self.sweep.progress = None;
+                    self.sweep.rows.clear();
+                    w.submit_sweep(self.request(), settings);
+                }
+            }
+            Some(SweepAction::Cancel) => {
+                if let Some(w) = &self.worker {
+                    w.cancel_sweep.store(true, Ordering::Release);
+                }
+            }
+            Some(SweepAction::JumpTo(rpm)) => {
+                self.speed_rpm = (rpm / 10.0).round() * 10.0;
+                self.mode = RunMode::Dynamic;
+                self.restart();
+            }
+            None => {}
         }
     }
 
@@ -700,11 +804,8 @@ impl eframe::App for ExplorerApp {
             .resizable(true)
             .default_size(250.0)
             .show(ui, |ui| {
-                if let Some(speed) =
-                    super::plots::plots_ui(ui, &mut self.plot_tab, &self.traces, cursor_angle)
-                {
-                    self.speed_rpm = speed;
-                    self.restart();
+                if super::plots::plots_ui(ui, &mut self.plot_tab, &self.traces, cursor_angle) {
+                    self.sweep_ui(ui);
                 }
             });
         egui::CentralPanel::no_frame().show(ui, |ui| self.scene(ui));

@@ -94,13 +94,14 @@ fn tooth_colour(tooth: i32) -> egui::Color32 {
     C[tooth.rem_euclid(4) as usize]
 }
 
-/// Draws the plot panel. Returns a speed [rpm] when the user clicks one on the sweep plot.
+/// Draws the plot panel's tabs and the selected run plot; returns `true` when the sweep tab is
+/// selected (the caller then draws the sweep panel).
 pub fn plots_ui(
     ui: &mut egui::Ui,
     tab: &mut PlotTab,
     traces: &Traces,
     cursor_deg: Option<f64>,
-) -> Option<f64> {
+) -> bool {
     ui.horizontal(|ui| {
         ui.selectable_value(tab, PlotTab::ToothForces, "Tooth forces");
         ui.selectable_value(tab, PlotTab::BearingForces, "Bearing forces");
@@ -170,11 +171,9 @@ pub fn plots_ui(
                     cursor(p);
                 });
         }
-        PlotTab::Sweep => {
-            ui.label("The speed sweep needs `analysis::sweep`, which is not in this build yet.");
-        }
+        PlotTab::Sweep => return true,
     }
-    None
+    false
 }
 
 /// Writes the run's traces as CSV: one row per frame, up to three tooth contacts per row.

@@ -60,6 +60,37 @@ pub fn render_snapshot(
     headless: &mut Headless,
 ) -> Result<Snapshot, RenderError> {
     let frame = source.kinematic_frame(spec.pinion_angle);
+    render_frame(source, frame, spec, headless)
+}
+
+/// The loaded static equilibrium at `spec.pinion_angle` (paper §3.1, through
+/// [`crate::analysis::static_mesh::static_equilibrium`]) with the mesh force `model`.
+pub fn static_frame(
+    source: &SceneSource,
+    model: &dyn crate::compliance::MeshForceModel,
+    pinion_angle: f64,
+) -> crate::Result<SceneFrame> {
+    use crate::analysis::static_mesh::{static_equilibrium, StaticSettings};
+    let sol = static_equilibrium(
+        model,
+        &source.params,
+        pinion_angle,
+        &StaticSettings::default(),
+        None,
+    )?;
+    Ok(crate::analysis::scene_frames::frame_from_static(
+        source.kinematics.pair(),
+        &sol,
+    ))
+}
+
+/// Renders `frame` of `source`'s scene as `spec` says (its `pinion_angle` is not used).
+pub fn render_frame(
+    source: &SceneSource,
+    frame: SceneFrame,
+    spec: &SnapshotSpec,
+    headless: &mut Headless,
+) -> Result<Snapshot, RenderError> {
     let trace = trace_cycle(source, spec.trace_samples);
     let size = [f64::from(spec.width), f64::from(spec.height)];
     let camera = Camera::framing(spec.view, &source.scene, size);

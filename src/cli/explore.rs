@@ -12,15 +12,42 @@ pub struct Args {
     /// Frames to show (after the first result arrives) before the screenshot.
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub frames: u32,
+    /// Start in the `pair` or the `mesh` view.
+    #[arg(long, value_parser = ["pair", "mesh"])]
+    pub view: Option<String>,
+    /// Start with this bearing-deflection exaggeration (1–2000).
+    #[arg(long)]
+    pub exaggeration: Option<f64>,
+    /// Start with this pinion speed [rpm].
+    #[arg(long)]
+    pub rpm: Option<f64>,
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
+    if let Some(e) = args.exaggeration {
+        if !(1.0..=2000.0).contains(&e) {
+            return Err(gearscope::Error::out_of_range("--exaggeration", e, "1 to 2000").into());
+        }
+    }
+    if let Some(rpm) = args.rpm {
+        if !(rpm.is_finite() && rpm > 0.0 && rpm <= 20_000.0) {
+            return Err(
+                gearscope::Error::out_of_range("--rpm", rpm, "above 0, at most 20000").into(),
+            );
+        }
+    }
     run_native(
         *params,
         ExploreOptions {
             screenshot: args.screenshot.clone(),
             // `Default` (no subcommand) gives 0: still take the screenshot after one frame.
             frames: args.frames.max(1),
+            view: args
+                .view
+                .as_deref()
+                .and_then(gearscope::render::View::parse),
+            exaggeration: args.exaggeration,
+            rpm: args.rpm,
         },
     )
 }

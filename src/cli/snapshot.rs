@@ -1,7 +1,7 @@
 //! `gearscope snapshot`: the scene rendered offscreen to a PNG, without a window.
 
 use anyhow::Context;
-use gearscope::app::snapshot::{render_snapshot, SnapshotSpec};
+use gearscope::app::snapshot::{render_frame, static_frame, SnapshotSpec};
 use gearscope::app::source::SceneSource;
 use gearscope::render::{Headless, View};
 use std::path::PathBuf;
@@ -27,6 +27,10 @@ pub struct Args {
     /// Bearing-deflection exaggeration (1–2000).
     #[arg(long, default_value_t = 1.0)]
     pub exaggeration: f64,
+    /// `static`: the loaded static equilibrium with the finite-element mesh model (forces,
+    /// deflections); `kinematic`: rigid unloaded teeth (geometry and contact search only).
+    #[arg(long, default_value = "static", value_parser = ["static", "kinematic"])]
+    pub solver: String,
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
@@ -57,7 +61,17 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         ..SnapshotSpec::default()
     };
     spec.options.exaggeration = args.exaggeration;
-    let shot = render_snapshot(&source, &spec, &mut headless)?;
+    let frame = if args.solver == "kinematic" {
+        source.kinematic_frame(spec.pinion_angle)
+    } else {
+        let model = gearscope::compliance::FeMesh::new(
+            params,
+            &gearscope::compliance::ComplianceSettings::default(),
+        )
+        .context("building the finite-element mesh model")?;
+        static_frame(&source, &model, spec.pinion_angle).context("static equilibrium")?
+    };
+    let shot = render_frame(&source, frame, &spec, &mut headless)?;
     shot.image.write_png(&args.out)?;
     println!(
         "wrote {} ({}×{} px, {} contact(s), adapter {} [{:?}], {}× MSAA)",
