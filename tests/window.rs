@@ -49,7 +49,15 @@ fn explore_under_xvfb_writes_a_non_blank_screenshot_of_the_window_size() {
     let out = Command::new("xvfb-run")
         .args(["-a", "-s", "-screen 0 1280x800x24"])
         .arg(env!("CARGO_BIN_EXE_gearscope"))
-        .args(["explore", "--frames", "5", "--screenshot"])
+        // Rigid kinematics: no finite-element build, so the first frame comes at once.
+        .args([
+            "explore",
+            "--solver",
+            "kinematic",
+            "--frames",
+            "5",
+            "--screenshot",
+        ])
         .arg(&png_path)
         .env("XDG_RUNTIME_DIR", xdg_runtime_dir())
         .env_remove("WAYLAND_DISPLAY")

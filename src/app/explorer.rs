@@ -30,6 +30,10 @@ pub struct ExploreOptions {
     pub exaggeration: Option<f64>,
     /// Initial pinion speed [rpm].
     pub rpm: Option<f64>,
+    /// Initial solver (default: dynamic).
+    pub mode: Option<RunMode>,
+    /// Initial mesh force model (default: finite element).
+    pub model: Option<ModelChoice>,
 }
 
 /// Screenshot progress, shared with egui's screenshot callback.
@@ -91,8 +95,8 @@ impl ExplorerApp {
             run: None,
             trace: Vec::new(),
             traces: Traces::default(),
-            mode: RunMode::Dynamic,
-            model: ModelChoice::FiniteElement,
+            mode: opts.mode.unwrap_or(RunMode::Dynamic),
+            model: opts.model.unwrap_or(ModelChoice::FiniteElement),
             linear_stiffness: 2.0e8,
             speed_rpm: opts.rpm.unwrap_or(2000.0),
             stiff_bearings: false,

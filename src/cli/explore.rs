@@ -1,5 +1,6 @@
 //! `gearscope explore`: the interactive explorer window.
 
+use gearscope::app::worker::{ModelChoice, RunMode};
 use gearscope::app::{run_native, ExploreOptions};
 use std::path::PathBuf;
 
@@ -21,6 +22,13 @@ pub struct Args {
     /// Start with this pinion speed [rpm].
     #[arg(long)]
     pub rpm: Option<f64>,
+    /// Start with this solver: `dynamic` (steady state, default), `static` or `kinematic`
+    /// (rigid unloaded teeth, instant).
+    #[arg(long, value_parser = ["dynamic", "static", "kinematic"])]
+    pub solver: Option<String>,
+    /// Mesh force model: `fe` (finite element + Hertz, default) or `linear` (stand-in).
+    #[arg(long, value_parser = ["fe", "linear"])]
+    pub model: Option<String>,
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
@@ -48,6 +56,15 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
                 .and_then(gearscope::render::View::parse),
             exaggeration: args.exaggeration,
             rpm: args.rpm,
+            mode: args.solver.as_deref().map(|s| match s {
+                "static" => RunMode::Static,
+                "kinematic" => RunMode::Kinematic,
+                _ => RunMode::Dynamic,
+            }),
+            model: args.model.as_deref().map(|m| match m {
+                "linear" => ModelChoice::Linear(2.0e8),
+                _ => ModelChoice::FiniteElement,
+            }),
         },
     )
 }
