@@ -32,6 +32,9 @@ pub enum Error {
     /// The finite-element model failed (mesh generation, factorisation).
     #[error("finite-element model: {0}")]
     FiniteElement(String),
+    /// A failure at one speed of a sweep (the sweep stops at the first one).
+    #[error("at {rpm} rpm: {source}")]
+    AtSpeed { rpm: f64, source: Box<Error> },
     /// I/O at the edges (cache, output files).
     #[error("{path}: {source}")]
     Io {

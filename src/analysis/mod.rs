@@ -1,2 +1,6 @@
 //! Analyses built on the solver: static mesh, steady-state run, speed sweep, modes (eqs 41–43),
 //! friction estimate (eqs 44–47).
+
+pub mod friction_estimate;
+pub mod modes;
+pub mod sweep;

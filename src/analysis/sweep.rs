@@ -1,0 +1,281 @@
+//! Speed sweeps of the steady-state peak-to-peak forces (paper Figs 8–15) and peak finding on them.
+//!
+//! Each speed is an independent steady-state run; the speeds run in parallel on a rayon pool. A
+//! progress callback is called after every finished speed and a cancel flag stops the sweep
+//! between speeds: the rows already finished are returned (sorted by speed). The first speed that
+//! fails stops the sweep with [`Error::AtSpeed`].
+
+use crate::{Error, Result};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// One speed of a sweep: the steady-state peak-to-peak forces.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SweepRow {
+    /// Requested pinion speed n_p [rpm].
+    pub rpm: f64,
+    /// Peak-to-peak pinion bearing force, normal direction [N] (Fig 8).
+    pub pinion_normal_pp_n: f64,
+    /// Peak-to-peak pinion bearing force, frictional direction [N] (Fig 10).
+    pub pinion_frictional_pp_n: f64,
+    /// Peak-to-peak gear bearing force, normal direction [N] (Fig 9).
+    pub gear_normal_pp_n: f64,
+    /// Peak-to-peak gear bearing force, frictional direction [N] (Fig 11).
+    pub gear_frictional_pp_n: f64,
+    /// Largest tooth normal force over the analysed window [N] (Fig 13).
+    pub max_tooth_force_n: f64,
+    /// Whether the steady-state criterion was met.
+    pub converged: bool,
+    /// Mesh cycles simulated.
+    pub cycles: usize,
+}
+
+impl SweepRow {
+    /// CSV header of [`SweepRow::csv_line`].
+    pub const CSV_HEADER: &'static str = "rpm,pinion_normal_pp_n,pinion_frictional_pp_n,\
+gear_normal_pp_n,gear_frictional_pp_n,max_tooth_force_n,converged,cycles";
+
+    /// One CSV line (no newline), columns as [`SweepRow::CSV_HEADER`].
+    pub fn csv_line(&self) -> String {
+        format!(
+            "{},{},{},{},{},{},{},{}",
+            self.rpm,
+            self.pinion_normal_pp_n,
+            self.pinion_frictional_pp_n,
+            self.gear_normal_pp_n,
+            self.gear_frictional_pp_n,
+            self.max_tooth_force_n,
+            self.converged,
+            self.cycles
+        )
+    }
+
+    /// The value of one curve.
+    pub fn value(&self, curve: SweepCurve) -> f64 {
+        match curve {
+            SweepCurve::PinionNormal => self.pinion_normal_pp_n,
+            SweepCurve::PinionFrictional => self.pinion_frictional_pp_n,
+            SweepCurve::GearNormal => self.gear_normal_pp_n,
+            SweepCurve::GearFrictional => self.gear_frictional_pp_n,
+            SweepCurve::MaxToothForce => self.max_tooth_force_n,
+        }
+    }
+}
+
+/// The curves of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SweepCurve {
+    PinionNormal,
+    PinionFrictional,
+    GearNormal,
+    GearFrictional,
+    MaxToothForce,
+}
+
+/// Progress report, sent after each finished speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepProgress {
+    /// Speeds finished so far.
+    pub done: usize,
+    /// Speeds in the sweep.
+    pub total: usize,
+    /// The speed just finished [rpm].
+    pub rpm: f64,
+}
+
+/// The speeds from, from + step, … up to `to` inclusive (to within 1e-9 step) [rpm].
+pub fn speed_grid(from_rpm: f64, to_rpm: f64, step_rpm: f64) -> Result<Vec<f64>> {
+    for (field, v) in [("from_rpm", from_rpm), ("to_rpm", to_rpm)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(Error::out_of_range(field, v, "finite and > 0"));
+        }
+    }
+    if !(step_rpm.is_finite() && step_rpm > 0.0) {
+        return Err(Error::out_of_range("step_rpm", step_rpm, "finite and > 0"));
+    }
+    if to_rpm < from_rpm {
+        return Err(Error::out_of_range(
+            "to_rpm",
+            to_rpm,
+            format!(">= from_rpm = {from_rpm}"),
+        ));
+    }
+    let n = ((to_rpm - from_rpm) / step_rpm + 1e-9).floor();
+    if n > 1e6 {
+        return Err(Error::out_of_range(
+            "step_rpm",
+            step_rpm,
+            "at most 1e6 speeds in a sweep",
+        ));
+    }
+    Ok((0..=n as usize)
+        .map(|k| from_rpm + k as f64 * step_rpm)
+        .collect())
+}
+
+/// Runs `solve` at every speed of `speeds` in parallel and returns the rows sorted by speed.
+///
+/// `threads` = 0 uses rayon's global pool, otherwise a pool of that many threads. `progress` is
+/// called (from worker threads) after each finished speed. When `cancel` becomes true no new
+/// speed is started and the rows finished so far are returned. The first error stops the sweep
+/// and is returned wrapped in [`Error::AtSpeed`].
+pub fn sweep_with<F>(
+    speeds: &[f64],
+    threads: usize,
+    solve: F,
+    progress: &(dyn Fn(SweepProgress) + Sync),
+    cancel: &AtomicBool,
+) -> Result<Vec<SweepRow>>
+where
+    F: Fn(f64) -> Result<SweepRow> + Sync,
+{
+    let total = speeds.len();
+    let done = AtomicUsize::new(0);
+    let failed = AtomicBool::new(false);
+    let first_error: Mutex<Option<Error>> = Mutex::new(None);
+    let work = || -> Vec<SweepRow> {
+        speeds
+            .par_iter()
+            .filter_map(|&rpm| {
+                if cancel.load(Ordering::Relaxed) || failed.load(Ordering::Relaxed) {
+                    return None;
+                }
+                match solve(rpm) {
+                    Ok(row) => {
+                        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+                        progress(SweepProgress {
+                            done: n,
+                            total,
+                            rpm,
+                        });
+                        Some(row)
+                    }
+                    Err(e) => {
+                        failed.store(true, Ordering::Relaxed);
+                        if let Ok(mut slot) = first_error.lock() {
+                            if slot.is_none() {
+                                *slot = Some(Error::AtSpeed {
+                                    rpm,
+                                    source: Box::new(e),
+                                });
+                            }
+                        }
+                        None
+                    }
+                }
+            })
+            .collect()
+    };
+    let mut rows = if threads == 0 {
+        work()
+    } else {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| Error::out_of_range("threads", threads, format!("a rayon pool: {e}")))?
+            .install(work)
+    };
+    let error = match first_error.into_inner() {
+        Ok(e) => e,
+        Err(poisoned) => poisoned.into_inner(),
+    };
+    if let Some(e) = error {
+        return Err(e);
+    }
+    rows.sort_by(|a, b| a.rpm.total_cmp(&b.rpm));
+    Ok(rows)
+}
+
+/// A local maximum of a sampled curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Peak {
+    /// Index of the largest sample.
+    pub index: usize,
+    /// Speed of the peak [rpm], refined by the parabola through the sample and its neighbours.
+    pub rpm: f64,
+    /// Largest sampled value.
+    pub value: f64,
+    /// Topographic prominence: height above the higher of the two lowest points that separate it
+    /// from a higher sample (or the ends of the curve).
+    pub prominence: f64,
+}
+
+/// Local maxima of `y(x)` (x increasing) whose prominence is at least `min_prominence`, sorted by
+/// x. A plateau counts once, at its first sample.
+pub fn find_peaks(x: &[f64], y: &[f64], min_prominence: f64) -> Vec<Peak> {
+    let n = x.len().min(y.len());
+    let mut peaks = Vec::new();
+    for i in 0..n {
+        let left_lower = i == 0 || y[i] > y[i - 1];
+        // Walk over a plateau to the first different sample on the right.
+        let mut r = i + 1;
+        while r < n && y[r] == y[i] {
+            r += 1;
+        }
+        let right_lower = r == n || y[r] < y[i];
+        if !(left_lower && right_lower) || !y[i].is_finite() {
+            continue;
+        }
+        // Prominence: the lowest value on each side before a higher sample.
+        let mut left_min = y[i];
+        for k in (0..i).rev() {
+            if y[k] > y[i] {
+                break;
+            }
+            left_min = left_min.min(y[k]);
+        }
+        let mut right_min = y[i];
+        for &v in &y[r.min(n)..n] {
+            if v > y[i] {
+                break;
+            }
+            right_min = right_min.min(v);
+        }
+        let prominence = y[i] - left_min.max(right_min);
+        if prominence < min_prominence {
+            continue;
+        }
+        // Parabolic refinement where both neighbours exist and the step is even.
+        let mut xp = x[i];
+        if i > 0 && i + 1 < n && r == i + 1 {
+            let (y0, y1, y2) = (y[i - 1], y[i], y[i + 1]);
+            let den = y0 - 2.0 * y1 + y2;
+            let h = 0.5 * (x[i + 1] - x[i - 1]);
+            if den < 0.0 && ((x[i + 1] - x[i]) - (x[i] - x[i - 1])).abs() < 1e-9 * h {
+                xp = x[i] + 0.5 * h * (y0 - y2) / den;
+            }
+        }
+        peaks.push(Peak {
+            index: i,
+            rpm: xp,
+            value: y[i],
+            prominence,
+        });
+    }
+    peaks
+}
+
+/// Peaks of one curve of a sweep with prominence ≥ `min_relative_prominence` × the curve's
+/// median value.
+pub fn curve_peaks(rows: &[SweepRow], curve: SweepCurve, min_relative_prominence: f64) -> Vec<Peak> {
+    let x: Vec<f64> = rows.iter().map(|r| r.rpm).collect();
+    let y: Vec<f64> = rows.iter().map(|r| r.value(curve)).collect();
+    let mut sorted = y.clone();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
+    find_peaks(&x, &y, min_relative_prominence * median.abs())
+}
+
+/// The peak closest to `target_rpm` within the relative tolerance `tolerance` (|Δn|/n), if any.
+pub fn peak_near(peaks: &[Peak], target_rpm: f64, tolerance: f64) -> Option<Peak> {
+    peaks
+        .iter()
+        .filter(|p| ((p.rpm - target_rpm) / target_rpm).abs() <= tolerance)
+        .min_by(|a, b| {
+            (a.rpm - target_rpm)
+                .abs()
+                .total_cmp(&(b.rpm - target_rpm).abs())
+        })
+        .copied()
+}
