@@ -1,9 +1,113 @@
-//! Placeholder: the owning engineer replaces this file.
+//! `gearscope modes`: approximate natural frequencies and critical pinion speeds (eqs 41–43).
+
+use gearscope::analysis::modes::{modes, Modes};
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Constant mesh stiffness c [N/m]; default: the mean of the finite-element mesh stiffness.
+    #[arg(long, value_name = "N_PER_M")]
+    pub mesh_stiffness: Option<f64>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
 
-pub fn run(_args: &Args, _params: &gearscope::Params) -> anyhow::Result<()> {
-    anyhow::bail!("not implemented yet")
+/// JSON output (units in the key suffixes).
+#[derive(Debug, serde::Serialize)]
+struct ModesJson {
+    mesh_stiffness_n_per_m: f64,
+    mesh_stiffness_source: &'static str,
+    /// ω_n,1, ω_n,2, ω_n,3 ascending: critical pinion speeds [rad/s].
+    normal_rad_s: [f64; 3],
+    pinion_frictional_rad_s: f64,
+    gear_frictional_rad_s: f64,
+    stiff_bearing_rad_s: f64,
+    critical_speeds: Vec<CriticalJson>,
+}
+
+#[derive(Debug, serde::Serialize)]
+struct CriticalJson {
+    name: &'static str,
+    rad_s: f64,
+    rpm: f64,
+    /// n/k for k = 1…5 [rpm].
+    fractions_rpm: [f64; 5],
+}
+
+/// The mesh stiffness to use and where it came from.
+pub fn mesh_stiffness_or_default(
+    flag: Option<f64>,
+    _params: &gearscope::Params,
+) -> anyhow::Result<(f64, &'static str)> {
+    if let Some(c) = flag {
+        return Ok((c, "--mesh-stiffness"));
+    }
+    // The finite-element mean mesh stiffness is not yet available in this build; fall back to
+    // the paper's approximate value with a note.
+    eprintln!(
+        "note: no finite-element mesh stiffness available here; using the paper's c = 3e8 N/m \
+         (pass --mesh-stiffness to choose)"
+    );
+    Ok((3.0e8, "paper approximate value (3e8 N/m)"))
+}
+
+pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
+    let (c, source) = mesh_stiffness_or_default(args.mesh_stiffness, params)?;
+    let m = modes(params, c)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&to_json(&m, source))?);
+    } else {
+        print_table(&m, source);
+    }
+    Ok(())
+}
+
+fn to_json(m: &Modes, source: &'static str) -> ModesJson {
+    ModesJson {
+        mesh_stiffness_n_per_m: m.mesh_stiffness,
+        mesh_stiffness_source: source,
+        normal_rad_s: m.normal,
+        pinion_frictional_rad_s: m.pinion_frictional,
+        gear_frictional_rad_s: m.gear_frictional,
+        stiff_bearing_rad_s: m.stiff_bearing,
+        critical_speeds: m
+            .critical_speeds()
+            .iter()
+            .map(|cs| CriticalJson {
+                name: cs.name,
+                rad_s: cs.rad_s,
+                rpm: cs.rpm(),
+                fractions_rpm: [1, 2, 3, 4, 5].map(|k| cs.fraction_rpm(k)),
+            })
+            .collect(),
+    }
+}
+
+fn print_table(m: &Modes, source: &str) {
+    println!(
+        "Approximate natural frequencies (eqs 41–43), mesh stiffness c = {:.4e} N/m ({source})",
+        m.mesh_stiffness
+    );
+    println!(
+        "Critical pinion speeds = natural frequency / z_p (z_p = {}); fractions n/k excite through \
+         the mesh-stiffness variation and the friction harmonics.",
+        m.pinion_teeth
+    );
+    println!(
+        "{:<24} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
+        "mode", "rad/s", "rpm", "n/2", "n/3", "n/4", "n/5"
+    );
+    for cs in m.critical_speeds() {
+        println!(
+            "{:<24} {:>9.1} {:>9.0} {:>9.0} {:>9.0} {:>9.0} {:>9.0}",
+            cs.name,
+            cs.rad_s,
+            cs.rpm(),
+            cs.fraction_rpm(2),
+            cs.fraction_rpm(3),
+            cs.fraction_rpm(4),
+            cs.fraction_rpm(5)
+        );
+    }
 }
