@@ -178,3 +178,36 @@ fn estimate_of_a_pitch_point_reversal_peaks_at_the_critical_speeds() {
         assert!((e.delta_f_pinion[k] - e.delta_f_pinion_sine_only[k]).abs() < 1e-6 * e.delta_f_pinion[k]);
     }
 }
+
+#[test]
+fn one_mesh_period_cut_from_a_longer_record_gives_the_same_coefficients() {
+    // A signal periodic in the pinion angle with period 2π/z_p, sampled over 1.56 periods (the
+    // span of a static mesh analysis) from an arbitrary start: cutting any one period and
+    // shifting the phase origin by z_p ΔΓ turns (a_j, b_j) by the angle j z_p ΔΓ; the amplitude
+    // √(a_j² + b_j²) stays 2.0 for j = 1 and 0.7 for j = 3. Linear interpolation on 3000 samples
+    // per period: error ~ h²|f''|/12 ≈ 1e-5.
+    use gearscope::analysis::friction_estimate::one_mesh_period;
+    let zp = 20u32;
+    let pitch = 2.0 * PI / f64::from(zp);
+    let f = |g: f64| {
+        let th = f64::from(zp) * g;
+        0.5 + 2.0 * (th + 0.3).sin() + 0.7 * (3.0 * th - 1.0).cos()
+    };
+    let n = 4680;
+    let g0 = -0.8 * pitch;
+    let samples: Vec<(f64, f64)> = (0..=n)
+        .map(|k| {
+            let g = g0 + 1.56 * pitch * k as f64 / n as f64;
+            (g, f(g))
+        })
+        .collect();
+    for start in [-0.8 * pitch, -0.5 * pitch, -0.2468 * pitch] {
+        let period = one_mesh_period(&samples, zp, start).unwrap();
+        let c = fourier_coefficients(&period, 4).unwrap();
+        let amp = |k: usize| c.cos[k].hypot(c.sin[k]);
+        assert!((c.mean - 0.5).abs() < 1e-4);
+        assert!((amp(0) - 2.0).abs() < 1e-4 && (amp(2) - 0.7).abs() < 1e-4);
+        assert!(amp(1) < 1e-4 && amp(3) < 1e-4);
+    }
+    assert!(one_mesh_period(&samples, zp, 0.0).is_err());
+}

@@ -329,3 +329,63 @@ pub fn friction_estimate(
     }
     Ok(out)
 }
+
+/// One mesh period of a signal sampled against the pinion angle: the samples `(Γ_p, f)` (Γ_p
+/// increasing, spanning at least one angular pitch 2π/z_p) restricted to
+/// [Γ_start, Γ_start + 2π/z_p], with both ends linearly interpolated, as (mesh phase θ, f) with
+/// θ = z_p (Γ_p − Γ_start) ∈ [0, 2π] — the input of [`fourier_coefficients`].
+pub fn one_mesh_period(
+    samples: &[(f64, f64)],
+    pinion_teeth: u32,
+    start_angle: f64,
+) -> Result<Vec<(f64, f64)>> {
+    if pinion_teeth == 0 {
+        return Err(Error::out_of_range("pinion_teeth", 0, ">= 1"));
+    }
+    let zp = f64::from(pinion_teeth);
+    let pitch = 2.0 * PI / zp;
+    let end_angle = start_angle + pitch;
+    let (first, last) = match (samples.first(), samples.last()) {
+        (Some(f), Some(l)) => (f.0, l.0),
+        _ => {
+            return Err(Error::out_of_range(
+                "mesh-period samples",
+                0,
+                "at least 2 samples",
+            ))
+        }
+    };
+    let tol = 1e-12 * pitch;
+    if start_angle < first - tol || end_angle > last + tol {
+        return Err(Error::out_of_range(
+            "mesh-period window",
+            format!("[{start_angle}, {end_angle}] rad"),
+            format!("inside the sampled pinion angles [{first}, {last}] rad"),
+        ));
+    }
+    let at = |g: f64| -> f64 {
+        // Linear interpolation; the last sample at or before g and the next one after it.
+        let k = samples.partition_point(|s| s.0 <= g);
+        if k == 0 {
+            return samples[0].1;
+        }
+        if k >= samples.len() {
+            return samples[samples.len() - 1].1;
+        }
+        let (a, b) = (samples[k - 1], samples[k]);
+        if b.0 > a.0 {
+            a.1 + (b.1 - a.1) * (g - a.0) / (b.0 - a.0)
+        } else {
+            b.1
+        }
+    };
+    let mut out = Vec::with_capacity(samples.len() + 2);
+    out.push((0.0, at(start_angle)));
+    for &(g, f) in samples {
+        if g > start_angle && g < end_angle {
+            out.push((zp * (g - start_angle), f));
+        }
+    }
+    out.push((2.0 * PI, at(end_angle)));
+    Ok(out)
+}
