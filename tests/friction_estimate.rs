@@ -29,8 +29,17 @@ fn fourier_coefficients_of_a_square_wave_are_four_over_pi_j_for_odd_j() {
     assert!(f.mean.abs() < 1e-12);
     for k in 0..9 {
         let j = (k + 1) as f64;
-        let b = if (k + 1) % 2 == 1 { 4.0 / (PI * j) } else { 0.0 };
-        assert!((f.sin[k] - b).abs() < 1e-12, "b_{}: {} vs {b}", k + 1, f.sin[k]);
+        let b = if (k + 1) % 2 == 1 {
+            4.0 / (PI * j)
+        } else {
+            0.0
+        };
+        assert!(
+            (f.sin[k] - b).abs() < 1e-12,
+            "b_{}: {} vs {b}",
+            k + 1,
+            f.sin[k]
+        );
         assert!(f.cos[k].abs() < 1e-12, "a_{}: {}", k + 1, f.cos[k]);
     }
 }
@@ -44,7 +53,11 @@ fn fourier_coefficients_of_a_triangle_wave_match_the_closed_form() {
     assert!((f.mean - PI / 2.0).abs() < 1e-12);
     for k in 0..7 {
         let j = (k + 1) as f64;
-        let a = if (k + 1) % 2 == 1 { 4.0 / (PI * j * j) } else { 0.0 };
+        let a = if (k + 1) % 2 == 1 {
+            4.0 / (PI * j * j)
+        } else {
+            0.0
+        };
         assert!((f.cos[k] - a).abs() < 1e-12 && f.sin[k].abs() < 1e-12);
     }
 }
@@ -120,7 +133,10 @@ fn steady_response_matches_a_long_runge_kutta_integration() {
     let dt = 2.0 * PI / w_max / 400.0;
     let steps = (t_end / dt).ceil() as usize;
     let rhs = |t: f64, x: f64, v: f64| -> (f64, f64) {
-        (v, (f.eval(omega * t) - osc.damping * v - osc.stiffness * x) / osc.mass)
+        (
+            v,
+            (f.eval(omega * t) - osc.damping * v - osc.stiffness * x) / osc.mass,
+        )
     };
     let (mut t, mut x, mut v) = (0.0, 0.0, 0.0);
     for _ in 0..steps {
@@ -175,7 +191,10 @@ fn estimate_of_a_pitch_point_reversal_peaks_at_the_critical_speeds() {
     assert!(e.delta_f_pinion[2] > 2.0 * e.delta_f_pinion[1]);
     // A purely odd signal: sine-only and full series agree (a_j = 0 to round-off).
     for k in 0..4 {
-        assert!((e.delta_f_pinion[k] - e.delta_f_pinion_sine_only[k]).abs() < 1e-6 * e.delta_f_pinion[k]);
+        assert!(
+            (e.delta_f_pinion[k] - e.delta_f_pinion_sine_only[k]).abs()
+                < 1e-6 * e.delta_f_pinion[k]
+        );
     }
 }
 

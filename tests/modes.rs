@@ -56,10 +56,14 @@ fn normal_modes_equal_the_eigenvalues_of_the_eq41_matrix() {
         })
         .collect();
     ev.sort_by(f64::total_cmp);
-    for k in 0..3 {
-        let omega = ev[k].sqrt() / zp;
+    for (k, lambda) in ev.iter().enumerate() {
+        let omega = lambda.sqrt() / zp;
         // Two eigen-solvers in double precision on a well-conditioned 3×3: 1e-9 relative.
-        assert!(rel(m.normal[k], omega) < 1e-9, "{k}: {} vs {omega}", m.normal[k]);
+        assert!(
+            rel(m.normal[k], omega) < 1e-9,
+            "{k}: {} vs {omega}",
+            m.normal[k]
+        );
     }
 }
 
@@ -80,7 +84,12 @@ fn normal_modes_satisfy_the_generalised_eigenproblem_and_have_a_rigid_mode() {
         assert!((d / scale).abs() < 1e-9, "det/scale = {}", d / scale);
     }
     let pair = gearscope::geometry::basic::GearPair::new(&params);
-    let rigid = nalgebra::Vector4::new(1.0 / pair.pinion.base_radius, 1.0 / pair.gear.base_radius, 0.0, 0.0);
+    let rigid = nalgebra::Vector4::new(
+        1.0 / pair.pinion.base_radius,
+        1.0 / pair.gear.base_radius,
+        0.0,
+        0.0,
+    );
     assert!((k * rigid).norm() < 1e-6 * k.norm() * rigid.norm());
 }
 
@@ -96,7 +105,12 @@ fn the_lowest_normal_mode_lies_below_the_stiff_bearing_mode_and_the_highest_abov
     params.gear.bearing_stiffness = 1e14;
     let stiff = modes(&params, PAPER_MESH_STIFFNESS).unwrap();
     // With c_p, c_g = 1e14 ≫ c the torsional mode is shifted by O(c/c_p) = 3e-6.
-    assert!(rel(stiff.normal[0], stiff.stiff_bearing) < 1e-4, "{} vs {}", stiff.normal[0], stiff.stiff_bearing);
+    assert!(
+        rel(stiff.normal[0], stiff.stiff_bearing) < 1e-4,
+        "{} vs {}",
+        stiff.normal[0],
+        stiff.stiff_bearing
+    );
 }
 
 #[test]
@@ -106,7 +120,10 @@ fn critical_speeds_in_rpm_place_two_normal_modes_inside_the_paper_sweep() {
     let n2 = rad_s_to_rpm(m.normal[1]);
     let n3 = rad_s_to_rpm(m.normal[2]);
     // n = 60 ω / 2π: 474 rad/s ↔ 4526 rpm, 654 ↔ 6245 (1 % as above).
-    assert!(rel(n1, 4526.0) < 0.01 && rel(n2, 6245.0) < 0.01, "{n1} {n2}");
+    assert!(
+        rel(n1, 4526.0) < 0.01 && rel(n2, 6245.0) < 0.01,
+        "{n1} {n2}"
+    );
     assert!(n3 > 7000.0 && n3 / 3.0 > 600.0);
     let cs = m.critical_speeds();
     assert!(rel(cs[2].fraction_rpm(3), n3 / 3.0) < 1e-12);

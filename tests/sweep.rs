@@ -102,7 +102,10 @@ fn the_first_failing_speed_stops_the_sweep_with_its_speed() {
         &cancel,
     )
     .unwrap_err();
-    assert!(matches!(err, Error::AtSpeed { rpm, .. } if rpm == 1000.0), "{err}");
+    assert!(
+        matches!(err, Error::AtSpeed { rpm, .. } if rpm == 1000.0),
+        "{err}"
+    );
 }
 
 #[test]
@@ -116,7 +119,11 @@ fn peaks_of_damped_resonances_are_found_at_their_natural_speeds() {
     for n0 in [4526.0, 6245.0] {
         let expected = n0 * (1.0f64 - 2.0 * 0.03 * 0.03).sqrt();
         let p = peak_near(&peaks, n0, 0.03).expect("peak");
-        assert!(((p.rpm - expected) / expected).abs() < 1e-3, "{} vs {expected}", p.rpm);
+        assert!(
+            ((p.rpm - expected) / expected).abs() < 1e-3,
+            "{} vs {expected}",
+            p.rpm
+        );
     }
     assert!(curve_peaks(&rows, SweepCurve::GearNormal, 0.5).is_empty());
     assert!(peak_near(&peaks, 3000.0, 0.03).is_none());

@@ -260,10 +260,7 @@ pub fn friction_estimate(
     let series = fourier_coefficients(samples, settings.harmonics)?;
     let sine = series.sine_only();
     let oscillator = |g: &crate::params::GearParams, name: &str| -> Result<Oscillator> {
-        for (field, v) in [
-            ("mass", g.mass),
-            ("bearing_stiffness", g.bearing_stiffness),
-        ] {
+        for (field, v) in [("mass", g.mass), ("bearing_stiffness", g.bearing_stiffness)] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::out_of_range(
                     format!("{name}.{field}"),
@@ -310,7 +307,8 @@ pub fn friction_estimate(
         out.delta_f_gear[k] = gear.stiffness * gear.peak_to_peak_displacement(&series, wg, n);
         out.delta_f_pinion_sine_only[k] =
             pinion.stiffness * pinion.peak_to_peak_displacement(&sine, wp, n);
-        out.delta_f_gear_sine_only[k] = gear.stiffness * gear.peak_to_peak_displacement(&sine, wg, n);
+        out.delta_f_gear_sine_only[k] =
+            gear.stiffness * gear.peak_to_peak_displacement(&sine, wg, n);
     }
     for v in out
         .delta_f_pinion

@@ -201,7 +201,7 @@ pub fn modes(params: &Params, mesh_stiffness: f64) -> Result<Modes> {
     omega_sq.sort_by(f64::total_cmp);
     // omega_sq[0] is the rigid rotation (0 up to round-off, relative to the largest).
     let scale = omega_sq[3].abs();
-    if !(omega_sq[0].abs() <= 1e-9 * scale && omega_sq[1] > 0.0) || !scale.is_finite() {
+    if !(omega_sq[0].abs() <= 1e-9 * scale && omega_sq[1] > 0.0 && scale.is_finite()) {
         return Err(Error::NoConvergence {
             what: "modes: eigen-decomposition of the normal-direction model (expected one rigid \
                    mode and three positive ω²)",

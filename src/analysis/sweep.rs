@@ -214,7 +214,7 @@ pub fn find_peaks(x: &[f64], y: &[f64], min_prominence: f64) -> Vec<Peak> {
             r += 1;
         }
         let right_lower = r == n || y[r] < y[i];
-        if !(left_lower && right_lower) || !y[i].is_finite() {
+        if !(left_lower && right_lower && y[i].is_finite()) {
             continue;
         }
         // Prominence: the lowest value on each side before a higher sample.
@@ -258,7 +258,11 @@ pub fn find_peaks(x: &[f64], y: &[f64], min_prominence: f64) -> Vec<Peak> {
 
 /// Peaks of one curve of a sweep with prominence ≥ `min_relative_prominence` × the curve's
 /// median value.
-pub fn curve_peaks(rows: &[SweepRow], curve: SweepCurve, min_relative_prominence: f64) -> Vec<Peak> {
+pub fn curve_peaks(
+    rows: &[SweepRow],
+    curve: SweepCurve,
+    min_relative_prominence: f64,
+) -> Vec<Peak> {
     let x: Vec<f64> = rows.iter().map(|r| r.rpm).collect();
     let y: Vec<f64> = rows.iter().map(|r| r.value(curve)).collect();
     let mut sorted = y.clone();
