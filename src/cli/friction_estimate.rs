@@ -1,9 +1,172 @@
-//! Placeholder: the owning engineer replaces this file.
+//! `gearscope friction-estimate`: the frictional-direction bearing force estimate of eqs 44–47
+//! from the static analysis, beside the paper's eq 47 and, optionally, a dynamic sweep.
+
+use anyhow::Context;
+use gearscope::analysis::friction_estimate::{
+    friction_estimate, FrictionEstimate, FrictionEstimateSettings, PAPER_DELTA_F,
+};
+use std::path::{Path, PathBuf};
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Fourier terms kept in the sums (the paper needs at least 5).
+    #[arg(long, default_value_t = 20)]
+    pub harmonics: usize,
+    /// A sweep CSV (`gearscope sweep --csv`) whose frictional peak-to-peak forces near the same
+    /// speeds (largest within ±3 %) are printed beside the estimate.
+    #[arg(long, value_name = "FILE")]
+    pub sweep_csv: Option<PathBuf>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
 
-pub fn run(_args: &Args, _params: &gearscope::Params) -> anyhow::Result<()> {
-    anyhow::bail!("not implemented yet")
+#[derive(Debug, serde::Serialize)]
+struct EstimateJson {
+    fractions: [u32; 4],
+    pinion_rpm: [f64; 4],
+    gear_rpm: [f64; 4],
+    /// ΔF_p,f at ω_p,f / i, i = 1…4 [N] (full Fourier series).
+    delta_f_pinion_n: [f64; 4],
+    /// ΔF_g,f at ω_g,f / i [N].
+    delta_f_gear_n: [f64; 4],
+    delta_f_pinion_sine_only_n: [f64; 4],
+    delta_f_gear_sine_only_n: [f64; 4],
+    paper_delta_f_pinion_n: [f64; 4],
+    paper_delta_f_gear_n: [f64; 4],
+    /// Fourier coefficients of the static frictional bearing force, j = 1…J [N].
+    b_j_n: Vec<f64>,
+    a_j_n: Vec<f64>,
+    mean_n: f64,
+    sweep_pinion_frictional_pp_n: Option<[f64; 4]>,
+    sweep_gear_frictional_pp_n: Option<[f64; 4]>,
+}
+
+/// The static frictional-direction bearing force over one mesh period as (mesh phase, force).
+fn static_frictional_force(_params: &gearscope::Params) -> anyhow::Result<Vec<(f64, f64)>> {
+    anyhow::bail!("the static mesh analysis (analysis::static_mesh) is not in this build yet")
+}
+
+pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
+    let samples = static_frictional_force(params)?;
+    let settings = FrictionEstimateSettings {
+        harmonics: args.harmonics,
+        ..FrictionEstimateSettings::default()
+    };
+    let e = friction_estimate(&samples, params, &settings)?;
+    let from_sweep = match &args.sweep_csv {
+        Some(path) => Some(
+            sweep_peaks(path, &e).with_context(|| format!("reading sweep {}", path.display()))?,
+        ),
+        None => None,
+    };
+    if args.json {
+        let out = EstimateJson {
+            fractions: e.fractions,
+            pinion_rpm: e.pinion_rpm,
+            gear_rpm: e.gear_rpm,
+            delta_f_pinion_n: e.delta_f_pinion,
+            delta_f_gear_n: e.delta_f_gear,
+            delta_f_pinion_sine_only_n: e.delta_f_pinion_sine_only,
+            delta_f_gear_sine_only_n: e.delta_f_gear_sine_only,
+            paper_delta_f_pinion_n: PAPER_DELTA_F.0,
+            paper_delta_f_gear_n: PAPER_DELTA_F.1,
+            b_j_n: e.series.sin.clone(),
+            a_j_n: e.series.cos.clone(),
+            mean_n: e.series.mean,
+            sweep_pinion_frictional_pp_n: from_sweep.map(|s| s.0),
+            sweep_gear_frictional_pp_n: from_sweep.map(|s| s.1),
+        };
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    println!(
+        "Frictional-direction bearing force estimate (eqs 44–47), μ = {}",
+        params.mesh.friction_coefficient
+    );
+    println!("Static frictional bearing force over one mesh period, Fourier coefficients [N]:");
+    println!("  mean a_0 = {:.1}", e.series.mean);
+    for (k, (a, b)) in e.series.cos.iter().zip(&e.series.sin).enumerate() {
+        println!("  j = {:>2}: b_j = {:>9.1}   a_j = {:>9.1}", k + 1, b, a);
+    }
+    println!(
+        "{:>3} {:>8} {:>11} {:>11} {:>9} {:>10} | {:>8} {:>11} {:>11} {:>9} {:>10}",
+        "i",
+        "n_p rpm",
+        "ΔF_p,f",
+        "sine-only",
+        "paper",
+        "sweep",
+        "n_g rpm",
+        "ΔF_g,f",
+        "sine-only",
+        "paper",
+        "sweep"
+    );
+    for k in 0..4 {
+        let sw = |v: Option<f64>| v.map(|x| format!("{x:.0}")).unwrap_or_else(|| "-".into());
+        println!(
+            "{:>3} {:>8.0} {:>11.0} {:>11.0} {:>9.0} {:>10} | {:>8.0} {:>11.0} {:>11.0} {:>9.0} {:>10}",
+            e.fractions[k],
+            e.pinion_rpm[k],
+            e.delta_f_pinion[k],
+            e.delta_f_pinion_sine_only[k],
+            PAPER_DELTA_F.0[k],
+            sw(from_sweep.map(|s| s.0[k])),
+            e.gear_rpm[k],
+            e.delta_f_gear[k],
+            e.delta_f_gear_sine_only[k],
+            PAPER_DELTA_F.1[k],
+            sw(from_sweep.map(|s| s.1[k])),
+        );
+    }
+    Ok(())
+}
+
+/// Largest pinion and gear frictional peak-to-peak forces of a sweep CSV within ±3 % of each
+/// critical speed of the estimate (NaN where the sweep does not cover it).
+fn sweep_peaks(path: &Path, e: &FrictionEstimate) -> anyhow::Result<([f64; 4], [f64; 4])> {
+    let text = std::fs::read_to_string(path)?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().context("empty file")?.split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| h.trim() == name)
+            .with_context(|| format!("no column {name}"))
+    };
+    let (c_rpm, c_p, c_g) = (
+        col("rpm")?,
+        col("pinion_frictional_pp_n")?,
+        col("gear_frictional_pp_n")?,
+    );
+    let mut rows = Vec::new();
+    for (k, line) in lines.enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let f: Vec<&str> = line.split(',').collect();
+        let get = |c: usize| -> anyhow::Result<f64> {
+            f.get(c)
+                .context("short line")?
+                .trim()
+                .parse::<f64>()
+                .with_context(|| format!("line {}", k + 2))
+        };
+        rows.push((get(c_rpm)?, get(c_p)?, get(c_g)?));
+    }
+    let window_max = |target: f64, pick: fn(&(f64, f64, f64)) -> f64| {
+        rows.iter()
+            .filter(|r| ((r.0 - target) / target).abs() <= 0.03)
+            .map(pick)
+            .fold(f64::NAN, f64::max)
+    };
+    let mut p = [f64::NAN; 4];
+    let mut g = [f64::NAN; 4];
+    for k in 0..4 {
+        p[k] = window_max(e.pinion_rpm[k], |r| r.1);
+        g[k] = window_max(e.gear_rpm[k], |r| r.2);
+    }
+    Ok((p, g))
 }
