@@ -3,4 +3,7 @@
 
 pub mod friction_estimate;
 pub mod modes;
+pub mod scene_frames;
+pub mod static_mesh;
+pub mod steady_state;
 pub mod sweep;
