@@ -49,7 +49,11 @@ fn every_static_position_balances_the_brake_torque_and_the_bearing_springs_to_1e
             fy += l.force[1];
         }
         let moment_error = (tg - params.drive.brake_torque).abs() / params.drive.brake_torque;
-        assert!(moment_error < 1e-6, "Γp = {}: gear moment error {moment_error:e}", row.pinion_angle);
+        assert!(
+            moment_error < 1e-6,
+            "Γp = {}: gear moment error {moment_error:e}",
+            row.pinion_angle
+        );
         assert!(((tp - row.pinion_torque) / row.pinion_torque).abs() < 1e-6);
         let d = &row.deflection;
         for (force, spring) in [
@@ -58,7 +62,10 @@ fn every_static_position_balances_the_brake_torque_and_the_bearing_springs_to_1e
             (fx, params.gear.bearing_stiffness * d.gear_x),
             (fy, params.gear.bearing_stiffness * d.gear_y),
         ] {
-            assert!((force - spring).abs() / f_ref < 1e-6, "bearing imbalance {force} vs {spring}");
+            assert!(
+                (force - spring).abs() / f_ref < 1e-6,
+                "bearing imbalance {force} vs {spring}"
+            );
         }
         assert!(row.contacts.iter().all(|c| c.loaded.force >= 0.0));
     }
@@ -81,7 +88,10 @@ fn the_single_pair_force_jumps_at_the_pitch_point_by_the_ratio_of_eq_32() {
     for (angle, sign) in [(-0.5f64.to_radians(), 1.0), (0.5f64.to_radians(), -1.0)] {
         let a = static_equilibrium(&model(&with), &with, angle, &settings, None).unwrap();
         let b = static_equilibrium(&model(&without), &without, angle, &settings, None).unwrap();
-        assert_eq!(a.contacts.iter().filter(|c| c.loaded.force > 0.0).count(), 1);
+        assert_eq!(
+            a.contacts.iter().filter(|c| c.loaded.force > 0.0).count(),
+            1
+        );
         let ratio = a.total_tooth_force() / b.total_tooth_force();
         let expected = 1.0 / (1.0 - sign * 0.05 * tan_a);
         assert!(

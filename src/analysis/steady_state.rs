@@ -19,8 +19,8 @@
 
 use super::static_mesh::{bearing_components, static_equilibrium, StaticSettings};
 use crate::compliance::MeshForceModel;
-use crate::dynamics::{ContactForce, DynamicsOptions, Forces, GearTrain, InputDrive, Rk4, State};
 use crate::dynamics::state::idx;
+use crate::dynamics::{ContactForce, DynamicsOptions, Forces, GearTrain, InputDrive, Rk4, State};
 use crate::error::{Error, Result};
 use crate::geometry::GearPair;
 use crate::params::Params;
@@ -215,7 +215,10 @@ pub fn steady_state(
             "finite and > 0",
         ));
     }
-    if settings.steps_per_mesh_cycle == 0 || settings.window_cycles == 0 || settings.output_every == 0 {
+    if settings.steps_per_mesh_cycle == 0
+        || settings.window_cycles == 0
+        || settings.output_every == 0
+    {
         return Err(Error::out_of_range(
             "steps_per_mesh_cycle / window_cycles / output_every",
             format!(
@@ -238,7 +241,9 @@ pub fn steady_state(
         .max((mesh_period / settings.max_time_step).ceil() as usize);
     let dt = mesh_period / steps as f64;
 
-    let start = settings.start_pinion_angle.unwrap_or(-std::f64::consts::PI / zp);
+    let start = settings
+        .start_pinion_angle
+        .unwrap_or(-std::f64::consts::PI / zp);
     let static_settings = StaticSettings {
         stiff_bearings: settings.stiff_bearings,
         ..StaticSettings::default()
@@ -268,7 +273,11 @@ pub fn steady_state(
         let (gamma_p0, t0) = (y.q(idx::GAMMA_P), t);
         for _ in 0..settings.window_cycles * steps {
             rk.step_observed(&mut train, t, dt, &mut y, |f| {
-                let max_force = f.contacts.iter().map(|c| c.elastic_force).fold(0.0, f64::max);
+                let max_force = f
+                    .contacts
+                    .iter()
+                    .map(|c| c.elastic_force)
+                    .fold(0.0, f64::max);
                 ext.add(bearing_force_components(f, alpha0), max_force);
             })?;
             step_index += 1;
@@ -311,7 +320,11 @@ pub fn steady_state(
         let mut sample: Option<HistorySample> = None;
         rk.step_observed(&mut train, t, dt, &mut y, |f| {
             let comps = bearing_force_components(f, alpha0);
-            let max_force = f.contacts.iter().map(|c| c.elastic_force).fold(0.0, f64::max);
+            let max_force = f
+                .contacts
+                .iter()
+                .map(|c| c.elastic_force)
+                .fold(0.0, f64::max);
             ext.add(comps, max_force);
             if keep {
                 sample = Some(HistorySample {
@@ -322,10 +335,8 @@ pub fn steady_state(
                     pinion_bearing_force_frictional: comps[1],
                     gear_bearing_force_normal: comps[2],
                     gear_bearing_force_frictional: comps[3],
-                    transmission_error: pair.pinion.base_radius
-                        * state_before.q(idx::GAMMA_P)
-                        - pair.gear.base_radius
-                            * state_before.q(idx::GAMMA_G),
+                    transmission_error: pair.pinion.base_radius * state_before.q(idx::GAMMA_P)
+                        - pair.gear.base_radius * state_before.q(idx::GAMMA_G),
                 });
             }
         })?;

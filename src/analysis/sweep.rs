@@ -5,7 +5,9 @@
 //! between speeds: the rows already finished are returned (sorted by speed). The first speed that
 //! fails stops the sweep with [`Error::AtSpeed`].
 
-use crate::{Error, Result};
+use super::steady_state::{steady_state, RunSettings, SteadyState};
+use crate::compliance::MeshForceModel;
+use crate::{Error, Params, Result};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -185,6 +187,88 @@ where
     }
     rows.sort_by(|a, b| a.rpm.total_cmp(&b.rpm));
     Ok(rows)
+}
+
+/// Settings of a speed sweep.
+#[derive(Debug, Clone)]
+pub struct SweepSettings {
+    /// First pinion speed [rpm]. Paper: 600.
+    pub from_rpm: f64,
+    /// Last pinion speed [rpm], inclusive. Paper: 7000.
+    pub to_rpm: f64,
+    /// Speed step [rpm]. Paper figures: 10 (641 speeds).
+    pub step_rpm: f64,
+    /// Rigid bearings (paper Fig 12); overrides `run.stiff_bearings`.
+    pub stiff_bearings: bool,
+    /// Worker threads; 0 = rayon's global pool (one per core).
+    pub threads: usize,
+    /// Settings of each steady-state run; its `rpm` is replaced by each speed of the sweep.
+    pub run: RunSettings,
+}
+
+impl Default for SweepSettings {
+    fn default() -> Self {
+        Self {
+            from_rpm: 600.0,
+            to_rpm: 7000.0,
+            step_rpm: 10.0,
+            stiff_bearings: false,
+            threads: 0,
+            run: RunSettings::default(),
+        }
+    }
+}
+
+impl SweepSettings {
+    /// The speeds of the sweep [rpm] ([`speed_grid`]).
+    pub fn speeds(&self) -> Result<Vec<f64>> {
+        speed_grid(self.from_rpm, self.to_rpm, self.step_rpm)
+    }
+}
+
+impl SweepRow {
+    /// The row of one steady-state run at `rpm`.
+    pub fn from_steady_state(rpm: f64, s: &SteadyState) -> Self {
+        let p = &s.peak_to_peak;
+        Self {
+            rpm,
+            pinion_normal_pp_n: p.pinion_normal,
+            pinion_frictional_pp_n: p.pinion_frictional,
+            gear_normal_pp_n: p.gear_normal,
+            gear_frictional_pp_n: p.gear_frictional,
+            max_tooth_force_n: p.max_tooth_force,
+            converged: s.converged,
+            cycles: s.cycles,
+        }
+    }
+}
+
+/// The steady-state peak-to-peak forces at every speed of `settings` (paper Figs 8–15), in
+/// parallel; see [`sweep_with`] for progress, cancel and errors. μ is
+/// `params.mesh.friction_coefficient`.
+pub fn sweep(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    settings: &SweepSettings,
+    progress: &(dyn Fn(SweepProgress) + Sync),
+    cancel: &AtomicBool,
+) -> Result<Vec<SweepRow>> {
+    let speeds = settings.speeds()?;
+    sweep_with(
+        &speeds,
+        settings.threads,
+        |rpm| {
+            let run = RunSettings {
+                rpm,
+                stiff_bearings: settings.stiff_bearings,
+                ..settings.run
+            };
+            let s = steady_state(model, params, &run)?;
+            Ok(SweepRow::from_steady_state(rpm, &s))
+        },
+        progress,
+        cancel,
+    )
 }
 
 /// A local maximum of a sampled curve.

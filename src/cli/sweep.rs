@@ -1,9 +1,248 @@
-//! Placeholder: the owning engineer replaces this file.
+//! `gearscope sweep`: steady-state peak-to-peak forces over a range of pinion speeds
+//! (paper Figs 8–15), in parallel, with a progress bar and Ctrl-C keeping the finished rows.
+
+use anyhow::Context;
+use gearscope::analysis::modes::{modes, rad_s_to_rpm};
+use gearscope::analysis::sweep::{curve_peaks, sweep, SweepCurve, SweepRow, SweepSettings};
+use std::io::Write;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// First pinion speed [rpm].
+    #[arg(long, default_value_t = 600.0)]
+    pub from: f64,
+    /// Last pinion speed [rpm] (inclusive).
+    #[arg(long, default_value_t = 7000.0)]
+    pub to: f64,
+    /// Speed step [rpm].
+    #[arg(long, default_value_t = 10.0)]
+    pub step: f64,
+    /// Coulomb friction coefficient μ (default: the configuration's).
+    #[arg(long)]
+    pub mu: Option<f64>,
+    /// Rigid bearings (the four bearing freedoms removed; paper Fig 12).
+    #[arg(long)]
+    pub stiff_bearings: bool,
+    /// Write the rows as CSV to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Print JSON (rows, peaks, critical speeds) instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Worker threads (0: one per core).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+}
 
-pub fn run(_args: &Args, _params: &gearscope::Params) -> anyhow::Result<()> {
-    anyhow::bail!("not implemented yet")
+#[derive(Debug, serde::Serialize)]
+struct PeakJson {
+    curve: &'static str,
+    rpm: f64,
+    value_n: f64,
+    prominence_n: f64,
+}
+
+#[derive(Debug, serde::Serialize)]
+struct SweepJson<'a> {
+    friction_coefficient: f64,
+    stiff_bearings: bool,
+    /// True when Ctrl-C stopped the sweep early (the rows are those finished).
+    interrupted: bool,
+    speeds_requested: usize,
+    critical_speeds_rpm: Vec<(&'static str, f64)>,
+    peaks: Vec<PeakJson>,
+    rows: &'a [SweepRow],
+}
+
+const CURVES: [(SweepCurve, &str); 5] = [
+    (SweepCurve::PinionNormal, "pinion_normal_pp_n"),
+    (SweepCurve::PinionFrictional, "pinion_frictional_pp_n"),
+    (SweepCurve::GearNormal, "gear_normal_pp_n"),
+    (SweepCurve::GearFrictional, "gear_frictional_pp_n"),
+    (SweepCurve::MaxToothForce, "max_tooth_force_n"),
+];
+
+/// Peaks reported: prominence at least 5 % of the curve's median.
+const REPORTED_PROMINENCE: f64 = 0.05;
+
+pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
+    let mut params = *params;
+    if let Some(mu) = args.mu {
+        if !(mu.is_finite() && mu >= 0.0) {
+            return Err(gearscope::Error::out_of_range("--mu", mu, "finite and >= 0").into());
+        }
+        params.mesh.friction_coefficient = mu;
+    }
+    let settings = SweepSettings {
+        from_rpm: args.from,
+        to_rpm: args.to,
+        step_rpm: args.step,
+        stiff_bearings: args.stiff_bearings,
+        threads: args.threads,
+        ..SweepSettings::default()
+    };
+    let total = settings.speeds()?.len();
+
+    let model = mesh_model(&params)?;
+
+    let cancel = Arc::new(AtomicBool::new(false));
+    {
+        let cancel = Arc::clone(&cancel);
+        if let Err(e) = ctrlc::set_handler(move || cancel.store(true, Ordering::SeqCst)) {
+            eprintln!("warning: Ctrl-C handler not installed ({e}); Ctrl-C will discard the rows");
+        }
+    }
+    let bar = indicatif::ProgressBar::new(total as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} speeds (eta {eta}) {msg}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let progress = |p: gearscope::analysis::sweep::SweepProgress| {
+        bar.set_position(p.done as u64);
+        bar.set_message(format!("{:.0} rpm", p.rpm));
+    };
+    let started = std::time::Instant::now();
+    let rows = sweep(model.as_ref(), &params, &settings, &progress, &cancel)?;
+    bar.finish_and_clear();
+    let elapsed = started.elapsed().as_secs_f64();
+    let interrupted = cancel.load(Ordering::SeqCst) && rows.len() < total;
+
+    if let Some(path) = &args.csv {
+        write_csv(path, &rows).with_context(|| format!("writing {}", path.display()))?;
+    }
+    let m = modes(
+        &params,
+        super::modes::mesh_stiffness_or_default(None, &params)?.0,
+    )?;
+    let critical: Vec<(&'static str, f64)> = m
+        .critical_speeds()
+        .iter()
+        .map(|c| (c.name, rad_s_to_rpm(c.rad_s)))
+        .collect();
+    let peaks: Vec<PeakJson> = CURVES
+        .iter()
+        .flat_map(|&(curve, name)| {
+            curve_peaks(&rows, curve, REPORTED_PROMINENCE)
+                .into_iter()
+                .map(move |p| PeakJson {
+                    curve: name,
+                    rpm: p.rpm,
+                    value_n: p.value,
+                    prominence_n: p.prominence,
+                })
+        })
+        .collect();
+    if args.json {
+        let out = SweepJson {
+            friction_coefficient: params.mesh.friction_coefficient,
+            stiff_bearings: args.stiff_bearings,
+            interrupted,
+            speeds_requested: total,
+            critical_speeds_rpm: critical,
+            peaks,
+            rows: &rows,
+        };
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!(
+            "Sweep {}–{} rpm step {} (μ = {}, {} bearings): {} of {} speeds in {elapsed:.1} s",
+            args.from,
+            args.to,
+            args.step,
+            params.mesh.friction_coefficient,
+            if args.stiff_bearings {
+                "stiff"
+            } else {
+                "elastic"
+            },
+            rows.len(),
+            total
+        );
+        println!(
+            "{:>7} {:>11} {:>11} {:>11} {:>11} {:>11} {:>5} {:>6}",
+            "rpm", "pin_n_pp", "pin_f_pp", "gear_n_pp", "gear_f_pp", "max_F", "conv", "cycles"
+        );
+        for r in &rows {
+            println!(
+                "{:>7.0} {:>11.1} {:>11.1} {:>11.1} {:>11.1} {:>11.1} {:>5} {:>6}",
+                r.rpm,
+                r.pinion_normal_pp_n,
+                r.pinion_frictional_pp_n,
+                r.gear_normal_pp_n,
+                r.gear_frictional_pp_n,
+                r.max_tooth_force_n,
+                r.converged,
+                r.cycles
+            );
+        }
+        println!(
+            "Critical speeds (eqs 41–43, c = {:.3e} N/m):",
+            m.mesh_stiffness
+        );
+        for (name, rpm) in &critical {
+            println!("  {name:<24} {rpm:>7.0} rpm");
+        }
+        println!(
+            "Peaks (prominence ≥ {:.0} % of the median):",
+            REPORTED_PROMINENCE * 100.0
+        );
+        for p in &peaks {
+            println!(
+                "  {:<24} {:>7.0} rpm  {:>10.1} N (prominence {:.1} N)",
+                p.curve, p.rpm, p.value_n, p.prominence_n
+            );
+        }
+        let unconverged = rows.iter().filter(|r| !r.converged).count();
+        if unconverged > 0 {
+            println!("warning: {unconverged} speeds did not reach the steady-state criterion");
+        }
+    }
+    if interrupted {
+        anyhow::bail!(
+            "interrupted: {} of {} speeds finished{}",
+            rows.len(),
+            total,
+            args.csv
+                .as_ref()
+                .map(|p| format!(", written to {}", p.display()))
+                .unwrap_or_default()
+        );
+    }
+    Ok(())
+}
+
+fn write_csv(path: &std::path::Path, rows: &[SweepRow]) -> std::io::Result<()> {
+    let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
+    writeln!(f, "{}", SweepRow::CSV_HEADER)?;
+    for r in rows {
+        writeln!(f, "{}", r.csv_line())?;
+    }
+    f.flush()
+}
+
+/// The mesh force model of the solver subcommands.
+///
+/// Until the finite-element model is in this build, a stand-in: the linear involute mesh with a
+/// per-pair stiffness giving a mean mesh stiffness of 3e8 N/m (the paper's value), with a note.
+pub fn mesh_model(
+    params: &gearscope::Params,
+) -> anyhow::Result<Box<dyn gearscope::compliance::MeshForceModel>> {
+    use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
+    let pair = gearscope::geometry::basic::GearPair::new(params);
+    let per_pair = 3.0e8 / pair.contact_ratio();
+    eprintln!(
+        "note: finite-element mesh model not in this build; using the linear involute stand-in \
+         (k = {per_pair:.3e} N/m per pair, sharp tips)"
+    );
+    Ok(Box::new(InvoluteLinearMesh::new(
+        params,
+        per_pair,
+        ContactLimits::SharpTips,
+    )))
 }

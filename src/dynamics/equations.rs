@@ -156,11 +156,11 @@ impl<'a> GearTrain<'a> {
             ("pinion.bearing_damping", params.pinion.bearing_damping),
             ("gear.bearing_damping", params.gear.bearing_damping),
             ("mesh.damping", params.mesh.damping),
-            ("mesh.friction_coefficient", params.mesh.friction_coefficient),
             (
-                "friction_velocity_scale",
-                options.friction_velocity_scale,
+                "mesh.friction_coefficient",
+                params.mesh.friction_coefficient,
             ),
+            ("friction_velocity_scale", options.friction_velocity_scale),
         ];
         for (field, value) in non_negative {
             if !(value.is_finite() && value >= 0.0) {
@@ -223,8 +223,10 @@ impl<'a> GearTrain<'a> {
         let f = &mut self.forces;
         f.contacts.clear();
         // Eqs 18–19.
-        f.shaft_torque_pinion = p.drive.input_stiffness * (g1 - gp) + p.drive.input_damping * (w1 - wp);
-        f.shaft_torque_gear = p.drive.output_stiffness * (gg - g2) + p.drive.output_damping * (wg - w2);
+        f.shaft_torque_pinion =
+            p.drive.input_stiffness * (g1 - gp) + p.drive.input_damping * (w1 - wp);
+        f.shaft_torque_gear =
+            p.drive.output_stiffness * (gg - g2) + p.drive.output_damping * (wg - w2);
         f.mesh_torque_pinion = 0.0;
         f.mesh_torque_gear = 0.0;
         f.tooth_force_pinion = [0.0; 2];
@@ -372,8 +374,7 @@ impl<'a> GearTrain<'a> {
         let bearings = 0.5
             * (p.pinion.bearing_stiffness
                 * (y.q(idx::PINION_X).powi(2) + y.q(idx::PINION_Y).powi(2))
-                + p.gear.bearing_stiffness
-                    * (y.q(idx::GEAR_X).powi(2) + y.q(idx::GEAR_Y).powi(2)));
+                + p.gear.bearing_stiffness * (y.q(idx::GEAR_X).powi(2) + y.q(idx::GEAR_Y).powi(2)));
         kinetic + shafts + bearings
     }
 }

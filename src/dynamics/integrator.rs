@@ -22,7 +22,13 @@ impl Rk4 {
 
     /// Advances `y` from `t` to `t + dt` in place. A non-finite state afterwards is an
     /// [`Error::NonFinite`] naming the coordinate, the time and the pinion angle.
-    pub fn step(&mut self, train: &mut GearTrain<'_>, t: f64, dt: f64, y: &mut State) -> Result<()> {
+    pub fn step(
+        &mut self,
+        train: &mut GearTrain<'_>,
+        t: f64,
+        dt: f64,
+        y: &mut State,
+    ) -> Result<()> {
         self.step_observed(train, t, dt, y, |_| {})
     }
 
@@ -47,8 +53,7 @@ impl Rk4 {
         train.derivative(t + dt, &self.tmp, &mut self.k4)?;
         let h6 = dt / 6.0;
         for i in 0..STATE_LEN {
-            y.y[i] += h6
-                * (self.k1.y[i] + 2.0 * self.k2.y[i] + 2.0 * self.k3.y[i] + self.k4.y[i]);
+            y.y[i] += h6 * (self.k1.y[i] + 2.0 * self.k2.y[i] + 2.0 * self.k3.y[i] + self.k4.y[i]);
         }
         if let Some((name, is_velocity)) = y.first_non_finite() {
             return Err(Error::NonFinite {

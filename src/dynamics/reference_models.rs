@@ -49,10 +49,18 @@ impl InvoluteLinearMesh {
         let mut out = Vec::new();
         // The model never fails.
         let _ = self.loaded_contacts(gamma_pinion, gamma_gear, d, &mut out);
-        out.iter().map(|c| 0.5 * c.force * c.force / self.stiffness).sum()
+        out.iter()
+            .map(|c| 0.5 * c.force * c.force / self.stiffness)
+            .sum()
     }
 
-    fn contact(&self, k: i32, gamma_pinion: f64, gamma_gear: f64, d: &BearingDeflection) -> Contact {
+    fn contact(
+        &self,
+        k: i32,
+        gamma_pinion: f64,
+        gamma_gear: f64,
+        d: &BearingDeflection,
+    ) -> Contact {
         let (gp, gg) = (self.pair.pinion.base_radius, self.pair.gear.base_radius);
         let a0 = self.pair.center_distance;
         let alpha0 = self.pair.working_pressure_angle;
