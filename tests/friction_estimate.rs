@@ -230,3 +230,83 @@ fn one_mesh_period_cut_from_a_longer_record_gives_the_same_coefficients() {
     }
     assert!(one_mesh_period(&samples, zp, 0.0).is_err());
 }
+
+#[test]
+fn static_frictional_force_reverses_at_the_pitch_point_with_the_tooth_friction() {
+    // With the linear involute mesh (equal pair stiffness, involute contact only) the static
+    // frictional bearing force is ±μ F in the single-contact zone around the pitch point and
+    // μ (F_1 − F_2) in the double-contact zone; the reversal lies at the pitch point Γ_p = 0,
+    // where the kinematic sliding velocity changes sign. The bisection localises it to
+    // 2⁻³⁰ of a 0.05° step. Under load the pitch point moves off Γ_p = 0 by at most the sum of
+    // the deflections along the line of action over the base radius,
+    // (F/c_p + F/c_g + F/k)/g_p with F = M_brake/g_g (≈ 6e-3 rad here).
+    use gearscope::analysis::friction_estimate::static_frictional_force;
+    use gearscope::analysis::static_mesh::{static_equilibrium, StaticSettings};
+    use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
+    let params = Params::default();
+    let model = InvoluteLinearMesh::new(&params, 1.9e8, ContactLimits::SharpTips);
+    let s = static_frictional_force(
+        &model,
+        &params,
+        &StaticSettings::default(),
+        &FrictionEstimateSettings::default(),
+    )
+    .unwrap();
+    assert_eq!(s.first().unwrap().0, -PI);
+    assert_eq!(s.last().unwrap().0, PI);
+    // The largest jump between neighbouring samples, in phase θ = z_p Γ_p.
+    let (k, _) = s
+        .windows(2)
+        .enumerate()
+        .map(|(k, w)| (k, (w[1].1 - w[0].1).abs()))
+        .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+    let zp = f64::from(params.pinion.teeth);
+    let jump_angle = s[k].0 / zp;
+    let g = gearscope::geometry::basic::GearPair::new(&params)
+        .pinion
+        .base_radius;
+    let f_nominal = params.drive.brake_torque / g;
+    let bound = f_nominal
+        * (1.0 / params.pinion.bearing_stiffness
+            + 1.0 / params.gear.bearing_stiffness
+            + 1.0 / 1.9e8)
+        / g;
+    assert!(
+        jump_angle.abs() < bound,
+        "jump at Γ_p = {jump_angle}, bound {bound}"
+    );
+    // Sharp compared with the 2π/360 step: within 1e-4 of it (the bisection may stop earlier
+    // than 2⁻³⁰ where Newton cannot converge on the discontinuous residual next to the jump).
+    let step = 2.0 * PI / 360.0;
+    assert!(
+        s[k + 1].0 - s[k].0 < 1e-4 * step,
+        "jump not localised: {}",
+        s[k + 1].0 - s[k].0
+    );
+    // Either side of the jump, 0.01 rad away (inside the single-contact zone, half-width
+    // (2 − ε) π/z_p ≈ 0.07 rad): one loaded contact, friction force μ F with the sign of that
+    // side of the jump. The bearing deflections tilt the line of action against α_0 by at most
+    // (F/c_p + F/c_g)/a_0, which adds F times that angle to the frictional component.
+    let mu = params.mesh.friction_coefficient;
+    for (angle, sample) in [(jump_angle - 0.01, s[k].1), (jump_angle + 0.01, s[k + 1].1)] {
+        let sol =
+            static_equilibrium(&model, &params, angle, &StaticSettings::default(), None).unwrap();
+        let loaded: Vec<f64> = sol
+            .contacts
+            .iter()
+            .map(|c| c.loaded.force)
+            .filter(|f| *f > 0.0)
+            .collect();
+        assert_eq!(loaded.len(), 1);
+        let f = sol.pinion_bearing_force_frictional;
+        assert!(f.signum() == sample.signum(), "{f} vs sample {sample}");
+        let tilt = loaded[0]
+            * (1.0 / params.pinion.bearing_stiffness + 1.0 / params.gear.bearing_stiffness)
+            / gearscope::geometry::basic::GearPair::new(&params).center_distance;
+        assert!(
+            (f.abs() - mu * loaded[0]).abs() < loaded[0] * tilt,
+            "{f} vs μF = {}",
+            mu * loaded[0]
+        );
+    }
+}

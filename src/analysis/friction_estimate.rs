@@ -28,6 +28,8 @@
 //! samples bracket it), and δ_f,max/min are found by dense sampling of one period (see
 //! [`FrictionEstimateSettings::samples_per_period`]).
 
+use super::static_mesh::{static_equilibrium, StaticSettings, StaticSolution};
+use crate::compliance::MeshForceModel;
 use crate::{Error, Params, Result};
 use std::f64::consts::PI;
 
@@ -69,7 +71,8 @@ impl FourierSeries {
 }
 
 /// Fourier coefficients a_0, a_j, b_j (j = 1…`harmonics`) of the periodic function given by the
-/// samples `(theta_k, f_k)`, θ increasing over exactly one period [θ_0, θ_0 + 2π], taken as the
+/// samples `(theta_k, f_k)`, θ increasing over exactly one period [θ_0, θ_0 + 2π] (any θ_0: the
+/// coefficients refer to the phase origin θ = 0), taken as the
 /// piecewise-linear interpolant of the samples (integrated exactly segment by segment).
 /// Two samples at the same θ describe a jump.
 pub fn fourier_coefficients(samples: &[(f64, f64)], harmonics: usize) -> Result<FourierSeries> {
@@ -206,6 +209,13 @@ pub struct FrictionEstimateSettings {
     pub samples_per_period: usize,
     /// The fractions i of the critical speeds, ω_f / i. Default 1…4 as in eq 47.
     pub fractions: [u32; 4],
+    /// Equally spaced static positions over one mesh period for [`static_frictional_force`].
+    /// Default 360 (0.05° of pinion rotation for z_p = 20).
+    pub static_positions: usize,
+    /// Bisection steps that locate each jump of the static force (the friction reversal at the
+    /// pitch point) in [`static_frictional_force`]; 0 leaves it between two positions. Default 30
+    /// (the jump located to 2⁻³⁰ of a step).
+    pub jump_bisections: usize,
 }
 
 impl Default for FrictionEstimateSettings {
@@ -214,6 +224,8 @@ impl Default for FrictionEstimateSettings {
             harmonics: 20,
             samples_per_period: 8192,
             fractions: [1, 2, 3, 4],
+            static_positions: 360,
+            jump_bisections: 30,
         }
     }
 }
@@ -221,8 +233,9 @@ impl Default for FrictionEstimateSettings {
 /// Result of eqs 44–47.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct FrictionEstimate {
-    /// Fourier series of the static frictional-direction bearing force over one mesh period, phase
-    /// origin at the first sample of the static analysis [N].
+    /// Fourier series of the static frictional-direction bearing force over one mesh period [N];
+    /// its phase origin is that of the samples (θ = z_p Γ_p, the pitch point, for
+    /// [`static_frictional_force`]).
     pub series: FourierSeries,
     /// Fractions i (speeds ω_f / i).
     pub fractions: [u32; 4],
@@ -385,5 +398,81 @@ pub fn one_mesh_period(
         }
     }
     out.push((2.0 * PI, at(end_angle)));
+    Ok(out)
+}
+
+/// The static frictional-direction bearing force (paper Fig. 6) over one mesh period centred on
+/// the pitch point, Γ_p ∈ [−π/z_p, π/z_p], as (mesh phase θ = z_p Γ_p ∈ [−π, π], force [N]) —
+/// the input of [`friction_estimate`].
+///
+/// Each position is a [`static_equilibrium`] warm-started from its neighbour. Statically the
+/// pinion and the gear carry the same bearing force; the pinion's is used. A step across which
+/// the force changes by more than a quarter of its whole range is a jump (the friction reversal):
+/// it is located by bisection (`settings.jump_bisections`) and stored as two samples a hair
+/// apart, so the Fourier integration sees a sharp step instead of a ramp. Where the equilibrium
+/// fails inside a bracket (a discontinuous model), that bisection stops at the bracket reached.
+pub fn static_frictional_force(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    static_settings: &StaticSettings,
+    settings: &FrictionEstimateSettings,
+) -> Result<Vec<(f64, f64)>> {
+    let n = settings.static_positions;
+    if n < 8 {
+        return Err(Error::out_of_range("static_positions", n, ">= 8"));
+    }
+    if params.pinion.teeth == 0 {
+        return Err(Error::out_of_range("pinion.teeth", 0, ">= 1"));
+    }
+    let zp = f64::from(params.pinion.teeth);
+    let half = PI / zp;
+    let force = |s: &StaticSolution| s.pinion_bearing_force_frictional;
+    let mut sols: Vec<StaticSolution> = Vec::with_capacity(n + 1);
+    for k in 0..=n {
+        let angle = -half + 2.0 * half * k as f64 / n as f64;
+        let sol = static_equilibrium(model, params, angle, static_settings, sols.last())?;
+        sols.push(sol);
+    }
+    let (lo, hi) = sols
+        .iter()
+        .map(force)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), f| {
+            (a.min(f), b.max(f))
+        });
+    let threshold = 0.25 * (hi - lo);
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(n + 8);
+    let phase = |angle: f64| zp * angle;
+    out.push((phase(sols[0].pinion_angle), force(&sols[0])));
+    for w in sols.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        if settings.jump_bisections > 0 && (force(b) - force(a)).abs() > threshold {
+            let (mut left, mut right) = (a.clone(), b.clone());
+            for _ in 0..settings.jump_bisections {
+                let mid = 0.5 * (left.pinion_angle + right.pinion_angle);
+                // A model whose force itself jumps there (sharp tips: a contact appears) may
+                // have no equilibrium within round-off of the jump: keep the bracket so far.
+                let Ok(m) = static_equilibrium(model, params, mid, static_settings, Some(&left))
+                else {
+                    break;
+                };
+                // The jump is on the side whose end value differs more from the midpoint's.
+                if (force(&m) - force(&left)).abs() < (force(&right) - force(&m)).abs() {
+                    left = m;
+                } else {
+                    right = m;
+                }
+            }
+            out.push((phase(left.pinion_angle), force(&left)));
+            out.push((phase(right.pinion_angle), force(&right)));
+        }
+        out.push((phase(b.pinion_angle), force(b)));
+    }
+    // Pin the ends to exactly −π and π (they are, up to round-off).
+    if let Some(first) = out.first_mut() {
+        first.0 = -PI;
+    }
+    if let Some(last) = out.last_mut() {
+        last.0 = PI;
+    }
     Ok(out)
 }

@@ -3,8 +3,10 @@
 
 use anyhow::Context;
 use gearscope::analysis::friction_estimate::{
-    friction_estimate, FrictionEstimate, FrictionEstimateSettings, PAPER_DELTA_F,
+    friction_estimate, static_frictional_force, FrictionEstimate, FrictionEstimateSettings,
+    PAPER_DELTA_F,
 };
+use gearscope::analysis::static_mesh::StaticSettings;
 use std::path::{Path, PathBuf};
 
 /// Arguments of this subcommand.
@@ -43,17 +45,18 @@ struct EstimateJson {
     sweep_gear_frictional_pp_n: Option<[f64; 4]>,
 }
 
-/// The static frictional-direction bearing force over one mesh period as (mesh phase, force).
-fn static_frictional_force(_params: &gearscope::Params) -> anyhow::Result<Vec<(f64, f64)>> {
-    anyhow::bail!("the static mesh analysis (analysis::static_mesh) is not in this build yet")
-}
-
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
-    let samples = static_frictional_force(params)?;
     let settings = FrictionEstimateSettings {
         harmonics: args.harmonics,
         ..FrictionEstimateSettings::default()
     };
+    let model = super::sweep::mesh_model(params)?;
+    let samples = static_frictional_force(
+        model.as_ref(),
+        params,
+        &StaticSettings::default(),
+        &settings,
+    )?;
     let e = friction_estimate(&samples, params, &settings)?;
     let from_sweep = match &args.sweep_csv {
         Some(path) => Some(
