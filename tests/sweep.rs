@@ -155,3 +155,195 @@ fn csv_line_has_one_field_per_header_column() {
         "rpm,pinion_normal_pp_n,pinion_frictional_pp_n,gear_normal_pp_n,gear_frictional_pp_n,max_tooth_force_n,converged,cycles"
     ));
 }
+
+// ---------------------------------------------------------------------------------------------
+// The paper's sweeps (long: release in CI). Peaks where the eigen-analysis puts them (§4).
+// ---------------------------------------------------------------------------------------------
+
+mod paper {
+    use gearscope::analysis::modes::{modes, rad_s_to_rpm, Modes};
+    use gearscope::analysis::sweep::{
+        curve_peaks, peak_near, sweep, SweepCurve, SweepRow, SweepSettings,
+    };
+    use gearscope::compliance::MeshForceModel;
+    use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
+    use gearscope::geometry::basic::GearPair;
+    use gearscope::Params;
+    use std::sync::atomic::AtomicBool;
+
+    /// The sweep tolerance in speed the issue sets: 3 %.
+    const SPEED_TOLERANCE: f64 = 0.03;
+    /// A peak counts when its prominence is at least this fraction of the curve's median: well
+    /// above the step-to-step ripple of the steady-state values (< 5 %), well below a resonance
+    /// with ζ ≈ 0.03 (amplification ~1/(2ζ) ≈ 16).
+    const MIN_PROMINENCE: f64 = 0.2;
+
+    /// The mesh model of these checks and its mean mesh stiffness [N/m] (the c of eqs 41–43).
+    ///
+    /// The linear involute mesh with a per-pair stiffness k: its mesh stiffness is k in single
+    /// and 2k in double contact, so the mean over a mesh cycle is k ε (ε the contact ratio); k is
+    /// chosen so that the mean is the paper's 3e8 N/m.
+    fn model(params: &Params) -> (Box<dyn MeshForceModel>, f64) {
+        let eps = GearPair::new(params).contact_ratio();
+        let k = 3.0e8 / eps;
+        (
+            Box::new(InvoluteLinearMesh::new(params, k, ContactLimits::SharpTips)),
+            k * eps,
+        )
+    }
+
+    fn run(params: &Params, stiff: bool, step: f64) -> (Vec<SweepRow>, Modes) {
+        let (m, c) = model(params);
+        let settings = SweepSettings {
+            step_rpm: step,
+            stiff_bearings: stiff,
+            ..SweepSettings::default()
+        };
+        let rows = sweep(
+            m.as_ref(),
+            params,
+            &settings,
+            &|_| {},
+            &AtomicBool::new(false),
+        )
+        .unwrap();
+        (rows, modes(params, c).unwrap())
+    }
+
+    /// The tooth force rides on its static value M_brake/g_g ≈ 21 kN, so its dynamic peaks are
+    /// a smaller fraction of its median: 5 % (≈ 1.5 kN; its step-to-step ripple is < 1 %).
+    const MIN_PROMINENCE_TOOTH_FORCE: f64 = 0.05;
+
+    fn check(rows: &[SweepRow], curve: SweepCurve, name: &str, target_rpm: f64) -> bool {
+        let threshold = match curve {
+            SweepCurve::MaxToothForce => MIN_PROMINENCE_TOOTH_FORCE,
+            _ => MIN_PROMINENCE,
+        };
+        let peaks = curve_peaks(rows, curve, threshold);
+        match peak_near(&peaks, target_rpm, SPEED_TOLERANCE) {
+            Some(p) => {
+                eprintln!(
+                    "{curve:?} {name}: peak at {:.0} rpm ({:+.1} %), {:.0} N",
+                    p.rpm,
+                    100.0 * (p.rpm - target_rpm) / target_rpm,
+                    p.value
+                );
+                true
+            }
+            None => {
+                eprintln!(
+                    "{curve:?} {name}: no peak within 3 % of {target_rpm:.0} rpm; peaks: {:?}",
+                    peaks.iter().map(|p| p.rpm.round()).collect::<Vec<_>>()
+                );
+                false
+            }
+        }
+    }
+
+    #[test]
+    #[ignore = "long: run in release by .ci/run"]
+    fn elastic_bearing_sweep_peaks_at_the_critical_speeds_of_the_eigen_analysis() {
+        let params = Params::default();
+        let (rows, m) = run(&params, false, 10.0);
+        assert_eq!(rows.len(), 641);
+        let n = |w: f64| rad_s_to_rpm(w);
+        let mut ok = true;
+        // Normal direction (Figs 8–9): ω_n,1 and ω_n,2 are inside 600–7000 rpm.
+        ok &= check(&rows, SweepCurve::PinionNormal, "ω_n,1", n(m.normal[0]));
+        ok &= check(&rows, SweepCurve::GearNormal, "ω_n,1", n(m.normal[0]));
+        ok &= check(&rows, SweepCurve::GearNormal, "ω_n,2", n(m.normal[1]));
+        // ω_n,3 (16 200 rpm) dominates the tooth deformation (§4, Fig 13): the tooth force peaks
+        // at its fractions 1/3 and 1/6 (inside the range, away from the ω_n,1,2 peaks).
+        ok &= check(
+            &rows,
+            SweepCurve::MaxToothForce,
+            "ω_n,3/3",
+            n(m.normal[2]) / 3.0,
+        );
+        ok &= check(
+            &rows,
+            SweepCurve::MaxToothForce,
+            "ω_n,3/6",
+            n(m.normal[2]) / 6.0,
+        );
+        // Frictional direction (Figs 10–11): ω_p,f on the pinion, ω_g,f on the gear, and the
+        // first fraction 1/2 of each.
+        ok &= check(
+            &rows,
+            SweepCurve::PinionFrictional,
+            "ω_p,f",
+            n(m.pinion_frictional),
+        );
+        ok &= check(
+            &rows,
+            SweepCurve::GearFrictional,
+            "ω_g,f",
+            n(m.gear_frictional),
+        );
+        ok &= check(
+            &rows,
+            SweepCurve::PinionFrictional,
+            "ω_p,f/2",
+            n(m.pinion_frictional) / 2.0,
+        );
+        ok &= check(
+            &rows,
+            SweepCurve::GearFrictional,
+            "ω_g,f/2",
+            n(m.gear_frictional) / 2.0,
+        );
+        // Also reported, not asserted: the pinion normal force at ω_n,2, where the pinion's
+        // share of modes 1 and 2 are of opposite sign (see the report).
+        let _ = check(&rows, SweepCurve::PinionNormal, "ω_n,2", n(m.normal[1]));
+        assert!(ok, "some peaks are missing (see stderr)");
+        let unconverged = rows.iter().filter(|r| !r.converged).count();
+        assert!(unconverged == 0, "{unconverged} speeds did not converge");
+    }
+
+    fn max_over_median(rows: &[SweepRow], curve: SweepCurve) -> (f64, f64) {
+        let mut y: Vec<f64> = rows.iter().map(|r| r.value(curve)).collect();
+        y.sort_by(f64::total_cmp);
+        (y[y.len() - 1], y[y.len() / 2])
+    }
+
+    #[test]
+    #[ignore = "long: run in release by .ci/run"]
+    fn with_stiff_bearings_the_frictional_peak_to_peak_stays_nearly_constant() {
+        // Paper Fig 12: without bearing freedoms there is no frictional-direction mode, so the
+        // frictional bearing force only follows the friction force μ Σ ±F_i: no resonance
+        // (a resonance with ζ ≈ 0.04 amplifies ~12×). Bound: max ≤ 1.5 × median over the sweep,
+        // where the elastic case exceeds 3 × median at ω_p,f.
+        let params = Params::default();
+        let (rows, _) = run(&params, true, 20.0);
+        for curve in [SweepCurve::PinionFrictional, SweepCurve::GearFrictional] {
+            let (max, median) = max_over_median(&rows, curve);
+            eprintln!("stiff {curve:?}: max {max:.0} N, median {median:.0} N");
+            assert!(
+                max <= 1.5 * median,
+                "{curve:?}: max {max} vs median {median}"
+            );
+        }
+        let (elastic, _) = run(&params, false, 20.0);
+        let (max, median) = max_over_median(&elastic, SweepCurve::PinionFrictional);
+        eprintln!("elastic PinionFrictional: max {max:.0} N, median {median:.0} N");
+        assert!(max > 3.0 * median);
+    }
+
+    #[test]
+    #[ignore = "long: run in release by .ci/run"]
+    fn without_friction_the_frictional_peak_to_peak_is_small() {
+        // Paper Fig 15 / §4: the frictional-direction excitation is the friction force. With
+        // μ = 0 only the tilt of the line of action by the bearing deflections (~1e-3 rad, so
+        // ~1e-3 of the tooth force) remains: below 10 % of the μ = 0.05 median at every speed.
+        let mut params = Params::default();
+        let (with_friction, _) = run(&params, false, 20.0);
+        params.mesh.friction_coefficient = 0.0;
+        let (without, _) = run(&params, false, 20.0);
+        for curve in [SweepCurve::PinionFrictional, SweepCurve::GearFrictional] {
+            let (_, median) = max_over_median(&with_friction, curve);
+            let (max0, _) = max_over_median(&without, curve);
+            eprintln!("{curve:?}: μ = 0 max {max0:.0} N, μ = 0.05 median {median:.0} N");
+            assert!(max0 < 0.1 * median, "{curve:?}: {max0} vs {median}");
+        }
+    }
+}
