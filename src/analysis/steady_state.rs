@@ -56,6 +56,9 @@ pub struct RunSettings {
     pub start_pinion_angle: Option<f64>,
     /// Store every n-th step in the history. Default 1.
     pub output_every: usize,
+    /// Static positions over one mesh cycle whose mean drive torque sets the initial input
+    /// shaft twist (0: the start position's own). Default 16.
+    pub mean_torque_positions: usize,
 }
 
 impl Default for RunSettings {
@@ -73,6 +76,7 @@ impl Default for RunSettings {
             friction_velocity_scale: 0.01,
             start_pinion_angle: None,
             output_every: 1,
+            mean_torque_positions: 16,
         }
     }
 }
@@ -153,9 +157,9 @@ impl Extremes {
         }
     }
     fn add(&mut self, values: [f64; 4], max_force: f64) {
-        for i in 0..4 {
-            self.min[i] = self.min[i].min(values[i]);
-            self.max[i] = self.max[i].max(values[i]);
+        for ((lo, hi), v) in self.min.iter_mut().zip(self.max.iter_mut()).zip(values) {
+            *lo = lo.min(v);
+            *hi = hi.max(v);
         }
         self.max_force = self.max_force.max(max_force);
     }
@@ -250,6 +254,26 @@ pub fn steady_state(
     };
     let initial = static_equilibrium(model, params, start, &static_settings, None)?;
     let mut y = initial.to_state(params, speed);
+    // The input shaft is twisted by the cycle-mean static drive torque rather than the one at
+    // the start position: a mismatch ΔM would set the nearly undamped low external mode
+    // (≈ 78 rad/s, ζ ≈ 4e-4) ringing with amplitude ΔM, which never settles.
+    if params.drive.input_stiffness > 0.0 && settings.mean_torque_positions > 0 {
+        let n = settings.mean_torque_positions;
+        let pitch = TAU / zp;
+        let mut previous = initial.clone();
+        let mut sum = 0.0;
+        for i in 0..n {
+            let angle = start + pitch * i as f64 / n as f64;
+            let sol = static_equilibrium(model, params, angle, &static_settings, Some(&previous))?;
+            sum += sol.pinion_torque;
+            previous = sol;
+        }
+        let mean_torque = sum / n as f64;
+        y.set_q(
+            idx::GAMMA_1,
+            initial.pinion_angle + mean_torque / params.drive.input_stiffness,
+        );
+    }
     let options = DynamicsOptions {
         stiff_bearings: settings.stiff_bearings,
         input: InputDrive::ConstantSpeed { speed_rad_s: speed },

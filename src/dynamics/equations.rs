@@ -73,8 +73,8 @@ pub struct Forces {
     pub tooth_force_pinion: [f64; 2],
     pub tooth_force_gear: [f64; 2],
     /// Forces in the bearings, c δ + d δ̇ in each bearing frame [N] (with stiff bearings: the
-    /// reaction, minus the tooth force sum). The force the bearing exerts on the gear is the
-    /// negative of this.
+    /// tooth force sum, which the rigid bearing carries). The force the bearing exerts on the
+    /// gear is the negative of this.
     pub bearing_force_pinion: [f64; 2],
     pub bearing_force_gear: [f64; 2],
 }
@@ -218,7 +218,17 @@ impl<'a> GearTrain<'a> {
         );
         let d = y.deflection();
         let dv = y.deflection_rate();
-        self.model.loaded_contacts(gp, gg, &d, &mut self.loaded)?;
+        self.model
+            .loaded_contacts(gp, gg, &d, &mut self.loaded)
+            .map_err(|e| match e {
+                // The mesh model does not know the time: say when.
+                Error::NonFinite { quantity, .. } => Error::NonFinite {
+                    quantity,
+                    time_s: t,
+                    pinion_angle_deg: gp.to_degrees(),
+                },
+                other => other,
+            })?;
 
         let f = &mut self.forces;
         f.contacts.clear();
@@ -281,9 +291,9 @@ impl<'a> GearTrain<'a> {
             });
         }
         if self.options.stiff_bearings {
-            // The rigid bearing carries the tooth forces.
-            f.bearing_force_pinion = [-f.tooth_force_pinion[0], -f.tooth_force_pinion[1]];
-            f.bearing_force_gear = [-f.tooth_force_gear[0], -f.tooth_force_gear[1]];
+            // The rigid bearing carries the tooth forces (what c δ would be in equilibrium).
+            f.bearing_force_pinion = f.tooth_force_pinion;
+            f.bearing_force_gear = f.tooth_force_gear;
         } else {
             let (cp, dp) = (p.pinion.bearing_stiffness, p.pinion.bearing_damping);
             let (cg, dg) = (p.gear.bearing_stiffness, p.gear.bearing_damping);
