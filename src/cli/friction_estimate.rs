@@ -22,10 +22,13 @@ pub struct Args {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub model: super::run::ModelArgs,
 }
 
 #[derive(Debug, serde::Serialize)]
 struct EstimateJson {
+    model: String,
     fractions: [u32; 4],
     pinion_rpm: [f64; 4],
     gear_rpm: [f64; 4],
@@ -50,7 +53,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         harmonics: args.harmonics,
         ..FrictionEstimateSettings::default()
     };
-    let model = super::sweep::mesh_model(params)?;
+    let (model, model_name) = super::run::build_model(&args.model, params)?;
     let samples = static_frictional_force(
         model.as_ref(),
         params,
@@ -66,6 +69,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     };
     if args.json {
         let out = EstimateJson {
+            model: model_name.clone(),
             fractions: e.fractions,
             pinion_rpm: e.pinion_rpm,
             gear_rpm: e.gear_rpm,

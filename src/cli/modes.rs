@@ -11,13 +11,16 @@ pub struct Args {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// The mesh model whose mean stiffness is used without --mesh-stiffness.
+    #[command(flatten)]
+    pub model: super::run::ModelArgs,
 }
 
 /// JSON output (units in the key suffixes).
 #[derive(Debug, serde::Serialize)]
 struct ModesJson {
     mesh_stiffness_n_per_m: f64,
-    mesh_stiffness_source: &'static str,
+    mesh_stiffness_source: String,
     /// ω_n,1, ω_n,2, ω_n,3 ascending: critical pinion speeds [rad/s].
     normal_rad_s: [f64; 3],
     pinion_frictional_rad_s: f64,
@@ -35,35 +38,52 @@ struct CriticalJson {
     fractions_rpm: [f64; 5],
 }
 
-/// The mesh stiffness to use and where it came from.
-pub fn mesh_stiffness_or_default(
-    flag: Option<f64>,
-    _params: &gearscope::Params,
-) -> anyhow::Result<(f64, &'static str)> {
-    if let Some(c) = flag {
-        return Ok((c, "--mesh-stiffness"));
+/// The mean mesh stiffness c [N/m] of the selected mesh model (the c of eqs 41–43), and where
+/// it came from.
+///
+/// - linear involute stand-in: k ε (k per pair in single contact, 2k in double; the tip ramp of
+///   the stand-in is ignored);
+/// - finite-element model: not in this build yet — the paper's c = 3e8 N/m with a note.
+pub fn mean_mesh_stiffness(
+    model: &super::run::ModelArgs,
+    params: &gearscope::Params,
+) -> anyhow::Result<(f64, String)> {
+    match model.model {
+        super::run::ModelKind::LinearInvolute => {
+            let eps = gearscope::geometry::basic::GearPair::new(params).contact_ratio();
+            Ok((
+                model.pair_stiffness * eps,
+                format!("mean of the linear involute stand-in, k ε with ε = {eps:.3}"),
+            ))
+        }
+        super::run::ModelKind::Fe => {
+            eprintln!(
+                "note: no finite-element mesh stiffness available in this build; using the \
+                 paper's c = 3e8 N/m (pass --mesh-stiffness to choose)"
+            );
+            Ok((3.0e8, "paper approximate value (3e8 N/m)".into()))
+        }
     }
-    // The finite-element mean mesh stiffness is not yet available in this build; fall back to
-    // the paper's approximate value with a note.
-    eprintln!(
-        "note: no finite-element mesh stiffness available here; using the paper's c = 3e8 N/m \
-         (pass --mesh-stiffness to choose)"
-    );
-    Ok((3.0e8, "paper approximate value (3e8 N/m)"))
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
-    let (c, source) = mesh_stiffness_or_default(args.mesh_stiffness, params)?;
+    let (c, source) = match args.mesh_stiffness {
+        Some(c) => (c, "--mesh-stiffness".to_string()),
+        None => mean_mesh_stiffness(&args.model, params)?,
+    };
     let m = modes(params, c)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&to_json(&m, source))?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&to_json(&m, source.clone()))?
+        );
     } else {
-        print_table(&m, source);
+        print_table(&m, &source);
     }
     Ok(())
 }
 
-fn to_json(m: &Modes, source: &'static str) -> ModesJson {
+fn to_json(m: &Modes, source: String) -> ModesJson {
     ModesJson {
         mesh_stiffness_n_per_m: m.mesh_stiffness,
         mesh_stiffness_source: source,

@@ -36,6 +36,8 @@ pub struct Args {
     /// Worker threads (0: one per core).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
+    #[command(flatten)]
+    pub model: super::run::ModelArgs,
 }
 
 #[derive(Debug, serde::Serialize)]
@@ -48,6 +50,7 @@ struct PeakJson {
 
 #[derive(Debug, serde::Serialize)]
 struct SweepJson<'a> {
+    model: String,
     friction_coefficient: f64,
     stiff_bearings: bool,
     /// True when Ctrl-C stopped the sweep early (the rows are those finished).
@@ -87,7 +90,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     };
     let total = settings.speeds()?.len();
 
-    let model = mesh_model(&params)?;
+    let (model, model_name) = super::run::build_model(&args.model, &params)?;
 
     let cancel = Arc::new(AtomicBool::new(false));
     {
@@ -118,7 +121,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     }
     let m = modes(
         &params,
-        super::modes::mesh_stiffness_or_default(None, &params)?.0,
+        super::modes::mean_mesh_stiffness(&args.model, &params)?.0,
     )?;
     let critical: Vec<(&'static str, f64)> = m
         .critical_speeds()
@@ -140,6 +143,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         .collect();
     if args.json {
         let out = SweepJson {
+            model: model_name.clone(),
             friction_coefficient: params.mesh.friction_coefficient,
             stiff_bearings: args.stiff_bearings,
             interrupted,
@@ -151,7 +155,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         println!(
-            "Sweep {}–{} rpm step {} (μ = {}, {} bearings): {} of {} speeds in {elapsed:.1} s",
+            "Sweep {}–{} rpm step {} ({model_name}, μ = {}, {} bearings): {} of {} speeds in {elapsed:.1} s",
             args.from,
             args.to,
             args.step,
@@ -224,25 +228,4 @@ fn write_csv(path: &std::path::Path, rows: &[SweepRow]) -> std::io::Result<()> {
         writeln!(f, "{}", r.csv_line())?;
     }
     f.flush()
-}
-
-/// The mesh force model of the solver subcommands.
-///
-/// Until the finite-element model is in this build, a stand-in: the linear involute mesh with a
-/// per-pair stiffness giving a mean mesh stiffness of 3e8 N/m (the paper's value), with a note.
-pub fn mesh_model(
-    params: &gearscope::Params,
-) -> anyhow::Result<Box<dyn gearscope::compliance::MeshForceModel>> {
-    use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
-    let pair = gearscope::geometry::basic::GearPair::new(params);
-    let per_pair = 3.0e8 / pair.contact_ratio();
-    eprintln!(
-        "note: finite-element mesh model not in this build; using the linear involute stand-in \
-         (k = {per_pair:.3e} N/m per pair, sharp tips)"
-    );
-    Ok(Box::new(InvoluteLinearMesh::new(
-        params,
-        per_pair,
-        ContactLimits::SharpTips,
-    )))
 }
