@@ -346,4 +346,67 @@ mod paper {
             assert!(max0 < 0.1 * median, "{curve:?}: {max0} vs {median}");
         }
     }
+
+    #[test]
+    #[ignore = "long: run in release by .ci/run"]
+    fn friction_estimate_is_close_to_the_dynamic_frictional_peaks() {
+        // Paper §4 after eq 47: the static-force estimate of eqs 44–47 is "close to the peak
+        // values" of the full dynamic sweep, so the frictional oscillation is nearly independent
+        // of the normal-direction dynamics. Checked at ω_f/1 and ω_f/2 (the two largest) for both
+        // bearings: the largest dynamic peak-to-peak within ±3 % of the speed against the
+        // estimate, within 25 %. The estimate leaves out the modulation of the friction force
+        // by the dynamic tooth force and the coupling of the two bearings through the mesh
+        // friction (paper: "the gears are in fact influenced by each other by the gear
+        // friction"); the paper gives no figure for "close". Linear stand-in: worst −17 %.
+        use gearscope::analysis::friction_estimate::{
+            friction_estimate, static_frictional_force, FrictionEstimateSettings,
+        };
+        use gearscope::analysis::static_mesh::StaticSettings;
+        use gearscope::analysis::steady_state::{steady_state, RunSettings};
+        use gearscope::analysis::sweep::sweep_with;
+        let params = Params::default();
+        let (m, _) = model(&params);
+        let fs = FrictionEstimateSettings::default();
+        let samples =
+            static_frictional_force(m.as_ref(), &params, &StaticSettings::default(), &fs).unwrap();
+        let e = friction_estimate(&samples, &params, &fs).unwrap();
+        for k in 0..2 {
+            for (target, estimate, curve) in [
+                (
+                    e.pinion_rpm[k],
+                    e.delta_f_pinion[k],
+                    SweepCurve::PinionFrictional,
+                ),
+                (e.gear_rpm[k], e.delta_f_gear[k], SweepCurve::GearFrictional),
+            ] {
+                let speeds: Vec<f64> = (-15..=15)
+                    .map(|j| target * (1.0 + 0.002 * f64::from(j)))
+                    .collect();
+                let rows = sweep_with(
+                    &speeds,
+                    0,
+                    |rpm| {
+                        let run = RunSettings {
+                            rpm,
+                            ..RunSettings::default()
+                        };
+                        let s = steady_state(m.as_ref(), &params, &run)?;
+                        Ok(SweepRow::from_steady_state(rpm, &s))
+                    },
+                    &|_| {},
+                    &AtomicBool::new(false),
+                )
+                .unwrap();
+                let peak = rows.iter().map(|r| r.value(curve)).fold(0.0, f64::max);
+                eprintln!(
+                    "{curve:?} at {target:.0} rpm (i = {}): estimate {estimate:.0} N, dynamic peak {peak:.0} N",
+                    k + 1
+                );
+                assert!(
+                    ((peak - estimate) / estimate).abs() < 0.25,
+                    "{peak} vs {estimate}"
+                );
+            }
+        }
+    }
 }
