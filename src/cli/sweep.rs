@@ -95,7 +95,14 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let cancel = Arc::new(AtomicBool::new(false));
     {
         let cancel = Arc::clone(&cancel);
-        if let Err(e) = ctrlc::set_handler(move || cancel.store(true, Ordering::SeqCst)) {
+        // First Ctrl-C: finish the speeds in flight, keep and write the finished rows.
+        // Second Ctrl-C: leave at once.
+        if let Err(e) = ctrlc::set_handler(move || {
+            if cancel.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+            eprintln!("\ninterrupt: finishing the speeds in flight (Ctrl-C again to abort)");
+        }) {
             eprintln!("warning: Ctrl-C handler not installed ({e}); Ctrl-C will discard the rows");
         }
     }
