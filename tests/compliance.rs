@@ -731,6 +731,8 @@ fn a_shaft_seat_outside_the_root_circle_or_a_bad_setting_is_reported_not_meshed(
         depth: f64::NAN,
         ..coarse()
     };
-    let e = FeMesh::new(&Params::default(), &bad).unwrap_err().to_string();
+    let e = FeMesh::new(&Params::default(), &bad)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("compliance.depth"), "{e}");
 }

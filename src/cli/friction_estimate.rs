@@ -53,7 +53,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         harmonics: args.harmonics,
         ..FrictionEstimateSettings::default()
     };
-    let (model, model_name) = super::run::build_model(&args.model, params)?;
+    let (model, model_name, _, _) = super::modes::solver_model(&args.model, params)?;
     let samples = static_frictional_force(
         model.as_ref(),
         params,

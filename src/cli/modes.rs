@@ -1,6 +1,8 @@
 //! `gearscope modes`: approximate natural frequencies and critical pinion speeds (eqs 41–43).
 
 use gearscope::analysis::modes::{modes, Modes};
+use gearscope::compliance::stiffness::{mesh_cycle, stiffness_summary};
+use gearscope::compliance::{ComplianceSettings, FeMesh, MeshForceModel};
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
@@ -38,30 +40,47 @@ struct CriticalJson {
     fractions_rpm: [f64; 5],
 }
 
-/// The mean mesh stiffness c [N/m] of the selected mesh model (the c of eqs 41–43), and where
-/// it came from.
+/// Positions over one mesh cycle for the mean finite-element mesh stiffness (as `gearscope
+/// stiffness`'s default).
+const MEAN_STIFFNESS_POSITIONS: usize = 48;
+
+/// The selected mesh model, its name, and its mean mesh stiffness c [N/m] (the c of eqs 41–43)
+/// with where that came from.
 ///
+/// - finite-element model ([`FeMesh`], the disk cache of its tables applies): the mean of
+///   Σ F_i / δ over one mesh cycle under M_brake (`compliance::stiffness::mesh_cycle`);
 /// - linear involute stand-in: k ε (k per pair in single contact, 2k in double; the tip ramp of
-///   the stand-in is ignored);
-/// - finite-element model: not in this build yet — the paper's c = 3e8 N/m with a note.
-pub fn mean_mesh_stiffness(
+///   the stand-in is ignored).
+pub fn solver_model(
     model: &super::run::ModelArgs,
     params: &gearscope::Params,
-) -> anyhow::Result<(f64, String)> {
+) -> anyhow::Result<(Box<dyn MeshForceModel>, String, f64, String)> {
     match model.model {
+        super::run::ModelKind::Fe => {
+            let fe = FeMesh::new(params, &ComplianceSettings::default())?;
+            let points = mesh_cycle(&fe, params.drive.brake_torque, MEAN_STIFFNESS_POSITIONS)?;
+            let (_, mean, _) = stiffness_summary(&points);
+            if !(mean.is_finite() && mean > 0.0) {
+                anyhow::bail!("finite-element mean mesh stiffness is {mean} N/m");
+            }
+            Ok((
+                Box::new(fe),
+                "finite-element mesh".into(),
+                mean,
+                format!(
+                    "mean of the finite-element mesh over {MEAN_STIFFNESS_POSITIONS} positions"
+                ),
+            ))
+        }
         super::run::ModelKind::LinearInvolute => {
+            let (m, name) = super::run::build_model(model, params)?;
             let eps = gearscope::geometry::basic::GearPair::new(params).contact_ratio();
             Ok((
+                m,
+                name,
                 model.pair_stiffness * eps,
                 format!("mean of the linear involute stand-in, k ε with ε = {eps:.3}"),
             ))
-        }
-        super::run::ModelKind::Fe => {
-            eprintln!(
-                "note: no finite-element mesh stiffness available in this build; using the \
-                 paper's c = 3e8 N/m (pass --mesh-stiffness to choose)"
-            );
-            Ok((3.0e8, "paper approximate value (3e8 N/m)".into()))
         }
     }
 }
@@ -69,7 +88,10 @@ pub fn mean_mesh_stiffness(
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let (c, source) = match args.mesh_stiffness {
         Some(c) => (c, "--mesh-stiffness".to_string()),
-        None => mean_mesh_stiffness(&args.model, params)?,
+        None => {
+            let (_, _, c, source) = solver_model(&args.model, params)?;
+            (c, source)
+        }
     };
     let m = modes(params, c)?;
     if args.json {

@@ -90,7 +90,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     };
     let total = settings.speeds()?.len();
 
-    let (model, model_name) = super::run::build_model(&args.model, &params)?;
+    let (model, model_name, mean_stiffness, _) = super::modes::solver_model(&args.model, &params)?;
 
     let cancel = Arc::new(AtomicBool::new(false));
     {
@@ -126,10 +126,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     if let Some(path) = &args.csv {
         write_csv(path, &rows).with_context(|| format!("writing {}", path.display()))?;
     }
-    let m = modes(
-        &params,
-        super::modes::mean_mesh_stiffness(&args.model, &params)?.0,
-    )?;
+    let m = modes(&params, mean_stiffness)?;
     let critical: Vec<(&'static str, f64)> = m
         .critical_speeds()
         .iter()
