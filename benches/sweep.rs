@@ -1,11 +1,12 @@
 //! A reduced speed sweep to steady state: 9 speeds spread over the paper's 600–7000 rpm (every
-//! 800 rpm), μ = 0.05, elastic bearings, on the rayon pool (all cores), with the linear
-//! involute stand-in mesh (`dynamics::reference_models`); the finite-element model's cost per
-//! evaluation adds to this. The whole paper sweep (641 speeds) is timed once from the CLI in
-//! release (`gearscope sweep`, see the report).
+//! 800 rpm), μ = 0.05, elastic bearings, on the rayon pool (all cores), with the
+//! finite-element mesh model (tables from the disk cache after the first build) and, beside it,
+//! the linear involute stand-in (`dynamics::reference_models`). The whole paper sweep (641
+//! speeds) is timed once from the CLI in release (`gearscope sweep`, see the report).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearscope::analysis::sweep::{sweep, SweepSettings};
+use gearscope::compliance::{ComplianceSettings, FeMesh};
 use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
 use gearscope::geometry::basic::GearPair;
 use gearscope::Params;
@@ -26,6 +27,11 @@ fn reduced_sweep(c: &mut Criterion) {
     let cancel = AtomicBool::new(false);
     let mut group = c.benchmark_group("sweep");
     group.sample_size(10);
+    let fe = FeMesh::new(&params, &ComplianceSettings::default()).expect("FE model");
+    group.bench_function(
+        "9 speeds 600-7000 rpm to steady state (finite-element mesh)",
+        |b| b.iter(|| sweep(&fe, &params, &settings, &|_| {}, &cancel).expect("sweep")),
+    );
     group.bench_function(
         "9 speeds 600-7000 rpm to steady state (linear stand-in mesh)",
         |b| b.iter(|| sweep(&model, &params, &settings, &|_| {}, &cancel).expect("sweep")),
