@@ -26,6 +26,8 @@ fn synthetic_row(rpm: f64) -> SweepRow {
         max_tooth_force_n: 21000.0,
         converged: true,
         cycles: 10,
+        mean_rpm: rpm,
+        contact_loss_fraction: 0.0,
     }
 }
 
@@ -154,6 +156,42 @@ fn csv_line_has_one_field_per_header_column() {
     assert!(SweepRow::CSV_HEADER.starts_with(
         "rpm,pinion_normal_pp_n,pinion_frictional_pp_n,gear_normal_pp_n,gear_frictional_pp_n,max_tooth_force_n,converged,cycles"
     ));
+}
+
+#[test]
+fn sweep_rows_equal_single_steady_state_runs_at_the_same_speeds() {
+    // The library sweep is a parallel map of `steady_state`: each row must carry exactly the
+    // peak-to-peak values of a separate run at that speed (runs are deterministic), and the
+    // mean speed must hold the 0.1 % of the issue. Linear stand-in mesh: fast in the dev profile.
+    use gearscope::analysis::steady_state::{steady_state, RunSettings};
+    use gearscope::analysis::sweep::{sweep, SweepSettings};
+    use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
+    let params = gearscope::Params::default();
+    let model = InvoluteLinearMesh::new(&params, 1.9e8, ContactLimits::SharpTips);
+    let settings = SweepSettings {
+        from_rpm: 1000.0,
+        to_rpm: 3000.0,
+        step_rpm: 1000.0,
+        threads: 2,
+        ..SweepSettings::default()
+    };
+    let rows = sweep(&model, &params, &settings, &|_| {}, &AtomicBool::new(false)).unwrap();
+    assert_eq!(rows.len(), 3);
+    for row in &rows {
+        let run = RunSettings {
+            rpm: row.rpm,
+            ..settings.run
+        };
+        let s = steady_state(&model, &params, &run).unwrap();
+        let p = s.peak_to_peak;
+        assert_eq!(row.pinion_normal_pp_n, p.pinion_normal);
+        assert_eq!(row.pinion_frictional_pp_n, p.pinion_frictional);
+        assert_eq!(row.gear_normal_pp_n, p.gear_normal);
+        assert_eq!(row.gear_frictional_pp_n, p.gear_frictional);
+        assert_eq!(row.max_tooth_force_n, p.max_tooth_force);
+        assert_eq!((row.converged, row.cycles), (s.converged, s.cycles));
+        assert!(((row.mean_rpm - row.rpm) / row.rpm).abs() < 1e-3, "{row:?}");
+    }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -1,5 +1,10 @@
 //! Speed sweeps of the steady-state peak-to-peak forces (paper Figs 8–15) and peak finding on them.
 //!
+//! The peak-to-peak bearing forces are those of [`super::steady_state`]: the force each bearing
+//! exerts on its gear resolved along the normal and frictional directions of eqs 39–40 (in the
+//! bearing frames: pinion x_b = +y_world, y_b = −x_world; gear x_b = −y_world, y_b = +x_world;
+//! δ_n = δ_x cos α_0 − δ_y sin α_0, δ_f = δ_x sin α_0 + δ_y cos α_0).
+//!
 //! Each speed is an independent steady-state run; the speeds run in parallel on a rayon pool. A
 //! progress callback is called after every finished speed and a cancel flag stops the sweep
 //! between speeds: the rows already finished are returned (sorted by speed). The first speed that
@@ -31,17 +36,22 @@ pub struct SweepRow {
     pub converged: bool,
     /// Mesh cycles simulated.
     pub cycles: usize,
+    /// Mean pinion speed over the analysed window [rpm] (within 0.1 % of `rpm`).
+    pub mean_rpm: f64,
+    /// Fraction of the analysed window without any loaded tooth contact (loss of contact).
+    pub contact_loss_fraction: f64,
 }
 
 impl SweepRow {
     /// CSV header of [`SweepRow::csv_line`].
     pub const CSV_HEADER: &'static str = "rpm,pinion_normal_pp_n,pinion_frictional_pp_n,\
-gear_normal_pp_n,gear_frictional_pp_n,max_tooth_force_n,converged,cycles";
+gear_normal_pp_n,gear_frictional_pp_n,max_tooth_force_n,converged,cycles,mean_rpm,\
+contact_loss_fraction";
 
     /// One CSV line (no newline), columns as [`SweepRow::CSV_HEADER`].
     pub fn csv_line(&self) -> String {
         format!(
-            "{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{}",
             self.rpm,
             self.pinion_normal_pp_n,
             self.pinion_frictional_pp_n,
@@ -49,7 +59,9 @@ gear_normal_pp_n,gear_frictional_pp_n,max_tooth_force_n,converged,cycles";
             self.gear_frictional_pp_n,
             self.max_tooth_force_n,
             self.converged,
-            self.cycles
+            self.cycles,
+            self.mean_rpm,
+            self.contact_loss_fraction
         )
     }
 
@@ -239,6 +251,8 @@ impl SweepRow {
             max_tooth_force_n: p.max_tooth_force,
             converged: s.converged,
             cycles: s.cycles,
+            mean_rpm: super::modes::rad_s_to_rpm(s.mean_pinion_speed),
+            contact_loss_fraction: s.contact_loss_fraction,
         }
     }
 }
