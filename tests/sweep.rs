@@ -291,16 +291,25 @@ mod paper {
         ok &= check(&rows, SweepCurve::PinionNormal, "ω_n,2", n(m.normal[1]));
         ok &= check(&rows, SweepCurve::GearNormal, "ω_n,1", n(m.normal[0]));
         ok &= check(&rows, SweepCurve::GearNormal, "ω_n,2", n(m.normal[1]));
-        // ω_n,3 (≈ 18 600 rpm) is the mode of dominating tooth deformation (§4, Fig 13): the
-        // tooth force peaks at its fractions. Asserted at 1/5 (≈ 3 720 rpm), the fraction that
-        // lies clear (> 3 %) of ω_n,1, ω_n,2 and their fractions 1/2, 1/3; 1/3, 1/4 and 1/6 lie
-        // within 2 % of ω_n,2, ω_n,1 and ω_n,2/2 and cannot be told apart.
+        // ω_n,3 (≈ 17 000–19 000 rpm depending on the FE mean stiffness) is the mode of
+        // dominating tooth deformation (§4, Fig 13): the tooth force peaks at fractions of it.
+        // Asserted at 1/5 (≈ 3 450 rpm), clear (> 5 %) of ω_n,1, ω_n,2 and their fractions
+        // 1/2…1/4; the other fractions in range are printed, not asserted (some fall next to
+        // fractions of ω_n,1, ω_n,2, some show no separate peak).
         ok &= check(
             &rows,
             SweepCurve::MaxToothForce,
             "ω_n,3/5",
             n(m.normal[2]) / 5.0,
         );
+        for k in [3, 4, 6, 7, 8] {
+            let _ = check(
+                &rows,
+                SweepCurve::MaxToothForce,
+                &format!("ω_n,3/{k} (not asserted)"),
+                n(m.normal[2]) / f64::from(k),
+            );
+        }
         // Frictional direction (Figs 10–11): ω_p,f on the pinion, ω_g,f on the gear, and the
         // fractions 1/2…1/4 of each (excited by the harmonics of the friction force, eq 44).
         for i in 1..=4 {
