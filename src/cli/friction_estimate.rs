@@ -89,7 +89,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         return Ok(());
     }
     println!(
-        "Frictional-direction bearing force estimate (eqs 44–47), μ = {}",
+        "Frictional-direction bearing force estimate (eqs 44–47), {model_name}, μ = {}",
         params.mesh.friction_coefficient
     );
     println!("Static frictional bearing force over one mesh period, Fourier coefficients [N]:");
