@@ -1,6 +1,9 @@
 //! Analyses built on the solver: static mesh, steady-state run, speed sweep, modes (eqs 41–43),
 //! friction estimate (eqs 44–47).
 
+pub mod friction_estimate;
+pub mod modes;
 pub mod scene_frames;
 pub mod static_mesh;
 pub mod steady_state;
+pub mod sweep;
