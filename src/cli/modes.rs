@@ -72,14 +72,14 @@ pub fn solver_model(
                 ),
             ))
         }
-        super::run::ModelKind::LinearInvolute => {
+        super::run::ModelKind::Linear => {
             let (m, name) = super::run::build_model(model, params)?;
             let eps = gearscope::geometry::basic::GearPair::new(params).contact_ratio();
             Ok((
                 m,
                 name,
                 model.pair_stiffness * eps,
-                format!("mean of the linear involute stand-in, k ε with ε = {eps:.3}"),
+                format!("mean of the linear stand-in, k ε with ε = {eps:.3}"),
             ))
         }
     }
