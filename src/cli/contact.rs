@@ -65,21 +65,41 @@ pub struct PositionReport {
 /// Computes the report.
 pub fn report(args: &Args, params: &gearscope::Params) -> anyhow::Result<PositionReport> {
     if !args.pinion_angle.is_finite() {
-        bail!("--pinion-angle = {} must be finite", args.pinion_angle);
+        return Err(gearscope::Error::out_of_range(
+            "--pinion-angle",
+            args.pinion_angle,
+            "a finite angle in degrees",
+        )
+        .into());
     }
     if let Some(g) = args.gear_angle {
         if !g.is_finite() {
-            bail!("--gear-angle = {g} must be finite");
+            return Err(gearscope::Error::out_of_range(
+                "--gear-angle",
+                g,
+                "a finite angle in degrees",
+            )
+            .into());
         }
     }
     if !(args.margin_um.is_finite() && args.margin_um >= 0.0) {
-        bail!("--margin-um = {} must be finite and ≥ 0", args.margin_um);
+        return Err(gearscope::Error::out_of_range(
+            "--margin-um",
+            args.margin_um,
+            "finite and >= 0",
+        )
+        .into());
     }
     let deflection = match args.deflection_um.as_deref() {
         None => BearingDeflection::default(),
         Some([px, py, gx, gy]) => {
             if [px, py, gx, gy].iter().any(|v| !v.is_finite()) {
-                bail!("--deflection-um values must be finite");
+                return Err(gearscope::Error::out_of_range(
+                    "--deflection-um",
+                    "a non-finite value",
+                    "finite numbers [µm]",
+                )
+                .into());
             }
             BearingDeflection {
                 pinion_x: px * 1e-6,

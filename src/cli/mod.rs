@@ -15,3 +15,19 @@ pub mod snapshot;
 pub mod static_mesh;
 pub mod stiffness;
 pub mod sweep;
+
+/// The parameters with a `--mu` override applied, checked against the same range as the config
+/// file's `mesh.friction_coefficient` (an error names the flag; exit code 2).
+pub fn with_friction(
+    params: &gearscope::Params,
+    mu: Option<f64>,
+) -> anyhow::Result<gearscope::Params> {
+    let mut params = *params;
+    if let Some(mu) = mu {
+        if !(mu.is_finite() && (0.0..1.0).contains(&mu)) {
+            return Err(gearscope::Error::out_of_range("--mu", mu, "[0, 1)").into());
+        }
+        params.mesh.friction_coefficient = mu;
+    }
+    Ok(params)
+}

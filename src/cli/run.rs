@@ -285,12 +285,11 @@ fn write_csv(path: &PathBuf, r: &SteadyState) -> anyhow::Result<()> {
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
-    let mut params = *params;
-    if let Some(mu) = args.mu {
-        if !(mu.is_finite() && mu >= 0.0) {
-            return Err(gearscope::Error::out_of_range("--mu", mu, "finite and ≥ 0").into());
-        }
-        params.mesh.friction_coefficient = mu;
+    let params = super::with_friction(params, args.mu)?;
+    if args.cycles == 0 {
+        return Err(
+            gearscope::Error::out_of_range("--cycles", 0, ">= 1 mesh cycle of output").into(),
+        );
     }
     let (model, model_name) = build_model(&args.model, &params)?;
     let settings = RunSettings {

@@ -147,13 +147,7 @@ fn write_csv(path: &PathBuf, rows: &[StaticSolution]) -> anyhow::Result<()> {
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
-    let mut params = *params;
-    if let Some(mu) = args.mu {
-        if !(mu.is_finite() && mu >= 0.0) {
-            return Err(gearscope::Error::out_of_range("--mu", mu, "finite and ≥ 0").into());
-        }
-        params.mesh.friction_coefficient = mu;
-    }
+    let params = super::with_friction(params, args.mu)?;
     let (model, model_name) = build_model(&args.model, &params)?;
     let settings = StaticSettings {
         stiff_bearings: args.stiff_bearings,

@@ -73,13 +73,7 @@ const CURVES: [(SweepCurve, &str); 5] = [
 const REPORTED_PROMINENCE: f64 = 0.05;
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
-    let mut params = *params;
-    if let Some(mu) = args.mu {
-        if !(mu.is_finite() && mu >= 0.0) {
-            return Err(gearscope::Error::out_of_range("--mu", mu, "finite and >= 0").into());
-        }
-        params.mesh.friction_coefficient = mu;
-    }
+    let params = super::with_friction(params, args.mu)?;
     let settings = SweepSettings {
         from_rpm: args.from,
         to_rpm: args.to,
