@@ -6,6 +6,7 @@
 
 use super::params_panel::ParamsPanel;
 use super::plots::{PlotTab, Traces};
+use super::sweep_panel::{SweepAction, SweepPanel};
 use super::worker::{ModelChoice, RunMode, RunRequest, RunResult, Worker, WorkerEvent};
 use crate::render::callback::{SceneCallback, SceneRenderResources};
 use crate::render::style::EXAGGERATION_LIMITS;
@@ -56,6 +57,7 @@ pub struct ExplorerApp {
     model: ModelChoice,
     /// Pair stiffness of the linear stand-in model [N/m].
     linear_stiffness: f64,
+    sweep: SweepPanel,
     speed_rpm: f64,
     stiff_bearings: bool,
     playing: bool,
@@ -98,6 +100,7 @@ impl ExplorerApp {
             mode: opts.mode.unwrap_or(RunMode::Dynamic),
             model: opts.model.unwrap_or(ModelChoice::FiniteElement),
             linear_stiffness: 2.0e8,
+            sweep: SweepPanel::default(),
             speed_rpm: opts.rpm.unwrap_or(2000.0),
             stiff_bearings: false,
             playing: true,
@@ -167,11 +170,35 @@ impl ExplorerApp {
                         .collect();
                     self.traces = Traces::from_frames(&r.frames);
                     self.cursor = self.cursor.min(r.frames.len().saturating_sub(1) as f64);
+                    if !r.critical_speeds.is_empty() {
+                        self.sweep.critical_speeds = r.critical_speeds.clone();
+                    }
                     self.run = Some(*r);
                 }
                 WorkerEvent::Failed { generation, error } if generation == latest => {
                     self.busy = None;
                     self.error = Some(error);
+                }
+                WorkerEvent::SweepProgress(p) => self.sweep.progress = Some(p),
+                WorkerEvent::SweepDone {
+                    rows,
+                    cancelled,
+                    critical_speeds,
+                } => {
+                    self.sweep.running = false;
+                    self.sweep.message = Some(format!(
+                        "{} speeds{}",
+                        rows.len(),
+                        if cancelled { " (cancelled)" } else { "" }
+                    ));
+                    self.sweep.rows = rows;
+                    if !critical_speeds.is_empty() {
+                        self.sweep.critical_speeds = critical_speeds;
+                    }
+                }
+                WorkerEvent::SweepFailed(e) => {
+                    self.sweep.running = false;
+                    self.sweep.message = Some(format!("⚠ {e}"));
                 }
                 _ => {}
             }
@@ -398,7 +425,27 @@ impl ExplorerApp {
     }
 
     fn sweep_ui(&mut self, ui: &mut egui::Ui) {
-        ui.label("The speed sweep needs `analysis::sweep` (not in this build yet).");
+        match self.sweep.ui(ui, self.stiff_bearings) {
+            Some(SweepAction::Start(settings)) => {
+                if let Some(w) = &self.worker {
+                    self.sweep.running = true;
+                    self.sweep.progress = None;
+                    self.sweep.rows.clear();
+                    w.submit_sweep(self.request(), settings);
+                }
+            }
+            Some(SweepAction::Cancel) => {
+                if let Some(w) = &self.worker {
+                    w.cancel_sweep.store(true, Ordering::Release);
+                }
+            }
+            Some(SweepAction::JumpTo(rpm)) => {
+                self.speed_rpm = (rpm / 10.0).round() * 10.0;
+                self.mode = RunMode::Dynamic;
+                self.restart();
+            }
+            None => {}
+        }
     }
 
     fn display_controls(&mut self, ui: &mut egui::Ui) {

@@ -4,7 +4,8 @@
 //! - [`source`]: scenes from the solver (geometry, contacts, poses);
 //! - [`snapshot`]: one scene rendered offscreen (`gearscope snapshot`);
 //! - [`worker`]: the solver on a background thread (the UI never blocks);
-//! - [`params_panel`], [`plots`]: the parameter editor and the live plots;
+//! - [`params_panel`], [`plots`], [`sweep_panel`]: the parameter editor, the live plots, the
+//!   speed sweep;
 //! - [`explorer`]: the eframe application and its window.
 
 pub mod explorer;
@@ -12,6 +13,7 @@ pub mod params_panel;
 pub mod plots;
 pub mod snapshot;
 pub mod source;
+pub mod sweep_panel;
 pub mod worker;
 
 pub use explorer::{run_native, ExploreOptions, ExplorerApp};

@@ -2,15 +2,16 @@
 //!
 //! Every job carries a generation number; submitting a new run (a parameter change, a new speed)
 //! makes every older run stale, and a stale run stops at its next check and sends nothing. A
-//! sweep (once `analysis::sweep` is in) has its own cancel flag. The mesh force model (the
-//! finite-element tables take a while
+//! sweep has its own cancel flag. The mesh force model (the finite-element tables take a while
 //! on first use; they are cached on disk by the compliance module) is built once per parameter
 //! set and shared by the runs and the sweep.
 
 use super::source::SceneSource;
+use crate::analysis::modes::{modes, CriticalSpeed};
 use crate::analysis::scene_frames::{frames_from_history, frames_from_static};
 use crate::analysis::static_mesh::{static_mesh, StaticSettings};
 use crate::analysis::steady_state::{steady_state, RunSettings};
+use crate::analysis::sweep::{sweep, SweepProgress, SweepRow, SweepSettings};
 use crate::compliance::{ComplianceSettings, FeMesh, MeshForceModel};
 use crate::dynamics::reference_models::LinearMesh;
 use crate::geometry::GearPair;
@@ -75,6 +76,8 @@ pub struct RunResult {
     pub frames: Vec<SceneFrame>,
     /// What the frames are (shown in the status line).
     pub description: String,
+    /// Critical speeds of the eigen-analysis (eqs 41–43) with the run's mean mesh stiffness.
+    pub critical_speeds: Vec<CriticalSpeed>,
 }
 
 /// A message from the worker.
@@ -89,10 +92,19 @@ pub enum WorkerEvent {
         generation: u64,
         error: String,
     },
+    SweepProgress(SweepProgress),
+    /// The sweep's rows (all, or those finished before a cancel).
+    SweepDone {
+        rows: Vec<SweepRow>,
+        cancelled: bool,
+        critical_speeds: Vec<CriticalSpeed>,
+    },
+    SweepFailed(String),
 }
 
 enum Job {
     Run(u64, RunRequest),
+    Sweep(RunRequest, SweepSettings),
 }
 
 /// Handle to the worker thread.
@@ -155,6 +167,22 @@ fn model_busy_text(choice: ModelChoice) -> &'static str {
     }
 }
 
+/// Critical speeds with the mean mesh stiffness of `frames` (frames without load are skipped).
+fn critical_speeds(params: &Params, frames: &[SceneFrame]) -> Vec<CriticalSpeed> {
+    let k: Vec<f64> = frames
+        .iter()
+        .map(|f| f.mesh_stiffness)
+        .filter(|k| *k > 0.0)
+        .collect();
+    if k.is_empty() {
+        return Vec::new();
+    }
+    let mean = k.iter().sum::<f64>() / k.len() as f64;
+    modes(params, mean)
+        .map(|m| m.critical_speeds().to_vec())
+        .unwrap_or_default()
+}
+
 impl Worker {
     /// Starts the thread; `wake` is called after each event (e.g. `ctx.request_repaint()`).
     pub fn spawn(wake: impl Fn() + Send + Sync + 'static) -> std::io::Result<Self> {
@@ -163,6 +191,7 @@ impl Worker {
         let latest = Arc::new(AtomicU64::new(0));
         let latest_w = Arc::clone(&latest);
         let cancel_sweep = Arc::new(AtomicBool::new(false));
+        let cancel_w = Arc::clone(&cancel_sweep);
         let wake = Arc::new(wake);
         std::thread::Builder::new()
             .name("gearscope solver".into())
@@ -205,6 +234,59 @@ impl Worker {
                                 return;
                             }
                         }
+                        Job::Sweep(req, settings) => {
+                            let model = match cache
+                                .source(&req.params)
+                                .and_then(|_| cache.model(&req.params, req.model))
+                            {
+                                Ok(m) => m,
+                                Err(e) => {
+                                    send(WorkerEvent::SweepFailed(e.to_string()));
+                                    continue;
+                                }
+                            };
+                            let tx = event_tx.clone();
+                            let wake2 = Arc::clone(&wake);
+                            let progress = move |p: SweepProgress| {
+                                let _ = tx.send(WorkerEvent::SweepProgress(p));
+                                wake2();
+                            };
+                            let progress = std::sync::Mutex::new(progress);
+                            let report = |p: SweepProgress| {
+                                if let Ok(f) = progress.lock() {
+                                    f(p);
+                                }
+                            };
+                            let mut params = req.params;
+                            params.mesh.friction_coefficient = req.params.mesh.friction_coefficient;
+                            match sweep(model.as_ref(), &params, &settings, &report, &cancel_w) {
+                                Ok(rows) => {
+                                    // Critical speeds from a quick static pass for the mean stiffness.
+                                    let pair = GearPair::new(&params);
+                                    let st = StaticSettings {
+                                        positions: 21,
+                                        stiff_bearings: req.stiff_bearings,
+                                        ..StaticSettings::default()
+                                    };
+                                    let cs = static_mesh(model.as_ref(), &params, &st)
+                                        .map(|rows| {
+                                            critical_speeds(
+                                                &params,
+                                                &frames_from_static(&pair, &rows),
+                                            )
+                                        })
+                                        .unwrap_or_default();
+                                    send(WorkerEvent::SweepDone {
+                                        rows,
+                                        cancelled: cancel_w.load(Ordering::Acquire),
+                                        critical_speeds: cs,
+                                    });
+                                }
+                                Err(e) => {
+                                    send(WorkerEvent::SweepFailed(e.to_string()));
+                                }
+                            }
+                        }
                     }
                 }
             })?;
@@ -222,6 +304,12 @@ impl Worker {
         // A send fails only when the thread has ended; the UI then shows no new results.
         let _ = self.jobs.send(Job::Run(generation, req));
         generation
+    }
+
+    /// Starts a speed sweep (runs after the queued run).
+    pub fn submit_sweep(&self, req: RunRequest, settings: SweepSettings) {
+        self.cancel_sweep.store(false, Ordering::Release);
+        let _ = self.jobs.send(Job::Sweep(req, settings));
     }
 
     /// The newest generation submitted.
@@ -307,12 +395,14 @@ fn run_job(
     if frames.is_empty() {
         return Err("the solver returned no frames".into());
     }
+    let critical = critical_speeds(&params, &frames);
     Ok(RunResult {
         generation,
         request: *req,
         source,
         frames,
         description,
+        critical_speeds: critical,
     })
 }
 
@@ -330,6 +420,66 @@ mod tests {
             stiff_bearings: false,
             samples_per_cycle: 16,
         }
+    }
+
+    /// Waits for the sweep's end, collecting the progress reports.
+    fn wait_sweep(worker: &Worker) -> (Vec<SweepProgress>, Vec<SweepRow>, bool) {
+        let start = Instant::now();
+        let mut progress = Vec::new();
+        while start.elapsed() < Duration::from_secs(300) {
+            for ev in worker.poll() {
+                match ev {
+                    WorkerEvent::SweepProgress(p) => progress.push(p),
+                    WorkerEvent::SweepDone {
+                        rows, cancelled, ..
+                    } => return (progress, rows, cancelled),
+                    WorkerEvent::SweepFailed(e) => panic!("{e}"),
+                    _ => {}
+                }
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        panic!("the sweep did not finish in 300 s");
+    }
+
+    #[test]
+    fn a_sweep_from_the_app_reports_every_speed_and_returns_them_in_order() {
+        let worker = Worker::spawn(|| {}).expect("thread");
+        let settings = SweepSettings {
+            from_rpm: 1000.0,
+            to_rpm: 1400.0,
+            step_rpm: 200.0,
+            threads: 2,
+            ..SweepSettings::default()
+        };
+        worker.submit_sweep(linear_request(), settings);
+        let (progress, rows, cancelled) = wait_sweep(&worker);
+        assert!(!cancelled);
+        assert_eq!(progress.len(), 3);
+        assert_eq!(progress.iter().map(|p| p.done).max(), Some(3));
+        let speeds: Vec<f64> = rows.iter().map(|r| r.rpm).collect();
+        assert_eq!(speeds, vec![1000.0, 1200.0, 1400.0]);
+        assert!(rows
+            .iter()
+            .all(|r| r.pinion_normal_pp_n.is_finite() && r.pinion_normal_pp_n >= 0.0));
+    }
+
+    #[test]
+    fn a_cancelled_sweep_stops_early_and_says_so() {
+        let worker = Worker::spawn(|| {}).expect("thread");
+        // 200 speeds on one thread: far more than can finish before the cancel lands.
+        let settings = SweepSettings {
+            from_rpm: 1000.0,
+            to_rpm: 2990.0,
+            step_rpm: 10.0,
+            threads: 1,
+            ..SweepSettings::default()
+        };
+        worker.submit_sweep(linear_request(), settings);
+        worker.cancel_sweep.store(true, Ordering::Release);
+        let (_, rows, cancelled) = wait_sweep(&worker);
+        assert!(cancelled);
+        assert!(rows.len() < 200, "{} rows", rows.len());
     }
 
     #[test]

@@ -1,0 +1,155 @@
+//! The sweep panel: run a speed sweep from the app (progress, cancel), plot the peak-to-peak
+//! curves with the critical speeds of the eigen-analysis and their fractions; a click on the plot
+//! picks that speed for the live view.
+
+use crate::analysis::modes::CriticalSpeed;
+use crate::analysis::sweep::{SweepProgress, SweepRow, SweepSettings};
+use eframe::egui;
+use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
+
+/// State of the sweep panel.
+pub struct SweepPanel {
+    pub from_rpm: f64,
+    pub to_rpm: f64,
+    pub step_rpm: f64,
+    pub running: bool,
+    pub progress: Option<SweepProgress>,
+    pub rows: Vec<SweepRow>,
+    pub critical_speeds: Vec<CriticalSpeed>,
+    pub message: Option<String>,
+    /// Show the fractions 1/2 … 1/5 of each critical speed.
+    pub show_fractions: bool,
+}
+
+impl Default for SweepPanel {
+    fn default() -> Self {
+        Self {
+            from_rpm: 600.0,
+            to_rpm: 7000.0,
+            step_rpm: 50.0,
+            running: false,
+            progress: None,
+            rows: Vec::new(),
+            critical_speeds: Vec::new(),
+            message: None,
+            show_fractions: true,
+        }
+    }
+}
+
+/// What the user asked of the sweep panel this frame.
+#[derive(Debug, Clone)]
+pub enum SweepAction {
+    Start(SweepSettings),
+    Cancel,
+    /// Show the live view at this speed [rpm].
+    JumpTo(f64),
+}
+
+impl SweepPanel {
+    pub fn ui(&mut self, ui: &mut egui::Ui, stiff_bearings: bool) -> Option<SweepAction> {
+        let mut action = None;
+        ui.horizontal(|ui| {
+            ui.label("from");
+            ui.add(
+                egui::DragValue::new(&mut self.from_rpm)
+                    .range(1.0..=50_000.0)
+                    .speed(10.0)
+                    .suffix(" rpm"),
+            );
+            ui.label("to");
+            ui.add(
+                egui::DragValue::new(&mut self.to_rpm)
+                    .range(1.0..=50_000.0)
+                    .speed(10.0)
+                    .suffix(" rpm"),
+            );
+            ui.label("step");
+            ui.add(
+                egui::DragValue::new(&mut self.step_rpm)
+                    .range(1.0..=5_000.0)
+                    .speed(1.0)
+                    .suffix(" rpm"),
+            );
+            if self.running {
+                if ui.button("Cancel").clicked() {
+                    action = Some(SweepAction::Cancel);
+                }
+                let frac = self
+                    .progress
+                    .map_or(0.0, |p| p.done as f32 / p.total.max(1) as f32);
+                let text = self.progress.map_or("starting…".to_string(), |p| {
+                    format!("{}/{} speeds, last {:.0} rpm", p.done, p.total, p.rpm)
+                });
+                ui.add(egui::ProgressBar::new(frac).text(text).desired_width(260.0));
+            } else if ui.button("Run sweep").clicked() {
+                if self.to_rpm < self.from_rpm {
+                    self.message = Some("'to' must not be below 'from'".into());
+                } else {
+                    self.message = None;
+                    action = Some(SweepAction::Start(SweepSettings {
+                        from_rpm: self.from_rpm,
+                        to_rpm: self.to_rpm,
+                        step_rpm: self.step_rpm,
+                        stiff_bearings,
+                        ..SweepSettings::default()
+                    }));
+                }
+            }
+            ui.checkbox(&mut self.show_fractions, "1/2…1/5");
+            if let Some(m) = &self.message {
+                ui.label(m.as_str());
+            }
+        });
+        let rows = &self.rows;
+        let curve = |f: fn(&SweepRow) -> f64| -> Vec<[f64; 2]> {
+            rows.iter().map(|r| [r.rpm, f(r)]).collect()
+        };
+        let response = Plot::new("sweep")
+            .legend(Legend::default())
+            .x_axis_label("pinion speed [rpm]")
+            .y_axis_label("peak-to-peak bearing force [N]")
+            .show(ui, |p| {
+                p.line(Line::new(
+                    "pinion normal",
+                    PlotPoints::from(curve(|r| r.pinion_normal_pp_n)),
+                ));
+                p.line(Line::new(
+                    "gear normal",
+                    PlotPoints::from(curve(|r| r.gear_normal_pp_n)),
+                ));
+                p.line(Line::new(
+                    "pinion frictional",
+                    PlotPoints::from(curve(|r| r.pinion_frictional_pp_n)),
+                ));
+                p.line(Line::new(
+                    "gear frictional",
+                    PlotPoints::from(curve(|r| r.gear_frictional_pp_n)),
+                ));
+                for c in &self.critical_speeds {
+                    p.vline(
+                        VLine::new(c.name, c.rpm()).color(egui::Color32::from_rgb(235, 90, 90)),
+                    );
+                    if self.show_fractions {
+                        for k in 2..=5 {
+                            p.vline(
+                                VLine::new(format!("{}/{k}", c.name), c.fraction_rpm(k))
+                                    .color(egui::Color32::from_rgba_unmultiplied(235, 90, 90, 70)),
+                            );
+                        }
+                    }
+                }
+                if p.response().clicked() {
+                    p.pointer_coordinate().map(|c| c.x)
+                } else {
+                    None
+                }
+            });
+        if let Some(rpm) = response.inner {
+            if rpm > 0.0 {
+                action = Some(SweepAction::JumpTo(rpm));
+            }
+        }
+        action
+    }
+}
