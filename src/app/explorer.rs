@@ -35,6 +35,8 @@ pub struct ExploreOptions {
     pub mode: Option<RunMode>,
     /// Initial mesh force model (default: finite element).
     pub model: Option<ModelChoice>,
+    /// Start a speed sweep (from, to, step [rpm]) at once and show its tab.
+    pub sweep: Option<[f64; 3]>,
 }
 
 /// Screenshot progress, shared with egui's screenshot callback.
@@ -124,6 +126,23 @@ impl ExplorerApp {
             started: Instant::now(),
         };
         app.restart();
+        if let (Some([from_rpm, to_rpm, step_rpm]), Some(w)) = (opts.sweep, &app.worker) {
+            app.plot_tab = PlotTab::Sweep;
+            app.sweep.from_rpm = from_rpm;
+            app.sweep.to_rpm = to_rpm;
+            app.sweep.step_rpm = step_rpm;
+            app.sweep.running = true;
+            w.submit_sweep(
+                app.request(),
+                crate::analysis::sweep::SweepSettings {
+                    from_rpm,
+                    to_rpm,
+                    step_rpm,
+                    stiff_bearings: app.stiff_bearings,
+                    ..Default::default()
+                },
+            );
+        }
         app
     }
 
@@ -725,8 +744,10 @@ impl ExplorerApp {
         ctx.request_repaint();
         match self.shot_state.load(Ordering::Acquire) {
             SHOT_NONE => {
-                // Count frames once the first run is shown (or after 60 s without one).
-                if self.run.is_some() || self.started.elapsed().as_secs() > 60 {
+                // Count frames once the first run is shown and a sweep asked for has finished
+                // (or after 600 s without).
+                let ready = self.run.is_some() && !self.sweep.running;
+                if ready || self.started.elapsed().as_secs() > 600 {
                     self.frames_shown += 1;
                 }
                 if self.frames_shown >= frames {

@@ -126,16 +126,46 @@ impl SweepPanel {
                     "gear frictional",
                     PlotPoints::from(curve(|r| r.gear_frictional_pp_n)),
                 ));
-                for c in &self.critical_speeds {
-                    p.vline(
-                        VLine::new(c.name, c.rpm()).color(egui::Color32::from_rgb(235, 90, 90)),
-                    );
+                // Markers inside the swept range only (the stiff-bearing mode ω_n,0 only with
+                // stiff bearings, the others only without), one legend entry per kind.
+                let top = rows
+                    .iter()
+                    .map(|r| {
+                        r.pinion_normal_pp_n
+                            .max(r.gear_normal_pp_n)
+                            .max(r.pinion_frictional_pp_n)
+                            .max(r.gear_frictional_pp_n)
+                    })
+                    .fold(0.0, f64::max);
+                let in_range = |rpm: f64| rpm >= 0.95 * self.from_rpm && rpm <= 1.05 * self.to_rpm;
+                for c in self
+                    .critical_speeds
+                    .iter()
+                    .filter(|c| c.name.starts_with("ω_n,0") == stiff_bearings)
+                {
+                    if in_range(c.rpm()) {
+                        p.vline(
+                            VLine::new("critical speeds (eqs 41–43)", c.rpm())
+                                .color(egui::Color32::from_rgb(235, 90, 90)),
+                        );
+                        p.text(
+                            egui_plot::Text::new(
+                                "",
+                                egui_plot::PlotPoint::new(c.rpm(), top * 1.04),
+                                c.name,
+                            )
+                            .color(egui::Color32::from_rgb(235, 130, 130)),
+                        );
+                    }
                     if self.show_fractions {
                         for k in 2..=5 {
-                            p.vline(
-                                VLine::new(format!("{}/{k}", c.name), c.fraction_rpm(k))
-                                    .color(egui::Color32::from_rgba_unmultiplied(235, 90, 90, 70)),
-                            );
+                            if in_range(c.fraction_rpm(k)) {
+                                p.vline(
+                                    VLine::new("fractions 1/2…1/5", c.fraction_rpm(k)).color(
+                                        egui::Color32::from_rgba_unmultiplied(235, 90, 90, 60),
+                                    ),
+                                );
+                            }
                         }
                     }
                 }

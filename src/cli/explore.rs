@@ -29,9 +29,35 @@ pub struct Args {
     /// Mesh force model: `fe` (finite element + Hertz, default) or `linear` (stand-in).
     #[arg(long, value_parser = ["fe", "linear"])]
     pub model: Option<String>,
+    /// Start a speed sweep at once, `FROM:TO:STEP` in rpm (e.g. `600:7000:50`), on the sweep tab.
+    #[arg(long, value_name = "FROM:TO:STEP")]
+    pub sweep: Option<String>,
+}
+
+/// Parses `FROM:TO:STEP` [rpm].
+fn parse_sweep(s: &str) -> anyhow::Result<[f64; 3]> {
+    let v: Vec<f64> = s
+        .split(':')
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| {
+            gearscope::Error::out_of_range("--sweep", s, format!("FROM:TO:STEP in rpm ({e})"))
+        })?;
+    match v.as_slice() {
+        [a, b, c] if a.is_finite() && *a > 0.0 && b >= a && b.is_finite() && *c > 0.0 => {
+            Ok([*a, *b, *c])
+        }
+        _ => Err(gearscope::Error::out_of_range(
+            "--sweep",
+            s,
+            "FROM:TO:STEP with 0 < FROM ≤ TO and STEP > 0",
+        )
+        .into()),
+    }
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
+    let sweep = args.sweep.as_deref().map(parse_sweep).transpose()?;
     if let Some(e) = args.exaggeration {
         if !(1.0..=2000.0).contains(&e) {
             return Err(gearscope::Error::out_of_range("--exaggeration", e, "1 to 2000").into());
@@ -65,6 +91,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
                 "linear" => ModelChoice::Linear(2.0e8),
                 _ => ModelChoice::FiniteElement,
             }),
+            sweep,
         },
     )
 }
