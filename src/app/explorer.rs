@@ -37,6 +37,8 @@ pub struct ExploreOptions {
     pub model: Option<ModelChoice>,
     /// Start a speed sweep (from, to, step [rpm]) at once and show its tab.
     pub sweep: Option<[f64; 3]>,
+    /// Plot tab shown first.
+    pub plot: Option<PlotTab>,
 }
 
 /// Screenshot progress, shared with egui's screenshot callback.
@@ -117,7 +119,7 @@ impl ExplorerApp {
             },
             builder: Builder::new(),
             has_wgpu,
-            plot_tab: PlotTab::ToothForces,
+            plot_tab: opts.plot.unwrap_or(PlotTab::ToothForces),
             export_path: "gearscope_traces.csv".into(),
             export_message: None,
             shot: opts.screenshot.clone().map(|p| (p, opts.frames.max(1))),

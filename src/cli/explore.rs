@@ -1,5 +1,6 @@
 //! `gearscope explore`: the interactive explorer window.
 
+use gearscope::app::plots::PlotTab;
 use gearscope::app::worker::{ModelChoice, RunMode};
 use gearscope::app::{run_native, ExploreOptions};
 use std::path::PathBuf;
@@ -32,6 +33,9 @@ pub struct Args {
     /// Start a speed sweep at once, `FROM:TO:STEP` in rpm (e.g. `600:7000:50`), on the sweep tab.
     #[arg(long, value_name = "FROM:TO:STEP")]
     pub sweep: Option<String>,
+    /// Plot shown first: `tooth-forces`, `bearing-forces`, `overlap`, `te` or `sweep`.
+    #[arg(long, value_parser = ["tooth-forces", "bearing-forces", "overlap", "te", "sweep"])]
+    pub plot: Option<String>,
 }
 
 /// Parses `FROM:TO:STEP` [rpm].
@@ -92,6 +96,13 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
                 _ => ModelChoice::FiniteElement,
             }),
             sweep,
+            plot: args.plot.as_deref().map(|p| match p {
+                "bearing-forces" => PlotTab::BearingForces,
+                "overlap" => PlotTab::Overlap,
+                "te" => PlotTab::TransmissionError,
+                "sweep" => PlotTab::Sweep,
+                _ => PlotTab::ToothForces,
+            }),
         },
     )
 }
