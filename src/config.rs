@@ -468,7 +468,7 @@ fn validate_geometry(p: &Params) -> Result<()> {
         )?;
     }
     let eps = pair.contact_ratio();
-    if !(eps >= 1.0) {
+    if eps.is_nan() || eps < 1.0 {
         return Err(Error::out_of_range(
             "geometry (contact ratio)",
             format!("{eps:.4}"),
