@@ -32,6 +32,9 @@ pub enum Error {
     /// The finite-element model failed (mesh generation, factorisation).
     #[error("finite-element model: {0}")]
     FiniteElement(String),
+    /// Building, encoding or sending a Rerun recording failed (feature `rerun`).
+    #[error("recording {what}: {reason}")]
+    Recording { what: String, reason: String },
     /// I/O at the edges (cache, output files).
     #[error("{path}: {source}")]
     Io {

@@ -1,9 +1,134 @@
-//! Placeholder: the owning engineer replaces this file.
+//! `gearscope record`: a steady-state run as a Rerun recording, saved to a file or streamed to a
+//! running viewer.
+
+use anyhow::Context as _;
+use gearscope::record::{self, RecordSettings};
+use gearscope::scene::{SceneFrame, SceneStatic};
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// How long `--connect` waits for a viewer to accept the connection, and then the data.
+const CONNECT_TIMEOUT: Duration = Duration::from_secs(3);
+const STREAM_TIMEOUT: Duration = Duration::from_secs(30);
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+#[command(group(clap::ArgGroup::new("sink").required(true).args(["out", "connect"])))]
+pub struct Args {
+    /// Pinion speed [rpm].
+    #[arg(long)]
+    pub rpm: f64,
+    /// Mesh cycles of steady state to record.
+    #[arg(long, default_value_t = 3)]
+    pub cycles: usize,
+    /// Friction coefficient μ (default: the configuration's).
+    #[arg(long)]
+    pub mu: Option<f64>,
+    /// Rigid bearings (the paper's stiff-bearing case).
+    #[arg(long)]
+    pub stiff_bearings: bool,
+    /// Logged frames per mesh cycle (decimation of the solver output).
+    #[arg(long, default_value_t = RecordSettings::default().frames_per_mesh_cycle)]
+    pub frames_per_cycle: usize,
+    /// Factor on the bearing deflections when drawing the gears (1 = true scale).
+    #[arg(long, default_value_t = RecordSettings::default().deflection_exaggeration)]
+    pub deflection_exaggeration: f64,
+    /// Draw the path of contact over only the last K mesh cycles (default: the whole run).
+    #[arg(long, value_name = "K")]
+    pub contact_path_cycles: Option<f64>,
+    /// Write the recording to FILE.rrd (via a temporary file, renamed when complete).
+    #[arg(long, value_name = "FILE.rrd")]
+    pub out: Option<PathBuf>,
+    /// Stream to a running viewer instead, at ADDR (HOST:PORT or rerun+http://HOST:PORT/proxy;
+    /// default: the SDK's rerun+http://127.0.0.1:9876/proxy).
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "")]
+    pub connect: Option<String>,
+}
 
-pub fn run(_args: &Args, _params: &gearscope::Params) -> anyhow::Result<()> {
-    anyhow::bail!("not implemented yet")
+/// What the solver hands the recorder: the static scene, the frames, and a line describing the run.
+struct Run {
+    scene: SceneStatic,
+    frames: Vec<SceneFrame>,
+    description: String,
+}
+
+/// The steady-state run to record. The solver's `analysis::steady_state` and
+/// `analysis::scene_frames` are wired in here once they are on `main`.
+fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
+    let _ = (args.stiff_bearings, params);
+    anyhow::bail!(
+        "`record` needs the steady-state solver (analysis::steady_state, analysis::scene_frames) \
+         and the contact scene (contact::scene_static), which are not in this build yet"
+    )
+}
+
+pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
+    if !(args.rpm.is_finite() && args.rpm > 0.0) {
+        return Err(gearscope::Error::out_of_range("--rpm", args.rpm, "finite and > 0").into());
+    }
+    if args.cycles == 0 {
+        return Err(gearscope::Error::out_of_range("--cycles", args.cycles, "≥ 1").into());
+    }
+    let mut params = *params;
+    if let Some(mu) = args.mu {
+        if !(mu.is_finite() && mu >= 0.0) {
+            return Err(gearscope::Error::out_of_range("--mu", mu, "finite and ≥ 0").into());
+        }
+        params.mesh.friction_coefficient = mu;
+    }
+    let mut settings = RecordSettings {
+        frames_per_mesh_cycle: args.frames_per_cycle,
+        deflection_exaggeration: args.deflection_exaggeration,
+        contact_path_cycles: args.contact_path_cycles,
+        ..RecordSettings::default()
+    };
+    settings.validate()?;
+
+    // Connect first, so that a missing viewer is reported before minutes of solving.
+    let streaming = match &args.connect {
+        Some(addr) => {
+            let addr = (!addr.is_empty()).then_some(addr.as_str());
+            Some(record::connect(addr, CONNECT_TIMEOUT)?)
+        }
+        None => None,
+    };
+
+    let run = simulate(args, &params)?;
+    settings.reference_force = params.drive.brake_torque / run.scene.gear_circles.base_radius;
+    settings.validate()?;
+
+    let log_all = |rec: &rerun::RecordingStream| -> anyhow::Result<record::FramesSummary> {
+        record::log_blueprint(rec)?;
+        record::log_config(rec, &params, &settings, &run.description)?;
+        record::log_critical_speeds(rec, &[], "Not computed by `gearscope record`.")?;
+        record::log_static(rec, &run.scene, &settings)?;
+        Ok(record::log_frames(rec, &run.scene, &run.frames, &settings)?)
+    };
+
+    if let Some(rec) = streaming {
+        let summary = log_all(&rec)?;
+        record::finish_stream(&rec, STREAM_TIMEOUT)?;
+        eprintln!(
+            "streamed {} frames ({} solver steps) to the viewer",
+            summary.logged.len(),
+            run.frames.len()
+        );
+        return Ok(());
+    }
+    let out = args
+        .out
+        .as_ref()
+        .context("either --out FILE.rrd or --connect is required")?;
+    let (rec, storage) = record::memory_recording()?;
+    let summary = log_all(&rec)?;
+    let size = record::save_atomically(out, &storage)?;
+    eprintln!(
+        "wrote {} ({:.2} MB): {} frames of {} solver steps, {} per mesh cycle",
+        out.display(),
+        size as f64 / 1e6,
+        summary.logged.len(),
+        run.frames.len(),
+        settings.frames_per_mesh_cycle
+    );
+    Ok(())
 }

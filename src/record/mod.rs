@@ -1,1 +1,72 @@
-//! Rerun recordings of the scene and traces (feature `rerun`).
+//! Rerun recordings of the scene and traces (feature `rerun`): the headless counterpart of the
+//! explorer, drawn from [`crate::scene`] and nothing else.
+//!
+//! One `log_*` helper per logged thing, each taking the [`rerun::RecordingStream`] explicitly
+//! (the style of Rerun's own Rust examples). What never changes goes through `log_static`
+//! ([`log_static`], [`log_config`], [`log_critical_speeds`], [`log_blueprint`]); what changes per
+//! solver output step is logged per decimated frame ([`log_frames`]); the scalar traces go
+//! column-wise with `send_columns`; a speed sweep goes on its own `rpm` timeline ([`log_sweep`]).
+//! [`save_atomically`] writes a finished recording to a temporary name and renames it, and
+//! [`connect`] streams to a running viewer.
+//!
+//! # Frames and units
+//! * World frame (see [`crate::scene`]): x right, y up, metres; the pinion's undeflected centre at
+//!   (0, 0), the gear's at (a_0, 0); the pinion drives counter-clockwise. Rerun's 2-D view draws y
+//!   downwards, so the entity `world` carries one static transform, a reflection y → −y, and the
+//!   blueprint's 2-D view has its origin at the root `/`: all data below `world` stay in the crate's
+//!   world frame, y up, and appear upright.
+//! * Each gear's entity (`world/pinion`, `world/gear`) carries its [`crate::scene::Pose`] as a
+//!   `Transform3D` (translation in the plane, rotation about +z by the pose angle: +Γ_p for the
+//!   pinion, −Γ_g for the gear), so its outline and circles are logged once, statically, in the
+//!   gear's local frame. The translation is the nominal centre plus
+//!   [`RecordSettings::deflection_exaggeration`] × the true bearing deflection; contact points,
+//!   arrows and the path of contact are logged at their true world positions.
+//! * Lengths in metres, forces in newtons, stiffness in N/m, angles of the poses in radians. Rerun
+//!   stores positions as `f32` (≈ 6 nm at 0.1 m, far below what is drawn); scalars stay `f64`.
+//!
+//! # Timelines
+//! * `time`: simulated time, a duration timeline in seconds.
+//! * `pinion_angle`: Γ_p in **millidegrees**, a sequence timeline (Rerun timelines are integers;
+//!   one millidegree resolves 18 000 steps per mesh cycle of the 20-tooth pinion).
+//! * `rpm`: pinion speed of a sweep, a sequence timeline in whole rpm.
+//!
+//! # Entity paths (an interface: the README lists them)
+//! See [`paths`].
+
+pub mod paths;
+mod scene;
+mod settings;
+mod sink;
+mod sweep;
+mod traces;
+
+pub use scene::{log_blueprint, log_config, log_frame, log_frames, log_static, ContactTrail};
+pub use settings::{decimate, RecordSettings};
+pub use sink::{
+    connect, finish_stream, memory_recording, save_atomically, write_atomically, write_rrd,
+    APPLICATION_ID,
+};
+pub use sweep::{log_critical_speeds, log_sweep, CriticalSpeed, SweepPoint};
+pub use traces::log_traces;
+
+/// What [`log_frames`] logged.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FramesSummary {
+    /// Indices of the source frames that were logged (after decimation).
+    pub logged: Vec<usize>,
+    /// Entity paths of the per-tooth-pair traces that were created.
+    pub tooth_pair_entities: Vec<String>,
+}
+
+/// Converts an angle in radians into the `pinion_angle` timeline's integer millidegrees.
+pub fn millidegrees(angle_rad: f64) -> i64 {
+    (angle_rad.to_degrees() * 1000.0).round() as i64
+}
+
+/// Maps a Rerun SDK error into the crate's error, saying what was being logged.
+pub(crate) fn sdk_error(what: impl Into<String>, err: impl std::fmt::Display) -> crate::Error {
+    crate::Error::Recording {
+        what: what.into(),
+        reason: err.to_string(),
+    }
+}

@@ -1,0 +1,147 @@
+//! Where a recording goes: built in memory and saved atomically, or streamed to a viewer.
+//!
+//! A file recording is logged into a memory sink and encoded only when complete, into a
+//! temporary file beside the target (`.NAME.partial-PID`) that is synced and then renamed over the
+//! target. An interrupted or failed run therefore leaves the target untouched (absent, or the
+//! previous complete file) and never a truncated file under the target's name. Encoding ourselves
+//! rather than through the SDK's file sink also surfaces write errors (a full disk, say), which
+//! the SDK's writer thread only logs.
+
+use super::sdk_error;
+use crate::{Error, Result};
+use rerun::external::re_log_encoding::{CrateVersion, Encoder, EncodingOptions};
+use rerun::log::LogMsg;
+use rerun::sink::MemorySinkStorage;
+use rerun::RecordingStream;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::net::{TcpStream, ToSocketAddrs};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// The application id of every gearscope recording.
+pub const APPLICATION_ID: &str = "gearscope";
+
+/// A recording stream whose messages stay in memory until [`save_atomically`] (or a test) takes
+/// them.
+pub fn memory_recording() -> Result<(RecordingStream, MemorySinkStorage)> {
+    rerun::RecordingStreamBuilder::new(APPLICATION_ID)
+        .memory()
+        .map_err(|e| sdk_error("in memory", e))
+}
+
+/// Encodes `messages` as an .rrd stream (compressed, with the footer) into `w`, returning it.
+pub fn write_rrd<W: Write>(messages: &[LogMsg], w: W) -> Result<W> {
+    let encode = |e: rerun::external::re_log_encoding::EncodeError| sdk_error("encoding", e);
+    let mut encoder =
+        Encoder::new_eager(CrateVersion::LOCAL, EncodingOptions::PROTOBUF_COMPRESSED, w)
+            .map_err(encode)?;
+    for m in messages {
+        encoder.append(m).map_err(encode)?;
+    }
+    encoder.finish().map_err(encode)?;
+    encoder.flush_blocking().map_err(encode)?;
+    encoder.into_inner().map_err(encode)
+}
+
+/// The temporary name [`write_atomically`] writes to: `.NAME.partial-PID` beside `target`.
+pub fn partial_path(target: &Path) -> PathBuf {
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "recording.rrd".into());
+    target.with_file_name(format!(".{name}.partial-{}", std::process::id()))
+}
+
+/// Runs `write` on a temporary file beside `target`, syncs it and renames it to `target`;
+/// on any failure removes the temporary file and leaves `target` as it was. Returns the size of
+/// the file written [bytes].
+pub fn write_atomically(target: &Path, write: impl FnOnce(&mut BufWriter<File>) -> Result<()>) -> Result<u64> {
+    let io = |path: &Path, source: std::io::Error| Error::Io {
+        path: path.display().to_string(),
+        source,
+    };
+    let partial = partial_path(target);
+    let result = (|| {
+        let file = File::create(&partial).map_err(|e| io(&partial, e))?;
+        let mut w = BufWriter::new(file);
+        write(&mut w)?;
+        let file = w.into_inner().map_err(|e| io(&partial, e.into_error()))?;
+        file.sync_all().map_err(|e| io(&partial, e))?;
+        let size = file.metadata().map_err(|e| io(&partial, e))?.len();
+        drop(file);
+        std::fs::rename(&partial, target).map_err(|e| io(target, e))?;
+        Ok(size)
+    })();
+    if result.is_err() {
+        // Best effort: the error that matters is the one returned.
+        let _ = std::fs::remove_file(&partial);
+    }
+    result
+}
+
+/// Takes everything logged to `storage`'s recording (flushing it first) and saves it to
+/// `target` atomically ([`write_atomically`]). Returns the file size [bytes].
+pub fn save_atomically(target: &Path, storage: &MemorySinkStorage) -> Result<u64> {
+    let messages = storage.take();
+    write_atomically(target, |w| write_rrd(&messages, w).map(|_| ()))
+}
+
+/// Host and port of a viewer address: `rerun+http://HOST:PORT/proxy` (the SDK's form) or
+/// `HOST:PORT`; returns the SDK URL and the `HOST:PORT` part.
+fn viewer_address(addr: &str) -> Result<(String, String)> {
+    let bad = |why: &str| Error::out_of_range("--connect", addr, why);
+    let rest = ["rerun+http://", "rerun+https://", "rerun://", "http://"]
+        .iter()
+        .find_map(|scheme| addr.strip_prefix(scheme));
+    let (url, host_port) = match rest {
+        Some(rest) => {
+            let host_port = rest.split('/').next().unwrap_or_default().to_string();
+            (addr.to_string(), host_port)
+        }
+        None => (format!("rerun+http://{addr}/proxy"), addr.to_string()),
+    };
+    if host_port.rsplit_once(':').is_none_or(|(h, p)| h.is_empty() || p.parse::<u16>().is_err()) {
+        return Err(bad("an address HOST:PORT or rerun+http://HOST:PORT/proxy"));
+    }
+    Ok((url, host_port))
+}
+
+/// The SDK's default viewer address, `rerun+http://127.0.0.1:9876/proxy`.
+pub fn default_viewer_url() -> String {
+    format!("rerun+http://127.0.0.1:{}/proxy", rerun::DEFAULT_SERVER_PORT)
+}
+
+/// A recording stream to a running viewer at `addr` (default: the SDK's). Fails with a clear
+/// error within about `timeout` if nothing listens there, instead of buffering forever.
+pub fn connect(addr: Option<&str>, timeout: Duration) -> Result<RecordingStream> {
+    let default = default_viewer_url();
+    let (url, host_port) = viewer_address(addr.unwrap_or(&default))?;
+    let no_viewer = |reason: String| Error::Recording {
+        what: format!("stream to {url}"),
+        reason: format!("{reason}; start a viewer first (`rerun`, or `rerun --port PORT`)"),
+    };
+    let addrs: Vec<_> = host_port
+        .to_socket_addrs()
+        .map_err(|e| no_viewer(format!("cannot resolve {host_port}: {e}")))?
+        .collect();
+    let reachable = addrs
+        .iter()
+        .any(|a| TcpStream::connect_timeout(a, timeout).is_ok());
+    if !reachable {
+        return Err(no_viewer(format!(
+            "no viewer is listening on {host_port} (waited {} s)",
+            timeout.as_secs_f64()
+        )));
+    }
+    rerun::RecordingStreamBuilder::new(APPLICATION_ID)
+        .connect_grpc_opts(url.clone())
+        .map_err(|e| no_viewer(e.to_string()))
+}
+
+/// Waits (at most `timeout`) until everything logged to a streaming recording has reached the
+/// viewer; an error if the viewer went away or did not accept the data in time.
+pub fn finish_stream(rec: &RecordingStream, timeout: Duration) -> Result<()> {
+    rec.flush_with_timeout(timeout)
+        .map_err(|e| sdk_error("stream to the viewer", format!("{e} (after waiting up to {} s)", timeout.as_secs_f64())))
+}

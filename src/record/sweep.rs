@@ -1,0 +1,138 @@
+//! A speed sweep on the `rpm` timeline, and the critical speeds.
+
+use super::{paths, sdk_error};
+use crate::{Error, Result};
+use rerun::RecordingStream;
+
+/// One speed of a sweep: the steady-state peak-to-peak values there (the sweep's rows, in the
+/// recorder's own terms so that it does not depend on the sweep's internals).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepPoint {
+    /// Pinion speed [rpm].
+    pub rpm: f64,
+    /// Peak-to-peak bearing forces [N], pinion/gear × normal/frictional direction.
+    pub pinion_normal: f64,
+    pub pinion_frictional: f64,
+    pub gear_normal: f64,
+    pub gear_frictional: f64,
+    /// Largest tooth normal force [N].
+    pub max_tooth_force: f64,
+}
+
+/// A critical pinion speed (eqs 41–43 and their integer fractions).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CriticalSpeed {
+    /// Entity-safe key, e.g. `normal_1`, `pinion_frictional_half`.
+    pub key: String,
+    /// Display label, e.g. `ω_n,1` or `ω_p,f / 2`.
+    pub label: String,
+    /// Critical pinion speed [rpm].
+    pub rpm: f64,
+}
+
+/// The sweep's curves: entity key, display name, colour, getter.
+type Curve = (&'static str, &'static str, [u8; 3], fn(&SweepPoint) -> f64);
+const CURVES: [Curve; 5] = [
+    ("pinion_normal", "pinion normal, peak-to-peak [N]", [31, 119, 180], |p| p.pinion_normal),
+    ("pinion_frictional", "pinion frictional, peak-to-peak [N]", [174, 199, 232], |p| {
+        p.pinion_frictional
+    }),
+    ("gear_normal", "gear normal, peak-to-peak [N]", [214, 39, 40], |p| p.gear_normal),
+    ("gear_frictional", "gear frictional, peak-to-peak [N]", [255, 152, 150], |p| {
+        p.gear_frictional
+    }),
+    ("max_tooth_force", "max tooth force [N]", [44, 160, 44], |p| p.max_tooth_force),
+];
+
+fn rpm_index(what: &str, rpm: f64) -> Result<i64> {
+    if rpm.is_finite() && rpm >= 0.0 {
+        Ok(rpm.round() as i64)
+    } else {
+        Err(Error::out_of_range(what, rpm, "finite and ≥ 0 rpm"))
+    }
+}
+
+/// Logs the critical speeds as a static markdown table (`analysis/critical_speeds`).
+pub fn log_critical_speeds(rec: &RecordingStream, speeds: &[CriticalSpeed], source: &str) -> Result<()> {
+    let mut text = format!("# Critical pinion speeds\n\n{source}\n\n");
+    if speeds.is_empty() {
+        text.push_str("(none computed for this recording)\n");
+    } else {
+        text.push_str("| mode | rpm | ω_p [rad/s] |\n|---|---|---|\n");
+        for s in speeds {
+            rpm_index("critical speed", s.rpm)?;
+            let omega = s.rpm * std::f64::consts::TAU / 60.0;
+            text.push_str(&format!("| {} | {:.0} | {:.1} |\n", s.label, s.rpm, omega));
+        }
+    }
+    rec.log_static(
+        paths::CRITICAL_SPEEDS,
+        &rerun::TextDocument::new(text).with_media_type(rerun::MediaType::markdown()),
+    )
+    .map_err(|e| sdk_error(paths::CRITICAL_SPEEDS, e))
+}
+
+/// Adds a sweep to a recording: one peak-to-peak curve per quantity on the `rpm` timeline
+/// (`sweep/peak_to_peak/*`, whole rpm: sweeps step by ≥ 1 rpm) and a marker at each critical
+/// speed inside the swept range (`sweep/critical_speeds/*`, a point at 0 N labelled with the mode).
+pub fn log_sweep(rec: &RecordingStream, points: &[SweepPoint], critical: &[CriticalSpeed]) -> Result<()> {
+    let mut rpms = Vec::with_capacity(points.len());
+    for p in points {
+        rpms.push(rpm_index("sweep rpm", p.rpm)?);
+        for (key, _, _, get) in CURVES {
+            let v = get(p);
+            if !v.is_finite() {
+                return Err(Error::Recording {
+                    what: paths::sweep_peak_to_peak(key),
+                    reason: format!("non-finite value {v} at {} rpm", p.rpm),
+                });
+            }
+        }
+    }
+    for (key, name, [r, g, b], get) in CURVES {
+        let path = paths::sweep_peak_to_peak(key);
+        rec.log_static(
+            path.as_str(),
+            &rerun::SeriesLines::new()
+                .with_names([name])
+                .with_colors([rerun::Color::from_rgb(r, g, b)]),
+        )
+        .map_err(|e| sdk_error(&path, e))?;
+        let columns = rerun::Scalars::new(points.iter().map(get))
+            .columns_of_unit_batches()
+            .map_err(|e| sdk_error(&path, e))?;
+        rec.send_columns(
+            path.as_str(),
+            [rerun::TimeColumn::new_sequence(paths::RPM, rpms.iter().copied())],
+            columns,
+        )
+        .map_err(|e| sdk_error(&path, e))?;
+    }
+    let lo = points.iter().map(|p| p.rpm).fold(f64::INFINITY, f64::min);
+    let hi = points.iter().map(|p| p.rpm).fold(f64::NEG_INFINITY, f64::max);
+    for s in critical.iter().filter(|s| s.rpm >= lo && s.rpm <= hi) {
+        let path = paths::sweep_critical_speed(&s.key);
+        rec.log_static(
+            path.as_str(),
+            &rerun::SeriesPoints::new()
+                .with_names([format!("{} = {:.0} rpm", s.label, s.rpm)])
+                .with_markers([rerun::components::MarkerShape::Diamond])
+                .with_marker_sizes([6.0])
+                .with_colors([rerun::Color::from_rgb(0, 0, 0)]),
+        )
+        .map_err(|e| sdk_error(&path, e))?;
+        let columns = rerun::Scalars::new([0.0])
+            .columns_of_unit_batches()
+            .map_err(|e| sdk_error(&path, e))?;
+        rec.send_columns(
+            path.as_str(),
+            [rerun::TimeColumn::new_sequence(
+                paths::RPM,
+                [rpm_index("critical speed", s.rpm)?],
+            )],
+            columns,
+        )
+        .map_err(|e| sdk_error(&path, e))?;
+    }
+    Ok(())
+}
