@@ -144,14 +144,21 @@ fn decode(path: &Path) -> Vec<Chunk> {
 }
 
 fn entity(chunk: &Chunk) -> String {
-    chunk.entity_path().to_string().trim_start_matches('/').to_string()
+    chunk
+        .entity_path()
+        .to_string()
+        .trim_start_matches('/')
+        .to_string()
 }
 
 /// (time [ns], value) of every Scalars row of `path`, sorted by time.
 fn scalars(chunks: &[Chunk], path: &str) -> Vec<(i64, f64)> {
     let component = rerun::Scalars::descriptor_scalars().component;
     let mut rows = Vec::new();
-    for chunk in chunks.iter().filter(|c| entity(c) == path && !c.is_static()) {
+    for chunk in chunks
+        .iter()
+        .filter(|c| entity(c) == path && !c.is_static())
+    {
         let times = chunk.iter_component_indices(paths::TIME.into(), component);
         let values = chunk.iter_slices::<f64>(component);
         for ((t, _), v) in times.zip(values) {
@@ -242,7 +249,11 @@ fn the_number_of_logged_frames_matches_the_decimation() {
         let times: BTreeSet<i64> = chunks
             .iter()
             .filter(|c| entity(c) == path)
-            .flat_map(|c| c.iter_indices(&paths::TIME.into()).map(|(t, _)| t.as_i64()).collect::<Vec<_>>())
+            .flat_map(|c| {
+                c.iter_indices(&paths::TIME.into())
+                    .map(|(t, _)| t.as_i64())
+                    .collect::<Vec<_>>()
+            })
             .collect();
         assert_eq!(times.len(), expected, "{path}");
         let angles: BTreeSet<i64> = chunks
@@ -325,7 +336,11 @@ fn the_static_outline_has_the_scene_points_plus_the_closing_point() {
             .collect();
         assert_eq!(strips.len(), 1, "{path}: one strip");
         let strip = &strips[0].0;
-        assert!(outline.len() > 1000, "{path}: a real outline, {} points", outline.len());
+        assert!(
+            outline.len() > 1000,
+            "{path}: a real outline, {} points",
+            outline.len()
+        );
         assert_eq!(strip.len(), outline.len() + 1, "{path}");
         assert_eq!(strip.first(), strip.last(), "{path} is closed");
         // The first point is the scene's, in the gear's local frame (f32 storage: 1e-9 m).
@@ -350,7 +365,11 @@ fn the_parameters_document_holds_toml_that_parses_back_to_the_parameters() {
         .filter(|c| entity(c) == paths::CONFIG_PARAMETERS)
         .flat_map(|c| {
             c.iter_component::<rerun::components::Text>(component)
-                .flat_map(|row| row.iter().map(|t| t.as_str().to_string()).collect::<Vec<_>>())
+                .flat_map(|row| {
+                    row.iter()
+                        .map(|t| t.as_str().to_string())
+                        .collect::<Vec<_>>()
+                })
                 .collect::<Vec<_>>()
         })
         .next()
@@ -385,7 +404,8 @@ fn a_three_cycle_2000_rpm_recording_stays_under_10_mb() {
     let (scene, frames) = (scene(&params), frames(&params, 2000.0, 3, 400));
     let dir = tempfile::tempdir().expect("tempdir");
     let path = temp_rrd(&dir, "run.rrd");
-    let (size, summary) = record_to_file(&path, &params, &scene, &frames, &RecordSettings::default());
+    let (size, summary) =
+        record_to_file(&path, &params, &scene, &frames, &RecordSettings::default());
     assert_eq!(summary.logged.len(), 151);
     assert_eq!(std::fs::metadata(&path).expect("file").len(), size);
     eprintln!("3 cycles at 2000 rpm, 50 frames per cycle: {size} bytes");
@@ -454,7 +474,14 @@ fn a_failed_write_keeps_the_previous_complete_file() {
     let before = std::fs::read(&target).expect("read");
     assert_eq!(before.len() as u64, size);
     let result = record::write_atomically(&target, |w| {
-        record::write_rrd(&messages, FailAfter { inner: w, left: 100 }).map(|_| ())
+        record::write_rrd(
+            &messages,
+            FailAfter {
+                inner: w,
+                left: 100,
+            },
+        )
+        .map(|_| ())
     });
     assert!(result.is_err());
     assert_eq!(std::fs::read(&target).expect("read"), before);
@@ -474,8 +501,14 @@ fn streaming_to_an_address_where_no_viewer_listens_fails_within_seconds() {
         Some(&format!("127.0.0.1:{port}")),
         std::time::Duration::from_secs(2),
     );
-    let err = result.err().expect("no viewer: an error");
-    assert!(start.elapsed().as_secs_f64() < 5.0, "took {:?}", start.elapsed());
+    let Err(err) = result else {
+        panic!("no viewer listens: connect must fail");
+    };
+    assert!(
+        start.elapsed().as_secs_f64() < 5.0,
+        "took {:?}",
+        start.elapsed()
+    );
     let text = err.to_string();
     assert!(text.contains("no viewer is listening"), "{text}");
     assert!(record::connect(Some("not an address"), std::time::Duration::from_secs(1)).is_err());
@@ -485,7 +518,10 @@ fn streaming_to_an_address_where_no_viewer_listens_fails_within_seconds() {
 fn a_non_finite_tooth_force_is_reported_and_not_logged() {
     let params = Params::default();
     let (scene, mut frames) = (scene(&params), frames(&params, 2000.0, 1, 50));
-    let i = frames.iter().position(|f| !f.contacts.is_empty()).expect("a contact");
+    let i = frames
+        .iter()
+        .position(|f| !f.contacts.is_empty())
+        .expect("a contact");
     frames[i].contacts[0].force = f64::NAN;
     let (rec, storage) = record::memory_recording().expect("memory recording");
     let err = record::log_frames(&rec, &scene, &frames, &test_settings()).expect_err("NaN");
@@ -558,7 +594,10 @@ fn a_sweep_lies_on_the_rpm_timeline_with_markers_at_the_critical_speeds_inside_i
         assert_eq!(*rpm, p.rpm as i64);
         assert_eq!(*v, p.gear_frictional);
     }
-    assert_eq!(on_rpm(&paths::sweep_critical_speed("normal_1")), vec![(4526, 0.0)]);
+    assert_eq!(
+        on_rpm(&paths::sweep_critical_speed("normal_1")),
+        vec![(4526, 0.0)]
+    );
     // 16 186 rpm lies outside 600–7000 rpm: no marker.
     assert!(on_rpm(&paths::sweep_critical_speed("normal_3")).is_empty());
 }

@@ -52,14 +52,39 @@ struct Run {
     description: String,
 }
 
-/// The steady-state run to record. The solver's `analysis::steady_state` and
-/// `analysis::scene_frames` are wired in here once they are on `main`.
+/// Largest segment of the recorded tooth outlines [m] (1/50 of the paper's module).
+const OUTLINE_MAX_SEGMENT: f64 = 0.1e-3;
+
+/// The steady-state run to record: the static scene from the contact module, the frames from
+/// the solver's `analysis::steady_state` + `analysis::scene_frames` (wired in here once they are
+/// on `main`; until then a clear error).
 fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
-    let _ = (args.stiff_bearings, params);
-    anyhow::bail!(
-        "`record` needs the steady-state solver (analysis::steady_state, analysis::scene_frames) \
-         and the contact scene (contact::scene_static), which are not in this build yet"
-    )
+    let pair = gearscope::geometry::GearPair::new(params);
+    let kin = gearscope::contact::MeshKinematics::new(&pair)?;
+    let scene = gearscope::contact::scene_static(&kin, OUTLINE_MAX_SEGMENT);
+    let description = format!(
+        "Steady state at {} rpm, {} mesh cycles, μ = {}, {} bearings.",
+        args.rpm,
+        args.cycles,
+        params.mesh.friction_coefficient,
+        if args.stiff_bearings {
+            "stiff"
+        } else {
+            "elastic"
+        }
+    );
+    let frames: Vec<SceneFrame> = Vec::new();
+    if frames.is_empty() {
+        anyhow::bail!(
+            "`record` needs the steady-state solver (analysis::steady_state, \
+             analysis::scene_frames), which is not in this build yet"
+        );
+    }
+    Ok(Run {
+        scene,
+        frames,
+        description,
+    })
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {

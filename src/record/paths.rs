@@ -65,7 +65,12 @@ pub fn circle(gear: &str, name: &str) -> String {
 
 /// Physical tooth pair of a contact: tooth indices reduced modulo the numbers of teeth, so that
 /// a run of any length creates at most lcm(z_p, z_g) series.
-pub fn tooth_pair(pinion_tooth: i32, gear_tooth: i32, pinion_teeth: u32, gear_teeth: u32) -> String {
+pub fn tooth_pair(
+    pinion_tooth: i32,
+    gear_tooth: i32,
+    pinion_teeth: u32,
+    gear_teeth: u32,
+) -> String {
     let zp = i64::from(pinion_teeth.max(1));
     let zg = i64::from(gear_teeth.max(1));
     format!(

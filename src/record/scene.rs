@@ -38,7 +38,10 @@ fn to_f32(p: [f64; 2]) -> [f32; 2] {
 }
 
 fn finite_points(what: &str, points: &[[f64; 2]]) -> Result<()> {
-    match points.iter().position(|p| !(p[0].is_finite() && p[1].is_finite())) {
+    match points
+        .iter()
+        .position(|p| !(p[0].is_finite() && p[1].is_finite()))
+    {
         None => Ok(()),
         Some(i) => Err(Error::Recording {
             what: what.into(),
@@ -115,7 +118,11 @@ fn log_gear_static(
 
 /// Logs what never changes: the reflection that puts y up, each gear's outline and reference
 /// circles in its own frame, the line of action and the theoretical path of contact.
-pub fn log_static(rec: &RecordingStream, scene: &SceneStatic, settings: &RecordSettings) -> Result<()> {
+pub fn log_static(
+    rec: &RecordingStream,
+    scene: &SceneStatic,
+    settings: &RecordSettings,
+) -> Result<()> {
     settings.validate()?;
     // y up: the 2-D view draws image-style (y down), so the root of the world reflects y.
     rec.log_static(
@@ -180,9 +187,7 @@ pub fn log_config(
     run_description: &str,
 ) -> Result<()> {
     let toml = toml::to_string(params).map_err(|e| sdk_error(paths::CONFIG_PARAMETERS, e))?;
-    let text = format!(
-        "# Parameters (SI units)\n\n```toml\n{toml}```\n"
-    );
+    let text = format!("# Parameters (SI units)\n\n```toml\n{toml}```\n");
     rec.log_static(
         paths::CONFIG_PARAMETERS,
         &rerun::TextDocument::new(text).with_media_type(rerun::MediaType::markdown()),
@@ -265,11 +270,14 @@ pub fn log_blueprint(rec: &RecordingStream) -> Result<()> {
         .map_err(|e| sdk_error("blueprint", e))
 }
 
+/// A point of the path of contact: (pinion angle [rad], world point [m]).
+type TrailPoint = (f64, [f32; 2]);
+
 /// The loaded contact points so far, one strip per tooth meeting (unwrapped tooth indices).
 #[derive(Debug, Clone, Default)]
 pub struct ContactTrail {
     /// (pinion tooth, gear tooth) → (pinion angle [rad], world point [m]) in order of logging.
-    strips: BTreeMap<(i32, i32), Vec<(f64, [f32; 2])>>,
+    strips: BTreeMap<(i32, i32), Vec<TrailPoint>>,
 }
 
 impl ContactTrail {
@@ -323,10 +331,22 @@ fn check_frame(frame: &SceneFrame) -> Result<()> {
         ("pinion deflection y", frame.pinion_deflection[1]),
         ("gear deflection x", frame.gear_deflection[0]),
         ("gear deflection y", frame.gear_deflection[1]),
-        ("pinion bearing force (normal)", frame.pinion_bearing_force_normal),
-        ("pinion bearing force (frictional)", frame.pinion_bearing_force_frictional),
-        ("gear bearing force (normal)", frame.gear_bearing_force_normal),
-        ("gear bearing force (frictional)", frame.gear_bearing_force_frictional),
+        (
+            "pinion bearing force (normal)",
+            frame.pinion_bearing_force_normal,
+        ),
+        (
+            "pinion bearing force (frictional)",
+            frame.pinion_bearing_force_frictional,
+        ),
+        (
+            "gear bearing force (normal)",
+            frame.gear_bearing_force_normal,
+        ),
+        (
+            "gear bearing force (frictional)",
+            frame.gear_bearing_force_frictional,
+        ),
         ("transmission error", frame.transmission_error),
         ("mesh stiffness", frame.mesh_stiffness),
     ];
@@ -338,7 +358,10 @@ fn check_frame(frame: &SceneFrame) -> Result<()> {
             ("contact normal y", c.normal[1]),
             ("tooth force", c.force),
             ("overlap", c.overlap),
-            ("distance from the line of action", c.distance_from_line_of_action),
+            (
+                "distance from the line of action",
+                c.distance_from_line_of_action,
+            ),
         ]);
     }
     match values.iter().find(|(_, v)| !v.is_finite()) {
@@ -351,7 +374,12 @@ fn check_frame(frame: &SceneFrame) -> Result<()> {
     }
 }
 
-fn gear_transform(nominal: [f64; 2], deflection: [f64; 2], angle: f64, exaggeration: f64) -> rerun::Transform3D {
+fn gear_transform(
+    nominal: [f64; 2],
+    deflection: [f64; 2],
+    angle: f64,
+    exaggeration: f64,
+) -> rerun::Transform3D {
     let centre = [
         nominal[0] + exaggeration * deflection[0],
         nominal[1] + exaggeration * deflection[1],
@@ -380,12 +408,22 @@ pub fn log_frame(
     let k = settings.deflection_exaggeration;
     rec.log(
         paths::PINION,
-        &gear_transform(scene.pinion_centre, frame.pinion_deflection, frame.pinion_pose.angle, k),
+        &gear_transform(
+            scene.pinion_centre,
+            frame.pinion_deflection,
+            frame.pinion_pose.angle,
+            k,
+        ),
     )
     .map_err(|e| sdk_error(paths::PINION, e))?;
     rec.log(
         paths::GEAR,
-        &gear_transform(scene.gear_centre, frame.gear_deflection, frame.gear_pose.angle, k),
+        &gear_transform(
+            scene.gear_centre,
+            frame.gear_deflection,
+            frame.gear_pose.angle,
+            k,
+        ),
     )
     .map_err(|e| sdk_error(paths::GEAR, e))?;
 
@@ -403,7 +441,8 @@ pub fn log_frame(
         .contacts
         .iter()
         .map(|c| {
-            (settings.point_radius_min + settings.point_radius_per_reference_force * c.force.max(0.0) / f_ref)
+            (settings.point_radius_min
+                + settings.point_radius_per_reference_force * c.force.max(0.0) / f_ref)
                 as f32
         })
         .collect();
@@ -413,7 +452,12 @@ pub fn log_frame(
         .map(|c| {
             format!(
                 "{} {:.0} N",
-                paths::tooth_pair(c.pinion_tooth, c.gear_tooth, scene.pinion_teeth, scene.gear_teeth),
+                paths::tooth_pair(
+                    c.pinion_tooth,
+                    c.gear_tooth,
+                    scene.pinion_teeth,
+                    scene.gear_teeth
+                ),
                 c.force
             )
         })
@@ -444,7 +488,11 @@ pub fn log_frame(
     rec.log(
         paths::CONTACT_PATH,
         &rerun::LineStrips2D::new(trail.strips())
-            .with_colors([rerun::Color::from_rgb(PATH_COLOR[0], PATH_COLOR[1], PATH_COLOR[2])])
+            .with_colors([rerun::Color::from_rgb(
+                PATH_COLOR[0],
+                PATH_COLOR[1],
+                PATH_COLOR[2],
+            )])
             .with_radii([PATH_RADIUS]),
     )
     .map_err(|e| sdk_error(paths::CONTACT_PATH, e))?;

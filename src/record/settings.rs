@@ -66,7 +66,10 @@ impl RecordSettings {
         }
         let positive = [
             ("reference_force", self.reference_force),
-            ("arrow_length_per_reference_force", self.arrow_length_per_reference_force),
+            (
+                "arrow_length_per_reference_force",
+                self.arrow_length_per_reference_force,
+            ),
         ];
         for (field, value) in positive {
             if !(value.is_finite() && value > 0.0) {
@@ -76,7 +79,10 @@ impl RecordSettings {
         let non_negative = [
             ("deflection_exaggeration", self.deflection_exaggeration),
             ("point_radius_min", self.point_radius_min),
-            ("point_radius_per_reference_force", self.point_radius_per_reference_force),
+            (
+                "point_radius_per_reference_force",
+                self.point_radius_per_reference_force,
+            ),
             (
                 "contact_path_cycles",
                 self.contact_path_cycles.unwrap_or(0.0),
@@ -103,7 +109,11 @@ impl RecordSettings {
 /// frame: ⌈N / k⌉ of N. Binning by angle rather than by index makes the count a property of the
 /// rotation covered, whatever the output step. A tolerance of 10⁻⁶ of a bin absorbs rounding of
 /// Γ at exact multiples of the bin width.
-pub fn decimate(frames: &[SceneFrame], pinion_teeth: u32, frames_per_mesh_cycle: usize) -> Result<Vec<usize>> {
+pub fn decimate(
+    frames: &[SceneFrame],
+    pinion_teeth: u32,
+    frames_per_mesh_cycle: usize,
+) -> Result<Vec<usize>> {
     if frames_per_mesh_cycle == 0 {
         return Err(Error::out_of_range("frames_per_mesh_cycle", 0, "≥ 1"));
     }

@@ -56,7 +56,10 @@ pub fn partial_path(target: &Path) -> PathBuf {
 /// Runs `write` on a temporary file beside `target`, syncs it and renames it to `target`;
 /// on any failure removes the temporary file and leaves `target` as it was. Returns the size of
 /// the file written [bytes].
-pub fn write_atomically(target: &Path, write: impl FnOnce(&mut BufWriter<File>) -> Result<()>) -> Result<u64> {
+pub fn write_atomically(
+    target: &Path,
+    write: impl FnOnce(&mut BufWriter<File>) -> Result<()>,
+) -> Result<u64> {
     let io = |path: &Path, source: std::io::Error| Error::Io {
         path: path.display().to_string(),
         source,
@@ -101,7 +104,10 @@ fn viewer_address(addr: &str) -> Result<(String, String)> {
         }
         None => (format!("rerun+http://{addr}/proxy"), addr.to_string()),
     };
-    if host_port.rsplit_once(':').is_none_or(|(h, p)| h.is_empty() || p.parse::<u16>().is_err()) {
+    if host_port
+        .rsplit_once(':')
+        .is_none_or(|(h, p)| h.is_empty() || p.parse::<u16>().is_err())
+    {
         return Err(bad("an address HOST:PORT or rerun+http://HOST:PORT/proxy"));
     }
     Ok((url, host_port))
@@ -109,7 +115,10 @@ fn viewer_address(addr: &str) -> Result<(String, String)> {
 
 /// The SDK's default viewer address, `rerun+http://127.0.0.1:9876/proxy`.
 pub fn default_viewer_url() -> String {
-    format!("rerun+http://127.0.0.1:{}/proxy", rerun::DEFAULT_SERVER_PORT)
+    format!(
+        "rerun+http://127.0.0.1:{}/proxy",
+        rerun::DEFAULT_SERVER_PORT
+    )
 }
 
 /// A recording stream to a running viewer at `addr` (default: the SDK's). Fails with a clear
@@ -130,7 +139,7 @@ pub fn connect(addr: Option<&str>, timeout: Duration) -> Result<RecordingStream>
         .any(|a| TcpStream::connect_timeout(a, timeout).is_ok());
     if !reachable {
         return Err(no_viewer(format!(
-            "no viewer is listening on {host_port} (waited {} s)",
+            "no viewer is listening on {host_port} (connect timeout {} s)",
             timeout.as_secs_f64()
         )));
     }
@@ -142,6 +151,10 @@ pub fn connect(addr: Option<&str>, timeout: Duration) -> Result<RecordingStream>
 /// Waits (at most `timeout`) until everything logged to a streaming recording has reached the
 /// viewer; an error if the viewer went away or did not accept the data in time.
 pub fn finish_stream(rec: &RecordingStream, timeout: Duration) -> Result<()> {
-    rec.flush_with_timeout(timeout)
-        .map_err(|e| sdk_error("stream to the viewer", format!("{e} (after waiting up to {} s)", timeout.as_secs_f64())))
+    rec.flush_with_timeout(timeout).map_err(|e| {
+        sdk_error(
+            "stream to the viewer",
+            format!("{e} (after waiting up to {} s)", timeout.as_secs_f64()),
+        )
+    })
 }

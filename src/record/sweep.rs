@@ -33,15 +33,36 @@ pub struct CriticalSpeed {
 /// The sweep's curves: entity key, display name, colour, getter.
 type Curve = (&'static str, &'static str, [u8; 3], fn(&SweepPoint) -> f64);
 const CURVES: [Curve; 5] = [
-    ("pinion_normal", "pinion normal, peak-to-peak [N]", [31, 119, 180], |p| p.pinion_normal),
-    ("pinion_frictional", "pinion frictional, peak-to-peak [N]", [174, 199, 232], |p| {
-        p.pinion_frictional
-    }),
-    ("gear_normal", "gear normal, peak-to-peak [N]", [214, 39, 40], |p| p.gear_normal),
-    ("gear_frictional", "gear frictional, peak-to-peak [N]", [255, 152, 150], |p| {
-        p.gear_frictional
-    }),
-    ("max_tooth_force", "max tooth force [N]", [44, 160, 44], |p| p.max_tooth_force),
+    (
+        "pinion_normal",
+        "pinion normal, peak-to-peak [N]",
+        [31, 119, 180],
+        |p| p.pinion_normal,
+    ),
+    (
+        "pinion_frictional",
+        "pinion frictional, peak-to-peak [N]",
+        [174, 199, 232],
+        |p| p.pinion_frictional,
+    ),
+    (
+        "gear_normal",
+        "gear normal, peak-to-peak [N]",
+        [214, 39, 40],
+        |p| p.gear_normal,
+    ),
+    (
+        "gear_frictional",
+        "gear frictional, peak-to-peak [N]",
+        [255, 152, 150],
+        |p| p.gear_frictional,
+    ),
+    (
+        "max_tooth_force",
+        "max tooth force [N]",
+        [44, 160, 44],
+        |p| p.max_tooth_force,
+    ),
 ];
 
 fn rpm_index(what: &str, rpm: f64) -> Result<i64> {
@@ -53,7 +74,11 @@ fn rpm_index(what: &str, rpm: f64) -> Result<i64> {
 }
 
 /// Logs the critical speeds as a static markdown table (`analysis/critical_speeds`).
-pub fn log_critical_speeds(rec: &RecordingStream, speeds: &[CriticalSpeed], source: &str) -> Result<()> {
+pub fn log_critical_speeds(
+    rec: &RecordingStream,
+    speeds: &[CriticalSpeed],
+    source: &str,
+) -> Result<()> {
     let mut text = format!("# Critical pinion speeds\n\n{source}\n\n");
     if speeds.is_empty() {
         text.push_str("(none computed for this recording)\n");
@@ -75,7 +100,11 @@ pub fn log_critical_speeds(rec: &RecordingStream, speeds: &[CriticalSpeed], sour
 /// Adds a sweep to a recording: one peak-to-peak curve per quantity on the `rpm` timeline
 /// (`sweep/peak_to_peak/*`, whole rpm: sweeps step by ≥ 1 rpm) and a marker at each critical
 /// speed inside the swept range (`sweep/critical_speeds/*`, a point at 0 N labelled with the mode).
-pub fn log_sweep(rec: &RecordingStream, points: &[SweepPoint], critical: &[CriticalSpeed]) -> Result<()> {
+pub fn log_sweep(
+    rec: &RecordingStream,
+    points: &[SweepPoint],
+    critical: &[CriticalSpeed],
+) -> Result<()> {
     let mut rpms = Vec::with_capacity(points.len());
     for p in points {
         rpms.push(rpm_index("sweep rpm", p.rpm)?);
@@ -103,13 +132,19 @@ pub fn log_sweep(rec: &RecordingStream, points: &[SweepPoint], critical: &[Criti
             .map_err(|e| sdk_error(&path, e))?;
         rec.send_columns(
             path.as_str(),
-            [rerun::TimeColumn::new_sequence(paths::RPM, rpms.iter().copied())],
+            [rerun::TimeColumn::new_sequence(
+                paths::RPM,
+                rpms.iter().copied(),
+            )],
             columns,
         )
         .map_err(|e| sdk_error(&path, e))?;
     }
     let lo = points.iter().map(|p| p.rpm).fold(f64::INFINITY, f64::min);
-    let hi = points.iter().map(|p| p.rpm).fold(f64::NEG_INFINITY, f64::max);
+    let hi = points
+        .iter()
+        .map(|p| p.rpm)
+        .fold(f64::NEG_INFINITY, f64::max);
     for s in critical.iter().filter(|s| s.rpm >= lo && s.rpm <= hi) {
         let path = paths::sweep_critical_speed(&s.key);
         rec.log_static(

@@ -21,12 +21,19 @@ impl Series {
         self.values.push(value);
     }
 
-    fn send(self, rec: &RecordingStream, path: &str, name: &str, color: Option<[u8; 3]>) -> Result<()> {
+    fn send(
+        self,
+        rec: &RecordingStream,
+        path: &str,
+        name: &str,
+        color: Option<[u8; 3]>,
+    ) -> Result<()> {
         let mut style = rerun::SeriesLines::new().with_names([name]);
         if let Some([r, g, b]) = color {
             style = style.with_colors([rerun::Color::from_rgb(r, g, b)]);
         }
-        rec.log_static(path, &style).map_err(|e| sdk_error(path, e))?;
+        rec.log_static(path, &style)
+            .map_err(|e| sdk_error(path, e))?;
         let columns = rerun::Scalars::new(self.values)
             .columns_of_unit_batches()
             .map_err(|e| sdk_error(path, e))?;
@@ -50,9 +57,18 @@ impl Series {
 /// the frame after it leaves: the line then drops to zero between meetings instead of bridging
 /// them. Overlap (negative for a separated pair, unknown outside the search margin) is logged only
 /// where the pair is listed.
-pub fn log_traces(rec: &RecordingStream, scene: &SceneStatic, frames: &[&SceneFrame]) -> Result<Vec<String>> {
+pub fn log_traces(
+    rec: &RecordingStream,
+    scene: &SceneStatic,
+    frames: &[&SceneFrame],
+) -> Result<Vec<String>> {
     let pair_of = |c: &crate::scene::ContactFrame| {
-        paths::tooth_pair(c.pinion_tooth, c.gear_tooth, scene.pinion_teeth, scene.gear_teeth)
+        paths::tooth_pair(
+            c.pinion_tooth,
+            c.gear_tooth,
+            scene.pinion_teeth,
+            scene.gear_teeth,
+        )
     };
     let mut forces: BTreeMap<String, Series> = BTreeMap::new();
     let mut overlaps: BTreeMap<String, Series> = BTreeMap::new();
@@ -61,7 +77,10 @@ pub fn log_traces(rec: &RecordingStream, scene: &SceneStatic, frames: &[&SceneFr
         let present: BTreeSet<String> = frame.contacts.iter().map(pair_of).collect();
         for pair in present.difference(&previous) {
             if j > 0 {
-                forces.entry(pair.clone()).or_default().push(frames[j - 1], 0.0);
+                forces
+                    .entry(pair.clone())
+                    .or_default()
+                    .push(frames[j - 1], 0.0);
             }
         }
         for pair in previous.difference(&present) {
@@ -89,22 +108,42 @@ pub fn log_traces(rec: &RecordingStream, scene: &SceneStatic, frames: &[&SceneFr
 
     type Getter = fn(&SceneFrame) -> f64;
     let scalars: [(&str, &str, [u8; 3], Getter); 6] = [
-        (paths::MESH_STIFFNESS, "mesh stiffness [N/m]", [90, 90, 90], |f| f.mesh_stiffness),
-        (paths::TRANSMISSION_ERROR, "transmission error [m]", [148, 103, 189], |f| {
-            f.transmission_error
-        }),
-        (paths::PINION_BEARING_NORMAL, "pinion bearing, normal [N]", [31, 119, 180], |f| {
-            f.pinion_bearing_force_normal
-        }),
-        (paths::PINION_BEARING_FRICTIONAL, "pinion bearing, frictional [N]", [174, 199, 232], |f| {
-            f.pinion_bearing_force_frictional
-        }),
-        (paths::GEAR_BEARING_NORMAL, "gear bearing, normal [N]", [214, 39, 40], |f| {
-            f.gear_bearing_force_normal
-        }),
-        (paths::GEAR_BEARING_FRICTIONAL, "gear bearing, frictional [N]", [255, 152, 150], |f| {
-            f.gear_bearing_force_frictional
-        }),
+        (
+            paths::MESH_STIFFNESS,
+            "mesh stiffness [N/m]",
+            [90, 90, 90],
+            |f| f.mesh_stiffness,
+        ),
+        (
+            paths::TRANSMISSION_ERROR,
+            "transmission error [m]",
+            [148, 103, 189],
+            |f| f.transmission_error,
+        ),
+        (
+            paths::PINION_BEARING_NORMAL,
+            "pinion bearing, normal [N]",
+            [31, 119, 180],
+            |f| f.pinion_bearing_force_normal,
+        ),
+        (
+            paths::PINION_BEARING_FRICTIONAL,
+            "pinion bearing, frictional [N]",
+            [174, 199, 232],
+            |f| f.pinion_bearing_force_frictional,
+        ),
+        (
+            paths::GEAR_BEARING_NORMAL,
+            "gear bearing, normal [N]",
+            [214, 39, 40],
+            |f| f.gear_bearing_force_normal,
+        ),
+        (
+            paths::GEAR_BEARING_FRICTIONAL,
+            "gear bearing, frictional [N]",
+            [255, 152, 150],
+            |f| f.gear_bearing_force_frictional,
+        ),
     ];
     for (path, name, color, get) in scalars {
         let mut series = Series::default();
