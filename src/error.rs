@@ -35,6 +35,9 @@ pub enum Error {
     /// Building, encoding or sending a Rerun recording failed (feature `rerun`).
     #[error("recording {what}: {reason}")]
     Recording { what: String, reason: String },
+    /// A failure at one speed of a sweep (the sweep stops at the first one).
+    #[error("at {rpm} rpm: {source}")]
+    AtSpeed { rpm: f64, source: Box<Error> },
     /// I/O at the edges (cache, output files).
     #[error("{path}: {source}")]
     Io {
