@@ -2,6 +2,8 @@
 //! running viewer.
 
 use anyhow::Context as _;
+use gearscope::analysis::scene_frames::frames_from_history;
+use gearscope::analysis::steady_state::{steady_state, RunSettings};
 use gearscope::record::{self, RecordSettings};
 use gearscope::scene::{SceneFrame, SceneStatic};
 use std::path::PathBuf;
@@ -43,6 +45,8 @@ pub struct Args {
     /// default: the SDK's rerun+http://127.0.0.1:9876/proxy).
     #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "")]
     pub connect: Option<String>,
+    #[command(flatten)]
+    pub model: super::run::ModelArgs,
 }
 
 /// What the solver hands the recorder: the static scene, the frames, and a line describing the run.
@@ -56,16 +60,27 @@ struct Run {
 const OUTLINE_MAX_SEGMENT: f64 = 0.1e-3;
 
 /// The steady-state run to record: the static scene from the contact module, the frames from
-/// the solver's `analysis::steady_state` + `analysis::scene_frames` (wired in here once they are
-/// on `main`; until then a clear error).
+/// the solver (`analysis::steady_state` → `analysis::scene_frames`).
 fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
     let pair = gearscope::geometry::GearPair::new(params);
     let kin = gearscope::contact::MeshKinematics::new(&pair)?;
     let scene = gearscope::contact::scene_static(&kin, OUTLINE_MAX_SEGMENT);
+    let (model, model_name) = super::run::build_model(&args.model, params)?;
+    let settings = RunSettings {
+        rpm: args.rpm,
+        stiff_bearings: args.stiff_bearings,
+        output_cycles: args.cycles,
+        ..RunSettings::default()
+    };
+    let result = steady_state(model.as_ref(), params, &settings)?;
+    let frames = frames_from_history(&pair, &result.history.samples);
     let description = format!(
-        "Steady state at {} rpm, {} mesh cycles, μ = {}, {} bearings.",
+        "Steady state at {} rpm, {} mesh cycles recorded after {} cycles (converged: {}), \
+         μ = {}, {} bearings, model: {model_name}.",
         args.rpm,
         args.cycles,
+        result.cycles,
+        result.converged,
         params.mesh.friction_coefficient,
         if args.stiff_bearings {
             "stiff"
@@ -73,12 +88,8 @@ fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
             "elastic"
         }
     );
-    let frames: Vec<SceneFrame> = Vec::new();
-    if frames.is_empty() {
-        anyhow::bail!(
-            "`record` needs the steady-state solver (analysis::steady_state, \
-             analysis::scene_frames), which is not in this build yet"
-        );
+    if !result.converged {
+        eprintln!("warning: the run did not settle; the recording says so in config/recording");
     }
     Ok(Run {
         scene,
@@ -94,13 +105,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     if args.cycles == 0 {
         return Err(gearscope::Error::out_of_range("--cycles", args.cycles, "≥ 1").into());
     }
-    let mut params = *params;
-    if let Some(mu) = args.mu {
-        if !(mu.is_finite() && mu >= 0.0) {
-            return Err(gearscope::Error::out_of_range("--mu", mu, "finite and ≥ 0").into());
-        }
-        params.mesh.friction_coefficient = mu;
-    }
+    let params = super::with_friction(params, args.mu)?;
     let mut settings = RecordSettings {
         frames_per_mesh_cycle: args.frames_per_cycle,
         deflection_exaggeration: args.deflection_exaggeration,
