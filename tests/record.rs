@@ -601,3 +601,15 @@ fn a_sweep_lies_on_the_rpm_timeline_with_markers_at_the_critical_speeds_inside_i
     // 16 186 rpm lies outside 600–7000 rpm: no marker.
     assert!(on_rpm(&paths::sweep_critical_speed("normal_3")).is_empty());
 }
+
+#[test]
+fn critical_speeds_from_the_modes_carry_their_fractions() {
+    let modes = gearscope::analysis::modes::modes(&Params::default(), 3e8).expect("modes");
+    let speeds = CriticalSpeed::from_modes(&modes, 5);
+    assert_eq!(speeds.len(), 6 * 5);
+    // n = 60 ω / (2π), and the fraction 1/3 of it.
+    let n1 = modes.normal[0] * 60.0 / TAU;
+    assert!((speeds[0].rpm - n1).abs() < 1e-9 * n1);
+    assert_eq!(speeds[2].key, "normal_1_over_3");
+    assert!((speeds[2].rpm - n1 / 3.0).abs() < 1e-9 * n1);
+}

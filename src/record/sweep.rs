@@ -171,3 +171,47 @@ pub fn log_sweep(
     }
     Ok(())
 }
+
+impl From<&crate::analysis::sweep::SweepRow> for SweepPoint {
+    fn from(row: &crate::analysis::sweep::SweepRow) -> Self {
+        Self {
+            rpm: row.rpm,
+            pinion_normal: row.pinion_normal_pp_n,
+            pinion_frictional: row.pinion_frictional_pp_n,
+            gear_normal: row.gear_normal_pp_n,
+            gear_frictional: row.gear_frictional_pp_n,
+            max_tooth_force: row.max_tooth_force_n,
+        }
+    }
+}
+
+impl CriticalSpeed {
+    /// The critical speeds of an eigen-analysis (eqs 41–43), with their integer fractions
+    /// 1/2 … 1/`max_fraction` (keys `normal_1`, `normal_1_over_2`, …).
+    pub fn from_modes(modes: &crate::analysis::modes::Modes, max_fraction: u32) -> Vec<Self> {
+        const KEYS: [&str; 6] = [
+            "normal_1",
+            "normal_2",
+            "normal_3",
+            "pinion_frictional",
+            "gear_frictional",
+            "stiff_bearing",
+        ];
+        let mut out = Vec::new();
+        for (c, key) in modes.critical_speeds().iter().zip(KEYS) {
+            for k in 1..=max_fraction.max(1) {
+                let (key, label) = if k == 1 {
+                    (key.to_string(), c.name.to_string())
+                } else {
+                    (format!("{key}_over_{k}"), format!("{} / {k}", c.name))
+                };
+                out.push(Self {
+                    key,
+                    label,
+                    rpm: c.fraction_rpm(k),
+                });
+            }
+        }
+        out
+    }
+}
