@@ -54,6 +54,9 @@ struct Run {
     scene: SceneStatic,
     frames: Vec<SceneFrame>,
     description: String,
+    /// Critical speeds of eqs 41–43 at the model's mean mesh stiffness.
+    critical: Vec<record::CriticalSpeed>,
+    critical_source: String,
 }
 
 /// Largest segment of the recorded tooth outlines [m] (1/50 of the paper's module).
@@ -65,7 +68,13 @@ fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
     let pair = gearscope::geometry::GearPair::new(params);
     let kin = gearscope::contact::MeshKinematics::new(&pair)?;
     let scene = gearscope::contact::scene_static(&kin, OUTLINE_MAX_SEGMENT);
-    let (model, model_name) = super::run::build_model(&args.model, params)?;
+    let (model, model_name, mean_stiffness, stiffness_source) =
+        super::modes::solver_model(&args.model, params)?;
+    let modes = gearscope::analysis::modes::modes(params, mean_stiffness)?;
+    let critical = record::CriticalSpeed::from_modes(&modes, 5);
+    let critical_source = format!(
+        "Eqs 41–43 with c = {mean_stiffness:.4e} N/m ({stiffness_source}); fractions 1/2…1/5."
+    );
     let settings = RunSettings {
         rpm: args.rpm,
         stiff_bearings: args.stiff_bearings,
@@ -95,6 +104,8 @@ fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
         scene,
         frames,
         description,
+        critical,
+        critical_source,
     })
 }
 
@@ -130,7 +141,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let log_all = |rec: &rerun::RecordingStream| -> anyhow::Result<record::FramesSummary> {
         record::log_blueprint(rec)?;
         record::log_config(rec, &params, &settings, &run.description)?;
-        record::log_critical_speeds(rec, &[], "Not computed by `gearscope record`.")?;
+        record::log_critical_speeds(rec, &run.critical, &run.critical_source)?;
         record::log_static(rec, &run.scene, &settings)?;
         Ok(record::log_frames(rec, &run.scene, &run.frames, &settings)?)
     };

@@ -33,6 +33,10 @@ pub struct Args {
     /// Print JSON (rows, peaks, critical speeds) instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Also save the sweep as a Rerun recording (peak-to-peak curves on an `rpm` timeline,
+    /// markers at the critical speeds); needs the `rerun` feature.
+    #[arg(long, value_name = "FILE.rrd")]
+    pub out: Option<PathBuf>,
     /// Worker threads (0: one per core).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
@@ -74,6 +78,10 @@ const REPORTED_PROMINENCE: f64 = 0.05;
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let params = super::with_friction(params, args.mu)?;
+    if args.out.is_some() && !cfg!(feature = "rerun") {
+        // Say so before the sweep, not after minutes of solving.
+        return Err(recording_unsupported());
+    }
     let settings = SweepSettings {
         from_rpm: args.from,
         to_rpm: args.to,
@@ -126,6 +134,9 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         .iter()
         .map(|c| (c.name, rad_s_to_rpm(c.rad_s)))
         .collect();
+    if let Some(path) = &args.out {
+        write_recording(path, &rows, &m)?;
+    }
     let peaks: Vec<PeakJson> = CURVES
         .iter()
         .flat_map(|&(curve, name)| {
@@ -226,4 +237,44 @@ fn write_csv(path: &std::path::Path, rows: &[SweepRow]) -> std::io::Result<()> {
         writeln!(f, "{}", r.csv_line())?;
     }
     f.flush()
+}
+
+/// Saves the sweep as a Rerun recording (written to a temporary name, renamed when complete).
+#[cfg(feature = "rerun")]
+fn write_recording(
+    path: &std::path::Path,
+    rows: &[SweepRow],
+    m: &gearscope::analysis::modes::Modes,
+) -> anyhow::Result<()> {
+    use gearscope::record::{self, CriticalSpeed, SweepPoint};
+    let points: Vec<SweepPoint> = rows.iter().map(SweepPoint::from).collect();
+    let critical = CriticalSpeed::from_modes(m, 5);
+    let (rec, storage) = record::memory_recording()?;
+    record::log_sweep(&rec, &points, &critical)?;
+    let size = record::save_atomically(path, &storage)?;
+    eprintln!(
+        "wrote {} ({:.2} MB): {} speeds",
+        path.display(),
+        size as f64 / 1e6,
+        rows.len()
+    );
+    Ok(())
+}
+
+#[cfg(not(feature = "rerun"))]
+fn write_recording(
+    _path: &std::path::Path,
+    _rows: &[SweepRow],
+    _m: &gearscope::analysis::modes::Modes,
+) -> anyhow::Result<()> {
+    Err(recording_unsupported())
+}
+
+fn recording_unsupported() -> anyhow::Error {
+    gearscope::Error::out_of_range(
+        "--out",
+        "FILE.rrd",
+        "only in a build with the `rerun` feature (cargo build --features rerun)",
+    )
+    .into()
 }
