@@ -167,7 +167,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let r = report(args, params)?;
     if args.json {
         writeln!(out, "{}", serde_json::to_string_pretty(&r)?)?;
-        return emit(&out);
+        return super::emit(&out);
     }
     writeln!(
         out,
@@ -202,16 +202,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             c.distance_from_line_of_action_m * 1e6
         )?;
     }
-    emit(&out)
-}
-
-/// Writes to stdout; a closed pipe (`| head`) ends quietly.
-fn emit(text: &str) -> anyhow::Result<()> {
-    use std::io::Write as _;
-    match std::io::stdout().lock().write_all(text.as_bytes()) {
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        r => Ok(r?),
-    }
+    super::emit(&out)
 }
 
 #[cfg(test)]

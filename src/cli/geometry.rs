@@ -127,7 +127,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let r = report(params)?;
     if args.json {
         writeln!(out, "{}", serde_json::to_string_pretty(&r)?)?;
-        return emit(&out);
+        return super::emit(&out);
     }
     let mm = 1e3;
     writeln!(
@@ -186,16 +186,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             g.thickness_at_pitch_m * mm
         )?;
     }
-    emit(&out)
-}
-
-/// Writes to stdout; a closed pipe (`| head`) ends quietly.
-fn emit(text: &str) -> anyhow::Result<()> {
-    use std::io::Write as _;
-    match std::io::stdout().lock().write_all(text.as_bytes()) {
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        r => Ok(r?),
-    }
+    super::emit(&out)
 }
 
 #[cfg(test)]
