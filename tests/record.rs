@@ -613,3 +613,48 @@ fn critical_speeds_from_the_modes_carry_their_fractions() {
     assert_eq!(speeds[2].key, "normal_1_over_3");
     assert!((speeds[2].rpm - n1 / 3.0).abs() < 1e-9 * n1);
 }
+
+/// The explorer's "Run → Rerun .rrd" export writes the same recording as `gearscope record`.
+#[cfg(feature = "gui")]
+#[test]
+fn the_explorers_export_writes_a_recording_with_the_runs_tooth_forces() {
+    use gearscope::app::source::SceneSource;
+    use gearscope::app::worker::{RunMode, RunRequest, RunResult};
+    let params = Params::default();
+    let frames = frames(&params, 2000.0, 3, 200);
+    let run = RunResult {
+        generation: 1,
+        request: RunRequest {
+            params,
+            mode: RunMode::Dynamic,
+            model: Default::default(),
+            speed_rpm: 2000.0,
+            stiff_bearings: false,
+            samples_per_cycle: 50,
+        },
+        source: std::sync::Arc::new(SceneSource::new(&params).expect("paper geometry")),
+        frames: frames.clone(),
+        description: "synthetic run".into(),
+        critical_speeds: Vec::new(),
+    };
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = temp_rrd(&dir, "export.rrd");
+    let bytes = gearscope::app::export::write_recording(&path, &run).expect("export");
+    assert_eq!(std::fs::metadata(&path).expect("file").len(), bytes);
+    let chunks = decode(&path);
+    let entities: BTreeSet<String> = chunks.iter().map(entity).collect();
+    for p in [paths::PINION_OUTLINE, paths::GEAR_OUTLINE, paths::PINION, paths::LINE_OF_ACTION] {
+        assert!(entities.contains(p), "{p} missing from {entities:?}");
+    }
+    // Every logged tooth force of pair 1 is one of the run's values at that time.
+    let by_time: BTreeMap<i64, f64> = frames
+        .iter()
+        .filter_map(|f| {
+            let c = f.contacts.iter().find(|c| c.pinion_tooth == 1)?;
+            Some(((f.time * 1e9).round() as i64, c.force))
+        })
+        .collect();
+    let logged = scalars(&chunks, &paths::tooth_force("p1_g1"));
+    let matched = logged.iter().filter(|(t, v)| by_time.get(t) == Some(v)).count();
+    assert!(matched >= 25, "only {matched} logged tooth forces match the run");
+}

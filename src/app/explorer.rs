@@ -511,6 +511,19 @@ impl ExplorerApp {
                     None => "nothing computed yet".into(),
                 });
             }
+            #[cfg(feature = "rerun")]
+            if ui.button("Run → Rerun .rrd").clicked() {
+                let path = PathBuf::from(self.export_path.replace(".csv", ".rrd"));
+                self.export_message = Some(match &self.run {
+                    Some(r) => match super::export::write_recording(&path, r) {
+                        Ok(bytes) => {
+                            format!("wrote {} ({:.2} MB)", path.display(), bytes as f64 / 1e6)
+                        }
+                        Err(e) => format!("⚠ {e}"),
+                    },
+                    None => "nothing computed yet".into(),
+                });
+            }
             if ui.button("Screenshot → PNG").clicked() {
                 let path = PathBuf::from(self.export_path.replace(".csv", ".png"));
                 self.request_screenshot(ui.ctx(), path.clone());

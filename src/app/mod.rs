@@ -9,6 +9,8 @@
 //! - [`explorer`]: the eframe application and its window.
 
 pub mod explorer;
+#[cfg(feature = "rerun")]
+pub mod export;
 pub mod params_panel;
 pub mod plots;
 pub mod snapshot;
