@@ -643,7 +643,12 @@ fn the_explorers_export_writes_a_recording_with_the_runs_tooth_forces() {
     assert_eq!(std::fs::metadata(&path).expect("file").len(), bytes);
     let chunks = decode(&path);
     let entities: BTreeSet<String> = chunks.iter().map(entity).collect();
-    for p in [paths::PINION_OUTLINE, paths::GEAR_OUTLINE, paths::PINION, paths::LINE_OF_ACTION] {
+    for p in [
+        paths::PINION_OUTLINE,
+        paths::GEAR_OUTLINE,
+        paths::PINION,
+        paths::LINE_OF_ACTION,
+    ] {
         assert!(entities.contains(p), "{p} missing from {entities:?}");
     }
     // Every logged tooth force of pair 1 is one of the run's values at that time.
@@ -655,6 +660,12 @@ fn the_explorers_export_writes_a_recording_with_the_runs_tooth_forces() {
         })
         .collect();
     let logged = scalars(&chunks, &paths::tooth_force("p1_g1"));
-    let matched = logged.iter().filter(|(t, v)| by_time.get(t) == Some(v)).count();
-    assert!(matched >= 25, "only {matched} logged tooth forces match the run");
+    let matched = logged
+        .iter()
+        .filter(|(t, v)| by_time.get(t) == Some(v))
+        .count();
+    assert!(
+        matched >= 25,
+        "only {matched} logged tooth forces match the run"
+    );
 }

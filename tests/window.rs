@@ -44,6 +44,9 @@ fn explore_under_xvfb_writes_a_non_blank_screenshot_of_the_window_size() {
     if Command::new("xvfb-run").arg("--help").output().is_err() {
         return skip("xvfb-run is not installed");
     }
+    if let Err(e) = gearscope::render::Headless::new() {
+        return skip(&format!("no graphics adapter: {e}"));
+    }
     let dir = tempfile::tempdir().expect("tempdir");
     let png_path = dir.path().join("explore.png");
     let out = Command::new("xvfb-run")
@@ -71,7 +74,10 @@ fn explore_under_xvfb_writes_a_non_blank_screenshot_of_the_window_size() {
     );
     if !out.status.success() || !png_path.exists() {
         let stderr = String::from_utf8_lossy(&out.stderr);
-        if stderr.contains("adapter") || stderr.contains("Vulkan") || stderr.contains("wgpu") {
+        if stderr.contains("adapter")
+            || stderr.contains("Vulkan")
+            || stderr.to_lowercase().contains("wgpu")
+        {
             return skip(&format!("no usable graphics adapter under Xvfb:\n{log}"));
         }
         panic!("explore failed:\n{log}");
