@@ -654,13 +654,13 @@ fn the_static_scene_carries_the_line_of_action_and_the_sharp_tip_path_of_contact
         assert!((len(sc.line_of_action) - pair.center_distance * a0.sin()).abs() < 1e-15);
         assert!((len(sc.path_of_contact) - pair.contact_ratio() * pair.base_pitch()).abs() < 1e-15);
         for p in sc.path_of_contact {
-            assert!(distance_from_line_of_action(&k, p).abs() < 1e-16);
+            assert!(distance_from_line_of_action(k.pair(), p).abs() < 1e-16);
         }
         // The pitch point lies on the line; a point 1 mm along (cos α_0, −sin α_0) is +1 mm off.
         let rw = pair.pinion.working_pitch_radius();
-        assert!(distance_from_line_of_action(&k, [rw, 0.0]).abs() < 1e-16);
+        assert!(distance_from_line_of_action(k.pair(), [rw, 0.0]).abs() < 1e-16);
         let off = [rw + 1e-3 * a0.cos(), -1e-3 * a0.sin()];
-        assert!((distance_from_line_of_action(&k, off) - 1e-3).abs() < 1e-15);
+        assert!((distance_from_line_of_action(k.pair(), off) - 1e-3).abs() < 1e-15);
         assert_eq!(sc.pinion_teeth, pair.pinion.teeth);
         assert!(sc.pinion_outline.len() > 10 * pair.pinion.teeth as usize);
     }

@@ -4,12 +4,12 @@
 //! `Pose { centre: (a_0, 0) + d_g, angle: −Γ_g }`, where the world deflections are
 //! d_p = (−δ_p,y, δ_p,x) and d_g = (δ_g,y, −δ_g,x) (bearing frames of [`crate::dynamics`]).
 
-use super::static_mesh::{distance_from_line_of_action, StaticSolution};
+use super::static_mesh::StaticSolution;
 use super::steady_state::HistorySample;
-use crate::contact::{BearingDeflection, Contact};
+use crate::contact::{contact_frame, BearingDeflection, Contact};
 use crate::dynamics::state::idx;
 use crate::geometry::GearPair;
-use crate::scene::{ContactFrame, Pose, SceneFrame};
+use crate::scene::{Pose, SceneFrame};
 
 /// World-frame deflections (pinion, gear) [m] of the bearing-frame deflections.
 pub fn world_deflections(d: &BearingDeflection) -> ([f64; 2], [f64; 2]) {
@@ -32,23 +32,6 @@ pub fn poses(pair: &GearPair, gamma_p: f64, gamma_g: f64, d: &BearingDeflection)
             angle: -gamma_g,
         },
     )
-}
-
-fn contact_frame(pair: &GearPair, c: &Contact, force: f64) -> ContactFrame {
-    let point = [
-        0.5 * (c.point_pinion[0] + c.point_gear[0]),
-        0.5 * (c.point_pinion[1] + c.point_gear[1]),
-    ];
-    ContactFrame {
-        pinion_tooth: c.pinion_tooth,
-        gear_tooth: c.gear_tooth,
-        kind: c.kind,
-        point,
-        normal: c.normal,
-        force,
-        overlap: c.overlap,
-        distance_from_line_of_action: distance_from_line_of_action(pair, point),
-    }
 }
 
 /// Mesh stiffness as in the static rows: total load over the largest loaded overlap.

@@ -20,7 +20,7 @@
 //! same on both the pinion and the gear").
 
 use crate::compliance::{LoadedContact, MeshForceModel};
-use crate::contact::{BearingDeflection, ContactKind};
+use crate::contact::{distance_from_line_of_action, BearingDeflection, ContactKind};
 use crate::dynamics::equations::contact_load;
 use crate::dynamics::state::{idx, State};
 use crate::error::{Error, Result};
@@ -145,14 +145,6 @@ pub fn bearing_components(bearing_force: [f64; 2], alpha0: f64) -> (f64, f64) {
         -(bearing_force[0] * c - bearing_force[1] * s),
         -(bearing_force[0] * s + bearing_force[1] * c),
     )
-}
-
-/// Signed distance [m] of a world point from the theoretical line of action through
-/// T_p = g_p (cos α_0, −sin α_0) along n = (sin α_0, cos α_0): positive on the side away from
-/// the pinion centre.
-pub fn distance_from_line_of_action(pair: &GearPair, point: [f64; 2]) -> f64 {
-    let (s, c) = pair.working_pressure_angle.sin_cos();
-    point[0] * c - point[1] * s - pair.pinion.base_radius
 }
 
 /// Kinematic friction sign at a contact for a pinion turning forward: sign of eq 21 with

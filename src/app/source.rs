@@ -68,7 +68,7 @@ impl SceneSource {
             gear_deflection: [0.0; 2],
             contacts: contacts
                 .iter()
-                .map(|c| contact::contact_frame(&self.kinematics, c, 0.0))
+                .map(|c| contact::contact_frame(self.kinematics.pair(), c, 0.0))
                 .collect(),
             pinion_bearing_force_normal: 0.0,
             pinion_bearing_force_frictional: 0.0,

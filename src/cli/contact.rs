@@ -147,7 +147,7 @@ pub fn report(args: &Args, params: &gearscope::Params) -> anyhow::Result<Positio
                 flank_gear_m: c.flank_gear,
                 curvature_radius_pinion_m: c.curvature_radius_pinion,
                 curvature_radius_gear_m: c.curvature_radius_gear,
-                distance_from_line_of_action_m: distance_from_line_of_action(&kin, mid),
+                distance_from_line_of_action_m: distance_from_line_of_action(kin.pair(), mid),
             }
         })
         .collect();

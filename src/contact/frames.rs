@@ -7,6 +7,7 @@
 
 use super::kinematics::MeshKinematics;
 use super::BearingDeflection;
+use crate::geometry::GearPair;
 use crate::geometry::Member;
 use crate::scene::{ContactFrame, GearCircles, Pose, SceneStatic};
 
@@ -59,8 +60,7 @@ pub fn gear_pose(kin: &MeshKinematics, gamma_gear: f64, deflection: &BearingDefl
 
 /// End points of the theoretical (rigid, straight) line of action, world frame: the base-circle
 /// tangent points T_p = g_p (cos α_0, −sin α_0) and T_g = (a_0, 0) − g_g (cos α_0, −sin α_0).
-pub fn line_of_action(kin: &MeshKinematics) -> [[f64; 2]; 2] {
-    let pair = kin.pair();
+pub fn line_of_action(pair: &GearPair) -> [[f64; 2]; 2] {
     let (s, c) = pair.working_pressure_angle.sin_cos();
     let (gp, gg) = (pair.pinion.base_radius, pair.gear.base_radius);
     [[gp * c, -gp * s], [pair.center_distance - gg * c, gg * s]]
@@ -69,9 +69,9 @@ pub fn line_of_action(kin: &MeshKinematics) -> [[f64; 2]; 2] {
 /// Signed distance of a world point from the theoretical straight line of action [m], positive on
 /// the side of (cos α_0, −sin α_0) (the direction from the pinion centre to T_p, i.e. below/right
 /// of the line).
-pub fn distance_from_line_of_action(kin: &MeshKinematics, point: [f64; 2]) -> f64 {
-    let [tp, _] = line_of_action(kin);
-    let (s, c) = kin.pair().working_pressure_angle.sin_cos();
+pub fn distance_from_line_of_action(pair: &GearPair, point: [f64; 2]) -> f64 {
+    let [tp, _] = line_of_action(pair);
+    let (s, c) = pair.working_pressure_angle.sin_cos();
     (point[0] - tp[0]) * c - (point[1] - tp[1]) * s
 }
 
@@ -85,7 +85,7 @@ pub fn scene_static(kin: &MeshKinematics, max_segment: f64) -> SceneStatic {
         tip_radius: g.tip_radius,
         root_radius: g.root_radius,
     };
-    let loa = line_of_action(kin);
+    let loa = line_of_action(kin.pair());
     let (s, c) = pair.working_pressure_angle.sin_cos();
     let n = [s, c];
     let rho_p = kin.pinion_profile().sharp_tip_roll_length();
@@ -113,7 +113,7 @@ pub fn scene_static(kin: &MeshKinematics, max_segment: f64) -> SceneStatic {
 
 /// A contact as drawn: midpoint of the two surface points, the normal, the force, the distance of
 /// that point from the theoretical line of action.
-pub fn contact_frame(kin: &MeshKinematics, contact: &super::Contact, force: f64) -> ContactFrame {
+pub fn contact_frame(pair: &GearPair, contact: &super::Contact, force: f64) -> ContactFrame {
     let point = [
         0.5 * (contact.point_pinion[0] + contact.point_gear[0]),
         0.5 * (contact.point_pinion[1] + contact.point_gear[1]),
@@ -126,6 +126,6 @@ pub fn contact_frame(kin: &MeshKinematics, contact: &super::Contact, force: f64)
         normal: contact.normal,
         force,
         overlap: contact.overlap,
-        distance_from_line_of_action: distance_from_line_of_action(kin, point),
+        distance_from_line_of_action: distance_from_line_of_action(pair, point),
     }
 }
