@@ -2,7 +2,7 @@
 
 use gearscope::analysis::modes::{modes, Modes};
 use gearscope::compliance::stiffness::{mesh_cycle, stiffness_summary};
-use gearscope::compliance::{ComplianceSettings, FeMesh, MeshForceModel};
+use gearscope::compliance::{FeMesh, MeshForceModel};
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
@@ -57,7 +57,7 @@ pub fn solver_model(
 ) -> anyhow::Result<(Box<dyn MeshForceModel>, String, f64, String)> {
     match model.model {
         super::run::ModelKind::Fe => {
-            let fe = FeMesh::new(params, &ComplianceSettings::default())?;
+            let fe = FeMesh::new(params, &model.compliance_settings())?;
             let points = mesh_cycle(&fe, params.drive.brake_torque, MEAN_STIFFNESS_POSITIONS)?;
             let (_, mean, _) = stiffness_summary(&points);
             if !(mean.is_finite() && mean > 0.0) {

@@ -37,6 +37,17 @@ pub struct ModelArgs {
     pub cache_dir: Option<PathBuf>,
 }
 
+impl ModelArgs {
+    /// The finite-element settings these flags select (cache on/off, cache directory).
+    pub fn compliance_settings(&self) -> ComplianceSettings {
+        ComplianceSettings {
+            use_cache: !self.no_cache,
+            cache_dir: self.cache_dir.clone(),
+            ..ComplianceSettings::default()
+        }
+    }
+}
+
 /// Builds the selected model, with a name for the output.
 pub fn build_model(
     args: &ModelArgs,
@@ -44,12 +55,7 @@ pub fn build_model(
 ) -> anyhow::Result<(Box<dyn MeshForceModel>, String)> {
     match args.model {
         ModelKind::Fe => {
-            let settings = ComplianceSettings {
-                use_cache: !args.no_cache,
-                cache_dir: args.cache_dir.clone(),
-                ..ComplianceSettings::default()
-            };
-            let m = FeMesh::new(params, &settings)?;
+            let m = FeMesh::new(params, &args.compliance_settings())?;
             Ok((
                 Box::new(m),
                 "finite-element compliance + Hertz near-contact term".to_string(),
