@@ -6,13 +6,15 @@
 //!   exactly conservative: dδ/dt = Δv_n of eq 20).
 //! - The RK4 solution converges: halving the step changes the peak-to-peak forces < 0.5 %.
 //! - The regularised friction sign's velocity scale does not matter.
-//! - At 10 rpm the dynamic tooth force is the static one.
+//! - At 10 rpm the dynamic tooth force is the static one at the same output shaft torque, and
+//!   that torque follows the closed-form response of the torsional chain.
 //! - Over a steady-state window the bearings carry the mean tooth force (momentum balance).
 //! - The constant-speed input keeps the mean pinion speed within 0.1 %.
 //! - The low external modes match the closed forms of the torsional chain.
 
 use gearscope::analysis::static_mesh::{bearing_components, static_equilibrium, StaticSettings};
 use gearscope::analysis::steady_state::{steady_state, RunSettings};
+use gearscope::analysis::torsional_chain::{forced_response, ChainExcitation};
 use gearscope::compliance::{LoadedContact, MeshForceModel};
 use gearscope::contact::BearingDeflection;
 use gearscope::dynamics::equations::contact_load;
@@ -311,45 +313,90 @@ fn pair_force(contacts: &[LoadedContact], k: i32) -> f64 {
         .sum()
 }
 
+/// The static mesh over one mesh cycle from `start` as the excitation of the external chain.
+fn chain_excitation(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    rpm: f64,
+    start: f64,
+    n: usize,
+) -> ChainExcitation {
+    let zp = f64::from(params.pinion.teeth);
+    let ratio = zp / f64::from(params.gear.teeth);
+    let mut e = ChainExcitation {
+        mesh_frequency: rpm * TAU / 60.0 * zp,
+        pinion_torque: Vec::new(),
+        gear_lag: Vec::new(),
+    };
+    for j in 0..n {
+        let angle = start + TAU / zp * j as f64 / n as f64;
+        let s = static_equilibrium(model, params, angle, &StaticSettings::default(), None).unwrap();
+        e.pinion_torque.push(s.pinion_torque);
+        e.gear_lag.push(ratio * s.pinion_angle - s.gear_angle);
+    }
+    e
+}
+
 #[test]
 #[ignore = "long: run in release by .ci/run"]
-fn at_10_rpm_the_dynamic_tooth_force_is_the_static_one_at_the_same_shaft_torque_within_1_percent() {
-    // At 10 rpm the mesh is quasi-static, but the output inertia is not: the held-input
-    // external mode (J_2 on the shafts, 78 rad/s, ζ ≈ 4e-4) lies near the 4th mesh harmonic
-    // (4 · 20.9 rad/s) and the load transfers at entry/exit set it ringing, so the output shaft
-    // torque M_g = c_2(Γ_g − Γ_2) + d_2(Γ̇_g − Γ̇_2) departs from M_brake by up to ≈ 3 %, and
-    // the tooth force with it (that deviation is printed). The static analysis is therefore
-    // solved at each sample's instantaneous shaft torque M_g in place of M_brake: what remains
-    // is the dynamics of the mesh and bearings, which must vanish at this speed.
+fn at_10_rpm_the_tooth_force_is_the_static_one_and_the_shaft_torque_follows_the_chain_response() {
+    // At 10 rpm the mesh and bearings are quasi-static (their modes start at 9 500 rad/s, the
+    // mesh harmonics that matter end below 2 000), but the output inertia is not: with Table 1
+    // J_2 = 0.62 kg m² on c_1, c_2 (input held at constant speed) rings at 78 rad/s with
+    // ζ ≈ 4e-4, and the 4th mesh harmonic (83.8 rad/s) of the static mesh's transmission error
+    // drives it. The output shaft torque M_g therefore swings about M_brake by ≈ 1.4 %, and
+    // every tooth force with it. Three checks:
+    // 1. that swing is the closed-form periodic response of the torsional chain
+    //    (analysis::torsional_chain, from 96 static positions): its amplitude within 10 %,
+    //    pointwise within 0.5 % of M_brake (the chain model leaves out the mesh and bearing
+    //    dynamics and the harmonics above 47);
+    // 2. the dynamic tooth force equals the static analysis solved at the instantaneous M_g
+    //    within 1 % of the nominal tooth force M_brake/g_g;
+    // 3. against the static analysis at M_brake it differs by no more than 1 % plus the
+    //    chain's predicted torque swing (printed: ≈ 1.4 %; not < 1 % with Table 1's J_2 and d_2).
+    let params0 = Params::default();
+    let model = fe(&params0);
+    let pair = GearPair::new(&params0);
+    let zp = f64::from(params0.pinion.teeth);
+    let start = -std::f64::consts::PI / zp;
     for mu in [0.0, 0.05] {
-        let mut params = Params::default();
+        let mut params = params0;
         params.mesh.friction_coefficient = mu;
-        let model = ramped_mesh(&params);
+        let m_brake = params.drive.brake_torque;
+        let chain =
+            forced_response(&params, &chain_excitation(&model, &params, 10.0, start, 96)).unwrap();
+        let predicted_swing = chain.max_output_torque_deviation() / m_brake;
         let r = steady_state(
             &model,
             &params,
             &RunSettings {
                 rpm: 10.0,
-                output_cycles: 1,
-                output_every: 500,
-                max_cycles: 10,
+                output_cycles: 2,
+                output_every: 400,
+                max_cycles: 3,
+                mean_torque_positions: 48,
                 // A 10× narrower friction band (|Δv_f| < 1 mm/s, i.e. ±0.5 mm of the path at
                 // 10 rpm, inside the excluded ±1.5 mm) at a step that keeps it stable
                 // (μ N dt / (v_ε m_eff) ≈ 1.4 < 2.78).
                 friction_velocity_scale: 1e-3,
                 max_time_step: 1e-6,
+                start_pinion_angle: Some(start),
                 ..RunSettings::default()
             },
         )
         .unwrap();
-        let f_nom = params.drive.brake_torque / GearPair::new(&params).gear.base_radius;
+        let f_nom = m_brake / pair.gear.base_radius;
         let mut compared = 0;
-        let (mut worst, mut worst_plain, mut worst_torque): (f64, f64, f64) = (0.0, 0.0, 0.0);
+        let (mut worst, mut worst_plain, mut swing, mut chain_error): (f64, f64, f64, f64) =
+            (0.0, 0.0, 0.0, 0.0);
         for s in &r.history.samples {
             let gp = s.state.q(idx::GAMMA_P);
             let y = &s.state;
             let m_g = params.drive.output_stiffness * (y.q(idx::GAMMA_G) - y.q(idx::GAMMA_2))
                 + params.drive.output_damping * (y.v(idx::GAMMA_G) - y.v(idx::GAMMA_2));
+            swing = swing.max((m_g / m_brake - 1.0).abs());
+            chain_error =
+                chain_error.max((m_g - m_brake - chain.output_torque_deviation(s.time)).abs());
             let mut at_torque = params;
             at_torque.drive.brake_torque = m_g;
             let st = static_equilibrium(&model, &at_torque, gp, &StaticSettings::default(), None)
@@ -385,17 +432,30 @@ fn at_10_rpm_the_dynamic_tooth_force_is_the_static_one_at_the_same_shaft_torque_
                 worst_plain = worst_plain.max(plain_diff.abs() / f_nom);
                 assert!(
                     diff.abs() < 0.01 * f_nom,
-                    "μ = {mu}, Γp = {gp}: pair {k} dynamic − static = {diff} N"
+                    "μ = {mu}, Γp = {gp}: pair {k} dynamic − static at M_g = {diff} N"
                 );
             }
-            worst_torque = worst_torque.max((m_g / params.drive.brake_torque - 1.0).abs());
             compared += 1;
         }
         eprintln!(
             "μ = {mu}: {compared} samples; |dynamic − static at M_g| ≤ {worst:.2e} F_nom; \
-             against M_brake ≤ {worst_plain:.2e} F_nom; |M_g/M_brake − 1| ≤ {worst_torque:.2e}"
+             against M_brake ≤ {worst_plain:.2e} F_nom; |M_g/M_brake − 1| ≤ {swing:.2e} \
+             (chain response {predicted_swing:.2e}, pointwise error {:.2e} M_brake)",
+            chain_error / m_brake
         );
         assert!(compared > 20, "only {compared} samples compared");
+        assert!(
+            (swing - predicted_swing).abs() < 0.1 * predicted_swing,
+            "torque swing {swing} vs chain response {predicted_swing}"
+        );
+        assert!(
+            chain_error < 5e-3 * m_brake,
+            "chain error {chain_error} N m"
+        );
+        assert!(
+            worst_plain < 0.01 + predicted_swing,
+            "against M_brake {worst_plain} F_nom, chain swing {predicted_swing}"
+        );
     }
 }
 

@@ -291,18 +291,42 @@ mod paper {
         ok &= check(&rows, SweepCurve::PinionNormal, "ω_n,2", n(m.normal[1]));
         ok &= check(&rows, SweepCurve::GearNormal, "ω_n,1", n(m.normal[0]));
         ok &= check(&rows, SweepCurve::GearNormal, "ω_n,2", n(m.normal[1]));
-        // ω_n,3 (≈ 17 000–19 000 rpm depending on the FE mean stiffness) is the mode of
-        // dominating tooth deformation (§4, Fig 13): the tooth force peaks at fractions of it.
-        // Asserted at 1/5 (≈ 3 450 rpm), clear (> 5 %) of ω_n,1, ω_n,2 and their fractions
-        // 1/2…1/4; the other fractions in range are printed, not asserted (some fall next to
-        // fractions of ω_n,1, ω_n,2, some show no separate peak).
-        ok &= check(
+        // Parametric excitation (§4): peaks also at integer fractions of the normal modes. On
+        // the pinion normal curve asserted at ω_n,1/2, ω_n,1/4 and ω_n,2/2, each > 3 % clear of
+        // every other critical speed and fraction up to 1/5 in the list of `gearscope modes`
+        // except ω_g,f/3 (2.1 % from ω_n,1/2; the frictional mode shows little on the normal
+        // curve). ω_n,1/3 is printed only: it lies 3 % from ω_n,2/4, so a peak there cannot
+        // be told apart.
+        for (mode, k) in [(0, 2), (0, 4), (1, 2)] {
+            ok &= check(
+                &rows,
+                SweepCurve::PinionNormal,
+                &format!("ω_n,{}/{k}", mode + 1),
+                n(m.normal[mode]) / f64::from(k),
+            );
+        }
+        let _ = check(
             &rows,
-            SweepCurve::MaxToothForce,
-            "ω_n,3/5",
-            n(m.normal[2]) / 5.0,
+            SweepCurve::PinionNormal,
+            "ω_n,1/3 (not asserted)",
+            n(m.normal[0]) / 3.0,
         );
-        for k in [3, 4, 6, 7, 8] {
+        // ω_n,3 (≈ 17 000–19 000 rpm depending on the FE mean stiffness) is the mode of
+        // dominating tooth deformation (§4, Fig 13): the tooth force peaks at fractions of it
+        // (the pinion bearing, which hardly moves in that mode, shows no separate peaks there).
+        // Asserted at 1/5 (≈ 3 450 rpm) and 1/8 (≈ 2 160 rpm), each > 5 % clear of the other
+        // critical speeds and their fractions up to 1/4. Printed only: 1/3 (≈ 5 750 rpm) lies
+        // 8 % below ω_n,2 and merges with it into one hump (at ≈ 5 990 rpm, +4 %); 1/4 lies
+        // 5 % below ω_n,1, whose peak it cannot be told from; 1/6 and 1/7 show no peak.
+        for k in [5, 8] {
+            ok &= check(
+                &rows,
+                SweepCurve::MaxToothForce,
+                &format!("ω_n,3/{k}"),
+                n(m.normal[2]) / f64::from(k),
+            );
+        }
+        for k in [3, 4, 6, 7] {
             let _ = check(
                 &rows,
                 SweepCurve::MaxToothForce,

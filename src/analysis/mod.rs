@@ -7,3 +7,4 @@ pub mod scene_frames;
 pub mod static_mesh;
 pub mod steady_state;
 pub mod sweep;
+pub mod torsional_chain;

@@ -2,10 +2,12 @@
 //!
 //! 1. Solve the static equilibrium ([`super::static_mesh::static_equilibrium`]) at the start
 //!    position and give every body its rigid-body speed (bearings at rest). The input shaft is
-//!    twisted by the cycle-mean static drive torque, and the gears' common rotation (the
-//!    lightly damped 2001 rad/s external mode) starts on its forced response to the static
-//!    drive-torque fluctuation ([`RunSettings::start_on_forced_orbit`]): both only shorten the
-//!    transient (a test shows the settled values unchanged).
+//!    twisted by the cycle-mean static drive torque, and the two low external modes (the gears
+//!    turning together against the shafts, ≈ 2001 rad/s, and J_2 against the shafts, ≈ 78
+//!    rad/s, both lightly damped) start on their periodic response to the static mesh's torque
+//!    and transmission-error fluctuation ([`super::torsional_chain`],
+//!    [`RunSettings::start_on_forced_orbit`]): both only shorten the transient (a test shows
+//!    the settled values unchanged).
 //! 2. Integrate eqs 18–29 with fixed-step RK4 ([`crate::dynamics::Rk4`]); the input is driven
 //!    at the constant speed Ω = rpm·2π/60 (see [`crate::dynamics`] for why and for its effect on
 //!    the external modes), so the mean pinion speed is Ω.
@@ -27,6 +29,7 @@
 //! stops the run with [`crate::Error::NonFinite`].
 
 use super::static_mesh::{bearing_components, static_equilibrium, StaticSettings};
+use super::torsional_chain::{forced_response, ChainExcitation};
 use crate::compliance::MeshForceModel;
 use crate::contact::{back_flank_clearance, MeshKinematics};
 use crate::dynamics::state::idx;
@@ -70,7 +73,8 @@ pub struct RunSettings {
     /// Static positions over one mesh cycle whose mean drive torque sets the initial input
     /// shaft twist (0: the start position's own). Default 16.
     pub mean_torque_positions: usize,
-    /// Start the gears' common rotation on its forced response to that torque fluctuation
+    /// Start the low external modes on their forced response to the static mesh's torque and
+    /// transmission-error fluctuation
     /// (see [`steady_state`]'s source). Default true.
     pub start_on_forced_orbit: bool,
 }
@@ -290,55 +294,47 @@ pub fn steady_state(
     if params.drive.input_stiffness > 0.0 && settings.mean_torque_positions > 0 {
         let n = settings.mean_torque_positions;
         let pitch = TAU / zp;
+        let ratio = zp / f64::from(params.gear.teeth);
         let mut previous = initial.clone();
-        let mut torques = Vec::with_capacity(n);
+        let mut excitation = ChainExcitation {
+            mesh_frequency: speed * zp,
+            pinion_torque: Vec::with_capacity(n),
+            gear_lag: Vec::with_capacity(n),
+        };
         for i in 0..n {
             let angle = start + pitch * i as f64 / n as f64;
             let sol = static_equilibrium(model, params, angle, &static_settings, Some(&previous))?;
-            torques.push(sol.pinion_torque);
+            excitation.pinion_torque.push(sol.pinion_torque);
+            excitation
+                .gear_lag
+                .push(ratio * sol.pinion_angle - sol.gear_angle);
             previous = sol;
         }
-        let mean_torque = torques.iter().sum::<f64>() / n as f64;
+        let mean_torque =
+            excitation.pinion_torque.iter().sum::<f64>() / excitation.pinion_torque.len() as f64;
         y.set_q(
             idx::GAMMA_1,
             initial.pinion_angle + mean_torque / params.drive.input_stiffness,
         );
-        if settings.start_on_forced_orbit {
-            // Start the common rotation of the two gears (mesh rigid; the "2001 rad/s" external
-            // mode) on its periodic forced response rather than at rest: J_m q̈ + D q̇ + K q =
-            // −(M_p(θ) − M̄_p), with the static drive-torque fluctuation M_p(θ) over the cycle
-            // as the excitation the soft shafts cannot deliver. Otherwise its free oscillation,
-            // damped only by d_1, d_2 (≈ 0.1 s per e-fold), sets the settling time.
-            let ratio = zp / f64::from(params.gear.teeth);
-            let jm = params.pinion.inertia + params.gear.inertia * ratio * ratio;
-            let k = params.drive.input_stiffness + params.drive.output_stiffness * ratio * ratio;
-            let dmp = params.drive.input_damping + params.drive.output_damping * ratio * ratio;
-            let w_mesh = speed * zp;
-            let (mut q0, mut v0) = (0.0, 0.0);
-            for h in 1..=(n - 1) / 2 {
-                // Harmonic h of the excitation, e(t) = Re(E_h e^{i h ω t}), sampled at the n
-                // positions (t = 0 at the start).
-                let (mut re, mut im) = (0.0, 0.0);
-                for (j, m) in torques.iter().enumerate() {
-                    let phase = TAU * (h * j) as f64 / n as f64;
-                    re += -(m - mean_torque) * phase.cos();
-                    im -= -(m - mean_torque) * phase.sin();
-                }
-                let (e_re, e_im) = (2.0 * re / n as f64, 2.0 * im / n as f64);
-                let w = h as f64 * w_mesh;
-                // X = E / (K − J_m w² + i w D)
-                let (a, b) = (k - jm * w * w, w * dmp);
-                let den = a * a + b * b;
-                if den > 0.0 {
-                    let (x_re, x_im) = ((e_re * a + e_im * b) / den, (e_im * a - e_re * b) / den);
-                    q0 += x_re;
-                    v0 += -w * x_im;
-                }
-            }
-            for (i, scale) in [(idx::GAMMA_P, 1.0), (idx::GAMMA_G, ratio)] {
-                y.set_q(i, y.q(i) + scale * q0);
-                y.set_v(i, y.v(i) + scale * v0);
-            }
+        if settings.start_on_forced_orbit && n >= 3 {
+            // Start both low external modes (the gears turning together against the shafts,
+            // ≈ 2001 rad/s, and J_2 against them, ≈ 78 rad/s) on their periodic response to
+            // the static mesh's torque and transmission-error fluctuation
+            // ([`super::torsional_chain`]) instead of at rest: their free oscillations, damped
+            // only by d_1, d_2, would otherwise outlast the run (≈ 32 s per e-fold for the
+            // 78 rad/s mode, i.e. 100 mesh cycles at 10 rpm).
+            let chain = forced_response(params, &excitation)?;
+            let (q0, v0) = chain.pinion(0.0);
+            let (x0, vx0) = chain.output(0.0);
+            let (g0, vg0) = chain.gear_lag(0.0);
+            y.set_q(idx::GAMMA_P, y.q(idx::GAMMA_P) + q0);
+            y.set_v(idx::GAMMA_P, y.v(idx::GAMMA_P) + v0);
+            // The static gear angle at the start already lags by g(0).
+            y.set_q(idx::GAMMA_G, y.q(idx::GAMMA_G) + ratio * q0);
+            y.set_v(idx::GAMMA_G, y.v(idx::GAMMA_G) + ratio * v0 - vg0);
+            // Γ_2 = r Γ_p,rigid − ḡ − M_brake/c_2 + x; the static one is Γ_g − M_brake/c_2.
+            y.set_q(idx::GAMMA_2, y.q(idx::GAMMA_2) + g0 + x0);
+            y.set_v(idx::GAMMA_2, y.v(idx::GAMMA_2) + vx0);
         }
     }
     let options = DynamicsOptions {
