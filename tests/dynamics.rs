@@ -637,3 +637,78 @@ fn starting_on_the_forced_orbit_reaches_the_same_steady_state_in_fewer_cycles() 
         assert!(on.cycles <= off.cycles);
     }
 }
+
+/// The paper set with the mesh and bearing damping cut to 5 %, run at 0.93 ω_n,1 of the linear
+/// stand-in mesh (mean stiffness ≈ 1.5 K): the resonance grows until the teeth part.
+fn rattling_run(normal_backlash: f64) -> gearscope::analysis::steady_state::SteadyState {
+    use gearscope::analysis::modes::{modes, rad_s_to_rpm};
+    let mut params = Params::default();
+    params.mesh.damping *= 0.05;
+    params.pinion.bearing_damping *= 0.05;
+    params.gear.bearing_damping *= 0.05;
+    params.geometry.normal_backlash = normal_backlash;
+    let model = ramped_mesh(&params);
+    let m = modes(&params, 1.5 * K).unwrap();
+    let settings = RunSettings {
+        rpm: 0.93 * rad_s_to_rpm(m.normal[0]),
+        max_cycles: 60,
+        ..RunSettings::default()
+    };
+    steady_state(&model, &params, &settings).unwrap()
+}
+
+#[test]
+fn loss_of_contact_is_modelled_as_free_flight_and_counted() {
+    // Loss of contact is physics, not an error: the run goes on with no tooth force while the
+    // flanks are apart (never a negative, pulling force), counts the fraction of such samples,
+    // and the back flanks stay apart here (default backlash 0.36 mm).
+    let r = rattling_run(Params::default().geometry.normal_backlash);
+    let unloaded = r
+        .history
+        .samples
+        .iter()
+        .filter(|s| s.contacts.iter().all(|c| c.normal_force <= 0.0))
+        .count();
+    let fraction = unloaded as f64 / r.history.samples.len() as f64;
+    eprintln!(
+        "{} cycles, converged {}, contact lost in {:.1} % of the output samples, min back-flank clearance {:.3e} m",
+        r.cycles,
+        r.converged,
+        100.0 * r.contact_loss_fraction,
+        r.min_back_flank_clearance
+    );
+    assert!(
+        r.contact_loss_fraction > 0.01,
+        "{}",
+        r.contact_loss_fraction
+    );
+    assert!((fraction - r.contact_loss_fraction).abs() < 1e-12);
+    for s in &r.history.samples {
+        for c in &s.contacts {
+            assert!(c.normal_force >= 0.0 && c.elastic_force >= 0.0, "{c:?}");
+            assert!(c.normal_force.is_finite() && c.friction_force.is_finite());
+        }
+        assert!(s.state.first_non_finite().is_none());
+    }
+    assert!(r.back_flank_contact.is_none());
+    let jn = Params::default().geometry.normal_backlash;
+    assert!(r.min_back_flank_clearance > 0.0 && r.min_back_flank_clearance < jn);
+}
+
+#[test]
+fn closing_a_small_backlash_in_the_same_rattle_is_reported_with_time_and_place() {
+    // Under load the back-flank clearance is j_n plus the mesh deflection (≈ 85 µm at 2000 rpm
+    // with j_n = 10 µm); in the rattle the parting teeth cross that and reach their back flanks,
+    // which eqs 1–17 do not cover:
+    // the run reports the first instant (time, pinion angle, interpenetration) instead of
+    // ignoring it.
+    let jn = 10e-6;
+    let r = rattling_run(jn);
+    let b = r.back_flank_contact.expect("back-flank contact reported");
+    eprintln!(
+        "back flanks touch at t = {:.4e} s, Γ_p = {:.4} rad ({:.2e} m)",
+        b.time, b.pinion_angle, b.clearance
+    );
+    assert!(b.time > 0.0 && b.clearance < 0.0 && b.pinion_angle.is_finite());
+    assert!(r.min_back_flank_clearance <= b.clearance);
+}
