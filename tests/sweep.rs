@@ -28,6 +28,7 @@ fn synthetic_row(rpm: f64) -> SweepRow {
         cycles: 10,
         mean_rpm: rpm,
         contact_loss_fraction: 0.0,
+        min_back_flank_clearance_m: 3.6e-4,
     }
 }
 
@@ -480,4 +481,53 @@ mod paper {
             }
         }
     }
+}
+
+#[test]
+fn the_sweep_cli_reports_loss_of_contact_and_warns_where_the_back_flanks_touched() {
+    // The rattle of tests/dynamics.rs (damping cut to 5 %, 10 µm backlash, near 0.93 ω_n,1 of
+    // the linear stand-in): the CSV carries the smallest back-flank clearance per speed and
+    // stderr names the speeds where it went negative; at 2000 rpm nothing parts.
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("rattle.toml");
+    std::fs::write(
+        &config,
+        "[geometry]\nnormal_backlash_mm = 0.01\n[pinion]\nbearing_damping_n_s_per_m = 70.0\n\
+         [gear]\nbearing_damping_n_s_per_m = 70.0\n[mesh]\ndamping_n_s_per_m = 35.0\n",
+    )
+    .unwrap();
+    let csv = dir.path().join("rows.csv");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args([
+            "sweep", "--model", "linear", "--from", "2000", "--to", "4221", "--step", "2221",
+        ])
+        .arg("--config")
+        .arg(&config)
+        .arg("--csv")
+        .arg(&csv)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stdout}\n{stderr}");
+    assert!(
+        stderr.contains("back flanks touched (backlash closed) at 1 speeds: 4221 rpm"),
+        "{stderr}"
+    );
+    assert!(
+        stdout.contains("loss of contact (teeth parted) at 1 speeds: 4221 rpm"),
+        "{stdout}"
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = header
+        .iter()
+        .position(|h| *h == "min_back_flank_clearance_m")
+        .expect("clearance column");
+    let clearance: Vec<f64> = lines
+        .map(|l| l.split(',').nth(col).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(clearance.len(), 2);
+    assert!(clearance[0] > 10e-6 && clearance[1] < 0.0, "{clearance:?}");
 }

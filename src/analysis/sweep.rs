@@ -40,18 +40,21 @@ pub struct SweepRow {
     pub mean_rpm: f64,
     /// Fraction of the analysed window without any loaded tooth contact (loss of contact).
     pub contact_loss_fraction: f64,
+    /// Smallest back-flank clearance over the whole run [m]; negative when the backlash closed
+    /// (back-flank contact, which eqs 1–17 do not model: the row's forces then miss it).
+    pub min_back_flank_clearance_m: f64,
 }
 
 impl SweepRow {
     /// CSV header of [`SweepRow::csv_line`].
     pub const CSV_HEADER: &'static str = "rpm,pinion_normal_pp_n,pinion_frictional_pp_n,\
 gear_normal_pp_n,gear_frictional_pp_n,max_tooth_force_n,converged,cycles,mean_rpm,\
-contact_loss_fraction";
+contact_loss_fraction,min_back_flank_clearance_m";
 
     /// One CSV line (no newline), columns as [`SweepRow::CSV_HEADER`].
     pub fn csv_line(&self) -> String {
         format!(
-            "{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{}",
             self.rpm,
             self.pinion_normal_pp_n,
             self.pinion_frictional_pp_n,
@@ -61,8 +64,14 @@ contact_loss_fraction";
             self.converged,
             self.cycles,
             self.mean_rpm,
-            self.contact_loss_fraction
+            self.contact_loss_fraction,
+            self.min_back_flank_clearance_m
         )
+    }
+
+    /// Whether the back flanks touched at this speed (see `min_back_flank_clearance_m`).
+    pub fn back_flank_contact(&self) -> bool {
+        self.min_back_flank_clearance_m < 0.0
     }
 
     /// The value of one curve.
@@ -253,6 +262,7 @@ impl SweepRow {
             cycles: s.cycles,
             mean_rpm: super::modes::rad_s_to_rpm(s.mean_pinion_speed),
             contact_loss_fraction: s.contact_loss_fraction,
+            min_back_flank_clearance_m: s.min_back_flank_clearance,
         }
     }
 }

@@ -215,6 +215,32 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         if unconverged > 0 {
             println!("warning: {unconverged} speeds did not reach the steady-state criterion");
         }
+        let parted: Vec<String> = rows
+            .iter()
+            .filter(|r| r.contact_loss_fraction > 0.0)
+            .map(|r| format!("{:.0}", r.rpm))
+            .collect();
+        if !parted.is_empty() {
+            println!(
+                "loss of contact (teeth parted) at {} speeds: {} rpm",
+                parted.len(),
+                parted.join(", ")
+            );
+        }
+    }
+    // Back-flank contact is outside eqs 1–17: say so on stderr whatever the output format.
+    let closed: Vec<String> = rows
+        .iter()
+        .filter(|r| r.back_flank_contact())
+        .map(|r| format!("{:.0}", r.rpm))
+        .collect();
+    if !closed.is_empty() {
+        eprintln!(
+            "warning: the back flanks touched (backlash closed) at {} speeds: {} rpm; \
+             back-flank forces are not modelled, so those rows miss them",
+            closed.len(),
+            closed.join(", ")
+        );
     }
     if interrupted {
         anyhow::bail!(

@@ -30,8 +30,9 @@
 //!   (free input, J_1 = 0.62 kg m²) to 78.2 and 2001.0 rad/s ([`external_mode_frequencies`]).
 //!   The upper one (pinion and gear turning together against both shafts, J_2 nearly still) is
 //!   practically unchanged; its damping comes only from d_1, d_2 (ζ ≈ 5e-3 for the paper's
-//!   0.04 N m s), so its transients take ≈ 0.1 s per e-fold to die out (the steady-state run
-//!   therefore starts it on its forced response); its mesh-frequency critical speed is
+//!   0.04 N m s), so its transients take ≈ 0.1 s per e-fold to die out, those of the lower one
+//!   (ζ ≈ 4e-4) ≈ 32 s; the steady-state run therefore starts both on their forced response
+//!   ([`crate::analysis::torsional_chain`]). Its mesh-frequency critical speed is
 //!   2001/z_p rad/s = 956 rpm. [`InputDrive::Torque`] keeps J_1 free under a constant M_drive
 //!   (used by the energy tests).
 //! - **Stiff bearings** ([`DynamicsOptions::stiff_bearings`]) hold the four bearing
