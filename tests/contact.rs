@@ -695,3 +695,78 @@ fn tooth_boundaries_run_from_space_middle_to_space_middle_and_tile_the_outline()
         }
     }
 }
+
+#[test]
+fn back_flank_contacts_of_the_mirrored_pair_come_back_on_the_back_line_of_action() {
+    // Rigid, undeflected, the gear turned ahead by (j_n + e)/g_g: the back flanks overlap by e.
+    // Seen through the mirror and mapped back, each involute contact must lie on the back line
+    // of action (the working one mirrored in the line of centres), with the normal
+    // (sin α_0, −cos α_0), lever arms −g_p, −g_g (the force turns the pinion forward and holds
+    // the gear back), and the tooth indices of real teeth: one pitch further on, both indices
+    // fall by one.
+    for params in [paper(), shifted()] {
+        let k = kin(&params);
+        let pair = k.pair().clone();
+        let (gp_base, gg_base) = (pair.pinion.base_radius, pair.gear.base_radius);
+        let alpha0 = pair.working_pressure_angle;
+        let e = 20e-6;
+        let ahead = (params.geometry.normal_backlash + e) / gg_base;
+        let pitch = std::f64::consts::TAU / f64::from(params.pinion.teeth);
+        let mut previous: Option<(i32, i32)> = None;
+        for step in 0..3 {
+            let gp = 0.3 * pitch + f64::from(step) * pitch;
+            let gg = k.rigid_gear_angle(gp) + ahead;
+            let m = k.back_flank_mirror(gp, gg, &NONE);
+            let mut out = Vec::new();
+            find_contacts(
+                &k,
+                m.gamma_pinion,
+                m.gamma_gear,
+                &m.deflection,
+                1e-4,
+                &mut out,
+            );
+            let back: Vec<Contact> = out
+                .iter()
+                .filter(|c| c.kind == ContactKind::InvoluteInvolute && c.overlap > 0.0)
+                .map(|c| m.to_world(c))
+                .collect();
+            assert!(!back.is_empty(), "no back-flank contact at Γp = {gp}");
+            for c in &back {
+                assert!((c.overlap - e).abs() < 1e-9, "overlap {}", c.overlap);
+                assert!((c.normal[0] - alpha0.sin()).abs() < 1e-9);
+                assert!((c.normal[1] + alpha0.cos()).abs() < 1e-9);
+                assert!((c.lever_arm_normal_pinion + gp_base).abs() < 1e-9);
+                assert!((c.lever_arm_normal_gear + gg_base).abs() < 1e-9);
+                // n = (sin(α+τ), cos(α+τ)) still describes the normal.
+                let t = c.normal_angle + c.tau;
+                assert!(
+                    (t.sin() - c.normal[0]).abs() < 1e-12 && (t.cos() - c.normal[1]).abs() < 1e-12
+                );
+                // On the back line of action, the working one mirrored in the line of
+                // centres: the working line is p · (cos α_0, −sin α_0) = g_p, so the back one is
+                // p · (cos α_0, sin α_0) = g_p.
+                let p = c.point_pinion;
+                assert!((p[0] * alpha0.cos() + p[1] * alpha0.sin() - gp_base).abs() < 1e-9);
+            }
+            let first = back
+                .iter()
+                .min_by_key(|c| c.pinion_tooth)
+                .map(|c| (c.pinion_tooth, c.gear_tooth))
+                .unwrap();
+            if let Some((p0, g0)) = previous {
+                let zp = params.pinion.teeth as i32;
+                let zg = params.gear.teeth as i32;
+                // The same place one pitch on holds the teeth numbered one less.
+                assert!(
+                    back.iter()
+                        .any(|c| c.pinion_tooth == (p0 - 1).rem_euclid(zp)
+                            && c.gear_tooth == (g0 - 1).rem_euclid(zg)),
+                    "{first:?} after {:?}",
+                    (p0, g0)
+                );
+            }
+            previous = Some(first);
+        }
+    }
+}

@@ -60,6 +60,7 @@ fn energy_drift(params: &Params, y: State, w: f64, drive: f64) -> (f64, f64) {
         y,
         w,
         drive,
+        5e-6,
     )
 }
 
@@ -70,6 +71,7 @@ fn energy_drift_with(
     mut y: State,
     w: f64,
     drive: f64,
+    dt: f64,
 ) -> (f64, f64) {
     let options = DynamicsOptions {
         stiff_bearings: false,
@@ -84,7 +86,6 @@ fn energy_drift_with(
     let scale = train.mechanical_energy(&y) + mesh(&y);
     let e0 = scale + potential(&y);
     let mesh_period = TAU / (w * 20.0);
-    let dt = 5e-6;
     let steps = (100.0 * mesh_period / dt).ceil() as usize;
     let mut rk = Rk4::new();
     let (mut worst, mut max_mesh): (f64, f64) = (0.0, 0.0);
@@ -125,9 +126,54 @@ fn without_friction_damping_and_torques_the_total_energy_is_conserved_over_100_m
         "the mesh carried load (max strain energy {max_mesh} J)"
     );
     assert!(worst < 1e-4, "energy drift {worst:e}");
-    // (Not repeated on the full contact kinematics: once the twist reverses, the free gears
-    // part and the back flanks close, which eqs 1–17 do not cover; the torque-loaded test below
-    // runs the real kinematics instead.)
+}
+
+#[test]
+fn a_free_rattle_through_the_backlash_onto_the_back_flanks_conserves_energy() {
+    // The free twist of the test above on the real contact kinematics with a linear spring per
+    // pair: once the twist reverses the teeth part, cross the 0.36 mm backlash and strike their
+    // back flanks (modelled as the working flanks of the mirrored pair), then come back. With
+    // μ = 0 and no damping the total energy, strain energy of both flank sets included, must
+    // stay constant; this checks the back-flank lever arms, normal and sign mapping (a wrong
+    // sign would pull instead of push and the energy would not return).
+    let mut params = conservative_params();
+    params.drive.brake_torque = 0.0;
+    let model = LinearMesh::new(&params, K).unwrap();
+    let kin = gearscope::contact::MeshKinematics::new(&GearPair::new(&params)).unwrap();
+    let w = 100.0 * TAU / 60.0;
+    let st = static_equilibrium(&model, &params, 0.0, &StaticSettings::default(), None).unwrap();
+    let mut y = State::default();
+    y.set_q(idx::GAMMA_1, 0.05);
+    y.set_q(idx::GAMMA_G, st.gear_angle);
+    y.set_q(idx::GAMMA_2, st.gear_angle - 0.05);
+    y.set_q(idx::PINION_X, -2e-5);
+    for i in [idx::GAMMA_1, idx::GAMMA_P, idx::GAMMA_G, idx::GAMMA_2] {
+        y.set_v(i, w);
+    }
+    let working =
+        |y: &State| model.strain_energy(y.q(idx::GAMMA_P), y.q(idx::GAMMA_G), &y.deflection());
+    let back = |y: &State| {
+        let m = kin.back_flank_mirror(y.q(idx::GAMMA_P), y.q(idx::GAMMA_G), &y.deflection());
+        model.strain_energy(m.gamma_pinion, m.gamma_gear, &m.deflection)
+    };
+    let max_back = std::cell::Cell::new(0.0f64);
+    let mesh = |y: &State| {
+        let b = back(y);
+        max_back.set(max_back.get().max(b));
+        working(y) + b
+    };
+    // Each impact switches the stiffness on at δ = 0, a kink where RK4 falls to low order: the
+    // drift is 8e-4 at 5 µs and 1.6e-5 at 1.25 µs (order ≈ 2.8), so this test takes the latter.
+    let (worst, max_mesh) = energy_drift_with(&model, &mesh, &params, y, w, 0.0, 1.25e-6);
+    eprintln!(
+        "rattle onto the back flanks: drift {worst:e}, max mesh energy {max_mesh} J, max back-flank energy {} J",
+        max_back.get()
+    );
+    assert!(
+        max_mesh > 0.1 && max_back.get() > 0.1,
+        "both flank sets carried load"
+    );
+    assert!(worst < 1e-4, "energy drift {worst:e}");
 }
 
 #[test]
@@ -164,8 +210,15 @@ fn with_the_real_contact_kinematics_a_linear_mesh_conserves_energy_through_entry
     y.set_q(idx::PINION_X, y.q(idx::PINION_X) + 2e-5);
     let mesh =
         |y: &State| model.strain_energy(y.q(idx::GAMMA_P), y.q(idx::GAMMA_G), &y.deflection());
-    let (worst, max_mesh) =
-        energy_drift_with(&model, &mesh, &params, y, w, params.drive.brake_torque);
+    let (worst, max_mesh) = energy_drift_with(
+        &model,
+        &mesh,
+        &params,
+        y,
+        w,
+        params.drive.brake_torque,
+        5e-6,
+    );
     eprintln!("linear mesh on find_contacts: drift {worst:e}, max mesh energy {max_mesh} J");
     assert!(
         max_mesh > 0.5,
@@ -696,19 +749,22 @@ fn loss_of_contact_is_modelled_as_free_flight_and_counted() {
 }
 
 #[test]
-fn closing_a_small_backlash_in_the_same_rattle_is_reported_with_time_and_place() {
+fn closing_a_small_backlash_in_the_same_rattle_is_reported_and_the_back_flanks_stop_the_teeth() {
     // Under load the back-flank clearance is j_n plus the mesh deflection (≈ 85 µm at 2000 rpm
     // with j_n = 10 µm); in the rattle the parting teeth cross that and reach their back flanks,
-    // which eqs 1–17 do not cover:
-    // the run reports the first instant (time, pinion angle, interpenetration) instead of
-    // ignoring it.
+    // which eqs 1–17 do not cover. The run reports the first instant (time, pinion angle,
+    // interpenetration), and the back-flank model pushes the teeth apart again: the deepest
+    // back-flank overlap stays at the scale of a tooth deflection (10 µm here, 50 µm allowed ≈
+    // 10 kN on the 2e8 N/m pair spring), where without it the teeth ran 0.5–0.9 mm into each
+    // other.
     let jn = 10e-6;
     let r = rattling_run(jn);
     let b = r.back_flank_contact.expect("back-flank contact reported");
     eprintln!(
-        "back flanks touch at t = {:.4e} s, Γ_p = {:.4} rad ({:.2e} m)",
-        b.time, b.pinion_angle, b.clearance
+        "back flanks touch at t = {:.4e} s, Γ_p = {:.4} rad ({:.2e} m); deepest {:.2e} m",
+        b.time, b.pinion_angle, b.clearance, r.min_back_flank_clearance
     );
     assert!(b.time > 0.0 && b.clearance < 0.0 && b.pinion_angle.is_finite());
     assert!(r.min_back_flank_clearance <= b.clearance);
+    assert!(r.min_back_flank_clearance > -50e-6);
 }

@@ -24,9 +24,10 @@
 //!    peak-to-peak values are the result.
 //!
 //! Loss of contact (no tooth force at all) is physics: it is counted, not an error. Contact of
-//! the back flanks (the backlash closed), which eqs 1–17 do not cover, is checked at every step
-//! and reported ([`SteadyState::back_flank_contact`]); it is not modelled. A non-finite state
-//! stops the run with [`crate::Error::NonFinite`].
+//! the back flanks (the backlash closed), which eqs 1–17 do not cover, is modelled by the
+//! dynamics as the working-flank contact of the mirrored pair ([`crate::dynamics`]), checked at
+//! every step and reported ([`SteadyState::back_flank_contact`]). A non-finite state stops the
+//! run with [`crate::Error::NonFinite`].
 
 use super::static_mesh::{bearing_components, static_equilibrium, StaticSettings};
 use super::torsional_chain::{forced_response, ChainExcitation};
@@ -137,8 +138,9 @@ pub struct TimeHistory {
     pub samples: Vec<HistorySample>,
 }
 
-/// The first instant at which the back flanks touched (the backlash closed), which eqs 1–17 do
-/// not model: the forces on the back flanks are missing from the result after it.
+/// The first instant at which the back flanks touched (the backlash closed). Eqs 1–17 do not
+/// cover it; the dynamics models it by the mirrored pair, and the run reports it because it
+/// means rattle (the teeth crossed the whole backlash).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BackFlankContact {
     pub time: f64,

@@ -41,7 +41,7 @@ pub struct SweepRow {
     /// Fraction of the analysed window without any loaded tooth contact (loss of contact).
     pub contact_loss_fraction: f64,
     /// Smallest back-flank clearance over the whole run [m]; negative when the backlash closed
-    /// (back-flank contact, which eqs 1–17 do not model: the row's forces then miss it).
+    /// (back-flank contact: rattle through the whole backlash; its forces are included).
     pub min_back_flank_clearance_m: f64,
 }
 

@@ -365,7 +365,8 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     match &r.back_flank_contact {
         Some(b) => println!(
             "  WARNING: the back flanks touched (backlash closed) at t = {:.4e} s, Γp = {:.3}° \
-             (clearance {:.3e} m); back-flank forces are not modelled",
+             (clearance {:.3e} m): rattle; back-flank contact is outside eqs 1–17, modelled by \
+             the mirrored flanks",
             b.time,
             b.pinion_angle.to_degrees(),
             b.clearance

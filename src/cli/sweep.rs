@@ -236,8 +236,8 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         .collect();
     if !closed.is_empty() {
         eprintln!(
-            "warning: the back flanks touched (backlash closed) at {} speeds: {} rpm; \
-             back-flank forces are not modelled, so those rows miss them",
+            "warning: the back flanks touched (backlash closed) at {} speeds: {} rpm \
+             (rattle; back-flank contact is outside eqs 1–17, modelled by the mirrored flanks)",
             closed.len(),
             closed.join(", ")
         );

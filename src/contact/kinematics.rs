@@ -456,21 +456,83 @@ pub fn back_flank_clearance(
     gamma_gear: f64,
     deflection: &BearingDeflection,
 ) -> f64 {
-    let mirrored = BearingDeflection {
-        pinion_x: -deflection.pinion_x,
-        pinion_y: deflection.pinion_y,
-        gear_x: -deflection.gear_x,
-        gear_y: deflection.gear_y,
-    };
-    // Reduce first so that the mirrored angles stay small for any Γ.
-    let (_, rem_p) = kin.p.reduce(gamma_pinion);
-    let (_, rem_g) = kin.g.reduce(gamma_gear);
-    let gp = -rem_p - 2.0 * kin.p.orientation;
-    let gg = -rem_g + 2.0 * kin.g.orientation;
+    let m = kin.back_flank_mirror(gamma_pinion, gamma_gear, deflection);
     let mut worst = f64::NEG_INFINITY;
     // Every candidate pair on the flanks (the margin only filters; 1 m admits all).
-    search(kin, gp, gg, &mirrored, 1.0, |c| {
+    search(kin, m.gamma_pinion, m.gamma_gear, &m.deflection, 1.0, |c| {
         worst = worst.max(c.overlap)
     });
     -worst
+}
+
+/// The back flanks of a configuration seen as the working flanks of the mirrored pair (see
+/// [`back_flank_clearance`]): a mesh force model evaluated at the mirrored rotations and
+/// deflections gives the back-flank contacts and forces, and [`BackFlankMirror::to_world`]
+/// turns each contact back into the real pair's frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BackFlankMirror {
+    /// Mirrored rotations Γ'_p = −Γ_p − 2 o_p, Γ'_g = −Γ_g + 2 o_g (Γ reduced to one pitch
+    /// first) [rad] and bearing deflections with their x components reversed.
+    pub gamma_pinion: f64,
+    pub gamma_gear: f64,
+    pub deflection: BearingDeflection,
+    /// Whole pitches taken off each Γ by the reduction, and the tooth numbers.
+    pinion_pitches: i64,
+    gear_pitches: i64,
+    pinion_teeth: i64,
+    gear_teeth: i64,
+}
+
+impl MeshKinematics {
+    /// The mirrored view of the back flanks at Γ_p, Γ_g and the bearing deflections.
+    pub fn back_flank_mirror(
+        &self,
+        gamma_pinion: f64,
+        gamma_gear: f64,
+        deflection: &BearingDeflection,
+    ) -> BackFlankMirror {
+        // Reduce first so that the mirrored angles stay small for any Γ.
+        let (n_p, rem_p) = self.p.reduce(gamma_pinion);
+        let (n_g, rem_g) = self.g.reduce(gamma_gear);
+        BackFlankMirror {
+            gamma_pinion: -rem_p - 2.0 * self.p.orientation,
+            gamma_gear: -rem_g + 2.0 * self.g.orientation,
+            deflection: BearingDeflection {
+                pinion_x: -deflection.pinion_x,
+                pinion_y: deflection.pinion_y,
+                gear_x: -deflection.gear_x,
+                gear_y: deflection.gear_y,
+            },
+            pinion_pitches: n_p,
+            gear_pitches: n_g,
+            pinion_teeth: self.p.teeth,
+            gear_teeth: self.g.teeth,
+        }
+    }
+}
+
+impl BackFlankMirror {
+    /// A contact of the mirrored pair as the back-flank contact of the real one: points and
+    /// normal mirrored back (y → −y), τ and the normal lever arms reversed, α → π − α (so that
+    /// n = (sin(α+τ), cos(α+τ)) still holds), and the real teeth's indices (mirrored tooth k is
+    /// real tooth −(k + n), n the pitches taken off Γ). With it eqs 20–29 apply unchanged: the
+    /// normal force turns the pinion forward and the gear back, and a positive friction force
+    /// of the mirrored pair is a negative one here (eq 21 changes sign with the reflection).
+    pub fn to_world(&self, c: &Contact) -> Contact {
+        let flip = |v: [f64; 2]| [v[0], -v[1]];
+        Contact {
+            pinion_tooth: (-(i64::from(c.pinion_tooth) + self.pinion_pitches))
+                .rem_euclid(self.pinion_teeth) as i32,
+            gear_tooth: (-(i64::from(c.gear_tooth) + self.gear_pitches)).rem_euclid(self.gear_teeth)
+                as i32,
+            normal_angle: PI - c.normal_angle,
+            tau: -c.tau,
+            lever_arm_normal_pinion: -c.lever_arm_normal_pinion,
+            lever_arm_normal_gear: -c.lever_arm_normal_gear,
+            point_pinion: flip(c.point_pinion),
+            point_gear: flip(c.point_gear),
+            normal: flip(c.normal),
+            ..*c
+        }
+    }
 }

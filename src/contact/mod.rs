@@ -6,7 +6,8 @@
 //! corner meets the other gear's involute flank.
 
 //!
-//! - [`kinematics`]: [`MeshKinematics`], [`find_contacts`], [`back_flank_clearance`].
+//! - [`kinematics`]: [`MeshKinematics`], [`find_contacts`], [`back_flank_clearance`] and the
+//!   mirrored view of the back flanks ([`BackFlankMirror`]).
 //! - [`frames`]: bearing frames ↔ world, poses, the line of action, the static scene.
 //!
 //! # Frames and signs (fixed for the whole crate)
@@ -32,7 +33,9 @@ pub use frames::{
     gear_pose, line_of_action, pinion_deflection_world, pinion_pose, scene_static,
     world_to_bearing,
 };
-pub use kinematics::{back_flank_clearance, find_contacts, ActivePath, MeshKinematics};
+pub use kinematics::{
+    back_flank_clearance, find_contacts, ActivePath, BackFlankMirror, MeshKinematics,
+};
 
 use serde::{Deserialize, Serialize};
 

@@ -3,8 +3,9 @@
 
 use super::state::{idx, State, COORDINATES};
 use crate::compliance::{LoadedContact, MeshForceModel};
-use crate::contact::Contact;
+use crate::contact::{Contact, MeshKinematics};
 use crate::error::{Error, Result};
+use crate::geometry::GearPair;
 use crate::params::Params;
 
 /// How the input side is driven.
@@ -55,6 +56,10 @@ pub struct ContactForce {
     pub normal_velocity: f64,
     /// Relative sliding velocity Δv_f (eq 21) [m/s].
     pub sliding_velocity: f64,
+    /// A contact of the back flanks (the backlash closed; see [`GearTrain::evaluate`]). Its
+    /// `contact` is in the real pair's frame ([`crate::contact::BackFlankMirror::to_world`]).
+    #[serde(default)]
+    pub back_flank: bool,
 }
 
 /// Everything the right-hand side computes at one state (reused buffer: no allocation once
@@ -122,7 +127,9 @@ pub struct GearTrain<'a> {
     model: &'a dyn MeshForceModel,
     params: Params,
     options: DynamicsOptions,
+    kinematics: MeshKinematics,
     loaded: Vec<LoadedContact>,
+    back_loaded: Vec<LoadedContact>,
     forces: Forces,
 }
 
@@ -178,7 +185,9 @@ impl<'a> GearTrain<'a> {
             model,
             params: *params,
             options,
+            kinematics: MeshKinematics::new(&GearPair::new(params))?,
             loaded: Vec::with_capacity(8),
+            back_loaded: Vec::with_capacity(8),
             forces: Forces {
                 contacts: Vec::with_capacity(8),
                 ..Forces::default()
@@ -218,17 +227,38 @@ impl<'a> GearTrain<'a> {
         );
         let d = y.deflection();
         let dv = y.deflection_rate();
+        let when = |e: Error| match e {
+            // The mesh model does not know the time: say when.
+            Error::NonFinite { quantity, .. } => Error::NonFinite {
+                quantity,
+                time_s: t,
+                pinion_angle_deg: gp.to_degrees(),
+            },
+            other => other,
+        };
         self.model
             .loaded_contacts(gp, gg, &d, &mut self.loaded)
-            .map_err(|e| match e {
-                // The mesh model does not know the time: say when.
-                Error::NonFinite { quantity, .. } => Error::NonFinite {
-                    quantity,
-                    time_s: t,
-                    pinion_angle_deg: gp.to_degrees(),
-                },
-                other => other,
-            })?;
+            .map_err(when)?;
+        // Back flanks: only while no working flank is loaded (with a positive backlash both
+        // cannot touch at once). The mesh model sees them as the working flanks of the mirrored
+        // pair; the contacts come back in the real frame, where eqs 20–29 hold unchanged.
+        self.back_loaded.clear();
+        if !self.loaded.iter().any(|lc| lc.force > 0.0) {
+            let m = self.kinematics.back_flank_mirror(gp, gg, &d);
+            self.model
+                .loaded_contacts(
+                    m.gamma_pinion,
+                    m.gamma_gear,
+                    &m.deflection,
+                    &mut self.back_loaded,
+                )
+                .map_err(when)?;
+            self.back_loaded
+                .retain(|lc| lc.force > 0.0 || !lc.force.is_finite());
+            for lc in &mut self.back_loaded {
+                lc.contact = m.to_world(&lc.contact);
+            }
+        }
 
         let f = &mut self.forces;
         f.contacts.clear();
@@ -245,13 +275,17 @@ impl<'a> GearTrain<'a> {
         let damping = p.mesh.damping;
         let sum_vx = dv.pinion_x + dv.gear_x;
         let sum_vy = dv.pinion_y + dv.gear_y;
-        for lc in &self.loaded {
+        let working = self.loaded.iter().map(|lc| (lc, false));
+        let back = self.back_loaded.iter().map(|lc| (lc, true));
+        for (lc, back_flank) in working.chain(back) {
             let c = &lc.contact;
             if !lc.force.is_finite() || !c.overlap.is_finite() {
                 return Err(Error::NonFinite {
                     quantity: format!(
-                        "tooth force of pinion tooth {} / gear tooth {}",
-                        c.pinion_tooth, c.gear_tooth
+                        "tooth force of pinion tooth {} / gear tooth {}{}",
+                        c.pinion_tooth,
+                        c.gear_tooth,
+                        if back_flank { " (back flanks)" } else { "" }
                     ),
                     time_s: t,
                     pinion_angle_deg: gp.to_degrees(),
@@ -288,6 +322,7 @@ impl<'a> GearTrain<'a> {
                 friction_force: friction,
                 normal_velocity: dvn,
                 sliding_velocity: dvf,
+                back_flank,
             });
         }
         if self.options.stiff_bearings {

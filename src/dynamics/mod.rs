@@ -35,6 +35,13 @@
 //!   ([`crate::analysis::torsional_chain`]). Its mesh-frequency critical speed is
 //!   2001/z_p rad/s = 956 rpm. [`InputDrive::Torque`] keeps J_1 free under a constant M_drive
 //!   (used by the energy tests).
+//! - **Back flanks** (the backlash closed; outside eqs 1–17): whenever no working flank is
+//!   loaded, the mesh force model is also evaluated on the mirrored pair
+//!   ([`crate::contact::BackFlankMirror`]: the world reflected in the line of centres, where the
+//!   symmetric teeth's back flanks are working flanks), and its contacts are mapped back to the
+//!   real frame (normal lever arms and τ reversed, α → π − α), after which eqs 20–29 apply
+//!   unchanged; such contacts carry [`ContactForce::back_flank`]. A test shows a free rattle
+//!   onto the back flanks conserving energy.
 //! - **Stiff bearings** ([`DynamicsOptions::stiff_bearings`]) hold the four bearing
 //!   coordinates at zero; the bearing force is then the sum of the tooth forces.
 
