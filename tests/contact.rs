@@ -706,7 +706,7 @@ fn back_flank_contacts_of_the_mirrored_pair_come_back_on_the_back_line_of_action
     // fall by one.
     for params in [paper(), shifted()] {
         let k = kin(&params);
-        let pair = k.pair().clone();
+        let pair = *k.pair();
         let (gp_base, gg_base) = (pair.pinion.base_radius, pair.gear.base_radius);
         let alpha0 = pair.working_pressure_angle;
         let e = 20e-6;
