@@ -77,8 +77,12 @@ pub struct ContactFrame {
     pub force: f64,
     /// Overlap δ_i [m].
     pub overlap: f64,
-    /// Signed distance from the theoretical straight line of action [m].
+    /// Signed distance from the theoretical straight line of action [m] (for a back-flank
+    /// contact: from the back line of action, the working one mirrored in the line of centres).
     pub distance_from_line_of_action: f64,
+    /// A contact of the back flanks (the backlash closed: rattle).
+    #[serde(default)]
+    pub back_flank: bool,
 }
 
 /// The state at one instant, ready to draw.

@@ -748,6 +748,9 @@ fn back_flank_contacts_of_the_mirrored_pair_come_back_on_the_back_line_of_action
                 // p · (cos α_0, sin α_0) = g_p.
                 let p = c.point_pinion;
                 assert!((p[0] * alpha0.cos() + p[1] * alpha0.sin() - gp_base).abs() < 1e-9);
+                // The scene frame measures its distance from that back line, flagged.
+                let frame = gearscope::contact::back_flank_contact_frame(&pair, c, 1.0);
+                assert!(frame.back_flank && frame.distance_from_line_of_action.abs() < 1e-9);
             }
             let first = back
                 .iter()

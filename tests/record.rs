@@ -76,6 +76,7 @@ fn frames(params: &Params, rpm: f64, cycles: usize, steps: usize) -> Vec<SceneFr
                         force: synthetic_force(u),
                         overlap: 1e-5 * (PI * u).sin(),
                         distance_from_line_of_action: 0.0,
+                        back_flank: false,
                     });
                 }
             }

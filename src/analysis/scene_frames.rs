@@ -6,7 +6,7 @@
 
 use super::static_mesh::StaticSolution;
 use super::steady_state::HistorySample;
-use crate::contact::{contact_frame, BearingDeflection, Contact};
+use crate::contact::{back_flank_contact_frame, contact_frame, BearingDeflection, Contact};
 use crate::dynamics::state::idx;
 use crate::geometry::GearPair;
 use crate::scene::{Pose, SceneFrame};
@@ -66,7 +66,13 @@ pub fn frame_from_sample(pair: &GearPair, s: &HistorySample) -> SceneFrame {
         contacts: s
             .contacts
             .iter()
-            .map(|c| contact_frame(pair, &c.contact, c.elastic_force))
+            .map(|c| {
+                if c.back_flank {
+                    back_flank_contact_frame(pair, &c.contact, c.elastic_force)
+                } else {
+                    contact_frame(pair, &c.contact, c.elastic_force)
+                }
+            })
             .collect(),
         pinion_bearing_force_normal: s.pinion_bearing_force_normal,
         pinion_bearing_force_frictional: s.pinion_bearing_force_frictional,

@@ -676,13 +676,14 @@ impl ExplorerApp {
             let col = self.options.palette.contact(c.kind);
             line(
                 format!(
-                    "tooth {:>3}/{:<3} {:<26} F = {:8.1} N  δ = {:+7.2} µm  off-line {:+6.2} µm",
+                    "tooth {:>3}/{:<3} {:<26} F = {:8.1} N  δ = {:+7.2} µm  off-line {:+6.2} µm{}",
                     c.pinion_tooth,
                     c.gear_tooth,
                     c.kind.name(),
                     c.force,
                     c.overlap * 1e6,
-                    c.distance_from_line_of_action * 1e6
+                    c.distance_from_line_of_action * 1e6,
+                    if c.back_flank { "  BACK FLANK" } else { "" }
                 ),
                 rgba_to_color32(col),
             );

@@ -245,6 +245,7 @@ mod tests {
                     force: f,
                     overlap: f * 1e-10,
                     distance_from_line_of_action: 0.0,
+                    back_flank: false,
                 })
                 .collect(),
             pinion_bearing_force_normal: 1.0,

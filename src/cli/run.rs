@@ -115,6 +115,8 @@ struct ContactJson {
     pinion_tooth: i32,
     gear_tooth: i32,
     contact_type: &'static str,
+    /// A contact of the back flanks (rattle through the backlash).
+    back_flank: bool,
     force_n: f64,
     normal_force_n: f64,
     friction_force_n: f64,
@@ -222,6 +224,7 @@ fn output_json(r: &SteadyState, args: &Args, mu: f64, model: String) -> OutputJs
                         pinion_tooth: c.contact.pinion_tooth,
                         gear_tooth: c.contact.gear_tooth,
                         contact_type: c.contact.kind.name(),
+                        back_flank: c.back_flank,
                         force_n: c.elastic_force,
                         normal_force_n: c.normal_force,
                         friction_force_n: c.friction_force,
@@ -272,8 +275,9 @@ fn write_csv(path: &PathBuf, r: &SteadyState) -> anyhow::Result<()> {
                     let p = midpoint(c.contact.point_pinion, c.contact.point_gear);
                     write!(
                         f,
-                        ",{},{},{},{:e},{},{}",
+                        ",{},{}{},{},{:e},{},{}",
                         c.contact.pinion_tooth,
+                        if c.back_flank { "back_flank_" } else { "" },
                         c.contact.kind.name(),
                         c.elastic_force,
                         c.contact.overlap,

@@ -127,5 +127,25 @@ pub fn contact_frame(pair: &GearPair, contact: &super::Contact, force: f64) -> C
         force,
         overlap: contact.overlap,
         distance_from_line_of_action: distance_from_line_of_action(pair, point),
+        back_flank: false,
+    }
+}
+
+/// [`contact_frame`] for a back-flank contact (one mapped back by
+/// [`super::BackFlankMirror::to_world`]): flagged, and its distance measured from the back line
+/// of action, the working one mirrored in the line of centres (y → −y).
+pub fn back_flank_contact_frame(
+    pair: &GearPair,
+    contact: &super::Contact,
+    force: f64,
+) -> ContactFrame {
+    let frame = contact_frame(pair, contact, force);
+    ContactFrame {
+        distance_from_line_of_action: distance_from_line_of_action(
+            pair,
+            [frame.point[0], -frame.point[1]],
+        ),
+        back_flank: true,
+        ..frame
     }
 }

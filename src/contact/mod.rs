@@ -29,9 +29,9 @@ pub mod frames;
 pub mod kinematics;
 
 pub use frames::{
-    bearing_to_world, contact_frame, distance_from_line_of_action, gear_deflection_world,
-    gear_pose, line_of_action, pinion_deflection_world, pinion_pose, scene_static,
-    world_to_bearing,
+    back_flank_contact_frame, bearing_to_world, contact_frame, distance_from_line_of_action,
+    gear_deflection_world, gear_pose, line_of_action, pinion_deflection_world, pinion_pose,
+    scene_static, world_to_bearing,
 };
 pub use kinematics::{
     back_flank_clearance, find_contacts, ActivePath, BackFlankMirror, MeshKinematics,

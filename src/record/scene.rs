@@ -451,14 +451,15 @@ pub fn log_frame(
         .iter()
         .map(|c| {
             format!(
-                "{} {:.0} N",
+                "{} {:.0} N{}",
                 paths::tooth_pair(
                     c.pinion_tooth,
                     c.gear_tooth,
                     scene.pinion_teeth,
                     scene.gear_teeth
                 ),
-                c.force
+                c.force,
+                if c.back_flank { " (back flank)" } else { "" }
             )
         })
         .collect();
