@@ -14,7 +14,7 @@
 
 use gearscope::analysis::static_mesh::{bearing_components, static_equilibrium, StaticSettings};
 use gearscope::analysis::steady_state::{steady_state, RunSettings};
-use gearscope::analysis::torsional_chain::{forced_response, ChainExcitation};
+use gearscope::analysis::torsional_chain::{forced_response, static_excitation};
 use gearscope::compliance::{LoadedContact, MeshForceModel};
 use gearscope::contact::BearingDeflection;
 use gearscope::dynamics::equations::contact_load;
@@ -366,30 +366,6 @@ fn pair_force(contacts: &[LoadedContact], k: i32) -> f64 {
         .sum()
 }
 
-/// The static mesh over one mesh cycle from `start` as the excitation of the external chain.
-fn chain_excitation(
-    model: &dyn MeshForceModel,
-    params: &Params,
-    rpm: f64,
-    start: f64,
-    n: usize,
-) -> ChainExcitation {
-    let zp = f64::from(params.pinion.teeth);
-    let ratio = zp / f64::from(params.gear.teeth);
-    let mut e = ChainExcitation {
-        mesh_frequency: rpm * TAU / 60.0 * zp,
-        pinion_torque: Vec::new(),
-        gear_lag: Vec::new(),
-    };
-    for j in 0..n {
-        let angle = start + TAU / zp * j as f64 / n as f64;
-        let s = static_equilibrium(model, params, angle, &StaticSettings::default(), None).unwrap();
-        e.pinion_torque.push(s.pinion_torque);
-        e.gear_lag.push(ratio * s.pinion_angle - s.gear_angle);
-    }
-    e
-}
-
 #[test]
 #[ignore = "long: run in release by .ci/run"]
 fn at_10_rpm_the_tooth_force_is_the_static_one_and_the_shaft_torque_follows_the_chain_response() {
@@ -416,8 +392,11 @@ fn at_10_rpm_the_tooth_force_is_the_static_one_and_the_shaft_torque_follows_the_
         let mut params = params0;
         params.mesh.friction_coefficient = mu;
         let m_brake = params.drive.brake_torque;
-        let chain =
-            forced_response(&params, &chain_excitation(&model, &params, 10.0, start, 96)).unwrap();
+        let st = StaticSettings::default();
+        let at_start = static_equilibrium(&model, &params, start, &st, None).unwrap();
+        let speed = 10.0 * TAU / 60.0;
+        let excitation = static_excitation(&model, &params, &st, speed, &at_start, 96).unwrap();
+        let chain = forced_response(&params, &excitation).unwrap();
         let predicted_swing = chain.max_output_torque_deviation() / m_brake;
         let r = steady_state(
             &model,

@@ -30,7 +30,7 @@
 //! run with [`crate::Error::NonFinite`].
 
 use super::static_mesh::{bearing_components, static_equilibrium, StaticSettings};
-use super::torsional_chain::{forced_response, ChainExcitation};
+use super::torsional_chain::{forced_response, static_excitation};
 use crate::compliance::MeshForceModel;
 use crate::contact::{back_flank_clearance, MeshKinematics};
 use crate::dynamics::state::idx;
@@ -295,23 +295,8 @@ pub fn steady_state(
     // (≈ 78 rad/s, ζ ≈ 4e-4) ringing with amplitude ΔM, which never settles.
     if params.drive.input_stiffness > 0.0 && settings.mean_torque_positions > 0 {
         let n = settings.mean_torque_positions;
-        let pitch = TAU / zp;
         let ratio = zp / f64::from(params.gear.teeth);
-        let mut previous = initial.clone();
-        let mut excitation = ChainExcitation {
-            mesh_frequency: speed * zp,
-            pinion_torque: Vec::with_capacity(n),
-            gear_lag: Vec::with_capacity(n),
-        };
-        for i in 0..n {
-            let angle = start + pitch * i as f64 / n as f64;
-            let sol = static_equilibrium(model, params, angle, &static_settings, Some(&previous))?;
-            excitation.pinion_torque.push(sol.pinion_torque);
-            excitation
-                .gear_lag
-                .push(ratio * sol.pinion_angle - sol.gear_angle);
-            previous = sol;
-        }
+        let excitation = static_excitation(model, params, &static_settings, speed, &initial, n)?;
         let mean_torque =
             excitation.pinion_torque.iter().sum::<f64>() / excitation.pinion_torque.len() as f64;
         y.set_q(

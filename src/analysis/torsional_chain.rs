@@ -17,6 +17,8 @@
 //! the output shaft torque M_g, and with it every tooth force, departs from M_brake at a given
 //! speed: at 10 rpm the 4th mesh harmonic (83.8 rad/s) sits next to the 78 rad/s mode.
 
+use super::static_mesh::{static_equilibrium, StaticSettings, StaticSolution};
+use crate::compliance::MeshForceModel;
 use crate::error::{Error, Result};
 use crate::params::Params;
 use nalgebra::Complex;
@@ -30,6 +32,37 @@ pub struct ChainExcitation {
     pub pinion_torque: Vec<f64>,
     /// Static gear lag r Γ_p,j − Γ_g,j [rad] (the transmission error as a gear angle).
     pub gear_lag: Vec<f64>,
+}
+
+/// The excitation at pinion speed `speed` [rad/s]: `n` static solutions over one mesh cycle
+/// from the solved start position `start` (each warm-started from the previous one).
+pub fn static_excitation(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    settings: &StaticSettings,
+    speed: f64,
+    start: &StaticSolution,
+    n: usize,
+) -> Result<ChainExcitation> {
+    let zp = f64::from(params.pinion.teeth);
+    let ratio = zp / f64::from(params.gear.teeth);
+    let pitch = std::f64::consts::TAU / zp;
+    let mut excitation = ChainExcitation {
+        mesh_frequency: speed * zp,
+        pinion_torque: Vec::with_capacity(n),
+        gear_lag: Vec::with_capacity(n),
+    };
+    let mut previous = start.clone();
+    for i in 0..n {
+        let angle = start.pinion_angle + pitch * i as f64 / n as f64;
+        let sol = static_equilibrium(model, params, angle, settings, Some(&previous))?;
+        excitation.pinion_torque.push(sol.pinion_torque);
+        excitation
+            .gear_lag
+            .push(ratio * sol.pinion_angle - sol.gear_angle);
+        previous = sol;
+    }
+    Ok(excitation)
 }
 
 /// One mesh harmonic of the response: complex amplitudes, s(t) = Re(S e^{i ω t}).
