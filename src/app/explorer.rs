@@ -673,7 +673,7 @@ impl ExplorerApp {
             grey,
         );
         for c in &frame.contacts {
-            let col = self.options.palette.contact(c.kind);
+            let col = self.options.palette.contact_frame(c);
             line(
                 format!(
                     "tooth {:>3}/{:<3} {:<26} F = {:8.1} N  δ = {:+7.2} µm  off-line {:+6.2} µm{}",
@@ -736,11 +736,15 @@ impl ExplorerApp {
                 "gear tip on pinion flank",
                 self.options.palette.gear_tip_contact,
             ),
+            (
+                "back flanks (rattle)",
+                self.options.palette.back_flank_contact,
+            ),
         ];
         for (k, (name, col)) in legend.iter().enumerate() {
             let p = egui::pos2(
                 rect.left() + 16.0,
-                rect.bottom() - 20.0 - 17.0 * (2 - k) as f32,
+                rect.bottom() - 20.0 - 17.0 * (legend.len() - 1 - k) as f32,
             );
             painter.circle_filled(p, 5.0, rgba_to_color32(*col));
             painter.text(

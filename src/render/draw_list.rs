@@ -328,7 +328,7 @@ impl Builder {
                     origin[0] + s * along[0] + mag * d * normal[0],
                     origin[1] + s * along[1] + mag * d * normal[1],
                 ];
-                let mut colour = pal.contact(c.kind);
+                let mut colour = pal.contact_frame(c);
                 colour[3] = 0.8;
                 push_disc(
                     list,
@@ -365,7 +365,7 @@ impl Builder {
         }
         for c in &frame.contacts {
             let p = cam.world_to_px(exaggerated_contact_point(frame, c.point, e), size);
-            let colour = pal.contact(c.kind);
+            let colour = pal.contact_frame(c);
             let r = opt.marker_radius_px(c.force);
             if c.force > 0.0 {
                 push_disc(list, p, r, 1.2, colour, pal.outline, viewport);

@@ -34,6 +34,8 @@ pub struct Palette {
     pub involute_contact: Rgba,
     pub pinion_tip_contact: Rgba,
     pub gear_tip_contact: Rgba,
+    /// Any back-flank contact (the backlash closed: rattle).
+    pub back_flank_contact: Rgba,
     pub force_arrow: Rgba,
     pub overlap_bar: Rgba,
     pub centre_mark: Rgba,
@@ -55,6 +57,7 @@ impl Default for Palette {
             involute_contact: rgb8(60, 220, 110),
             pinion_tip_contact: rgb8(236, 52, 84),
             gear_tip_contact: rgb8(190, 80, 240),
+            back_flank_contact: rgb8(255, 140, 0),
             force_arrow: rgb8(250, 250, 250),
             overlap_bar: rgb8(0, 230, 230),
             centre_mark: rgb8(230, 230, 230),
@@ -69,6 +72,15 @@ impl Palette {
             ContactKind::InvoluteInvolute => self.involute_contact,
             ContactKind::PinionTipOnGearFlank => self.pinion_tip_contact,
             ContactKind::GearTipOnPinionFlank => self.gear_tip_contact,
+        }
+    }
+
+    /// The marker colour of a contact frame: its type's, or the back-flank colour.
+    pub fn contact_frame(&self, c: &crate::scene::ContactFrame) -> Rgba {
+        if c.back_flank {
+            self.back_flank_contact
+        } else {
+            self.contact(c.kind)
         }
     }
 }
@@ -134,5 +146,40 @@ impl RenderOptions {
     pub fn marker_radius_px(&self, force: f64) -> f64 {
         let f = (force / self.reference_force.max(1e-9)).clamp(0.0, 2.5);
         5.0 + 5.7 * f.sqrt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::ContactFrame;
+
+    #[test]
+    fn back_flank_contacts_get_their_own_colour_distinct_from_every_contact_type() {
+        let pal = Palette::default();
+        let kinds = [
+            ContactKind::InvoluteInvolute,
+            ContactKind::PinionTipOnGearFlank,
+            ContactKind::GearTipOnPinionFlank,
+        ];
+        for kind in kinds {
+            let mut c = ContactFrame {
+                pinion_tooth: 0,
+                gear_tooth: 0,
+                kind,
+                point: [0.0; 2],
+                normal: [0.0, 1.0],
+                force: 1.0,
+                overlap: 0.0,
+                distance_from_line_of_action: 0.0,
+                back_flank: false,
+            };
+            assert_eq!(pal.contact_frame(&c), pal.contact(kind));
+            c.back_flank = true;
+            assert_eq!(pal.contact_frame(&c), pal.back_flank_contact);
+            for other in kinds {
+                assert_ne!(pal.back_flank_contact, pal.contact(other));
+            }
+        }
     }
 }
