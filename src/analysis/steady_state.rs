@@ -297,8 +297,7 @@ pub fn steady_state(
         let n = settings.mean_torque_positions;
         let ratio = zp / f64::from(params.gear.teeth);
         let excitation = static_excitation(model, params, &static_settings, speed, &initial, n)?;
-        let mean_torque =
-            excitation.pinion_torque.iter().sum::<f64>() / excitation.pinion_torque.len() as f64;
+        let mean_torque = excitation.mean_pinion_torque();
         y.set_q(
             idx::GAMMA_1,
             initial.pinion_angle + mean_torque / params.drive.input_stiffness,
@@ -331,7 +330,6 @@ pub fn steady_state(
     };
     let mut train = GearTrain::new(model, params, options)?;
     let mut rk = Rk4::new();
-    let kinematics = MeshKinematics::new(&pair)?;
     let mut back = BackFlankWatch::default();
     let floor = 0.01 * params.drive.brake_torque.abs() / pair.gear.base_radius;
 
@@ -349,7 +347,7 @@ pub fn steady_state(
         let mut ext = Extremes::new();
         let (gamma_p0, t0) = (y.q(idx::GAMMA_P), t);
         for _ in 0..settings.window_cycles * steps {
-            back.check(&kinematics, t, &y);
+            back.check(train.kinematics(), t, &y);
             rk.step_observed(&mut train, t, dt, &mut y, |f| {
                 let max_force = f
                     .contacts
@@ -403,7 +401,7 @@ pub fn steady_state(
         let state_before = y;
         let time_before = t;
         let mut sample: Option<HistorySample> = None;
-        back.check(&kinematics, t, &y);
+        back.check(train.kinematics(), t, &y);
         rk.step_observed(&mut train, t, dt, &mut y, |f| {
             let comps = bearing_force_components(f, alpha0);
             let max_force = f

@@ -34,6 +34,13 @@ pub struct ChainExcitation {
     pub gear_lag: Vec<f64>,
 }
 
+impl ChainExcitation {
+    /// Cycle mean of the static drive torque M̄_p [N m].
+    pub fn mean_pinion_torque(&self) -> f64 {
+        self.pinion_torque.iter().sum::<f64>() / self.pinion_torque.len() as f64
+    }
+}
+
 /// The excitation at pinion speed `speed` [rad/s]: `n` static solutions over one mesh cycle
 /// from the solved start position `start` (each warm-started from the previous one).
 pub fn static_excitation(
@@ -204,7 +211,7 @@ pub fn forced_response(params: &Params, excitation: &ChainExcitation) -> Result<
         .collect();
     Ok(ChainResponse {
         harmonics,
-        mean_pinion_torque: excitation.pinion_torque.iter().sum::<f64>() / n as f64,
+        mean_pinion_torque: excitation.mean_pinion_torque(),
         mean_gear_lag: excitation.gear_lag.iter().sum::<f64>() / n as f64,
     })
 }

@@ -215,11 +215,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         if unconverged > 0 {
             println!("warning: {unconverged} speeds did not reach the steady-state criterion");
         }
-        let parted: Vec<String> = rows
-            .iter()
-            .filter(|r| r.contact_loss_fraction > 0.0)
-            .map(|r| format!("{:.0}", r.rpm))
-            .collect();
+        let parted = speeds_where(&rows, |r| r.contact_loss_fraction > 0.0);
         if !parted.is_empty() {
             println!(
                 "loss of contact (teeth parted) at {} speeds: {} rpm",
@@ -229,11 +225,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         }
     }
     // Back-flank contact is outside eqs 1–17: say so on stderr whatever the output format.
-    let closed: Vec<String> = rows
-        .iter()
-        .filter(|r| r.back_flank_contact())
-        .map(|r| format!("{:.0}", r.rpm))
-        .collect();
+    let closed = speeds_where(&rows, SweepRow::back_flank_contact);
     if !closed.is_empty() {
         eprintln!(
             "warning: the back flanks touched (backlash closed) at {} speeds: {} rpm \
@@ -254,6 +246,14 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// The speeds [rpm] of the rows that satisfy `pred`.
+fn speeds_where(rows: &[SweepRow], pred: impl Fn(&SweepRow) -> bool) -> Vec<String> {
+    rows.iter()
+        .filter(|r| pred(r))
+        .map(|r| format!("{:.0}", r.rpm))
+        .collect()
 }
 
 fn write_csv(path: &std::path::Path, rows: &[SweepRow]) -> std::io::Result<()> {

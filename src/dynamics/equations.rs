@@ -204,6 +204,10 @@ impl<'a> GearTrain<'a> {
     pub fn model(&self) -> &'a dyn MeshForceModel {
         self.model
     }
+    /// The contact kinematics of the pair (used for the back flanks).
+    pub fn kinematics(&self) -> &MeshKinematics {
+        &self.kinematics
+    }
     /// The forces of the last [`Self::evaluate`].
     pub fn forces(&self) -> &Forces {
         &self.forces
