@@ -1,255 +1,211 @@
 //! TOML configuration (engineering units in the key names) → validated SI [`crate::Params`].
 //!
-//! The file mirrors [`crate::Params`] section by section; every key carries its unit (`_mm`, `_deg`,
-//! `_gpa`, `_n_per_m`, …). A key that is left out takes the paper's value (Table 1); an unknown key
-//! is an error. `assets/presets/vedmar_andersson_2003.toml` lists every key.
+//! The file has one table per [`Section`] (`[geometry]`, `[pinion]`, …); every key carries its
+//! unit (`_mm`, `_deg`, `_gpa`, `_n_per_m`, …). A key that is left out takes the paper's value
+//! (Table 1). Keys, units, ranges and defaults all come from [`crate::params::table`]; the
+//! preset `assets/presets/vedmar_andersson_2003.toml` is [`to_toml`] of the defaults (a test
+//! keeps it so).
 //!
-//! [`validate`] checks a [`crate::Params`] (from a file, the UI or code) and names the offending
-//! field by its config key, with its value and the allowed range in the key's unit.
+//! [`parse`] reports every problem of a file at once ([`Error::InvalidFields`]): unknown keys,
+//! values of the wrong type, values out of range (each with its key, value and the allowed
+//! range in the key's unit); when every field is in range, [`validate`] goes on to check the
+//! feasibility of the pair as a whole.
 
 use crate::geometry::GearPair;
-use crate::params::{
-    DriveParams, GearParams, MaterialParams, MeshParams, PairGeometryParams, Params, PlaneModel,
-    RackParams,
-};
+use crate::params::table::{self, FieldError, Kind, ParamSpec, Section, PARAMETERS};
+use crate::params::Params;
 use crate::{Error, Result};
-use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// The paper's parameter set as the preset file, embedded so the binary works from any directory.
 pub const PAPER_PRESET_TOML: &str = include_str!("../assets/presets/vedmar_andersson_2003.toml");
 
-/// `[geometry]`: shared by both gears.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GeometrySection {
-    pub module_mm: f64,
-    pub pressure_angle_deg: f64,
-    pub face_width_mm: f64,
-    pub tip_rounding_radius_mm: f64,
-    pub normal_backlash_mm: f64,
-    pub rack_addendum_factor: f64,
-    pub rack_dedendum_factor: f64,
-    pub rack_root_radius_factor: f64,
-}
+/// The largest input file (config, CSV) read [bytes]: far above any real config, far below
+/// what could strain memory.
+pub const MAX_INPUT_FILE_BYTES: u64 = 4 * 1024 * 1024;
 
-/// `[pinion]` and `[gear]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GearSection {
-    pub teeth: u32,
-    pub profile_shift: f64,
-    pub inertia_kg_m2: f64,
-    pub mass_kg: f64,
-    pub bearing_stiffness_n_per_m: f64,
-    pub bearing_damping_n_s_per_m: f64,
-    pub shaft_radius_mm: f64,
-}
-
-/// `[material]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MaterialSection {
-    pub youngs_modulus_gpa: f64,
-    pub poisson_ratio: f64,
-    pub plane_model: PlaneModel,
-}
-
-/// `[drive]`: the external systems of Fig. 3 and the load.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DriveSection {
-    pub input_inertia_kg_m2: f64,
-    pub output_inertia_kg_m2: f64,
-    pub input_stiffness_n_m_per_rad: f64,
-    pub output_stiffness_n_m_per_rad: f64,
-    pub input_damping_n_m_s_per_rad: f64,
-    pub output_damping_n_m_s_per_rad: f64,
-    pub brake_torque_n_m: f64,
-}
-
-/// `[mesh]`: damping and friction in the tooth contacts.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MeshSection {
-    pub damping_n_s_per_m: f64,
-    pub friction_coefficient: f64,
-}
-
-/// The whole configuration file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ConfigFile {
-    pub geometry: GeometrySection,
-    pub pinion: GearSection,
-    pub gear: GearSection,
-    pub material: MaterialSection,
-    pub drive: DriveSection,
-    pub mesh: MeshSection,
-}
-
-impl Default for ConfigFile {
-    fn default() -> Self {
-        ConfigFile::from(&Params::default())
-    }
-}
-
-const MM: f64 = 1e-3;
-
-impl From<&GearParams> for GearSection {
-    fn from(g: &GearParams) -> Self {
-        Self {
-            teeth: g.teeth,
-            profile_shift: g.profile_shift,
-            inertia_kg_m2: g.inertia,
-            mass_kg: g.mass,
-            bearing_stiffness_n_per_m: g.bearing_stiffness,
-            bearing_damping_n_s_per_m: g.bearing_damping,
-            shaft_radius_mm: g.shaft_radius / MM,
-        }
-    }
-}
-
-impl From<&GearSection> for GearParams {
-    fn from(g: &GearSection) -> Self {
-        Self {
-            teeth: g.teeth,
-            profile_shift: g.profile_shift,
-            inertia: g.inertia_kg_m2,
-            mass: g.mass_kg,
-            bearing_stiffness: g.bearing_stiffness_n_per_m,
-            bearing_damping: g.bearing_damping_n_s_per_m,
-            shaft_radius: g.shaft_radius_mm * MM,
-        }
-    }
-}
-
-impl From<&Params> for ConfigFile {
-    fn from(p: &Params) -> Self {
-        let g = &p.geometry;
-        let d = &p.drive;
-        Self {
-            geometry: GeometrySection {
-                module_mm: g.module / MM,
-                pressure_angle_deg: g.pressure_angle.to_degrees(),
-                face_width_mm: g.face_width / MM,
-                tip_rounding_radius_mm: g.tip_rounding_radius / MM,
-                normal_backlash_mm: g.normal_backlash / MM,
-                rack_addendum_factor: g.rack.addendum_factor,
-                rack_dedendum_factor: g.rack.dedendum_factor,
-                rack_root_radius_factor: g.rack.root_radius_factor,
-            },
-            pinion: GearSection::from(&p.pinion),
-            gear: GearSection::from(&p.gear),
-            material: MaterialSection {
-                youngs_modulus_gpa: p.material.youngs_modulus / 1e9,
-                poisson_ratio: p.material.poisson_ratio,
-                plane_model: p.material.plane_model,
-            },
-            drive: DriveSection {
-                input_inertia_kg_m2: d.input_inertia,
-                output_inertia_kg_m2: d.output_inertia,
-                input_stiffness_n_m_per_rad: d.input_stiffness,
-                output_stiffness_n_m_per_rad: d.output_stiffness,
-                input_damping_n_m_s_per_rad: d.input_damping,
-                output_damping_n_m_s_per_rad: d.output_damping,
-                brake_torque_n_m: d.brake_torque,
-            },
-            mesh: MeshSection {
-                damping_n_s_per_m: p.mesh.damping,
-                friction_coefficient: p.mesh.friction_coefficient,
-            },
-        }
-    }
-}
-
-impl From<&ConfigFile> for Params {
-    fn from(c: &ConfigFile) -> Self {
-        let g = &c.geometry;
-        let d = &c.drive;
-        Params {
-            geometry: PairGeometryParams {
-                module: g.module_mm * MM,
-                pressure_angle: g.pressure_angle_deg.to_radians(),
-                face_width: g.face_width_mm * MM,
-                tip_rounding_radius: g.tip_rounding_radius_mm * MM,
-                normal_backlash: g.normal_backlash_mm * MM,
-                rack: RackParams {
-                    addendum_factor: g.rack_addendum_factor,
-                    dedendum_factor: g.rack_dedendum_factor,
-                    root_radius_factor: g.rack_root_radius_factor,
-                },
-            },
-            pinion: GearParams::from(&c.pinion),
-            gear: GearParams::from(&c.gear),
-            material: MaterialParams {
-                youngs_modulus: c.material.youngs_modulus_gpa * 1e9,
-                poisson_ratio: c.material.poisson_ratio,
-                plane_model: c.material.plane_model,
-            },
-            drive: DriveParams {
-                input_inertia: d.input_inertia_kg_m2,
-                output_inertia: d.output_inertia_kg_m2,
-                input_stiffness: d.input_stiffness_n_m_per_rad,
-                output_stiffness: d.output_stiffness_n_m_per_rad,
-                input_damping: d.input_damping_n_m_s_per_rad,
-                output_damping: d.output_damping_n_m_s_per_rad,
-                brake_torque: d.brake_torque_n_m,
-            },
-            mesh: MeshParams {
-                damping: c.mesh.damping_n_s_per_m,
-                friction_coefficient: c.mesh.friction_coefficient,
-            },
-        }
-    }
-}
-
-/// Parses a configuration from TOML text and validates it. Keys left out take the paper's values.
+/// Parses a configuration from TOML text and validates it. Keys left out take the paper's
+/// values. Every problem is reported at once.
 pub fn parse(text: &str) -> Result<Params> {
-    let user: toml::Table = toml::from_str(text).map_err(|e| Error::Config(e.to_string()))?;
-    let mut merged =
-        toml::Table::try_from(ConfigFile::default()).map_err(|e| Error::Config(e.to_string()))?;
-    merge(&mut merged, user, "")?;
-    let file: ConfigFile =
-        ConfigFile::deserialize(merged).map_err(|e| Error::Config(e.to_string()))?;
-    let params = Params::from(&file);
-    validate(&params)?;
-    Ok(params)
+    let user: toml::Table = toml::from_str(text).map_err(|e| Error::ConfigSyntax {
+        source: Box::new(e),
+    })?;
+    let mut params = Params::default();
+    let mut errors = apply_table(&mut params, &user);
+    for (section, gear) in [("pinion", &mut params.pinion), ("gear", &mut params.gear)] {
+        let given = user
+            .get(section)
+            .and_then(|t| t.as_table())
+            .is_some_and(|t| t.contains_key("shaft_radius_mm"));
+        let derived = default_shaft_radius(&params.geometry, gear);
+        // Only from a valid module and tooth count; a bad one is reported under its own key.
+        if !given && derived.is_finite() && derived > 0.0 {
+            gear.shaft_radius = derived;
+        }
+    }
+    if errors.is_empty() {
+        return validate(&params).map(|()| params);
+    }
+    // Range errors of the fields that were read, beside the key and type errors.
+    let range_errors: Vec<FieldError> = table::field_errors(&params)
+        .into_iter()
+        .filter(|e| !errors.iter().any(|o| o.field == e.field))
+        .collect();
+    errors.extend(range_errors);
+    Err(Error::InvalidFields { errors })
 }
 
-/// Overlays `user` on the defaults `base`, naming the key of any section given as a plain value.
-fn merge(base: &mut toml::Table, user: toml::Table, prefix: &str) -> Result<()> {
-    for (key, value) in user {
-        let path = if prefix.is_empty() {
-            key.clone()
-        } else {
-            format!("{prefix}.{key}")
+/// Sets every key of `user` on `params`; returns the keys that cannot be used (unknown, wrong
+/// type, an integer that is not whole) — ranges are checked afterwards, on the whole set.
+fn apply_table(params: &mut Params, user: &toml::Table) -> Vec<FieldError> {
+    let mut errors = Vec::new();
+    for (section_name, value) in user {
+        let Some(section) = Section::ALL.iter().find(|s| s.name() == section_name) else {
+            // A key written above every section header belongs to its section.
+            let home: Vec<String> = PARAMETERS
+                .iter()
+                .filter(|s| s.name() == section_name)
+                .map(|s| format!("[{}]", s.section.name()))
+                .collect();
+            errors.push(if home.is_empty() {
+                FieldError {
+                    field: section_name.clone(),
+                    value: "(unknown section)".into(),
+                    allowed: format!("one of the sections {}", section_list()),
+                }
+            } else {
+                FieldError {
+                    field: section_name.clone(),
+                    value: format!("{value} (outside any section)"),
+                    allowed: format!("a key of {}: write it below that line", home.join(" or ")),
+                }
+            });
+            continue;
         };
-        match (base.get_mut(&key), value) {
-            (Some(toml::Value::Table(b)), toml::Value::Table(u)) => merge(b, u, &path)?,
-            (Some(toml::Value::Table(_)), other) => {
-                return Err(Error::Config(format!(
-                    "`{path}` must be a table ([{path}]), found {}",
-                    other.type_str()
-                )))
-            }
-            (_, value) => {
-                base.insert(key, value);
+        let Some(keys) = value.as_table() else {
+            errors.push(FieldError {
+                field: section_name.clone(),
+                value: value.type_str().into(),
+                allowed: format!("a table ([{section_name}])"),
+            });
+            continue;
+        };
+        for (name, value) in keys {
+            let key = format!("{section_name}.{name}");
+            match table::spec(&key) {
+                None => errors.push(FieldError {
+                    field: key,
+                    value: "(unknown key)".into(),
+                    allowed: format!("one of the keys {}", key_list(*section)),
+                }),
+                Some(spec) => {
+                    if let Err(e) = apply_value(params, spec, value) {
+                        errors.push(e);
+                    }
+                }
             }
         }
     }
+    errors
+}
+
+/// Sets one key from its TOML value (in the key's unit).
+fn apply_value(
+    params: &mut Params,
+    spec: &ParamSpec,
+    value: &toml::Value,
+) -> Result<(), FieldError> {
+    let wrong = |what: &str| FieldError {
+        field: spec.key.to_string(),
+        value: value.to_string(),
+        allowed: what.to_string(),
+    };
+    let shown = match (spec.kind, value) {
+        (Kind::Choice(names), toml::Value::String(s)) => names
+            .iter()
+            .position(|n| n == s)
+            .ok_or_else(|| wrong(&spec.allowed(params)))?
+            as f64,
+        (Kind::Choice(_), _) => return Err(wrong(&spec.allowed(params))),
+        (Kind::Integer, toml::Value::Integer(i)) => {
+            let v = *i as f64;
+            // Out-of-range whole numbers are refused here, before they are stored in an
+            // unsigned field (which would show a clamped value in the message).
+            if !spec.accepts(&Params::default(), v) {
+                return Err(wrong(&spec.allowed(params)));
+            }
+            v
+        }
+        (Kind::Integer, _) => {
+            return Err(wrong(&format!("a whole number, {}", spec.allowed(params))))
+        }
+        (Kind::Real, toml::Value::Float(f)) => *f,
+        (Kind::Real, toml::Value::Integer(i)) => *i as f64,
+        (Kind::Real, _) => return Err(wrong(&format!("a number, {}", spec.allowed(params)))),
+    };
+    spec.set_shown(params, shown);
     Ok(())
 }
 
-/// Reads, parses and validates a configuration file.
-pub fn load(path: &Path) -> Result<Params> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+/// The shaft seat radius of a gear whose config leaves `shaft_radius_mm` out: 0.3 × the
+/// reference pitch radius r = m z / 2 (the paper's 15 mm for z = 20, m = 5 mm; a solid body
+/// that scales with the gear, so that a large gear is not clamped on a thin shaft whose twist
+/// would dominate the mesh stiffness), at most 3/4 of the rim radius r_f − m for small tooth
+/// counts.
+pub fn default_shaft_radius(
+    geometry: &crate::params::PairGeometryParams,
+    gear: &crate::params::GearParams,
+) -> f64 {
+    let m = geometry.module;
+    let r = m * f64::from(gear.teeth) / 2.0;
+    let r_root = r - (geometry.rack.dedendum_factor - gear.profile_shift) * m;
+    (0.3 * r).min(0.75 * (r_root - m))
+}
+
+fn section_list() -> String {
+    let names: Vec<String> = Section::ALL
+        .iter()
+        .map(|s| format!("[{}]", s.name()))
+        .collect();
+    names.join(", ")
+}
+
+fn key_list(section: Section) -> String {
+    let names: Vec<&str> = section.parameters().map(|s| s.name()).collect();
+    names.join(", ")
+}
+
+/// Reads a text input file (a config, a CSV): only a regular file of at most
+/// [`MAX_INPUT_FILE_BYTES`]; a special file, a directory or a larger file is refused by name.
+pub fn read_input_file(path: &Path) -> Result<String> {
+    let refuse = |reason: String| Error::InputFile {
         path: path.display().to_string(),
-        source,
-    })?;
-    parse(&text).map_err(|e| match e {
-        Error::Config(msg) => Error::Config(format!("{}: {msg}", path.display())),
-        other => other,
+        reason,
+    };
+    let meta = std::fs::metadata(path).map_err(|e| refuse(e.to_string()))?;
+    if !meta.is_file() {
+        return Err(refuse(if meta.is_dir() {
+            "it is a directory, not a file".into()
+        } else {
+            "not a regular file (a device, pipe or socket)".into()
+        }));
+    }
+    if meta.len() > MAX_INPUT_FILE_BYTES {
+        return Err(refuse(format!(
+            "{} bytes, more than the {} bytes an input file may have",
+            meta.len(),
+            MAX_INPUT_FILE_BYTES
+        )));
+    }
+    std::fs::read_to_string(path).map_err(|e| refuse(e.to_string()))
+}
+
+/// Reads, parses and validates a configuration file; errors name the file.
+pub fn load(path: &Path) -> Result<Params> {
+    let text = read_input_file(path)?;
+    parse(&text).map_err(|e| Error::InFile {
+        path: path.display().to_string(),
+        source: Box::new(e),
     })
 }
 
@@ -261,150 +217,151 @@ pub fn load_or_default(path: Option<&Path>) -> Result<Params> {
     }
 }
 
-/// The parameters as a configuration file (engineering units), e.g. to save from the explorer.
+/// Applies `KEY=VALUE` overrides (config keys, the value in the key's unit, as in the file:
+/// `mesh.friction_coefficient=0.1`, `material.plane_model=plane_stress`) and validates the
+/// result; every problem is reported at once, each under the override as written.
+pub fn apply_overrides(params: &Params, overrides: &[String]) -> Result<Params> {
+    let mut out = *params;
+    let mut errors = Vec::new();
+    for text in overrides {
+        let bad = |allowed: String| FieldError {
+            field: format!("--set {text}"),
+            value: text
+                .split_once('=')
+                .map_or("", |(_, v)| v)
+                .trim()
+                .to_string(),
+            allowed,
+        };
+        let Some((key, value)) = text.split_once('=') else {
+            errors.push(bad("KEY=VALUE with a config key".into()));
+            continue;
+        };
+        let Some(spec) = table::spec(key.trim()) else {
+            errors.push(bad(format!(
+                "a config key: {}",
+                PARAMETERS
+                    .iter()
+                    .map(|s| s.key)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )));
+            continue;
+        };
+        // The value is read as TOML (a number, or a quoted or bare choice name).
+        let value = value.trim();
+        let parsed = match spec.kind {
+            Kind::Choice(_) => Ok(toml::Value::String(value.trim_matches('"').to_string())),
+            _ => format!("v = {value}")
+                .parse::<toml::Table>()
+                .map(|mut t| t.remove("v").unwrap_or(toml::Value::Boolean(false))),
+        };
+        match parsed {
+            Ok(v) => {
+                if let Err(mut e) = apply_value(&mut out, spec, &v) {
+                    e.field = spec.key.to_string();
+                    errors.push(e);
+                }
+            }
+            Err(_) => errors.push(bad(spec.allowed(params))),
+        }
+    }
+    // A shaft seat that followed the gear's size (left out of the file) follows it still.
+    let keys: Vec<&str> = overrides
+        .iter()
+        .filter_map(|o| o.split_once('=').map(|(k, _)| k.trim()))
+        .collect();
+    for (name, base, gear) in [
+        ("pinion", &params.pinion, &mut out.pinion),
+        ("gear", &params.gear, &mut out.gear),
+    ] {
+        let derived = base.shaft_radius == default_shaft_radius(&params.geometry, base);
+        let scaled = default_shaft_radius(&out.geometry, gear);
+        let given = keys.contains(&format!("{name}.shaft_radius_mm").as_str());
+        if derived && !given && scaled.is_finite() && scaled > 0.0 {
+            gear.shaft_radius = scaled;
+        }
+    }
+    if errors.is_empty() {
+        validate(&out).map(|()| out)
+    } else {
+        Err(Error::InvalidFields { errors })
+    }
+}
+
+/// The parameters as a configuration file (engineering units, a comment per key from the
+/// parameter table), e.g. to save from the explorer.
 pub fn to_toml(params: &Params) -> Result<String> {
-    toml::to_string(&ConfigFile::from(params)).map_err(|e| Error::Config(e.to_string()))
+    let mut out = String::from(
+        "# gearscope configuration. Units are part of every key; a key left out takes the\n\
+         # paper's value (Vedmar & Andersson 2003, Table 1). Written by gearscope from its\n\
+         # parameter table (`gearscope parameters --markdown` lists keys, units and ranges).\n",
+    );
+    for section in Section::ALL {
+        out.push_str(&format!("\n[{}]  # {}\n", section.name(), section.doc()));
+        for spec in section.parameters() {
+            let shown = spec.shown(params);
+            let value = match spec.kind {
+                Kind::Choice(_) => format!("\"{}\"", spec.format_shown(shown)),
+                Kind::Integer => format!("{shown}"),
+                Kind::Real => toml_float(shown),
+            };
+            let line = format!("{} = {value}", spec.name());
+            out.push_str(&format!("{line:<40} # {}\n", spec.doc));
+        }
+    }
+    Ok(out)
 }
 
-/// A check of one field: its config key, its value in the key's unit.
-struct Check<'a> {
-    key: &'a str,
-    value: f64,
-}
-
-impl Check<'_> {
-    fn finite(&self) -> Result<&Self> {
-        if self.value.is_finite() {
-            Ok(self)
-        } else {
-            Err(Error::out_of_range(self.key, self.value, "a finite number"))
-        }
+/// A float as TOML writes it, shortest round-trip form, always with a `.` or an exponent.
+fn toml_float(v: f64) -> String {
+    if v.is_nan() {
+        return "nan".into();
     }
-    fn positive(&self) -> Result<&Self> {
-        self.finite()?;
-        if self.value > 0.0 {
-            Ok(self)
-        } else {
-            Err(Error::out_of_range(self.key, self.value, "> 0"))
-        }
+    if v.is_infinite() {
+        return if v > 0.0 { "inf".into() } else { "-inf".into() };
     }
-    fn non_negative(&self) -> Result<&Self> {
-        self.finite()?;
-        if self.value >= 0.0 {
-            Ok(self)
-        } else {
-            Err(Error::out_of_range(self.key, self.value, ">= 0"))
-        }
-    }
-    /// lo ≤ value ≤ hi (closed), or open at either end.
-    fn within(&self, lo: f64, hi: f64, lo_open: bool, hi_open: bool) -> Result<&Self> {
-        self.finite()?;
-        let lo_ok = if lo_open {
-            self.value > lo
-        } else {
-            self.value >= lo
-        };
-        let hi_ok = if hi_open {
-            self.value < hi
-        } else {
-            self.value <= hi
-        };
-        if lo_ok && hi_ok {
-            Ok(self)
-        } else {
-            let (l, h) = (
-                if lo_open { "(" } else { "[" },
-                if hi_open { ")" } else { "]" },
-            );
-            Err(Error::out_of_range(
-                self.key,
-                self.value,
-                format!("{l}{lo}, {hi}{h}"),
-            ))
-        }
+    let text = table::fmt_number(v);
+    if text.contains(['.', 'e']) {
+        text
+    } else {
+        format!("{text}.0")
     }
 }
 
-fn check(key: &str, value: f64) -> Check<'_> {
-    Check { key, value }
+/// Every problem of `params` at once: each field's range, then (when those all hold) the
+/// feasibility of the pair. Empty when valid.
+pub fn problems(p: &Params) -> Vec<FieldError> {
+    let errors = table::field_errors(p);
+    if errors.is_empty() {
+        geometry_problems(p)
+    } else {
+        errors
+    }
 }
 
-/// Validates every field of `params`, and the geometric feasibility of the pair: no undercut, room
-/// for the tip rounding, a rim under the teeth, contact ratio ≥ 1.
+/// Validates every field of `params`, and the geometric feasibility of the pair: no undercut,
+/// room for the tip rounding, a rim under the teeth, contact ratio ≥ 1.
 ///
-/// Errors name the field by its config key (`pinion.teeth`, `geometry.module_mm`) with its value and
-/// the allowed range in that key's unit.
+/// Errors name each field by its config key (`pinion.teeth`, `geometry.module_mm`) with its
+/// value and the allowed range in that key's unit, all of them at once.
 pub fn validate(p: &Params) -> Result<()> {
-    let g = &p.geometry;
-    check("geometry.module_mm", g.module / MM).within(0.0, 1000.0, true, false)?;
-    check("geometry.pressure_angle_deg", g.pressure_angle.to_degrees())
-        .within(10.0, 35.0, false, false)?;
-    check("geometry.face_width_mm", g.face_width / MM).positive()?;
-    check("geometry.normal_backlash_mm", g.normal_backlash / MM).within(
-        0.0,
-        0.5 * g.module / MM,
-        false,
-        false,
-    )?;
-    check("geometry.rack_addendum_factor", g.rack.addendum_factor)
-        .within(0.5, 1.5, false, false)?;
-    check("geometry.rack_dedendum_factor", g.rack.dedendum_factor).within(
-        g.rack.addendum_factor,
-        2.0,
-        true,
-        false,
-    )?;
-    // The rack's corner rounding must fit its tooth tip: ρ_f* ≤ (π/4 − h_f* tan α) cos α / (1 − sin α).
-    let (s, c) = g.pressure_angle.sin_cos();
-    let rho_max = (std::f64::consts::FRAC_PI_4 - g.rack.dedendum_factor * g.pressure_angle.tan())
-        * c
-        / (1.0 - s);
-    check(
-        "geometry.rack_root_radius_factor",
-        g.rack.root_radius_factor,
-    )
-    .within(0.0, rho_max.max(0.0), false, false)?;
-    check(
-        "geometry.tip_rounding_radius_mm",
-        g.tip_rounding_radius / MM,
-    )
-    .positive()?;
-
-    for (name, gear) in [("pinion", &p.pinion), ("gear", &p.gear)] {
-        let key = |k: &str| format!("{name}.{k}");
-        check(&key("teeth"), f64::from(gear.teeth)).within(6.0, 1000.0, false, false)?;
-        check(&key("profile_shift"), gear.profile_shift).within(-1.0, 1.5, false, false)?;
-        check(&key("inertia_kg_m2"), gear.inertia).positive()?;
-        check(&key("mass_kg"), gear.mass).positive()?;
-        check(&key("bearing_stiffness_n_per_m"), gear.bearing_stiffness).positive()?;
-        check(&key("bearing_damping_n_s_per_m"), gear.bearing_damping).non_negative()?;
-        check(&key("shaft_radius_mm"), gear.shaft_radius / MM).finite()?;
+    let errors = problems(p);
+    if errors.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::InvalidFields { errors })
     }
-
-    let m = &p.material;
-    check("material.youngs_modulus_gpa", m.youngs_modulus / 1e9).positive()?;
-    check("material.poisson_ratio", m.poisson_ratio).within(0.0, 0.5, false, true)?;
-
-    let d = &p.drive;
-    check("drive.input_inertia_kg_m2", d.input_inertia).positive()?;
-    check("drive.output_inertia_kg_m2", d.output_inertia).positive()?;
-    check("drive.input_stiffness_n_m_per_rad", d.input_stiffness).positive()?;
-    check("drive.output_stiffness_n_m_per_rad", d.output_stiffness).positive()?;
-    check("drive.input_damping_n_m_s_per_rad", d.input_damping).non_negative()?;
-    check("drive.output_damping_n_m_s_per_rad", d.output_damping).non_negative()?;
-    check("drive.brake_torque_n_m", d.brake_torque).positive()?;
-    check("mesh.damping_n_s_per_m", p.mesh.damping).non_negative()?;
-    check("mesh.friction_coefficient", p.mesh.friction_coefficient)
-        .within(0.0, 1.0, false, true)?;
-
-    validate_geometry(p)
 }
+
+const MM: f64 = 1e-3;
 
 /// Feasibility of the rack-generated pair (run after the per-field checks).
-fn validate_geometry(p: &Params) -> Result<()> {
+fn geometry_problems(p: &Params) -> Vec<FieldError> {
     let pair = GearPair::new(p);
     let alpha = p.geometry.pressure_angle;
     let rack = &p.geometry.rack;
+    let mut errors = Vec::new();
     for (name, gear, params) in [
         ("pinion", &pair.pinion, &p.pinion),
         ("gear", &pair.gear, &p.gear),
@@ -416,15 +373,15 @@ fn validate_geometry(p: &Params) -> Result<()> {
         let h_fl = rack.dedendum_factor - rack.root_radius_factor * (1.0 - alpha.sin()) + infeed;
         let z_min = 2.0 * (h_fl - gear.profile_shift) / alpha.sin().powi(2);
         if f64::from(gear.teeth) < z_min {
-            return Err(Error::out_of_range(
-                format!("{name}.teeth"),
-                gear.teeth,
-                format!(
+            errors.push(FieldError {
+                field: format!("{name}.teeth"),
+                value: gear.teeth.to_string(),
+                allowed: format!(
                     ">= {} (undercut limit for profile_shift {})",
                     z_min.ceil(),
                     gear.profile_shift
                 ),
-            ));
+            });
         }
         // Tip rounding: its centre (radius R_tip − r, on the involute offset by r/g towards the tooth
         // centre, cf. eq 8) must stay on its own half of the tooth, and on the involute above the base
@@ -434,7 +391,11 @@ fn validate_geometry(p: &Params) -> Result<()> {
             let rc = gear.tip_radius - r;
             rc > gear.base_radius && gear.half_tooth_angle_at(rc) - r / gear.base_radius >= 0.0
         };
-        if !fits(r) {
+        if !fits(r)
+            && !errors
+                .iter()
+                .any(|e| e.field == "geometry.tip_rounding_radius_mm")
+        {
             let (mut lo, mut hi) = (0.0, r);
             for _ in 0..60 {
                 let mid = 0.5 * (lo + hi);
@@ -444,36 +405,38 @@ fn validate_geometry(p: &Params) -> Result<()> {
                     hi = mid
                 }
             }
-            let which = if name == "pinion" {
-                "the pinion"
-            } else {
-                "the gear"
-            };
-            return Err(Error::out_of_range(
-                "geometry.tip_rounding_radius_mm",
-                r / MM,
-                format!(
-                    "(0, {:.4}] (the largest rounding the tip of {which} can hold)",
+            errors.push(FieldError {
+                field: "geometry.tip_rounding_radius_mm".into(),
+                value: table::fmt_number(r / MM),
+                allowed: format!(
+                    "(0, {:.4}] (the largest rounding the tip of the {name} can hold)",
                     lo / MM
                 ),
-            ));
+            });
         }
         // A rim of at least one module between the root circle and the shaft seat.
-        let max_shaft = gear.root_radius - gear.module;
-        check(&format!("{name}.shaft_radius_mm"), params.shaft_radius / MM).within(
-            0.0,
-            max_shaft / MM,
-            true,
-            false,
-        )?;
+        let max_shaft = (gear.root_radius - gear.module) / MM;
+        let shaft = params.shaft_radius / MM;
+        if !(shaft > 0.0 && shaft <= max_shaft) {
+            errors.push(FieldError {
+                field: format!("{name}.shaft_radius_mm"),
+                value: table::fmt_number(shaft),
+                allowed: format!(
+                    "(0, {}] (root radius less one module: a rim under the teeth)",
+                    table::fmt_number(max_shaft)
+                ),
+            });
+        }
     }
     let eps = pair.contact_ratio();
     if eps.is_nan() || eps < 1.0 {
-        return Err(Error::out_of_range(
-            "geometry (contact ratio)",
-            format!("{eps:.4}"),
-            ">= 1: the teeth must overlap in mesh (raise the addendum, teeth or lower the pressure angle)",
-        ));
+        errors.push(FieldError {
+            field: "geometry (contact ratio)".into(),
+            value: format!("{eps:.4}"),
+            allowed: ">= 1: the teeth must overlap in mesh (raise the addendum, teeth or lower \
+                      the pressure angle)"
+                .into(),
+        });
     }
-    Ok(())
+    errors
 }

@@ -1,5 +1,6 @@
 //! The library's error type: every failure says where and why.
 
+use crate::params::table::FieldError;
 use thiserror::Error;
 
 /// Errors of the gearscope solver.
@@ -12,9 +13,28 @@ pub enum Error {
         value: String,
         allowed: String,
     },
-    /// A configuration file that cannot be read or parsed.
-    #[error("config: {0}")]
-    Config(String),
+    /// Every problem of a parameter set at once: values out of range, unknown keys, values of
+    /// the wrong type (each names the key or flag as the user wrote it, and what is allowed).
+    #[error("{}", list_fields(errors))]
+    InvalidFields { errors: Vec<FieldError> },
+    /// A configuration file that is not valid TOML (the parser's error, with line and column,
+    /// is the source).
+    #[error("not valid TOML")]
+    ConfigSyntax {
+        #[source]
+        source: Box<toml::de::Error>,
+    },
+    /// An input file (a config, a CSV) that cannot be used: missing, not a regular file, too
+    /// large, unreadable.
+    #[error("cannot read {path}: {reason}")]
+    InputFile { path: String, reason: String },
+    /// An error in the named file.
+    #[error("{path}")]
+    InFile {
+        path: String,
+        #[source]
+        source: Box<Error>,
+    },
     /// An iterative solve that did not converge.
     #[error("{what} did not converge after {iterations} iterations (residual {residual:e})")]
     NoConvergence {
@@ -38,8 +58,8 @@ pub enum Error {
     /// A failure at one speed of a sweep (the sweep stops at the first one).
     #[error("at {rpm} rpm: {source}")]
     AtSpeed { rpm: f64, source: Box<Error> },
-    /// I/O at the edges (cache, output files).
-    #[error("{path}: {source}")]
+    /// I/O at the edges (cache, output files); the system's reason is the source.
+    #[error("{path}")]
     Io {
         path: String,
         source: std::io::Error,
@@ -48,7 +68,53 @@ pub enum Error {
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
+/// One problem: as [`FieldError`]'s own line; several: a count, then one per line.
+fn list_fields(errors: &[FieldError]) -> String {
+    match errors {
+        [one] => one.to_string(),
+        many => {
+            let lines: Vec<String> = many.iter().map(|e| format!("  - {e}")).collect();
+            format!("{} invalid parameters:\n{}", many.len(), lines.join("\n"))
+        }
+    }
+}
+
 impl Error {
+    /// Whether the error is the user's input (a value out of range, a malformed or unreadable
+    /// input file): the binary exits with code 2 for these, 1 for solver failures.
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            Error::FieldOutOfRange { .. }
+            | Error::InvalidFields { .. }
+            | Error::ConfigSyntax { .. }
+            | Error::InputFile { .. } => true,
+            Error::InFile { source, .. } | Error::AtSpeed { source, .. } => source.is_bad_input(),
+            _ => false,
+        }
+    }
+
+    /// The fields this error names (the config keys or flags), outermost file context removed.
+    pub fn fields(&self) -> Vec<&FieldError> {
+        match self {
+            Error::InvalidFields { errors } => errors.iter().collect(),
+            Error::InFile { source, .. } => source.fields(),
+            _ => Vec::new(),
+        }
+    }
+
+    /// The whole message with its chain of sources (`file.toml: not valid TOML: …`), for text
+    /// shown where no error reporter formats the chain (the explorer).
+    pub fn report(&self) -> String {
+        let mut text = self.to_string();
+        let mut source = std::error::Error::source(self);
+        while let Some(s) = source {
+            text.push_str(": ");
+            text.push_str(&s.to_string());
+            source = s.source();
+        }
+        text
+    }
+
     /// Shorthand for [`Error::FieldOutOfRange`].
     pub fn out_of_range(
         field: impl Into<String>,

@@ -13,6 +13,7 @@ pub mod contact;
 pub mod dynamics;
 pub mod error;
 pub mod geometry;
+pub mod output;
 pub mod params;
 pub mod scene;
 

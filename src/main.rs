@@ -16,12 +16,18 @@ struct Cli {
     /// Configuration file (TOML); default: the paper's Table 1 (assets/presets/vedmar_andersson_2003.toml).
     #[arg(long, global = true, value_name = "FILE")]
     config: Option<PathBuf>,
+    /// Override one parameter: a config key and a value in the key's unit
+    /// (`--set mesh.friction_coefficient=0.1`); repeatable. `gearscope parameters` lists the keys.
+    #[arg(long = "set", global = true, value_name = "KEY=VALUE")]
+    overrides: Vec<String>,
     #[command(subcommand)]
     command: Option<Command>,
 }
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Every parameter: config key, unit, default (Table 1), allowed range.
+    Parameters(cli::parameters::Args),
     /// Derived gear geometry: radii, contact ratio, base pitch, active profile.
     Geometry(cli::geometry::Args),
     /// Tooth contacts at one position (eqs 1–17).
@@ -58,14 +64,18 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
-    let params = match gearscope::config::load_or_default(cli.config.as_deref()) {
+    cli::interrupt::install();
+    let params = match gearscope::config::load_or_default(cli.config.as_deref())
+        .and_then(|p| gearscope::config::apply_overrides(&p, &cli.overrides))
+    {
         Ok(p) => p,
         Err(e) => {
-            eprintln!("gearscope: {e}");
+            eprintln!("gearscope: {}", e.report());
             return ExitCode::from(2);
         }
     };
     let result = match &cli.command {
+        Some(Command::Parameters(a)) => cli::parameters::run(a, &params),
         Some(Command::Geometry(a)) => cli::geometry::run(a, &params),
         Some(Command::Contact(a)) => cli::contact::run(a, &params),
         Some(Command::Stiffness(a)) => cli::stiffness::run(a, &params),
@@ -87,11 +97,9 @@ fn main() -> ExitCode {
         Err(e) => {
             eprintln!("gearscope: {e:#}");
             // Bad input (a value out of range, a malformed file) is exit code 2; solver failures 1.
-            if e.downcast_ref::<gearscope::Error>().is_some_and(|e| {
-                matches!(
-                    e,
-                    gearscope::Error::FieldOutOfRange { .. } | gearscope::Error::Config(_)
-                )
+            if e.chain().any(|c| {
+                c.downcast_ref::<gearscope::Error>()
+                    .is_some_and(|e| e.is_bad_input())
             }) {
                 ExitCode::from(2)
             } else {

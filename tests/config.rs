@@ -2,7 +2,8 @@
 //! with an error that names the offending field.
 
 use gearscope::config::{self, PAPER_PRESET_TOML};
-use gearscope::{Error, Params};
+use gearscope::params::table::{self, Kind, Limit, ParamSpec, PARAMETERS};
+use gearscope::Params;
 
 fn rel_close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
@@ -245,12 +246,13 @@ fn every_malformed_config_is_rejected_naming_its_field() {
         match config::parse(toml) {
             Ok(_) => failures.push(format!("{what}: accepted")),
             Err(e) => {
-                let msg = e.to_string();
+                let msg = e.report();
                 if !msg.contains(field) {
                     failures.push(format!("{what}: error does not name `{field}`: {msg}"));
                 }
-                if let Error::FieldOutOfRange { allowed, .. } = &e {
-                    assert!(!allowed.is_empty(), "{what}: no allowed range in {msg}");
+                assert!(e.is_bad_input(), "{what}: not reported as bad input: {msg}");
+                for f in e.fields() {
+                    assert!(!f.allowed.is_empty(), "{what}: no allowed range in {msg}");
                 }
             }
         }
@@ -272,4 +274,165 @@ fn out_of_range_errors_state_value_and_allowed_range() {
         .to_string();
     assert!(err.contains(">= 19 (undercut limit"), "{err}");
     assert!(config::parse("[pinion]\nteeth = 19").is_ok());
+}
+
+/// The TOML line that sets `spec` to `shown` (in the key's unit).
+fn toml_setting(spec: &ParamSpec, shown: f64) -> String {
+    let (section, name) = spec.key.split_once('.').unwrap();
+    let value = match spec.kind {
+        Kind::Integer => format!("{}", shown as i64),
+        _ => format!("{shown:?}"),
+    };
+    format!("[{section}]\n{name} = {value}\n")
+}
+
+/// The keys whose *range* error (the table's allowed text) a parse result carries.
+fn range_errors_of(result: &gearscope::Result<Params>, spec: &ParamSpec) -> usize {
+    let allowed = spec.allowed(&Params::default());
+    match result {
+        Ok(_) => 0,
+        Err(e) => e
+            .fields()
+            .iter()
+            .filter(|f| f.field == spec.key && f.allowed.contains(&allowed))
+            .count(),
+    }
+}
+
+#[test]
+fn every_keys_range_is_enforced_at_both_ends() {
+    // Generated from the parameter table, not a hand list: for every number parameter, a value
+    // just outside each end of its range is refused naming the key, and a value at (closed) or
+    // just inside (open) the end is not refused by the range check.
+    let defaults = Params::default();
+    let mut checked = 0;
+    let mut failures = Vec::new();
+    for spec in PARAMETERS
+        .iter()
+        .filter(|s| !matches!(s.kind, Kind::Choice(_)))
+    {
+        for (bound, sign) in [(&spec.min, -1.0), (&spec.max, 1.0)] {
+            let v = bound
+                .value(&defaults)
+                .expect("every number parameter is bounded");
+            let step = match spec.kind {
+                Kind::Integer => 1.0,
+                _ => (v.abs() * 1e-6).max(1e-9),
+            };
+            let (outside, inside) = if bound.open {
+                (v, v - sign * step)
+            } else {
+                (v + sign * step, v)
+            };
+            let refused = config::parse(&toml_setting(spec, outside));
+            if range_errors_of(&refused, spec) != 1 {
+                failures.push(format!(
+                    "{} = {outside}: not refused by its range: {refused:?}",
+                    spec.key
+                ));
+            }
+            let accepted = config::parse(&toml_setting(spec, inside));
+            if range_errors_of(&accepted, spec) != 0 {
+                failures.push(format!(
+                    "{} = {inside}: refused by its range: {accepted:?}",
+                    spec.key
+                ));
+            }
+            checked += 1;
+            if let Limit::Derived(_, why) = bound.limit {
+                // A derived end names the field it follows from.
+                assert!(spec.allowed(&defaults).contains(why), "{}", spec.key);
+            }
+        }
+        for bad in ["nan", "inf", "-inf"] {
+            let (section, name) = spec.key.split_once('.').unwrap();
+            let result = config::parse(&format!("[{section}]\n{name} = {bad}\n"));
+            match result {
+                Err(e) if e.fields().iter().any(|f| f.field == spec.key) => {}
+                other => failures.push(format!("{} = {bad}: {other:?}", spec.key)),
+            }
+        }
+    }
+    assert_eq!(checked, 2 * (PARAMETERS.len() - 1));
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn a_file_with_several_bad_fields_reports_every_one_of_them() {
+    let text = "[geometry]\nmodule_mm = -5\nface_width_mm = nan\n\
+                [pinion]\nteeth = 3\nwings = 2\n[mesh]\nfriction_coefficient = 1.5\n";
+    let err = config::parse(text).unwrap_err();
+    let fields: Vec<&str> = err.fields().iter().map(|f| f.field.as_str()).collect();
+    for key in [
+        "geometry.module_mm",
+        "geometry.face_width_mm",
+        "pinion.teeth",
+        "pinion.wings",
+        "mesh.friction_coefficient",
+    ] {
+        assert!(fields.contains(&key), "{key} missing from {fields:?}");
+    }
+    assert_eq!(fields.len(), 5, "{fields:?}");
+    assert!(
+        err.to_string().starts_with("5 invalid parameters:"),
+        "{err}"
+    );
+}
+
+#[test]
+fn the_preset_file_is_the_table_written_out_with_the_papers_values() {
+    assert_eq!(
+        PAPER_PRESET_TOML,
+        config::to_toml(&Params::default()).unwrap(),
+        "regenerate with `gearscope parameters --toml > assets/presets/vedmar_andersson_2003.toml`"
+    );
+    assert_eq!(config::parse(PAPER_PRESET_TOML).unwrap(), Params::default());
+}
+
+#[test]
+fn the_readme_parameter_table_is_the_one_the_table_generates() {
+    let readme = include_str!("../README.md");
+    let begin = "<!-- parameters:begin (gearscope parameters --markdown) -->\n";
+    let end = "<!-- parameters:end -->";
+    let start = readme
+        .find(begin)
+        .expect("README has the parameter table markers")
+        + begin.len();
+    let stop = readme[start..].find(end).expect("end marker") + start;
+    assert_eq!(
+        &readme[start..stop],
+        table::markdown(),
+        "regenerate with `gearscope parameters --markdown`"
+    );
+}
+
+#[test]
+fn overrides_name_the_key_and_are_validated_with_the_file() {
+    let p = config::apply_overrides(
+        &Params::default(),
+        &[
+            "mesh.friction_coefficient=0.1".into(),
+            "material.plane_model=plane_stress".into(),
+        ],
+    )
+    .unwrap();
+    assert_eq!(p.mesh.friction_coefficient, 0.1);
+    assert_eq!(
+        p.material.plane_model,
+        gearscope::params::PlaneModel::PlaneStress
+    );
+    let err = config::apply_overrides(
+        &Params::default(),
+        &[
+            "pinion.teeth=2".into(),
+            "nokey=1".into(),
+            "mesh.damping_n_s_per_m=x".into(),
+        ],
+    )
+    .unwrap_err();
+    let fields: Vec<&str> = err.fields().iter().map(|f| f.field.as_str()).collect();
+    assert_eq!(fields.len(), 3, "{err}");
+    assert!(fields.contains(&"pinion.teeth"), "{fields:?}");
+    assert!(fields.iter().any(|f| f.contains("nokey")), "{fields:?}");
+    assert!(err.is_bad_input());
 }

@@ -202,7 +202,6 @@ fn a_saved_recording_holds_every_documented_entity_path() {
         paths::PATH_OF_CONTACT_THEORETICAL,
         paths::CONTACT_POINTS,
         paths::CONTACT_FORCES,
-        paths::CONTACT_PATH,
         paths::MESH_STIFFNESS,
         paths::TRANSMISSION_ERROR,
         paths::PINION_BEARING_NORMAL,
@@ -224,6 +223,9 @@ fn a_saved_recording_holds_every_documented_entity_path() {
     for pair in ["p0_g0", "p1_g1", "p2_g2", "p3_g3"] {
         expected.push(paths::tooth_force(pair));
         expected.push(paths::overlap(pair));
+    }
+    for k in 0..4 {
+        expected.push(paths::contact_path_meeting(k, k));
     }
     for path in &expected {
         assert!(found.contains(path), "{path} missing; found {found:?}");
@@ -415,6 +417,29 @@ fn a_three_cycle_2000_rpm_recording_stays_under_10_mb() {
         std::fs::copy(&path, keep).expect("copy the recording");
     }
     assert!(size < 10_000_000, "{size} bytes");
+}
+
+#[test]
+fn a_recording_grows_linearly_with_the_frames_recorded() {
+    // The path of contact used to be logged whole at every frame, so the file grew with the
+    // square of the frames. Now each tooth meeting is logged only while it moves: the size
+    // added by 8 more cycles must be twice the size added by 4 more (linear), within 15 %
+    // (compression and chunk boundaries); quadratic growth would give a ratio near 3.
+    let params = Params::default();
+    let scene = scene(&params);
+    let dir = tempfile::tempdir().expect("tempdir");
+    let size = |cycles: usize| {
+        let frames = frames(&params, 2000.0, cycles, 50);
+        let path = temp_rrd(&dir, &format!("c{cycles}.rrd"));
+        record_to_file(&path, &params, &scene, &frames, &RecordSettings::default()).0 as f64
+    };
+    let (s4, s8, s16) = (size(4), size(8), size(16));
+    let ratio = (s16 - s8) / (s8 - s4);
+    let per_frame = (s16 - s8) / (8.0 * 50.0);
+    eprintln!(
+        "recording size: 4 cycles {s4} B, 8: {s8} B, 16: {s16} B; {per_frame:.0} B per frame"
+    );
+    assert!((1.7..=2.3).contains(&ratio), "growth ratio {ratio}");
 }
 
 /// A writer that fails after `left` bytes, as a full disk would.

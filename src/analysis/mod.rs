@@ -2,7 +2,9 @@
 //! friction estimate (eqs 44–47).
 
 pub mod friction_estimate;
+pub mod mesh_model;
 pub mod modes;
+pub mod plausibility;
 pub mod scene_frames;
 pub mod static_mesh;
 pub mod steady_state;

@@ -18,10 +18,10 @@ pub struct Args {
     #[arg(long, value_parser = ["pair", "mesh"])]
     pub view: Option<String>,
     /// Start with this bearing-deflection exaggeration (1–2000).
-    #[arg(long)]
+    #[arg(long, value_parser = super::bounds::exaggeration)]
     pub exaggeration: Option<f64>,
     /// Start with this pinion speed [rpm].
-    #[arg(long)]
+    #[arg(long, value_parser = super::bounds::rpm)]
     pub rpm: Option<f64>,
     /// Start with this solver: `dynamic` (steady state, default), `static` or `kinematic`
     /// (rigid unloaded teeth, instant).
@@ -62,18 +62,6 @@ fn parse_sweep(s: &str) -> anyhow::Result<[f64; 3]> {
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let sweep = args.sweep.as_deref().map(parse_sweep).transpose()?;
-    if let Some(e) = args.exaggeration {
-        if !(1.0..=2000.0).contains(&e) {
-            return Err(gearscope::Error::out_of_range("--exaggeration", e, "1 to 2000").into());
-        }
-    }
-    if let Some(rpm) = args.rpm {
-        if !(rpm.is_finite() && rpm > 0.0 && rpm <= 20_000.0) {
-            return Err(
-                gearscope::Error::out_of_range("--rpm", rpm, "above 0, at most 20000").into(),
-            );
-        }
-    }
     run_native(
         *params,
         ExploreOptions {

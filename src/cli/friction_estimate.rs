@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Fourier terms kept in the sums (the paper needs at least 5).
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = super::bounds::harmonics)]
     pub harmonics: usize,
     /// A sweep CSV (`gearscope sweep --csv`) whose frictional peak-to-peak forces near the same
     /// speeds (largest within ±3 %) are printed beside the estimate.
@@ -38,8 +38,9 @@ struct EstimateJson {
     delta_f_gear_n: [f64; 4],
     delta_f_pinion_sine_only_n: [f64; 4],
     delta_f_gear_sine_only_n: [f64; 4],
-    paper_delta_f_pinion_n: [f64; 4],
-    paper_delta_f_gear_n: [f64; 4],
+    /// The paper's eq 47 values: only for the paper's own configuration (Table 1), else null.
+    paper_delta_f_pinion_n: Option<[f64; 4]>,
+    paper_delta_f_gear_n: Option<[f64; 4]>,
     /// Fourier coefficients of the static frictional bearing force, j = 1…J [N].
     b_j_n: Vec<f64>,
     a_j_n: Vec<f64>,
@@ -67,6 +68,8 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         ),
         None => None,
     };
+    // The paper's numbers belong to the paper's gear set: shown beside ours only for it.
+    let paper = (*params == gearscope::Params::default()).then_some(PAPER_DELTA_F);
     if args.json {
         let out = EstimateJson {
             model: model_name.clone(),
@@ -77,8 +80,8 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             delta_f_gear_n: e.delta_f_gear,
             delta_f_pinion_sine_only_n: e.delta_f_pinion_sine_only,
             delta_f_gear_sine_only_n: e.delta_f_gear_sine_only,
-            paper_delta_f_pinion_n: PAPER_DELTA_F.0,
-            paper_delta_f_gear_n: PAPER_DELTA_F.1,
+            paper_delta_f_pinion_n: paper.map(|p| p.0),
+            paper_delta_f_gear_n: paper.map(|p| p.1),
             b_j_n: e.series.sin.clone(),
             a_j_n: e.series.cos.clone(),
             mean_n: e.series.mean,
@@ -113,20 +116,25 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     );
     for k in 0..4 {
         let sw = |v: Option<f64>| v.map(|x| format!("{x:.0}")).unwrap_or_else(|| "-".into());
+        let paper_p = sw(paper.map(|p| p.0[k]));
+        let paper_g = sw(paper.map(|p| p.1[k]));
         println!(
-            "{:>3} {:>8.0} {:>11.0} {:>11.0} {:>9.0} {:>10} | {:>8.0} {:>11.0} {:>11.0} {:>9.0} {:>10}",
+            "{:>3} {:>8.0} {:>11.0} {:>11.0} {:>9} {:>10} | {:>8.0} {:>11.0} {:>11.0} {:>9} {:>10}",
             e.fractions[k],
             e.pinion_rpm[k],
             e.delta_f_pinion[k],
             e.delta_f_pinion_sine_only[k],
-            PAPER_DELTA_F.0[k],
+            paper_p,
             sw(from_sweep.map(|s| s.0[k])),
             e.gear_rpm[k],
             e.delta_f_gear[k],
             e.delta_f_gear_sine_only[k],
-            PAPER_DELTA_F.1[k],
+            paper_g,
             sw(from_sweep.map(|s| s.1[k])),
         );
+    }
+    if paper.is_none() {
+        println!("(paper column: only for the paper's configuration, Table 1)");
     }
     Ok(())
 }
@@ -134,8 +142,8 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
 /// Largest pinion and gear frictional peak-to-peak forces of a sweep CSV within ±3 % of each
 /// critical speed of the estimate (NaN where the sweep does not cover it).
 fn sweep_peaks(path: &Path, e: &FrictionEstimate) -> anyhow::Result<([f64; 4], [f64; 4])> {
-    let text = std::fs::read_to_string(path)?;
-    let mut lines = text.lines();
+    let text = gearscope::config::read_input_file(path)?;
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
     let header: Vec<&str> = lines.next().context("empty file")?.split(',').collect();
     let col = |name: &str| {
         header

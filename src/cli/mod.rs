@@ -1,12 +1,15 @@
 //! Subcommands of the `gearscope` binary: each parses its flags (clap) and prints what the library
 //! computes, human-readable by default and machine-readable with `--json`/`--csv`.
 
+pub mod bounds;
 pub mod contact;
 #[cfg(feature = "gui")]
 pub mod explore;
 pub mod friction_estimate;
 pub mod geometry;
+pub mod interrupt;
 pub mod modes;
+pub mod parameters;
 #[cfg(feature = "rerun")]
 pub mod record;
 pub mod run;
@@ -16,20 +19,121 @@ pub mod static_mesh;
 pub mod stiffness;
 pub mod sweep;
 
-/// The parameters with a `--mu` override applied, checked against the same range as the config
-/// file's `mesh.friction_coefficient` (an error names the flag; exit code 2).
+use gearscope::analysis::mesh_model::MeshModelChoice;
+
+/// Which mesh force model the solver subcommands use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModelKind {
+    /// The finite-element compliance model with the Hertz near-contact term (the method).
+    Fe,
+    /// A stand-in for checks: a linear spring per tooth pair (`--pair-stiffness`) on the real
+    /// contact kinematics (eqs 1–17, tip-rounding contact), without the finite-element
+    /// compliance.
+    Linear,
+}
+
+/// Model selection shared by the solver subcommands.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ModelArgs {
+    /// Mesh force model.
+    #[arg(long, value_enum, default_value_t = ModelKind::Fe)]
+    pub model: ModelKind,
+    /// Pair stiffness of `--model linear` [N/m].
+    #[arg(long, default_value_t = 2.0e8, value_name = "N_PER_M")]
+    pub pair_stiffness: f64,
+    /// Build the FE tables even if a cached copy exists (and do not write one).
+    #[arg(long)]
+    pub no_cache: bool,
+    /// Directory of the FE table cache (default: $GEARSCOPE_CACHE_DIR, $XDG_CACHE_HOME/gearscope,
+    /// ~/.cache/gearscope).
+    #[arg(long, value_name = "DIR")]
+    pub cache_dir: Option<std::path::PathBuf>,
+}
+
+impl ModelArgs {
+    /// The finite-element settings these flags select (cache on/off, cache directory).
+    pub fn compliance_settings(&self) -> gearscope::compliance::ComplianceSettings {
+        gearscope::compliance::ComplianceSettings {
+            use_cache: !self.no_cache,
+            cache_dir: self.cache_dir.clone(),
+            ..Default::default()
+        }
+    }
+
+    /// The library's model choice these flags select.
+    pub fn choice(&self) -> MeshModelChoice {
+        match self.model {
+            ModelKind::Fe => MeshModelChoice::FiniteElement,
+            ModelKind::Linear => MeshModelChoice::Linear {
+                pair_stiffness: self.pair_stiffness,
+            },
+        }
+    }
+}
+
+/// Builds the selected model, with a name for the output.
+pub fn build_model(
+    args: &ModelArgs,
+    params: &gearscope::Params,
+) -> anyhow::Result<(Box<dyn gearscope::compliance::MeshForceModel>, String)> {
+    let choice = args.choice();
+    let model = choice.build(params, &args.compliance_settings(), "--pair-stiffness")?;
+    Ok((model, choice.describe()))
+}
+
+/// The parameters with a `--mu` override applied, checked against the range of the parameter
+/// the flag overrides in the parameter table (`mesh.friction_coefficient`); an error names the
+/// flag (exit code 2).
 pub fn with_friction(
     params: &gearscope::Params,
     mu: Option<f64>,
 ) -> anyhow::Result<gearscope::Params> {
+    with_flag(params, "--mu", mu)
+}
+
+/// The parameters with the table parameter that `flag` overrides set to `value` (in the
+/// parameter's unit), checked against its range; an error names the flag.
+pub fn with_flag(
+    params: &gearscope::Params,
+    flag: &str,
+    value: Option<f64>,
+) -> anyhow::Result<gearscope::Params> {
     let mut params = *params;
-    if let Some(mu) = mu {
-        if !(mu.is_finite() && (0.0..1.0).contains(&mu)) {
-            return Err(gearscope::Error::out_of_range("--mu", mu, "[0, 1)").into());
-        }
-        params.mesh.friction_coefficient = mu;
+    let Some(value) = value else {
+        return Ok(params);
+    };
+    let spec = gearscope::params::table::spec_by_flag(flag)
+        .ok_or_else(|| anyhow::anyhow!("no parameter is overridden by {flag}"))?;
+    if let Some(e) = spec.check_named(flag, &params, value) {
+        return Err(gearscope::Error::InvalidFields { errors: vec![e] }.into());
     }
+    spec.set_shown(&mut params, value);
+    gearscope::config::validate(&params)?;
     Ok(params)
+}
+
+/// Before any computing: refuses an output path that cannot be written (naming `flag`), and
+/// removes the temporaries an earlier, killed gearscope left beside it.
+pub fn prepare_output(flag: &str, path: &std::path::Path) -> anyhow::Result<()> {
+    gearscope::output::check_writable(flag, path)?;
+    for stale in gearscope::output::remove_stale_partials(path) {
+        eprintln!(
+            "removed {} (left by an interrupted earlier run)",
+            stale.display()
+        );
+    }
+    Ok(())
+}
+
+/// Prints each plausibility warning on stderr (whatever the output format) and returns them
+/// for the JSON `warnings` list.
+pub fn report_warnings(
+    warnings: Vec<gearscope::analysis::plausibility::Warning>,
+) -> Vec<gearscope::analysis::plausibility::Warning> {
+    for w in &warnings {
+        eprintln!("warning: {}", w.message);
+    }
+    warnings
 }
 
 /// Writes to stdout; a closed pipe (`| head`) ends quietly.

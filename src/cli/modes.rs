@@ -31,13 +31,20 @@ struct ModesJson {
     critical_speeds: Vec<CriticalJson>,
 }
 
+/// One mode: the paper's critical pinion speed (natural frequency / z_p) and the natural
+/// frequency itself.
 #[derive(Debug, serde::Serialize)]
 struct CriticalJson {
     name: &'static str,
-    rad_s: f64,
-    rpm: f64,
-    /// n/k for k = 1…5 [rpm].
-    fractions_rpm: [f64; 5],
+    /// Critical pinion speed ω/z_p [rad/s] (what the paper calls ω_n,i).
+    critical_pinion_speed_rad_s: f64,
+    /// The same in rpm.
+    critical_pinion_speed_rpm: f64,
+    /// Natural frequency ω [Hz] (= z_p × critical pinion speed / 2π: the mesh frequency at
+    /// the critical speed).
+    natural_frequency_hz: f64,
+    /// Fractions n/k of the critical pinion speed, k = 1…5 [rpm].
+    critical_pinion_speed_fractions_rpm: [f64; 5],
 }
 
 /// Positions over one mesh cycle for the mean finite-element mesh stiffness (as `gearscope
@@ -118,9 +125,10 @@ fn to_json(m: &Modes, source: String) -> ModesJson {
             .iter()
             .map(|cs| CriticalJson {
                 name: cs.name,
-                rad_s: cs.rad_s,
-                rpm: cs.rpm(),
-                fractions_rpm: [1, 2, 3, 4, 5].map(|k| cs.fraction_rpm(k)),
+                critical_pinion_speed_rad_s: cs.rad_s,
+                critical_pinion_speed_rpm: cs.rpm(),
+                natural_frequency_hz: natural_frequency_hz(cs.rad_s, m.pinion_teeth),
+                critical_pinion_speed_fractions_rpm: [1, 2, 3, 4, 5].map(|k| cs.fraction_rpm(k)),
             })
             .collect(),
     }
@@ -137,19 +145,27 @@ fn print_table(m: &Modes, source: &str) {
         m.pinion_teeth
     );
     println!(
-        "{:<24} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
-        "mode", "rad/s", "rpm", "n/2", "n/3", "n/4", "n/5"
+        "{:<24} {:>11} {:>10} | {:>8} {:>8} {:>8} {:>8} {:>8}",
+        "mode", "natural Hz", "n_crit rpm", "n/2", "n/3", "n/4", "n/5", "rad/s"
     );
     for cs in m.critical_speeds() {
         println!(
-            "{:<24} {:>9.1} {:>9.0} {:>9.0} {:>9.0} {:>9.0} {:>9.0}",
+            "{:<24} {:>11.1} {:>10.0} | {:>8.0} {:>8.0} {:>8.0} {:>8.0} {:>8.1}",
             cs.name,
-            cs.rad_s,
+            natural_frequency_hz(cs.rad_s, m.pinion_teeth),
             cs.rpm(),
             cs.fraction_rpm(2),
             cs.fraction_rpm(3),
             cs.fraction_rpm(4),
-            cs.fraction_rpm(5)
+            cs.fraction_rpm(5),
+            cs.rad_s
         );
     }
+    println!("(n_crit: critical pinion speed = natural frequency / z_p; rad/s: the same as ω/z_p)");
+}
+
+/// Natural frequency [Hz] of the mode whose critical pinion speed is `critical_rad_s`:
+/// ω = z_p · ω_crit.
+fn natural_frequency_hz(critical_rad_s: f64, pinion_teeth: u32) -> f64 {
+    critical_rad_s * f64::from(pinion_teeth) / std::f64::consts::TAU
 }

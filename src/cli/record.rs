@@ -18,10 +18,10 @@ const STREAM_TIMEOUT: Duration = Duration::from_secs(30);
 #[command(group(clap::ArgGroup::new("sink").required(true).args(["out", "connect"])))]
 pub struct Args {
     /// Pinion speed [rpm].
-    #[arg(long)]
+    #[arg(long, value_parser = super::bounds::rpm)]
     pub rpm: f64,
     /// Mesh cycles of steady state to record.
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = 3, value_parser = super::bounds::output_cycles)]
     pub cycles: usize,
     /// Friction coefficient μ (default: the configuration's).
     #[arg(long)]
@@ -30,13 +30,13 @@ pub struct Args {
     #[arg(long)]
     pub stiff_bearings: bool,
     /// Logged frames per mesh cycle (decimation of the solver output).
-    #[arg(long, default_value_t = RecordSettings::default().frames_per_mesh_cycle)]
+    #[arg(long, default_value_t = RecordSettings::default().frames_per_mesh_cycle, value_parser = super::bounds::frames_per_cycle)]
     pub frames_per_cycle: usize,
     /// Factor on the bearing deflections when drawing the gears (1 = true scale).
-    #[arg(long, default_value_t = RecordSettings::default().deflection_exaggeration)]
+    #[arg(long, default_value_t = RecordSettings::default().deflection_exaggeration, value_parser = super::bounds::exaggeration)]
     pub deflection_exaggeration: f64,
     /// Draw the path of contact over only the last K mesh cycles (default: the whole run).
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", value_parser = super::bounds::contact_path_cycles)]
     pub contact_path_cycles: Option<f64>,
     /// Write the recording to FILE.rrd (via a temporary file, renamed when complete).
     #[arg(long, value_name = "FILE.rrd")]
@@ -110,12 +110,6 @@ fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
-    if !(args.rpm.is_finite() && args.rpm > 0.0) {
-        return Err(gearscope::Error::out_of_range("--rpm", args.rpm, "finite and > 0").into());
-    }
-    if args.cycles == 0 {
-        return Err(gearscope::Error::out_of_range("--cycles", args.cycles, "≥ 1").into());
-    }
     let params = super::with_friction(params, args.mu)?;
     let mut settings = RecordSettings {
         frames_per_mesh_cycle: args.frames_per_cycle,
@@ -124,6 +118,9 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         ..RecordSettings::default()
     };
     settings.validate()?;
+    if let Some(out) = &args.out {
+        super::prepare_output("--out", out)?;
+    }
 
     // Connect first, so that a missing viewer is reported before minutes of solving.
     let streaming = match &args.connect {

@@ -1,89 +1,19 @@
 //! `gearscope run`: the steady-state time history at one speed (paper Fig. 7).
 
 use gearscope::analysis::steady_state::{steady_state, RunSettings, SteadyState};
-use gearscope::compliance::{ComplianceSettings, FeMesh, MeshForceModel};
-use gearscope::dynamics::reference_models::LinearMesh;
 use gearscope::dynamics::state::idx;
 use serde::Serialize;
-use std::io::Write;
 use std::path::PathBuf;
 
-/// Which mesh force model the solver subcommands use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum ModelKind {
-    /// The finite-element compliance model with the Hertz near-contact term (the method).
-    Fe,
-    /// A stand-in for checks: a linear spring per tooth pair (`--pair-stiffness`) on the real
-    /// contact kinematics (eqs 1–17, tip-rounding contact), without the finite-element
-    /// compliance.
-    Linear,
-}
-
-/// Model selection shared by `run` and `static`.
-#[derive(Debug, Clone, clap::Args)]
-pub struct ModelArgs {
-    /// Mesh force model.
-    #[arg(long, value_enum, default_value_t = ModelKind::Fe)]
-    pub model: ModelKind,
-    /// Pair stiffness of `--model linear` [N/m].
-    #[arg(long, default_value_t = 2.0e8, value_name = "N_PER_M")]
-    pub pair_stiffness: f64,
-    /// Build the FE tables even if a cached copy exists (and do not write one).
-    #[arg(long)]
-    pub no_cache: bool,
-    /// Directory of the FE table cache (default: $GEARSCOPE_CACHE_DIR, $XDG_CACHE_HOME/gearscope,
-    /// ~/.cache/gearscope).
-    #[arg(long, value_name = "DIR")]
-    pub cache_dir: Option<PathBuf>,
-}
-
-impl ModelArgs {
-    /// The finite-element settings these flags select (cache on/off, cache directory).
-    pub fn compliance_settings(&self) -> ComplianceSettings {
-        ComplianceSettings {
-            use_cache: !self.no_cache,
-            cache_dir: self.cache_dir.clone(),
-            ..ComplianceSettings::default()
-        }
-    }
-}
-
-/// Builds the selected model, with a name for the output.
-pub fn build_model(
-    args: &ModelArgs,
-    params: &gearscope::Params,
-) -> anyhow::Result<(Box<dyn MeshForceModel>, String)> {
-    match args.model {
-        ModelKind::Fe => {
-            let m = FeMesh::new(params, &args.compliance_settings())?;
-            Ok((
-                Box::new(m),
-                "finite-element compliance + Hertz near-contact term".to_string(),
-            ))
-        }
-        ModelKind::Linear => {
-            if !(args.pair_stiffness.is_finite() && args.pair_stiffness > 0.0) {
-                return Err(gearscope::Error::out_of_range(
-                    "--pair-stiffness",
-                    args.pair_stiffness,
-                    "finite and > 0",
-                )
-                .into());
-            }
-            let m = LinearMesh::new(params, args.pair_stiffness)?;
-            Ok((
-                Box::new(m),
-                format!("linear stand-in, {:.3e} N/m per pair", args.pair_stiffness),
-            ))
-        }
-    }
-}
+// The model flags live with the other shared flags; re-exported for the subcommands that
+// name them through this module.
+pub use super::{build_model, ModelArgs, ModelKind};
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Pinion speed [rpm].
-    #[arg(long, default_value_t = 2000.0)]
+    #[arg(long, default_value_t = 2000.0, value_parser = super::bounds::rpm)]
     pub rpm: f64,
     /// Friction coefficient μ (default: the configuration's).
     #[arg(long)]
@@ -92,13 +22,13 @@ pub struct Args {
     #[arg(long)]
     pub stiff_bearings: bool,
     /// Mesh cycles of steady-state history to output.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 2, value_parser = super::bounds::output_cycles)]
     pub cycles: usize,
     /// Largest number of mesh cycles to reach steady state.
-    #[arg(long, default_value_t = 600)]
+    #[arg(long, default_value_t = 600, value_parser = super::bounds::max_cycles)]
     pub max_cycles: usize,
     /// Largest time step [s].
-    #[arg(long, default_value_t = 5e-6)]
+    #[arg(long, default_value_t = 5e-6, value_parser = super::bounds::max_time_step)]
     pub max_time_step: f64,
     /// Write the history as CSV to FILE.
     #[arg(long, value_name = "FILE")]
@@ -106,6 +36,10 @@ pub struct Args {
     /// Print JSON instead of the human summary.
     #[arg(long)]
     pub json: bool,
+    /// Write the CSV/JSON even when no steady state was reached (the output then says
+    /// `converged: false` / a first comment line); the exit code stays 1.
+    #[arg(long)]
+    pub allow_unconverged: bool,
     #[command(flatten)]
     pub model: ModelArgs,
 }
@@ -155,6 +89,8 @@ struct BackFlankJson {
 
 #[derive(Serialize)]
 struct OutputJson {
+    /// Results that are probably wrong, with what to check (empty when none).
+    warnings: Vec<gearscope::analysis::plausibility::Warning>,
     rpm: f64,
     friction_coefficient: f64,
     stiff_bearings: bool,
@@ -177,8 +113,15 @@ fn midpoint(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
     [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
 }
 
-fn output_json(r: &SteadyState, args: &Args, mu: f64, model: String) -> OutputJson {
+fn output_json(
+    r: &SteadyState,
+    args: &Args,
+    mu: f64,
+    model: String,
+    warnings: Vec<gearscope::analysis::plausibility::Warning>,
+) -> OutputJson {
     OutputJson {
+        warnings,
         rpm: args.rpm,
         friction_coefficient: mu,
         stiff_bearings: args.stiff_bearings,
@@ -240,9 +183,15 @@ fn output_json(r: &SteadyState, args: &Args, mu: f64, model: String) -> OutputJs
 fn write_csv(path: &PathBuf, r: &SteadyState) -> anyhow::Result<()> {
     let samples = &r.history.samples;
     let max_contacts = samples.iter().map(|s| s.contacts.len()).max().unwrap_or(0);
-    let mut f = std::io::BufWriter::new(
-        std::fs::File::create(path).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?,
-    );
+    use std::fmt::Write as _;
+    let mut f = String::new();
+    if !r.converged {
+        writeln!(
+            f,
+            "# NOT CONVERGED after {} mesh cycles (last change {:.2e}): a transient, not a steady state",
+            r.cycles, r.last_change
+        )?;
+    }
     write!(
         f,
         "time_s,pinion_angle_deg,gear_angle_deg,transmission_error_m,\
@@ -290,16 +239,14 @@ fn write_csv(path: &PathBuf, r: &SteadyState) -> anyhow::Result<()> {
         }
         writeln!(f)?;
     }
-    f.flush()?;
+    gearscope::output::write_text_atomically(path, &f)?;
     Ok(())
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let params = super::with_friction(params, args.mu)?;
-    if args.cycles == 0 {
-        return Err(
-            gearscope::Error::out_of_range("--cycles", 0, ">= 1 mesh cycle of output").into(),
-        );
+    if let Some(path) = &args.csv {
+        super::prepare_output("--csv", path)?;
     }
     let (model, model_name) = build_model(&args.model, &params)?;
     let settings = RunSettings {
@@ -311,13 +258,27 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         ..RunSettings::default()
     };
     let r = steady_state(model.as_ref(), &params, &settings)?;
-    if let Some(path) = &args.csv {
+    // A transient is never written as a result unless asked for, and then it says so.
+    let write_results = r.converged || args.allow_unconverged;
+    let warnings = super::report_warnings(gearscope::analysis::plausibility::tooth_force_check(
+        &params,
+        r.peak_to_peak.max_tooth_force,
+    ));
+    if let (Some(path), true) = (&args.csv, write_results) {
         write_csv(path, &r)?;
     }
     if args.json {
-        let out = output_json(&r, args, params.mesh.friction_coefficient, model_name);
-        println!("{}", serde_json::to_string_pretty(&out)?);
-        return Ok(());
+        if write_results {
+            let out = output_json(
+                &r,
+                args,
+                params.mesh.friction_coefficient,
+                model_name,
+                warnings,
+            );
+            println!("{}", serde_json::to_string_pretty(&out)?);
+        }
+        return unconverged_error(&r);
     }
     let pp = &r.peak_to_peak;
     println!(
@@ -380,11 +341,26 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             r.min_back_flank_clearance
         ),
     }
-    if let Some(path) = &args.csv {
-        println!("  history written to {}", path.display());
+    match &args.csv {
+        Some(path) if write_results => println!("  history written to {}", path.display()),
+        Some(path) => println!(
+            "  {} not written: no steady state (--allow-unconverged writes it anyway)",
+            path.display()
+        ),
+        None => {}
     }
-    if !r.converged {
-        anyhow::bail!("no steady state within {} mesh cycles", r.cycles);
+    unconverged_error(&r)
+}
+
+/// Exit code 1 for a run without a steady state, in text and JSON mode alike.
+fn unconverged_error(r: &SteadyState) -> anyhow::Result<()> {
+    if r.converged {
+        Ok(())
+    } else {
+        anyhow::bail!(
+            "no steady state within {} mesh cycles (last change {:.2e}): raise --max-cycles",
+            r.cycles,
+            r.last_change
+        )
     }
-    Ok(())
 }

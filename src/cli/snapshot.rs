@@ -19,13 +19,13 @@ pub struct Args {
     #[arg(long, value_name = "FILE.png")]
     pub out: PathBuf,
     /// Image width [px].
-    #[arg(long, default_value_t = 1280, value_parser = clap::value_parser!(u32).range(16..=16384))]
+    #[arg(long, default_value_t = 1280, value_parser = super::bounds::image_side)]
     pub width: u32,
     /// Image height [px].
-    #[arg(long, default_value_t = 800, value_parser = clap::value_parser!(u32).range(16..=16384))]
+    #[arg(long, default_value_t = 800, value_parser = super::bounds::image_side)]
     pub height: u32,
     /// Bearing-deflection exaggeration (1–2000).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = super::bounds::exaggeration)]
     pub exaggeration: f64,
     /// `static`: the loaded static equilibrium with the finite-element mesh model (forces,
     /// deflections); `kinematic`: rigid unloaded teeth (geometry and contact search only).
@@ -42,11 +42,11 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         )
         .into());
     }
-    if !(1.0..=2000.0).contains(&args.exaggeration) {
+    if !gearscope::params::limits::DEFLECTION_EXAGGERATION.contains(args.exaggeration) {
         return Err(gearscope::Error::out_of_range(
             "--exaggeration",
             args.exaggeration,
-            "1 to 2000",
+            gearscope::params::limits::DEFLECTION_EXAGGERATION.describe(),
         )
         .into());
     }

@@ -3,7 +3,6 @@
 use super::run::{build_model, ModelArgs};
 use gearscope::analysis::static_mesh::{static_mesh, StaticSettings, StaticSolution};
 use serde::Serialize;
-use std::io::Write;
 use std::path::PathBuf;
 
 /// Arguments of this subcommand.
@@ -16,7 +15,7 @@ pub struct Args {
     #[arg(long)]
     pub stiff_bearings: bool,
     /// Number of pinion positions from entry to exit.
-    #[arg(long, default_value_t = 241)]
+    #[arg(long, default_value_t = 241, value_parser = super::bounds::positions)]
     pub positions: usize,
     /// Write the rows as CSV to FILE.
     #[arg(long, value_name = "FILE")]
@@ -57,6 +56,8 @@ struct OutputJson {
     stiff_bearings: bool,
     model: String,
     largest_distance_from_line_of_action_m: f64,
+    /// Results that are probably wrong, with what to check (empty when none).
+    warnings: Vec<gearscope::analysis::plausibility::Warning>,
     rows: Vec<RowJson>,
 }
 
@@ -96,9 +97,8 @@ fn largest_distance(rows: &[StaticSolution]) -> f64 {
 
 fn write_csv(path: &PathBuf, rows: &[StaticSolution]) -> anyhow::Result<()> {
     let max_contacts = rows.iter().map(|r| r.contacts.len()).max().unwrap_or(0);
-    let mut f = std::io::BufWriter::new(
-        std::fs::File::create(path).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?,
-    );
+    use std::fmt::Write as _;
+    let mut f = String::new();
     write!(
         f,
         "pinion_angle_deg,gear_angle_deg,bearing_force_normal_n,bearing_force_frictional_n,\
@@ -142,29 +142,81 @@ fn write_csv(path: &PathBuf, rows: &[StaticSolution]) -> anyhow::Result<()> {
         }
         writeln!(f)?;
     }
-    f.flush()?;
+    gearscope::output::write_text_atomically(path, &f)?;
     Ok(())
+}
+
+/// Plausibility of the static results: the mean mesh stiffness against ISO 6336-1, the
+/// largest single-contact force against the face width's elastic capacity.
+fn static_warnings(
+    params: &gearscope::Params,
+    rows: &[StaticSolution],
+) -> Vec<gearscope::analysis::plausibility::Warning> {
+    use gearscope::analysis::plausibility::{mesh_stiffness_check, tooth_force_check};
+    let stiffness: Vec<f64> = rows
+        .iter()
+        .map(|r| r.mesh_stiffness)
+        .filter(|k| k.is_finite())
+        .collect();
+    let mut out = Vec::new();
+    if !stiffness.is_empty() {
+        let mean = stiffness.iter().sum::<f64>() / stiffness.len() as f64;
+        out.extend(mesh_stiffness_check(params, mean));
+    }
+    let largest = rows
+        .iter()
+        .flat_map(|r| r.contacts.iter().map(|c| c.loaded.force))
+        .fold(0.0, f64::max);
+    out.extend(tooth_force_check(params, largest));
+    out
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let params = super::with_friction(params, args.mu)?;
+    if let Some(path) = &args.csv {
+        super::prepare_output("--csv", path)?;
+    }
     let (model, model_name) = build_model(&args.model, &params)?;
     let settings = StaticSettings {
         stiff_bearings: args.stiff_bearings,
         positions: args.positions,
         ..StaticSettings::default()
     };
-    let rows = static_mesh(model.as_ref(), &params, &settings)?;
+    // Loads the face cannot carry are said before the solve, which may then fail on them.
+    let mut warnings =
+        super::report_warnings(gearscope::analysis::plausibility::tooth_force_check(
+            &params,
+            gearscope::analysis::plausibility::nominal_tooth_force(&params),
+        ));
+    let rows = static_mesh(model.as_ref(), &params, &settings).map_err(|e| {
+        let hint = if warnings.is_empty() {
+            "check the load (drive.brake_torque_n_m) and the bearing stiffnesses"
+        } else {
+            "see the warning above"
+        };
+        anyhow::Error::from(e).context(format!(
+            "static analysis over {} positions found no equilibrium ({hint})",
+            args.positions
+        ))
+    })?;
     if let Some(path) = &args.csv {
         write_csv(path, &rows)?;
     }
     let largest = largest_distance(&rows);
+    // After the solve: the stiffness, and the largest real tooth force (reported only where
+    // the nominal force had not already raised the same warning).
+    for w in static_warnings(&params, &rows) {
+        if !warnings.iter().any(|o| o.code == w.code) {
+            warnings.extend(super::report_warnings(vec![w]));
+        }
+    }
     if args.json {
         let out = OutputJson {
             friction_coefficient: params.mesh.friction_coefficient,
             stiff_bearings: args.stiff_bearings,
             model: model_name,
             largest_distance_from_line_of_action_m: largest,
+            warnings,
             rows: rows.iter().map(row_json).collect(),
         };
         println!("{}", serde_json::to_string_pretty(&out)?);

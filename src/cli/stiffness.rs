@@ -16,7 +16,7 @@ pub struct Args {
     #[arg(long)]
     pub json: bool,
     /// Static positions over one mesh cycle (one angular pitch of the pinion).
-    #[arg(long, default_value_t = 48)]
+    #[arg(long, default_value_t = 48, value_parser = super::bounds::positions)]
     pub steps: usize,
     /// Build the FE tables even if a cached copy exists (and do not write one).
     #[arg(long)]

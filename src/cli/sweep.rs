@@ -4,22 +4,20 @@
 use anyhow::Context;
 use gearscope::analysis::modes::{modes, rad_s_to_rpm};
 use gearscope::analysis::sweep::{curve_peaks, sweep, SweepCurve, SweepRow, SweepSettings};
-use std::io::Write;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
+use std::sync::atomic::Ordering;
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// First pinion speed [rpm].
-    #[arg(long, default_value_t = 600.0)]
+    #[arg(long, default_value_t = 600.0, value_parser = super::bounds::rpm)]
     pub from: f64,
     /// Last pinion speed [rpm] (inclusive).
-    #[arg(long, default_value_t = 7000.0)]
+    #[arg(long, default_value_t = 7000.0, value_parser = super::bounds::rpm)]
     pub to: f64,
     /// Speed step [rpm].
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, value_parser = super::bounds::sweep_step)]
     pub step: f64,
     /// Coulomb friction coefficient μ (default: the configuration's).
     #[arg(long)]
@@ -38,7 +36,7 @@ pub struct Args {
     #[arg(long, value_name = "FILE.rrd")]
     pub out: Option<PathBuf>,
     /// Worker threads (0: one per core).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = super::bounds::threads)]
     pub threads: usize,
     #[command(flatten)]
     pub model: super::run::ModelArgs,
@@ -62,6 +60,8 @@ struct SweepJson<'a> {
     speeds_requested: usize,
     critical_speeds_rpm: Vec<(&'static str, f64)>,
     peaks: Vec<PeakJson>,
+    /// Results that are probably wrong, with what to check (empty when none).
+    warnings: Vec<gearscope::analysis::plausibility::Warning>,
     rows: &'a [SweepRow],
 }
 
@@ -90,24 +90,41 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         threads: args.threads,
         ..SweepSettings::default()
     };
+    if args.to < args.from {
+        return Err(gearscope::Error::out_of_range(
+            "--to",
+            args.to,
+            format!(">= --from ({} rpm)", args.from),
+        )
+        .into());
+    }
+    // Counted before the grid is built, so that a huge count allocates nothing.
+    let count = ((args.to - args.from) / args.step + 1e-9).floor() as u64 + 1;
+    gearscope::params::limits::SWEEP_SPEEDS
+        .check("--from/--to/--step (number of speeds)", count)?;
     let total = settings.speeds()?.len();
 
-    let (model, model_name, mean_stiffness, _) = super::modes::solver_model(&args.model, &params)?;
-
-    let cancel = Arc::new(AtomicBool::new(false));
-    {
-        let cancel = Arc::clone(&cancel);
-        // First Ctrl-C: finish the speeds in flight, keep and write the finished rows.
-        // Second Ctrl-C: leave at once.
-        if let Err(e) = ctrlc::set_handler(move || {
-            if cancel.swap(true, Ordering::SeqCst) {
-                std::process::exit(130);
-            }
-            eprintln!("\ninterrupt: finishing the speeds in flight (Ctrl-C again to abort)");
-        }) {
-            eprintln!("warning: Ctrl-C handler not installed ({e}); Ctrl-C will discard the rows");
+    // Every output path is checked before any computing, with its interrupted-run name too.
+    for (flag, path) in [("--csv", &args.csv), ("--out", &args.out)] {
+        if let Some(path) = path {
+            super::prepare_output(flag, path)?;
+            gearscope::output::check_writable(flag, &partial_name(path))?;
         }
     }
+    let (model, model_name, mean_stiffness, _) = super::modes::solver_model(&args.model, &params)?;
+    let warnings = {
+        use gearscope::analysis::plausibility as p;
+        let mut w: Vec<p::Warning> = p::tooth_force_check(&params, p::nominal_tooth_force(&params));
+        if args.model.model == super::ModelKind::Fe {
+            w.extend(p::mesh_stiffness_check(&params, mean_stiffness));
+        }
+        super::report_warnings(w)
+    };
+
+    // First Ctrl-C: finish the speeds in flight, keep and write the finished rows.
+    // Second Ctrl-C: leave at once (no output file is left half-written).
+    super::interrupt::graceful(true);
+    let cancel = super::interrupt::cancel_flag();
     let bar = indicatif::ProgressBar::new(total as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template(
@@ -125,9 +142,14 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let elapsed = started.elapsed().as_secs_f64();
     let interrupted = cancel.load(Ordering::SeqCst) && rows.len() < total;
 
-    if let Some(path) = &args.csv {
-        write_csv(path, &rows).with_context(|| format!("writing {}", path.display()))?;
-    }
+    let status = SweepStatus {
+        finished: rows.len(),
+        requested: total,
+    };
+    let csv_written = match &args.csv {
+        Some(path) => Some(write_csv(path, &rows, status)?),
+        None => None,
+    };
     let m = modes(&params, mean_stiffness)?;
     let critical: Vec<(&'static str, f64)> = m
         .critical_speeds()
@@ -135,10 +157,12 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         .map(|c| (c.name, rad_s_to_rpm(c.rad_s)))
         .collect();
     if let Some(path) = &args.out {
-        write_recording(path, &rows, &m)?;
+        write_recording(&status.output_path(path), &rows, &m, status)?;
     }
+    // Peaks are never looked for across missing speeds: an interrupted sweep reports none.
     let peaks: Vec<PeakJson> = CURVES
         .iter()
+        .filter(|_| status.complete())
         .flat_map(|&(curve, name)| {
             curve_peaks(&rows, curve, REPORTED_PROMINENCE)
                 .into_iter()
@@ -159,6 +183,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             speeds_requested: total,
             critical_speeds_rpm: critical,
             peaks,
+            warnings,
             rows: &rows,
         };
         println!("{}", serde_json::to_string_pretty(&out)?);
@@ -236,12 +261,11 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     }
     if interrupted {
         anyhow::bail!(
-            "interrupted: {} of {} speeds finished{}",
+            "interrupted: {} of {} speeds finished (no peaks computed){}",
             rows.len(),
             total,
-            args.csv
-                .as_ref()
-                .map(|p| format!(", written to {}", p.display()))
+            csv_written
+                .map(|p| format!(", finished rows written to {}", p.display()))
                 .unwrap_or_default()
         );
     }
@@ -256,13 +280,71 @@ fn speeds_where(rows: &[SweepRow], pred: impl Fn(&SweepRow) -> bool) -> Vec<Stri
         .collect()
 }
 
-fn write_csv(path: &std::path::Path, rows: &[SweepRow]) -> std::io::Result<()> {
-    let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
-    writeln!(f, "{}", SweepRow::CSV_HEADER)?;
-    for r in rows {
-        writeln!(f, "{}", r.csv_line())?;
+/// How much of the requested sweep finished.
+#[derive(Debug, Clone, Copy)]
+struct SweepStatus {
+    finished: usize,
+    requested: usize,
+}
+
+impl SweepStatus {
+    fn complete(self) -> bool {
+        self.finished == self.requested
     }
-    f.flush()
+
+    /// Where an output goes: the path asked for when the sweep is complete, else its
+    /// `NAME.partial.EXT` form (so a file under the asked name is always a whole sweep).
+    fn output_path(self, path: &std::path::Path) -> std::path::PathBuf {
+        if self.complete() {
+            path.to_path_buf()
+        } else {
+            partial_name(path)
+        }
+    }
+
+    /// The line that marks an interrupted sweep's files.
+    fn note(self) -> String {
+        format!(
+            "interrupted: {} of {} speeds finished; the rows are every finished speed, \
+             the missing speeds are absent and no peaks were computed",
+            self.finished, self.requested
+        )
+    }
+}
+
+/// `sweep.csv` → `sweep.partial.csv`.
+fn partial_name(path: &std::path::Path) -> std::path::PathBuf {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    match path.extension() {
+        Some(ext) => path.with_file_name(format!("{stem}.partial.{}", ext.to_string_lossy())),
+        None => path.with_file_name(format!("{stem}.partial")),
+    }
+}
+
+/// Writes the rows (atomically); an interrupted sweep goes to `NAME.partial.csv` with a first
+/// comment line that says so. Returns the path written.
+fn write_csv(
+    path: &std::path::Path,
+    rows: &[SweepRow],
+    status: SweepStatus,
+) -> anyhow::Result<std::path::PathBuf> {
+    let target = status.output_path(path);
+    let mut text = String::new();
+    if !status.complete() {
+        text.push_str(&format!("# {}\n", status.note()));
+    }
+    text.push_str(SweepRow::CSV_HEADER);
+    text.push('\n');
+    for r in rows {
+        text.push_str(&r.csv_line());
+        text.push('\n');
+    }
+    gearscope::output::write_text_atomically(&target, &text)
+        .with_context(|| format!("writing {}", target.display()))?;
+    Ok(target)
 }
 
 /// Saves the sweep as a Rerun recording (written to a temporary name, renamed when complete).
@@ -271,12 +353,20 @@ fn write_recording(
     path: &std::path::Path,
     rows: &[SweepRow],
     m: &gearscope::analysis::modes::Modes,
+    status: SweepStatus,
 ) -> anyhow::Result<()> {
     use gearscope::record::{self, CriticalSpeed, SweepPoint};
     let points: Vec<SweepPoint> = rows.iter().map(SweepPoint::from).collect();
     let critical = CriticalSpeed::from_modes(m, 5);
     let (rec, storage) = record::memory_recording()?;
     record::log_sweep(&rec, &points, &critical)?;
+    let text = if status.complete() {
+        format!("complete: {} speeds", status.finished)
+    } else {
+        status.note()
+    };
+    rec.log_static("sweep/status", &rerun::TextDocument::new(text))
+        .map_err(|e| anyhow::anyhow!("recording the sweep status: {e}"))?;
     let size = record::save_atomically(path, &storage)?;
     eprintln!(
         "wrote {} ({:.2} MB): {} speeds",
@@ -292,6 +382,7 @@ fn write_recording(
     _path: &std::path::Path,
     _rows: &[SweepRow],
     _m: &gearscope::analysis::modes::Modes,
+    _status: SweepStatus,
 ) -> anyhow::Result<()> {
     Err(recording_unsupported())
 }

@@ -141,12 +141,12 @@ impl<'a> GearTrain<'a> {
         options: DynamicsOptions,
     ) -> Result<Self> {
         let positive = [
-            ("drive.input_inertia", params.drive.input_inertia),
-            ("drive.output_inertia", params.drive.output_inertia),
-            ("pinion.inertia", params.pinion.inertia),
-            ("gear.inertia", params.gear.inertia),
-            ("pinion.mass", params.pinion.mass),
-            ("gear.mass", params.gear.mass),
+            ("drive.input_inertia_kg_m2", params.drive.input_inertia),
+            ("drive.output_inertia_kg_m2", params.drive.output_inertia),
+            ("pinion.inertia_kg_m2", params.pinion.inertia),
+            ("gear.inertia_kg_m2", params.gear.inertia),
+            ("pinion.mass_kg", params.pinion.mass),
+            ("gear.mass_kg", params.gear.mass),
         ];
         for (field, value) in positive {
             if !(value.is_finite() && value > 0.0) {
@@ -154,15 +154,39 @@ impl<'a> GearTrain<'a> {
             }
         }
         let non_negative = [
-            ("drive.input_stiffness", params.drive.input_stiffness),
-            ("drive.output_stiffness", params.drive.output_stiffness),
-            ("drive.input_damping", params.drive.input_damping),
-            ("drive.output_damping", params.drive.output_damping),
-            ("pinion.bearing_stiffness", params.pinion.bearing_stiffness),
-            ("gear.bearing_stiffness", params.gear.bearing_stiffness),
-            ("pinion.bearing_damping", params.pinion.bearing_damping),
-            ("gear.bearing_damping", params.gear.bearing_damping),
-            ("mesh.damping", params.mesh.damping),
+            (
+                "drive.input_stiffness_n_m_per_rad",
+                params.drive.input_stiffness,
+            ),
+            (
+                "drive.output_stiffness_n_m_per_rad",
+                params.drive.output_stiffness,
+            ),
+            (
+                "drive.input_damping_n_m_s_per_rad",
+                params.drive.input_damping,
+            ),
+            (
+                "drive.output_damping_n_m_s_per_rad",
+                params.drive.output_damping,
+            ),
+            (
+                "pinion.bearing_stiffness_n_per_m",
+                params.pinion.bearing_stiffness,
+            ),
+            (
+                "gear.bearing_stiffness_n_per_m",
+                params.gear.bearing_stiffness,
+            ),
+            (
+                "pinion.bearing_damping_n_s_per_m",
+                params.pinion.bearing_damping,
+            ),
+            (
+                "gear.bearing_damping_n_s_per_m",
+                params.gear.bearing_damping,
+            ),
+            ("mesh.damping_n_s_per_m", params.mesh.damping),
             (
                 "mesh.friction_coefficient",
                 params.mesh.friction_coefficient,
@@ -176,7 +200,7 @@ impl<'a> GearTrain<'a> {
         }
         if !params.drive.brake_torque.is_finite() {
             return Err(Error::out_of_range(
-                "drive.brake_torque",
+                "drive.brake_torque_n_m",
                 params.drive.brake_torque,
                 "finite",
             ));

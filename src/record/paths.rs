@@ -11,7 +11,7 @@
 //! | `world/path_of_contact/theoretical` | LineStrips2D, between the tip circles | static |
 //! | `world/contacts/points` | Points2D, colour = contact type, radius grows with force, label = tooth pair | per frame |
 //! | `world/contacts/forces` | Arrows2D along the contact normal (force on the gear) | per frame |
-//! | `world/contacts/path` | LineStrips2D, loaded contact points so far, one strip per tooth meeting | per frame |
+//! | `world/contacts/path/p{i}_g{j}` | LineStrips2D, the loaded contact points of one tooth meeting so far (unwrapped tooth indices) | when that meeting moves |
 //! | `traces/tooth_force/p{i}_g{j}` | Scalars [N], physical pinion tooth i meets gear tooth j | per frame |
 //! | `traces/overlap/p{i}_g{j}` | Scalars [m] | per frame |
 //! | `traces/mesh_stiffness` | Scalars [N/m] | per frame |
@@ -40,6 +40,11 @@ pub const PATH_OF_CONTACT_THEORETICAL: &str = "world/path_of_contact/theoretical
 pub const CONTACT_POINTS: &str = "world/contacts/points";
 pub const CONTACT_FORCES: &str = "world/contacts/forces";
 pub const CONTACT_PATH: &str = "world/contacts/path";
+
+/// The path of contact of one tooth meeting (pinion tooth `p`, gear tooth `g`, unwrapped).
+pub fn contact_path_meeting(p: i32, g: i32) -> String {
+    format!("{CONTACT_PATH}/p{p}_g{g}")
+}
 
 pub const MESH_STIFFNESS: &str = "traces/mesh_stiffness";
 pub const TRANSMISSION_ERROR: &str = "traces/transmission_error";

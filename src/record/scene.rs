@@ -278,25 +278,64 @@ type TrailPoint = (f64, [f32; 2]);
 pub struct ContactTrail {
     /// (pinion tooth, gear tooth) → (pinion angle [rad], world point [m]) in order of logging.
     strips: BTreeMap<(i32, i32), Vec<TrailPoint>>,
+    /// Meetings whose strip changed in the last [`ContactTrail::push`].
+    changed: Vec<(i32, i32)>,
+    /// Meetings that left the window in the last push.
+    dropped: Vec<(i32, i32)>,
 }
 
 impl ContactTrail {
     /// Adds the frame's loaded contacts and forgets points older than `window` [rad] of pinion
     /// rotation (all are kept for `None`).
     pub fn push(&mut self, frame: &SceneFrame, window: Option<f64>) {
+        self.changed.clear();
+        self.dropped.clear();
         for c in frame.contacts.iter().filter(|c| c.force > 0.0) {
+            let key = (c.pinion_tooth, c.gear_tooth);
             self.strips
-                .entry((c.pinion_tooth, c.gear_tooth))
+                .entry(key)
                 .or_default()
                 .push((frame.pinion_angle, to_f32(c.point)));
+            if !self.changed.contains(&key) {
+                self.changed.push(key);
+            }
         }
         if let Some(window) = window {
             let oldest = frame.pinion_angle - window;
-            for strip in self.strips.values_mut() {
+            for (key, strip) in self.strips.iter_mut() {
+                let before = strip.len();
                 strip.retain(|(angle, _)| *angle >= oldest);
+                if strip.len() != before && !self.changed.contains(key) {
+                    self.changed.push(*key);
+                }
             }
-            self.strips.retain(|_, strip| !strip.is_empty());
+            let gone: Vec<(i32, i32)> = self
+                .strips
+                .iter()
+                .filter(|(_, s)| s.is_empty())
+                .map(|(k, _)| *k)
+                .collect();
+            for key in gone {
+                self.strips.remove(&key);
+                self.changed.retain(|k| *k != key);
+                self.dropped.push(key);
+            }
         }
+    }
+
+    /// The meetings whose strip changed in the last push, with their points: only these are
+    /// logged again, so a recording grows linearly with its frames.
+    pub fn changed_strips(&self) -> impl Iterator<Item = ((i32, i32), Vec<[f32; 2]>)> + '_ {
+        self.changed.iter().filter_map(|k| {
+            self.strips
+                .get(k)
+                .map(|s| (*k, s.iter().map(|(_, p)| *p).collect()))
+        })
+    }
+
+    /// The meetings that left the window in the last push (cleared from the recording).
+    pub fn dropped(&self) -> &[(i32, i32)] {
+        &self.dropped
     }
 
     /// The strips to draw.
@@ -486,17 +525,27 @@ pub fn log_frame(
             .with_colors(colors),
     )
     .map_err(|e| sdk_error(paths::CONTACT_FORCES, e))?;
-    rec.log(
-        paths::CONTACT_PATH,
-        &rerun::LineStrips2D::new(trail.strips())
-            .with_colors([rerun::Color::from_rgb(
-                PATH_COLOR[0],
-                PATH_COLOR[1],
-                PATH_COLOR[2],
-            )])
-            .with_radii([PATH_RADIUS]),
-    )
-    .map_err(|e| sdk_error(paths::CONTACT_PATH, e))?;
+    // The path of contact: one entity per tooth meeting, logged again only when it grows (or
+    // shrinks at the window's trailing edge), cleared when it leaves the window.
+    for ((p, g), strip) in trail.changed_strips() {
+        let path = paths::contact_path_meeting(p, g);
+        rec.log(
+            path.as_str(),
+            &rerun::LineStrips2D::new([strip])
+                .with_colors([rerun::Color::from_rgb(
+                    PATH_COLOR[0],
+                    PATH_COLOR[1],
+                    PATH_COLOR[2],
+                )])
+                .with_radii([PATH_RADIUS]),
+        )
+        .map_err(|e| sdk_error(&path, e))?;
+    }
+    for &(p, g) in trail.dropped() {
+        let path = paths::contact_path_meeting(p, g);
+        rec.log(path.as_str(), &rerun::Clear::flat())
+            .map_err(|e| sdk_error(&path, e))?;
+    }
     Ok(())
 }
 

@@ -13,10 +13,9 @@ use rerun::external::re_log_encoding::{CrateVersion, Encoder, EncodingOptions};
 use rerun::log::LogMsg;
 use rerun::sink::MemorySinkStorage;
 use rerun::RecordingStream;
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::net::{TcpStream, ToSocketAddrs};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Duration;
 
 /// The application id of every gearscope recording.
@@ -44,44 +43,7 @@ pub fn write_rrd<W: Write>(messages: &[LogMsg], w: W) -> Result<W> {
     encoder.into_inner().map_err(encode)
 }
 
-/// The temporary name [`write_atomically`] writes to: `.NAME.partial-PID` beside `target`.
-pub fn partial_path(target: &Path) -> PathBuf {
-    let name = target
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "recording.rrd".into());
-    target.with_file_name(format!(".{name}.partial-{}", std::process::id()))
-}
-
-/// Runs `write` on a temporary file beside `target`, syncs it and renames it to `target`;
-/// on any failure removes the temporary file and leaves `target` as it was. Returns the size of
-/// the file written [bytes].
-pub fn write_atomically(
-    target: &Path,
-    write: impl FnOnce(&mut BufWriter<File>) -> Result<()>,
-) -> Result<u64> {
-    let io = |path: &Path, source: std::io::Error| Error::Io {
-        path: path.display().to_string(),
-        source,
-    };
-    let partial = partial_path(target);
-    let result = (|| {
-        let file = File::create(&partial).map_err(|e| io(&partial, e))?;
-        let mut w = BufWriter::new(file);
-        write(&mut w)?;
-        let file = w.into_inner().map_err(|e| io(&partial, e.into_error()))?;
-        file.sync_all().map_err(|e| io(&partial, e))?;
-        let size = file.metadata().map_err(|e| io(&partial, e))?.len();
-        drop(file);
-        std::fs::rename(&partial, target).map_err(|e| io(target, e))?;
-        Ok(size)
-    })();
-    if result.is_err() {
-        // Best effort: the error that matters is the one returned.
-        let _ = std::fs::remove_file(&partial);
-    }
-    result
-}
+pub use crate::output::write_atomically;
 
 /// Takes everything logged to `storage`'s recording (flushing it first) and saves it to
 /// `target` atomically ([`write_atomically`]). Returns the file size [bytes].

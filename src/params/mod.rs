@@ -2,6 +2,11 @@
 //!
 //! These are the solver's own, validated, SI structs. The TOML config file (see
 //! [`crate::config`]) uses engineering units in its key names and converts into these.
+//! [`table`] describes every user parameter once (key, unit, range, default, accessor): the
+//! config file, its validation, the explorer's panel, the CLI overrides and the README all read it.
+
+pub mod limits;
+pub mod table;
 
 use serde::{Deserialize, Serialize};
 

@@ -1,0 +1,216 @@
+//! Output files that are complete or absent.
+//!
+//! [`write_atomically`] writes into a temporary file beside the target (`.NAME.partial-PID`),
+//! syncs it and renames it over the target, so an interrupted or failed write leaves the target
+//! untouched (absent, or the previous complete file), never a truncated file under its name.
+//! The temporary files in flight are registered, so that a signal handler can remove them
+//! ([`remove_in_flight`]); [`remove_stale_partials`] removes those an earlier, killed process
+//! left behind. [`check_writable`] lets a command refuse an unusable output path before it
+//! computes anything.
+
+use crate::{Error, Result};
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// Temporary files being written now (removed by [`remove_in_flight`] on a signal).
+static IN_FLIGHT: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+const PARTIAL_INFIX: &str = ".partial-";
+
+fn file_name(target: &Path) -> String {
+    target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "output".into())
+}
+
+/// The temporary name [`write_atomically`] writes to: `.NAME.partial-PID` beside `target`.
+pub fn partial_path(target: &Path) -> PathBuf {
+    target.with_file_name(format!(
+        ".{}{PARTIAL_INFIX}{}",
+        file_name(target),
+        std::process::id()
+    ))
+}
+
+fn io(path: &Path, source: std::io::Error) -> Error {
+    Error::Io {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+/// Runs `write` on a temporary file beside `target`, syncs it and renames it to `target`; on
+/// any failure removes the temporary file and leaves `target` as it was. Returns the size of
+/// the file written [bytes].
+pub fn write_atomically(
+    target: &Path,
+    write: impl FnOnce(&mut BufWriter<File>) -> Result<()>,
+) -> Result<u64> {
+    let partial = partial_path(target);
+    register(&partial);
+    let result = (|| {
+        let file = File::create(&partial).map_err(|e| io(&partial, e))?;
+        let mut w = BufWriter::new(file);
+        write(&mut w)?;
+        let file = w.into_inner().map_err(|e| io(&partial, e.into_error()))?;
+        file.sync_all().map_err(|e| io(&partial, e))?;
+        let size = file.metadata().map_err(|e| io(&partial, e))?.len();
+        drop(file);
+        std::fs::rename(&partial, target).map_err(|e| io(target, e))?;
+        Ok(size)
+    })();
+    if result.is_err() {
+        // Best effort: the error that matters is the one returned.
+        let _ = std::fs::remove_file(&partial);
+    }
+    unregister(&partial);
+    result
+}
+
+/// [`write_atomically`] for text.
+pub fn write_text_atomically(target: &Path, text: &str) -> Result<u64> {
+    write_atomically(target, |w| {
+        w.write_all(text.as_bytes()).map_err(|e| io(target, e))
+    })
+}
+
+fn register(partial: &Path) {
+    if let Ok(mut list) = IN_FLIGHT.lock() {
+        list.push(partial.to_path_buf());
+    }
+}
+
+fn unregister(partial: &Path) {
+    if let Ok(mut list) = IN_FLIGHT.lock() {
+        list.retain(|p| p != partial);
+    }
+}
+
+/// Removes every temporary file being written now (for a SIGINT/SIGTERM handler, before the
+/// process exits). Returns how many were removed.
+pub fn remove_in_flight() -> usize {
+    let list = match IN_FLIGHT.try_lock() {
+        Ok(list) => list.clone(),
+        Err(_) => return 0,
+    };
+    list.iter()
+        .filter(|p| std::fs::remove_file(p).is_ok())
+        .count()
+}
+
+/// Removes temporary files of `target`'s naming pattern (`.NAME.partial-PID`) whose process is
+/// no longer running (checked through `/proc`; where there is no `/proc`, nothing is removed).
+/// Returns the files removed.
+pub fn remove_stale_partials(target: &Path) -> Vec<PathBuf> {
+    let dir = match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let prefix = format!(".{}{PARTIAL_INFIX}", file_name(target));
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        return Vec::new();
+    };
+    if !Path::new("/proc/self").exists() {
+        return Vec::new();
+    }
+    let mut removed = Vec::new();
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(pid) = name.strip_prefix(&prefix) else {
+            continue;
+        };
+        let Ok(pid) = pid.parse::<u32>() else {
+            continue;
+        };
+        let alive = pid == std::process::id() || Path::new(&format!("/proc/{pid}")).exists();
+        if !alive && std::fs::remove_file(entry.path()).is_ok() {
+            removed.push(entry.path());
+        }
+    }
+    removed
+}
+
+/// Checks, before any computing, that `target` can be written: its folder exists and takes a
+/// new file, and the path is not a folder. The error names `flag` (as the user typed it) and
+/// the path.
+pub fn check_writable(flag: &str, target: &Path) -> Result<()> {
+    let refuse = |why: String| {
+        Error::out_of_range(
+            flag,
+            target.display(),
+            format!("a file that can be written ({why})"),
+        )
+    };
+    if target.is_dir() {
+        return Err(refuse("it is a folder".into()));
+    }
+    if target.file_name().is_none() {
+        return Err(refuse("no file name".into()));
+    }
+    let dir = match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    if !dir.is_dir() {
+        return Err(refuse(format!(
+            "the folder {} does not exist",
+            dir.display()
+        )));
+    }
+    let probe = partial_path(target);
+    File::create(&probe)
+        .map_err(|e| refuse(format!("cannot create a file in {}: {e}", dir.display())))?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_failed_write_leaves_neither_target_nor_temporary() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("out.csv");
+        let r = write_atomically(&target, |w| {
+            w.write_all(b"half").unwrap();
+            Err(Error::out_of_range("x", 1, "test failure"))
+        });
+        assert!(r.is_err());
+        assert!(!target.exists());
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+
+    #[test]
+    fn stale_partials_of_dead_processes_are_removed_and_live_ones_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("sweep.csv");
+        // PID 4194304 is above Linux's pid_max limit (2^22): no process has it.
+        let dead = dir.path().join(".sweep.csv.partial-4194304");
+        let mine = partial_path(&target);
+        let other = dir.path().join(".other.csv.partial-4194304");
+        for p in [&dead, &mine, &other] {
+            std::fs::write(p, "x").unwrap();
+        }
+        let removed = remove_stale_partials(&target);
+        assert_eq!(removed, vec![dead.clone()]);
+        assert!(!dead.exists() && mine.exists() && other.exists());
+    }
+
+    #[test]
+    fn an_output_in_a_missing_folder_is_refused_naming_the_flag() {
+        let e = check_writable("--csv", Path::new("/nonexistent-dir-xyz/out.csv")).unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains("--csv") && msg.contains("does not exist"),
+            "{msg}"
+        );
+        let dir = tempfile::tempdir().unwrap();
+        assert!(check_writable("--csv", dir.path()).is_err());
+        check_writable("--csv", &dir.path().join("ok.csv")).unwrap();
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+}

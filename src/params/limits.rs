@@ -1,0 +1,119 @@
+//! Bounds on the run settings that every subcommand and the explorer share: the pinion speed,
+//! the time step, the deflection exaggeration, and every count and size a user can ask for.
+//!
+//! The upper bounds keep time and memory sane on a 2-core, 24 GiB machine; the lower bounds
+//! refuse values that mean nothing (0 cycles of output) rather than silently raising them.
+
+/// A closed range of a real setting, in the unit the user writes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RealRange {
+    pub min: f64,
+    pub max: f64,
+    /// Unit as shown in messages ("rpm", "s", "").
+    pub unit: &'static str,
+}
+
+/// A closed range of a count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CountRange {
+    pub min: u64,
+    pub max: u64,
+}
+
+impl RealRange {
+    /// Whether `v` is finite and inside.
+    pub fn contains(&self, v: f64) -> bool {
+        v.is_finite() && v >= self.min && v <= self.max
+    }
+    /// The range in words: `[1, 20000] rpm`.
+    pub fn describe(&self) -> String {
+        let n = crate::params::table::fmt_number;
+        format!("[{}, {}] {}", n(self.min), n(self.max), self.unit)
+            .trim_end()
+            .to_string()
+    }
+    /// `v`, or the error naming `field` (a flag as typed, a settings field) and the range.
+    pub fn check(&self, field: &str, v: f64) -> crate::Result<f64> {
+        if self.contains(v) {
+            Ok(v)
+        } else {
+            Err(crate::Error::out_of_range(field, v, self.describe()))
+        }
+    }
+}
+
+impl CountRange {
+    pub fn contains(&self, v: u64) -> bool {
+        v >= self.min && v <= self.max
+    }
+    pub fn describe(&self) -> String {
+        format!("a whole number in [{}, {}]", self.min, self.max)
+    }
+    pub fn check(&self, field: &str, v: u64) -> crate::Result<u64> {
+        if self.contains(v) {
+            Ok(v)
+        } else {
+            Err(crate::Error::out_of_range(field, v, self.describe()))
+        }
+    }
+}
+
+/// Pinion speed n_p. Below 1 rpm a mesh cycle lasts longer than 3 s and takes more than
+/// 600 000 steps at the default time step; above 20 000 rpm the mesh frequency passes every
+/// mode of the model many times over (the paper's sweep ends at 7000 rpm).
+pub const PINION_SPEED_RPM: RealRange = RealRange {
+    min: 1.0,
+    max: 20_000.0,
+    unit: "rpm",
+};
+
+/// Largest integration time step. 5 µs (the default) resolves the stiffest mode (≈ 3.4e4
+/// rad/s) with ≈ 37 steps per period; 100 µs is past the explicit RK4 stability limit of that
+/// mode; below 10 ns a run at low speed would take billions of steps.
+pub const MAX_TIME_STEP_S: RealRange = RealRange {
+    min: 1e-8,
+    max: 1e-4,
+    unit: "s",
+};
+
+/// Deflection exaggeration of the drawn bearing displacements (1 = true scale).
+pub const DEFLECTION_EXAGGERATION: RealRange = RealRange {
+    min: 1.0,
+    max: 2000.0,
+    unit: "",
+};
+
+/// Mesh cycles of output history (run, record).
+pub const OUTPUT_CYCLES: CountRange = CountRange { min: 1, max: 200 };
+/// Mesh cycles allowed to reach steady state.
+pub const MAX_SETTLE_CYCLES: CountRange = CountRange { min: 1, max: 5000 };
+/// Positions over one mesh cycle (static, stiffness).
+pub const POSITIONS: CountRange = CountRange {
+    min: 2,
+    max: 20_000,
+};
+/// Harmonics of a Fourier series (friction estimate).
+pub const HARMONICS: CountRange = CountRange { min: 1, max: 1000 };
+/// Worker threads.
+pub const THREADS: CountRange = CountRange { min: 0, max: 256 };
+/// Frames per mesh cycle of a recording or the explorer.
+pub const FRAMES_PER_CYCLE: CountRange = CountRange { min: 1, max: 1000 };
+/// Width or height of a rendered image [pixels].
+pub const IMAGE_SIDE_PX: CountRange = CountRange { min: 16, max: 8192 };
+/// Speed step of a sweep [rpm].
+pub const SWEEP_STEP_RPM: RealRange = RealRange {
+    min: 1e-3,
+    max: 20_000.0,
+    unit: "rpm",
+};
+/// Speeds in one sweep.
+pub const SWEEP_SPEEDS: CountRange = CountRange {
+    min: 1,
+    max: 20_000,
+};
+/// Mesh cycles of the drawn path of contact.
+pub const CONTACT_PATH_CYCLES: RealRange = RealRange {
+    min: 0.0,
+    max: 1000.0,
+    unit: "mesh cycles",
+};

@@ -1,0 +1,947 @@
+//! One description of every user parameter: the single home of its key, label, unit, range,
+//! default and accessor.
+//!
+//! The configuration file ([`crate::config`]: parsing, validation, writing), the explorer's
+//! parameter panel, the CLI overrides (`--set KEY=VALUE`, `--mu`) and the README's parameter table
+//! (`gearscope parameters --markdown`) are all generated from [`PARAMETERS`]. A parameter is
+//! added here, and nowhere else.
+//!
+//! Values are *shown* in the key's engineering unit (mm, deg, GPa …) and stored in SI in
+//! [`Params`]; [`Conversion`] converts between the two exactly as the config file always did.
+
+use crate::params::{Params, PlaneModel};
+
+/// The sections of the configuration file, in file order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Section {
+    Geometry,
+    Pinion,
+    Gear,
+    Material,
+    Drive,
+    Mesh,
+}
+
+impl Section {
+    /// Every section, in file order.
+    pub const ALL: [Section; 6] = [
+        Section::Geometry,
+        Section::Pinion,
+        Section::Gear,
+        Section::Material,
+        Section::Drive,
+        Section::Mesh,
+    ];
+
+    /// The TOML table name (`[geometry]`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Section::Geometry => "geometry",
+            Section::Pinion => "pinion",
+            Section::Gear => "gear",
+            Section::Material => "material",
+            Section::Drive => "drive",
+            Section::Mesh => "mesh",
+        }
+    }
+
+    /// The heading shown in the explorer and the README.
+    pub fn title(self) -> &'static str {
+        match self {
+            Section::Geometry => "Geometry",
+            Section::Pinion => "Pinion",
+            Section::Gear => "Gear",
+            Section::Material => "Material",
+            Section::Drive => "Drive",
+            Section::Mesh => "Mesh",
+        }
+    }
+
+    /// What the section holds (a line for the README and the generated TOML).
+    pub fn doc(self) -> &'static str {
+        match self {
+            Section::Geometry => "shared by both gears",
+            Section::Pinion => "the driving gear, its bearing and its finite-element model",
+            Section::Gear => "the driven gear, its bearing and its finite-element model",
+            Section::Material => "elastic material of both gears",
+            Section::Drive => "the external systems of Fig. 3 and the load",
+            Section::Mesh => "damping and friction in the tooth contacts",
+        }
+    }
+
+    /// The parameters of this section, in file order.
+    pub fn parameters(self) -> impl Iterator<Item = &'static ParamSpec> {
+        PARAMETERS.iter().filter(move |s| s.section == self)
+    }
+}
+
+/// How a shown value (the key's unit) converts to SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Conversion {
+    /// SI = shown × factor (mm: 1e-3, GPa: 1e9, none: 1).
+    Factor(f64),
+    /// SI [rad] = shown [deg] converted by `to_radians`.
+    Degrees,
+}
+
+impl Conversion {
+    pub fn to_si(self, shown: f64) -> f64 {
+        match self {
+            Conversion::Factor(f) => shown * f,
+            Conversion::Degrees => shown.to_radians(),
+        }
+    }
+    pub fn from_si(self, si: f64) -> f64 {
+        match self {
+            Conversion::Factor(f) => si / f,
+            Conversion::Degrees => si.to_degrees(),
+        }
+    }
+}
+
+/// What kind of value a parameter takes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Kind {
+    /// A real number.
+    Real,
+    /// A whole number (tooth counts).
+    Integer,
+    /// One of the listed names; the accessor's value is the index into the list.
+    Choice(&'static [&'static str]),
+}
+
+/// One end of an allowed range, in the shown unit.
+#[derive(Debug, Clone, Copy)]
+pub enum Limit {
+    /// No limit at this end (choices only: every number parameter is bounded on both sides).
+    None,
+    /// A fixed value.
+    Fixed(f64),
+    /// A value that follows from other parameters, with the reason shown to the user.
+    Derived(fn(&Params) -> f64, &'static str),
+}
+
+/// One end of a range: the limit and whether it is excluded.
+#[derive(Debug, Clone, Copy)]
+pub struct Bound {
+    pub limit: Limit,
+    /// The limit itself is not allowed (`(0, …` rather than `[0, …`).
+    pub open: bool,
+}
+
+const fn closed(v: f64) -> Bound {
+    Bound {
+        limit: Limit::Fixed(v),
+        open: false,
+    }
+}
+
+const fn open(v: f64) -> Bound {
+    Bound {
+        limit: Limit::Fixed(v),
+        open: true,
+    }
+}
+
+const NONE: Bound = Bound {
+    limit: Limit::None,
+    open: false,
+};
+
+impl Bound {
+    /// The limit's value for the parameter set `p` (None: unlimited, or a derived limit that
+    /// cannot be evaluated because other fields are themselves invalid).
+    pub fn value(&self, p: &Params) -> Option<f64> {
+        match self.limit {
+            Limit::None => None,
+            Limit::Fixed(v) => Some(v),
+            Limit::Derived(f, _) => Some(f(p)).filter(|v| v.is_finite()),
+        }
+    }
+}
+
+/// One user parameter.
+#[derive(Debug, Clone, Copy)]
+pub struct ParamSpec {
+    /// Config key, `section.name_unit` (`geometry.module_mm`): the name in files, errors and
+    /// the panel.
+    pub key: &'static str,
+    pub section: Section,
+    /// Label in the explorer (with the paper's symbol).
+    pub label: &'static str,
+    /// Unit of the shown value ("" for dimensionless).
+    pub unit: &'static str,
+    pub conversion: Conversion,
+    pub kind: Kind,
+    /// Allowed range of the shown value.
+    pub min: Bound,
+    pub max: Bound,
+    /// One line: what it is and where it comes from (the paper's symbol, or "not in the paper").
+    pub doc: &'static str,
+    /// SI value (a choice: its index).
+    pub get: fn(&Params) -> f64,
+    /// Sets the SI value (a choice: its index).
+    pub set: fn(&mut Params, f64),
+    /// The CLI flag that overrides this parameter on the subcommands that take it.
+    pub flag: Option<&'static str>,
+}
+
+/// A parameter whose value is out of its range, or a key that cannot be used: the key (or flag)
+/// as the user wrote it, the value as written, and what is allowed.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FieldError {
+    pub field: String,
+    pub value: String,
+    pub allowed: String,
+}
+
+impl std::fmt::Display for FieldError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} = {} is out of range: {}",
+            self.field, self.value, self.allowed
+        )
+    }
+}
+
+/// A number as the user reads it: `1e13` rather than `10000000000000`.
+pub fn fmt_number(v: f64) -> String {
+    let a = v.abs();
+    if v != 0.0 && a.is_finite() && !(1e-3..1e6).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+impl ParamSpec {
+    /// The key without its section (`module_mm`).
+    pub fn name(&self) -> &'static str {
+        self.key.split_once('.').map_or(self.key, |(_, name)| name)
+    }
+
+    /// The value in the key's unit.
+    pub fn shown(&self, p: &Params) -> f64 {
+        self.conversion.from_si((self.get)(p))
+    }
+
+    /// Sets the value given in the key's unit.
+    pub fn set_shown(&self, p: &mut Params, shown: f64) {
+        (self.set)(p, self.conversion.to_si(shown))
+    }
+
+    /// The default (the paper's Table 1), in the key's unit.
+    pub fn default_shown(&self) -> f64 {
+        self.shown(&Params::default())
+    }
+
+    /// The value as it is written in a file or shown in text.
+    pub fn format_shown(&self, shown: f64) -> String {
+        match self.kind {
+            Kind::Choice(names) => names
+                .get(shown as usize)
+                .map_or_else(|| fmt_number(shown), |n| (*n).to_string()),
+            Kind::Integer => format!("{shown}"),
+            Kind::Real => fmt_number(shown),
+        }
+    }
+
+    /// The allowed range in words, in the key's unit, for the parameter set `p`:
+    /// `[0, 1)`, `(0, 0.5 × module_mm = 2.5]`, `one of "plane_strain", "plane_stress"`.
+    pub fn allowed(&self, p: &Params) -> String {
+        if let Kind::Choice(names) = self.kind {
+            let list: Vec<String> = names.iter().map(|n| format!("\"{n}\"")).collect();
+            return format!("one of {}", list.join(", "));
+        }
+        let end = |b: &Bound, is_lower: bool| match b.limit {
+            Limit::None => "∞".to_string(),
+            Limit::Fixed(v) => fmt_number(v),
+            // Shown to 6 significant digits, rounded into the range so that the number shown
+            // is itself allowed.
+            Limit::Derived(_, why) => match b.value(p) {
+                Some(v) => format!("{} ({why})", fmt_number(round_inward(v, is_lower))),
+                None => why.to_string(),
+            },
+        };
+        let lo = if self.min.open { "(" } else { "[" };
+        let hi = if self.max.open { ")" } else { "]" };
+        let whole = if self.kind == Kind::Integer {
+            ", a whole number"
+        } else {
+            ""
+        };
+        format!(
+            "{lo}{}, {}{hi}{whole}",
+            end(&self.min, true),
+            end(&self.max, false)
+        )
+    }
+
+    /// Whether `shown` (in the key's unit) lies in the allowed range for the parameter set `p`.
+    pub fn accepts(&self, p: &Params, shown: f64) -> bool {
+        if !shown.is_finite() {
+            return false;
+        }
+        match self.kind {
+            Kind::Choice(names) => return shown >= 0.0 && (shown as usize) < names.len(),
+            Kind::Integer if shown.fract() != 0.0 => return false,
+            _ => {}
+        }
+        let above = match self.min.value(p) {
+            None => true,
+            Some(lo) if self.min.open => shown > lo,
+            Some(lo) => shown >= lo,
+        };
+        let below = match self.max.value(p) {
+            None => true,
+            Some(hi) if self.max.open => shown < hi,
+            Some(hi) => shown <= hi,
+        };
+        above && below
+    }
+
+    /// The error for `shown` under the name `field` (the key, or the CLI flag), if it is out of
+    /// range.
+    pub fn check_named(&self, field: &str, p: &Params, shown: f64) -> Option<FieldError> {
+        (!self.accepts(p, shown)).then(|| FieldError {
+            field: field.to_string(),
+            value: self.format_shown(shown),
+            allowed: self.allowed(p),
+        })
+    }
+
+    /// The error for this parameter's value in `p`, if it is out of range.
+    pub fn check(&self, p: &Params) -> Option<FieldError> {
+        self.check_named(self.key, p, self.shown(p))
+    }
+
+    /// Whether either end of the range follows from other parameters.
+    pub fn has_derived_limit(&self) -> bool {
+        matches!(self.min.limit, Limit::Derived(..)) || matches!(self.max.limit, Limit::Derived(..))
+    }
+
+    /// The error for this parameter's value in `p` against the fixed ends of its range only
+    /// (a derived end is checked once the fields it follows from are valid).
+    fn check_fixed(&self, p: &Params) -> Option<FieldError> {
+        let fixed_only = ParamSpec {
+            min: if matches!(self.min.limit, Limit::Derived(..)) {
+                NONE
+            } else {
+                self.min
+            },
+            max: if matches!(self.max.limit, Limit::Derived(..)) {
+                NONE
+            } else {
+                self.max
+            },
+            ..*self
+        };
+        fixed_only.check(p).map(|e| FieldError {
+            allowed: self.allowed(p),
+            ..e
+        })
+    }
+}
+
+/// The parameter with config key `key`.
+pub fn spec(key: &str) -> Option<&'static ParamSpec> {
+    PARAMETERS.iter().find(|s| s.key == key)
+}
+
+/// The parameter that the CLI flag `flag` (`--mu`) overrides.
+pub fn spec_by_flag(flag: &str) -> Option<&'static ParamSpec> {
+    PARAMETERS.iter().find(|s| s.flag == Some(flag))
+}
+
+/// Every parameter whose value in `p` is out of its range (each field on its own; the
+/// feasibility of the pair as a whole is [`crate::config::validate`]'s second step).
+///
+/// Fixed ends first: a derived end (`normal_backlash_mm` ≤ 0.5 × `module_mm`) is checked only
+/// when every fixed end holds, so that one bad module is reported once, not again under each
+/// field whose range follows from it.
+pub fn field_errors(p: &Params) -> Vec<FieldError> {
+    let fixed: Vec<FieldError> = PARAMETERS.iter().filter_map(|s| s.check_fixed(p)).collect();
+    if !fixed.is_empty() {
+        return fixed;
+    }
+    PARAMETERS.iter().filter_map(|s| s.check(p)).collect()
+}
+
+/// The README's parameter table (Markdown), one row per parameter.
+pub fn markdown() -> String {
+    let mut out = String::from("| key | unit | default (Table 1) | allowed | meaning |\n");
+    out.push_str("|---|---|---|---|---|\n");
+    let p = Params::default();
+    for s in PARAMETERS {
+        let unit = if s.unit.is_empty() { "–" } else { s.unit };
+        out.push_str(&format!(
+            "| `{}` | {} | {} | {} | {} |\n",
+            s.key,
+            unit,
+            s.format_shown(s.default_shown()),
+            s.allowed(&p).replace('|', "\\|"),
+            s.doc
+        ));
+    }
+    out
+}
+
+/// `v` to 6 significant digits, rounded towards the inside of the range: up at the lower end,
+/// down at the upper end.
+fn round_inward(v: f64, is_lower: bool) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let scale = 10f64.powi(5 - v.abs().log10().floor() as i32);
+    let r = if is_lower {
+        (v * scale).ceil()
+    } else {
+        (v * scale).floor()
+    } / scale;
+    // Binary rounding of the scaled value can land a hair outside: keep v then.
+    if (is_lower && r < v) || (!is_lower && r > v) {
+        v
+    } else {
+        r
+    }
+}
+
+const MM: Conversion = Conversion::Factor(1e-3);
+const GPA: Conversion = Conversion::Factor(1e9);
+const SI: Conversion = Conversion::Factor(1.0);
+
+/// The rack's corner rounding must fit its tooth tip:
+/// ρ_f* ≤ (π/4 − h_f* tan α) cos α / (1 − sin α).
+fn rack_root_radius_limit(p: &Params) -> f64 {
+    let g = &p.geometry;
+    let (s, c) = g.pressure_angle.sin_cos();
+    ((std::f64::consts::FRAC_PI_4 - g.rack.dedendum_factor * g.pressure_angle.tan()) * c
+        / (1.0 - s))
+        .max(0.0)
+}
+
+/// Declares the parameters of one gear (`pinion` or `gear`): the same keys, each spelled once.
+macro_rules! gear_parameters {
+    ($section:expr, $who:ident, $z:literal, $c:literal, $d:literal, $j:literal, $m:literal) => {
+        [
+            ParamSpec {
+                key: concat!(stringify!($who), ".teeth"),
+                section: $section,
+                label: concat!("teeth ", $z),
+                unit: "",
+                conversion: SI,
+                kind: Kind::Integer,
+                min: closed(6.0),
+                max: closed(1000.0),
+                doc: concat!("number of teeth ", $z, " (Table 1: 20)"),
+                get: |p| f64::from(p.$who.teeth),
+                set: |p, v| p.$who.teeth = v.round().clamp(0.0, f64::from(u32::MAX)) as u32,
+                flag: None,
+            },
+            ParamSpec {
+                key: concat!(stringify!($who), ".profile_shift"),
+                section: $section,
+                label: "profile shift x",
+                unit: "",
+                conversion: SI,
+                kind: Kind::Real,
+                min: closed(-1.0),
+                max: closed(1.5),
+                doc: "profile shift coefficient x, times the module (the paper's set is unshifted)",
+                get: |p| p.$who.profile_shift,
+                set: |p, v| p.$who.profile_shift = v,
+                flag: None,
+            },
+            ParamSpec {
+                key: concat!(stringify!($who), ".inertia_kg_m2"),
+                section: $section,
+                label: concat!("inertia ", $j),
+                unit: "kg m²",
+                conversion: SI,
+                kind: Kind::Real,
+                min: open(0.0),
+                max: closed(1e6),
+                doc: concat!("polar mass moment of inertia ", $j),
+                get: |p| p.$who.inertia,
+                set: |p, v| p.$who.inertia = v,
+                flag: None,
+            },
+            ParamSpec {
+                key: concat!(stringify!($who), ".mass_kg"),
+                section: $section,
+                label: concat!("mass ", $m),
+                unit: "kg",
+                conversion: SI,
+                kind: Kind::Real,
+                min: open(0.0),
+                max: closed(1e6),
+                doc: concat!("mass ", $m),
+                get: |p| p.$who.mass,
+                set: |p, v| p.$who.mass = v,
+                flag: None,
+            },
+            ParamSpec {
+                key: concat!(stringify!($who), ".bearing_stiffness_n_per_m"),
+                section: $section,
+                label: concat!("bearing stiffness ", $c),
+                unit: "N/m",
+                conversion: SI,
+                kind: Kind::Real,
+                min: open(0.0),
+                max: closed(1e13),
+                doc: concat!("bearing stiffness ", $c, ", the same in x and y"),
+                get: |p| p.$who.bearing_stiffness,
+                set: |p, v| p.$who.bearing_stiffness = v,
+                flag: None,
+            },
+            ParamSpec {
+                key: concat!(stringify!($who), ".bearing_damping_n_s_per_m"),
+                section: $section,
+                label: concat!("bearing damping ", $d),
+                unit: "N s/m",
+                conversion: SI,
+                kind: Kind::Real,
+                min: closed(0.0),
+                max: closed(1e9),
+                doc: concat!("bearing damping ", $d),
+                get: |p| p.$who.bearing_damping,
+                set: |p, v| p.$who.bearing_damping = v,
+                flag: None,
+            },
+            ParamSpec {
+                key: concat!(stringify!($who), ".shaft_radius_mm"),
+                section: $section,
+                label: "shaft seat radius",
+                unit: "mm",
+                conversion: MM,
+                kind: Kind::Real,
+                min: open(0.0),
+                max: closed(10_000.0),
+                doc: "not in the paper: radius where the finite-element model is clamped; \
+                      left out: 0.3 × the pitch radius (at most the root radius less one module)",
+                get: |p| p.$who.shaft_radius,
+                set: |p, v| p.$who.shaft_radius = v,
+                flag: None,
+            },
+        ]
+    };
+}
+
+const PINION: [ParamSpec; 7] =
+    gear_parameters!(Section::Pinion, pinion, "z_p", "c_p", "d_p", "J_p", "m_p");
+const GEAR: [ParamSpec; 7] =
+    gear_parameters!(Section::Gear, gear, "z_g", "c_g", "d_g", "J_g", "m_g");
+
+const GEOMETRY: [ParamSpec; 8] = [
+    ParamSpec {
+        key: "geometry.module_mm",
+        section: Section::Geometry,
+        label: "module m",
+        unit: "mm",
+        conversion: MM,
+        kind: Kind::Real,
+        min: open(0.0),
+        max: closed(1000.0),
+        doc: "basic rack module m",
+        get: |p| p.geometry.module,
+        set: |p, v| p.geometry.module = v,
+        flag: None,
+    },
+    ParamSpec {
+        key: "geometry.pressure_angle_deg",
+        section: Section::Geometry,
+        label: "pressure angle α",
+        unit: "°",
+        conversion: Conversion::Degrees,
+        kind: Kind::Real,
+        min: closed(10.0),
+        max: closed(35.0),
+        doc: "basic rack pressure angle α",
+        get: |p| p.geometry.pressure_angle,
+        set: |p, v| p.geometry.pressure_angle = v,
+        flag: None,
+    },
+    ParamSpec {
+        key: "geometry.face_width_mm",
+        section: Section::Geometry,
+        label: "face width L",
+        unit: "mm",
+        conversion: MM,
+        kind: Kind::Real,
+        min: open(0.0),
+        max: closed(10_000.0),
+        doc: "face width L",
+        get: |p| p.geometry.face_width,
+        set: |p, v| p.geometry.face_width = v,
+        flag: None,
+    },
+    ParamSpec {
+        key: "geometry.tip_rounding_radius_mm",
+        section: Section::Geometry,
+        label: "tip rounding r",
+        unit: "mm",
+        conversion: MM,
+        kind: Kind::Real,
+        min: open(0.0),
+        max: Bound {
+            limit: Limit::Derived(|p| p.geometry.module / 1e-3, "module_mm"),
+            open: false,
+        },
+        doc: "tooth tip corner rounding radius r (Table 1: 0.05 m); it must also fit the tip",
+        get: |p| p.geometry.tip_rounding_radius,
+        set: |p, v| p.geometry.tip_rounding_radius = v,
+        flag: None,
+    },
+    ParamSpec {
+        key: "geometry.normal_backlash_mm",
+        section: Section::Geometry,
+        label: "normal backlash j_n",
+        unit: "mm",
+        conversion: MM,
+        kind: Kind::Real,
+        min: closed(0.0),
+        max: Bound {
+            limit: Limit::Derived(|p| 0.5 * p.geometry.module / 1e-3, "0.5 × module_mm"),
+            open: false,
+        },
+        doc: "normal backlash j_n (Table 1: 0.0725 m), split equally between the gears as tooth thinning",
+        get: |p| p.geometry.normal_backlash,
+        set: |p, v| p.geometry.normal_backlash = v,
+        flag: None,
+    },
+    ParamSpec {
+        key: "geometry.rack_addendum_factor",
+        section: Section::Geometry,
+        label: "rack addendum h_a*",
+        unit: "",
+        conversion: SI,
+        kind: Kind::Real,
+        min: closed(0.5),
+        max: closed(1.5),
+        doc: "not in the paper: basic rack addendum h_a* (the gear tooth's addendum), times the module",
+        get: |p| p.geometry.rack.addendum_factor,
+        set: |p, v| p.geometry.rack.addendum_factor = v,
+        flag: None,
+    },
+    ParamSpec {
+        key: "geometry.rack_dedendum_factor",
+        section: Section::Geometry,
+        label: "rack dedendum h_f*",
+        unit: "",
+        conversion: SI,
+        kind: Kind::Real,
+        min: Bound {
+            limit: Limit::Derived(|p| p.geometry.rack.addendum_factor, "rack_addendum_factor"),
+            open: true,
+        },
+        max: closed(2.0),
+        doc: "not in the paper: basic rack dedendum h_f*, times the module",
+        get: |p| p.geometry.rack.dedendum_factor,
+        set: |p, v| p.geometry.rack.dedendum_factor = v,
+        flag: None,
+    },
+    ParamSpec {
+        key: "geometry.rack_root_radius_factor",
+        section: Section::Geometry,
+        label: "rack root radius ρ_f*",
+        unit: "",
+        conversion: SI,
+        kind: Kind::Real,
+        min: closed(0.0),
+        max: Bound {
+            limit: Limit::Derived(rack_root_radius_limit, "the largest the rack tip holds"),
+            open: false,
+        },
+        doc: "not in the paper: radius of the rack's tip corner rounding ρ_f*, times the module",
+        get: |p| p.geometry.rack.root_radius_factor,
+        set: |p, v| p.geometry.rack.root_radius_factor = v,
+        flag: None,
+    },
+];
+
+/// The plane models' names in the file, in [`PlaneModel`] index order.
+pub const PLANE_MODELS: &[&str] = &["plane_strain", "plane_stress"];
+
+const MATERIAL: [ParamSpec; 3] = [
+    ParamSpec {
+        key: "material.youngs_modulus_gpa",
+        section: Section::Material,
+        label: "Young's modulus E",
+        unit: "GPa",
+        conversion: GPA,
+        kind: Kind::Real,
+        min: open(0.0),
+        max: closed(10_000.0),
+        doc: "not in the paper: Young's modulus E (steel)",
+        get: |p| p.material.youngs_modulus,
+        set: |p, v| p.material.youngs_modulus = v,
+        flag: None,
+    },
+    ParamSpec {
+        key: "material.poisson_ratio",
+        section: Section::Material,
+        label: "Poisson's ratio ν",
+        unit: "",
+        conversion: SI,
+        kind: Kind::Real,
+        min: closed(0.0),
+        max: open(0.5),
+        doc: "not in the paper: Poisson's ratio ν (steel)",
+        get: |p| p.material.poisson_ratio,
+        set: |p, v| p.material.poisson_ratio = v,
+        flag: None,
+    },
+    ParamSpec {
+        key: "material.plane_model",
+        section: Section::Material,
+        label: "plane model",
+        unit: "",
+        conversion: SI,
+        kind: Kind::Choice(PLANE_MODELS),
+        min: NONE,
+        max: NONE,
+        doc: "not in the paper: plane strain (ε_z = 0, wide faces) or plane stress (σ_z = 0, thin gears)",
+        get: |p| match p.material.plane_model {
+            PlaneModel::PlaneStrain => 0.0,
+            PlaneModel::PlaneStress => 1.0,
+        },
+        set: |p, v| {
+            p.material.plane_model = if v == 1.0 {
+                PlaneModel::PlaneStress
+            } else {
+                PlaneModel::PlaneStrain
+            }
+        },
+        flag: None,
+    },
+];
+
+const DRIVE: [ParamSpec; 7] = [
+    ParamSpec {
+        key: "drive.input_inertia_kg_m2",
+        section: Section::Drive,
+        label: "input inertia J₁",
+        unit: "kg m²",
+        conversion: SI,
+        kind: Kind::Real,
+        min: open(0.0),
+        max: closed(1e6),
+        doc: "input inertia J_1",
+        get: |p| p.drive.input_inertia,
+        set: |p, v| p.drive.input_inertia = v,
+        flag: None,
+    },
+    ParamSpec {
+        key: "drive.output_inertia_kg_m2",
+        section: Section::Drive,
+        label: "output inertia J₂",
+        unit: "kg m²",
+        conversion: SI,
+        kind: Kind::Real,
+        min: open(0.0),
+        max: closed(1e6),
+        doc: "output inertia J_2",
+        get: |p| p.drive.output_inertia,
+        set: |p, v| p.drive.output_inertia = v,
+        flag: None,
+    },
+    ParamSpec {
+        key: "drive.input_stiffness_n_m_per_rad",
+        section: Section::Drive,
+        label: "input shaft c₁",
+        unit: "N m/rad",
+        conversion: SI,
+        kind: Kind::Real,
+        min: open(0.0),
+        max: closed(1e10),
+        doc: "input shaft torsional stiffness c_1",
+        get: |p| p.drive.input_stiffness,
+        set: |p, v| p.drive.input_stiffness = v,
+        flag: None,
+    },
+    ParamSpec {
+        key: "drive.output_stiffness_n_m_per_rad",
+        section: Section::Drive,
+        label: "output shaft c₂",
+        unit: "N m/rad",
+        conversion: SI,
+        kind: Kind::Real,
+        min: open(0.0),
+        max: closed(1e10),
+        doc: "output shaft torsional stiffness c_2",
+        get: |p| p.drive.output_stiffness,
+        set: |p, v| p.drive.output_stiffness = v,
+        flag: None,
+    },
+    ParamSpec {
+        key: "drive.input_damping_n_m_s_per_rad",
+        section: Section::Drive,
+        label: "input damping d₁",
+        unit: "N m s/rad",
+        conversion: SI,
+        kind: Kind::Real,
+        min: closed(0.0),
+        max: closed(1e6),
+        doc: "input shaft damping d_1",
+        get: |p| p.drive.input_damping,
+        set: |p, v| p.drive.input_damping = v,
+        flag: None,
+    },
+    ParamSpec {
+        key: "drive.output_damping_n_m_s_per_rad",
+        section: Section::Drive,
+        label: "output damping d₂",
+        unit: "N m s/rad",
+        conversion: SI,
+        kind: Kind::Real,
+        min: closed(0.0),
+        max: closed(1e6),
+        doc: "output shaft damping d_2",
+        get: |p| p.drive.output_damping,
+        set: |p, v| p.drive.output_damping = v,
+        flag: None,
+    },
+    ParamSpec {
+        key: "drive.brake_torque_n_m",
+        section: Section::Drive,
+        label: "brake torque M",
+        unit: "N m",
+        conversion: SI,
+        kind: Kind::Real,
+        min: open(0.0),
+        max: closed(1e7),
+        doc: "braking torque M_brake on the output",
+        get: |p| p.drive.brake_torque,
+        set: |p, v| p.drive.brake_torque = v,
+        flag: None,
+    },
+];
+
+const MESH: [ParamSpec; 2] = [
+    ParamSpec {
+        key: "mesh.damping_n_s_per_m",
+        section: Section::Mesh,
+        label: "mesh damping d",
+        unit: "N s/m",
+        conversion: SI,
+        kind: Kind::Real,
+        min: closed(0.0),
+        max: closed(1e9),
+        doc: "gear mesh damping d, acting on Δv_n (eqs 23–24)",
+        get: |p| p.mesh.damping,
+        set: |p, v| p.mesh.damping = v,
+        flag: None,
+    },
+    ParamSpec {
+        key: "mesh.friction_coefficient",
+        section: Section::Mesh,
+        label: "friction μ",
+        unit: "",
+        conversion: SI,
+        kind: Kind::Real,
+        min: closed(0.0),
+        max: open(1.0),
+        doc: "Coulomb friction coefficient μ (eqs 23–29)",
+        get: |p| p.mesh.friction_coefficient,
+        set: |p, v| p.mesh.friction_coefficient = v,
+        flag: Some("--mu"),
+    },
+];
+
+const fn concat_specs<const N: usize>(groups: [&[ParamSpec]; 6]) -> [ParamSpec; N] {
+    let mut out = [GEOMETRY[0]; N];
+    let mut n = 0;
+    let mut g = 0;
+    while g < groups.len() {
+        let mut i = 0;
+        while i < groups[g].len() {
+            out[n] = groups[g][i];
+            n += 1;
+            i += 1;
+        }
+        g += 1;
+    }
+    assert!(n == N, "PARAMETERS: wrong count");
+    out
+}
+
+/// Every user parameter, in file order (the sections of [`Section::ALL`]).
+pub static PARAMETERS: [ParamSpec; 34] =
+    concat_specs([&GEOMETRY, &PINION, &GEAR, &MATERIAL, &DRIVE, &MESH]);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keys_are_unique_and_belong_to_their_section() {
+        let mut seen = std::collections::HashSet::new();
+        for s in &PARAMETERS {
+            assert!(seen.insert(s.key), "{} twice", s.key);
+            assert_eq!(s.key.split('.').next(), Some(s.section.name()), "{}", s.key);
+        }
+    }
+
+    #[test]
+    fn every_default_is_accepted_by_its_own_range() {
+        let p = Params::default();
+        assert!(field_errors(&p).is_empty(), "{:?}", field_errors(&p));
+    }
+
+    #[test]
+    fn every_number_parameter_is_bounded_on_both_sides() {
+        for s in &PARAMETERS {
+            if !matches!(s.kind, Kind::Choice(_)) {
+                assert!(
+                    !matches!(s.min.limit, Limit::None),
+                    "{} has no lower bound",
+                    s.key
+                );
+                assert!(
+                    !matches!(s.max.limit, Limit::None),
+                    "{} has no upper bound",
+                    s.key
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn every_accessor_reads_back_what_it_writes_and_touches_only_its_field() {
+        for s in &PARAMETERS {
+            let mut p = Params::default();
+            let v = match s.kind {
+                Kind::Integer => 23.0,
+                Kind::Choice(_) => 1.0,
+                Kind::Real => 0.123,
+            };
+            (s.set)(&mut p, v);
+            assert_eq!((s.get)(&p), v, "{}", s.key);
+            // Exactly one parameter changed: this one.
+            let changed: Vec<&str> = PARAMETERS
+                .iter()
+                .filter(|o| (o.get)(&p) != (o.get)(&Params::default()))
+                .map(|o| o.key)
+                .collect();
+            assert_eq!(changed, vec![s.key]);
+        }
+    }
+
+    #[test]
+    fn ranges_read_as_intervals_in_the_keys_unit() {
+        let p = Params::default();
+        assert_eq!(
+            spec("mesh.friction_coefficient").unwrap().allowed(&p),
+            "[0, 1)"
+        );
+        assert_eq!(
+            spec("geometry.normal_backlash_mm").unwrap().allowed(&p),
+            "[0, 2.5 (0.5 × module_mm)]"
+        );
+        assert_eq!(
+            spec("pinion.teeth").unwrap().allowed(&p),
+            "[6, 1000], a whole number"
+        );
+    }
+}

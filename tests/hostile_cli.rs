@@ -1,0 +1,329 @@
+//! The command line under hostile input: every bad input is refused at once (exit code 2,
+//! naming the flag or file as the user wrote it, with the allowed range), before any work;
+//! interrupted and unconverged runs never leave a file that looks like a whole result.
+//!
+//! Each case runs the real binary. Refusals come before any solver work, so these cases are
+//! fast even in a debug build; the runs that do solve use the linear stand-in mesh model.
+
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn gearscope(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args(args)
+        .env(
+            "GEARSCOPE_CACHE_DIR",
+            std::env::temp_dir().join("gearscope-test-cache"),
+        )
+        .output()
+        .expect("run gearscope")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Asserts exit code 2 and that stderr names every one of `names`.
+fn refused(args: &[&str], names: &[&str]) {
+    let o = gearscope(args);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+    assert!(!e.contains("panicked"), "{args:?}: {e}");
+    for n in names {
+        assert!(e.contains(n), "{args:?}: `{n}` not named in: {e}");
+    }
+}
+
+#[test]
+fn every_bound_is_refused_naming_the_flag_and_its_range() {
+    let cases: &[(&[&str], &[&str])] = &[
+        (&["run", "--rpm", "1e12"], &["--rpm", "[1, 20000] rpm"]),
+        (&["run", "--rpm", "0.001"], &["--rpm", "[1, 20000] rpm"]),
+        (&["run", "--rpm", "nan"], &["--rpm"]),
+        (
+            &["run", "--max-time-step", "1e-12"],
+            &["--max-time-step", "1e-8"],
+        ),
+        (&["run", "--max-time-step", "1"], &["--max-time-step"]),
+        (&["run", "--cycles", "0"], &["--cycles", "[1, 200]"]),
+        (
+            &["run", "--max-cycles", "100000000"],
+            &["--max-cycles", "5000"],
+        ),
+        (
+            &["static", "--positions", "1"],
+            &["--positions", "[2, 20000]"],
+        ),
+        (&["static", "--positions", "99999999999"], &["--positions"]),
+        (&["stiffness", "--steps", "0"], &["--steps"]),
+        (
+            &["friction-estimate", "--harmonics", "100000"],
+            &["--harmonics"],
+        ),
+        (&["sweep", "--threads", "100000"], &["--threads"]),
+        (&["sweep", "--from", "0"], &["--from", "rpm"]),
+        (&["sweep", "--to", "1e9"], &["--to"]),
+        (&["sweep", "--step", "0"], &["--step"]),
+        (
+            &["sweep", "--from", "1", "--to", "20000", "--step", "0.001"],
+            &["number of speeds", "20000"],
+        ),
+        (
+            &["sweep", "--from", "3000", "--to", "2000"],
+            &["--to", "--from"],
+        ),
+        (&["run", "--mu", "2"], &["--mu", "[0, 1)"]),
+        (
+            &["geometry", "--set", "pinion.teeth=100000"],
+            &["pinion.teeth", "[6, 1000]"],
+        ),
+        (
+            &["geometry", "--set", "nonsense"],
+            &["--set nonsense", "KEY=VALUE"],
+        ),
+        (
+            &["run", "--model", "linear", "--pair-stiffness=-1"],
+            &["--pair-stiffness"],
+        ),
+    ];
+    for (args, names) in cases {
+        refused(args, names);
+    }
+}
+
+#[test]
+fn a_config_is_read_only_from_a_regular_file_of_bounded_size() {
+    let dir = tempfile::tempdir().unwrap();
+    let big = dir.path().join("big.toml");
+    std::fs::write(&big, vec![b'#'; 5 * 1024 * 1024]).unwrap();
+    let d = dir.path().to_str().unwrap();
+    refused(&["geometry", "--config", d], &[d, "directory"]);
+    refused(
+        &["geometry", "--config", "/dev/zero"],
+        &["/dev/zero", "not a regular file"],
+    );
+    let b = big.to_str().unwrap();
+    refused(&["geometry", "--config", b], &[b, "bytes"]);
+    refused(
+        &["geometry", "--config", "/nonexistent/x.toml"],
+        &["/nonexistent/x.toml"],
+    );
+    // Every bad field of a file, at once.
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(
+        &bad,
+        "[geometry]\nmodule_mm = -1\n[mesh]\nfriction_coefficient = 7\n",
+    )
+    .unwrap();
+    refused(
+        &["geometry", "--config", bad.to_str().unwrap()],
+        &[
+            "bad.toml",
+            "geometry.module_mm",
+            "mesh.friction_coefficient",
+            "2 invalid parameters",
+        ],
+    );
+}
+
+#[test]
+fn an_unwritable_output_path_is_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    let started = Instant::now();
+    refused(
+        &["run", "--csv", "/nonexistent-folder/run.csv"],
+        &["--csv", "does not exist"],
+    );
+    refused(&["static", "--csv", d], &["--csv", "folder"]);
+    refused(&["sweep", "--csv", "/nonexistent-folder/s.csv"], &["--csv"]);
+    // Refused before the FE tables or any run: well under the seconds a solve takes.
+    eprintln!("four refusals in {:?}", started.elapsed());
+}
+
+#[test]
+fn an_unconverged_run_writes_no_result_unless_asked_and_then_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("run.csv");
+    let c = csv.to_str().unwrap();
+    let base = [
+        "run",
+        "--model",
+        "linear",
+        "--max-cycles",
+        "1",
+        "--cycles",
+        "1",
+        "--csv",
+        c,
+    ];
+    let o = gearscope(&base);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(!csv.exists(), "an unconverged run wrote its CSV");
+    let mut json = base.to_vec();
+    json.push("--json");
+    let o = gearscope(&json);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "same exit code in JSON mode: {}",
+        stderr(&o)
+    );
+    assert!(
+        o.stdout.is_empty(),
+        "JSON of a transient printed without --allow-unconverged"
+    );
+    let mut allow = base.to_vec();
+    allow.push("--allow-unconverged");
+    let o = gearscope(&allow);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(
+        text.starts_with("# NOT CONVERGED"),
+        "{}",
+        &text[..80.min(text.len())]
+    );
+}
+
+fn send(signal: &str, pid: u32) {
+    let ok = Command::new("kill")
+        .args([signal, &pid.to_string()])
+        .status()
+        .expect("kill")
+        .success();
+    assert!(ok, "kill {signal} {pid}");
+}
+
+fn wait_with_timeout(child: &mut std::process::Child, limit: Duration) -> std::process::ExitStatus {
+    let start = Instant::now();
+    loop {
+        if let Some(s) = child.try_wait().expect("wait") {
+            return s;
+        }
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            panic!("gearscope did not stop within {limit:?} of the signal");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+#[test]
+fn an_interrupted_sweep_writes_its_finished_rows_to_a_marked_partial_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("sweep.csv");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args([
+            "sweep", "--model", "linear", "--from", "600", "--to", "7000", "--step", "10",
+        ])
+        .args(["--threads", "1", "--csv", csv.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn sweep");
+    // Let it finish a few speeds (641 take far longer than this in any build).
+    std::thread::sleep(Duration::from_secs(4));
+    send("-INT", child.id());
+    let status = wait_with_timeout(&mut child, Duration::from_secs(120));
+    assert_eq!(
+        status.code(),
+        Some(1),
+        "an interrupted sweep is not a success"
+    );
+    assert!(
+        !csv.exists(),
+        "the complete file's name must hold only a complete sweep"
+    );
+    let partial = dir.path().join("sweep.partial.csv");
+    let text = std::fs::read_to_string(&partial).expect("sweep.partial.csv written");
+    let mut lines = text.lines();
+    let mark = lines.next().unwrap();
+    assert!(
+        mark.starts_with("# interrupted:") && mark.contains("of 641 speeds"),
+        "{mark}"
+    );
+    assert!(lines.next().unwrap().starts_with("rpm,"));
+    let rpms: Vec<f64> = lines
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(rpms.len() < 641);
+    assert!(rpms.windows(2).all(|w| w[0] < w[1]), "rows sorted by speed");
+    assert!(
+        rpms.iter().all(|r| ((r - 600.0) / 10.0).fract() == 0.0),
+        "rows on the grid"
+    );
+    // No temporary is left behind.
+    let names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, vec!["sweep.partial.csv".to_string()], "{names:?}");
+}
+
+#[cfg(feature = "rerun")]
+#[test]
+fn a_recording_killed_by_sigterm_leaves_no_file_and_stale_temporaries_are_removed() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run.rrd");
+    // A temporary of a process that no longer exists (PID above Linux's pid_max).
+    let stale = dir.path().join(".run.rrd.partial-4194304");
+    std::fs::write(&stale, "half").unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args([
+            "record", "--rpm", "100", "--cycles", "200", "--model", "linear",
+        ])
+        .args(["--out", out.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn record");
+    std::thread::sleep(Duration::from_secs(3));
+    send("-TERM", child.id());
+    let status = wait_with_timeout(&mut child, Duration::from_secs(60));
+    assert_ne!(status.code(), Some(0));
+    assert!(!stale.exists(), "the stale temporary was not removed");
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+    assert!(left.is_empty(), "files left after SIGTERM: {left:?}");
+    assert!(Path::new(dir.path()).exists());
+}
+
+#[test]
+fn a_load_the_face_cannot_carry_is_flagged_in_the_json() {
+    let o = gearscope(&[
+        "static",
+        "--model",
+        "linear",
+        "--positions",
+        "5",
+        "--json",
+        "--set",
+        "drive.brake_torque_n_m=1000000",
+        "--set",
+        "geometry.face_width_mm=1",
+    ]);
+    let e = stderr(&o);
+    let json: serde_json::Value = match serde_json::from_slice(&o.stdout) {
+        Ok(v) => v,
+        // The static solve itself may fail at such a load: then the warning came first and
+        // the error says which analysis failed and points to it, exit code 1.
+        Err(_) => {
+            assert!(e.contains("load too high for this face width"), "{e}");
+            assert!(
+                e.contains("static analysis over 5 positions found no equilibrium"),
+                "{e}"
+            );
+            assert!(e.contains("see the warning above"), "{e}");
+            assert_eq!(o.status.code(), Some(1));
+            return;
+        }
+    };
+    let codes: Vec<&str> = json["warnings"]
+        .as_array()
+        .expect("warnings list")
+        .iter()
+        .filter_map(|w| w["code"].as_str())
+        .collect();
+    assert!(codes.contains(&"contact_half_width"), "{codes:?}");
+    assert!(e.contains("load too high for this face width"), "{e}");
+}
