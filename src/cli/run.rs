@@ -180,7 +180,7 @@ fn output_json(
     }
 }
 
-fn write_csv(path: &PathBuf, r: &SteadyState) -> anyhow::Result<()> {
+fn write_csv(path: &std::path::Path, r: &SteadyState) -> anyhow::Result<()> {
     let samples = &r.history.samples;
     let max_contacts = samples.iter().map(|s| s.contacts.len()).max().unwrap_or(0);
     use std::fmt::Write as _;

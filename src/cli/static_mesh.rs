@@ -95,7 +95,7 @@ fn largest_distance(rows: &[StaticSolution]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-fn write_csv(path: &PathBuf, rows: &[StaticSolution]) -> anyhow::Result<()> {
+fn write_csv(path: &std::path::Path, rows: &[StaticSolution]) -> anyhow::Result<()> {
     let max_contacts = rows.iter().map(|r| r.contacts.len()).max().unwrap_or(0);
     use std::fmt::Write as _;
     let mut f = String::new();
