@@ -12,7 +12,7 @@ use super::cache;
 use super::hertz::{effective_radius, HertzMaterial};
 use super::settings::ComplianceSettings;
 use super::solve::{solve_contact_forces, NearContactLaw, MAX_CONTACTS};
-use super::table::FlexibilityTable;
+use super::table::{FlexibilityTable, Stencil};
 use super::{LoadedContact, MeshForceModel};
 use crate::contact::{find_contacts, BearingDeflection, Contact, MeshKinematics};
 use crate::geometry::{GearPair, Member};
@@ -30,6 +30,13 @@ fn wrap(d: i32, z: i32) -> i32 {
     } else {
         r
     }
+}
+
+/// The table stencils of one contact: at its flank position on the pinion and on the gear.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactStencils {
+    pub pinion: Stencil,
+    pub gear: Stencil,
 }
 
 /// How a table was obtained.
@@ -118,20 +125,41 @@ impl FeMesh {
     /// The coupled flexibility α_p,i,j + α_g,i,j [m/N] of contacts i and j (eq 30).
     #[inline]
     pub fn flexibility(&self, ci: &Contact, cj: &Contact) -> f64 {
+        self.flexibility_at(ci, cj, &self.stencils(ci), &self.stencils(cj))
+    }
+
+    /// The interpolation stencils of a contact's flank positions on the pinion's and the gear's
+    /// table ([`FlexibilityTable::stencil`]).
+    #[inline]
+    pub fn stencils(&self, c: &Contact) -> ContactStencils {
+        ContactStencils {
+            pinion: self.pinion.stencil(c.flank_pinion),
+            gear: self.gear.stencil(c.flank_gear),
+        }
+    }
+
+    /// [`Self::flexibility`] with the contacts' stencils given ([`Self::stencils`]) [m/N].
+    #[inline]
+    pub fn flexibility_at(
+        &self,
+        ci: &Contact,
+        cj: &Contact,
+        si: &ContactStencils,
+        sj: &ContactStencils,
+    ) -> f64 {
         let zp = self.kin.pair().pinion.teeth as i32;
         let zg = self.kin.pair().gear.teeth as i32;
         let dp = wrap(ci.pinion_tooth - cj.pinion_tooth, zp);
         let dg = -wrap(ci.gear_tooth - cj.gear_tooth, zg);
         let ap = if dp == 0 {
-            self.pinion.self_flexibility(ci.flank_pinion)
+            self.pinion.self_flexibility_at(&si.pinion)
         } else {
-            self.pinion
-                .flexibility(dp, cj.flank_pinion, ci.flank_pinion)
+            self.pinion.flexibility_at(dp, &sj.pinion, &si.pinion)
         };
         let ag = if dg == 0 {
-            self.gear.self_flexibility(ci.flank_gear)
+            self.gear.self_flexibility_at(&si.gear)
         } else {
-            self.gear.flexibility(dg, cj.flank_gear, ci.flank_gear)
+            self.gear.flexibility_at(dg, &sj.gear, &si.gear)
         };
         ap + ag
     }
@@ -167,6 +195,7 @@ impl FeMesh {
             face_width: 1.0,
             material: self.hertz,
         }; MAX_CONTACTS];
+        let mut stencils = [ContactStencils::default(); MAX_CONTACTS];
         for (i, ci) in contacts.iter().enumerate() {
             let finite = [
                 ci.overlap,
@@ -187,8 +216,12 @@ impl FeMesh {
             }
             overlap[i] = ci.overlap;
             laws[i] = self.near_contact_law(ci);
+            stencils[i] = self.stencils(ci);
+        }
+        // Each contact's stencils once, then the k² table entries from them.
+        for (i, ci) in contacts.iter().enumerate() {
             for (j, cj) in contacts.iter().enumerate() {
-                flex[i][j] = self.flexibility(ci, cj);
+                flex[i][j] = self.flexibility_at(ci, cj, &stencils[i], &stencils[j]);
             }
         }
         let mut forces = [0.0; MAX_CONTACTS];

@@ -118,7 +118,18 @@ fn cubic_stencil(u: f64, n: usize) -> ([usize; 4], [f64; 4]) {
         0.5 * (-3.0 * t3 + 4.0 * t2 + t),
         0.5 * (t3 - t2),
     ];
-    // Ghosts: p_{-1} = 2 p_0 − p_1, p_n = 2 p_{n−1} − p_{n−2}.
+    if i >= 1 && i + 2 < n {
+        // Interior: the four points i − 1 ..= i + 2 exist, no ghost to fold in (the general
+        // path below gives the same indices and weights).
+        return ([i - 1, i, i + 1, i + 2], w);
+    }
+    fold_ghosts(i, w, n)
+}
+
+/// The end intervals of [`cubic_stencil`]: ghosts p_{-1} = 2 p_0 − p_1, p_n = 2 p_{n−1} − p_{n−2}
+/// folded into the weights of the real points.
+#[cold]
+fn fold_ghosts(i: usize, w: [f64; 4], n: usize) -> ([usize; 4], [f64; 4]) {
     let mut idx = [0usize; 4];
     let mut wt = [0.0; 4];
     let mut k = 0;
@@ -150,6 +161,15 @@ fn cubic_stencil(u: f64, n: usize) -> ([usize; 4], [f64; 4]) {
     (idx, wt)
 }
 
+/// The interpolation stencil of one flank position s: the grid indices and the Catmull–Rom
+/// weights of [`FlankGrid::stencil`]. A contact's stencil is computed once per force solve and
+/// serves every table entry of that contact (as load and as evaluation point).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Stencil {
+    pub index: [usize; 4],
+    pub weight: [f64; 4],
+}
+
 /// The flexibilities of one gear (see the module docs).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FlexibilityTable {
@@ -171,6 +191,25 @@ impl FlexibilityTable {
     /// diagonal along itself (the function is smooth there, not across it). |Δ| > 2 gives 0.
     #[inline]
     pub fn flexibility(&self, delta: i32, s_load: f64, s_eval: f64) -> f64 {
+        self.flexibility_at(delta, &self.stencil(s_load), &self.stencil(s_eval))
+    }
+
+    /// α(0, s, s) [m/N]: the loaded point's own flexibility, interpolated along the diagonal.
+    #[inline]
+    pub fn self_flexibility(&self, s: f64) -> f64 {
+        self.self_flexibility_at(&self.stencil(s))
+    }
+
+    /// The interpolation stencil at the flank position s [m] ([`FlankGrid::stencil`]).
+    #[inline]
+    pub fn stencil(&self, s: f64) -> Stencil {
+        let (index, weight) = self.grid.stencil(s);
+        Stencil { index, weight }
+    }
+
+    /// [`Self::flexibility`] from the stencils of s_load and s_eval [m/N].
+    #[inline]
+    pub fn flexibility_at(&self, delta: i32, load: &Stencil, eval: &Stencil) -> f64 {
         let data = match delta {
             0 => &self.loaded_tooth,
             -2 => &self.neighbours[0],
@@ -180,8 +219,8 @@ impl FlexibilityTable {
             _ => return 0.0,
         };
         let n = self.grid.len();
-        let (il, wl) = self.grid.stencil(s_load);
-        let (ie, we) = self.grid.stencil(s_eval);
+        let (il, wl) = (&load.index, &load.weight);
+        let (ie, we) = (&eval.index, &eval.weight);
         let mut v = 0.0;
         for a in 0..4 {
             for b in 0..4 {
@@ -191,11 +230,11 @@ impl FlexibilityTable {
         v
     }
 
-    /// α(0, s, s) [m/N]: the loaded point's own flexibility, interpolated along the diagonal.
+    /// [`Self::self_flexibility`] from the stencil of s [m/N].
     #[inline]
-    pub fn self_flexibility(&self, s: f64) -> f64 {
+    pub fn self_flexibility_at(&self, at: &Stencil) -> f64 {
         let n = self.grid.len();
-        let (i, w) = self.grid.stencil(s);
+        let (i, w) = (&at.index, &at.weight);
         (0..4)
             .map(|a| w[a] * self.loaded_tooth[i[a] * n + i[a]])
             .sum()

@@ -100,6 +100,18 @@ pub struct ContactLoad {
 /// The summands of eqs 23–29 for one contact.
 pub fn contact_load(contact: &Contact, normal: f64, friction: f64) -> ContactLoad {
     let (s, c) = (contact.normal_angle + contact.tau).sin_cos();
+    contact_load_along(contact, normal, friction, s, c)
+}
+
+/// [`contact_load`] with (sin(α+τ), cos(α+τ)) of the contact already known.
+#[inline]
+fn contact_load_along(
+    contact: &Contact,
+    normal: f64,
+    friction: f64,
+    s: f64,
+    c: f64,
+) -> ContactLoad {
     ContactLoad {
         torque_pinion: normal * contact.lever_arm_normal_pinion
             - friction * contact.lever_arm_friction_pinion,
@@ -312,7 +324,7 @@ impl<'a> GearTrain<'a> {
             };
             let friction =
                 mu * normal * regularised_sign(dvf, self.options.friction_velocity_scale);
-            let load = contact_load(c, normal, friction);
+            let load = contact_load_along(c, normal, friction, s, co);
             f.mesh_torque_pinion += load.torque_pinion;
             f.mesh_torque_gear += load.torque_gear;
             f.tooth_force_pinion[0] += load.force[0];
