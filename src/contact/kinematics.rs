@@ -263,20 +263,93 @@ pub fn find_contacts(
     out: &mut Vec<Contact>,
 ) {
     out.clear();
-    search(kin, gamma_pinion, gamma_gear, deflection, margin, |c| {
-        out.push(c)
-    });
+    let window = CandidateWindow::near_the_flanks(margin);
+    search(
+        kin,
+        gamma_pinion,
+        gamma_gear,
+        deflection,
+        window,
+        |c, teeth, geo| out.push(contact(c, teeth, &geo)),
+    );
 }
 
-/// The search behind [`find_contacts`]: hands every contact within the margin to `emit`.
+/// How far past the sharp tips (in base pitches) [`find_contacts`] looks for candidate pairs.
+/// A tooth touches the other gear's flank only with its involute or its tip rounding, both
+/// inside the sharp tip, so the pair's roll length on the common involute normal (which bearing
+/// deflections shift by their own size, micrometres) lies below the sharp tip's whenever it
+/// touches: a quarter pitch (≈ 3 mm for the paper set) leaves room for deflections a thousand
+/// times the largest the bearings see. A unit test checks the result against the full pitch.
+const FIND_PADDING_PITCHES: f64 = 0.25;
+
+/// Which candidate pairs a search visits and which it hands on.
+#[derive(Debug, Clone, Copy)]
+struct CandidateWindow {
+    /// Candidates reach this many base pitches past each gear's sharp tip.
+    padding_pitches: f64,
+    /// Contacts with overlap ≤ −margin [m] are dropped.
+    margin: f64,
+}
+
+impl CandidateWindow {
+    /// The contacts within `margin` of touching ([`find_contacts`]).
+    fn near_the_flanks(margin: f64) -> Self {
+        Self {
+            padding_pitches: FIND_PADDING_PITCHES,
+            margin,
+        }
+    }
+    /// Every pair with a point on both flanks, up to a whole pitch past the tips
+    /// ([`back_flank_clearance`]).
+    fn every_pair() -> Self {
+        Self {
+            padding_pitches: 1.0,
+            margin: 1.0,
+        }
+    }
+}
+
+/// Physical tooth indices (pinion, gear) of a candidate pair.
+type Teeth = (i32, i32);
+
+/// The contact of a candidate pair found by [`search`]: lever arms and normal slope from its
+/// points and normal.
+fn contact(c: &Centres, (pinion_tooth, gear_tooth): Teeth, geo: &Geometric) -> Contact {
+    let dp = sub(geo.xp, c.cp);
+    let dg = sub(geo.xg, c.cg);
+    Contact {
+        pinion_tooth,
+        gear_tooth,
+        kind: geo.kind,
+        overlap: geo.overlap,
+        normal_angle: geo.n[0].atan2(geo.n[1]) - c.tau,
+        tau: c.tau,
+        center_distance: c.a,
+        lever_arm_normal_pinion: cross(dp, geo.n),
+        lever_arm_normal_gear: -cross(dg, geo.n),
+        lever_arm_friction_pinion: dot(dp, geo.n),
+        lever_arm_friction_gear: -dot(dg, geo.n),
+        point_pinion: geo.xp,
+        point_gear: geo.xg,
+        normal: geo.n,
+        flank_pinion: geo.flank_p,
+        flank_gear: geo.flank_g,
+        curvature_radius_pinion: geo.curv_p,
+        curvature_radius_gear: geo.curv_g,
+    }
+}
+
+/// The search behind [`find_contacts`]: hands every candidate pair of `window` within its
+/// margin to `emit`, with the line of centres and the pair's teeth.
 fn search(
     kin: &MeshKinematics,
     gamma_pinion: f64,
     gamma_gear: f64,
     deflection: &BearingDeflection,
-    margin: f64,
-    mut emit: impl FnMut(Contact),
+    window: CandidateWindow,
+    mut emit: impl FnMut(&Centres, Teeth, Geometric),
 ) {
+    let margin = window.margin;
     if !(gamma_pinion.is_finite() && gamma_gear.is_finite() && margin.is_finite()) {
         return;
     }
@@ -291,11 +364,17 @@ fn search(
     let ang_g = |jl: i64| -rem_g + g.orientation - jl as f64 * g.pitch_angle;
     let base_p = p.base * (ang_p(0) + p.eta - c.phi);
     let base_g = g.base * (ang_g(0) + g.eta - c.phi - PI);
-    let rho_lo = c.length - g.rho_tip - p.base_pitch;
-    let rho_hi = p.rho_tip + p.base_pitch;
+    let padding = window.padding_pitches * p.base_pitch;
+    let rho_lo = c.length - g.rho_tip - padding;
+    let rho_hi = p.rho_tip + padding;
     let k_lo = ((rho_lo - base_p) / p.base_pitch).ceil() as i64;
     let k_hi = ((rho_hi - base_p) / p.base_pitch).floor() as i64;
     let n_inv = unit(c.phi + FRAC_PI_2);
+    // The base tangent points T_p = C_p + g_p e(φ_p), T_g = C_g − g_g e(φ_p) of the involute
+    // normal: the same for every candidate pair.
+    let (sin_phi, cos_phi) = c.phi.sin_cos();
+    let tangent_p = [c.cp[0] + p.base * cos_phi, c.cp[1] + p.base * sin_phi];
+    let tangent_g = [c.cg[0] - g.base * cos_phi, c.cg[1] - g.base * sin_phi];
     for kl in k_lo..=k_hi {
         let rho_p = base_p + kl as f64 * p.base_pitch;
         let jl = ((rho_p + base_g - c.length) / g.base_pitch).round() as i64;
@@ -308,12 +387,12 @@ fn search(
             tip_contact(kin, &c, TipOf::Gear, ang_g(jl), ang_p(kl), rho_p)
         } else if rho_p >= p.rho_form && rho_g >= g.rho_form {
             let xp = [
-                c.cp[0] + p.base * c.phi.cos() + rho_p * n_inv[0],
-                c.cp[1] + p.base * c.phi.sin() + rho_p * n_inv[1],
+                tangent_p[0] + rho_p * n_inv[0],
+                tangent_p[1] + rho_p * n_inv[1],
             ];
             let xg = [
-                c.cg[0] - g.base * c.phi.cos() - rho_g * n_inv[0],
-                c.cg[1] - g.base * c.phi.sin() - rho_g * n_inv[1],
+                tangent_g[0] - rho_g * n_inv[0],
+                tangent_g[1] - rho_g * n_inv[1],
             ];
             Some(Geometric {
                 kind: ContactKind::InvoluteInvolute,
@@ -333,28 +412,7 @@ fn search(
         if geo.overlap.is_nan() || geo.overlap <= -margin {
             continue;
         }
-        let dp = sub(geo.xp, c.cp);
-        let dg = sub(geo.xg, c.cg);
-        emit(Contact {
-            pinion_tooth,
-            gear_tooth,
-            kind: geo.kind,
-            overlap: geo.overlap,
-            normal_angle: geo.n[0].atan2(geo.n[1]) - c.tau,
-            tau: c.tau,
-            center_distance: c.a,
-            lever_arm_normal_pinion: cross(dp, geo.n),
-            lever_arm_normal_gear: -cross(dg, geo.n),
-            lever_arm_friction_pinion: dot(dp, geo.n),
-            lever_arm_friction_gear: -dot(dg, geo.n),
-            point_pinion: geo.xp,
-            point_gear: geo.xg,
-            normal: geo.n,
-            flank_pinion: geo.flank_p,
-            flank_gear: geo.flank_g,
-            curvature_radius_pinion: geo.curv_p,
-            curvature_radius_gear: geo.curv_g,
-        });
+        emit(&c, (pinion_tooth, gear_tooth), geo);
     }
 }
 
@@ -458,10 +516,16 @@ pub fn back_flank_clearance(
 ) -> f64 {
     let m = kin.back_flank_mirror(gamma_pinion, gamma_gear, deflection);
     let mut worst = f64::NEG_INFINITY;
-    // Every candidate pair on the flanks (the margin only filters; 1 m admits all).
-    search(kin, m.gamma_pinion, m.gamma_gear, &m.deflection, 1.0, |c| {
-        worst = worst.max(c.overlap)
-    });
+    // Every candidate pair on the flanks (the margin of 1 m admits all).
+    let window = CandidateWindow::every_pair();
+    search(
+        kin,
+        m.gamma_pinion,
+        m.gamma_gear,
+        &m.deflection,
+        window,
+        |_, _, geo| worst = worst.max(geo.overlap),
+    );
     -worst
 }
 
@@ -534,5 +598,90 @@ impl BackFlankMirror {
             normal: flip(c.normal),
             ..*c
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Params;
+
+    /// The contacts of a search visiting candidates up to `padding_pitches` past the tips.
+    fn contacts_with_padding(
+        kin: &MeshKinematics,
+        gamma: (f64, f64),
+        deflection: &BearingDeflection,
+        margin: f64,
+        padding_pitches: f64,
+    ) -> Vec<Contact> {
+        let mut out = Vec::new();
+        let window = CandidateWindow {
+            padding_pitches,
+            margin,
+        };
+        search(
+            kin,
+            gamma.0,
+            gamma.1,
+            deflection,
+            window,
+            |c, teeth, geo| out.push(contact(c, teeth, &geo)),
+        );
+        out
+    }
+
+    #[test]
+    fn the_narrow_candidate_window_finds_exactly_the_contacts_of_a_whole_pitch() {
+        // find_contacts visits candidates a quarter pitch past the sharp tips; the search before
+        // it visited a whole pitch. Over two mesh cycles in fine steps, with the gear turned
+        // back and forth by up to ±0.2 mm on the line of action (separated teeth to deep
+        // overlap) and bearing deflections up to 0.5 mm (a hundred times those of the paper's
+        // runs), both give the same contacts, bit for bit, tip-rounding contacts included.
+        let params = Params::default();
+        let kin = MeshKinematics::new(&GearPair::new(&params)).unwrap();
+        let pitch = kin.p.pitch_angle;
+        let g_g = kin.g.base;
+        let deflections = [
+            BearingDeflection::default(),
+            BearingDeflection {
+                pinion_x: 3e-5,
+                pinion_y: -2e-5,
+                gear_x: -1e-5,
+                gear_y: 4e-5,
+            },
+            BearingDeflection {
+                pinion_x: -5e-4,
+                pinion_y: 5e-4,
+                gear_x: 5e-4,
+                gear_y: -5e-4,
+            },
+        ];
+        let (mut compared, mut tips, mut missed_by_too_narrow) = (0usize, 0usize, 0usize);
+        for i in 0..4000 {
+            let gp = -pitch + 2.0 * pitch * f64::from(i) / 4000.0;
+            for lag in [-2e-4, -2e-5, 0.0, 1e-5, 5e-5, 2e-4] {
+                let gg = kin.rigid_gear_angle(gp) + lag / g_g;
+                for d in &deflections {
+                    let mut narrow = Vec::new();
+                    find_contacts(&kin, gp, gg, d, 1e-6, &mut narrow);
+                    let wide = contacts_with_padding(&kin, (gp, gg), d, 1e-6, 1.0);
+                    assert_eq!(narrow, wide, "Γ_p = {gp}, lag {lag} m, {d:?}");
+                    // The comparison can fail: a window ending 0.3 pitch inside the sharp
+                    // tips misses the tip-rounding contacts.
+                    let too_narrow = contacts_with_padding(&kin, (gp, gg), d, 1e-6, -0.3);
+                    missed_by_too_narrow += wide.len() - too_narrow.len();
+                    compared += wide.len();
+                    tips += wide
+                        .iter()
+                        .filter(|c| c.kind != ContactKind::InvoluteInvolute)
+                        .count();
+                }
+            }
+        }
+        assert!(
+            compared > 10_000 && tips > 1_000,
+            "{compared} contacts, {tips} tips"
+        );
+        assert!(missed_by_too_narrow > 100, "{missed_by_too_narrow}");
     }
 }
