@@ -38,6 +38,10 @@ pub enum Error {
     /// A failure at one speed of a sweep (the sweep stops at the first one).
     #[error("at {rpm} rpm: {source}")]
     AtSpeed { rpm: f64, source: Box<Error> },
+    /// A run stopped by its cancel flag ([`crate::analysis::steady_state::RunControl`]) after
+    /// `steps` time steps.
+    #[error("cancelled after {steps} time steps")]
+    Cancelled { steps: u64 },
     /// I/O at the edges (cache, output files).
     #[error("{path}: {source}")]
     Io {

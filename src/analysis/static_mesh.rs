@@ -46,6 +46,19 @@ pub struct StaticSettings {
     /// Number of pinion positions of [`static_mesh`] (entry to exit of one tooth pair).
     /// Default 241.
     pub positions: usize,
+    /// Gap-closing step [m]: where no tooth is loaded (singular Jacobian) the gear is turned back
+    /// by this arc of its base circle, which increases every overlap (δ = g_p Γ_p − g_g Γ_g + …).
+    /// Default 1e-5 m (10 µm).
+    pub gap_closing_step: f64,
+    /// Smallest step fraction λ the backtracking line search tries before it gives up on a
+    /// Newton step (λ = 1, ½, ¼, … ≥ this). Default 1e-4.
+    pub line_search_min_step: f64,
+    /// Factor by which the line search shrinks λ after a trial that does not decrease the
+    /// largest residual (0 < factor < 1). Default 0.5.
+    pub line_search_shrink: f64,
+    /// Mesh stiffness [N/m] of the first guess without a neighbouring solution: the tooth
+    /// overlap starts at (M_brake/g_g)/this. Default 3e8 N/m.
+    pub start_mesh_stiffness: f64,
 }
 
 impl Default for StaticSettings {
@@ -57,7 +70,39 @@ impl Default for StaticSettings {
             max_iterations: 60,
             jacobian_step: 1e-10,
             positions: 241,
+            gap_closing_step: 1e-5,
+            line_search_min_step: 1e-4,
+            line_search_shrink: 0.5,
+            start_mesh_stiffness: 3e8,
         }
+    }
+}
+
+impl StaticSettings {
+    /// Checks the Newton settings; the error names the setting and its allowed range.
+    pub fn validate(&self) -> Result<()> {
+        for (field, value) in [
+            ("jacobian_step", self.jacobian_step),
+            ("gap_closing_step", self.gap_closing_step),
+            ("start_mesh_stiffness", self.start_mesh_stiffness),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(Error::out_of_range(field, value, "finite and > 0"));
+            }
+        }
+        let lambda_min = self.line_search_min_step;
+        if !(lambda_min > 0.0 && lambda_min <= 1.0) {
+            return Err(Error::out_of_range(
+                "line_search_min_step",
+                lambda_min,
+                "in (0, 1]",
+            ));
+        }
+        let shrink = self.line_search_shrink;
+        if !(shrink > 0.0 && shrink < 1.0) {
+            return Err(Error::out_of_range("line_search_shrink", shrink, "in (0, 1)"));
+        }
+        Ok(())
     }
 }
 
@@ -243,8 +288,14 @@ impl Problem<'_> {
 }
 
 /// A first guess of the equilibrium from the rigid kinematics, the nominal tooth force
-/// M_brake/g_g and a mesh stiffness of 3e8 N/m.
-fn initial_guess(pair: &GearPair, params: &Params, pinion_angle: f64, stiff: bool) -> DVector<f64> {
+/// M_brake/g_g and the mesh stiffness `start_mesh_stiffness` [N/m].
+fn initial_guess(
+    pair: &GearPair,
+    params: &Params,
+    pinion_angle: f64,
+    stiff: bool,
+    start_mesh_stiffness: f64,
+) -> DVector<f64> {
     let (gp, gg) = (pair.pinion.base_radius, pair.gear.base_radius);
     let alpha0 = pair.working_pressure_angle;
     let f0 = params.drive.brake_torque / gg;
@@ -252,7 +303,7 @@ fn initial_guess(pair: &GearPair, params: &Params, pinion_angle: f64, stiff: boo
         params.pinion.bearing_stiffness,
         params.gear.bearing_stiffness,
     );
-    let overlap = f0 / 3e8;
+    let overlap = f0 / start_mesh_stiffness;
     let mut x = DVector::zeros(if stiff { 1 } else { 5 });
     let mut approach = 0.0;
     if !stiff && cp > 0.0 && cg > 0.0 {
@@ -267,19 +318,26 @@ fn initial_guess(pair: &GearPair, params: &Params, pinion_angle: f64, stiff: boo
     x
 }
 
-/// Solves the static equilibrium at pinion angle `pinion_angle` [rad], starting from `guess`
-/// (a neighbouring solution) or from the rigid kinematics.
-pub fn static_equilibrium(
-    model: &dyn MeshForceModel,
-    params: &Params,
-    pinion_angle: f64,
-    settings: &StaticSettings,
-    guess: Option<&StaticSolution>,
-) -> Result<StaticSolution> {
+/// The neighbouring solution `g` moved to `pinion_angle`: the gear shifted by the rigid rotation
+/// between the two positions, the bearing deflections kept.
+fn warm_start(g: &StaticSolution, params: &Params, pair: &GearPair, pinion_angle: f64, n: usize) -> DVector<f64> {
+    let mut x = DVector::zeros(n);
+    let ratio = f64::from(params.pinion.teeth) / f64::from(params.gear.teeth);
+    x[0] = pair.gear.base_radius * (g.gear_angle + ratio * (pinion_angle - g.pinion_angle));
+    if n == 5 {
+        x[1] = g.deflection.pinion_x;
+        x[2] = g.deflection.pinion_y;
+        x[3] = g.deflection.gear_x;
+        x[4] = g.deflection.gear_y;
+    }
+    x
+}
+
+/// Checks the inputs of [`static_equilibrium`] before any work.
+fn check_inputs(params: &Params, pinion_angle: f64, settings: &StaticSettings) -> Result<()> {
     if !pinion_angle.is_finite() {
         return Err(Error::out_of_range("pinion angle", pinion_angle, "finite"));
     }
-    let pair = GearPair::new(params);
     let elastic_ok = params.pinion.bearing_stiffness > 0.0 && params.gear.bearing_stiffness > 0.0;
     if !(settings.stiff_bearings || elastic_ok) {
         return Err(Error::out_of_range(
@@ -291,6 +349,20 @@ pub fn static_equilibrium(
             "> 0 for elastic bearings (or use stiff bearings)",
         ));
     }
+    settings.validate()
+}
+
+/// Solves the static equilibrium at pinion angle `pinion_angle` [rad], starting from `guess`
+/// (a neighbouring solution) or from the rigid kinematics.
+pub fn static_equilibrium(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    pinion_angle: f64,
+    settings: &StaticSettings,
+    guess: Option<&StaticSolution>,
+) -> Result<StaticSolution> {
+    check_inputs(params, pinion_angle, settings)?;
+    let pair = GearPair::new(params);
     let mut problem = Problem {
         model,
         params,
@@ -299,27 +371,31 @@ pub fn static_equilibrium(
         pinion_angle,
         buf: Vec::with_capacity(8),
     };
-    let n = problem.unknowns();
-    let mut x = match guess {
-        Some(g) => {
-            let mut x = DVector::zeros(n);
-            // Shift the gear by the rigid rotation between the two positions.
-            let ratio = f64::from(params.pinion.teeth) / f64::from(params.gear.teeth);
-            x[0] = pair.gear.base_radius * (g.gear_angle + ratio * (pinion_angle - g.pinion_angle));
-            if n == 5 {
-                x[1] = g.deflection.pinion_x;
-                x[2] = g.deflection.pinion_y;
-                x[3] = g.deflection.gear_x;
-                x[4] = g.deflection.gear_y;
-            }
-            x
-        }
-        None => initial_guess(&pair, params, pinion_angle, settings.stiff_bearings),
+    let x0 = match guess {
+        Some(g) => warm_start(g, params, &pair, pinion_angle, problem.unknowns()),
+        None => initial_guess(
+            &pair,
+            params,
+            pinion_angle,
+            settings.stiff_bearings,
+            settings.start_mesh_stiffness,
+        ),
     };
+    let (x, iterations, norm) = newton(&mut problem, x0, settings)?;
+    solution(&mut problem, &x, iterations, norm)
+}
+
+/// Newton's method on the residual from `x`, with a central-difference Jacobian, the
+/// gap-closing step where no tooth is loaded and a backtracking line search. Returns the
+/// solution, the iterations used and the final largest relative residual.
+fn newton(
+    problem: &mut Problem<'_>,
+    mut x: DVector<f64>,
+    settings: &StaticSettings,
+) -> Result<(DVector<f64>, usize, f64)> {
     let (mut r, _, _) = problem.residual(&x)?;
     let mut norm = r.amax();
     let mut iterations = 0;
-    let h = settings.jacobian_step;
     while norm > settings.tolerance {
         if iterations >= settings.max_iterations {
             if norm <= settings.acceptable_residual {
@@ -332,63 +408,87 @@ pub fn static_equilibrium(
             });
         }
         iterations += 1;
-        let mut jac = DMatrix::zeros(n, n);
-        for j in 0..n {
-            let mut xp = x.clone();
-            xp[j] += h;
-            let (rp, _, _) = problem.residual(&xp)?;
-            let mut xm = x.clone();
-            xm[j] -= h;
-            let (rm, _, _) = problem.residual(&xm)?;
-            jac.set_column(j, &((rp - rm) / (2.0 * h)));
-        }
-        let (step, gap_closing) = match jac.clone().lu().solve(&(-&r)) {
-            Some(s) if s.iter().all(|v| v.is_finite()) => (s, false),
-            _ => {
-                // No loaded contact (singular Jacobian): turn the gear back by 10 µm of its base
-                // circle, which increases every overlap (δ = g_p Γ_p − g_g Γ_g + …).
-                let mut s = DVector::zeros(n);
-                s[0] = 1e-5 * r[0].signum();
-                (s, true)
-            }
-        };
-        if gap_closing {
-            x += step;
+        let jac = jacobian(problem, &x, settings.jacobian_step)?;
+        let Some(step) = jac
+            .lu()
+            .solve(&(-&r))
+            .filter(|s| s.iter().all(|v| v.is_finite()))
+        else {
+            // No loaded contact (singular Jacobian): turn the gear back to close the gap.
+            let mut gap_step = DVector::zeros(x.len());
+            gap_step[0] = settings.gap_closing_step * r[0].signum();
+            x += gap_step;
             let (rt, _, _) = problem.residual(&x)?;
             r = rt;
             norm = r.amax();
             continue;
-        }
-        // Backtracking line search on the largest residual.
-        let mut lambda = 1.0;
-        let mut improved = false;
-        while lambda >= 1e-4 {
-            let trial = &x + lambda * &step;
-            let (rt, _, _) = problem.residual(&trial)?;
-            let nt = rt.amax();
-            if nt < norm {
-                x = trial;
-                r = rt;
-                norm = nt;
-                improved = true;
-                break;
-            }
-            lambda *= 0.5;
-        }
-        if !improved {
+        };
+        match line_search(problem, &x, &step, norm, settings)? {
+            Some((xt, rt, nt)) => (x, r, norm) = (xt, rt, nt),
             // No descent left: the residual is at the noise floor of the mesh model.
-            if norm <= settings.acceptable_residual {
-                break;
+            None if norm <= settings.acceptable_residual => break,
+            None => {
+                return Err(Error::NoConvergence {
+                    what: "static equilibrium (Newton, no descent)",
+                    iterations,
+                    residual: norm,
+                })
             }
-            return Err(Error::NoConvergence {
-                what: "static equilibrium (Newton, no descent)",
-                iterations,
-                residual: norm,
-            });
         }
     }
-    let (_, pinion_torque, force) = problem.residual(&x)?;
-    let (gamma_g, deflection) = problem.decode(&x);
+    Ok((x, iterations, norm))
+}
+
+/// Central-difference Jacobian of the residual at `x` with step `h` [m].
+fn jacobian(problem: &mut Problem<'_>, x: &DVector<f64>, h: f64) -> Result<DMatrix<f64>> {
+    let n = problem.unknowns();
+    let mut jac = DMatrix::zeros(n, n);
+    for j in 0..n {
+        let mut xp = x.clone();
+        xp[j] += h;
+        let (rp, _, _) = problem.residual(&xp)?;
+        let mut xm = x.clone();
+        xm[j] -= h;
+        let (rm, _, _) = problem.residual(&xm)?;
+        jac.set_column(j, &((rp - rm) / (2.0 * h)));
+    }
+    Ok(jac)
+}
+
+/// Backtracking line search on the largest residual: the first x + λ·step (λ = 1, shrinking by
+/// `line_search_shrink` down to `line_search_min_step`) whose largest residual is below `norm`,
+/// with its residual and that largest residual; None if there is none.
+fn line_search(
+    problem: &mut Problem<'_>,
+    x: &DVector<f64>,
+    step: &DVector<f64>,
+    norm: f64,
+    settings: &StaticSettings,
+) -> Result<Option<(DVector<f64>, DVector<f64>, f64)>> {
+    let mut lambda = 1.0;
+    while lambda >= settings.line_search_min_step {
+        let trial = x + lambda * step;
+        let (rt, _, _) = problem.residual(&trial)?;
+        let nt = rt.amax();
+        if nt < norm {
+            return Ok(Some((trial, rt, nt)));
+        }
+        lambda *= settings.line_search_shrink;
+    }
+    Ok(None)
+}
+
+/// The [`StaticSolution`] at the converged `x`: contacts with their friction forces, bearing
+/// forces, transmission error and mesh stiffness.
+fn solution(
+    problem: &mut Problem<'_>,
+    x: &DVector<f64>,
+    iterations: usize,
+    norm: f64,
+) -> Result<StaticSolution> {
+    let (params, pair, pinion_angle) = (problem.params, problem.pair, problem.pinion_angle);
+    let (_, pinion_torque, force) = problem.residual(x)?;
+    let (gamma_g, deflection) = problem.decode(x);
     let mu = params.mesh.friction_coefficient;
     let alpha0 = pair.working_pressure_angle;
     let contacts: Vec<StaticContact> = problem

@@ -1,6 +1,8 @@
-//! The steady-state run at one pinion speed (paper Fig. 7).
+//! The steady-state run at one pinion speed (paper Fig. 7), in named stages over one stepping
+//! routine ([`steady_state_with`]; [`steady_state`] is the same run without cancel or progress):
 //!
-//! 1. Solve the static equilibrium ([`super::static_mesh::static_equilibrium`]) at the start
+//! 0. [`RunSettings::validate`] checks the settings before any work.
+//! 1. [`start_state`]: solve the static equilibrium ([`super::static_mesh::static_equilibrium`]) at the start
 //!    position and give every body its rigid-body speed (bearings at rest). The input shaft is
 //!    twisted by the cycle-mean static drive torque, and the two low external modes (the gears
 //!    turning together against the shafts, ≈ 2001 rad/s, and J_2 against the shafts, ≈ 78
@@ -8,10 +10,10 @@
 //!    and transmission-error fluctuation ([`super::torsional_chain`],
 //!    [`RunSettings::start_on_forced_orbit`]): both only shorten the transient (a test shows
 //!    the settled values unchanged).
-//! 2. Integrate eqs 18–29 with fixed-step RK4 ([`crate::dynamics::Rk4`]); the input is driven
+//! 2. Every step integrates eqs 18–29 with fixed-step RK4 ([`crate::dynamics::Rk4`]); the input is driven
 //!    at the constant speed Ω = rpm·2π/60 (see [`crate::dynamics`] for why and for its effect on
 //!    the external modes), so the mean pinion speed is Ω.
-//! 3. After every window of [`RunSettings::window_cycles`] mesh cycles compare the peak-to-peak
+//! 3. `settle`: after every window of [`RunSettings::window_cycles`] mesh cycles compare the peak-to-peak
 //!    values ([`PeakToPeak`]) with the previous windows'; the run has converged when the last
 //!    [`RunSettings::settle_windows`] + 1 windows all agree pairwise within
 //!    [`RunSettings::tolerance`] (relative to the larger value and at least 1 % of the nominal
@@ -20,7 +22,7 @@
 //!    the next near its extremes) from passing as steady. A run that reaches
 //!    [`RunSettings::max_cycles`] first is returned with `converged = false`, never as a steady
 //!    state.
-//! 4. Record [`RunSettings::output_cycles`] further mesh cycles as the [`TimeHistory`]; its
+//! 4. `record`: record [`RunSettings::output_cycles`] further mesh cycles as the [`TimeHistory`]; its
 //!    peak-to-peak values are the result.
 //!
 //! Loss of contact (no tooth force at all) is physics: it is counted, not an error. Contact of
@@ -28,9 +30,12 @@
 //! dynamics as the working-flank contact of the mirrored pair ([`crate::dynamics`]), checked at
 //! every step and reported ([`SteadyState::back_flank_contact`]). A non-finite state stops the
 //! run with [`crate::Error::NonFinite`].
+//!
+//! The stepping routine checks [`RunControl::cancel`] every [`CANCEL_CHECK_STEPS`] steps and then
+//! reports [`RunProgress`]; a set flag stops the run with [`crate::Error::Cancelled`].
 
 use super::static_mesh::{bearing_components, static_equilibrium, StaticSettings};
-use super::torsional_chain::{forced_response, static_excitation};
+use super::torsional_chain::{forced_response, static_excitation, ChainExcitation};
 use crate::compliance::MeshForceModel;
 use crate::contact::{back_flank_clearance, MeshKinematics};
 use crate::dynamics::state::idx;
@@ -38,7 +43,9 @@ use crate::dynamics::{ContactForce, DynamicsOptions, Forces, GearTrain, InputDri
 use crate::error::{Error, Result};
 use crate::geometry::GearPair;
 use crate::params::Params;
+use std::collections::VecDeque;
 use std::f64::consts::TAU;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Settings of a steady-state run.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -76,7 +83,7 @@ pub struct RunSettings {
     pub mean_torque_positions: usize,
     /// Start the low external modes on their forced response to the static mesh's torque and
     /// transmission-error fluctuation
-    /// (see [`steady_state`]'s source). Default true.
+    /// ([`start_state`]). Default true.
     pub start_on_forced_orbit: bool,
 }
 
@@ -239,48 +246,195 @@ pub fn bearing_force_components(forces: &Forces, alpha0: f64) -> [f64; 4] {
     [pn, pf, gn, gf]
 }
 
-/// Runs the gear train at `settings.rpm` to steady state (see the module docs).
+/// How often a run checks its cancel flag and reports progress: every this many RK4 steps
+/// (counted from the start of the run, step 0 included). 64 steps are a fifth of a mesh cycle
+/// at 2000 rpm with the default 5 µs step, so a cancelled run stops within that much work.
+pub const CANCEL_CHECK_STEPS: u64 = 64;
+
+/// The stage a run is in ([`steady_state_with`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunStage {
+    /// Windows of mesh cycles until the peak-to-peak values settle (or `max_cycles`).
+    Settle,
+    /// The output cycles recorded into the history.
+    Record,
+}
+
+/// Progress report of a run, sent every [`CANCEL_CHECK_STEPS`] steps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunProgress {
+    pub stage: RunStage,
+    /// RK4 steps done since the start of the run.
+    pub steps: u64,
+    /// Upper bound of the run's steps: (max_cycles + output_cycles) mesh cycles.
+    pub max_steps: u64,
+    /// Whole mesh cycles done since the start of the run.
+    pub cycles: u64,
+}
+
+/// Cancel flag and progress callback of a run, as [`super::sweep::sweep`] takes them.
+///
+/// When `cancel` becomes true the run stops at its next check (at most [`CANCEL_CHECK_STEPS`]
+/// steps later) with [`Error::Cancelled`]. `progress` is called after each check that found
+/// the flag clear.
+#[derive(Clone, Copy)]
+pub struct RunControl<'a> {
+    pub cancel: &'a AtomicBool,
+    pub progress: &'a (dyn Fn(RunProgress) + Sync),
+}
+
+/// The flag of [`RunControl::none`]: never set.
+static NEVER_CANCELLED: AtomicBool = AtomicBool::new(false);
+
+fn no_progress(_: RunProgress) {}
+
+impl RunControl<'static> {
+    /// No cancel, no progress reports (what [`steady_state`] uses).
+    pub fn none() -> Self {
+        Self {
+            cancel: &NEVER_CANCELLED,
+            progress: &no_progress,
+        }
+    }
+}
+
+impl RunSettings {
+    /// Checks every setting before any work; the error names the setting and its allowed range.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.rpm.is_finite() && self.rpm > 0.0) {
+            return Err(Error::out_of_range("rpm", self.rpm, "finite and > 0"));
+        }
+        if !(self.max_time_step.is_finite() && self.max_time_step > 0.0) {
+            return Err(Error::out_of_range(
+                "max_time_step",
+                self.max_time_step,
+                "finite and > 0",
+            ));
+        }
+        for (field, value) in [
+            ("steps_per_mesh_cycle", self.steps_per_mesh_cycle),
+            ("window_cycles", self.window_cycles),
+            ("output_every", self.output_every),
+        ] {
+            if value == 0 {
+                return Err(Error::out_of_range(field, value, "≥ 1"));
+            }
+        }
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
+            return Err(Error::out_of_range("tolerance", self.tolerance, "> 0"));
+        }
+        Ok(())
+    }
+}
+
+/// Runs the gear train at `settings.rpm` to steady state (see the module docs); not
+/// cancellable. [`steady_state_with`] takes a cancel flag and a progress callback.
 pub fn steady_state(
     model: &dyn MeshForceModel,
     params: &Params,
     settings: &RunSettings,
 ) -> Result<SteadyState> {
-    if !(settings.rpm.is_finite() && settings.rpm > 0.0) {
-        return Err(Error::out_of_range("rpm", settings.rpm, "finite and > 0"));
-    }
-    if !(settings.max_time_step.is_finite() && settings.max_time_step > 0.0) {
-        return Err(Error::out_of_range(
-            "max_time_step",
-            settings.max_time_step,
-            "finite and > 0",
-        ));
-    }
-    if settings.steps_per_mesh_cycle == 0
-        || settings.window_cycles == 0
-        || settings.output_every == 0
-    {
-        return Err(Error::out_of_range(
-            "steps_per_mesh_cycle / window_cycles / output_every",
-            format!(
-                "{} / {} / {}",
-                settings.steps_per_mesh_cycle, settings.window_cycles, settings.output_every
-            ),
-            "≥ 1",
-        ));
-    }
-    if !(settings.tolerance.is_finite() && settings.tolerance > 0.0) {
-        return Err(Error::out_of_range("tolerance", settings.tolerance, "> 0"));
-    }
-    let pair = GearPair::new(params);
-    let alpha0 = pair.working_pressure_angle;
-    let zp = f64::from(params.pinion.teeth);
-    let speed = settings.rpm * TAU / 60.0;
-    let mesh_period = TAU / (speed * zp);
-    let steps = settings
-        .steps_per_mesh_cycle
-        .max((mesh_period / settings.max_time_step).ceil() as usize);
-    let dt = mesh_period / steps as f64;
+    steady_state_with(model, params, settings, &RunControl::none())
+}
 
+/// Runs the gear train at `settings.rpm` to steady state in the stages of the module docs:
+/// [`RunSettings::validate`], [`start_state`], `settle`, `record`, all stepping through
+/// one routine that checks `control.cancel` every [`CANCEL_CHECK_STEPS`] steps.
+pub fn steady_state_with(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    settings: &RunSettings,
+    control: &RunControl<'_>,
+) -> Result<SteadyState> {
+    settings.validate()?;
+    let pair = GearPair::new(params);
+    let grid = TimeGrid::new(params, settings);
+    let y = start_state(model, params, settings, grid.speed)?;
+    let options = DynamicsOptions {
+        stiff_bearings: settings.stiff_bearings,
+        input: InputDrive::ConstantSpeed {
+            speed_rad_s: grid.speed,
+        },
+        friction_velocity_scale: settings.friction_velocity_scale,
+    };
+    let train = GearTrain::new(model, params, options)?;
+    let cycles_bound = (settings.max_cycles.max(settings.window_cycles))
+        .saturating_add(settings.output_cycles);
+    let mut stepper = Stepper {
+        train,
+        rk: Rk4::new(),
+        y,
+        t: 0.0,
+        step_index: 0,
+        dt: grid.dt,
+        steps_per_cycle: grid.steps as u64,
+        max_steps: (cycles_bound as u64).saturating_mul(grid.steps as u64),
+        alpha0: pair.working_pressure_angle,
+        back: BackFlankWatch::default(),
+        control,
+    };
+    // The convergence floor: 1 % of the nominal tooth force M_brake/g_g.
+    let floor = 0.01 * params.drive.brake_torque.abs() / pair.gear.base_radius;
+    let settled = settle(&mut stepper, settings, grid.steps, floor, grid.speed)?;
+    let recorded = record(&mut stepper, settings, grid.steps, &pair)?;
+    let (peak_to_peak, mean_pinion_speed) = recorded
+        .peak_to_peak
+        .unwrap_or((settled.last_pp, settled.window_speed));
+    Ok(SteadyState {
+        converged: settled.converged,
+        cycles: settled.cycles,
+        peak_to_peak,
+        history: recorded.history,
+        last_change: settled.last_change,
+        mean_pinion_speed,
+        requested_pinion_speed: grid.speed,
+        time_step: grid.dt,
+        steps_per_mesh_cycle: grid.steps,
+        contact_loss_fraction: recorded.contact_loss_fraction,
+        min_back_flank_clearance: stepper.back.min_clearance,
+        back_flank_contact: stepper.back.first,
+    })
+}
+
+/// The run's fixed time grid.
+#[derive(Debug, Clone, Copy)]
+struct TimeGrid {
+    /// Pinion speed Ω = n_p·2π/60 [rad/s].
+    speed: f64,
+    /// RK4 steps per mesh cycle: at least `steps_per_mesh_cycle`, and enough that Δt ≤
+    /// `max_time_step`.
+    steps: usize,
+    /// Time step Δt = (2π/(Ω z_p))/steps [s].
+    dt: f64,
+}
+
+impl TimeGrid {
+    fn new(params: &Params, settings: &RunSettings) -> Self {
+        let zp = f64::from(params.pinion.teeth);
+        let speed = settings.rpm * TAU / 60.0;
+        let mesh_period = TAU / (speed * zp);
+        let steps = settings
+            .steps_per_mesh_cycle
+            .max((mesh_period / settings.max_time_step).ceil() as usize);
+        Self {
+            speed,
+            steps,
+            dt: mesh_period / steps as f64,
+        }
+    }
+}
+
+/// Stage 1, the start state: the static equilibrium at the start angle turning at the pinion
+/// speed `speed` [rad/s] ([`super::static_mesh::StaticSolution::to_state`]), the input shaft twisted by the
+/// cycle-mean static drive torque, and the low external modes on their forced orbit
+/// ([`RunSettings::start_on_forced_orbit`]).
+pub fn start_state(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    settings: &RunSettings,
+    speed: f64,
+) -> Result<State> {
+    let zp = f64::from(params.pinion.teeth);
     let start = settings
         .start_pinion_angle
         .unwrap_or(-std::f64::consts::PI / zp);
@@ -295,7 +449,6 @@ pub fn steady_state(
     // (≈ 78 rad/s, ζ ≈ 4e-4) ringing with amplitude ΔM, which never settles.
     if params.drive.input_stiffness > 0.0 && settings.mean_torque_positions > 0 {
         let n = settings.mean_torque_positions;
-        let ratio = zp / f64::from(params.gear.teeth);
         let excitation = static_excitation(model, params, &static_settings, speed, &initial, n)?;
         let mean_torque = excitation.mean_pinion_torque();
         y.set_q(
@@ -303,112 +456,202 @@ pub fn steady_state(
             initial.pinion_angle + mean_torque / params.drive.input_stiffness,
         );
         if settings.start_on_forced_orbit && n >= 3 {
-            // Start both low external modes (the gears turning together against the shafts,
-            // ≈ 2001 rad/s, and J_2 against them, ≈ 78 rad/s) on their periodic response to
-            // the static mesh's torque and transmission-error fluctuation
-            // ([`super::torsional_chain`]) instead of at rest: their free oscillations, damped
-            // only by d_1, d_2, would otherwise outlast the run (≈ 32 s per e-fold for the
-            // 78 rad/s mode, i.e. 100 mesh cycles at 10 rpm).
-            let chain = forced_response(params, &excitation)?;
-            let (q0, v0) = chain.pinion(0.0);
-            let (x0, vx0) = chain.output(0.0);
-            let (g0, vg0) = chain.gear_lag(0.0);
-            y.set_q(idx::GAMMA_P, y.q(idx::GAMMA_P) + q0);
-            y.set_v(idx::GAMMA_P, y.v(idx::GAMMA_P) + v0);
-            // The static gear angle at the start already lags by g(0).
-            y.set_q(idx::GAMMA_G, y.q(idx::GAMMA_G) + ratio * q0);
-            y.set_v(idx::GAMMA_G, y.v(idx::GAMMA_G) + ratio * v0 - vg0);
-            // Γ_2 = r Γ_p,rigid − ḡ − M_brake/c_2 + x; the static one is Γ_g − M_brake/c_2.
-            y.set_q(idx::GAMMA_2, y.q(idx::GAMMA_2) + g0 + x0);
-            y.set_v(idx::GAMMA_2, y.v(idx::GAMMA_2) + vx0);
+            add_forced_orbit(&mut y, params, &excitation)?;
         }
     }
-    let options = DynamicsOptions {
-        stiff_bearings: settings.stiff_bearings,
-        input: InputDrive::ConstantSpeed { speed_rad_s: speed },
-        friction_velocity_scale: settings.friction_velocity_scale,
-    };
-    let mut train = GearTrain::new(model, params, options)?;
-    let mut rk = Rk4::new();
-    let mut back = BackFlankWatch::default();
-    let floor = 0.01 * params.drive.brake_torque.abs() / pair.gear.base_radius;
+    Ok(y)
+}
 
-    let mut t = 0.0;
-    let mut step_index: u64 = 0;
-    let mut cycles = 0;
-    let span = settings.settle_windows.max(1) + 1;
-    let mut recent: std::collections::VecDeque<PeakToPeak> =
-        std::collections::VecDeque::with_capacity(span + 1);
-    let mut last_change = f64::INFINITY;
-    let mut last_pp = PeakToPeak::default();
-    let mut converged = false;
-    let mut window_speed = speed;
-    while cycles + settings.window_cycles <= settings.max_cycles.max(settings.window_cycles) {
-        let mut ext = Extremes::new();
-        let (gamma_p0, t0) = (y.q(idx::GAMMA_P), t);
-        for _ in 0..settings.window_cycles * steps {
-            back.check(train.kinematics(), t, &y);
-            rk.step_observed(&mut train, t, dt, &mut y, |f| {
+/// Starts both low external modes (the gears turning together against the shafts, ≈ 2001
+/// rad/s, and J_2 against them, ≈ 78 rad/s) on their periodic response to the static mesh's
+/// torque and transmission-error fluctuation ([`super::torsional_chain`]) instead of at rest:
+/// their free oscillations, damped only by d_1, d_2, would otherwise outlast the run (≈ 32 s
+/// per e-fold for the 78 rad/s mode, i.e. 100 mesh cycles at 10 rpm).
+fn add_forced_orbit(y: &mut State, params: &Params, excitation: &ChainExcitation) -> Result<()> {
+    let ratio = f64::from(params.pinion.teeth) / f64::from(params.gear.teeth);
+    let chain = forced_response(params, excitation)?;
+    let (q0, v0) = chain.pinion(0.0);
+    let (x0, vx0) = chain.output(0.0);
+    let (g0, vg0) = chain.gear_lag(0.0);
+    y.set_q(idx::GAMMA_P, y.q(idx::GAMMA_P) + q0);
+    y.set_v(idx::GAMMA_P, y.v(idx::GAMMA_P) + v0);
+    // The static gear angle at the start already lags by g(0).
+    y.set_q(idx::GAMMA_G, y.q(idx::GAMMA_G) + ratio * q0);
+    y.set_v(idx::GAMMA_G, y.v(idx::GAMMA_G) + ratio * v0 - vg0);
+    // Γ_2 = r Γ_p,rigid − ḡ − M_brake/c_2 + x; the static one is Γ_g − M_brake/c_2.
+    y.set_q(idx::GAMMA_2, y.q(idx::GAMMA_2) + g0 + x0);
+    y.set_v(idx::GAMMA_2, y.v(idx::GAMMA_2) + vx0);
+    Ok(())
+}
+
+/// The one stepping routine of a run: fixed RK4 steps on the grid t_k = k Δt, the back-flank
+/// watch before every step, and the cancel check and progress report every
+/// [`CANCEL_CHECK_STEPS`] steps.
+struct Stepper<'a> {
+    train: GearTrain<'a>,
+    rk: Rk4,
+    y: State,
+    /// Time of `y` [s] (= `step_index`·Δt).
+    t: f64,
+    /// Steps done since the start of the run.
+    step_index: u64,
+    dt: f64,
+    steps_per_cycle: u64,
+    max_steps: u64,
+    /// Working pressure angle α_0 of the force directions (eqs 39–40) [rad].
+    alpha0: f64,
+    back: BackFlankWatch,
+    control: &'a RunControl<'a>,
+}
+
+impl Stepper<'_> {
+    /// One RK4 step from (t, y). `observe` sees the forces at the start of the step, their
+    /// bearing components (pinion n, f, gear n, f) [N] and the largest elastic tooth force [N].
+    fn step(
+        &mut self,
+        stage: RunStage,
+        mut observe: impl FnMut(&Forces, [f64; 4], f64),
+    ) -> Result<()> {
+        if self.step_index % CANCEL_CHECK_STEPS == 0 {
+            self.check_in(stage)?;
+        }
+        self.back.check(self.train.kinematics(), self.t, &self.y);
+        let alpha0 = self.alpha0;
+        self.rk
+            .step_observed(&mut self.train, self.t, self.dt, &mut self.y, |f| {
                 let max_force = f
                     .contacts
                     .iter()
                     .map(|c| c.elastic_force)
                     .fold(0.0, f64::max);
-                ext.add(bearing_force_components(f, alpha0), max_force);
+                observe(f, bearing_force_components(f, alpha0), max_force);
             })?;
-            step_index += 1;
-            t = step_index as f64 * dt;
+        self.step_index += 1;
+        self.t = self.step_index as f64 * self.dt;
+        Ok(())
+    }
+
+    /// The cancel check: [`Error::Cancelled`] if the flag is set, else a progress report.
+    fn check_in(&self, stage: RunStage) -> Result<()> {
+        if self.control.cancel.load(Ordering::Acquire) {
+            return Err(Error::Cancelled {
+                steps: self.step_index,
+            });
         }
-        cycles += settings.window_cycles;
-        window_speed = (y.q(idx::GAMMA_P) - gamma_p0) / (t - t0);
+        (self.control.progress)(RunProgress {
+            stage,
+            steps: self.step_index,
+            max_steps: self.max_steps,
+            cycles: self.step_index / self.steps_per_cycle.max(1),
+        });
+        Ok(())
+    }
+}
+
+/// What `settle` found.
+struct Settled {
+    converged: bool,
+    /// Mesh cycles run.
+    cycles: usize,
+    /// Largest pairwise relative change among the last `settle_windows + 1` windows.
+    last_change: f64,
+    /// Peak-to-peak values of the last window and its mean pinion speed [rad/s].
+    last_pp: PeakToPeak,
+    window_speed: f64,
+}
+
+/// Stage 2, settle: windows of `window_cycles` mesh cycles (`steps` steps each) until the last
+/// `settle_windows + 1` windows agree pairwise within the tolerance (relative to the larger
+/// value and at least `floor` [N]) or `max_cycles` are run. `speed` [rad/s] is the window
+/// speed reported when no window runs.
+fn settle(
+    stepper: &mut Stepper<'_>,
+    settings: &RunSettings,
+    steps: usize,
+    floor: f64,
+    speed: f64,
+) -> Result<Settled> {
+    let span = settings.settle_windows.max(1) + 1;
+    let mut recent: VecDeque<PeakToPeak> = VecDeque::with_capacity(span + 1);
+    let mut out = Settled {
+        converged: false,
+        cycles: 0,
+        last_change: f64::INFINITY,
+        last_pp: PeakToPeak::default(),
+        window_speed: speed,
+    };
+    while out.cycles + settings.window_cycles <= settings.max_cycles.max(settings.window_cycles) {
+        let mut ext = Extremes::new();
+        let (gamma_p0, t0) = (stepper.y.q(idx::GAMMA_P), stepper.t);
+        for _ in 0..settings.window_cycles * steps {
+            stepper.step(RunStage::Settle, |_, comps, max_force| {
+                ext.add(comps, max_force)
+            })?;
+        }
+        out.cycles += settings.window_cycles;
+        out.window_speed = (stepper.y.q(idx::GAMMA_P) - gamma_p0) / (stepper.t - t0);
         let pp = ext.peak_to_peak();
         recent.push_back(pp);
         if recent.len() > span {
             recent.pop_front();
         }
-        last_pp = pp;
+        out.last_pp = pp;
         if recent.len() == span {
-            last_change = recent
-                .iter()
-                .enumerate()
-                .flat_map(|(i, a)| {
-                    recent
-                        .iter()
-                        .skip(i + 1)
-                        .map(move |b| a.relative_change(b, floor))
-                })
-                .fold(0.0, f64::max);
-            if last_change < settings.tolerance {
-                converged = true;
+            out.last_change = largest_pairwise_change(&recent, floor);
+            if out.last_change < settings.tolerance {
+                out.converged = true;
                 break;
             }
         }
-        if cycles >= settings.max_cycles {
+        if out.cycles >= settings.max_cycles {
             break;
         }
     }
+    Ok(out)
+}
 
-    // Output window.
+/// The largest relative change between any two of `windows` ([`PeakToPeak::relative_change`]).
+fn largest_pairwise_change(windows: &VecDeque<PeakToPeak>, floor: f64) -> f64 {
+    windows
+        .iter()
+        .enumerate()
+        .flat_map(|(i, a)| {
+            windows
+                .iter()
+                .skip(i + 1)
+                .map(move |b| a.relative_change(b, floor))
+        })
+        .fold(0.0, f64::max)
+}
+
+/// What `record` produced.
+struct Recorded {
+    history: TimeHistory,
+    /// Peak-to-peak values and mean pinion speed [rad/s] of the output window (None when it is
+    /// empty).
+    peak_to_peak: Option<(PeakToPeak, f64)>,
+    contact_loss_fraction: f64,
+}
+
+/// Stage 3, record: `output_cycles` further mesh cycles, every `output_every`-th step kept as
+/// a [`HistorySample`] of the state and forces at its start.
+fn record(
+    stepper: &mut Stepper<'_>,
+    settings: &RunSettings,
+    steps: usize,
+    pair: &GearPair,
+) -> Result<Recorded> {
     let mut history = TimeHistory::default();
     let mut ext = Extremes::new();
     let output_steps = settings.output_cycles * steps;
-    let gamma_p_start = y.q(idx::GAMMA_P);
-    let t_start = t;
+    let (gamma_p_start, t_start) = (stepper.y.q(idx::GAMMA_P), stepper.t);
+    let (gp, gg) = (pair.pinion.base_radius, pair.gear.base_radius);
     let mut unloaded = 0usize;
-    let mut sampled = 0usize;
     for i in 0..output_steps {
         let keep = i % settings.output_every == 0;
-        let state_before = y;
-        let time_before = t;
+        let (state_before, time_before) = (stepper.y, stepper.t);
         let mut sample: Option<HistorySample> = None;
-        back.check(train.kinematics(), t, &y);
-        rk.step_observed(&mut train, t, dt, &mut y, |f| {
-            let comps = bearing_force_components(f, alpha0);
-            let max_force = f
-                .contacts
-                .iter()
-                .map(|c| c.elastic_force)
-                .fold(0.0, f64::max);
+        stepper.step(RunStage::Record, |f, comps, max_force| {
             ext.add(comps, max_force);
             if keep {
                 sample = Some(HistorySample {
@@ -419,46 +662,32 @@ pub fn steady_state(
                     pinion_bearing_force_frictional: comps[1],
                     gear_bearing_force_normal: comps[2],
                     gear_bearing_force_frictional: comps[3],
-                    transmission_error: pair.pinion.base_radius * state_before.q(idx::GAMMA_P)
-                        - pair.gear.base_radius * state_before.q(idx::GAMMA_G),
+                    transmission_error: gp * state_before.q(idx::GAMMA_P)
+                        - gg * state_before.q(idx::GAMMA_G),
                 });
             }
         })?;
         if let Some(s) = sample {
-            sampled += 1;
             if s.contacts.iter().all(|c| c.elastic_force <= 0.0) {
                 unloaded += 1;
             }
             history.samples.push(s);
         }
-        step_index += 1;
-        t = step_index as f64 * dt;
     }
-    let (peak_to_peak, mean_pinion_speed) = if output_steps > 0 {
-        (
-            ext.peak_to_peak(),
-            (y.q(idx::GAMMA_P) - gamma_p_start) / (t - t_start),
-        )
-    } else {
-        (last_pp, window_speed)
-    };
-    Ok(SteadyState {
-        converged,
-        cycles,
-        peak_to_peak,
-        history,
-        last_change,
-        mean_pinion_speed,
-        requested_pinion_speed: speed,
-        time_step: dt,
-        steps_per_mesh_cycle: steps,
+    let sampled = history.samples.len();
+    Ok(Recorded {
+        peak_to_peak: (output_steps > 0).then(|| {
+            (
+                ext.peak_to_peak(),
+                (stepper.y.q(idx::GAMMA_P) - gamma_p_start) / (stepper.t - t_start),
+            )
+        }),
         contact_loss_fraction: if sampled > 0 {
             unloaded as f64 / sampled as f64
         } else {
             0.0
         },
-        min_back_flank_clearance: back.min_clearance,
-        back_flank_contact: back.first,
+        history,
     })
 }
 

@@ -6,11 +6,12 @@
 //! δ_n = δ_x cos α_0 − δ_y sin α_0, δ_f = δ_x sin α_0 + δ_y cos α_0).
 //!
 //! Each speed is an independent steady-state run; the speeds run in parallel on a rayon pool. A
-//! progress callback is called after every finished speed and a cancel flag stops the sweep
-//! between speeds: the rows already finished are returned (sorted by speed). The first speed that
+//! progress callback is called after every finished speed and a cancel flag stops the sweep,
+//! also inside the running speeds ([`super::steady_state::RunControl`]): the rows already
+//! finished are returned (sorted by speed). The first speed that
 //! fails stops the sweep with [`Error::AtSpeed`].
 
-use super::steady_state::{steady_state, RunSettings, SteadyState};
+use super::steady_state::{steady_state_with, RunControl, RunSettings, SteadyState};
 use crate::compliance::MeshForceModel;
 use crate::{Error, Params, Result};
 use rayon::prelude::*;
@@ -174,6 +175,8 @@ where
                         });
                         Some(row)
                     }
+                    // A speed stopped by the sweep's own cancel flag is not a failure.
+                    Err(Error::Cancelled { .. }) if cancel.load(Ordering::Relaxed) => None,
                     Err(e) => {
                         failed.store(true, Ordering::Relaxed);
                         if let Ok(mut slot) = first_error.lock() {
@@ -287,7 +290,11 @@ pub fn sweep(
                 stiff_bearings: settings.stiff_bearings,
                 ..settings.run
             };
-            let s = steady_state(model, params, &run)?;
+            let control = RunControl {
+                cancel,
+                ..RunControl::none()
+            };
+            let s = steady_state_with(model, params, &run, &control)?;
             Ok(SweepRow::from_steady_state(rpm, &s))
         },
         progress,

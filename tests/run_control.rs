@@ -1,0 +1,407 @@
+//! The run's stages, its cancel flag and progress callback (issue 10, "Runs").
+//!
+//! - Refactor regression: the staged run (`RunSettings::validate` → `start_state` → settle →
+//!   record over one stepping routine) reproduces the numbers of the single 220-line function it
+//!   replaced. The reference values below were printed by the code before the change (commit
+//!   02e43bc, `steady_state` with the linear stand-in mesh, k = 2e8 N/m, Table 1 parameters) and
+//!   are compared to 1e-12 relative (the refactor keeps every floating-point operation in its
+//!   order, so the results are in fact bit-for-bit equal; 1e-12 leaves room only for round-off).
+//! - Cancel: a flag set at a known step stops the run at the next check, CANCEL_CHECK_STEPS
+//!   steps later, with `Error::Cancelled`; progress reports come at every check and a run with
+//!   a control returns exactly what the plain run returns.
+//! - A cancelled sweep stops inside the speed it is running.
+
+use gearscope::analysis::steady_state::{
+    steady_state, steady_state_with, RunControl, RunProgress, RunSettings, RunStage, SteadyState,
+    CANCEL_CHECK_STEPS,
+};
+use gearscope::analysis::static_mesh::{static_mesh, StaticSettings};
+use gearscope::analysis::sweep::{sweep, SweepSettings};
+use gearscope::dynamics::reference_models::LinearMesh;
+use gearscope::dynamics::state::idx;
+use gearscope::{Error, Params};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+/// Single-pair stiffness of the stand-in mesh [N/m] (as in tests/dynamics.rs).
+const K: f64 = 2.0e8;
+
+/// Runs covering every branch of the stages: converged default run, a capped run that does not
+/// converge (stiff bearings, output thinned), no output window (the last settle window is the
+/// result) with two-cycle windows, and a start without the mean-torque twist or forced orbit.
+fn cases() -> Vec<(&'static str, RunSettings)> {
+    let d = RunSettings::default();
+    vec![
+        ("default_2000", RunSettings { rpm: 2000.0, ..d }),
+        (
+            "stiff_1000_capped",
+            RunSettings {
+                rpm: 1000.0,
+                stiff_bearings: true,
+                max_cycles: 5,
+                output_every: 3,
+                output_cycles: 1,
+                ..d
+            },
+        ),
+        (
+            "no_output_windows2",
+            RunSettings {
+                rpm: 3000.0,
+                output_cycles: 0,
+                max_cycles: 8,
+                window_cycles: 2,
+                ..d
+            },
+        ),
+        (
+            "plain_start_5000",
+            RunSettings {
+                rpm: 5000.0,
+                start_on_forced_orbit: false,
+                mean_torque_positions: 0,
+                start_pinion_angle: Some(0.01),
+                max_cycles: 40,
+                ..d
+            },
+        ),
+    ]
+}
+
+/// The run's numbers: peak-to-peak values (pinion n, f, gear n, f, max tooth force), converged,
+/// cycles, last change, mean pinion speed, Δt, steps per cycle, contact-loss fraction, minimum
+/// back-flank clearance, history length, Σ transmission error over the history, the last
+/// sample's Γ_p and pinion normal bearing force.
+fn fingerprint(s: &SteadyState) -> Vec<f64> {
+    let p = &s.peak_to_peak;
+    let last = s.history.samples.last();
+    vec![
+        p.pinion_normal,
+        p.pinion_frictional,
+        p.gear_normal,
+        p.gear_frictional,
+        p.max_tooth_force,
+        f64::from(u8::from(s.converged)),
+        s.cycles as f64,
+        s.last_change,
+        s.mean_pinion_speed,
+        s.time_step,
+        s.steps_per_mesh_cycle as f64,
+        s.contact_loss_fraction,
+        s.min_back_flank_clearance,
+        s.history.samples.len() as f64,
+        s.history
+            .samples
+            .iter()
+            .map(|h| h.transmission_error)
+            .sum::<f64>(),
+        last.map_or(0.0, |h| h.state.q(idx::GAMMA_P)),
+        last.map_or(0.0, |h| h.pinion_bearing_force_normal),
+    ]
+}
+
+/// Printed by the code before the refactor (see the module docs), in the order of [`cases`].
+const REFERENCE: [[f64; 17]; 4] = [
+    [
+        5439.673767139135,
+        6134.103198185184,
+        6376.814823475146,
+        5934.121778745773,
+        25483.673038137476,
+        1.0,
+        15.0,
+        0.004998465598359755,
+        209.44075949681675,
+        5e-6,
+        300.0,
+        0.0,
+        0.00043716480225941545,
+        600.0,
+        0.15031248916428433,
+        5.182661940349767,
+        23142.273730847428,
+    ],
+    [
+        6522.831382987832,
+        2372.0320036426865,
+        6522.831382987832,
+        2372.0320036426865,
+        24492.138936386964,
+        0.0,
+        5.0,
+        0.015395769914573715,
+        104.67962279495177,
+        5e-6,
+        600.0,
+        0.0,
+        0.00040929822871584726,
+        200.0,
+        0.013946696706277004,
+        1.7306307960679967,
+        21480.160373315484,
+    ],
+    [
+        8942.483184142664,
+        4752.405357023443,
+        12099.089563151549,
+        5032.765050714348,
+        27138.09118824323,
+        0.0,
+        8.0,
+        0.2712685789961552,
+        314.02211698122386,
+        5e-6,
+        200.0,
+        0.0,
+        0.0004199134570764332,
+        0.0,
+        -0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        18937.64257735945,
+        3191.047706069651,
+        10000.890145090492,
+        1639.3786477410476,
+        27146.92281823583,
+        0.0,
+        40.0,
+        0.01786219008885636,
+        524.2319746093128,
+        5e-6,
+        120.0,
+        0.0,
+        0.00043218409396277024,
+        240.0,
+        0.06014665949615561,
+        13.200866004709141,
+        12137.409598056794,
+    ],
+];
+
+#[test]
+fn the_staged_run_reproduces_the_numbers_of_the_code_before_the_refactor() {
+    let params = Params::default();
+    let model = LinearMesh::new(&params, K).unwrap();
+    for ((name, settings), reference) in cases().into_iter().zip(REFERENCE) {
+        let got = fingerprint(&steady_state(&model, &params, &settings).unwrap());
+        assert_close(name, &got, &reference);
+    }
+}
+
+/// Asserts `got` equals `reference` to 1e-12 relative (and says whether bit-for-bit).
+fn assert_close(name: &str, got: &[f64], reference: &[f64]) {
+    assert_eq!(got.len(), reference.len());
+    let bitwise = got
+        .iter()
+        .zip(reference)
+        .all(|(a, b)| a.to_bits() == b.to_bits());
+    eprintln!("{name}: bit-for-bit equal: {bitwise}");
+    for (i, (a, b)) in got.iter().zip(reference).enumerate() {
+        let scale = a.abs().max(b.abs()).max(f64::MIN_POSITIVE);
+        assert!(
+            (a - b).abs() <= 1e-12 * scale,
+            "{name}[{i}]: {a:e} now, {b:e} before the refactor"
+        );
+    }
+}
+
+/// Printed by `static_mesh` before the refactor (31 positions, linear stand-in mesh; elastic,
+/// then stiff bearings): Σ M_p, Σ Newton iterations, Σ transmission error, Σ mesh stiffness,
+/// Σ pinion normal bearing force, largest residual.
+const STATIC_REFERENCE: [[f64; 6]; 2] = [
+    [
+        31344.13584679625,
+        38.0,
+        0.007765182430511264,
+        10149764945.28034,
+        664775.4921880173,
+        4.891272710280718e-11,
+    ],
+    [
+        31350.28045804369,
+        38.0,
+        0.0022067202615863564,
+        10223520123.461584,
+        665010.2360200458,
+        9.751613561093108e-11,
+    ],
+];
+
+#[test]
+fn the_static_mesh_reproduces_the_numbers_of_the_code_before_the_refactor() {
+    let params = Params::default();
+    let model = LinearMesh::new(&params, K).unwrap();
+    for (stiff, reference) in [false, true].into_iter().zip(STATIC_REFERENCE) {
+        let settings = StaticSettings {
+            positions: 31,
+            stiff_bearings: stiff,
+            ..StaticSettings::default()
+        };
+        let rows = static_mesh(&model, &params, &settings).unwrap();
+        let got = [
+            rows.iter().map(|r| r.pinion_torque).sum::<f64>(),
+            rows.iter().map(|r| r.iterations as f64).sum::<f64>(),
+            rows.iter().map(|r| r.transmission_error).sum::<f64>(),
+            rows.iter().map(|r| r.mesh_stiffness).sum::<f64>(),
+            rows.iter().map(|r| r.pinion_bearing_force_normal).sum::<f64>(),
+            rows.iter().map(|r| r.residual).fold(0.0, f64::max),
+        ];
+        assert_close("static_mesh", &got, &reference);
+    }
+}
+
+/// A short run: 2000 rpm, at most 6 settle cycles (≈ 300 steps each) and 1 output cycle.
+fn short_run() -> RunSettings {
+    RunSettings {
+        rpm: 2000.0,
+        max_cycles: 6,
+        output_cycles: 1,
+        ..RunSettings::default()
+    }
+}
+
+#[test]
+fn a_cancel_set_at_a_check_stops_the_run_at_the_next_check() {
+    let params = Params::default();
+    let model = LinearMesh::new(&params, K).unwrap();
+    let cancel = AtomicBool::new(false);
+    let set_at = AtomicU64::new(u64::MAX);
+    let progress = |p: RunProgress| {
+        if p.steps >= 200 && set_at.load(Ordering::SeqCst) == u64::MAX {
+            set_at.store(p.steps, Ordering::SeqCst);
+            cancel.store(true, Ordering::SeqCst);
+        }
+    };
+    let control = RunControl {
+        cancel: &cancel,
+        progress: &progress,
+    };
+    let err = steady_state_with(&model, &params, &short_run(), &control).unwrap_err();
+    let set_at = set_at.load(Ordering::SeqCst);
+    // The first check at or after step 200 is 256 = 4·64; the flag is seen at the next one.
+    assert_eq!(set_at, 4 * CANCEL_CHECK_STEPS);
+    match err {
+        Error::Cancelled { steps } => assert_eq!(steps, set_at + CANCEL_CHECK_STEPS),
+        e => panic!("expected Error::Cancelled, got {e}"),
+    }
+}
+
+#[test]
+fn progress_comes_at_every_check_through_both_stages_and_leaves_the_result_unchanged() {
+    let params = Params::default();
+    let model = LinearMesh::new(&params, K).unwrap();
+    let settings = short_run();
+    let reports: Mutex<Vec<RunProgress>> = Mutex::new(Vec::new());
+    let progress = |p: RunProgress| reports.lock().unwrap().push(p);
+    let cancel = AtomicBool::new(false);
+    let control = RunControl {
+        cancel: &cancel,
+        progress: &progress,
+    };
+    let with = steady_state_with(&model, &params, &settings, &control).unwrap();
+    let plain = steady_state(&model, &params, &settings).unwrap();
+    assert_eq!(with, plain, "the control changed the run");
+    let reports = reports.into_inner().unwrap();
+    let steps = (with.cycles + settings.output_cycles) as u64 * with.steps_per_mesh_cycle as u64;
+    // One report at every multiple of CANCEL_CHECK_STEPS below the run's step count.
+    let expected: Vec<u64> = (0..steps).step_by(CANCEL_CHECK_STEPS as usize).collect();
+    let got: Vec<u64> = reports.iter().map(|p| p.steps).collect();
+    assert_eq!(got, expected);
+    let settle_steps = with.cycles as u64 * with.steps_per_mesh_cycle as u64;
+    for p in &reports {
+        let stage = if p.steps < settle_steps {
+            RunStage::Settle
+        } else {
+            RunStage::Record
+        };
+        assert_eq!(p.stage, stage, "at step {}", p.steps);
+        assert_eq!(p.cycles, p.steps / with.steps_per_mesh_cycle as u64);
+        assert!(p.steps < p.max_steps);
+    }
+}
+
+#[test]
+fn a_cancelled_sweep_stops_inside_the_speed_it_is_running() {
+    // One speed whose run cannot settle (tolerance 1e-300) and so steps through 5000 mesh
+    // cycles (≈ 1.5 million steps, tens of seconds in a debug build); the cancel comes 100 ms
+    // after the start. Before the cancel reached into the run the running speed finished and
+    // came back as a row; now the sweep returns without it.
+    let params = Params::default();
+    let model = LinearMesh::new(&params, K).unwrap();
+    let settings = SweepSettings {
+        from_rpm: 2000.0,
+        to_rpm: 2000.0,
+        step_rpm: 10.0,
+        threads: 1,
+        run: RunSettings {
+            tolerance: 1e-300,
+            max_cycles: 5000,
+            ..RunSettings::default()
+        },
+        ..SweepSettings::default()
+    };
+    let cancel = AtomicBool::new(false);
+    let start = Instant::now();
+    let rows = std::thread::scope(|s| {
+        s.spawn(|| {
+            std::thread::sleep(Duration::from_millis(100));
+            cancel.store(true, Ordering::SeqCst);
+        });
+        sweep(&model, &params, &settings, &|_| {}, &cancel)
+    })
+    .unwrap();
+    eprintln!("the cancelled sweep returned after {:?}", start.elapsed());
+    assert!(rows.is_empty(), "the running speed finished: {rows:?}");
+}
+
+#[test]
+#[ignore = "long: builds the finite-element model; run in release"]
+fn with_the_fe_model_at_2000_rpm_a_cancel_is_seen_within_one_check() {
+    // The explorer's case: a 2000 rpm run with the method's own mesh model, cancelled while it
+    // steps. Prints the time from the cancel to the run's return (the worker starts the new run
+    // right after it), which the issue wants ≤ 100 ms; asserts only the step bound.
+    let params = Params::default();
+    let model = gearscope::compliance::FeMesh::new(
+        &params,
+        &gearscope::compliance::ComplianceSettings::default(),
+    )
+    .unwrap();
+    let cancel = AtomicBool::new(false);
+    let steps = AtomicU64::new(0);
+    let progress = |p: RunProgress| steps.store(p.steps, Ordering::SeqCst);
+    let control = RunControl {
+        cancel: &cancel,
+        progress: &progress,
+    };
+    let settings = RunSettings {
+        rpm: 2000.0,
+        ..RunSettings::default()
+    };
+    std::thread::scope(|s| {
+        let run = s.spawn(|| steady_state_with(&model, &params, &settings, &control));
+        let waiting = Instant::now();
+        while steps.load(Ordering::SeqCst) < 4 * CANCEL_CHECK_STEPS {
+            assert!(waiting.elapsed() < Duration::from_secs(600), "no progress");
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        let cancelled_at = Instant::now();
+        cancel.store(true, Ordering::SeqCst);
+        let at_request = steps.load(Ordering::SeqCst);
+        let result = run.join().unwrap();
+        let latency = cancelled_at.elapsed();
+        match result {
+            Err(Error::Cancelled { steps }) => {
+                assert!(steps <= at_request + 2 * CANCEL_CHECK_STEPS, "{steps} vs {at_request}");
+                eprintln!(
+                    "FE model, 2000 rpm: cancel at step ≥ {at_request}, stopped at {steps}, \
+                     returned {:.1} ms after the cancel",
+                    latency.as_secs_f64() * 1e3
+                );
+            }
+            other => panic!("expected Error::Cancelled, got {:?}", other.map(|r| r.cycles)),
+        }
+    });
+}
