@@ -11,11 +11,11 @@
 //!   a control returns exactly what the plain run returns.
 //! - A cancelled sweep stops inside the speed it is running.
 
+use gearscope::analysis::static_mesh::{static_mesh, StaticSettings};
 use gearscope::analysis::steady_state::{
     steady_state, steady_state_with, RunControl, RunProgress, RunSettings, RunStage, SteadyState,
     CANCEL_CHECK_STEPS,
 };
-use gearscope::analysis::static_mesh::{static_mesh, StaticSettings};
 use gearscope::analysis::sweep::{sweep, SweepSettings};
 use gearscope::dynamics::reference_models::LinearMesh;
 use gearscope::dynamics::state::idx;
@@ -246,7 +246,9 @@ fn the_static_mesh_reproduces_the_numbers_of_the_code_before_the_refactor() {
             rows.iter().map(|r| r.iterations as f64).sum::<f64>(),
             rows.iter().map(|r| r.transmission_error).sum::<f64>(),
             rows.iter().map(|r| r.mesh_stiffness).sum::<f64>(),
-            rows.iter().map(|r| r.pinion_bearing_force_normal).sum::<f64>(),
+            rows.iter()
+                .map(|r| r.pinion_bearing_force_normal)
+                .sum::<f64>(),
             rows.iter().map(|r| r.residual).fold(0.0, f64::max),
         ];
         assert_close("static_mesh", &got, &reference);
@@ -394,14 +396,20 @@ fn with_the_fe_model_at_2000_rpm_a_cancel_is_seen_within_one_check() {
         let latency = cancelled_at.elapsed();
         match result {
             Err(Error::Cancelled { steps }) => {
-                assert!(steps <= at_request + 2 * CANCEL_CHECK_STEPS, "{steps} vs {at_request}");
+                assert!(
+                    steps <= at_request + 2 * CANCEL_CHECK_STEPS,
+                    "{steps} vs {at_request}"
+                );
                 eprintln!(
                     "FE model, 2000 rpm: cancel at step ≥ {at_request}, stopped at {steps}, \
                      returned {:.1} ms after the cancel",
                     latency.as_secs_f64() * 1e3
                 );
             }
-            other => panic!("expected Error::Cancelled, got {:?}", other.map(|r| r.cycles)),
+            other => panic!(
+                "expected Error::Cancelled, got {:?}",
+                other.map(|r| r.cycles)
+            ),
         }
     });
 }

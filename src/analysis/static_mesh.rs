@@ -100,7 +100,11 @@ impl StaticSettings {
         }
         let shrink = self.line_search_shrink;
         if !(shrink > 0.0 && shrink < 1.0) {
-            return Err(Error::out_of_range("line_search_shrink", shrink, "in (0, 1)"));
+            return Err(Error::out_of_range(
+                "line_search_shrink",
+                shrink,
+                "in (0, 1)",
+            ));
         }
         Ok(())
     }
@@ -320,7 +324,13 @@ fn initial_guess(
 
 /// The neighbouring solution `g` moved to `pinion_angle`: the gear shifted by the rigid rotation
 /// between the two positions, the bearing deflections kept.
-fn warm_start(g: &StaticSolution, params: &Params, pair: &GearPair, pinion_angle: f64, n: usize) -> DVector<f64> {
+fn warm_start(
+    g: &StaticSolution,
+    params: &Params,
+    pair: &GearPair,
+    pinion_angle: f64,
+    n: usize,
+) -> DVector<f64> {
     let mut x = DVector::zeros(n);
     let ratio = f64::from(params.pinion.teeth) / f64::from(params.gear.teeth);
     x[0] = pair.gear.base_radius * (g.gear_angle + ratio * (pinion_angle - g.pinion_angle));

@@ -358,8 +358,8 @@ pub fn steady_state_with(
         friction_velocity_scale: settings.friction_velocity_scale,
     };
     let train = GearTrain::new(model, params, options)?;
-    let cycles_bound = (settings.max_cycles.max(settings.window_cycles))
-        .saturating_add(settings.output_cycles);
+    let cycles_bound =
+        (settings.max_cycles.max(settings.window_cycles)).saturating_add(settings.output_cycles);
     let mut stepper = Stepper {
         train,
         rk: Rk4::new(),

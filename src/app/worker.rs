@@ -1,7 +1,11 @@
 //! The solver on a background thread: the UI sends jobs and polls results, and never blocks.
 //!
-//! Every job carries a generation number; submitting a new run (a parameter change, a new speed)
-//! makes every older run stale, and a stale run stops at its next check and sends nothing. A
+//! Every job carries a generation number and a cancel handle; submitting a new run (a parameter
+//! change, a new speed) makes every older run stale and sets the running one's cancel flag, which
+//! its steady state checks every
+//! [`CANCEL_CHECK_STEPS`](crate::analysis::steady_state::CANCEL_CHECK_STEPS) time steps. A stale
+//! run sends no result (one stopped inside its time stepping says so with
+//! [`WorkerEvent::RunCancelled`]). A
 //! sweep has its own cancel flag. The mesh force model (the finite-element tables take a while
 //! on first use; they are cached on disk by the compliance module) is built once per parameter
 //! set and shared by the runs and the sweep.
@@ -10,7 +14,7 @@ use super::source::SceneSource;
 use crate::analysis::modes::{modes, CriticalSpeed};
 use crate::analysis::scene_frames::{frames_from_history, frames_from_static};
 use crate::analysis::static_mesh::{static_mesh, StaticSettings};
-use crate::analysis::steady_state::{steady_state, RunSettings};
+use crate::analysis::steady_state::{steady_state_with, RunControl, RunProgress, RunSettings};
 use crate::analysis::sweep::{sweep, SweepProgress, SweepRow, SweepSettings};
 use crate::compliance::{ComplianceSettings, FeMesh, MeshForceModel};
 use crate::dynamics::reference_models::LinearMesh;
@@ -19,7 +23,7 @@ use crate::scene::SceneFrame;
 use crate::Params;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc::{channel, Receiver, Sender};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 /// How the live view's frames are computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -100,10 +104,23 @@ pub enum WorkerEvent {
         critical_speeds: Vec<CriticalSpeed>,
     },
     SweepFailed(String),
+    /// Progress of a run's time stepping, once per mesh cycle.
+    RunProgress {
+        generation: u64,
+        progress: RunProgress,
+    },
+    /// A run made stale by a newer one stopped inside its time stepping after `steps` steps;
+    /// it had done `steps_at_request` steps (at its last progress report) when the newer run
+    /// was submitted.
+    RunCancelled {
+        generation: u64,
+        steps: u64,
+        steps_at_request: u64,
+    },
 }
 
 enum Job {
-    Run(u64, RunRequest),
+    Run(u64, RunRequest, Arc<RunHandle>),
     Sweep(RunRequest, SweepSettings),
 }
 
@@ -114,6 +131,8 @@ pub struct Worker {
     latest: Arc<AtomicU64>,
     /// Set to cancel the running sweep.
     pub cancel_sweep: Arc<AtomicBool>,
+    /// The cancel handle of the newest run.
+    current_run: Mutex<Arc<RunHandle>>,
 }
 
 struct Cache {
@@ -183,126 +202,243 @@ fn critical_speeds(params: &Params, frames: &[SceneFrame]) -> Vec<CriticalSpeed>
         .unwrap_or_default()
 }
 
+/// The cancel handle of one submitted run: [`Worker::submit`] sets its flag when a newer run
+/// is submitted, and the run's steady state sees it within
+/// [`CANCEL_CHECK_STEPS`](crate::analysis::steady_state::CANCEL_CHECK_STEPS) steps.
+#[derive(Default)]
+struct RunHandle {
+    cancel: AtomicBool,
+    /// Steps the run had done at its last progress report.
+    steps: AtomicU64,
+    /// `steps` as read right after the flag was set; written under the lock, so a run that saw
+    /// the flag reads it complete.
+    steps_at_cancel: Mutex<Option<u64>>,
+}
+
+impl RunHandle {
+    fn cancel(&self) {
+        let mut at = self
+            .steps_at_cancel
+            .lock()
+            .unwrap_or_else(|p| p.into_inner());
+        self.cancel.store(true, Ordering::SeqCst);
+        *at = Some(self.steps.load(Ordering::SeqCst));
+    }
+
+    fn cancelled(&self) -> bool {
+        self.cancel.load(Ordering::SeqCst)
+    }
+
+    fn steps_at_cancel(&self) -> Option<u64> {
+        *self
+            .steps_at_cancel
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+    }
+}
+
+/// Why a run job sent no result.
+#[derive(Debug, thiserror::Error)]
+enum JobError {
+    /// A newer run was submitted before this one reached its time stepping.
+    #[error("stale: a newer run was submitted")]
+    Stale,
+    /// A newer run was submitted; the steady state stopped after `steps` time steps.
+    #[error("cancelled after {steps} time steps: a newer run was submitted")]
+    Cancelled { steps: u64 },
+    #[error(transparent)]
+    Solver(crate::Error),
+    #[error("the solver returned no frames")]
+    NoFrames,
+}
+
+impl From<crate::Error> for JobError {
+    fn from(e: crate::Error) -> Self {
+        match e {
+            crate::Error::Cancelled { steps } => JobError::Cancelled { steps },
+            e => JobError::Solver(e),
+        }
+    }
+}
+
+/// The worker thread's side: its channels, the generation counter and the model cache.
+struct Solver {
+    events: Sender<WorkerEvent>,
+    wake: Arc<dyn Fn() + Send + Sync>,
+    latest: Arc<AtomicU64>,
+    cancel_sweep: Arc<AtomicBool>,
+    cache: Cache,
+}
+
+impl Solver {
+    /// Sends an event and wakes the UI; false once the UI has gone.
+    fn send(&self, e: WorkerEvent) -> bool {
+        let ok = self.events.send(e).is_ok();
+        (self.wake)();
+        ok
+    }
+
+    /// Receives jobs until the UI goes.
+    fn serve(mut self, jobs: Receiver<Job>) {
+        while let Ok(job) = jobs.recv() {
+            let alive = match job {
+                Job::Run(generation, req, handle) => self.run(generation, &req, &handle),
+                Job::Sweep(req, settings) => self.sweep(&req, &settings),
+            };
+            if !alive {
+                return;
+            }
+        }
+    }
+
+    /// One run: sends its result unless a newer run made it stale (then a stale run stopped
+    /// inside its time stepping reports [`WorkerEvent::RunCancelled`]).
+    fn run(&mut self, generation: u64, req: &RunRequest, handle: &RunHandle) -> bool {
+        let latest = Arc::clone(&self.latest);
+        let stale = || handle.cancelled() || generation != latest.load(Ordering::Acquire);
+        if stale() {
+            return true;
+        }
+        let events = self.events.clone();
+        let wake = Arc::clone(&self.wake);
+        let busy = |what: &str| {
+            let ok = events
+                .send(WorkerEvent::Busy {
+                    generation,
+                    what: what.into(),
+                })
+                .is_ok();
+            wake();
+            ok
+        };
+        if !busy("building the gear geometry") {
+            return false;
+        }
+        let last_cycle = AtomicU64::new(u64::MAX);
+        let progress = |p: RunProgress| {
+            handle.steps.store(p.steps, Ordering::SeqCst);
+            // One event per mesh cycle.
+            if last_cycle.swap(p.cycles, Ordering::Relaxed) != p.cycles {
+                let _ = events.send(WorkerEvent::RunProgress {
+                    generation,
+                    progress: p,
+                });
+                wake();
+            }
+        };
+        let control = RunControl {
+            cancel: &handle.cancel,
+            progress: &progress,
+        };
+        match run_job(generation, req, &mut self.cache, &busy, &stale, &control) {
+            Err(JobError::Cancelled { steps }) => self.send(WorkerEvent::RunCancelled {
+                generation,
+                steps,
+                steps_at_request: handle.steps_at_cancel().unwrap_or(steps),
+            }),
+            _ if stale() => true,
+            Ok(r) => self.send(WorkerEvent::Run(Box::new(r))),
+            Err(e) => self.send(WorkerEvent::Failed {
+                generation,
+                error: e.to_string(),
+            }),
+        }
+    }
+
+    /// One sweep, with progress events and the sweep's cancel flag.
+    fn sweep(&mut self, req: &RunRequest, settings: &SweepSettings) -> bool {
+        let model = match self
+            .cache
+            .source(&req.params)
+            .and_then(|_| self.cache.model(&req.params, req.model))
+        {
+            Ok(m) => m,
+            Err(e) => return self.send(WorkerEvent::SweepFailed(e.to_string())),
+        };
+        let tx = self.events.clone();
+        let wake = Arc::clone(&self.wake);
+        let progress = move |p: SweepProgress| {
+            let _ = tx.send(WorkerEvent::SweepProgress(p));
+            wake();
+        };
+        let progress = Mutex::new(progress);
+        let report = |p: SweepProgress| {
+            if let Ok(f) = progress.lock() {
+                f(p);
+            }
+        };
+        let params = req.params;
+        match sweep(
+            model.as_ref(),
+            &params,
+            settings,
+            &report,
+            &self.cancel_sweep,
+        ) {
+            Ok(rows) => {
+                // Critical speeds from a quick static pass for the mean stiffness.
+                let pair = GearPair::new(&params);
+                let st = StaticSettings {
+                    positions: 21,
+                    stiff_bearings: req.stiff_bearings,
+                    ..StaticSettings::default()
+                };
+                let cs = static_mesh(model.as_ref(), &params, &st)
+                    .map(|rows| critical_speeds(&params, &frames_from_static(&pair, &rows)))
+                    .unwrap_or_default();
+                self.send(WorkerEvent::SweepDone {
+                    rows,
+                    cancelled: self.cancel_sweep.load(Ordering::Acquire),
+                    critical_speeds: cs,
+                })
+            }
+            Err(e) => self.send(WorkerEvent::SweepFailed(e.to_string())),
+        }
+    }
+}
+
 impl Worker {
     /// Starts the thread; `wake` is called after each event (e.g. `ctx.request_repaint()`).
     pub fn spawn(wake: impl Fn() + Send + Sync + 'static) -> std::io::Result<Self> {
         let (jobs, job_rx) = channel::<Job>();
         let (event_tx, events) = channel::<WorkerEvent>();
         let latest = Arc::new(AtomicU64::new(0));
-        let latest_w = Arc::clone(&latest);
         let cancel_sweep = Arc::new(AtomicBool::new(false));
-        let cancel_w = Arc::clone(&cancel_sweep);
-        let wake = Arc::new(wake);
+        let solver = Solver {
+            events: event_tx,
+            wake: Arc::new(wake),
+            latest: Arc::clone(&latest),
+            cancel_sweep: Arc::clone(&cancel_sweep),
+            cache: Cache {
+                params: None,
+                source: None,
+                model: None,
+            },
+        };
         std::thread::Builder::new()
             .name("gearscope solver".into())
-            .spawn(move || {
-                let send = |e: WorkerEvent| {
-                    let ok = event_tx.send(e).is_ok();
-                    wake();
-                    ok
-                };
-                let mut cache = Cache {
-                    params: None,
-                    source: None,
-                    model: None,
-                };
-                while let Ok(job) = job_rx.recv() {
-                    match job {
-                        Job::Run(generation, req) => {
-                            if generation != latest_w.load(Ordering::Acquire) {
-                                continue;
-                            }
-                            let stale = || generation != latest_w.load(Ordering::Acquire);
-                            let busy = |what: &str| {
-                                send(WorkerEvent::Busy {
-                                    generation,
-                                    what: what.into(),
-                                })
-                            };
-                            if !busy("building the gear geometry") {
-                                return;
-                            }
-                            let result = run_job(generation, &req, &mut cache, &busy, &stale);
-                            if stale() {
-                                continue;
-                            }
-                            let ok = match result {
-                                Ok(r) => send(WorkerEvent::Run(Box::new(r))),
-                                Err(error) => send(WorkerEvent::Failed { generation, error }),
-                            };
-                            if !ok {
-                                return;
-                            }
-                        }
-                        Job::Sweep(req, settings) => {
-                            let model = match cache
-                                .source(&req.params)
-                                .and_then(|_| cache.model(&req.params, req.model))
-                            {
-                                Ok(m) => m,
-                                Err(e) => {
-                                    send(WorkerEvent::SweepFailed(e.to_string()));
-                                    continue;
-                                }
-                            };
-                            let tx = event_tx.clone();
-                            let wake2 = Arc::clone(&wake);
-                            let progress = move |p: SweepProgress| {
-                                let _ = tx.send(WorkerEvent::SweepProgress(p));
-                                wake2();
-                            };
-                            let progress = std::sync::Mutex::new(progress);
-                            let report = |p: SweepProgress| {
-                                if let Ok(f) = progress.lock() {
-                                    f(p);
-                                }
-                            };
-                            let mut params = req.params;
-                            params.mesh.friction_coefficient = req.params.mesh.friction_coefficient;
-                            match sweep(model.as_ref(), &params, &settings, &report, &cancel_w) {
-                                Ok(rows) => {
-                                    // Critical speeds from a quick static pass for the mean stiffness.
-                                    let pair = GearPair::new(&params);
-                                    let st = StaticSettings {
-                                        positions: 21,
-                                        stiff_bearings: req.stiff_bearings,
-                                        ..StaticSettings::default()
-                                    };
-                                    let cs = static_mesh(model.as_ref(), &params, &st)
-                                        .map(|rows| {
-                                            critical_speeds(
-                                                &params,
-                                                &frames_from_static(&pair, &rows),
-                                            )
-                                        })
-                                        .unwrap_or_default();
-                                    send(WorkerEvent::SweepDone {
-                                        rows,
-                                        cancelled: cancel_w.load(Ordering::Acquire),
-                                        critical_speeds: cs,
-                                    });
-                                }
-                                Err(e) => {
-                                    send(WorkerEvent::SweepFailed(e.to_string()));
-                                }
-                            }
-                        }
-                    }
-                }
-            })?;
+            .spawn(move || solver.serve(job_rx))?;
         Ok(Self {
             jobs,
             events,
             latest,
             cancel_sweep,
+            current_run: Mutex::new(Arc::new(RunHandle::default())),
         })
     }
 
-    /// Submits a run; everything submitted before becomes stale. Returns its generation.
+    /// Submits a run; everything submitted before becomes stale, and a run in its time
+    /// stepping stops at its next cancel check. Returns its generation.
     pub fn submit(&self, req: RunRequest) -> u64 {
         let generation = self.latest.fetch_add(1, Ordering::AcqRel) + 1;
+        let handle = Arc::new(RunHandle::default());
+        let previous = {
+            let mut current = self.current_run.lock().unwrap_or_else(|p| p.into_inner());
+            std::mem::replace(&mut *current, Arc::clone(&handle))
+        };
+        previous.cancel();
         // A send fails only when the thread has ended; the UI then shows no new results.
-        let _ = self.jobs.send(Job::Run(generation, req));
+        let _ = self.jobs.send(Job::Run(generation, req, handle));
         generation
     }
 
@@ -329,29 +465,18 @@ fn run_job(
     cache: &mut Cache,
     busy: &dyn Fn(&str) -> bool,
     stale: &dyn Fn() -> bool,
-) -> Result<RunResult, String> {
-    let source = cache.source(&req.params).map_err(|e| e.to_string())?;
+    control: &RunControl<'_>,
+) -> Result<RunResult, JobError> {
+    let source = cache.source(&req.params)?;
     let params = req.params;
     let pair = GearPair::new(&params);
     let (frames, description) = match req.mode {
-        RunMode::Kinematic => {
-            let n = req.samples_per_cycle.max(8);
-            let start = -0.5 * source.mesh_cycle_angle();
-            let omega = req.speed_rpm.max(1e-9) * std::f64::consts::TAU / 60.0;
-            let mut frames = source.kinematic_cycle(start, 2 * n);
-            for f in &mut frames {
-                f.time = (f.pinion_angle - start) / omega;
-            }
-            (
-                frames,
-                "rigid kinematics (no loads): geometry and contact search".to_string(),
-            )
-        }
+        RunMode::Kinematic => kinematic_frames(req, &source),
         RunMode::Static => {
             busy(model_busy_text(req.model));
-            let model = cache.model(&params, req.model).map_err(|e| e.to_string())?;
+            let model = cache.model(&params, req.model)?;
             if stale() {
-                return Err("stale".into());
+                return Err(JobError::Stale);
             }
             busy("static equilibrium through one mesh");
             let st = StaticSettings {
@@ -359,7 +484,7 @@ fn run_job(
                 stiff_bearings: req.stiff_bearings,
                 ..StaticSettings::default()
             };
-            let rows = static_mesh(model.as_ref(), &params, &st).map_err(|e| e.to_string())?;
+            let rows = static_mesh(model.as_ref(), &params, &st)?;
             (
                 frames_from_static(&pair, &rows),
                 format!(
@@ -370,9 +495,9 @@ fn run_job(
         }
         RunMode::Dynamic => {
             busy(model_busy_text(req.model));
-            let model = cache.model(&params, req.model).map_err(|e| e.to_string())?;
+            let model = cache.model(&params, req.model)?;
             if stale() {
-                return Err("stale".into());
+                return Err(JobError::Stale);
             }
             busy(&format!("steady state at {:.0} rpm", req.speed_rpm));
             let run = RunSettings {
@@ -380,7 +505,7 @@ fn run_job(
                 stiff_bearings: req.stiff_bearings,
                 ..RunSettings::default()
             };
-            let s = steady_state(model.as_ref(), &params, &run).map_err(|e| e.to_string())?;
+            let s = steady_state_with(model.as_ref(), &params, &run, control)?;
             let frames = frames_from_history(&pair, &s.history.samples);
             let d = format!(
                 "steady state at {:.0} rpm after {} mesh cycles{}, μ = {}",
@@ -393,7 +518,7 @@ fn run_job(
         }
     };
     if frames.is_empty() {
-        return Err("the solver returned no frames".into());
+        return Err(JobError::NoFrames);
     }
     let critical = critical_speeds(&params, &frames);
     Ok(RunResult {
@@ -404,6 +529,21 @@ fn run_job(
         description,
         critical_speeds: critical,
     })
+}
+
+/// Rigid kinematics through two mesh cycles, time-stamped at the requested speed.
+fn kinematic_frames(req: &RunRequest, source: &SceneSource) -> (Vec<SceneFrame>, String) {
+    let n = req.samples_per_cycle.max(8);
+    let start = -0.5 * source.mesh_cycle_angle();
+    let omega = req.speed_rpm.max(1e-9) * std::f64::consts::TAU / 60.0;
+    let mut frames = source.kinematic_cycle(start, 2 * n);
+    for f in &mut frames {
+        f.time = (f.pinion_angle - start) / omega;
+    }
+    (
+        frames,
+        "rigid kinematics (no loads): geometry and contact search".to_string(),
+    )
 }
 
 #[cfg(test)]
@@ -517,5 +657,84 @@ mod tests {
         let (a, b) = (&r.frames[0], &r.frames[31]);
         let dt = (b.pinion_angle - a.pinion_angle) / omega;
         assert!(((b.time - a.time) - dt).abs() < 1e-12 * dt.abs().max(1.0));
+    }
+
+    /// Polls the worker every millisecond for up to 300 s until `done` says stop.
+    fn poll_until(worker: &Worker, mut done: impl FnMut(WorkerEvent) -> bool) {
+        let start = Instant::now();
+        while start.elapsed() < Duration::from_secs(300) {
+            for ev in worker.poll() {
+                if done(ev) {
+                    return;
+                }
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        panic!("no such event within 300 s");
+    }
+
+    #[test]
+    fn a_parameter_change_cancels_the_running_steady_state_within_two_cancel_checks() {
+        use crate::analysis::steady_state::CANCEL_CHECK_STEPS;
+        // The linear stand-in mesh (the finite-element one is too slow to build in a debug
+        // test); the cancel path does not depend on the mesh model. Without mesh and bearing
+        // damping the 2000 rpm run takes ≈ 560 mesh cycles to settle (≈ 2 s in a debug build,
+        // against 15 cycles with damping), so it is surely still stepping when the change comes.
+        let worker = Worker::spawn(|| {}).expect("thread");
+        let mut slow = RunRequest {
+            speed_rpm: 2000.0,
+            ..linear_request()
+        };
+        slow.params.mesh.damping = 0.0;
+        slow.params.pinion.bearing_damping = 0.0;
+        slow.params.gear.bearing_damping = 0.0;
+        let old = worker.submit(slow);
+        poll_until(&worker, |ev| match ev {
+            WorkerEvent::RunProgress { generation, .. } => generation == old,
+            WorkerEvent::Run(r) => panic!("run {} finished before the change", r.generation),
+            WorkerEvent::Failed { error, .. } => panic!("{error}"),
+            _ => false,
+        });
+        // The old run is inside its time stepping: change a parameter.
+        let mut changed = slow;
+        changed.params.mesh.friction_coefficient *= 0.5;
+        let submitted = Instant::now();
+        let new = worker.submit(changed);
+        let mut cancelled = None;
+        let mut started = None;
+        poll_until(&worker, |ev| {
+            match ev {
+                WorkerEvent::RunCancelled {
+                    generation,
+                    steps,
+                    steps_at_request,
+                } if generation == old => cancelled = Some((steps, steps_at_request)),
+                WorkerEvent::Busy { generation, .. } if generation == new && started.is_none() => {
+                    started = Some(submitted.elapsed())
+                }
+                WorkerEvent::Run(r) if r.generation == old => panic!("the stale run sent a result"),
+                WorkerEvent::Failed { error, .. } => panic!("{error}"),
+                _ => {}
+            }
+            cancelled.is_some() && started.is_some()
+        });
+        let (steps, at_request) = cancelled.expect("cancelled");
+        // The flag is read every CANCEL_CHECK_STEPS steps; the step count read at the request
+        // lags the run by at most one check, so the run stops within two checks of it.
+        assert_eq!(steps % CANCEL_CHECK_STEPS, 0, "stopped at step {steps}");
+        assert!(
+            steps <= at_request + 2 * CANCEL_CHECK_STEPS,
+            "stopped at step {steps}, {at_request} steps done at the request"
+        );
+        eprintln!(
+            "parameter change → new run started: {:.1} ms (old run stopped at step {steps}, \
+             {at_request} at the request)",
+            started.expect("started").as_secs_f64() * 1e3
+        );
+        // Stop the new run too (a kinematic request finishes at once).
+        worker.submit(RunRequest {
+            mode: RunMode::Kinematic,
+            ..changed
+        });
     }
 }
