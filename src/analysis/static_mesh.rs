@@ -434,7 +434,7 @@ fn newton(
             continue;
         };
         match line_search(problem, &x, &step, norm, settings)? {
-            Some((xt, rt, nt)) => (x, r, norm) = (xt, rt, nt),
+            Some(t) => (x, r, norm) = (t.x, t.r, t.norm),
             // No descent left: the residual is at the noise floor of the mesh model.
             None if norm <= settings.acceptable_residual => break,
             None => {
@@ -465,23 +465,34 @@ fn jacobian(problem: &mut Problem<'_>, x: &DVector<f64>, h: f64) -> Result<DMatr
     Ok(jac)
 }
 
+/// An accepted line-search trial: the point, its residual and that residual's largest entry.
+struct Trial {
+    x: DVector<f64>,
+    r: DVector<f64>,
+    norm: f64,
+}
+
 /// Backtracking line search on the largest residual: the first x + λ·step (λ = 1, shrinking by
 /// `line_search_shrink` down to `line_search_min_step`) whose largest residual is below `norm`,
-/// with its residual and that largest residual; None if there is none.
+/// as a [`Trial`]; None if there is none.
 fn line_search(
     problem: &mut Problem<'_>,
     x: &DVector<f64>,
     step: &DVector<f64>,
     norm: f64,
     settings: &StaticSettings,
-) -> Result<Option<(DVector<f64>, DVector<f64>, f64)>> {
+) -> Result<Option<Trial>> {
     let mut lambda = 1.0;
     while lambda >= settings.line_search_min_step {
         let trial = x + lambda * step;
         let (rt, _, _) = problem.residual(&trial)?;
         let nt = rt.amax();
         if nt < norm {
-            return Ok(Some((trial, rt, nt)));
+            return Ok(Some(Trial {
+                x: trial,
+                r: rt,
+                norm: nt,
+            }));
         }
         lambda *= settings.line_search_shrink;
     }

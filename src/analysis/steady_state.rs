@@ -512,7 +512,7 @@ impl Stepper<'_> {
         stage: RunStage,
         mut observe: impl FnMut(&Forces, [f64; 4], f64),
     ) -> Result<()> {
-        if self.step_index % CANCEL_CHECK_STEPS == 0 {
+        if self.step_index.is_multiple_of(CANCEL_CHECK_STEPS) {
             self.check_in(stage)?;
         }
         self.back.check(self.train.kinematics(), self.t, &self.y);

@@ -459,6 +459,8 @@ impl Worker {
     }
 }
 
+/// One run job: the frames of `req`'s mode and their critical speeds. A stale run stops before
+/// its solve ([`JobError::Stale`]) or inside its time stepping ([`JobError::Cancelled`]).
 fn run_job(
     generation: u64,
     req: &RunRequest,
@@ -469,52 +471,19 @@ fn run_job(
 ) -> Result<RunResult, JobError> {
     let source = cache.source(&req.params)?;
     let params = req.params;
-    let pair = GearPair::new(&params);
     let (frames, description) = match req.mode {
         RunMode::Kinematic => kinematic_frames(req, &source),
-        RunMode::Static => {
+        RunMode::Static | RunMode::Dynamic => {
             busy(model_busy_text(req.model));
             let model = cache.model(&params, req.model)?;
             if stale() {
                 return Err(JobError::Stale);
             }
-            busy("static equilibrium through one mesh");
-            let st = StaticSettings {
-                positions: req.samples_per_cycle.max(8) + 1,
-                stiff_bearings: req.stiff_bearings,
-                ..StaticSettings::default()
-            };
-            let rows = static_mesh(model.as_ref(), &params, &st)?;
-            (
-                frames_from_static(&pair, &rows),
-                format!(
-                    "static through one mesh, μ = {}",
-                    params.mesh.friction_coefficient
-                ),
-            )
-        }
-        RunMode::Dynamic => {
-            busy(model_busy_text(req.model));
-            let model = cache.model(&params, req.model)?;
-            if stale() {
-                return Err(JobError::Stale);
+            if req.mode == RunMode::Static {
+                static_frames(req, model.as_ref(), busy)?
+            } else {
+                dynamic_frames(req, model.as_ref(), busy, control)?
             }
-            busy(&format!("steady state at {:.0} rpm", req.speed_rpm));
-            let run = RunSettings {
-                rpm: req.speed_rpm,
-                stiff_bearings: req.stiff_bearings,
-                ..RunSettings::default()
-            };
-            let s = steady_state_with(model.as_ref(), &params, &run, control)?;
-            let frames = frames_from_history(&pair, &s.history.samples);
-            let d = format!(
-                "steady state at {:.0} rpm after {} mesh cycles{}, μ = {}",
-                req.speed_rpm,
-                s.cycles,
-                if s.converged { "" } else { " (not converged)" },
-                params.mesh.friction_coefficient
-            );
-            (frames, d)
         }
     };
     if frames.is_empty() {
@@ -529,6 +498,55 @@ fn run_job(
         description,
         critical_speeds: critical,
     })
+}
+
+/// The static equilibrium through one mesh (paper Fig. 6).
+fn static_frames(
+    req: &RunRequest,
+    model: &dyn MeshForceModel,
+    busy: &dyn Fn(&str) -> bool,
+) -> Result<(Vec<SceneFrame>, String), JobError> {
+    let params = req.params;
+    busy("static equilibrium through one mesh");
+    let st = StaticSettings {
+        positions: req.samples_per_cycle.max(8) + 1,
+        stiff_bearings: req.stiff_bearings,
+        ..StaticSettings::default()
+    };
+    let rows = static_mesh(model, &params, &st)?;
+    Ok((
+        frames_from_static(&GearPair::new(&params), &rows),
+        format!(
+            "static through one mesh, μ = {}",
+            params.mesh.friction_coefficient
+        ),
+    ))
+}
+
+/// The steady state at the requested speed (paper Fig. 7), cancellable through `control`.
+fn dynamic_frames(
+    req: &RunRequest,
+    model: &dyn MeshForceModel,
+    busy: &dyn Fn(&str) -> bool,
+    control: &RunControl<'_>,
+) -> Result<(Vec<SceneFrame>, String), JobError> {
+    let params = req.params;
+    busy(&format!("steady state at {:.0} rpm", req.speed_rpm));
+    let run = RunSettings {
+        rpm: req.speed_rpm,
+        stiff_bearings: req.stiff_bearings,
+        ..RunSettings::default()
+    };
+    let s = steady_state_with(model, &params, &run, control)?;
+    let frames = frames_from_history(&GearPair::new(&params), &s.history.samples);
+    let d = format!(
+        "steady state at {:.0} rpm after {} mesh cycles{}, μ = {}",
+        req.speed_rpm,
+        s.cycles,
+        if s.converged { "" } else { " (not converged)" },
+        params.mesh.friction_coefficient
+    );
+    Ok((frames, d))
 }
 
 /// Rigid kinematics through two mesh cycles, time-stamped at the requested speed.
@@ -721,7 +739,10 @@ mod tests {
         let (steps, at_request) = cancelled.expect("cancelled");
         // The flag is read every CANCEL_CHECK_STEPS steps; the step count read at the request
         // lags the run by at most one check, so the run stops within two checks of it.
-        assert_eq!(steps % CANCEL_CHECK_STEPS, 0, "stopped at step {steps}");
+        assert!(
+            steps.is_multiple_of(CANCEL_CHECK_STEPS),
+            "stopped at step {steps}"
+        );
         assert!(
             steps <= at_request + 2 * CANCEL_CHECK_STEPS,
             "stopped at step {steps}, {at_request} steps done at the request"
