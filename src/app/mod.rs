@@ -6,6 +6,7 @@
 //! - [`worker`]: the solver on a background thread (the UI never blocks);
 //! - [`params_panel`], [`plots`], [`sweep_panel`]: the parameter editor, the live plots, the
 //!   speed sweep;
+//! - [`scene_view`]: the central view (camera input, the paint callback, the overlay);
 //! - [`explorer`]: the eframe application and its window.
 
 pub mod explorer;
@@ -13,6 +14,7 @@ pub mod explorer;
 pub mod export;
 pub mod params_panel;
 pub mod plots;
+pub mod scene_view;
 pub mod snapshot;
 pub mod source;
 pub mod sweep_panel;

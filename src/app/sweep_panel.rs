@@ -5,7 +5,7 @@
 use crate::analysis::modes::CriticalSpeed;
 use crate::analysis::sweep::{SweepProgress, SweepRow, SweepSettings};
 use eframe::egui;
-use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
+use egui_plot::{Legend, Line, Plot, PlotPoint, PlotPoints, PlotTransform, VLine};
 
 /// State of the sweep panel.
 pub struct SweepPanel {
@@ -19,6 +19,8 @@ pub struct SweepPanel {
     pub message: Option<String>,
     /// Show the fractions 1/2 … 1/5 of each critical speed.
     pub show_fractions: bool,
+    /// The plot's screen ↔ plot mapping of the last frame drawn.
+    transform: Option<PlotTransform>,
 }
 
 impl Default for SweepPanel {
@@ -33,6 +35,7 @@ impl Default for SweepPanel {
             critical_speeds: Vec::new(),
             message: None,
             show_fractions: true,
+            transform: None,
         }
     }
 }
@@ -47,6 +50,14 @@ pub enum SweepAction {
 }
 
 impl SweepPanel {
+    /// Where the plot point (`rpm`, `force_n` [N]) was drawn in the last frame [pt]; `None`
+    /// before the plot was first shown. (What a click there picks: [`SweepAction::JumpTo`].)
+    pub fn screen_position(&self, rpm: f64, force_n: f64) -> Option<egui::Pos2> {
+        self.transform
+            .as_ref()
+            .map(|t| t.position_from_point(&PlotPoint::new(rpm, force_n)))
+    }
+
     pub fn ui(&mut self, ui: &mut egui::Ui, stiff_bearings: bool) -> Option<SweepAction> {
         let mut action = None;
         ui.horizontal(|ui| {
@@ -175,6 +186,7 @@ impl SweepPanel {
                     None
                 }
             });
+        self.transform = Some(response.transform);
         if let Some(rpm) = response.inner {
             if rpm > 0.0 {
                 action = Some(SweepAction::JumpTo(rpm));
