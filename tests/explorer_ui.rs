@@ -46,10 +46,17 @@ fn fast_options(plot: PlotTab) -> ExploreOptions {
     }
 }
 
-fn harness_for(app: ExplorerApp) -> Harness<'static, ExplorerApp> {
+/// The harness: a 1280 × 800 window. Missing glyphs are allowed: egui's default fonts lack the
+/// arrows and warning sign in some labels ("Traces → CSV", "⚠"), which the window then draws
+/// as boxes (a display defect, not what these tests check).
+fn builder() -> egui_kittest::HarnessBuilder<ExplorerApp> {
     Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
-        .build_ui_state(|ui, app: &mut ExplorerApp| app.show(ui), app)
+        .allow_missing_glyphs()
+}
+
+fn harness_for(app: ExplorerApp) -> Harness<'static, ExplorerApp> {
+    builder().build_ui_state(|ui, app: &mut ExplorerApp| app.show(ui), app)
 }
 
 fn explorer(plot: PlotTab) -> Harness<'static, ExplorerApp> {
@@ -110,6 +117,21 @@ fn field<'t>(h: &'t Harness<'_, ExplorerApp>, label: &'t str) -> Node<'t> {
 
 fn button<'t>(h: &'t Harness<'_, ExplorerApp>, label: &'t str) -> Node<'t> {
     h.get_by_role_and_label(Role::Button, label)
+}
+
+/// Clicks the button through AccessKit (as a screen reader would), which reaches it also where
+/// the side panel has scrolled it out of view.
+fn press(h: &mut Harness<'_, ExplorerApp>, label: &str) {
+    button(h, label).click_accesskit();
+    h.run_steps(3);
+}
+
+/// Whether some widget shows `text` (in its name or its value, e.g. a combo box's choice).
+fn shows(h: &Harness<'_, ExplorerApp>, text: &str) -> bool {
+    h.query_by(|n| {
+        n.label().is_some_and(|l| l.contains(text)) || n.value().is_some_and(|v| v.contains(text))
+    })
+    .is_some()
 }
 
 fn is_enabled(node: &Node<'_>) -> bool {
@@ -173,7 +195,10 @@ fn clicking_a_sweep_peak_jumps_the_live_view_to_that_speed() {
     // The run panel now asks for that speed (rounded to 10 rpm) with the dynamic solver.
     let speed = field(&h, "speed [rpm]").accesskit_node().numeric_value();
     assert_eq!(speed, Some(3150.0));
-    assert!(h.query_by_label_contains("dynamic steady state").is_some());
+    assert!(
+        shows(&h, "dynamic steady state"),
+        "the dynamic solver is chosen"
+    );
     // … and the solver thread was given that run: its status says so.
     step_until(&mut h, "steady-state run at 3150 rpm", |h| {
         h.query_by_label_contains("steady state at 3150 rpm")
@@ -197,6 +222,8 @@ fn an_invalid_parameter_is_marked_and_apply_stays_disabled() {
         "the field's tooltip names its key: {why:?}"
     );
     assert!(h.query_by_label_contains("Not applied").is_some());
+    button(&h, "Apply").scroll_to_me();
+    h.run_steps(2);
     let apply = button(&h, "Apply");
     assert!(!is_enabled(&apply), "Apply must stay disabled");
     apply.click();
@@ -205,8 +232,7 @@ fn an_invalid_parameter_is_marked_and_apply_stays_disabled() {
     let dir = tempfile::tempdir().expect("tempdir");
     let saved = dir.path().join("in_use.toml");
     set_toml_path(&mut h, &saved);
-    button(&h, "Save").click();
-    h.run_steps(3);
+    press(&mut h, "Save");
     let in_use = gearscope::config::load(&saved).expect("saved file loads");
     assert_eq!(in_use.geometry.module, Params::default().geometry.module);
     // A valid module clears the mark and enables Apply (the check above can fail).
@@ -289,15 +315,14 @@ fn loading_then_saving_a_toml_round_trips_every_field() {
     let mut h = explorer(PlotTab::ToothForces);
     open_section(&mut h, "Parameters");
     set_toml_path(&mut h, &loaded_path);
-    button(&h, "Load").click();
-    h.run_steps(3);
-    let apply = button(&h, "Apply");
-    assert!(is_enabled(&apply), "loaded values are valid and new");
-    apply.click();
-    h.run_steps(3);
+    press(&mut h, "Load");
+    assert!(
+        is_enabled(&button(&h, "Apply")),
+        "loaded values are valid and new"
+    );
+    press(&mut h, "Apply");
     set_toml_path(&mut h, &saved_path);
-    button(&h, "Save").click();
-    h.run_steps(3);
+    press(&mut h, "Save");
 
     let saved = gearscope::config::load(&saved_path).expect("the saved file loads");
     // Each value goes SI → config units → SI once more than `expected` did: one rounding
@@ -324,8 +349,7 @@ fn the_export_buttons_write_the_files() {
         .set_text_value_accesskit(&csv.display().to_string());
     h.run_steps(2);
 
-    button(&h, "Traces → CSV").click();
-    h.run_steps(3);
+    press(&mut h, "Traces → CSV");
     let text = std::fs::read_to_string(&csv).expect("the CSV was written");
     let lines: Vec<&str> = text.lines().collect();
     // A header and one row per frame: the kinematic mode shows two mesh cycles of 120.
@@ -339,8 +363,7 @@ fn the_export_buttons_write_the_files() {
     {
         use rerun::external::re_log_encoding::DecoderApp;
         use rerun::log::LogMsg;
-        button(&h, "Run → Rerun .rrd").click();
-        h.run_steps(3);
+        press(&mut h, "Run → Rerun .rrd");
         let rrd = dir.path().join("run.rrd");
         let file = std::fs::File::open(&rrd).expect("the recording was written");
         let mut chunks = 0;
@@ -374,8 +397,7 @@ fn the_screenshot_button_saves_the_drawn_scene() {
         Params::default(),
         &fast_options(PlotTab::ToothForces),
     );
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
+    let mut h = builder()
         .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
             render_state,
         ))
@@ -386,8 +408,7 @@ fn the_screenshot_button_saves_the_drawn_scene() {
     h.get_by_label("file")
         .set_text_value_accesskit(&dir.path().join("shot.csv").display().to_string());
     h.run_steps(2);
-    button(&h, "Screenshot → PNG").click();
-    h.run_steps(3);
+    press(&mut h, "Screenshot → PNG");
 
     let png = dir.path().join("shot.png");
     let decoder = png::Decoder::new(std::io::BufReader::new(
