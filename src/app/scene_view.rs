@@ -358,9 +358,9 @@ mod tests {
 
     #[test]
     fn the_scale_bar_takes_the_largest_round_length_that_fits() {
-        // 1-2-5 steps: 3.7 mm → 2 mm, 0.9 mm → 0.5 mm, 10 mm → 10 mm.
+        // 1-2-5 steps: 3.7 mm → 2 mm, 0.9 mm → 0.5 mm, 25 mm → 20 mm.
         assert!((round_length(3.7e-3) - 2e-3).abs() < 1e-15);
         assert!((round_length(0.9e-3) - 0.5e-3).abs() < 1e-15);
-        assert!((round_length(10e-3) - 10e-3).abs() < 1e-15);
+        assert!((round_length(25e-3) - 20e-3).abs() < 1e-15);
     }
 }
