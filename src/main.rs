@@ -1,6 +1,8 @@
 //! The `gearscope` command line: solver subcommands, headless recording and the explorer.
 
 mod cli;
+#[cfg(feature = "plot")]
+mod plot;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -38,6 +40,12 @@ enum Command {
     Run(cli::run::Args),
     /// Speed sweep of peak-to-peak forces (paper Figs 8–15).
     Sweep(cli::sweep::Args),
+    /// Amplitude spectra of a steady-state run (orders of the pinion rotation and Hz).
+    Spectrum(cli::spectrum::Args),
+    /// Campbell diagram: natural frequencies (eqs 41–43), mesh harmonics and critical speeds.
+    Campbell(cli::campbell::Args),
+    /// Dynamic factor over speed: simulated beside ISO 6336-1 method B.
+    DynamicFactor(cli::dynamic_factor::Args),
     /// Save or stream a Rerun recording of a run.
     #[cfg(feature = "rerun")]
     Record(cli::record::Args),
@@ -74,6 +82,9 @@ fn main() -> ExitCode {
         Some(Command::FrictionEstimate(a)) => cli::friction_estimate::run(a, &params),
         Some(Command::Run(a)) => cli::run::run(a, &params),
         Some(Command::Sweep(a)) => cli::sweep::run(a, &params),
+        Some(Command::Spectrum(a)) => cli::spectrum::run(a, &params),
+        Some(Command::Campbell(a)) => cli::campbell::run(a, &params),
+        Some(Command::DynamicFactor(a)) => cli::dynamic_factor::run(a, &params),
         #[cfg(feature = "rerun")]
         Some(Command::Record(a)) => cli::record::run(a, &params),
         #[cfg(feature = "gui")]

@@ -1,9 +1,12 @@
 //! Analyses built on the solver: static mesh, steady-state run, speed sweep, modes (eqs 41–43),
-//! friction estimate (eqs 44–47).
+//! friction estimate (eqs 44–47), spectra, Campbell diagram, dynamic factor beside ISO 6336-1.
 
+pub mod campbell;
+pub mod dynamic_factor;
 pub mod friction_estimate;
 pub mod modes;
 pub mod scene_frames;
+pub mod spectrum;
 pub mod static_mesh;
 pub mod steady_state;
 pub mod sweep;

@@ -1,0 +1,256 @@
+//! `gearscope dynamic-factor`: K_v,sim(n) from a speed sweep (largest dynamic over largest static
+//! tooth force) beside ISO 6336-1 method B's K_v, with the resonance ratio N = n/n_E1 and the
+//! standard's speed range.
+
+use gearscope::analysis::dynamic_factor::{
+    dynamic_factor, iso_method_b, static_max_tooth_force, DynamicFactorRow, IsoMethodB, IsoSettings,
+};
+use gearscope::analysis::sweep::{sweep, SweepSettings};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+
+/// Arguments of this subcommand.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// First pinion speed [rpm] (0 < n ≤ 100 000).
+    #[arg(long, default_value_t = 600.0)]
+    pub from: f64,
+    /// Last pinion speed [rpm], inclusive (≥ --from, ≤ 100 000).
+    #[arg(long, default_value_t = 7000.0)]
+    pub to: f64,
+    /// Speed step [rpm] (at most 10 000 speeds).
+    #[arg(long, default_value_t = 100.0)]
+    pub step: f64,
+    /// Friction coefficient μ (default: the configuration's).
+    #[arg(long)]
+    pub mu: Option<f64>,
+    /// Rigid bearings, for the sweep and the static analysis.
+    #[arg(long)]
+    pub stiff_bearings: bool,
+    /// ISO 1328-1 accuracy grade Q for the default deviations (1 ..= 12).
+    #[arg(long, default_value_t = 6)]
+    pub grade: u32,
+    /// Application factor K_A (1 ..= 5).
+    #[arg(long, default_value_t = 1.0)]
+    pub application_factor: f64,
+    /// Base pitch deviation f_pb [µm] (0 ..= 500); default: from --grade.
+    #[arg(long, value_name = "UM")]
+    pub pitch_deviation: Option<f64>,
+    /// Profile form deviation f_fα [µm] (0 ..= 500); default: from --grade.
+    #[arg(long, value_name = "UM")]
+    pub profile_deviation: Option<f64>,
+    /// Tip relief C_a [µm] (0 ..= 500).
+    #[arg(long, default_value_t = 0.0, value_name = "UM")]
+    pub tip_relief: f64,
+    /// Worker threads (0: one per core; ≤ 256).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// Write the rows as CSV to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Print JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the K_v figure to FILE.png or FILE.svg.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub model: super::run::ModelArgs,
+}
+
+fn validate(args: &Args) -> anyhow::Result<IsoSettings> {
+    super::check_positive("--from", args.from, 1e5)?;
+    super::check_range("--to", args.to, args.from, 1e5)?;
+    super::check_positive("--step", args.step, 1e5)?;
+    if (args.to - args.from) / args.step > 1e4 {
+        return Err(gearscope::Error::out_of_range(
+            "--step",
+            args.step,
+            "at most 10 000 speeds between --from and --to",
+        )
+        .into());
+    }
+    super::check_range("--grade", f64::from(args.grade), 1.0, 12.0)?;
+    super::check_range("--application-factor", args.application_factor, 1.0, 5.0)?;
+    for (flag, v) in [
+        ("--pitch-deviation", args.pitch_deviation),
+        ("--profile-deviation", args.profile_deviation),
+        ("--tip-relief", Some(args.tip_relief)),
+    ] {
+        if let Some(v) = v {
+            super::check_range(flag, v, 0.0, 500.0)?;
+        }
+    }
+    super::check_range("--threads", args.threads as f64, 0.0, 256.0)?;
+    super::check_plot_flag(args.plot.as_deref())?;
+    Ok(IsoSettings {
+        accuracy_grade: args.grade,
+        application_factor: args.application_factor,
+        pitch_deviation_um: args.pitch_deviation,
+        profile_form_deviation_um: args.profile_deviation,
+        tip_relief_um: args.tip_relief,
+        ..IsoSettings::default()
+    })
+}
+
+#[derive(serde::Serialize)]
+struct OutputJson<'a> {
+    model: String,
+    friction_coefficient: f64,
+    stiff_bearings: bool,
+    static_max_tooth_force_n: f64,
+    iso: &'a IsoMethodB,
+    rows: &'a [DynamicFactorRow],
+}
+
+pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
+    let iso_settings = validate(args)?;
+    let params = super::with_friction(params, args.mu)?;
+    let iso = iso_method_b(&params, &iso_settings)?;
+    let (model, model_name) = super::run::build_model(&args.model, &params)?;
+    let f_static = static_max_tooth_force(model.as_ref(), &params, args.stiff_bearings)?;
+    let settings = SweepSettings {
+        from_rpm: args.from,
+        to_rpm: args.to,
+        step_rpm: args.step,
+        stiff_bearings: args.stiff_bearings,
+        threads: args.threads,
+        ..SweepSettings::default()
+    };
+    let total = settings.speeds()?.len();
+    let bar = indicatif::ProgressBar::new(total as u64);
+    let progress = |p: gearscope::analysis::sweep::SweepProgress| bar.set_position(p.done as u64);
+    let cancel = AtomicBool::new(false);
+    let sweep_rows = sweep(model.as_ref(), &params, &settings, &progress, &cancel)?;
+    bar.finish_and_clear();
+    let rows = dynamic_factor(&sweep_rows, f_static, &iso);
+    if let Some(path) = &args.csv {
+        let mut t = format!("{}\n", DynamicFactorRow::CSV_HEADER);
+        for r in &rows {
+            let _ = writeln!(t, "{}", r.csv_line());
+        }
+        super::write_atomically(path, &t)?;
+    }
+    if let Some(path) = &args.plot {
+        write_plot(path, &rows, &iso)?;
+    }
+    if args.json {
+        let out = OutputJson {
+            model: model_name,
+            friction_coefficient: params.mesh.friction_coefficient,
+            stiff_bearings: args.stiff_bearings,
+            static_max_tooth_force_n: f_static,
+            iso: &iso,
+            rows: &rows,
+        };
+        super::emit(&format!("{}\n", serde_json::to_string_pretty(&out)?))?;
+    } else {
+        super::emit(&human(&rows, &iso, f_static, &model_name, args))?;
+    }
+    let unconverged = rows.iter().filter(|r| !r.converged).count();
+    if unconverged > 0 {
+        eprintln!("warning: {unconverged} speeds did not reach the steady-state criterion");
+    }
+    Ok(())
+}
+
+fn human(
+    rows: &[DynamicFactorRow],
+    iso: &IsoMethodB,
+    f_static: f64,
+    model: &str,
+    args: &Args,
+) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "Dynamic factor ({model}); largest static tooth force {f_static:.1} N"
+    );
+    let _ = writeln!(
+        o,
+        "ISO 6336-1 method B (grade {}, K_A = {}): c′ = {:.3}, c_γα = {:.3} N/(mm µm), \
+         m_red = {:.5} kg/mm, n_E1 = {:.0} rpm, N_S = {:.3}",
+        args.grade,
+        args.application_factor,
+        iso.c_prime,
+        iso.c_gamma_alpha,
+        iso.reduced_mass_kg_per_mm,
+        iso.n_e1_rpm,
+        iso.n_s
+    );
+    let _ = writeln!(
+        o,
+        "  f_pb = {:.2} µm (eff {:.2}), f_fα = {:.2} µm (eff {:.2}), C_a = {} µm: \
+         B_p = {:.4}, B_f = {:.4}, B_k = {:.4}",
+        iso.f_pb_um,
+        iso.f_pb_eff_um,
+        iso.f_f_alpha_um,
+        iso.f_f_eff_um,
+        iso.tip_relief_um,
+        iso.b_p,
+        iso.b_f,
+        iso.b_k
+    );
+    let _ = writeln!(
+        o,
+        "{:>8} {:>8} {:>8} {:>8}  regime",
+        "rpm", "kv_sim", "kv_iso", "n/n_E1"
+    );
+    for r in rows {
+        let _ = writeln!(
+            o,
+            "{:>8.0} {:>8.4} {:>8.4} {:>8.4}  {}{}",
+            r.rpm,
+            r.kv_sim,
+            r.kv_iso,
+            r.n_over_n_e1,
+            r.regime.name(),
+            if r.converged { "" } else { " (not converged)" }
+        );
+    }
+    o
+}
+
+#[cfg(feature = "plot")]
+fn write_plot(
+    path: &std::path::Path,
+    rows: &[DynamicFactorRow],
+    iso: &IsoMethodB,
+) -> anyhow::Result<()> {
+    use crate::plot::{draw, Chart, Marker, Series, Style, DEFAULT_SIZE};
+    let chart = Chart {
+        title: "Dynamic factor over speed".into(),
+        x_label: "pinion speed n [rpm]".into(),
+        y_label: "dynamic factor K_v [-]".into(),
+        series: vec![
+            Series {
+                label: "K_v,sim = max dynamic / max static tooth force".into(),
+                points: rows.iter().map(|r| (r.rpm, r.kv_sim)).collect(),
+                style: Style::Line,
+                colour: None,
+            },
+            Series {
+                label: "K_v, ISO 6336-1 method B".into(),
+                points: rows.iter().map(|r| (r.rpm, r.kv_iso)).collect(),
+                style: Style::Dashed,
+                colour: None,
+            },
+        ],
+        markers: vec![Marker {
+            x: iso.n_e1_rpm,
+            label: format!("n_E1 = {:.0} rpm", iso.n_e1_rpm),
+        }],
+        ..Chart::default()
+    };
+    draw(&chart, path, DEFAULT_SIZE)
+}
+
+#[cfg(not(feature = "plot"))]
+fn write_plot(
+    path: &std::path::Path,
+    _rows: &[DynamicFactorRow],
+    _iso: &IsoMethodB,
+) -> anyhow::Result<()> {
+    super::check_plot_flag(Some(path))
+}

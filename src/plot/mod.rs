@@ -1,0 +1,327 @@
+//! Figures as files (PNG or SVG), headless, with `plotters` (feature `plot`).
+//!
+//! One chart type covers the figures of the analysis commands: x–y curves, point markers,
+//! stems (spectrum bars) and labelled vertical markers (critical speeds). Text is drawn with the
+//! Ubuntu Light face embedded by `epaint_default_fonts` through plotters' `ab_glyph` backend, so
+//! no system font (fontconfig) is needed; in an SVG the text stays text.
+//!
+//! Files are written completely or not at all: drawn to a temporary name beside the target
+//! (same extension, so plotters picks the encoder), then renamed.
+
+use anyhow::{bail, Context};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+
+/// Default figure size [px]: readable at 1200 × 800.
+pub const DEFAULT_SIZE: (u32, u32) = (1200, 800);
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    Line,
+    /// Dashed line.
+    Dashed,
+    Points,
+    /// Vertical stems from y = 0 (spectrum bars).
+    Stems,
+}
+
+/// One series of a chart.
+#[derive(Debug, Clone)]
+pub struct Series {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+    pub style: Style,
+    /// Colour (r, g, b); `None`: the next of the palette.
+    pub colour: Option<(u8, u8, u8)>,
+}
+
+/// A labelled vertical marker (e.g. a critical speed).
+#[derive(Debug, Clone)]
+pub struct Marker {
+    pub x: f64,
+    pub label: String,
+}
+
+/// An x–y chart.
+#[derive(Debug, Clone, Default)]
+pub struct Chart {
+    pub title: String,
+    /// Axis titles, with units, e.g. "pinion speed n [rpm]".
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<Series>,
+    pub markers: Vec<Marker>,
+    /// Axis ranges; `None`: from the data (y from 0 when all data are ≥ 0).
+    pub x_range: Option<(f64, f64)>,
+    pub y_range: Option<(f64, f64)>,
+    /// Text notes at data coordinates.
+    pub notes: Vec<(f64, f64, String)>,
+}
+
+/// Image format, from the file's extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Png,
+    Svg,
+}
+
+impl Format {
+    /// The format of `path` (`.png` or `.svg`, any case), or an error naming `flag`.
+    pub fn of(path: &Path, flag: &str) -> anyhow::Result<Format> {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
+            Some("png") => Ok(Format::Png),
+            Some("svg") => Ok(Format::Svg),
+            _ => Err(gearscope::Error::out_of_range(
+                flag,
+                path.display(),
+                "a file name ending in .png or .svg",
+            )
+            .into()),
+        }
+    }
+}
+
+static FONT: Once = Once::new();
+
+/// Registers the embedded font as plotters' "sans-serif" (once).
+fn register_font() {
+    FONT.call_once(|| {
+        // The bytes are a valid TrueType font shipped by egui; if registration ever failed the
+        // charts would error on their first text, which `draw` reports.
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            epaint_default_fonts::UBUNTU_LIGHT,
+        );
+    });
+}
+
+/// Temporary name beside `path` with the same extension.
+fn temp_path(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "figure".into());
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.{}.partial.{ext}", std::process::id()))
+}
+
+/// Checks the figure size flag: each side 200 ..= 8000 px.
+pub fn check_size(size: (u32, u32), flag: &str) -> anyhow::Result<()> {
+    for v in [size.0, size.1] {
+        if !(200..=8000).contains(&v) {
+            return Err(gearscope::Error::out_of_range(flag, v, "200 ..= 8000 px").into());
+        }
+    }
+    Ok(())
+}
+
+/// Draws `chart` into `path` (PNG or SVG by extension) at `size` pixels.
+pub fn draw(chart: &Chart, path: &Path, size: (u32, u32)) -> anyhow::Result<()> {
+    let format = Format::of(path, "--plot")?;
+    check_size(size, "--plot-size")?;
+    register_font();
+    let tmp = temp_path(path);
+    let result = match format {
+        Format::Png => {
+            let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+            render(chart, &root).and_then(|()| root.present().map_err(|e| anyhow::anyhow!("{e}")))
+        }
+        Format::Svg => {
+            let root = SVGBackend::new(&tmp, size).into_drawing_area();
+            render(chart, &root).and_then(|()| root.present().map_err(|e| anyhow::anyhow!("{e}")))
+        }
+    };
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e.context(format!("drawing {}", path.display())));
+    }
+    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))
+}
+
+/// Data bounds of the chart's series and markers, padded.
+fn bounds(chart: &Chart) -> anyhow::Result<((f64, f64), (f64, f64))> {
+    let pts = chart.series.iter().flat_map(|s| s.points.iter());
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64, 0.0f64);
+    let mut any = false;
+    let mut all_nonneg = true;
+    for &(x, y) in pts {
+        if !(x.is_finite() && y.is_finite()) {
+            continue;
+        }
+        any = true;
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        if y < 0.0 {
+            all_nonneg = false;
+        }
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if !any {
+        bail!("nothing to plot: no finite data");
+    }
+    if !all_nonneg {
+        // y0 already includes the negative values; y range need not include 0 then.
+        let (lo, hi) = chart
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .filter(|y| y.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+                (a.min(y), b.max(y))
+            });
+        y0 = lo;
+        y1 = hi;
+    }
+    let x = chart.x_range.unwrap_or_else(|| pad(x0, x1, 0.0));
+    let y = chart
+        .y_range
+        .unwrap_or_else(|| pad(y0, y1, if all_nonneg { 0.0 } else { 0.05 }));
+    let y = if all_nonneg && chart.y_range.is_none() {
+        (0.0, y.1 + 0.05 * (y.1 - 0.0).max(f64::MIN_POSITIVE))
+    } else {
+        y
+    };
+    Ok((x, y))
+}
+
+fn pad(lo: f64, hi: f64, frac: f64) -> (f64, f64) {
+    let span = hi - lo;
+    if span > 0.0 {
+        (lo - frac * span, hi + frac * span)
+    } else {
+        let d = if lo == 0.0 { 1.0 } else { 0.05 * lo.abs() };
+        (lo - d, hi + d)
+    }
+}
+
+const COLOURS: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+fn render<DB: DrawingBackend>(chart: &Chart, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("{e}");
+    root.fill(&WHITE).map_err(err)?;
+    let ((x0, x1), (y0, y1)) = bounds(chart)?;
+    let mut c = ChartBuilder::on(root)
+        .caption(&chart.title, ("sans-serif", 30))
+        .margin(20)
+        .x_label_area_size(70)
+        .y_label_area_size(110)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    c.configure_mesh()
+        .x_desc(chart.x_label.as_str())
+        .y_desc(chart.y_label.as_str())
+        .axis_desc_style(("sans-serif", 24))
+        .label_style(("sans-serif", 20))
+        .y_label_formatter(&|v| format_tick(*v))
+        .x_label_formatter(&|v| format_tick(*v))
+        .draw()
+        .map_err(err)?;
+    for (i, s) in chart.series.iter().enumerate() {
+        let colour = s
+            .colour
+            .map_or(COLOURS[i % COLOURS.len()], |(r, g, b)| RGBColor(r, g, b));
+        let style = colour.stroke_width(3);
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .collect();
+        let legend_style = style;
+        let anno =
+            match s.style {
+                Style::Line => c.draw_series(LineSeries::new(pts, style)).map_err(err)?,
+                Style::Dashed => c
+                    .draw_series(DashedLineSeries::new(pts, 12, 8, style))
+                    .map_err(err)?,
+                Style::Points => c
+                    .draw_series(pts.into_iter().map(|p| Circle::new(p, 5, colour.filled())))
+                    .map_err(err)?,
+                Style::Stems => c
+                    .draw_series(pts.into_iter().map(|(x, y)| {
+                        PathElement::new(vec![(x, 0.0), (x, y)], colour.stroke_width(4))
+                    }))
+                    .map_err(err)?,
+            };
+        if !s.label.is_empty() {
+            anno.label(s.label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], legend_style));
+        }
+    }
+    for (x, y, text) in &chart.notes {
+        c.draw_series(std::iter::once(Text::new(
+            text.clone(),
+            (*x, *y),
+            ("sans-serif", 20).into_font().color(&BLACK),
+        )))
+        .map_err(err)?;
+    }
+    for (i, m) in chart.markers.iter().enumerate() {
+        if !(x0..=x1).contains(&m.x) {
+            continue;
+        }
+        let grey = RGBColor(110, 110, 110);
+        c.draw_series(std::iter::once(PathElement::new(
+            vec![(m.x, y0), (m.x, y1)],
+            grey.stroke_width(1),
+        )))
+        .map_err(err)?;
+        // Stagger the labels so that neighbours do not overlap.
+        let frac = 0.97 - 0.05 * (i % 4) as f64;
+        c.draw_series(std::iter::once(Text::new(
+            m.label.clone(),
+            (m.x, y0 + frac * (y1 - y0)),
+            ("sans-serif", 18).into_font().color(&grey),
+        )))
+        .map_err(err)?;
+    }
+    if chart.series.iter().any(|s| !s.label.is_empty()) {
+        c.configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 20))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// Tick labels: plain for moderate magnitudes, scientific otherwise.
+fn format_tick(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 {
+        "0".into()
+    } else if (1e-2..1e5).contains(&a) {
+        let s = format!("{v:.3}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    } else {
+        format!("{v:.2e}")
+    }
+}
