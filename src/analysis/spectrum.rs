@@ -334,7 +334,7 @@ pub fn amplitude_spectrum(record: &Record, settings: &SpectrumSettings) -> Resul
         .iter()
         .enumerate()
         .map(|(k, x)| {
-            let edge = k == 0 || (n % 2 == 0 && k == n / 2);
+            let edge = k == 0 || (n.is_multiple_of(2) && k == n / 2);
             let amplitude = if k == 0 {
                 x.re / gain
             } else if edge {
@@ -383,7 +383,10 @@ pub fn sampling(run: &SteadyState) -> Result<Sampling> {
         ));
     }
     let every = ((s[1].time - s[0].time) / run.time_step).round().max(1.0) as usize;
-    let per = (run.steps_per_mesh_cycle % every == 0).then_some(run.steps_per_mesh_cycle / every);
+    let per = run
+        .steps_per_mesh_cycle
+        .is_multiple_of(every)
+        .then_some(run.steps_per_mesh_cycle / every);
     Ok(Sampling {
         step: every as f64 * run.time_step,
         mesh_period: run.steps_per_mesh_cycle as f64 * run.time_step,

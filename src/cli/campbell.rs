@@ -137,7 +137,9 @@ fn write_plot(path: &std::path::Path, d: &Campbell) -> anyhow::Result<()> {
             style: Style::Dashed,
             colour: Some((120, 120, 120)),
         });
-        notes.push((n_top, d.ray_hz(k, n_top) * 0.97, format!("k = {k}")));
+        // The label just inside the end of the ray (the right edge would cut it).
+        let n_label = n_top - 0.05 * (d.to_rpm - d.from_rpm);
+        notes.push((n_label, d.ray_hz(k, n_label), format!("k = {k}")));
     }
     series.push(Series {
         label: "crossings (critical speeds)".into(),
