@@ -7,6 +7,7 @@
 //! The solver modules never depend on egui, wgpu or rerun.
 
 pub mod analysis;
+pub mod compare;
 pub mod compliance;
 pub mod config;
 pub mod contact;

@@ -38,6 +38,8 @@ enum Command {
     Run(cli::run::Args),
     /// Speed sweep of peak-to-peak forces (paper Figs 8–15).
     Sweep(cli::sweep::Args),
+    /// Compare two results (run/sweep/static CSV or JSON, or .rrd recordings): a regression gate.
+    Compare(cli::compare::Args),
     /// Save or stream a Rerun recording of a run.
     #[cfg(feature = "rerun")]
     Record(cli::record::Args),
@@ -74,6 +76,8 @@ fn main() -> ExitCode {
         Some(Command::FrictionEstimate(a)) => cli::friction_estimate::run(a, &params),
         Some(Command::Run(a)) => cli::run::run(a, &params),
         Some(Command::Sweep(a)) => cli::sweep::run(a, &params),
+        // Exit codes of its own: 0 within tolerance, 1 moved, 2 unusable input.
+        Some(Command::Compare(a)) => return cli::compare::run(a),
         #[cfg(feature = "rerun")]
         Some(Command::Record(a)) => cli::record::run(a, &params),
         #[cfg(feature = "gui")]

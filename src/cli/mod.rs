@@ -1,6 +1,7 @@
 //! Subcommands of the `gearscope` binary: each parses its flags (clap) and prints what the library
 //! computes, human-readable by default and machine-readable with `--json`/`--csv`.
 
+pub mod compare;
 pub mod contact;
 #[cfg(feature = "gui")]
 pub mod explore;
