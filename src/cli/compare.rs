@@ -200,7 +200,7 @@ fn human(args: &Args, r: &Report) -> String {
         Some(d) => {
             let _ = writeln!(
                 s,
-                "PARAMETERS DIFFER ({} keys; compared anyway, --allow-different-config):",
+                "PARAMETERS DIFFER ({} key(s); compared anyway, --allow-different-config):",
                 d.len()
             );
             for p in d {

@@ -156,7 +156,8 @@ mod tests {
             abs: 1e-12,
         };
         let r = compare_signal(&a, &b, (0.5, 2.75), &tol).expect("overlap");
-        assert_eq!(r.points, 6, "union of the samples inside the overlap");
+        // 1 and 2 from the first, 0.5, 1.25 and 2.75 from the second.
+        assert_eq!(r.points, 5, "union of the samples inside the overlap");
         assert!(r.max_difference < 1e-12, "{}", r.max_difference);
         assert!(!r.moved);
     }

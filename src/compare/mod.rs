@@ -408,10 +408,21 @@ pub fn compare(
     }
     let parameter_differences = match (&baseline.parameters, &current.parameters) {
         (Some(b), Some(c)) => Some(params::differences(b, c)),
-        _ => {
-            notes.push(
-                "the inputs carry no parameters (CSV): only the data are compared".to_string(),
-            );
+        (b, c) => {
+            let which = |d: &Dataset, p: &Option<BTreeMap<String, String>>| match (p, d.format) {
+                (Some(_), _) => None,
+                (None, Format::Rrd) => Some("a recording without `config/parameters`"),
+                (None, _) => Some("a CSV file"),
+            };
+            let mut what: Vec<&str> = [which(&baseline, b), which(&current, c)]
+                .into_iter()
+                .flatten()
+                .collect();
+            what.dedup();
+            notes.push(format!(
+                "no parameters to compare ({} carries none): only the data are compared",
+                what.join(", ")
+            ));
             None
         }
     };
@@ -425,8 +436,12 @@ pub fn compare(
     let overlap = overlap(&baseline, &current)?;
     baseline.select(&options.signals);
     current.select(&options.signals);
-    notes.extend(baseline.notes.iter().map(|n| format!("baseline: {n}")));
-    notes.extend(current.notes.iter().map(|n| format!("current: {n}")));
+    if baseline.notes == current.notes {
+        notes.extend(baseline.notes.iter().map(|n| format!("both: {n}")));
+    } else {
+        notes.extend(baseline.notes.iter().map(|n| format!("baseline: {n}")));
+        notes.extend(current.notes.iter().map(|n| format!("current: {n}")));
+    }
 
     let mut signals = Vec::new();
     let mut only_in_baseline = Vec::new();

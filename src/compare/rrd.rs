@@ -140,10 +140,7 @@ impl Collected {
                 }
                 Some(map)
             }
-            None => {
-                notes.push("no `config/parameters` document: only the data are compared".into());
-                None
-            }
+            None => None,
         };
         if self.skipped_overlaps {
             notes.push("tooth overlaps (`traces/overlap/*`) are not compared".into());
