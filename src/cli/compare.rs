@@ -167,7 +167,7 @@ fn write_overlay(
     _c: &compare::Dataset,
     _options: &Options,
 ) -> anyhow::Result<()> {
-    unreachable!("checked before reading the inputs")
+    anyhow::bail!("--out DIFF.rrd needs a build with the `rerun` feature")
 }
 
 /// `t = 1.234e-4 s`, `n = 2000 rpm`.

@@ -46,6 +46,14 @@ pub fn excess(difference: f64, allowed: f64) -> f64 {
     }
 }
 
+/// `difference ≤ allowed`, false when either is NaN.
+pub fn within(difference: f64, allowed: f64) -> bool {
+    matches!(
+        difference.partial_cmp(&allowed),
+        Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)
+    )
+}
+
 /// The value of `s` at `x` by linear interpolation between its samples; outside them 0 for a
 /// [`Signal::zero_outside`] signal, otherwise `None`.
 pub fn value_at(s: &Signal, x: f64) -> Option<f64> {
@@ -101,7 +109,8 @@ pub fn compare_signal(
         if d_key > worst.0 {
             worst = (d_key, p);
         }
-        if !(d <= allowed) {
+        // NaN-safe: a NaN difference is outside.
+        if !within(d, allowed) {
             exceedances += 1;
             if exceeded_at.len() < LISTED_EXCEEDANCES {
                 exceeded_at.push(p.0);

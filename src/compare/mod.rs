@@ -211,7 +211,7 @@ impl Dataset {
         let key = |s: &Signal| {
             let loaded = s.x.iter().zip(&s.y).filter(|(_, y)| **y > 0.0);
             let first = loaded.clone().map(|(x, _)| *x).next();
-            let last = loaded.map(|(x, _)| *x).last();
+            let last = loaded.map(|(x, _)| *x).next_back();
             (
                 first.unwrap_or(f64::INFINITY),
                 last.unwrap_or(f64::INFINITY),
@@ -549,6 +549,6 @@ fn compare_scalar(b: &Scalar, c: &Scalar, tol: &Tolerance) -> ScalarComparison {
         difference,
         allowed,
         excess: align::excess(difference, allowed),
-        moved: !(difference <= allowed),
+        moved: !align::within(difference, allowed),
     }
 }

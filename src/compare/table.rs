@@ -107,7 +107,9 @@ impl Rows {
         if self.x.is_empty() {
             return Err("no rows".to_string());
         }
-        if let Some(i) = (1..self.x.len()).find(|&i| !(self.x[i] > self.x[i - 1])) {
+        if let Some(i) = (1..self.x.len())
+            .find(|&i| self.x[i].partial_cmp(&self.x[i - 1]) != Some(std::cmp::Ordering::Greater))
+        {
             return Err(format!(
                 "`{}` does not increase at row {} ({} after {}){}",
                 self.x_column,
