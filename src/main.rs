@@ -52,6 +52,8 @@ enum Command {
     Campbell(cli::campbell::Args),
     /// Dynamic factor over speed: simulated beside ISO 6336-1 method B.
     DynamicFactor(cli::dynamic_factor::Args),
+    /// Compare two results (run/sweep/static CSV or JSON, or .rrd recordings): a regression gate.
+    Compare(cli::compare::Args),
     /// Save or stream a Rerun recording of a run.
     #[cfg(feature = "rerun")]
     Record(cli::record::Args),
@@ -95,6 +97,8 @@ fn main() -> ExitCode {
         Some(Command::Spectrum(a)) => cli::spectrum::run(a, &params),
         Some(Command::Campbell(a)) => cli::campbell::run(a, &params),
         Some(Command::DynamicFactor(a)) => cli::dynamic_factor::run(a, &params),
+        // Exit codes of its own: 0 within tolerance, 1 moved, 2 unusable input.
+        Some(Command::Compare(a)) => return cli::compare::run(a),
         #[cfg(feature = "rerun")]
         Some(Command::Record(a)) => cli::record::run(a, &params),
         #[cfg(feature = "gui")]

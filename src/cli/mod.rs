@@ -3,6 +3,7 @@
 
 pub mod bounds;
 pub mod campbell;
+pub mod compare;
 pub mod contact;
 pub mod dynamic_factor;
 #[cfg(feature = "gui")]
