@@ -39,20 +39,20 @@ const SOLVER_TIMEOUT: Duration = Duration::from_secs(180);
 fn fast_options(plot: PlotTab) -> ExploreOptions {
     ExploreOptions {
         mode: Some(RunMode::Kinematic),
-        model: Some(ModelChoice::Linear(2e8)),
+        model: Some(ModelChoice::Linear {
+            pair_stiffness: 2e8,
+        }),
         rpm: Some(1000.0),
         plot: Some(plot),
         ..ExploreOptions::default()
     }
 }
 
-/// The harness: a 1280 × 800 window. Missing glyphs are allowed: egui's default fonts lack the
-/// arrows and warning sign in some labels ("Traces → CSV", "⚠"), which the window then draws
-/// as boxes (a display defect, not what these tests check).
+/// The harness: a 1280 × 800 window. Missing glyphs are not allowed: every label must be drawn
+/// with a glyph the font has (egui's default fonts lack arrows and the warning sign, so the
+/// labels use words).
 fn builder() -> egui_kittest::HarnessBuilder<ExplorerApp> {
-    Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .allow_missing_glyphs()
+    Harness::builder().with_size(egui::vec2(1280.0, 800.0))
 }
 
 fn harness_for(app: ExplorerApp) -> Harness<'static, ExplorerApp> {
@@ -349,7 +349,7 @@ fn the_export_buttons_write_the_files() {
         .set_text_value_accesskit(&csv.display().to_string());
     h.run_steps(2);
 
-    press(&mut h, "Traces → CSV");
+    press(&mut h, "Export traces (CSV)");
     let text = std::fs::read_to_string(&csv).expect("the CSV was written");
     let lines: Vec<&str> = text.lines().collect();
     // A header and one row per frame: the kinematic mode shows two mesh cycles of 120.
@@ -363,7 +363,7 @@ fn the_export_buttons_write_the_files() {
     {
         use rerun::external::re_log_encoding::DecoderApp;
         use rerun::log::LogMsg;
-        press(&mut h, "Run → Rerun .rrd");
+        press(&mut h, "Export run (Rerun .rrd)");
         let rrd = dir.path().join("run.rrd");
         let file = std::fs::File::open(&rrd).expect("the recording was written");
         let mut chunks = 0;
@@ -408,7 +408,7 @@ fn the_screenshot_button_saves_the_drawn_scene() {
     h.get_by_label("file")
         .set_text_value_accesskit(&dir.path().join("shot.csv").display().to_string());
     h.run_steps(2);
-    press(&mut h, "Screenshot → PNG");
+    press(&mut h, "Screenshot (PNG)");
 
     let png = dir.path().join("shot.png");
     let decoder = png::Decoder::new(std::io::BufReader::new(

@@ -382,7 +382,8 @@ fn the_parameters_document_holds_toml_that_parses_back_to_the_parameters() {
         .nth(1)
         .and_then(|rest| rest.split("```").next())
         .expect("a toml code block");
-    let parsed: Params = toml::from_str(toml).expect("valid TOML");
+    // The configuration file of these parameters, which loads back exactly.
+    let parsed = gearscope::config::parse(toml).expect("a valid configuration");
     assert_eq!(parsed, params);
 }
 

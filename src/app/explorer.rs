@@ -432,7 +432,7 @@ impl ExplorerApp {
             }
             Command::Screenshot(path) => {
                 request_screenshot(ctx, path.clone());
-                self.export.message = Some(format!("screenshot → {}", path.display()));
+                self.export.message = Some(format!("screenshot saved to {}", path.display()));
             }
         }
     }
@@ -440,7 +440,7 @@ impl ExplorerApp {
     /// The export panel's message for writing the current run with `write`.
     fn export_with(&self, write: impl FnOnce(&RunResult) -> Result<String, String>) -> String {
         match &self.solver.run {
-            Some(r) => write(r).unwrap_or_else(|e| format!("⚠ {e}")),
+            Some(r) => write(r).unwrap_or_else(|e| format!("Error: {e}")),
             None => "nothing computed yet".into(),
         }
     }
@@ -518,7 +518,7 @@ impl ExplorerApp {
             }
             WorkerEvent::SweepFailed(e) => {
                 self.sweep.running = false;
-                self.sweep.message = Some(format!("⚠ {e}"));
+                self.sweep.message = Some(format!("Error: {e}"));
             }
             _ => {}
         }
@@ -677,7 +677,7 @@ fn top_bar(
             ui.spinner();
             ui.label(what.as_str());
         } else if let Some(e) = &solver.error {
-            ui.colored_label(egui::Color32::from_rgb(235, 90, 90), format!("⚠ {e}"));
+            ui.colored_label(egui::Color32::from_rgb(235, 90, 90), format!("Error: {e}"));
         } else if let Some(r) = &solver.run {
             ui.weak(r.description.as_str());
         }
@@ -707,7 +707,7 @@ fn run_controls(
         ui.label("mesh model");
         restart |= model_choice(ui, c);
         ui.end_row();
-        if let ModelChoice::Linear(k) = &mut c.model {
+        if let ModelChoice::Linear { pair_stiffness: k } = &mut c.model {
             let label = ui.label("pair stiffness [N/m]");
             if ui
                 .add(egui::DragValue::new(k).range(1e6..=1e11).speed(1e6))
@@ -786,7 +786,9 @@ fn model_choice(ui: &mut egui::Ui, c: &mut RunControls) -> bool {
                 changed = true;
             }
             if ui.selectable_label(!is_fe, "linear stand-in").clicked() && is_fe {
-                c.model = ModelChoice::Linear(c.linear_stiffness);
+                c.model = ModelChoice::Linear {
+                    pair_stiffness: c.linear_stiffness,
+                };
                 changed = true;
             }
         });
@@ -858,14 +860,14 @@ fn export_controls(ui: &mut egui::Ui, export: &mut ExportPanel, commands: &mut V
             .labelled_by(label.id);
     });
     ui.horizontal(|ui| {
-        if ui.button("Traces → CSV").clicked() {
+        if ui.button("Export traces (CSV)").clicked() {
             commands.push(Command::ExportCsv);
         }
         #[cfg(feature = "rerun")]
-        if ui.button("Run → Rerun .rrd").clicked() {
+        if ui.button("Export run (Rerun .rrd)").clicked() {
             commands.push(Command::ExportRecording);
         }
-        if ui.button("Screenshot → PNG").clicked() {
+        if ui.button("Screenshot (PNG)").clicked() {
             commands.push(Command::Screenshot(export.sibling(".png")));
         }
     });

@@ -145,8 +145,9 @@ impl ParamsPanel {
         });
         ui.separator();
         ui.horizontal(|ui| {
-            ui.label("TOML");
-            ui.text_edit_singleline(&mut self.file);
+            let label = ui.label("TOML");
+            ui.text_edit_singleline(&mut self.file)
+                .labelled_by(label.id);
         });
         ui.horizontal(|ui| {
             if ui.button("Load").clicked() {
@@ -192,7 +193,8 @@ impl ParamsPanel {
             .iter()
             .find(|(k, _)| k == spec.key)
             .map(|(_, m)| m.clone());
-        ui.label(spec.label)
+        let label = ui
+            .label(spec.label)
             .on_hover_text(format!("{}: {}", spec.key, spec.doc));
         let mut changed = false;
         let mut resp = match spec.kind {
@@ -206,7 +208,8 @@ impl ParamsPanel {
                             ui.selectable_value(&mut index, i, *name);
                         }
                     })
-                    .response;
+                    .response
+                    .labelled_by(label.id);
                 if index != before {
                     spec.set_shown(&mut self.draft, index as f64);
                     changed = true;
@@ -223,7 +226,7 @@ impl ParamsPanel {
                 } else {
                     dv.max_decimals(6)
                 };
-                let resp = ui.add(dv);
+                let resp = ui.add(dv).labelled_by(label.id);
                 if resp.changed() {
                     spec.set_shown(&mut self.draft, shown);
                     changed = true;

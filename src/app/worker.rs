@@ -16,8 +16,7 @@ use crate::analysis::scene_frames::{frames_from_history, frames_from_static};
 use crate::analysis::static_mesh::{static_mesh, StaticSettings};
 use crate::analysis::steady_state::{steady_state_with, RunControl, RunProgress, RunSettings};
 use crate::analysis::sweep::{sweep, SweepProgress, SweepRow, SweepSettings};
-use crate::compliance::{ComplianceSettings, FeMesh, MeshForceModel};
-use crate::dynamics::reference_models::LinearMesh;
+use crate::compliance::{ComplianceSettings, MeshForceModel};
 use crate::geometry::GearPair;
 use crate::scene::SceneFrame;
 use crate::Params;
@@ -47,15 +46,8 @@ impl RunMode {
     }
 }
 
-/// Which mesh force model the solver uses.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub enum ModelChoice {
-    /// The finite-element compliance with the Hertz near-contact term (the method).
-    #[default]
-    FiniteElement,
-    /// A linear spring per tooth pair on the real contact kinematics (fast stand-in) [N/m].
-    Linear(f64),
-}
+/// Which mesh force model the solver uses: the library's one choice, as the CLI's `--model`.
+pub use crate::analysis::mesh_model::MeshModelChoice as ModelChoice;
 
 /// Settings of a run (the run-control panel).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -166,12 +158,9 @@ impl Cache {
                 return Ok(Arc::clone(m));
             }
         }
-        let m: Arc<dyn MeshForceModel> = match choice {
-            ModelChoice::FiniteElement => {
-                Arc::new(FeMesh::new(params, &ComplianceSettings::default())?)
-            }
-            ModelChoice::Linear(k) => Arc::new(LinearMesh::new(params, k)?),
-        };
+        let m: Arc<dyn MeshForceModel> = choice
+            .build(params, &ComplianceSettings::default(), "pair stiffness")?
+            .into();
         self.model = Some((choice, Arc::clone(&m)));
         Ok(m)
     }
@@ -182,7 +171,7 @@ fn model_busy_text(choice: ModelChoice) -> &'static str {
         ModelChoice::FiniteElement => {
             "building the finite-element compliance tables (cached after the first time)"
         }
-        ModelChoice::Linear(_) => "building the linear mesh model",
+        ModelChoice::Linear { .. } => "building the linear mesh model",
     }
 }
 
@@ -573,7 +562,9 @@ mod tests {
         RunRequest {
             params: Params::default(),
             mode: RunMode::Dynamic,
-            model: ModelChoice::Linear(2e8),
+            model: ModelChoice::Linear {
+                pair_stiffness: 2e8,
+            },
             speed_rpm: 1000.0,
             stiff_bearings: false,
             samples_per_cycle: 16,
@@ -648,7 +639,9 @@ mod tests {
             last = worker.submit(RunRequest {
                 params: Params::default(),
                 mode: RunMode::Kinematic,
-                model: ModelChoice::Linear(2e8),
+                model: ModelChoice::Linear {
+                    pair_stiffness: 2e8,
+                },
                 speed_rpm: rpm,
                 stiff_bearings: false,
                 samples_per_cycle: 16,

@@ -80,7 +80,9 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
                 _ => RunMode::Dynamic,
             }),
             model: args.model.as_deref().map(|m| match m {
-                "linear" => ModelChoice::Linear(2.0e8),
+                "linear" => ModelChoice::Linear {
+                    pair_stiffness: 2.0e8,
+                },
                 _ => ModelChoice::FiniteElement,
             }),
             sweep,

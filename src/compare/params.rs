@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 /// Keys that fix the gear set: the numbers of teeth and the module. Two results that differ in
 /// any of them are not comparable (their mesh periods at one speed and their tooth pairs do not
 /// correspond); every other parameter may differ with `--allow-different-config`.
-pub const GEAR_SET_KEYS: [&str; 3] = ["pinion.teeth", "gear.teeth", "geometry.module"];
+pub const GEAR_SET_KEYS: [&str; 3] = ["pinion.teeth", "gear.teeth", "geometry.module_mm"];
 
 /// One parameter that differs (`None`: absent on that side).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]

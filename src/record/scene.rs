@@ -186,8 +186,11 @@ pub fn log_config(
     settings: &RecordSettings,
     run_description: &str,
 ) -> Result<()> {
-    let toml = toml::to_string(params).map_err(|e| sdk_error(paths::CONFIG_PARAMETERS, e))?;
-    let text = format!("# Parameters (SI units)\n\n```toml\n{toml}```\n");
+    // The configuration file itself (config keys with their units): it loads back with
+    // `--config`, and `gearscope compare` reads it.
+    let toml =
+        crate::config::to_toml(params).map_err(|e| sdk_error(paths::CONFIG_PARAMETERS, e))?;
+    let text = format!("# Parameters (the configuration file)\n\n```toml\n{toml}```\n");
     rec.log_static(
         paths::CONFIG_PARAMETERS,
         &rerun::TextDocument::new(text).with_media_type(rerun::MediaType::markdown()),
