@@ -9,430 +9,456 @@
 //! The last test draws the window through wgpu (a software adapter such as lavapipe is
 //! enough) and saves it with the export panel's screenshot button. Without an adapter it prints
 //! `SKIPPED explorer UI test …` and passes, unless `GEARSCOPE_REQUIRE_GPU_TESTS=1` (CI).
-#![cfg(feature = "gui")]
+// These tests need egui_kittest, which the `ui-tests` feature brings (scripts/test.sh turns it
+// on); without it the file holds only the notice below.
+#![cfg_attr(not(feature = "ui-tests"), allow(unused))]
 
-use eframe::egui;
-use egui::accesskit::Role;
-use egui_kittest::kittest::{NodeT, Queryable};
-use egui_kittest::{Harness, Node};
-use gearscope::analysis::sweep::SweepRow;
-use gearscope::app::explorer::{ExploreOptions, ExplorerApp};
-use gearscope::app::plots::PlotTab;
-use gearscope::app::worker::{ModelChoice, RunMode, WorkerEvent};
-use gearscope::Params;
-use std::path::Path;
-use std::time::{Duration, Instant};
+#[cfg(not(feature = "ui-tests"))]
+#[test]
+fn explorer_ui_tests_are_skipped_without_the_ui_tests_feature() {
+    use std::io::Write as _;
+    let _ = writeln!(
+        std::io::stderr(),
+        "SKIPPED explorer UI tests (tests/explorer_ui.rs): build with `--features ui-tests` \
+         (scripts/test.sh does)"
+    );
+    assert_ne!(
+        std::env::var("GEARSCOPE_REQUIRE_GPU_TESTS").as_deref(),
+        Ok("1"),
+        "the explorer UI tests are mandatory here: run with --features ui-tests"
+    );
+}
 
-/// Prints past the test harness's output capture, so `cargo test` shows what was skipped.
-macro_rules! skipped_note {
+#[cfg(feature = "ui-tests")]
+mod ui {
+
+    use eframe::egui;
+    use egui::accesskit::Role;
+    use egui_kittest::kittest::{NodeT, Queryable};
+    use egui_kittest::{Harness, Node};
+    use gearscope::analysis::sweep::SweepRow;
+    use gearscope::app::explorer::{ExploreOptions, ExplorerApp};
+    use gearscope::app::plots::PlotTab;
+    use gearscope::app::worker::{ModelChoice, RunMode, WorkerEvent};
+    use gearscope::Params;
+    use std::path::Path;
+    use std::time::{Duration, Instant};
+
+    /// Prints past the test harness's output capture, so `cargo test` shows what was skipped.
+    macro_rules! skipped_note {
     ($($t:tt)*) => {{
         use std::io::Write as _;
         let _ = writeln!(std::io::stderr(), $($t)*);
     }};
 }
 
-/// Longest wait for the solver thread (a kinematic run takes well under a second in release,
-/// a few seconds in a debug build on a busy machine).
-const SOLVER_TIMEOUT: Duration = Duration::from_secs(180);
+    /// Longest wait for the solver thread (a kinematic run takes well under a second in release,
+    /// a few seconds in a debug build on a busy machine).
+    const SOLVER_TIMEOUT: Duration = Duration::from_secs(180);
 
-/// Fast run settings: rigid kinematics at 1000 rpm on the linear stand-in model.
-fn fast_options(plot: PlotTab) -> ExploreOptions {
-    ExploreOptions {
-        mode: Some(RunMode::Kinematic),
-        model: Some(ModelChoice::Linear {
-            pair_stiffness: 2e8,
-        }),
-        rpm: Some(1000.0),
-        plot: Some(plot),
-        ..ExploreOptions::default()
-    }
-}
-
-/// The harness: a 1280 × 800 window. Missing glyphs are not allowed: every label must be drawn
-/// with a glyph the font has (egui's default fonts lack arrows and the warning sign, so the
-/// labels use words).
-fn builder() -> egui_kittest::HarnessBuilder<ExplorerApp> {
-    Harness::builder().with_size(egui::vec2(1280.0, 800.0))
-}
-
-fn harness_for(app: ExplorerApp) -> Harness<'static, ExplorerApp> {
-    builder().build_ui_state(|ui, app: &mut ExplorerApp| app.show(ui), app)
-}
-
-fn explorer(plot: PlotTab) -> Harness<'static, ExplorerApp> {
-    harness_for(ExplorerApp::with_renderer(
-        None,
-        || {},
-        Params::default(),
-        &fast_options(plot),
-    ))
-}
-
-/// Steps the harness until `done` holds (the solver thread answers in the background).
-fn step_until(
-    h: &mut Harness<'_, ExplorerApp>,
-    what: &str,
-    done: impl Fn(&Harness<'_, ExplorerApp>) -> bool,
-) {
-    let start = Instant::now();
-    while !done(h) {
-        assert!(
-            start.elapsed() < SOLVER_TIMEOUT,
-            "no {what} within {SOLVER_TIMEOUT:?}"
-        );
-        h.step();
-        std::thread::sleep(Duration::from_millis(10));
-    }
-}
-
-/// Waits for the first (kinematic) run: its description shows in the status line.
-fn wait_for_kinematic_run(h: &mut Harness<'_, ExplorerApp>) {
-    step_until(h, "kinematic run", |h| {
-        h.query_by_label_contains("geometry and contact search")
-            .is_some()
-    });
-}
-
-/// Opens a collapsed section of the side panel.
-fn open_section(h: &mut Harness<'_, ExplorerApp>, name: &str) {
-    h.get_by_label(name).click();
-    h.run_steps(3);
-}
-
-/// The number field of a labelled row: the widget named by the label (`labelled_by`), or else
-/// the first spin button after the label among its siblings (a grid row: label, value, unit).
-fn field<'t>(h: &'t Harness<'_, ExplorerApp>, label: &'t str) -> Node<'t> {
-    let node = h.get_by_label(label);
-    if node.accesskit_node().role() == Role::SpinButton {
-        return node;
-    }
-    let id = node.accesskit_node().id();
-    let parent = node.parent().expect("a label inside a layout");
-    parent
-        .children()
-        .skip_while(|n| n.accesskit_node().id() != id)
-        .find(|n| n.accesskit_node().role() == Role::SpinButton)
-        .unwrap_or_else(|| panic!("no number field after the label {label:?}"))
-}
-
-fn button<'t>(h: &'t Harness<'_, ExplorerApp>, label: &'t str) -> Node<'t> {
-    h.get_by_role_and_label(Role::Button, label)
-}
-
-/// Clicks the button through AccessKit (as a screen reader would), which reaches it also where
-/// the side panel has scrolled it out of view.
-fn press(h: &mut Harness<'_, ExplorerApp>, label: &str) {
-    button(h, label).click_accesskit();
-    h.run_steps(3);
-}
-
-/// Whether some widget shows `text` (in its name or its value, e.g. a combo box's choice).
-fn shows(h: &Harness<'_, ExplorerApp>, text: &str) -> bool {
-    h.query_by(|n| {
-        n.label().is_some_and(|l| l.contains(text)) || n.value().is_some_and(|v| v.contains(text))
-    })
-    .is_some()
-}
-
-fn is_enabled(node: &Node<'_>) -> bool {
-    !node.accesskit_node().is_disabled()
-}
-
-/// A sweep with one resonance: peak-to-peak forces of a damped single-degree-of-freedom
-/// response, largest at `peak_rpm` (the shape is arbitrary; only its maximum matters here).
-fn resonant_sweep(peak_rpm: f64) -> Vec<SweepRow> {
-    (0..=128)
-        .map(|i| {
-            let rpm = 600.0 + 50.0 * f64::from(i);
-            let r = (rpm - peak_rpm) / 150.0;
-            let pp = 200.0 + 1800.0 / (1.0 + r * r);
-            SweepRow {
-                rpm,
-                pinion_normal_pp_n: pp,
-                pinion_frictional_pp_n: 0.05 * pp,
-                gear_normal_pp_n: 0.9 * pp,
-                gear_frictional_pp_n: 0.045 * pp,
-                max_tooth_force_n: 8000.0 + pp,
-                converged: true,
-                cycles: 40,
-                mean_rpm: rpm,
-                contact_loss_fraction: 0.0,
-                min_back_flank_clearance_m: 1e-4,
-            }
-        })
-        .collect()
-}
-
-#[test]
-fn clicking_a_sweep_peak_jumps_the_live_view_to_that_speed() {
-    let mut h = explorer(PlotTab::Sweep);
-    let rows = resonant_sweep(3150.0);
-    h.state_mut().handle_worker_event(WorkerEvent::SweepDone {
-        rows: rows.clone(),
-        cancelled: false,
-        critical_speeds: Vec::new(),
-    });
-    // Two frames: the plot's automatic bounds take the new rows, then the transform is kept.
-    h.run_steps(2);
-    assert!(h.query_by_label("129 speeds").is_some(), "sweep message");
-    let peak = rows
-        .iter()
-        .max_by(|a, b| a.pinion_normal_pp_n.total_cmp(&b.pinion_normal_pp_n))
-        .expect("rows");
-    assert_eq!(peak.rpm, 3150.0);
-    let at = h
-        .state()
-        .sweep_panel()
-        .screen_position(peak.rpm, peak.pinion_normal_pp_n)
-        .expect("the sweep plot was drawn");
-    // A click: press and release on the peak without moving.
-    h.hover_at(at);
-    h.step();
-    h.drag_at(at);
-    h.step();
-    h.drop_at(at);
-    h.run_steps(3);
-    // The run panel now asks for that speed (rounded to 10 rpm) with the dynamic solver.
-    let speed = field(&h, "speed [rpm]").accesskit_node().numeric_value();
-    assert_eq!(speed, Some(3150.0));
-    assert!(
-        shows(&h, "dynamic steady state"),
-        "the dynamic solver is chosen"
-    );
-    // … and the solver thread was given that run: its status says so.
-    step_until(&mut h, "steady-state run at 3150 rpm", |h| {
-        h.query_by_label_contains("steady state at 3150 rpm")
-            .is_some()
-    });
-}
-
-#[test]
-fn an_invalid_parameter_is_marked_and_apply_stays_disabled() {
-    let mut h = explorer(PlotTab::ToothForces);
-    open_section(&mut h, "Parameters");
-    assert!(!is_enabled(&button(&h, "Apply")), "nothing edited yet");
-    // A negative module [mm].
-    field(&h, "module m").set_value_accesskit(-5.0);
-    h.run_steps(3);
-    let module = field(&h, "module m");
-    assert_eq!(module.accesskit_node().numeric_value(), Some(-5.0));
-    let why = module.accesskit_node().description().unwrap_or_default();
-    assert!(
-        why.contains("geometry.module_mm"),
-        "the field's tooltip names its key: {why:?}"
-    );
-    assert!(h.query_by_label_contains("Not applied").is_some());
-    button(&h, "Apply").scroll_to_me();
-    h.run_steps(2);
-    let apply = button(&h, "Apply");
-    assert!(!is_enabled(&apply), "Apply must stay disabled");
-    apply.click();
-    h.run_steps(3);
-    // The parameters in use are unchanged: what Save writes has the paper's module.
-    let dir = tempfile::tempdir().expect("tempdir");
-    let saved = dir.path().join("in_use.toml");
-    set_toml_path(&mut h, &saved);
-    press(&mut h, "Save");
-    let in_use = gearscope::config::load(&saved).expect("saved file loads");
-    assert_eq!(in_use.geometry.module, Params::default().geometry.module);
-    // A valid module clears the mark and enables Apply (the check above can fail).
-    field(&h, "module m").set_value_accesskit(4.5);
-    h.run_steps(3);
-    assert!(field(&h, "module m")
-        .accesskit_node()
-        .description()
-        .is_none());
-    assert!(is_enabled(&button(&h, "Apply")));
-}
-
-/// The parameter panel's TOML path field (found by its current text, the path shown).
-fn set_toml_path(h: &mut Harness<'_, ExplorerApp>, path: &Path) {
-    let field = h
-        .query_by(|n| {
-            n.role() == Role::TextInput && n.value().is_some_and(|v| v.ends_with(".toml"))
-        })
-        .expect("the TOML path field");
-    field.set_text_value_accesskit(&path.display().to_string());
-    h.run_steps(2);
-}
-
-/// Leaves of a serialised value, by dotted path.
-fn leaves(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, serde_json::Value)>) {
-    match v {
-        serde_json::Value::Object(m) => {
-            for (k, v) in m {
-                leaves(&format!("{prefix}{k}."), v, out);
-            }
-        }
-        _ => out.push((prefix.trim_end_matches('.').to_string(), v.clone())),
-    }
-}
-
-fn param_leaves(p: &Params) -> Vec<(String, serde_json::Value)> {
-    let mut out = Vec::new();
-    leaves(
-        "",
-        &serde_json::to_value(p).expect("params serialise"),
-        &mut out,
-    );
-    out
-}
-
-/// The paper's configuration with every value changed: floats × 1.02 (0 → 0.05), integers + 1,
-/// the plane model swapped. Written in the config's own keys and units.
-fn every_key_changed() -> String {
-    let text = gearscope::config::to_toml(&Params::default()).expect("to_toml");
-    let mut table: toml::Table = text.parse().expect("config parses");
-    fn change(v: &mut toml::Value) {
-        match v {
-            toml::Value::Float(x) => *x = if *x == 0.0 { 0.05 } else { *x * 1.02 },
-            toml::Value::Integer(n) => *n += 1,
-            toml::Value::String(s) if s == "plane_strain" => *s = "plane_stress".into(),
-            toml::Value::String(s) if s == "plane_stress" => *s = "plane_strain".into(),
-            toml::Value::Table(t) => t.iter_mut().for_each(|(_, v)| change(v)),
-            other => panic!("a config value this test cannot change: {other:?}"),
+    /// Fast run settings: rigid kinematics at 1000 rpm on the linear stand-in model.
+    fn fast_options(plot: PlotTab) -> ExploreOptions {
+        ExploreOptions {
+            mode: Some(RunMode::Kinematic),
+            model: Some(ModelChoice::Linear {
+                pair_stiffness: 2e8,
+            }),
+            rpm: Some(1000.0),
+            plot: Some(plot),
+            ..ExploreOptions::default()
         }
     }
-    table.iter_mut().for_each(|(_, v)| change(v));
-    toml::to_string(&table).expect("toml")
-}
 
-#[test]
-fn loading_then_saving_a_toml_round_trips_every_field() {
-    let dir = tempfile::tempdir().expect("tempdir");
-    let loaded_path = dir.path().join("changed.toml");
-    let saved_path = dir.path().join("saved.toml");
-    std::fs::write(&loaded_path, every_key_changed()).expect("write");
-    let expected = gearscope::config::load(&loaded_path).expect("the changed file is valid");
-    // Every field of the file differs from the paper's (so a field the panel dropped shows).
-    for ((key, a), (_, b)) in param_leaves(&expected)
-        .iter()
-        .zip(param_leaves(&Params::default()))
-    {
-        assert_ne!(*a, b, "{key} did not change");
+    /// The harness: a 1280 × 800 window. Missing glyphs are not allowed: every label must be drawn
+    /// with a glyph the font has (egui's default fonts lack arrows and the warning sign, so the
+    /// labels use words).
+    fn builder() -> egui_kittest::HarnessBuilder<ExplorerApp> {
+        Harness::builder().with_size(egui::vec2(1280.0, 800.0))
     }
 
-    let mut h = explorer(PlotTab::ToothForces);
-    open_section(&mut h, "Parameters");
-    set_toml_path(&mut h, &loaded_path);
-    press(&mut h, "Load");
-    assert!(
-        is_enabled(&button(&h, "Apply")),
-        "loaded values are valid and new"
-    );
-    press(&mut h, "Apply");
-    set_toml_path(&mut h, &saved_path);
-    press(&mut h, "Save");
-
-    let saved = gearscope::config::load(&saved_path).expect("the saved file loads");
-    // Each value goes SI → config units → SI once more than `expected` did: one rounding
-    // of a multiplication and one of a division, ≤ 2 ulp, so 1e-15 relative is ample.
-    for ((key, a), (_, b)) in param_leaves(&saved).iter().zip(param_leaves(&expected)) {
-        match (a.as_f64(), b.as_f64()) {
-            (Some(x), Some(y)) => assert!(
-                (x - y).abs() <= 1e-15 * y.abs(),
-                "{key}: saved {x}, loaded {y}"
-            ),
-            _ => assert_eq!(*a, b, "{key}"),
-        }
+    fn harness_for(app: ExplorerApp) -> Harness<'static, ExplorerApp> {
+        builder().build_ui_state(|ui, app: &mut ExplorerApp| app.show(ui), app)
     }
-}
 
-#[test]
-fn the_export_buttons_write_the_files() {
-    let mut h = explorer(PlotTab::ToothForces);
-    wait_for_kinematic_run(&mut h);
-    open_section(&mut h, "Export");
-    let dir = tempfile::tempdir().expect("tempdir");
-    let csv = dir.path().join("run.csv");
-    h.get_by_label("file")
-        .set_text_value_accesskit(&csv.display().to_string());
-    h.run_steps(2);
-
-    press(&mut h, "Export traces (CSV)");
-    let text = std::fs::read_to_string(&csv).expect("the CSV was written");
-    let lines: Vec<&str> = text.lines().collect();
-    // A header and one row per frame: the kinematic mode shows two mesh cycles of 120.
-    assert_eq!(lines.len(), 1 + 240);
-    let columns = lines[0].split(',').count();
-    assert_eq!(columns, 8 + 3 * 5);
-    assert!(lines.iter().all(|l| l.split(',').count() == columns));
-    assert!(h.query_by_label_contains("wrote").is_some());
-
-    #[cfg(feature = "rerun")]
-    {
-        use rerun::external::re_log_encoding::DecoderApp;
-        use rerun::log::LogMsg;
-        press(&mut h, "Export run (Rerun .rrd)");
-        let rrd = dir.path().join("run.rrd");
-        let file = std::fs::File::open(&rrd).expect("the recording was written");
-        let mut chunks = 0;
-        for msg in DecoderApp::decode_eager(std::io::BufReader::new(file)).expect("rrd header") {
-            if let LogMsg::ArrowMsg(store, _) = msg.expect("decodable message") {
-                chunks += usize::from(store.is_recording());
-            }
-        }
-        assert!(chunks > 0, "the recording holds data");
-    }
-}
-
-/// The window drawn through wgpu: the screenshot button saves it, and the scene shows the
-/// gear bodies in their palette colours (the fallback without wgpu has neither).
-#[test]
-fn the_screenshot_button_saves_the_drawn_scene() {
-    if let Err(e) = gearscope::render::Headless::new() {
-        if std::env::var("GEARSCOPE_REQUIRE_GPU_TESTS").as_deref() == Ok("1") {
-            panic!("explorer UI test: {e} (GEARSCOPE_REQUIRE_GPU_TESTS=1)");
-        }
-        skipped_note!("SKIPPED explorer UI test the_screenshot_button_saves_the_drawn_scene: {e}");
-        return;
-    }
-    let render_state = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    let app = ExplorerApp::with_renderer(
-        Some(&render_state),
-        || {},
-        Params::default(),
-        &fast_options(PlotTab::ToothForces),
-    );
-    let mut h = builder()
-        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
-            render_state,
+    fn explorer(plot: PlotTab) -> Harness<'static, ExplorerApp> {
+        harness_for(ExplorerApp::with_renderer(
+            None,
+            || {},
+            Params::default(),
+            &fast_options(plot),
         ))
-        .build_ui_state(|ui, app: &mut ExplorerApp| app.show(ui), app);
-    wait_for_kinematic_run(&mut h);
-    open_section(&mut h, "Export");
-    let dir = tempfile::tempdir().expect("tempdir");
-    h.get_by_label("file")
-        .set_text_value_accesskit(&dir.path().join("shot.csv").display().to_string());
-    h.run_steps(2);
-    press(&mut h, "Screenshot (PNG)");
+    }
 
-    let png = dir.path().join("shot.png");
-    let decoder = png::Decoder::new(std::io::BufReader::new(
-        std::fs::File::open(&png).expect("the screenshot was written"),
-    ));
-    let mut reader = decoder.read_info().expect("png header");
-    let mut buf = vec![0; reader.output_buffer_size().expect("size")];
-    let info = reader.next_frame(&mut buf).expect("png data");
-    assert_eq!(info.color_type, png::ColorType::Rgba);
-    let pixels = &buf[..info.buffer_size()];
-    let palette = gearscope::render::RenderOptions::default().palette;
-    let count = |c: [f32; 4]| {
-        pixels
-            .chunks_exact(4)
-            .filter(|p| {
-                (0..3).all(|i| (i32::from(p[i]) - (c[i] * 255.0).round() as i32).abs() <= 3)
+    /// Steps the harness until `done` holds (the solver thread answers in the background).
+    fn step_until(
+        h: &mut Harness<'_, ExplorerApp>,
+        what: &str,
+        done: impl Fn(&Harness<'_, ExplorerApp>) -> bool,
+    ) {
+        let start = Instant::now();
+        while !done(h) {
+            assert!(
+                start.elapsed() < SOLVER_TIMEOUT,
+                "no {what} within {SOLVER_TIMEOUT:?}"
+            );
+            h.step();
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+
+    /// Waits for the first (kinematic) run: its description shows in the status line.
+    fn wait_for_kinematic_run(h: &mut Harness<'_, ExplorerApp>) {
+        step_until(h, "kinematic run", |h| {
+            h.query_by_label_contains("geometry and contact search")
+                .is_some()
+        });
+    }
+
+    /// Opens a collapsed section of the side panel.
+    fn open_section(h: &mut Harness<'_, ExplorerApp>, name: &str) {
+        h.get_by_label(name).click();
+        h.run_steps(3);
+    }
+
+    /// The number field of a labelled row: the widget named by the label (`labelled_by`), or else
+    /// the first spin button after the label among its siblings (a grid row: label, value, unit).
+    fn field<'t>(h: &'t Harness<'_, ExplorerApp>, label: &'t str) -> Node<'t> {
+        let node = h.get_by_label(label);
+        if node.accesskit_node().role() == Role::SpinButton {
+            return node;
+        }
+        let id = node.accesskit_node().id();
+        let parent = node.parent().expect("a label inside a layout");
+        parent
+            .children()
+            .skip_while(|n| n.accesskit_node().id() != id)
+            .find(|n| n.accesskit_node().role() == Role::SpinButton)
+            .unwrap_or_else(|| panic!("no number field after the label {label:?}"))
+    }
+
+    fn button<'t>(h: &'t Harness<'_, ExplorerApp>, label: &'t str) -> Node<'t> {
+        h.get_by_role_and_label(Role::Button, label)
+    }
+
+    /// Clicks the button through AccessKit (as a screen reader would), which reaches it also where
+    /// the side panel has scrolled it out of view.
+    fn press(h: &mut Harness<'_, ExplorerApp>, label: &str) {
+        button(h, label).click_accesskit();
+        h.run_steps(3);
+    }
+
+    /// Whether some widget shows `text` (in its name or its value, e.g. a combo box's choice).
+    fn shows(h: &Harness<'_, ExplorerApp>, text: &str) -> bool {
+        h.query_by(|n| {
+            n.label().is_some_and(|l| l.contains(text))
+                || n.value().is_some_and(|v| v.contains(text))
+        })
+        .is_some()
+    }
+
+    fn is_enabled(node: &Node<'_>) -> bool {
+        !node.accesskit_node().is_disabled()
+    }
+
+    /// A sweep with one resonance: peak-to-peak forces of a damped single-degree-of-freedom
+    /// response, largest at `peak_rpm` (the shape is arbitrary; only its maximum matters here).
+    fn resonant_sweep(peak_rpm: f64) -> Vec<SweepRow> {
+        (0..=128)
+            .map(|i| {
+                let rpm = 600.0 + 50.0 * f64::from(i);
+                let r = (rpm - peak_rpm) / 150.0;
+                let pp = 200.0 + 1800.0 / (1.0 + r * r);
+                SweepRow {
+                    rpm,
+                    pinion_normal_pp_n: pp,
+                    pinion_frictional_pp_n: 0.05 * pp,
+                    gear_normal_pp_n: 0.9 * pp,
+                    gear_frictional_pp_n: 0.045 * pp,
+                    max_tooth_force_n: 8000.0 + pp,
+                    converged: true,
+                    cycles: 40,
+                    mean_rpm: rpm,
+                    contact_loss_fraction: 0.0,
+                    min_back_flank_clearance_m: 1e-4,
+                }
             })
-            .count()
-    };
-    let total = pixels.len() / 4;
-    // The pinion and gear bodies each cover several per cent of the window in the whole-pair
-    // view; 0.5 % is far above stray plot pixels of a similar colour.
-    for (name, c) in [("pinion", palette.pinion_fill), ("gear", palette.gear_fill)] {
-        let n = count(c);
-        assert!(n * 200 > total, "{name} body: {n} of {total} pixels");
+            .collect()
+    }
+
+    #[test]
+    fn clicking_a_sweep_peak_jumps_the_live_view_to_that_speed() {
+        let mut h = explorer(PlotTab::Sweep);
+        let rows = resonant_sweep(3150.0);
+        h.state_mut().handle_worker_event(WorkerEvent::SweepDone {
+            rows: rows.clone(),
+            cancelled: false,
+            critical_speeds: Vec::new(),
+        });
+        // Two frames: the plot's automatic bounds take the new rows, then the transform is kept.
+        h.run_steps(2);
+        assert!(h.query_by_label("129 speeds").is_some(), "sweep message");
+        let peak = rows
+            .iter()
+            .max_by(|a, b| a.pinion_normal_pp_n.total_cmp(&b.pinion_normal_pp_n))
+            .expect("rows");
+        assert_eq!(peak.rpm, 3150.0);
+        let at = h
+            .state()
+            .sweep_panel()
+            .screen_position(peak.rpm, peak.pinion_normal_pp_n)
+            .expect("the sweep plot was drawn");
+        // A click: press and release on the peak without moving.
+        h.hover_at(at);
+        h.step();
+        h.drag_at(at);
+        h.step();
+        h.drop_at(at);
+        h.run_steps(3);
+        // The run panel now asks for that speed (rounded to 10 rpm) with the dynamic solver.
+        let speed = field(&h, "speed [rpm]").accesskit_node().numeric_value();
+        assert_eq!(speed, Some(3150.0));
+        assert!(
+            shows(&h, "dynamic steady state"),
+            "the dynamic solver is chosen"
+        );
+        // … and the solver thread was given that run: its status says so.
+        step_until(&mut h, "steady-state run at 3150 rpm", |h| {
+            h.query_by_label_contains("steady state at 3150 rpm")
+                .is_some()
+        });
+    }
+
+    #[test]
+    fn an_invalid_parameter_is_marked_and_apply_stays_disabled() {
+        let mut h = explorer(PlotTab::ToothForces);
+        open_section(&mut h, "Parameters");
+        assert!(!is_enabled(&button(&h, "Apply")), "nothing edited yet");
+        // A negative module [mm].
+        field(&h, "module m").set_value_accesskit(-5.0);
+        h.run_steps(3);
+        let module = field(&h, "module m");
+        assert_eq!(module.accesskit_node().numeric_value(), Some(-5.0));
+        let why = module.accesskit_node().description().unwrap_or_default();
+        assert!(
+            why.contains("geometry.module_mm"),
+            "the field's tooltip names its key: {why:?}"
+        );
+        assert!(h.query_by_label_contains("Not applied").is_some());
+        button(&h, "Apply").scroll_to_me();
+        h.run_steps(2);
+        let apply = button(&h, "Apply");
+        assert!(!is_enabled(&apply), "Apply must stay disabled");
+        apply.click();
+        h.run_steps(3);
+        // The parameters in use are unchanged: what Save writes has the paper's module.
+        let dir = tempfile::tempdir().expect("tempdir");
+        let saved = dir.path().join("in_use.toml");
+        set_toml_path(&mut h, &saved);
+        press(&mut h, "Save");
+        let in_use = gearscope::config::load(&saved).expect("saved file loads");
+        assert_eq!(in_use.geometry.module, Params::default().geometry.module);
+        // A valid module clears the mark and enables Apply (the check above can fail).
+        field(&h, "module m").set_value_accesskit(4.5);
+        h.run_steps(3);
+        assert!(field(&h, "module m")
+            .accesskit_node()
+            .description()
+            .is_none());
+        assert!(is_enabled(&button(&h, "Apply")));
+    }
+
+    /// The parameter panel's TOML path field (found by its current text, the path shown).
+    fn set_toml_path(h: &mut Harness<'_, ExplorerApp>, path: &Path) {
+        let field = h
+            .query_by(|n| {
+                n.role() == Role::TextInput && n.value().is_some_and(|v| v.ends_with(".toml"))
+            })
+            .expect("the TOML path field");
+        field.set_text_value_accesskit(&path.display().to_string());
+        h.run_steps(2);
+    }
+
+    /// Leaves of a serialised value, by dotted path.
+    fn leaves(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, serde_json::Value)>) {
+        match v {
+            serde_json::Value::Object(m) => {
+                for (k, v) in m {
+                    leaves(&format!("{prefix}{k}."), v, out);
+                }
+            }
+            _ => out.push((prefix.trim_end_matches('.').to_string(), v.clone())),
+        }
+    }
+
+    fn param_leaves(p: &Params) -> Vec<(String, serde_json::Value)> {
+        let mut out = Vec::new();
+        leaves(
+            "",
+            &serde_json::to_value(p).expect("params serialise"),
+            &mut out,
+        );
+        out
+    }
+
+    /// The paper's configuration with every value changed: floats × 1.02 (0 → 0.05), integers + 1,
+    /// the plane model swapped. Written in the config's own keys and units.
+    fn every_key_changed() -> String {
+        let text = gearscope::config::to_toml(&Params::default()).expect("to_toml");
+        let mut table: toml::Table = text.parse().expect("config parses");
+        fn change(v: &mut toml::Value) {
+            match v {
+                toml::Value::Float(x) => *x = if *x == 0.0 { 0.05 } else { *x * 1.02 },
+                toml::Value::Integer(n) => *n += 1,
+                toml::Value::String(s) if s == "plane_strain" => *s = "plane_stress".into(),
+                toml::Value::String(s) if s == "plane_stress" => *s = "plane_strain".into(),
+                toml::Value::Table(t) => t.iter_mut().for_each(|(_, v)| change(v)),
+                other => panic!("a config value this test cannot change: {other:?}"),
+            }
+        }
+        table.iter_mut().for_each(|(_, v)| change(v));
+        toml::to_string(&table).expect("toml")
+    }
+
+    #[test]
+    fn loading_then_saving_a_toml_round_trips_every_field() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let loaded_path = dir.path().join("changed.toml");
+        let saved_path = dir.path().join("saved.toml");
+        std::fs::write(&loaded_path, every_key_changed()).expect("write");
+        let expected = gearscope::config::load(&loaded_path).expect("the changed file is valid");
+        // Every field of the file differs from the paper's (so a field the panel dropped shows).
+        for ((key, a), (_, b)) in param_leaves(&expected)
+            .iter()
+            .zip(param_leaves(&Params::default()))
+        {
+            assert_ne!(*a, b, "{key} did not change");
+        }
+
+        let mut h = explorer(PlotTab::ToothForces);
+        open_section(&mut h, "Parameters");
+        set_toml_path(&mut h, &loaded_path);
+        press(&mut h, "Load");
+        assert!(
+            is_enabled(&button(&h, "Apply")),
+            "loaded values are valid and new"
+        );
+        press(&mut h, "Apply");
+        set_toml_path(&mut h, &saved_path);
+        press(&mut h, "Save");
+
+        let saved = gearscope::config::load(&saved_path).expect("the saved file loads");
+        // Each value goes SI → config units → SI once more than `expected` did: one rounding
+        // of a multiplication and one of a division, ≤ 2 ulp, so 1e-15 relative is ample.
+        for ((key, a), (_, b)) in param_leaves(&saved).iter().zip(param_leaves(&expected)) {
+            match (a.as_f64(), b.as_f64()) {
+                (Some(x), Some(y)) => assert!(
+                    (x - y).abs() <= 1e-15 * y.abs(),
+                    "{key}: saved {x}, loaded {y}"
+                ),
+                _ => assert_eq!(*a, b, "{key}"),
+            }
+        }
+    }
+
+    #[test]
+    fn the_export_buttons_write_the_files() {
+        let mut h = explorer(PlotTab::ToothForces);
+        wait_for_kinematic_run(&mut h);
+        open_section(&mut h, "Export");
+        let dir = tempfile::tempdir().expect("tempdir");
+        let csv = dir.path().join("run.csv");
+        h.get_by_label("file")
+            .set_text_value_accesskit(&csv.display().to_string());
+        h.run_steps(2);
+
+        press(&mut h, "Export traces (CSV)");
+        let text = std::fs::read_to_string(&csv).expect("the CSV was written");
+        let lines: Vec<&str> = text.lines().collect();
+        // A header and one row per frame: the kinematic mode shows two mesh cycles of 120.
+        assert_eq!(lines.len(), 1 + 240);
+        let columns = lines[0].split(',').count();
+        assert_eq!(columns, 8 + 3 * 5);
+        assert!(lines.iter().all(|l| l.split(',').count() == columns));
+        assert!(h.query_by_label_contains("wrote").is_some());
+
+        #[cfg(feature = "rerun")]
+        {
+            use rerun::external::re_log_encoding::DecoderApp;
+            use rerun::log::LogMsg;
+            press(&mut h, "Export run (Rerun .rrd)");
+            let rrd = dir.path().join("run.rrd");
+            let file = std::fs::File::open(&rrd).expect("the recording was written");
+            let mut chunks = 0;
+            for msg in DecoderApp::decode_eager(std::io::BufReader::new(file)).expect("rrd header")
+            {
+                if let LogMsg::ArrowMsg(store, _) = msg.expect("decodable message") {
+                    chunks += usize::from(store.is_recording());
+                }
+            }
+            assert!(chunks > 0, "the recording holds data");
+        }
+    }
+
+    /// The window drawn through wgpu: the screenshot button saves it, and the scene shows the
+    /// gear bodies in their palette colours (the fallback without wgpu has neither).
+    #[test]
+    fn the_screenshot_button_saves_the_drawn_scene() {
+        if let Err(e) = gearscope::render::Headless::new() {
+            if std::env::var("GEARSCOPE_REQUIRE_GPU_TESTS").as_deref() == Ok("1") {
+                panic!("explorer UI test: {e} (GEARSCOPE_REQUIRE_GPU_TESTS=1)");
+            }
+            skipped_note!(
+                "SKIPPED explorer UI test the_screenshot_button_saves_the_drawn_scene: {e}"
+            );
+            return;
+        }
+        let render_state = egui_kittest::wgpu::create_render_state(
+            egui_kittest::wgpu::default_wgpu_setup(),
+            egui_wgpu::RendererOptions::PREDICTABLE,
+        );
+        let app = ExplorerApp::with_renderer(
+            Some(&render_state),
+            || {},
+            Params::default(),
+            &fast_options(PlotTab::ToothForces),
+        );
+        let mut h = builder()
+            .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
+                render_state,
+            ))
+            .build_ui_state(|ui, app: &mut ExplorerApp| app.show(ui), app);
+        wait_for_kinematic_run(&mut h);
+        open_section(&mut h, "Export");
+        let dir = tempfile::tempdir().expect("tempdir");
+        h.get_by_label("file")
+            .set_text_value_accesskit(&dir.path().join("shot.csv").display().to_string());
+        h.run_steps(2);
+        press(&mut h, "Screenshot (PNG)");
+
+        let png = dir.path().join("shot.png");
+        let decoder = png::Decoder::new(std::io::BufReader::new(
+            std::fs::File::open(&png).expect("the screenshot was written"),
+        ));
+        let mut reader = decoder.read_info().expect("png header");
+        let mut buf = vec![0; reader.output_buffer_size().expect("size")];
+        let info = reader.next_frame(&mut buf).expect("png data");
+        assert_eq!(info.color_type, png::ColorType::Rgba);
+        let pixels = &buf[..info.buffer_size()];
+        let palette = gearscope::render::RenderOptions::default().palette;
+        let count = |c: [f32; 4]| {
+            pixels
+                .chunks_exact(4)
+                .filter(|p| {
+                    (0..3).all(|i| (i32::from(p[i]) - (c[i] * 255.0).round() as i32).abs() <= 3)
+                })
+                .count()
+        };
+        let total = pixels.len() / 4;
+        // The pinion and gear bodies each cover several per cent of the window in the whole-pair
+        // view; 0.5 % is far above stray plot pixels of a similar colour.
+        for (name, c) in [("pinion", palette.pinion_fill), ("gear", palette.gear_fill)] {
+            let n = count(c);
+            assert!(n * 200 > total, "{name} body: {n} of {total} pixels");
+        }
     }
 }

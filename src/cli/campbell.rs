@@ -9,11 +9,11 @@ use std::path::PathBuf;
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Lowest pinion speed [rpm] (0 ..= 100 000).
-    #[arg(long, default_value_t = 0.0)]
+    /// Lowest pinion speed [rpm] (the shared speed range, 1 ..= 20 000).
+    #[arg(long, default_value_t = 1.0, value_parser = super::bounds::rpm)]
     pub from: f64,
-    /// Highest pinion speed [rpm] (> --from, ≤ 100 000).
-    #[arg(long, default_value_t = 8000.0)]
+    /// Highest pinion speed [rpm] (> --from, ≤ 20 000).
+    #[arg(long, default_value_t = 8000.0, value_parser = super::bounds::rpm)]
     pub to: f64,
     /// Mesh harmonics drawn, k = 1 ..= N (1 ..= 20).
     #[arg(long, default_value_t = 5)]
@@ -35,7 +35,6 @@ pub struct Args {
 }
 
 fn validate(args: &Args) -> anyhow::Result<()> {
-    super::check_range("--from", args.from, 0.0, 1e5)?;
     super::check_range("--to", args.to, args.from + 1e-9, 1e5)?;
     super::check_range("--harmonics", f64::from(args.harmonics), 1.0, 20.0)?;
     if let Some(c) = args.mesh_stiffness {

@@ -13,14 +13,14 @@ use std::sync::atomic::AtomicBool;
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// First pinion speed [rpm] (0 < n ≤ 100 000).
-    #[arg(long, default_value_t = 600.0)]
+    /// First pinion speed [rpm] (1 ..= 20 000).
+    #[arg(long, default_value_t = 600.0, value_parser = super::bounds::rpm)]
     pub from: f64,
-    /// Last pinion speed [rpm], inclusive (≥ --from, ≤ 100 000).
-    #[arg(long, default_value_t = 7000.0)]
+    /// Last pinion speed [rpm], inclusive (≥ --from, ≤ 20 000).
+    #[arg(long, default_value_t = 7000.0, value_parser = super::bounds::rpm)]
     pub to: f64,
     /// Speed step [rpm] (at most 10 000 speeds).
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, default_value_t = 100.0, value_parser = super::bounds::sweep_step)]
     pub step: f64,
     /// Friction coefficient μ (default: the configuration's).
     #[arg(long)]
@@ -44,7 +44,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0.0, value_name = "UM")]
     pub tip_relief: f64,
     /// Worker threads (0: one per core; ≤ 256).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = super::bounds::threads)]
     pub threads: usize,
     /// Write the rows as CSV to FILE.
     #[arg(long, value_name = "FILE")]
@@ -60,9 +60,7 @@ pub struct Args {
 }
 
 fn validate(args: &Args) -> anyhow::Result<IsoSettings> {
-    super::check_positive("--from", args.from, 1e5)?;
     super::check_range("--to", args.to, args.from, 1e5)?;
-    super::check_positive("--step", args.step, 1e5)?;
     if (args.to - args.from) / args.step > 1e4 {
         return Err(gearscope::Error::out_of_range(
             "--step",
@@ -82,7 +80,6 @@ fn validate(args: &Args) -> anyhow::Result<IsoSettings> {
             super::check_range(flag, v, 0.0, 500.0)?;
         }
     }
-    super::check_range("--threads", args.threads as f64, 0.0, 256.0)?;
     super::check_plot_flag(args.plot.as_deref())?;
     Ok(IsoSettings {
         accuracy_grade: args.grade,

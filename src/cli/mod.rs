@@ -188,12 +188,3 @@ pub fn check_plot_flag(path: Option<&std::path::Path>) -> anyhow::Result<()> {
         .into())
     }
 }
-
-/// Checks that `value` of `flag` is finite and within (0, hi] (exit code 2 otherwise).
-pub fn check_positive(flag: &str, value: f64, hi: f64) -> anyhow::Result<f64> {
-    if value.is_finite() && value > 0.0 && value <= hi {
-        Ok(value)
-    } else {
-        Err(gearscope::Error::out_of_range(flag, value, format!("(0, {hi}]")).into())
-    }
-}

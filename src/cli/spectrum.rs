@@ -33,8 +33,8 @@ impl SignalArg {
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Pinion speed [rpm] (0 < n ≤ 100 000).
-    #[arg(long, default_value_t = 2000.0)]
+    /// Pinion speed [rpm] (1 ..= 20 000).
+    #[arg(long, default_value_t = 2000.0, value_parser = super::bounds::rpm)]
     pub rpm: f64,
     /// Which signals (default: all).
     #[arg(long, value_enum)]
@@ -46,10 +46,10 @@ pub struct Args {
     #[arg(long)]
     pub stiff_bearings: bool,
     /// Mesh cycles recorded after the steady state (1 ..= 64): the record length.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 2, value_parser = super::bounds::output_cycles)]
     pub cycles: usize,
-    /// Largest mesh cycles to reach steady state (1 ..= 100 000).
-    #[arg(long, default_value_t = 600)]
+    /// Largest mesh cycles to reach steady state.
+    #[arg(long, default_value_t = 600, value_parser = super::bounds::max_cycles)]
     pub max_cycles: usize,
     /// Keep every n-th step of the history (1 ..= 1000); a value that does not divide the
     /// steps per mesh cycle gives a record that is not a whole number of periods (Hann window).
@@ -99,9 +99,6 @@ struct OutputJson<'a> {
 
 /// Checks the flags (exit code 2 naming the flag) before any work.
 fn validate(args: &Args) -> anyhow::Result<()> {
-    super::check_positive("--rpm", args.rpm, 1e5)?;
-    super::check_range("--cycles", args.cycles as f64, 1.0, 64.0)?;
-    super::check_range("--max-cycles", args.max_cycles as f64, 1.0, 1e5)?;
     super::check_range("--output-every", args.output_every as f64, 1.0, 1000.0)?;
     super::check_range("--lines", args.lines as f64, 1.0, 1000.0)?;
     if let Some(o) = args.max_order {
