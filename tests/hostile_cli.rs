@@ -5,7 +5,6 @@
 //! Each case runs the real binary. Refusals come before any solver work, so these cases are
 //! fast even in a debug build; the runs that do solve use the linear stand-in mesh model.
 
-use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
@@ -285,7 +284,6 @@ fn a_recording_killed_by_sigterm_leaves_no_file_and_stale_temporaries_are_remove
     assert!(!stale.exists(), "the stale temporary was not removed");
     let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
     assert!(left.is_empty(), "files left after SIGTERM: {left:?}");
-    assert!(Path::new(dir.path()).exists());
 }
 
 #[test]
