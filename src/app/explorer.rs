@@ -723,7 +723,10 @@ fn run_controls(
         restart |= ui
             .add(
                 egui::DragValue::new(&mut c.speed_rpm)
-                    .range(1.0..=20_000.0)
+                    .range(
+                        crate::params::limits::PINION_SPEED_RPM.min
+                            ..=crate::params::limits::PINION_SPEED_RPM.max,
+                    )
                     .speed(10.0),
             )
             .labelled_by(label.id)

@@ -86,7 +86,10 @@ impl Palette {
 }
 
 /// Smallest and largest bearing-deflection exaggeration offered.
-pub const EXAGGERATION_LIMITS: (f64, f64) = (1.0, 2000.0);
+pub const EXAGGERATION_LIMITS: (f64, f64) = (
+    crate::params::limits::DEFLECTION_EXAGGERATION.min,
+    crate::params::limits::DEFLECTION_EXAGGERATION.max,
+);
 
 /// What the scene shows.
 #[derive(Debug, Clone, Copy, PartialEq)]
