@@ -46,17 +46,13 @@ pub fn load_toml(path: &Path) -> Result<Params, String> {
     crate::config::load(path).map_err(|e| e.report())
 }
 
-/// Saves parameters as a configuration file (TOML, units in the keys): written to a temporary
-/// file beside it, then renamed, so a failed save leaves no half file.
+/// Saves parameters as a configuration file (TOML, units in the keys), atomically
+/// ([`crate::output::write_text_atomically`]), so a failed save leaves no half file.
 pub fn save_toml(path: &Path, params: &Params) -> Result<(), String> {
     let text = crate::config::to_toml(params).map_err(|e| e.report())?;
-    let tmp = path.with_extension("toml.partial");
-    std::fs::write(&tmp, text)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            format!("{}: {e}", path.display())
-        })
+    crate::output::write_text_atomically(path, &text)
+        .map(|_| ())
+        .map_err(|e| e.report())
 }
 
 /// The editor's state.

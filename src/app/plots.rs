@@ -177,8 +177,9 @@ pub fn plots_ui(
 }
 
 /// Writes the run's traces as CSV: one row per frame, up to three tooth contacts per row.
+/// Complete or absent: written through [`crate::output::write_atomically`].
 pub fn write_csv(path: &Path, frames: &[SceneFrame]) -> std::io::Result<()> {
-    let mut w = std::io::BufWriter::new(std::fs::File::create(path)?);
+    let mut w: Vec<u8> = Vec::new();
     write!(
         w,
         "time_s,pinion_angle_deg,transmission_error_m,mesh_stiffness_n_per_m,\
@@ -217,7 +218,14 @@ pub fn write_csv(path: &Path, frames: &[SceneFrame]) -> std::io::Result<()> {
         }
         writeln!(w)?;
     }
-    w.flush()
+    crate::output::write_atomically(path, |out| {
+        out.write_all(&w).map_err(|e| crate::Error::Io {
+            path: path.display().to_string(),
+            source: e,
+        })
+    })
+    .map(|_| ())
+    .map_err(|e| std::io::Error::other(e.report()))
 }
 
 #[cfg(test)]
