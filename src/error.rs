@@ -1,5 +1,6 @@
 //! The library's error type: every failure says where and why.
 
+use crate::compliance::error::FeError;
 use crate::params::table::FieldError;
 use thiserror::Error;
 
@@ -49,12 +50,18 @@ pub enum Error {
         time_s: f64,
         pinion_angle_deg: f64,
     },
-    /// The finite-element model failed (mesh generation, factorisation).
-    #[error("finite-element model: {0}")]
-    FiniteElement(String),
-    /// Building, encoding or sending a Rerun recording failed (feature `rerun`).
-    #[error("recording {what}: {reason}")]
-    Recording { what: String, reason: String },
+    /// The finite-element model failed; the [`FeError`] says where (meshing, assembly,
+    /// factorisation, a load case, an evaluation point, the contact-force solve).
+    #[error("finite-element model")]
+    FiniteElement(#[from] FeError),
+    /// Building, encoding or sending a Rerun recording failed (feature `rerun`): `what` names
+    /// the entity or stream, the source is the SDK's error or what was wrong with the value.
+    #[error("recording {what}")]
+    Recording {
+        what: String,
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
     /// A failure at one speed of a sweep (the sweep stops at the first one).
     #[error("at {rpm} rpm: {source}")]
     AtSpeed { rpm: f64, source: Box<Error> },
@@ -117,6 +124,17 @@ impl Error {
             source = s.source();
         }
         text
+    }
+
+    /// Shorthand for [`Error::Recording`]: `why` is an error or a message.
+    pub fn recording(
+        what: impl Into<String>,
+        why: impl Into<Box<dyn std::error::Error + Send + Sync>>,
+    ) -> Self {
+        Error::Recording {
+            what: what.into(),
+            source: why.into(),
+        }
     }
 
     /// Shorthand for [`Error::FieldOutOfRange`].

@@ -771,3 +771,71 @@ fn an_entering_tooth_pair_takes_up_load_from_zero_on_its_tip_rounding() {
     let (f_later, _) = entering(hi + 0.2f64.to_radians()).unwrap();
     assert!(f_later > 100.0 * f.max(1e-9));
 }
+
+/// The finite-element model's typed errors (issue 10): each failure names where it happened.
+mod fe_errors {
+    use super::*;
+    use gearscope::compliance::error::FeError;
+    use gearscope::Error;
+
+    fn fe_error(r: gearscope::Result<impl std::fmt::Debug>) -> FeError {
+        match r {
+            Err(Error::FiniteElement(e)) => e,
+            other => panic!("expected a finite-element error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_self_intersecting_outline_names_the_crossing_segment() {
+        // A bow tie: segment 1 (1,0)→(0,1) crosses segment 3 (1,1)→(0,0). Segments are
+        // constrained in order, so segment 3 is the one that finds its crossing.
+        let bow_tie = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
+        let e = fe_error(mesh_polygon(&bow_tie, 0.01, 25.0));
+        assert!(
+            matches!(e, FeError::SelfIntersecting { segment } if segment == 3),
+            "{e:?}"
+        );
+    }
+
+    #[test]
+    fn a_non_finite_vertex_is_named_by_its_index() {
+        let square = [[0.0, 0.0], [1.0, 0.0], [1.0, f64::NAN], [0.0, 1.0]];
+        let e = fe_error(mesh_polygon(&square, 0.01, 25.0));
+        assert!(
+            matches!(e, FeError::NonFiniteVertex { index: 2, .. }),
+            "{e:?}"
+        );
+    }
+
+    #[test]
+    fn a_body_with_every_node_clamped_has_no_free_degrees_of_freedom() {
+        let square = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        let pm = mesh_polygon(&square, 0.1, 25.0).unwrap();
+        let all: Vec<usize> = (0..pm.mesh.nodes.len()).collect();
+        let e = fe_error(FeModel::new(
+            pm.mesh,
+            &steel(PlaneModel::PlaneStrain),
+            0.01,
+            &all,
+        ));
+        assert!(matches!(e, FeError::NoFreeDofs), "{e:?}");
+    }
+
+    #[test]
+    fn an_unclamped_body_fails_its_factorisation_with_the_faer_error_as_source() {
+        // No clamp: K is singular (rigid-body modes), so the Cholesky factorisation must fail,
+        // and the error keeps faer's reason as its source.
+        let square = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        let pm = mesh_polygon(&square, 0.1, 25.0).unwrap();
+        let r = FeModel::new(pm.mesh, &steel(PlaneModel::PlaneStrain), 0.01, &[]);
+        let err = match r {
+            Err(e) => e,
+            Ok(_) => panic!("a free-floating body factorised"),
+        };
+        let report = err.report();
+        assert!(report.starts_with("finite-element model: Cholesky"), "{report}");
+        let fe = fe_error(Err::<(), _>(err));
+        assert!(matches!(fe, FeError::Factorisation { .. }), "{fe:?}");
+        assert!(std::error::Error::source(&fe).is_some());
+    }
+}

@@ -358,10 +358,6 @@ fn send(
     [r, g, bl]: [u8; 3],
     width: f32,
 ) -> crate::Result<()> {
-    let err = |e: &dyn std::fmt::Display| crate::Error::Recording {
-        what: path.to_string(),
-        reason: e.to_string(),
-    };
     rec.log_static(
         path,
         &rerun::SeriesLines::new()
@@ -369,7 +365,7 @@ fn send(
             .with_colors([rerun::Color::from_rgb(r, g, bl)])
             .with_widths([width]),
     )
-    .map_err(|e| err(&e))?;
+    .map_err(|e| crate::record::sdk_error(path, e))?;
     let time = match axis {
         Axis::Time => rerun::TimeColumn::new_duration_secs(paths::TIME, x.iter().copied()),
         Axis::PinionAngle => rerun::TimeColumn::new_sequence(
@@ -382,8 +378,8 @@ fn send(
     };
     let columns = rerun::Scalars::new(y.iter().copied())
         .columns_of_unit_batches()
-        .map_err(|e| err(&e))?;
-    rec.send_columns(path, [time], columns).map_err(|e| err(&e))
+        .map_err(|e| crate::record::sdk_error(path, e))?;
+    rec.send_columns(path, [time], columns).map_err(|e| crate::record::sdk_error(path, e))
 }
 
 #[cfg(test)]

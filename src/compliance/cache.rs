@@ -13,6 +13,7 @@ use super::table::{build_table, FlexibilityTable};
 use crate::contact::MeshKinematics;
 use crate::geometry::Member;
 use crate::params::Params;
+use super::error::FeError;
 use crate::{Error, Result};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -109,7 +110,7 @@ pub fn write_table(path: &Path, key: &[u8; 32], table: &FlexibilityTable) -> Res
         std::fs::create_dir_all(dir).map_err(io)?;
     }
     let payload = serde_json::to_vec(table)
-        .map_err(|e| Error::FiniteElement(format!("serialising the table: {e}")))?;
+        .map_err(|source| FeError::Serialise { source })?;
     let sum: [u8; 32] = Sha256::digest(&payload).into();
     let mut bytes = Vec::with_capacity(MAGIC.len() + 64 + payload.len());
     bytes.extend_from_slice(MAGIC);

@@ -8,6 +8,7 @@
 //! for the quadratic integrand of a straight-sided T6. t is the thickness (the face width L).
 
 use crate::params::{MaterialParams, PlaneModel};
+use super::error::FeError;
 use crate::{Error, Result};
 use faer::linalg::solvers::Solve;
 use faer::sparse::{SparseColMat, Triplet};
@@ -103,10 +104,11 @@ pub fn element_stiffness(
     );
     let a2 = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
     if a2.is_nan() || a2 <= 0.0 {
-        return Err(Error::FiniteElement(format!(
-            "element with corners {:?} has non-positive area {a2:e}",
-            [xy[0], xy[1], xy[2]]
-        )));
+        return Err(FeError::DegenerateElement {
+            corners: [xy[0], xy[1], xy[2]],
+            twice_area: a2,
+        }
+        .into());
     }
     // ∂L_i/∂x = b_i / 2A, ∂L_i/∂y = c_i / 2A.
     let b = [y[1] - y[2], y[2] - y[0], y[0] - y[1]];
@@ -245,9 +247,12 @@ impl FeModel {
         let mut free_index = vec![0usize; n_dof];
         for &(n, c) in fixed {
             if n >= mesh.nodes.len() || c > 1 {
-                return Err(Error::FiniteElement(format!(
-                    "fixed dof (node {n}, component {c}) out of range"
-                )));
+                return Err(FeError::ClampedDofOutOfRange {
+                    node: n,
+                    component: c,
+                    nodes: mesh.nodes.len(),
+                }
+                .into());
             }
             free_index[2 * n + c] = usize::MAX;
         }
@@ -259,7 +264,7 @@ impl FeModel {
             }
         }
         if n_free == 0 {
-            return Err(Error::FiniteElement("no free degrees of freedom".into()));
+            return Err(FeError::NoFreeDofs.into());
         }
         let mut triplets = Vec::with_capacity(mesh.elements.len() * 78);
         for e in &mesh.elements {
@@ -282,12 +287,16 @@ impl FeModel {
             }
         }
         let k = SparseColMat::<usize, f64>::try_new_from_triplets(n_free, n_free, &triplets)
-            .map_err(|e| Error::FiniteElement(format!("sparse assembly: {e:?}")))?;
-        let llt = k.sp_cholesky(Side::Lower).map_err(|e| {
-            Error::FiniteElement(format!(
-                "Cholesky factorisation of K ({n_free} dofs) failed: {e} (is the body clamped?)"
-            ))
-        })?;
+            .map_err(|e| FeError::Assembly {
+                dofs: n_free,
+                reason: format!("{e:?}"),
+            })?;
+        let llt = k
+            .sp_cholesky(Side::Lower)
+            .map_err(|source| FeError::Factorisation {
+                dofs: n_free,
+                source,
+            })?;
         Ok(Self {
             mesh,
             free_index,

@@ -7,11 +7,15 @@
 //! the body up to `max_area`.
 
 use super::fe::Mesh;
-use crate::{Error, Result};
+use super::error::FeError;
+use crate::Result;
 use spade::{
     AngleLimit, ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation,
 };
 use std::collections::HashMap;
+
+/// The most vertices quality refinement may add to one region (about 2 GB of T6 model).
+pub const MAX_ADDED_VERTICES: usize = 2_000_000;
 
 /// A meshed polygon: the T6 mesh and, for each polygon vertex, its node index.
 #[derive(Debug, Clone)]
@@ -31,7 +35,11 @@ pub fn mesh_polygon(
 ) -> Result<PolygonMesh> {
     let mut m = mesh_region(&[polygon], max_area, min_angle_deg)?;
     m.pop()
-        .ok_or_else(|| Error::FiniteElement("meshing returned no loop".into()))
+        .ok_or(FeError::LostBoundaryLoop {
+            expected: 1,
+            found: 0,
+        })
+        .map_err(Into::into)
 }
 
 /// Meshes the region bounded by closed loops (an outer boundary and holes; a point is inside
@@ -46,24 +54,28 @@ pub fn mesh_region(
     let mut all_handles = Vec::with_capacity(loops.len());
     for polygon in loops {
         if polygon.len() < 3 {
-            return Err(Error::FiniteElement(format!(
-                "polygon with {} vertices cannot be meshed",
-                polygon.len()
-            )));
+            return Err(FeError::TooFewVertices {
+                vertices: polygon.len(),
+            }
+            .into());
         }
-        if polygon
+        if let Some((index, p)) = polygon
             .iter()
-            .any(|p| !(p[0].is_finite() && p[1].is_finite()))
+            .enumerate()
+            .find(|(_, p)| !(p[0].is_finite() && p[1].is_finite()))
         {
-            return Err(Error::FiniteElement(
-                "polygon has a non-finite vertex".into(),
-            ));
+            let [x, y] = *p;
+            return Err(FeError::NonFiniteVertex { index, x, y }.into());
         }
         let mut handles = Vec::with_capacity(polygon.len());
         for p in polygon.iter() {
-            let h = cdt.insert(Point2::new(p[0], p[1])).map_err(|e| {
-                Error::FiniteElement(format!("inserting boundary vertex {p:?}: {e:?}"))
-            })?;
+            let h = cdt
+                .insert(Point2::new(p[0], p[1]))
+                .map_err(|source| FeError::VertexInsertion {
+                    x: p[0],
+                    y: p[1],
+                    source,
+                })?;
             handles.push(h);
         }
         all_handles.push(handles);
@@ -72,15 +84,14 @@ pub fn mesh_region(
         for i in 0..handles.len() {
             let (a, b) = (handles[i], handles[(i + 1) % handles.len()]);
             if a == b {
-                return Err(Error::FiniteElement(format!(
-                    "boundary vertices {i} and {} coincide",
-                    (i + 1) % handles.len()
-                )));
+                return Err(FeError::CoincidentVertices {
+                    first: i,
+                    second: (i + 1) % handles.len(),
+                }
+                .into());
             }
             if !cdt.can_add_constraint(a, b) {
-                return Err(Error::FiniteElement(format!(
-                    "boundary segment {i} crosses another one (self-intersecting outline)"
-                )));
+                return Err(FeError::SelfIntersecting { segment: i }.into());
             }
             cdt.add_constraint(a, b);
         }
@@ -91,12 +102,13 @@ pub fn mesh_region(
             .keep_constraint_edges()
             .with_max_allowed_area(max_area)
             .with_angle_limit(AngleLimit::from_deg(min_angle_deg))
-            .with_max_additional_vertices(2_000_000),
+            .with_max_additional_vertices(MAX_ADDED_VERTICES),
     );
     if !result.refinement_complete {
-        return Err(Error::FiniteElement(
-            "mesh refinement did not complete (vertex budget exhausted)".into(),
-        ));
+        return Err(FeError::RefinementIncomplete {
+            budget: MAX_ADDED_VERTICES,
+        }
+        .into());
     }
     let excluded: std::collections::HashSet<_> = result.excluded_faces.iter().copied().collect();
     let mut nodes: Vec<[f64; 2]> = vec![[0.0; 2]; cdt.num_vertices()];
@@ -132,7 +144,7 @@ pub fn mesh_region(
         elements.push([c[0], c[1], c[2], m[0], m[1], m[2]]);
     }
     if elements.is_empty() {
-        return Err(Error::FiniteElement("meshing produced no elements".into()));
+        return Err(FeError::NoElements.into());
     }
     let mesh = Mesh { nodes, elements };
     let mut out = Vec::with_capacity(all_handles.len());
@@ -144,9 +156,10 @@ pub fn mesh_region(
                 boundary_nodes[i],
                 boundary_nodes[(i + 1) % boundary_nodes.len()],
             );
-            let m = mid.get(&(a.min(b), a.max(b))).copied().ok_or_else(|| {
-                Error::FiniteElement(format!("boundary segment {i} is not an element edge"))
-            })?;
+            let m = mid
+                .get(&(a.min(b), a.max(b)))
+                .copied()
+                .ok_or(FeError::BoundaryNotAnEdge { segment: i })?;
             boundary_mid_nodes.push(m);
         }
         out.push(PolygonMesh {

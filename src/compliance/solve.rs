@@ -10,6 +10,7 @@
 //! happens. Everything lives on the stack: no allocation.
 
 use super::hertz::{compression, HertzMaterial};
+use super::error::FeError;
 use crate::{Error, Result};
 
 /// The most contacts one solve handles.
@@ -287,9 +288,7 @@ fn dense_solve(
             .max_by(|&a, &b| m[a][c].abs().total_cmp(&m[b][c].abs()))
             .unwrap_or(c);
         if m[p][c] == 0.0 || !m[p][c].is_finite() {
-            return Err(Error::FiniteElement(format!(
-                "singular flexibility matrix in the contact-force solve (column {c})"
-            )));
+            return Err(FeError::SingularFlexibility { column: c }.into());
         }
         m.swap(c, p);
         rhs.swap(c, p);

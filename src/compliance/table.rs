@@ -27,6 +27,7 @@ use super::mesh::mesh_region;
 use super::settings::ComplianceSettings;
 use crate::geometry::ToothProfile;
 use crate::params::MaterialParams;
+use super::error::FeError;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -473,7 +474,13 @@ pub fn build_table(
     )?;
     let (outer, shaft) = match (loops.len(), loops.pop()) {
         (2, Some(shaft)) => (loops.remove(0), shaft),
-        _ => return Err(Error::FiniteElement("meshing lost a boundary loop".into())),
+        (found, _) => {
+            return Err(FeError::LostBoundaryLoop {
+                expected: 2,
+                found,
+            }
+            .into())
+        }
     };
     let mut clamped = shaft.boundary_nodes.clone();
     clamped.extend(&shaft.boundary_mid_nodes);
@@ -493,10 +500,14 @@ pub fn build_table(
         model.add_nodal_force(&mut u, i, load_nodes[i], [-fp.normal[0], -fp.normal[1]]);
     }
     model.solve_in_place(&mut u);
-    if (0..n).any(|c| (0..model.free_dofs()).any(|r| !u[(r, c)].is_finite())) {
-        return Err(Error::FiniteElement(
-            "non-finite displacement in the load cases".into(),
-        ));
+    if let Some(load_case) =
+        (0..n).find(|&c| (0..model.free_dofs()).any(|r| !u[(r, c)].is_finite()))
+    {
+        return Err(FeError::NonFiniteDisplacement {
+            load_case,
+            s_m: positions[load_case],
+        }
+        .into());
     }
     let mut eval_points = Vec::with_capacity(5);
     let mut values: Vec<Vec<f64>> = Vec::with_capacity(5);
@@ -511,11 +522,10 @@ pub fn build_table(
                 fp.position[1] - settings.depth * fp.normal[1],
             ];
             let p = rot(p, turn);
-            let mp = model.mesh.locate(p).ok_or_else(|| {
-                Error::FiniteElement(format!(
-                    "evaluation point at depth {} m below s = {s} m on tooth {delta} is outside the mesh",
-                    settings.depth
-                ))
+            let mp = model.mesh.locate(p).ok_or(FeError::OutsideMesh {
+                delta,
+                s_m: s,
+                depth_m: settings.depth,
             })?;
             pts.push(mp);
             normals.push(rot(fp.normal, turn));
@@ -533,7 +543,12 @@ pub fn build_table(
     let mut it = values.into_iter();
     let (m2, m1, l0, p1, p2) = match (it.next(), it.next(), it.next(), it.next(), it.next()) {
         (Some(a), Some(b), Some(c), Some(d), Some(e)) => (a, b, c, d, e),
-        _ => return Err(Error::FiniteElement("missing table rows".into())),
+        _ => {
+            return Err(FeError::MissingRows {
+                found: eval_points.len(),
+            }
+            .into())
+        }
     };
     let table = FlexibilityTable {
         grid,

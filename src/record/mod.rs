@@ -64,9 +64,9 @@ pub fn millidegrees(angle_rad: f64) -> i64 {
 }
 
 /// Maps a Rerun SDK error into the crate's error, saying what was being logged.
-pub(crate) fn sdk_error(what: impl Into<String>, err: impl std::fmt::Display) -> crate::Error {
-    crate::Error::Recording {
-        what: what.into(),
-        reason: err.to_string(),
-    }
+pub(crate) fn sdk_error(
+    what: impl Into<String>,
+    err: impl std::error::Error + Send + Sync + 'static,
+) -> crate::Error {
+    crate::Error::recording(what, err)
 }

@@ -43,10 +43,10 @@ fn finite_points(what: &str, points: &[[f64; 2]]) -> Result<()> {
         .position(|p| !(p[0].is_finite() && p[1].is_finite()))
     {
         None => Ok(()),
-        Some(i) => Err(Error::Recording {
-            what: what.into(),
-            reason: format!("point {i} is not finite: {:?}", points[i]),
-        }),
+        Some(i) => Err(Error::recording(
+            what,
+            format!("point {i} is not finite: {:?}", points[i]),
+        )),
     }
 }
 
@@ -95,10 +95,10 @@ fn log_gear_static(
     for (name, radius) in paths::CIRCLE_NAMES.iter().zip(radii) {
         let path = paths::circle(gear, name);
         if !(radius.is_finite() && radius > 0.0) {
-            return Err(Error::Recording {
-                what: path,
-                reason: format!("radius {radius} m is not finite and positive"),
-            });
+            return Err(Error::recording(
+                path,
+                format!("radius {radius} m is not finite and positive"),
+            ));
         }
         rec.log_static(
             path.as_str(),

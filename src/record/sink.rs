@@ -88,9 +88,11 @@ pub fn default_viewer_url() -> String {
 pub fn connect(addr: Option<&str>, timeout: Duration) -> Result<RecordingStream> {
     let default = default_viewer_url();
     let (url, host_port) = viewer_address(addr.unwrap_or(&default))?;
-    let no_viewer = |reason: String| Error::Recording {
-        what: format!("stream to {url}"),
-        reason: format!("{reason}; start a viewer first (`rerun`, or `rerun --port PORT`)"),
+    let no_viewer = |reason: String| {
+        Error::recording(
+            format!("stream to {url}"),
+            format!("{reason}; start a viewer first (`rerun`, or `rerun --port PORT`)"),
+        )
     };
     let addrs: Vec<_> = host_port
         .to_socket_addrs()
@@ -114,9 +116,12 @@ pub fn connect(addr: Option<&str>, timeout: Duration) -> Result<RecordingStream>
 /// viewer; an error if the viewer went away or did not accept the data in time.
 pub fn finish_stream(rec: &RecordingStream, timeout: Duration) -> Result<()> {
     rec.flush_with_timeout(timeout).map_err(|e| {
-        sdk_error(
-            "stream to the viewer",
-            format!("{e} (after waiting up to {} s)", timeout.as_secs_f64()),
+        Error::recording(
+            format!(
+                "stream to the viewer (after waiting up to {} s)",
+                timeout.as_secs_f64()
+            ),
+            e,
         )
     })
 }

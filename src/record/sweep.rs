@@ -111,10 +111,10 @@ pub fn log_sweep(
         for (key, _, _, get) in CURVES {
             let v = get(p);
             if !v.is_finite() {
-                return Err(Error::Recording {
-                    what: paths::sweep_peak_to_peak(key),
-                    reason: format!("non-finite value {v} at {} rpm", p.rpm),
-                });
+                return Err(Error::recording(
+                    paths::sweep_peak_to_peak(key),
+                    format!("non-finite value {v} at {} rpm", p.rpm),
+                ));
             }
         }
     }

@@ -7,20 +7,42 @@ use super::draw_list::DrawList;
 use super::gpu::{supported_sample_count, SceneRenderer, Target, COLOUR_FORMAT};
 use std::path::Path;
 
+/// An error of the graphics stack or the file system, kept as the source.
+type BoxError = Box<dyn std::error::Error + Send + Sync>;
+
 /// Why offscreen rendering failed.
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
-    /// No wgpu adapter (no Vulkan/GL driver, not even a software one).
-    #[error("no graphics adapter found (install a Vulkan driver, e.g. mesa-vulkan-drivers for lavapipe): {0}")]
-    NoAdapter(String),
-    #[error("could not open the graphics device on {adapter}: {reason}")]
-    NoDevice { adapter: String, reason: String },
-    #[error("reading the rendered frame back failed: {0}")]
-    Readback(String),
+    /// No wgpu adapter (no Vulkan/GL driver, not even a software one); the source is the last
+    /// adapter request's error.
+    #[error("no graphics adapter found (install a Vulkan driver, e.g. mesa-vulkan-drivers for lavapipe)")]
+    NoAdapter {
+        #[source]
+        source: Option<wgpu::RequestAdapterError>,
+    },
+    /// The adapter would not open a device with the limits asked for.
+    #[error("could not open the graphics device on {adapter}")]
+    NoDevice {
+        adapter: String,
+        #[source]
+        source: wgpu::RequestDeviceError,
+    },
+    /// Copying the rendered frame back to the CPU failed at `stage`.
+    #[error("reading the rendered frame back failed ({stage})")]
+    Readback {
+        stage: &'static str,
+        #[source]
+        source: BoxError,
+    },
     #[error("image size {width}×{height} px is out of range: 1 to {max} px per side")]
     BadSize { width: u32, height: u32, max: u32 },
-    #[error("writing {path}: {reason}")]
-    Png { path: String, reason: String },
+    /// Creating or encoding the PNG file failed.
+    #[error("writing {path}")]
+    Png {
+        path: String,
+        #[source]
+        source: BoxError,
+    },
 }
 
 /// A headless device with the scene renderer.
@@ -65,18 +87,23 @@ impl Image {
 
 /// Writes tightly packed RGBA rows as a PNG.
 pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(), RenderError> {
-    let err = |reason: String| RenderError::Png {
+    let err = |e: BoxError| RenderError::Png {
         path: path.display().to_string(),
-        reason,
+        source: e,
     };
-    let file = std::fs::File::create(path).map_err(|e| err(e.to_string()))?;
+    let file = std::fs::File::create(path).map_err(|e| err(e.into()))?;
     let mut enc = png::Encoder::new(std::io::BufWriter::new(file), width, height);
     enc.set_color(png::ColorType::Rgba);
     enc.set_depth(png::BitDepth::Eight);
     enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
-    let mut w = enc.write_header().map_err(|e| err(e.to_string()))?;
-    w.write_image_data(rgba).map_err(|e| err(e.to_string()))?;
-    w.finish().map_err(|e| err(e.to_string()))
+    let mut w = enc.write_header().map_err(|e| err(e.into()))?;
+    w.write_image_data(rgba).map_err(|e| err(e.into()))?;
+    w.finish().map_err(|e| err(e.into()))
+}
+
+/// The [`RenderError::Readback`] of one stage of the readback.
+fn readback_error(stage: &'static str) -> impl Fn(BoxError) -> RenderError {
+    move |source| RenderError::Readback { stage, source }
 }
 
 impl Headless {
@@ -91,7 +118,7 @@ impl Headless {
         let instance =
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
         let mut adapter = None;
-        let mut last_err = String::from("no adapter offered");
+        let mut last_err = None;
         for force_fallback_adapter in [false, true] {
             match pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
                 power_preference: wgpu::PowerPreference::HighPerformance,
@@ -103,10 +130,10 @@ impl Headless {
                     adapter = Some(a);
                     break;
                 }
-                Err(e) => last_err = e.to_string(),
+                Err(e) => last_err = Some(e),
             }
         }
-        let adapter = adapter.ok_or(RenderError::NoAdapter(last_err))?;
+        let adapter = adapter.ok_or(RenderError::NoAdapter { source: last_err })?;
         let adapter_info = adapter.get_info();
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("gearscope headless device"),
@@ -114,9 +141,9 @@ impl Headless {
             required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
             ..Default::default()
         }))
-        .map_err(|e| RenderError::NoDevice {
+        .map_err(|source| RenderError::NoDevice {
             adapter: adapter_info.name.clone(),
-            reason: e.to_string(),
+            source,
         })?;
         let max_side = device.limits().max_texture_dimension_2d;
         let renderer = SceneRenderer::new(
@@ -160,7 +187,7 @@ impl Headless {
             ));
         }
         let Some(target) = self.target.as_ref() else {
-            return Err(RenderError::Readback("no render target".into()));
+            return Err(readback_error("render target")("no render target".into()));
         };
         let mut encoder = self
             .device
@@ -210,15 +237,15 @@ impl Headless {
                 submission_index: None,
                 timeout: None,
             })
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
+            .map_err(|e| readback_error("device poll")(e.into()))?;
         rx.recv()
-            .map_err(|e| RenderError::Readback(e.to_string()))?
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
+            .map_err(|e| readback_error("map callback")(e.into()))?
+            .map_err(|e| readback_error("buffer map")(e.into()))?;
         let mut rgba = Vec::with_capacity((unpadded * height) as usize);
         {
             let view = readback
                 .get_mapped_range(..)
-                .map_err(|e| RenderError::Readback(e.to_string()))?;
+                .map_err(|e| readback_error("mapped range")(e.into()))?;
             for row in view.chunks_exact(padded as usize) {
                 rgba.extend_from_slice(&row[..unpadded as usize]);
             }
