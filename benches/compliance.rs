@@ -85,12 +85,12 @@ fn loaded_contacts(c: &mut Criterion) {
     // One double-contact and one single-contact position, each with a 50 µm lag.
     let lag = 50e-6 / kin.pair().gear.base_radius;
     let mut out = Vec::with_capacity(8);
-    for (name, gp) in [("double", -6f64.to_radians()), ("single", 0.0)] {
-        let gg = kin.rigid_gear_angle(gp) - lag;
+    for (name, gamma_p) in [("double", -6f64.to_radians()), ("single", 0.0)] {
+        let gamma_g = kin.rigid_gear_angle(gamma_p) - lag;
         c.bench_function(&format!("fe_mesh_loaded_contacts_{name}"), |b| {
             b.iter(|| {
                 model
-                    .loaded_contacts(black_box(gp), gg, &BearingDeflection::default(), &mut out)
+                    .loaded_contacts(black_box(gamma_p), gamma_g, &BearingDeflection::default(), &mut out)
                     .expect("contacts")
             })
         });

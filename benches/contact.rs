@@ -21,11 +21,11 @@ fn bench(c: &mut Criterion) {
     c.bench_function("find_contacts (paper set, loaded, sweeping Γ_p)", |b| {
         b.iter(|| {
             i = i.wrapping_add(1);
-            let gp = f64::from(i % 1000) * 1e-3;
+            let gamma_p = f64::from(i % 1000) * 1e-3;
             find_contacts(
                 &kin,
-                black_box(gp),
-                black_box(gp - 1e-4),
+                black_box(gamma_p),
+                black_box(gamma_p - 1e-4),
                 &d,
                 1e-5,
                 &mut out,

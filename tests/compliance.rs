@@ -708,9 +708,9 @@ fn loaded_contacts_allocates_nothing_in_steady_use() {
     let before = allocations();
     let mut loaded = 0;
     for i in 0..200 {
-        let gp = -0.5 + 0.005 * i as f64;
+        let gamma_p = -0.5 + 0.005 * i as f64;
         model
-            .loaded_contacts(gp, kin.rigid_gear_angle(gp) - lag, &d, &mut out)
+            .loaded_contacts(gamma_p, kin.rigid_gear_angle(gamma_p) - lag, &d, &mut out)
             .unwrap();
         loaded += out.iter().filter(|c| c.force > 0.0).count();
     }
@@ -745,8 +745,8 @@ fn an_entering_tooth_pair_takes_up_load_from_zero_on_its_tip_rounding() {
     // zone at 2.25° and 3.0°, see the mesh cycle), then check its force just after it.
     let model = FeMesh::new(&Params::default(), &coarse()).unwrap();
     let total = 1000.0 / model.kinematics().pair().gear.base_radius;
-    let entering = |gp: f64| -> Option<(f64, gearscope::contact::ContactKind)> {
-        let p = static_mesh_point(&model, gp, 1000.0).unwrap();
+    let entering = |gamma_p: f64| -> Option<(f64, gearscope::contact::ContactKind)> {
+        let p = static_mesh_point(&model, gamma_p, 1000.0).unwrap();
         p.contacts
             .iter()
             .find(|c| c.contact.pinion_tooth != 0 && c.force > 0.0)

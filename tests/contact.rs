@@ -33,25 +33,25 @@ fn kin(params: &Params) -> MeshKinematics {
 
 fn contacts(
     k: &MeshKinematics,
-    gp: f64,
-    gg: f64,
+    gamma_p: f64,
+    gamma_g: f64,
     d: &BearingDeflection,
     margin: f64,
 ) -> Vec<Contact> {
     let mut out = Vec::with_capacity(8);
-    find_contacts(k, gp, gg, d, margin, &mut out);
+    find_contacts(k, gamma_p, gamma_g, d, margin, &mut out);
     out
 }
 
 /// The contact of pinion tooth 0 with gear tooth 0, if reported.
 fn pair0(
     k: &MeshKinematics,
-    gp: f64,
-    gg: f64,
+    gamma_p: f64,
+    gamma_g: f64,
     d: &BearingDeflection,
     margin: f64,
 ) -> Option<Contact> {
-    contacts(k, gp, gg, d, margin)
+    contacts(k, gamma_p, gamma_g, d, margin)
         .into_iter()
         .find(|c| c.pinion_tooth == 0 && c.gear_tooth == 0)
 }
@@ -71,17 +71,17 @@ fn rigid_kinematic_rotation_gives_zero_involute_overlap_at_any_angle() {
         let k = kin(&params);
         let mut involute = 0;
         for i in 0..2000 {
-            let gp = -30.0 + 0.0317 * f64::from(i) + if i % 3 == 0 { 1.0e4 } else { 0.0 };
-            let out = contacts(&k, gp, k.rigid_gear_angle(gp), &NONE, 1e-3);
-            assert!(!out.is_empty(), "no contact at Γ_p = {gp}");
+            let gamma_p = -30.0 + 0.0317 * f64::from(i) + if i % 3 == 0 { 1.0e4 } else { 0.0 };
+            let out = contacts(&k, gamma_p, k.rigid_gear_angle(gamma_p), &NONE, 1e-3);
+            assert!(!out.is_empty(), "no contact at Γ_p = {gamma_p}");
             for c in &out {
                 match c.kind {
                     ContactKind::InvoluteInvolute => {
                         involute += 1;
-                        assert!(c.overlap.abs() < 1e-12, "δ = {} at Γ_p = {gp}", c.overlap);
+                        assert!(c.overlap.abs() < 1e-12, "δ = {} at Γ_p = {gamma_p}", c.overlap);
                     }
                     // A rounded corner lies inside the sharp one: it cannot touch at rigid.
-                    _ => assert!(c.overlap <= 1e-15, "tip δ = {} at {gp}", c.overlap),
+                    _ => assert!(c.overlap <= 1e-15, "tip δ = {} at {gamma_p}", c.overlap),
                 }
             }
         }
@@ -97,8 +97,8 @@ fn an_extra_pinion_rotation_penetrates_by_base_radius_times_the_angle() {
         let gpb = k.pair().pinion.base_radius;
         for delta in [1e-6, 1e-4, 5e-4] {
             for i in 0..50 {
-                let gp = -0.2 + 0.008 * f64::from(i);
-                for c in contacts(&k, gp + delta, k.rigid_gear_angle(gp), &NONE, 1e-3) {
+                let gamma_p = -0.2 + 0.008 * f64::from(i);
+                for c in contacts(&k, gamma_p + delta, k.rigid_gear_angle(gamma_p), &NONE, 1e-3) {
                     if c.kind == ContactKind::InvoluteInvolute {
                         assert!(
                             (c.overlap - gpb * delta).abs() < 1e-12,
@@ -248,10 +248,10 @@ fn a_centre_distance_increase_opens_the_mesh_by_its_projection_on_the_normal() {
                 ..NONE
             };
             for i in 0..40 {
-                let gp = -0.2 + 0.01 * f64::from(i);
-                let gg = k.rigid_gear_angle(gp) - 1e-4;
-                let before = contacts(&k, gp, gg, &NONE, 1e-3);
-                let after = contacts(&k, gp, gg, &d, 1e-3);
+                let gamma_p = -0.2 + 0.01 * f64::from(i);
+                let gamma_g = k.rigid_gear_angle(gamma_p) - 1e-4;
+                let before = contacts(&k, gamma_p, gamma_g, &NONE, 1e-3);
+                let after = contacts(&k, gamma_p, gamma_g, &d, 1e-3);
                 for c in before
                     .iter()
                     .filter(|c| c.kind == ContactKind::InvoluteInvolute)
@@ -374,7 +374,7 @@ fn pinion_tip_contact_agrees_with_the_papers_equations_7_to_17() {
     let params = paper();
     let k = kin(&params);
     let pair = *k.pair();
-    let (gp, gg) = (pair.pinion.base_radius, pair.gear.base_radius);
+    let (g_p, g_g) = (pair.pinion.base_radius, pair.gear.base_radius);
     let r = pair.pinion.tip_rounding_radius;
     let rt = pair.pinion.tip_radius;
     let a0 = pair.working_pressure_angle;
@@ -396,18 +396,18 @@ fn pinion_tip_contact_agrees_with_the_papers_equations_7_to_17() {
         }
         let a = (d.pinion_x + d.gear_x).hypot(pair.center_distance + d.pinion_y + d.gear_y); // 1
         let tau = ((d.pinion_x + d.gear_x) / a).asin(); // 2
-        let gamma_pp = (gp / (rt - r)).acos(); // 7
-        let gamma = gamma_pp.tan() + r / gp - a0.tan() + a0 - gamma_pp; // 8
+        let gamma_pp = (g_p / (rt - r)).acos(); // 7
+        let gamma = gamma_pp.tan() + r / g_p - a0.tan() + a0 - gamma_pp; // 8
         let kappa_p = gamma_p - gamma; // 9
         let (sk, ck) = (kappa_p + tau).sin_cos();
         let kappa_g = ((rt - r) * sk).atan2(a - (rt - r) * ck) + tau; // 10
         let gamma_g_ =
-            (gg / ((rt - r).powi(2) * sk * sk + (a - (rt - r) * ck).powi(2)).sqrt()).acos(); // 11
+            (g_g / ((rt - r).powi(2) * sk * sk + (a - (rt - r) * ck).powi(2)).sqrt()).acos(); // 11
         let alpha = kappa_g + gamma_g_ - tau; // 12
-        let h_gn = gg; // 13
+        let h_gn = g_g; // 13
         let h_pn = a * alpha.cos() - h_gn; // 14
-        let delta = gg * (gamma_g_ + kappa_g + a0.tan() - a0 - gamma_g - gamma_g_.tan()) + r; // 15
-        let h_gf = gg * gamma_g_.tan() - r + delta; // 16
+        let delta = g_g * (gamma_g_ + kappa_g + a0.tan() - a0 - gamma_g - gamma_g_.tan()) + r; // 15
+        let h_gf = g_g * gamma_g_.tan() - r + delta; // 16
         let h_pf = h_pn * (alpha + kappa_p + tau).tan() + r; // 17
         let close = |x: f64, y: f64, what: &str| {
             assert!(
@@ -433,7 +433,7 @@ fn involute_contact_agrees_with_the_papers_equations_1_to_6() {
     let params = shifted();
     let k = kin(&params);
     let pair = *k.pair();
-    let (gp, gg) = (pair.pinion.base_radius, pair.gear.base_radius);
+    let (g_p, g_g) = (pair.pinion.base_radius, pair.gear.base_radius);
     let a0 = pair.working_pressure_angle;
     let d = BearingDeflection {
         pinion_x: -4e-6,
@@ -448,18 +448,18 @@ fn involute_contact_agrees_with_the_papers_equations_1_to_6() {
         assert_eq!(c.kind, ContactKind::InvoluteInvolute);
         let a = (d.pinion_x + d.gear_x).hypot(pair.center_distance + d.pinion_y + d.gear_y); // 1
         let tau = ((d.pinion_x + d.gear_x) / a).asin(); // 2
-        let alpha = ((gp + gg) / a).acos(); // 5
-        let h_pf = gp * (a0.tan() + gamma_p + alpha + tau - a0); // 3
-        let h_gf = gg * (a0.tan() - gamma_g + alpha + tau - a0); // 4
-        let delta = h_pf + h_gf - (gp + gg) * alpha.tan(); // 6
+        let alpha = ((g_p + g_g) / a).acos(); // 5
+        let h_pf = g_p * (a0.tan() + gamma_p + alpha + tau - a0); // 3
+        let h_gf = g_g * (a0.tan() - gamma_g + alpha + tau - a0); // 4
+        let delta = h_pf + h_gf - (g_p + g_g) * alpha.tan(); // 6
         for (x, y) in [
             (c.tau, tau),
             (c.normal_angle, alpha),
             (c.lever_arm_friction_pinion, h_pf),
             (c.lever_arm_friction_gear, h_gf),
             (c.overlap, delta),
-            (c.lever_arm_normal_pinion, gp),
-            (c.lever_arm_normal_gear, gg),
+            (c.lever_arm_normal_pinion, g_p),
+            (c.lever_arm_normal_gear, g_g),
             (c.curvature_radius_pinion, h_pf),
             (c.curvature_radius_gear, h_gf),
         ] {
@@ -483,11 +483,11 @@ fn contact_points_lie_on_both_posed_flanks_and_are_overlap_apart_along_the_norma
         };
         for (load, defl) in [(0.0, NONE), (1e-4, d)] {
             for i in 0..300 {
-                let gp = -0.6 + 0.004 * f64::from(i) + 250.0;
-                let gg = k.rigid_gear_angle(gp) - load;
-                let pp = pinion_pose(&k, gp, &defl);
-                let pg = gear_pose(&k, gg, &defl);
-                for c in contacts(&k, gp, gg, &defl, 1e-4) {
+                let g_p = -0.6 + 0.004 * f64::from(i) + 250.0;
+                let g_g = k.rigid_gear_angle(g_p) - load;
+                let pp = pinion_pose(&k, g_p, &defl);
+                let pg = gear_pose(&k, g_g, &defl);
+                for c in contacts(&k, g_p, g_g, &defl, 1e-4) {
                     let dx = [
                         c.point_gear[0] - c.point_pinion[0],
                         c.point_gear[1] - c.point_pinion[1],
@@ -546,13 +546,13 @@ fn back_flank_clearance_is_the_normal_backlash_at_rest_and_closes_linearly() {
     for params in [paper(), shifted()] {
         let k = kin(&params);
         let jn = params.geometry.normal_backlash;
-        let gg = k.pair().gear.base_radius;
+        let g_g = k.pair().gear.base_radius;
         for i in 0..100 {
-            let gp = -2.0 + 0.04 * f64::from(i);
-            let rigid = k.rigid_gear_angle(gp);
-            let c0 = back_flank_clearance(&k, gp, rigid, &NONE);
+            let g_p = -2.0 + 0.04 * f64::from(i);
+            let rigid = k.rigid_gear_angle(g_p);
+            let c0 = back_flank_clearance(&k, g_p, rigid, &NONE);
             assert!((c0 - jn).abs() < 1e-12, "{c0} vs {jn}");
-            let c1 = back_flank_clearance(&k, gp, rigid + 2.0 * jn / gg, &NONE);
+            let c1 = back_flank_clearance(&k, g_p, rigid + 2.0 * jn / g_g, &NONE);
             assert!((c1 + jn).abs() < 1e-12, "{c1}");
         }
     }
@@ -564,8 +564,8 @@ fn the_search_does_not_allocate_when_the_buffer_has_capacity() {
     let mut out = Vec::with_capacity(8);
     let ptr = out.as_ptr();
     for i in 0..100 {
-        let gp = 0.01 * f64::from(i);
-        find_contacts(&k, gp, k.rigid_gear_angle(gp), &NONE, 1e-4, &mut out);
+        let g_p = 0.01 * f64::from(i);
+        find_contacts(&k, g_p, k.rigid_gear_angle(g_p), &NONE, 1e-4, &mut out);
         assert!(out.len() <= 3);
     }
     assert_eq!(out.as_ptr(), ptr);
@@ -616,8 +616,8 @@ fn bearing_frame_forces_of_eqs_26_to_29_point_along_the_contact_normal() {
     };
     let mut n_checked = 0;
     for i in 0..100 {
-        let gp = -0.3 + 0.006 * f64::from(i);
-        for c in contacts(&k, gp, k.rigid_gear_angle(gp) - 1e-4, &d, 1e-5) {
+        let g_p = -0.3 + 0.006 * f64::from(i);
+        for c in contacts(&k, g_p, k.rigid_gear_angle(g_p) - 1e-4, &d, 1e-5) {
             let ang = c.normal_angle + c.tau;
             let fb = (-ang.cos(), ang.sin());
             let on_pinion = bearing_to_world(Member::Pinion, fb.0, fb.1);
@@ -714,9 +714,9 @@ fn back_flank_contacts_of_the_mirrored_pair_come_back_on_the_back_line_of_action
         let pitch = std::f64::consts::TAU / f64::from(params.pinion.teeth);
         let mut previous: Option<(i32, i32)> = None;
         for step in 0..3 {
-            let gp = 0.3 * pitch + f64::from(step) * pitch;
-            let gg = k.rigid_gear_angle(gp) + ahead;
-            let m = k.back_flank_mirror(gp, gg, &NONE);
+            let g_p = 0.3 * pitch + f64::from(step) * pitch;
+            let g_g = k.rigid_gear_angle(g_p) + ahead;
+            let m = k.back_flank_mirror(g_p, g_g, &NONE);
             let mut out = Vec::new();
             find_contacts(
                 &k,
@@ -731,7 +731,7 @@ fn back_flank_contacts_of_the_mirrored_pair_come_back_on_the_back_line_of_action
                 .filter(|c| c.kind == ContactKind::InvoluteInvolute && c.overlap > 0.0)
                 .map(|c| m.to_world(c))
                 .collect();
-            assert!(!back.is_empty(), "no back-flank contact at Γp = {gp}");
+            assert!(!back.is_empty(), "no back-flank contact at Γp = {g_p}");
             for c in &back {
                 assert!((c.overlap - e).abs() < 1e-9, "overlap {}", c.overlap);
                 assert!((c.normal[0] - alpha0.sin()).abs() < 1e-9);

@@ -422,7 +422,7 @@ fn at_10_rpm_the_tooth_force_is_the_static_one_and_the_shaft_torque_follows_the_
         let (mut worst, mut worst_plain, mut swing, mut chain_error): (f64, f64, f64, f64) =
             (0.0, 0.0, 0.0, 0.0);
         for s in &r.history.samples {
-            let gp = s.state.q(idx::GAMMA_P);
+            let gamma_p = s.state.q(idx::GAMMA_P);
             let y = &s.state;
             let m_g = params.drive.output_stiffness * (y.q(idx::GAMMA_G) - y.q(idx::GAMMA_2))
                 + params.drive.output_damping * (y.v(idx::GAMMA_G) - y.v(idx::GAMMA_2));
@@ -431,10 +431,10 @@ fn at_10_rpm_the_tooth_force_is_the_static_one_and_the_shaft_torque_follows_the_
                 chain_error.max((m_g - m_brake - chain.output_torque_deviation(s.time)).abs());
             let mut at_torque = params;
             at_torque.drive.brake_torque = m_g;
-            let st = static_equilibrium(&model, &at_torque, gp, &StaticSettings::default(), None)
+            let st = static_equilibrium(&model, &at_torque, gamma_p, &StaticSettings::default(), None)
                 .unwrap();
             let plain =
-                static_equilibrium(&model, &params, gp, &StaticSettings::default(), None).unwrap();
+                static_equilibrium(&model, &params, gamma_p, &StaticSettings::default(), None).unwrap();
             // Within ±1.5 mm of the point where sliding reverses the static analysis (kinematic
             // sliding sign) cannot hold: the elastic bearings let the teeth stick while the
             // friction force reverses over √(2μF g / c_eff) ≈ 0.9 mm of the path.
@@ -464,7 +464,7 @@ fn at_10_rpm_the_tooth_force_is_the_static_one_and_the_shaft_torque_follows_the_
                 worst_plain = worst_plain.max(plain_diff.abs() / f_nom);
                 assert!(
                     diff.abs() < 0.01 * f_nom,
-                    "μ = {mu}, Γp = {gp}: pair {k} dynamic − static at M_g = {diff} N"
+                    "μ = {mu}, Γp = {gamma_p}: pair {k} dynamic − static at M_g = {diff} N"
                 );
             }
             compared += 1;
@@ -500,13 +500,13 @@ struct Poisoned {
 impl MeshForceModel for Poisoned {
     fn loaded_contacts(
         &self,
-        gp: f64,
-        gg: f64,
+        gamma_p: f64,
+        gamma_g: f64,
         d: &BearingDeflection,
         out: &mut Vec<LoadedContact>,
     ) -> gearscope::Result<()> {
-        self.inner.loaded_contacts(gp, gg, d, out)?;
-        if gp > self.from_angle {
+        self.inner.loaded_contacts(gamma_p, gamma_g, d, out)?;
+        if gamma_p > self.from_angle {
             for c in out.iter_mut() {
                 c.force = f64::NAN;
             }

@@ -41,12 +41,12 @@ fn frames(params: &Params, rpm: f64, cycles: usize, steps: usize) -> Vec<SceneFr
     let zg = f64::from(pair.gear.teeth);
     let alpha = pair.working_pressure_angle;
     let normal = [alpha.sin(), alpha.cos()];
-    let gp = pair.pinion.base_radius;
-    let t_p = [gp * alpha.cos(), -gp * alpha.sin()];
+    let g_p = pair.pinion.base_radius;
+    let t_p = [g_p * alpha.cos(), -g_p * alpha.sin()];
     let length = pair.path_of_contact_length();
     // Distance of the pitch point from T_p along the line of action (g_p tan α_w), and of the
     // path's start (the synthetic path is centred on the pitch point).
-    let pitch = gp * alpha.tan();
+    let pitch = g_p * alpha.tan();
     let start = pitch - 0.5 * length;
     let omega = rpm * TAU / 60.0;
     let n = cycles * steps;
@@ -58,7 +58,7 @@ fn frames(params: &Params, rpm: f64, cycles: usize, steps: usize) -> Vec<SceneFr
             let mut contacts = Vec::new();
             for k in -3..=(cycles as i32 + 3) {
                 // Roll position of pair k: at the pitch point when Γ_p = k·2π/z_p.
-                let s = pitch + gp * (gamma_p - f64::from(k) * TAU / zp);
+                let s = pitch + g_p * (gamma_p - f64::from(k) * TAU / zp);
                 let u = (s - start) / length;
                 if (0.0..=1.0).contains(&u) {
                     contacts.push(ContactFrame {

@@ -150,7 +150,7 @@ pub fn normal_direction_matrices(params: &Params, mesh_stiffness: f64) -> (Matri
 /// terms restored (module docs). Its eigenvalues are the squared natural frequencies ω².
 pub fn eq41_matrix(params: &Params, mesh_stiffness: f64) -> Matrix3<f64> {
     let pair = GearPair::new(params);
-    let (gp, gg) = (pair.pinion.base_radius, pair.gear.base_radius);
+    let (g_p, g_g) = (pair.pinion.base_radius, pair.gear.base_radius);
     let (jp, jg) = (params.pinion.inertia, params.gear.inertia);
     let (mp, mg) = (params.pinion.mass, params.gear.mass);
     let (cp, cg) = (
@@ -159,7 +159,7 @@ pub fn eq41_matrix(params: &Params, mesh_stiffness: f64) -> Matrix3<f64> {
     );
     let c = mesh_stiffness;
     Matrix3::new(
-        c * (gp * gp / jp + gg * gg / jg + 1.0 / mp + 1.0 / mg),
+        c * (g_p * g_p / jp + g_g * g_g / jg + 1.0 / mp + 1.0 / mg),
         cp / mp,
         cg / mg,
         c / mp,
@@ -186,7 +186,7 @@ pub fn modes(params: &Params, mesh_stiffness: f64) -> Result<Modes> {
     }
     let zp = f64::from(params.pinion.teeth);
     let pair = GearPair::new(params);
-    let (gp, gg) = (pair.pinion.base_radius, pair.gear.base_radius);
+    let (g_p, g_g) = (pair.pinion.base_radius, pair.gear.base_radius);
 
     // Mass-normalised stiffness A = M^{-1/2} K M^{-1/2}: symmetric, eigenvalues ω².
     let (k, m) = normal_direction_matrices(params, c);
@@ -220,6 +220,6 @@ pub fn modes(params: &Params, mesh_stiffness: f64) -> Result<Modes> {
         normal,
         pinion_frictional: (cp / mp).sqrt() / zp,
         gear_frictional: (cg / mg).sqrt() / zp,
-        stiff_bearing: (c * (gp * gp / jp + gg * gg / jg)).sqrt() / zp,
+        stiff_bearing: (c * (g_p * g_p / jp + g_g * g_g / jg)).sqrt() / zp,
     })
 }

@@ -52,13 +52,13 @@ fn mesh_stiffness<'a>(items: impl Iterator<Item = (&'a Contact, f64)>) -> f64 {
 
 /// One frame of a dynamic history.
 pub fn frame_from_sample(pair: &GearPair, s: &HistorySample) -> SceneFrame {
-    let (gp, gg) = (s.state.q(idx::GAMMA_P), s.state.q(idx::GAMMA_G));
+    let (gamma_p, gamma_g) = (s.state.q(idx::GAMMA_P), s.state.q(idx::GAMMA_G));
     let d = s.state.deflection();
-    let (pinion_pose, gear_pose) = poses(pair, gp, gg, &d);
+    let (pinion_pose, gear_pose) = poses(pair, gamma_p, gamma_g, &d);
     let (dp, dg) = world_deflections(&d);
     SceneFrame {
         time: s.time,
-        pinion_angle: gp,
+        pinion_angle: gamma_p,
         pinion_pose,
         gear_pose,
         pinion_deflection: dp,

@@ -300,9 +300,9 @@ fn initial_guess(
     stiff: bool,
     start_mesh_stiffness: f64,
 ) -> DVector<f64> {
-    let (gp, gg) = (pair.pinion.base_radius, pair.gear.base_radius);
+    let (g_p, g_g) = (pair.pinion.base_radius, pair.gear.base_radius);
     let alpha0 = pair.working_pressure_angle;
-    let f0 = params.drive.brake_torque / gg;
+    let f0 = params.drive.brake_torque / g_g;
     let (cp, cg) = (
         params.pinion.bearing_stiffness,
         params.gear.bearing_stiffness,
@@ -318,7 +318,7 @@ fn initial_guess(
         x[4] = fb[1] / cg;
         approach = f0 * (1.0 / cp + 1.0 / cg);
     }
-    x[0] = gp * pinion_angle - approach - overlap;
+    x[0] = g_p * pinion_angle - approach - overlap;
     x
 }
 
@@ -568,17 +568,17 @@ fn solution(
 /// before the theoretical start of contact (sharp tips) to a fifth after its end, so that the
 /// extended contact of the loaded teeth outside the line of action is included.
 pub fn mesh_angle_range(pair: &GearPair) -> (f64, f64) {
-    let (gp, gg) = (pair.pinion.base_radius, pair.gear.base_radius);
+    let (g_p, g_g) = (pair.pinion.base_radius, pair.gear.base_radius);
     let alpha0 = pair.working_pressure_angle;
-    let rho_tip_p = (pair.pinion.tip_radius.powi(2) - gp * gp).sqrt();
-    let rho_tip_g = (pair.gear.tip_radius.powi(2) - gg * gg).sqrt();
+    let rho_tip_p = (pair.pinion.tip_radius.powi(2) - g_p * g_p).sqrt();
+    let rho_tip_g = (pair.gear.tip_radius.powi(2) - g_g * g_g).sqrt();
     let line = pair.center_distance * alpha0.sin();
-    let rho_pitch = gp * alpha0.tan();
+    let rho_pitch = g_p * alpha0.tan();
     let start = line - rho_tip_g; // pinion roll length where contact starts
     let margin = 0.2 * pair.base_pitch();
     (
-        (start - margin - rho_pitch) / gp,
-        (rho_tip_p + margin - rho_pitch) / gp,
+        (start - margin - rho_pitch) / g_p,
+        (rho_tip_p + margin - rho_pitch) / g_p,
     )
 }
 

@@ -645,7 +645,7 @@ fn record(
     let mut ext = Extremes::new();
     let output_steps = settings.output_cycles * steps;
     let (gamma_p_start, t_start) = (stepper.y.q(idx::GAMMA_P), stepper.t);
-    let (gp, gg) = (pair.pinion.base_radius, pair.gear.base_radius);
+    let (g_p, g_g) = (pair.pinion.base_radius, pair.gear.base_radius);
     let mut unloaded = 0usize;
     for i in 0..output_steps {
         let keep = i % settings.output_every == 0;
@@ -662,8 +662,8 @@ fn record(
                     pinion_bearing_force_frictional: comps[1],
                     gear_bearing_force_normal: comps[2],
                     gear_bearing_force_frictional: comps[3],
-                    transmission_error: gp * state_before.q(idx::GAMMA_P)
-                        - gg * state_before.q(idx::GAMMA_G),
+                    transmission_error: g_p * state_before.q(idx::GAMMA_P)
+                        - g_g * state_before.q(idx::GAMMA_G),
                 });
             }
         })?;
@@ -708,13 +708,13 @@ impl Default for BackFlankWatch {
 
 impl BackFlankWatch {
     fn check(&mut self, kin: &MeshKinematics, t: f64, y: &State) {
-        let gp = y.q(idx::GAMMA_P);
-        let clearance = back_flank_clearance(kin, gp, y.q(idx::GAMMA_G), &y.deflection());
+        let gamma_p = y.q(idx::GAMMA_P);
+        let clearance = back_flank_clearance(kin, gamma_p, y.q(idx::GAMMA_G), &y.deflection());
         self.min_clearance = self.min_clearance.min(clearance);
         if clearance < 0.0 && self.first.is_none() {
             self.first = Some(BackFlankContact {
                 time: t,
-                pinion_angle: gp,
+                pinion_angle: gamma_p,
                 clearance,
             });
         }

@@ -112,13 +112,13 @@ pub fn report(args: &Args, params: &gearscope::Params) -> anyhow::Result<Positio
     };
     let pair = GearPair::new(params);
     let kin = MeshKinematics::new(&pair).context("gear geometry")?;
-    let gp = args.pinion_angle.to_radians();
-    let gg = args
+    let gamma_p = args.pinion_angle.to_radians();
+    let gamma_g = args
         .gear_angle
         .map(f64::to_radians)
-        .unwrap_or_else(|| kin.rigid_gear_angle(gp));
+        .unwrap_or_else(|| kin.rigid_gear_angle(gamma_p));
     let mut found = Vec::with_capacity(8);
-    find_contacts(&kin, gp, gg, &deflection, args.margin_um * 1e-6, &mut found);
+    find_contacts(&kin, gamma_p, gamma_g, &deflection, args.margin_um * 1e-6, &mut found);
     let dp = gearscope::contact::pinion_deflection_world(&deflection);
     let dg = gearscope::contact::gear_deflection_world(&deflection);
     let a = (pair.center_distance + dg[0] - dp[0]).hypot(dg[1] - dp[1]);
@@ -153,10 +153,10 @@ pub fn report(args: &Args, params: &gearscope::Params) -> anyhow::Result<Positio
         .collect();
     Ok(PositionReport {
         pinion_angle_deg: args.pinion_angle,
-        gear_angle_deg: gg.to_degrees(),
+        gear_angle_deg: gamma_g.to_degrees(),
         center_distance_m: a,
         tau_deg: tau.to_degrees(),
-        back_flank_clearance_m: back_flank_clearance(&kin, gp, gg, &deflection),
+        back_flank_clearance_m: back_flank_clearance(&kin, gamma_p, gamma_g, &deflection),
         contacts,
     })
 }

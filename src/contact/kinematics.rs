@@ -658,17 +658,17 @@ mod tests {
         ];
         let (mut compared, mut tips, mut missed_by_too_narrow) = (0usize, 0usize, 0usize);
         for i in 0..4000 {
-            let gp = -pitch + 2.0 * pitch * f64::from(i) / 4000.0;
+            let gamma_p = -pitch + 2.0 * pitch * f64::from(i) / 4000.0;
             for lag in [-2e-4, -2e-5, 0.0, 1e-5, 5e-5, 2e-4] {
-                let gg = kin.rigid_gear_angle(gp) + lag / g_g;
+                let gamma_g = kin.rigid_gear_angle(gamma_p) + lag / g_g;
                 for d in &deflections {
                     let mut narrow = Vec::new();
-                    find_contacts(&kin, gp, gg, d, 1e-6, &mut narrow);
-                    let wide = contacts_with_padding(&kin, (gp, gg), d, 1e-6, 1.0);
-                    assert_eq!(narrow, wide, "Γ_p = {gp}, lag {lag} m, {d:?}");
+                    find_contacts(&kin, gamma_p, gamma_g, d, 1e-6, &mut narrow);
+                    let wide = contacts_with_padding(&kin, (gamma_p, gamma_g), d, 1e-6, 1.0);
+                    assert_eq!(narrow, wide, "Γ_p = {gamma_p}, lag {lag} m, {d:?}");
                     // The comparison can fail: a window ending 0.3 pitch inside the sharp
                     // tips misses the tip-rounding contacts.
-                    let too_narrow = contacts_with_padding(&kin, (gp, gg), d, 1e-6, -0.3);
+                    let too_narrow = contacts_with_padding(&kin, (gamma_p, gamma_g), d, 1e-6, -0.3);
                     missed_by_too_narrow += wide.len() - too_narrow.len();
                     compared += wide.len();
                     tips += wide

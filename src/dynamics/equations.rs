@@ -253,7 +253,7 @@ impl<'a> GearTrain<'a> {
     /// [`Self::forces`].
     pub fn evaluate(&mut self, t: f64, y: &State) -> Result<()> {
         let p = &self.params;
-        let (g1, gp, gg, g2) = (
+        let (gamma_1, gamma_p, gamma_g, gamma_2) = (
             y.q(idx::GAMMA_1),
             y.q(idx::GAMMA_P),
             y.q(idx::GAMMA_G),
@@ -272,19 +272,19 @@ impl<'a> GearTrain<'a> {
             Error::NonFinite { quantity, .. } => Error::NonFinite {
                 quantity,
                 time_s: t,
-                pinion_angle_deg: gp.to_degrees(),
+                pinion_angle_deg: gamma_p.to_degrees(),
             },
             other => other,
         };
         self.model
-            .loaded_contacts(gp, gg, &d, &mut self.loaded)
+            .loaded_contacts(gamma_p, gamma_g, &d, &mut self.loaded)
             .map_err(when)?;
         // Back flanks: only while no working flank is loaded (with a positive backlash both
         // cannot touch at once). The mesh model sees them as the working flanks of the mirrored
         // pair; the contacts come back in the real frame, where eqs 20–29 hold unchanged.
         self.back_loaded.clear();
         if !self.loaded.iter().any(|lc| lc.force > 0.0) {
-            let m = self.kinematics.back_flank_mirror(gp, gg, &d);
+            let m = self.kinematics.back_flank_mirror(gamma_p, gamma_g, &d);
             self.model
                 .loaded_contacts(
                     m.gamma_pinion,
@@ -304,9 +304,9 @@ impl<'a> GearTrain<'a> {
         f.contacts.clear();
         // Eqs 18–19.
         f.shaft_torque_pinion =
-            p.drive.input_stiffness * (g1 - gp) + p.drive.input_damping * (w1 - wp);
+            p.drive.input_stiffness * (gamma_1 - gamma_p) + p.drive.input_damping * (w1 - wp);
         f.shaft_torque_gear =
-            p.drive.output_stiffness * (gg - g2) + p.drive.output_damping * (wg - w2);
+            p.drive.output_stiffness * (gamma_g - gamma_2) + p.drive.output_damping * (wg - w2);
         f.mesh_torque_pinion = 0.0;
         f.mesh_torque_gear = 0.0;
         f.tooth_force_pinion = [0.0; 2];
@@ -328,7 +328,7 @@ impl<'a> GearTrain<'a> {
                         if back_flank { " (back flanks)" } else { "" }
                     ),
                     time_s: t,
-                    pinion_angle_deg: gp.to_degrees(),
+                    pinion_angle_deg: gamma_p.to_degrees(),
                 });
             }
             let (s, co) = (c.normal_angle + c.tau).sin_cos();

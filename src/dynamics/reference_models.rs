@@ -66,7 +66,7 @@ impl InvoluteLinearMesh {
         gamma_gear: f64,
         d: &BearingDeflection,
     ) -> Contact {
-        let (gp, gg) = (self.pair.pinion.base_radius, self.pair.gear.base_radius);
+        let (g_p, g_g) = (self.pair.pinion.base_radius, self.pair.gear.base_radius);
         let a0 = self.pair.center_distance;
         let alpha0 = self.pair.working_pressure_angle;
         let (zp, zg) = (
@@ -77,19 +77,19 @@ impl InvoluteLinearMesh {
         let sy = a0 + d.pinion_y + d.gear_y;
         let a = sx.hypot(sy); // eq 1
         let tau = (sx / a).asin(); // eq 2
-        let alpha = ((gp + gg) / a).acos(); // eq 5
+        let alpha = ((g_p + g_g) / a).acos(); // eq 5
         let gpk = gamma_pinion + f64::from(k) * TAU / zp;
         let ggk = gamma_gear + f64::from(k) * TAU / zg;
-        let hpf = gp * (alpha0.tan() + gpk + alpha + tau - alpha0); // eq 3
-        let hgf = gg * (alpha0.tan() - ggk + alpha + tau - alpha0); // eq 4
-        let overlap = hpf + hgf - (gp + gg) * alpha.tan(); // eq 6
+        let hpf = g_p * (alpha0.tan() + gpk + alpha + tau - alpha0); // eq 3
+        let hgf = g_g * (alpha0.tan() - ggk + alpha + tau - alpha0); // eq 4
+        let overlap = hpf + hgf - (g_p + g_g) * alpha.tan(); // eq 6
         let theta = alpha + tau;
         let (s, c) = theta.sin_cos();
         let normal = [s, c];
         let cp = [-d.pinion_y, d.pinion_x];
         let cg = [a0 + d.gear_y, -d.gear_x];
-        let tp = [cp[0] + gp * c, cp[1] - gp * s];
-        let tg = [cg[0] - gg * c, cg[1] + gg * s];
+        let tp = [cp[0] + g_p * c, cp[1] - g_p * s];
+        let tg = [cg[0] - g_g * c, cg[1] + g_g * s];
         Contact {
             pinion_tooth: k,
             gear_tooth: k,
@@ -98,15 +98,15 @@ impl InvoluteLinearMesh {
             normal_angle: alpha,
             tau,
             center_distance: a,
-            lever_arm_normal_pinion: gp,
-            lever_arm_normal_gear: gg,
+            lever_arm_normal_pinion: g_p,
+            lever_arm_normal_gear: g_g,
             lever_arm_friction_pinion: hpf,
             lever_arm_friction_gear: hgf,
             point_pinion: [tp[0] + hpf * s, tp[1] + hpf * c],
             point_gear: [tg[0] - hgf * s, tg[1] - hgf * c],
             normal,
-            flank_pinion: hpf * hpf / (2.0 * gp),
-            flank_gear: hgf * hgf / (2.0 * gg),
+            flank_pinion: hpf * hpf / (2.0 * g_p),
+            flank_gear: hgf * hgf / (2.0 * g_g),
             curvature_radius_pinion: hpf,
             curvature_radius_gear: hgf,
         }
