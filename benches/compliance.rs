@@ -90,7 +90,12 @@ fn loaded_contacts(c: &mut Criterion) {
         c.bench_function(&format!("fe_mesh_loaded_contacts_{name}"), |b| {
             b.iter(|| {
                 model
-                    .loaded_contacts(black_box(gamma_p), gamma_g, &BearingDeflection::default(), &mut out)
+                    .loaded_contacts(
+                        black_box(gamma_p),
+                        gamma_g,
+                        &BearingDeflection::default(),
+                        &mut out,
+                    )
                     .expect("contacts")
             })
         });

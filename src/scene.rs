@@ -9,6 +9,7 @@
 //! into the world: `world = centre + R(angle) · local`.
 
 use crate::contact::ContactKind;
+use crate::dynamics::BearingForces;
 use serde::{Deserialize, Serialize};
 
 /// A rigid placement of a gear in the world frame.
@@ -102,10 +103,7 @@ pub struct SceneFrame {
     pub contacts: Vec<ContactFrame>,
     /// Bearing forces [N] in the normal (along the unloaded line of action) and frictional
     /// (perpendicular) directions.
-    pub pinion_bearing_force_normal: f64,
-    pub pinion_bearing_force_frictional: f64,
-    pub gear_bearing_force_normal: f64,
-    pub gear_bearing_force_frictional: f64,
+    pub bearing_forces: BearingForces,
     /// Transmission error g_p Γ_p − g_g Γ_g [m].
     pub transmission_error: f64,
     /// Mesh stiffness (total load over overlap) [N/m]; 0 when unloaded.

@@ -833,7 +833,10 @@ mod fe_errors {
             Ok(_) => panic!("a free-floating body factorised"),
         };
         let report = err.report();
-        assert!(report.starts_with("finite-element model: Cholesky"), "{report}");
+        assert!(
+            report.starts_with("finite-element model: Cholesky"),
+            "{report}"
+        );
         let fe = fe_error(Err::<(), _>(err));
         assert!(matches!(fe, FeError::Factorisation { .. }), "{fe:?}");
         assert!(std::error::Error::source(&fe).is_some());

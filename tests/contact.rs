@@ -78,7 +78,11 @@ fn rigid_kinematic_rotation_gives_zero_involute_overlap_at_any_angle() {
                 match c.kind {
                     ContactKind::InvoluteInvolute => {
                         involute += 1;
-                        assert!(c.overlap.abs() < 1e-12, "δ = {} at Γ_p = {gamma_p}", c.overlap);
+                        assert!(
+                            c.overlap.abs() < 1e-12,
+                            "δ = {} at Γ_p = {gamma_p}",
+                            c.overlap
+                        );
                     }
                     // A rounded corner lies inside the sharp one: it cannot touch at rigid.
                     _ => assert!(c.overlap <= 1e-15, "tip δ = {} at {gamma_p}", c.overlap),
@@ -98,7 +102,13 @@ fn an_extra_pinion_rotation_penetrates_by_base_radius_times_the_angle() {
         for delta in [1e-6, 1e-4, 5e-4] {
             for i in 0..50 {
                 let gamma_p = -0.2 + 0.008 * f64::from(i);
-                for c in contacts(&k, gamma_p + delta, k.rigid_gear_angle(gamma_p), &NONE, 1e-3) {
+                for c in contacts(
+                    &k,
+                    gamma_p + delta,
+                    k.rigid_gear_angle(gamma_p),
+                    &NONE,
+                    1e-3,
+                ) {
                     if c.kind == ContactKind::InvoluteInvolute {
                         assert!(
                             (c.overlap - gpb * delta).abs() < 1e-12,

@@ -12,7 +12,7 @@
 //! - The constant-speed input keeps the mean pinion speed within 0.1 %.
 //! - The low external modes match the closed forms of the torsional chain.
 
-use gearscope::analysis::static_mesh::{bearing_components, static_equilibrium, StaticSettings};
+use gearscope::analysis::static_mesh::{static_equilibrium, StaticSettings};
 use gearscope::analysis::steady_state::{steady_state, RunSettings};
 use gearscope::analysis::torsional_chain::{forced_response, static_excitation};
 use gearscope::compliance::{LoadedContact, MeshForceModel};
@@ -20,6 +20,7 @@ use gearscope::contact::BearingDeflection;
 use gearscope::dynamics::equations::contact_load;
 use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh, LinearMesh};
 use gearscope::dynamics::state::idx;
+use gearscope::dynamics::BearingForce;
 use gearscope::dynamics::{
     external_mode_frequencies, DynamicsOptions, GearTrain, InputDrive, Rk4, State,
 };
@@ -341,11 +342,14 @@ fn over_a_steady_window_the_bearings_carry_the_mean_tooth_force() {
             sum[0] += l.force[0];
             sum[1] += l.force[1];
         }
-        let (tn, tf) = bearing_components(sum, alpha0);
+        let BearingForce {
+            normal: tn,
+            frictional: tf,
+        } = BearingForce::from_bearing_frame(sum, alpha0);
         tooth_n += tn / n;
         tooth_f += tf / n;
-        bearing_n += s.pinion_bearing_force_normal / n;
-        bearing_f += s.pinion_bearing_force_frictional / n;
+        bearing_n += s.bearing_forces.pinion.normal / n;
+        bearing_f += s.bearing_forces.pinion.frictional / n;
     }
     assert!(
         (bearing_n - tooth_n).abs() < 5e-3 * tooth_n,
@@ -431,10 +435,17 @@ fn at_10_rpm_the_tooth_force_is_the_static_one_and_the_shaft_torque_follows_the_
                 chain_error.max((m_g - m_brake - chain.output_torque_deviation(s.time)).abs());
             let mut at_torque = params;
             at_torque.drive.brake_torque = m_g;
-            let st = static_equilibrium(&model, &at_torque, gamma_p, &StaticSettings::default(), None)
-                .unwrap();
+            let st = static_equilibrium(
+                &model,
+                &at_torque,
+                gamma_p,
+                &StaticSettings::default(),
+                None,
+            )
+            .unwrap();
             let plain =
-                static_equilibrium(&model, &params, gamma_p, &StaticSettings::default(), None).unwrap();
+                static_equilibrium(&model, &params, gamma_p, &StaticSettings::default(), None)
+                    .unwrap();
             // Within ±1.5 mm of the point where sliding reverses the static analysis (kinematic
             // sliding sign) cannot hold: the elastic bearings let the teeth stick while the
             // friction force reverses over √(2μF g / c_eff) ≈ 0.9 mm of the path.
@@ -588,9 +599,9 @@ fn with_stiff_bearings_the_bearing_force_is_the_tooth_force_sum() {
             sum[0] += l.force[0];
             sum[1] += l.force[1];
         }
-        let (tn, _) = bearing_components(sum, alpha0);
-        assert!((s.pinion_bearing_force_normal - tn).abs() < 1e-9 * tn.abs().max(1.0));
-        assert!((s.gear_bearing_force_normal - tn).abs() < 1e-9 * tn.abs().max(1.0));
+        let tn = BearingForce::from_bearing_frame(sum, alpha0).normal;
+        assert!((s.bearing_forces.pinion.normal - tn).abs() < 1e-9 * tn.abs().max(1.0));
+        assert!((s.bearing_forces.gear.normal - tn).abs() < 1e-9 * tn.abs().max(1.0));
     }
 }
 

@@ -298,7 +298,7 @@ fn static_frictional_force_reverses_at_the_pitch_point_with_the_tooth_friction()
             .filter(|f| *f > 0.0)
             .collect();
         assert_eq!(loaded.len(), 1);
-        let f = sol.pinion_bearing_force_frictional;
+        let f = sol.bearing_forces.pinion.frictional;
         assert!(f.signum() == sample.signum(), "{f} vs sample {sample}");
         let tilt = loaded[0]
             * (1.0 / params.pinion.bearing_stiffness + 1.0 / params.gear.bearing_stiffness)

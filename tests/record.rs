@@ -9,6 +9,7 @@
 #![cfg(feature = "rerun")]
 
 use gearscope::contact::{scene_static, ContactKind, MeshKinematics};
+use gearscope::dynamics::{BearingForce, BearingForces};
 use gearscope::geometry::GearPair;
 use gearscope::record::{self, paths, CriticalSpeed, RecordSettings, SweepPoint};
 use gearscope::scene::{ContactFrame, Pose, SceneFrame, SceneStatic};
@@ -94,10 +95,16 @@ fn frames(params: &Params, rpm: f64, cycles: usize, steps: usize) -> Vec<SceneFr
                 },
                 pinion_deflection: deflection,
                 gear_deflection: [0.0, 0.0],
-                pinion_bearing_force_normal: 20_000.0 + 100.0 * (i as f64).sin(),
-                pinion_bearing_force_frictional: 500.0 * (i as f64).cos(),
-                gear_bearing_force_normal: 20_000.0 - 100.0 * (i as f64).sin(),
-                gear_bearing_force_frictional: -500.0 * (i as f64).cos(),
+                bearing_forces: BearingForces {
+                    pinion: BearingForce {
+                        normal: 20_000.0 + 100.0 * (i as f64).sin(),
+                        frictional: 500.0 * (i as f64).cos(),
+                    },
+                    gear: BearingForce {
+                        normal: 20_000.0 - 100.0 * (i as f64).sin(),
+                        frictional: -500.0 * (i as f64).cos(),
+                    },
+                },
                 transmission_error: 1e-6 * (TAU * i as f64 / steps as f64).cos(),
                 mesh_stiffness: 3e8 + 1e7 * i as f64 / n as f64,
                 contacts,
@@ -310,7 +317,7 @@ fn a_logged_tooth_force_equals_the_source_value_at_that_step() {
     let bearing = scalars(&chunks, paths::GEAR_BEARING_FRICTIONAL);
     for (&i, &(t, v)) in summary.logged.iter().zip(&bearing) {
         assert_eq!(t, (frames[i].time * 1e9).round() as i64);
-        assert_eq!(v, frames[i].gear_bearing_force_frictional);
+        assert_eq!(v, frames[i].bearing_forces.gear.frictional);
     }
 }
 

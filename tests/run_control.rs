@@ -97,7 +97,7 @@ fn fingerprint(s: &SteadyState) -> Vec<f64> {
             .map(|h| h.transmission_error)
             .sum::<f64>(),
         last.map_or(0.0, |h| h.state.q(idx::GAMMA_P)),
-        last.map_or(0.0, |h| h.pinion_bearing_force_normal),
+        last.map_or(0.0, |h| h.bearing_forces.pinion.normal),
     ]
 }
 
@@ -247,7 +247,7 @@ fn the_static_mesh_reproduces_the_numbers_of_the_code_before_the_refactor() {
             rows.iter().map(|r| r.transmission_error).sum::<f64>(),
             rows.iter().map(|r| r.mesh_stiffness).sum::<f64>(),
             rows.iter()
-                .map(|r| r.pinion_bearing_force_normal)
+                .map(|r| r.bearing_forces.pinion.normal)
                 .sum::<f64>(),
             rows.iter().map(|r| r.residual).fold(0.0, f64::max),
         ];

@@ -119,9 +119,9 @@ fn without_friction_the_static_bearing_force_equals_the_tooth_force_sum() {
     .unwrap();
     for r in &rows {
         let total = r.total_tooth_force();
-        assert!((r.pinion_bearing_force_normal - total).abs() < 1e-4 * total.max(1.0));
-        assert!((r.gear_bearing_force_normal - total).abs() < 1e-4 * total.max(1.0));
-        assert!(r.pinion_bearing_force_frictional.abs() < 1e-2 * total.max(1.0));
+        assert!((r.bearing_forces.pinion.normal - total).abs() < 1e-4 * total.max(1.0));
+        assert!((r.bearing_forces.gear.normal - total).abs() < 1e-4 * total.max(1.0));
+        assert!(r.bearing_forces.pinion.frictional.abs() < 1e-2 * total.max(1.0));
     }
 }
 

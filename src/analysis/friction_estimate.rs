@@ -426,7 +426,7 @@ pub fn static_frictional_force(
     }
     let zp = f64::from(params.pinion.teeth);
     let half = PI / zp;
-    let force = |s: &StaticSolution| s.pinion_bearing_force_frictional;
+    let force = |s: &StaticSolution| s.bearing_forces.pinion.frictional;
     let mut sols: Vec<StaticSolution> = Vec::with_capacity(n + 1);
     for k in 0..=n {
         let angle = -half + 2.0 * half * k as f64 / n as f64;

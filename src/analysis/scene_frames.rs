@@ -74,10 +74,7 @@ pub fn frame_from_sample(pair: &GearPair, s: &HistorySample) -> SceneFrame {
                 }
             })
             .collect(),
-        pinion_bearing_force_normal: s.pinion_bearing_force_normal,
-        pinion_bearing_force_frictional: s.pinion_bearing_force_frictional,
-        gear_bearing_force_normal: s.gear_bearing_force_normal,
-        gear_bearing_force_frictional: s.gear_bearing_force_frictional,
+        bearing_forces: s.bearing_forces,
         transmission_error: s.transmission_error,
         mesh_stiffness: mesh_stiffness(s.contacts.iter().map(|c| (&c.contact, c.elastic_force))),
     }
@@ -99,10 +96,7 @@ pub fn frame_from_static(pair: &GearPair, s: &StaticSolution) -> SceneFrame {
             .iter()
             .map(|c| contact_frame(pair, &c.loaded.contact, c.loaded.force))
             .collect(),
-        pinion_bearing_force_normal: s.pinion_bearing_force_normal,
-        pinion_bearing_force_frictional: s.pinion_bearing_force_frictional,
-        gear_bearing_force_normal: s.gear_bearing_force_normal,
-        gear_bearing_force_frictional: s.gear_bearing_force_frictional,
+        bearing_forces: s.bearing_forces,
         transmission_error: s.transmission_error,
         mesh_stiffness: s.mesh_stiffness,
     }

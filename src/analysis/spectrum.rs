@@ -466,10 +466,10 @@ pub fn signal_record(run: &SteadyState, params: &Params, signal: Signal) -> Resu
         let y = &s.state;
         match signal {
             Signal::TransmissionError => s.transmission_error,
-            Signal::PinionBearingNormal => s.pinion_bearing_force_normal,
-            Signal::PinionBearingFrictional => s.pinion_bearing_force_frictional,
-            Signal::GearBearingNormal => s.gear_bearing_force_normal,
-            Signal::GearBearingFrictional => s.gear_bearing_force_frictional,
+            Signal::PinionBearingNormal => s.bearing_forces.pinion.normal,
+            Signal::PinionBearingFrictional => s.bearing_forces.pinion.frictional,
+            Signal::GearBearingNormal => s.bearing_forces.gear.normal,
+            Signal::GearBearingFrictional => s.bearing_forces.gear.frictional,
             Signal::InputShaftTorque => {
                 d.input_stiffness * (y.q(idx::GAMMA_1) - y.q(idx::GAMMA_P))
                     + d.input_damping * (y.v(idx::GAMMA_1) - y.v(idx::GAMMA_P))

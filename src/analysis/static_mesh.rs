@@ -23,6 +23,7 @@ use crate::compliance::{LoadedContact, MeshForceModel};
 use crate::contact::{distance_from_line_of_action, BearingDeflection, ContactKind};
 use crate::dynamics::equations::contact_load;
 use crate::dynamics::state::{idx, State};
+use crate::dynamics::{BearingForce, BearingForces};
 use crate::error::{Error, Result};
 use crate::geometry::GearPair;
 use crate::params::Params;
@@ -134,10 +135,7 @@ pub struct StaticSolution {
     pub pinion_torque: f64,
     pub contacts: Vec<StaticContact>,
     /// Bearing forces on pinion and gear, normal and frictional directions (eqs 39–40) [N].
-    pub pinion_bearing_force_normal: f64,
-    pub pinion_bearing_force_frictional: f64,
-    pub gear_bearing_force_normal: f64,
-    pub gear_bearing_force_frictional: f64,
+    pub bearing_forces: BearingForces,
     /// Transmission error g_p Γ_p − g_g Γ_g [m].
     pub transmission_error: f64,
     /// Mesh stiffness: total tooth load over the largest overlap among loaded contacts [N/m]
@@ -184,16 +182,6 @@ impl StaticSolution {
         y.set_v(idx::GAMMA_2, speed * ratio);
         y
     }
-}
-
-/// Bearing-frame force c δ + d δ̇ of a gear's bearing → (normal, frictional) components of the
-/// force the bearing exerts on the gear (eqs 39–40 with α = α_0).
-pub fn bearing_components(bearing_force: [f64; 2], alpha0: f64) -> (f64, f64) {
-    let (s, c) = alpha0.sin_cos();
-    (
-        -(bearing_force[0] * c - bearing_force[1] * s),
-        -(bearing_force[0] * s + bearing_force[1] * c),
-    )
 }
 
 /// Kinematic friction sign at a contact for a pinion turning forward: sign of eq 21 with
@@ -535,7 +523,7 @@ fn solution(
         })
         .collect();
     // Statically the bearing carries the tooth force sum: c δ = Σ tooth force.
-    let (bn, bf) = bearing_components(force, alpha0);
+    let bearing = BearingForce::from_bearing_frame(force, alpha0);
     let total: f64 = contacts.iter().map(|c| c.loaded.force).sum();
     let max_overlap = contacts
         .iter()
@@ -548,10 +536,10 @@ fn solution(
         deflection,
         pinion_torque,
         contacts,
-        pinion_bearing_force_normal: bn,
-        pinion_bearing_force_frictional: bf,
-        gear_bearing_force_normal: bn,
-        gear_bearing_force_frictional: bf,
+        bearing_forces: BearingForces {
+            pinion: bearing,
+            gear: bearing,
+        },
         transmission_error: pair.pinion.base_radius * pinion_angle
             - pair.gear.base_radius * gamma_g,
         mesh_stiffness: if max_overlap > 0.0 {

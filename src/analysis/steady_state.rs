@@ -34,12 +34,14 @@
 //! The stepping routine checks [`RunControl::cancel`] every [`CANCEL_CHECK_STEPS`] steps and then
 //! reports [`RunProgress`]; a set flag stops the run with [`crate::Error::Cancelled`].
 
-use super::static_mesh::{bearing_components, static_equilibrium, StaticSettings};
+use super::static_mesh::{static_equilibrium, StaticSettings};
 use super::torsional_chain::{forced_response, static_excitation, ChainExcitation};
 use crate::compliance::MeshForceModel;
 use crate::contact::{back_flank_clearance, MeshKinematics};
 use crate::dynamics::state::idx;
-use crate::dynamics::{ContactForce, DynamicsOptions, Forces, GearTrain, InputDrive, Rk4, State};
+use crate::dynamics::{
+    BearingForces, ContactForce, DynamicsOptions, Forces, GearTrain, InputDrive, Rk4, State,
+};
 use crate::error::{Error, Result};
 use crate::geometry::GearPair;
 use crate::params::Params;
@@ -131,10 +133,7 @@ pub struct HistorySample {
     /// Every contact with its forces and relative velocities.
     pub contacts: Vec<ContactForce>,
     /// Bearing forces (force of the bearing on the gear, eqs 39–40 directions) [N].
-    pub pinion_bearing_force_normal: f64,
-    pub pinion_bearing_force_frictional: f64,
-    pub gear_bearing_force_normal: f64,
-    pub gear_bearing_force_frictional: f64,
+    pub bearing_forces: BearingForces,
     /// Transmission error g_p Γ_p − g_g Γ_g [m].
     pub transmission_error: f64,
 }
@@ -237,13 +236,6 @@ impl PeakToPeak {
             .map(|(a, b)| (a - b).abs() / a.abs().max(b.abs()).max(floor))
             .fold(0.0, f64::max)
     }
-}
-
-/// Bearing force components (pinion n, f, gear n, f) of a force evaluation.
-pub fn bearing_force_components(forces: &Forces, alpha0: f64) -> [f64; 4] {
-    let (pn, pf) = bearing_components(forces.bearing_force_pinion, alpha0);
-    let (gn, gf) = bearing_components(forces.bearing_force_gear, alpha0);
-    [pn, pf, gn, gf]
 }
 
 /// How often a run checks its cancel flag and reports progress: every this many RK4 steps
@@ -510,7 +502,7 @@ impl Stepper<'_> {
     fn step(
         &mut self,
         stage: RunStage,
-        mut observe: impl FnMut(&Forces, [f64; 4], f64),
+        mut observe: impl FnMut(&Forces, BearingForces, f64),
     ) -> Result<()> {
         if self.step_index.is_multiple_of(CANCEL_CHECK_STEPS) {
             self.check_in(stage)?;
@@ -524,7 +516,7 @@ impl Stepper<'_> {
                     .iter()
                     .map(|c| c.elastic_force)
                     .fold(0.0, f64::max);
-                observe(f, bearing_force_components(f, alpha0), max_force);
+                observe(f, BearingForces::of(f, alpha0), max_force);
             })?;
         self.step_index += 1;
         self.t = self.step_index as f64 * self.dt;
@@ -584,8 +576,8 @@ fn settle(
         let mut ext = Extremes::new();
         let (gamma_p0, t0) = (stepper.y.q(idx::GAMMA_P), stepper.t);
         for _ in 0..settings.window_cycles * steps {
-            stepper.step(RunStage::Settle, |_, comps, max_force| {
-                ext.add(comps, max_force)
+            stepper.step(RunStage::Settle, |_, bearing_forces, max_force| {
+                ext.add(bearing_forces.components(), max_force)
             })?;
         }
         out.cycles += settings.window_cycles;
@@ -651,17 +643,14 @@ fn record(
         let keep = i % settings.output_every == 0;
         let (state_before, time_before) = (stepper.y, stepper.t);
         let mut sample: Option<HistorySample> = None;
-        stepper.step(RunStage::Record, |f, comps, max_force| {
-            ext.add(comps, max_force);
+        stepper.step(RunStage::Record, |f, bearing_forces, max_force| {
+            ext.add(bearing_forces.components(), max_force);
             if keep {
                 sample = Some(HistorySample {
                     time: time_before,
                     state: state_before,
                     contacts: f.contacts.clone(),
-                    pinion_bearing_force_normal: comps[0],
-                    pinion_bearing_force_frictional: comps[1],
-                    gear_bearing_force_normal: comps[2],
-                    gear_bearing_force_frictional: comps[3],
+                    bearing_forces,
                     transmission_error: g_p * state_before.q(idx::GAMMA_P)
                         - g_g * state_before.q(idx::GAMMA_G),
                 });

@@ -57,10 +57,10 @@ impl Traces {
                 last_seen.insert(c.pinion_tooth, i);
             }
             for (k, v) in [
-                f.pinion_bearing_force_normal,
-                f.pinion_bearing_force_frictional,
-                f.gear_bearing_force_normal,
-                f.gear_bearing_force_frictional,
+                f.bearing_forces.pinion.normal,
+                f.bearing_forces.pinion.frictional,
+                f.bearing_forces.gear.normal,
+                f.bearing_forces.gear.frictional,
             ]
             .into_iter()
             .enumerate()
@@ -197,10 +197,10 @@ pub fn write_csv(path: &Path, frames: &[SceneFrame]) -> std::io::Result<()> {
             f.pinion_angle.to_degrees(),
             f.transmission_error,
             f.mesh_stiffness,
-            f.pinion_bearing_force_normal,
-            f.pinion_bearing_force_frictional,
-            f.gear_bearing_force_normal,
-            f.gear_bearing_force_frictional
+            f.bearing_forces.pinion.normal,
+            f.bearing_forces.pinion.frictional,
+            f.bearing_forces.gear.normal,
+            f.bearing_forces.gear.frictional
         )?;
         for i in 0..3 {
             match f.contacts.get(i) {
@@ -232,6 +232,7 @@ pub fn write_csv(path: &Path, frames: &[SceneFrame]) -> std::io::Result<()> {
 mod tests {
     use super::*;
     use crate::contact::ContactKind;
+    use crate::dynamics::{BearingForce, BearingForces};
     use crate::scene::{ContactFrame, Pose};
 
     fn frame(angle_deg: f64, teeth: &[(i32, f64)]) -> SceneFrame {
@@ -256,10 +257,16 @@ mod tests {
                     back_flank: false,
                 })
                 .collect(),
-            pinion_bearing_force_normal: 1.0,
-            pinion_bearing_force_frictional: 2.0,
-            gear_bearing_force_normal: 3.0,
-            gear_bearing_force_frictional: 4.0,
+            bearing_forces: BearingForces {
+                pinion: BearingForce {
+                    normal: 1.0,
+                    frictional: 2.0,
+                },
+                gear: BearingForce {
+                    normal: 3.0,
+                    frictional: 4.0,
+                },
+            },
             transmission_error: 1e-6,
             mesh_stiffness: 0.0,
         }

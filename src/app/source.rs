@@ -4,6 +4,7 @@
 //! the contact search and the poses), so the explorer never computes physics of its own.
 
 use crate::contact::{self, BearingDeflection, MeshKinematics};
+use crate::dynamics::{BearingForce, BearingForces};
 use crate::geometry::GearPair;
 use crate::scene::{SceneFrame, SceneStatic};
 use crate::{Params, Result};
@@ -70,10 +71,16 @@ impl SceneSource {
                 .iter()
                 .map(|c| contact::contact_frame(self.kinematics.pair(), c, 0.0))
                 .collect(),
-            pinion_bearing_force_normal: 0.0,
-            pinion_bearing_force_frictional: 0.0,
-            gear_bearing_force_normal: 0.0,
-            gear_bearing_force_frictional: 0.0,
+            bearing_forces: BearingForces {
+                pinion: BearingForce {
+                    normal: 0.0,
+                    frictional: 0.0,
+                },
+                gear: BearingForce {
+                    normal: 0.0,
+                    frictional: 0.0,
+                },
+            },
             transmission_error: pair.pinion.base_radius * gamma_pinion
                 - pair.gear.base_radius * gamma_gear,
             mesh_stiffness: 0.0,

@@ -118,7 +118,14 @@ pub fn report(args: &Args, params: &gearscope::Params) -> anyhow::Result<Positio
         .map(f64::to_radians)
         .unwrap_or_else(|| kin.rigid_gear_angle(gamma_p));
     let mut found = Vec::with_capacity(8);
-    find_contacts(&kin, gamma_p, gamma_g, &deflection, args.margin_um * 1e-6, &mut found);
+    find_contacts(
+        &kin,
+        gamma_p,
+        gamma_g,
+        &deflection,
+        args.margin_um * 1e-6,
+        &mut found,
+    );
     let dp = gearscope::contact::pinion_deflection_world(&deflection);
     let dg = gearscope::contact::gear_deflection_world(&deflection);
     let a = (pair.center_distance + dg[0] - dp[0]).hypot(dg[1] - dp[1]);

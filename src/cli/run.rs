@@ -156,10 +156,10 @@ fn output_json(
                 pinion_angle_deg: s.state.q(idx::GAMMA_P).to_degrees(),
                 gear_angle_deg: s.state.q(idx::GAMMA_G).to_degrees(),
                 transmission_error_m: s.transmission_error,
-                pinion_bearing_force_normal_n: s.pinion_bearing_force_normal,
-                pinion_bearing_force_frictional_n: s.pinion_bearing_force_frictional,
-                gear_bearing_force_normal_n: s.gear_bearing_force_normal,
-                gear_bearing_force_frictional_n: s.gear_bearing_force_frictional,
+                pinion_bearing_force_normal_n: s.bearing_forces.pinion.normal,
+                pinion_bearing_force_frictional_n: s.bearing_forces.pinion.frictional,
+                gear_bearing_force_normal_n: s.bearing_forces.gear.normal,
+                gear_bearing_force_frictional_n: s.bearing_forces.gear.frictional,
                 contacts: s
                     .contacts
                     .iter()
@@ -213,10 +213,10 @@ fn write_csv(path: &std::path::Path, r: &SteadyState) -> anyhow::Result<()> {
             s.state.q(idx::GAMMA_P).to_degrees(),
             s.state.q(idx::GAMMA_G).to_degrees(),
             s.transmission_error,
-            s.pinion_bearing_force_normal,
-            s.pinion_bearing_force_frictional,
-            s.gear_bearing_force_normal,
-            s.gear_bearing_force_frictional
+            s.bearing_forces.pinion.normal,
+            s.bearing_forces.pinion.frictional,
+            s.bearing_forces.gear.normal,
+            s.bearing_forces.gear.frictional
         )?;
         for i in 0..max_contacts {
             match s.contacts.get(i) {

@@ -78,8 +78,8 @@ fn row_json(r: &StaticSolution) -> RowJson {
                 distance_from_line_of_action_m: c.distance_from_line_of_action,
             })
             .collect(),
-        bearing_force_normal_n: r.pinion_bearing_force_normal,
-        bearing_force_frictional_n: r.pinion_bearing_force_frictional,
+        bearing_force_normal_n: r.bearing_forces.pinion.normal,
+        bearing_force_frictional_n: r.bearing_forces.pinion.frictional,
         pinion_torque_n_m: r.pinion_torque,
         transmission_error_m: r.transmission_error,
         mesh_stiffness_n_per_m: r.mesh_stiffness,
@@ -118,8 +118,8 @@ fn write_csv(path: &std::path::Path, rows: &[StaticSolution]) -> anyhow::Result<
             "{},{},{},{},{},{:e},{}",
             r.pinion_angle.to_degrees(),
             r.gear_angle.to_degrees(),
-            r.pinion_bearing_force_normal,
-            r.pinion_bearing_force_frictional,
+            r.bearing_forces.pinion.normal,
+            r.bearing_forces.pinion.frictional,
             r.pinion_torque,
             r.transmission_error,
             r.mesh_stiffness
@@ -235,16 +235,16 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |a, r| {
             (
-                a.0.min(r.pinion_bearing_force_normal),
-                a.1.max(r.pinion_bearing_force_normal),
+                a.0.min(r.bearing_forces.pinion.normal),
+                a.1.max(r.bearing_forces.pinion.normal),
             )
         });
     let (bf_min, bf_max) = rows
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |a, r| {
             (
-                a.0.min(r.pinion_bearing_force_frictional),
-                a.1.max(r.pinion_bearing_force_frictional),
+                a.0.min(r.bearing_forces.pinion.frictional),
+                a.1.max(r.bearing_forces.pinion.frictional),
             )
         });
     let loaded: Vec<&StaticSolution> = rows.iter().filter(|r| r.mesh_stiffness > 0.0).collect();

@@ -379,7 +379,8 @@ fn send(
     let columns = rerun::Scalars::new(y.iter().copied())
         .columns_of_unit_batches()
         .map_err(|e| crate::record::sdk_error(path, e))?;
-    rec.send_columns(path, [time], columns).map_err(|e| crate::record::sdk_error(path, e))
+    rec.send_columns(path, [time], columns)
+        .map_err(|e| crate::record::sdk_error(path, e))
 }
 
 #[cfg(test)]

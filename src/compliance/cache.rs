@@ -7,13 +7,13 @@
 //! rebuilt and overwritten, never trusted. Directory: [`ComplianceSettings::cache_dir`], else
 //! `$GEARSCOPE_CACHE_DIR`, else `$XDG_CACHE_HOME/gearscope`, else `~/.cache/gearscope`.
 
+use super::error::FeError;
 use super::model::TableOrigin;
 use super::settings::ComplianceSettings;
 use super::table::{build_table, FlexibilityTable};
 use crate::contact::MeshKinematics;
 use crate::geometry::Member;
 use crate::params::Params;
-use super::error::FeError;
 use crate::{Error, Result};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -109,8 +109,7 @@ pub fn write_table(path: &Path, key: &[u8; 32], table: &FlexibilityTable) -> Res
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(io)?;
     }
-    let payload = serde_json::to_vec(table)
-        .map_err(|source| FeError::Serialise { source })?;
+    let payload = serde_json::to_vec(table).map_err(|source| FeError::Serialise { source })?;
     let sum: [u8; 32] = Sha256::digest(&payload).into();
     let mut bytes = Vec::with_capacity(MAGIC.len() + 64 + payload.len());
     bytes.extend_from_slice(MAGIC);

@@ -27,7 +27,9 @@ pub enum FeError {
     #[error("boundary segment {segment} crosses another one (self-intersecting outline)")]
     SelfIntersecting { segment: usize },
     /// Quality refinement ran out of its vertex budget.
-    #[error("mesh refinement did not complete: its budget of {budget} added vertices is exhausted")]
+    #[error(
+        "mesh refinement did not complete: its budget of {budget} added vertices is exhausted"
+    )]
     RefinementIncomplete { budget: usize },
     /// The triangulation has no element inside the outline.
     #[error("meshing produced no elements")]
@@ -76,7 +78,9 @@ pub enum FeError {
     #[error("the flexibility table has {found} of its 5 tooth-offset rows")]
     MissingRows { found: usize },
     /// The flexibility matrix of the contacts of eqs 30–31 is singular.
-    #[error("singular flexibility matrix in the contact-force solve of eqs 30–31 (column {column})")]
+    #[error(
+        "singular flexibility matrix in the contact-force solve of eqs 30–31 (column {column})"
+    )]
     SingularFlexibility { column: usize },
     /// The table could not be serialised for the cache.
     #[error("serialising the flexibility table for the cache")]

@@ -6,8 +6,8 @@
 //! the loaded flank) force small triangles nearby, and the angle limit grows them smoothly into
 //! the body up to `max_area`.
 
-use super::fe::Mesh;
 use super::error::FeError;
+use super::fe::Mesh;
 use crate::Result;
 use spade::{
     AngleLimit, ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation,
@@ -69,13 +69,13 @@ pub fn mesh_region(
         }
         let mut handles = Vec::with_capacity(polygon.len());
         for p in polygon.iter() {
-            let h = cdt
-                .insert(Point2::new(p[0], p[1]))
-                .map_err(|source| FeError::VertexInsertion {
-                    x: p[0],
-                    y: p[1],
-                    source,
-                })?;
+            let h =
+                cdt.insert(Point2::new(p[0], p[1]))
+                    .map_err(|source| FeError::VertexInsertion {
+                        x: p[0],
+                        y: p[1],
+                        source,
+                    })?;
             handles.push(h);
         }
         all_handles.push(handles);

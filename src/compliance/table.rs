@@ -22,12 +22,12 @@
 //! interpolated by uniform Catmull–Rom cubics in u (bicubic in (s_load, s_eval)), separately on
 //! the involute and on the rounding.
 
+use super::error::FeError;
 use super::fe::{FeModel, MeshPoint};
 use super::mesh::mesh_region;
 use super::settings::ComplianceSettings;
 use crate::geometry::ToothProfile;
 use crate::params::MaterialParams;
-use super::error::FeError;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -474,13 +474,7 @@ pub fn build_table(
     )?;
     let (outer, shaft) = match (loops.len(), loops.pop()) {
         (2, Some(shaft)) => (loops.remove(0), shaft),
-        (found, _) => {
-            return Err(FeError::LostBoundaryLoop {
-                expected: 2,
-                found,
-            }
-            .into())
-        }
+        (found, _) => return Err(FeError::LostBoundaryLoop { expected: 2, found }.into()),
     };
     let mut clamped = shaft.boundary_nodes.clone();
     clamped.extend(&shaft.boundary_mid_nodes);

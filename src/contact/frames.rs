@@ -63,7 +63,10 @@ pub fn gear_pose(kin: &MeshKinematics, gamma_gear: f64, deflection: &BearingDefl
 pub fn line_of_action(pair: &GearPair) -> [[f64; 2]; 2] {
     let (s, c) = pair.working_pressure_angle.sin_cos();
     let (g_p, g_g) = (pair.pinion.base_radius, pair.gear.base_radius);
-    [[g_p * c, -g_p * s], [pair.center_distance - g_g * c, g_g * s]]
+    [
+        [g_p * c, -g_p * s],
+        [pair.center_distance - g_g * c, g_g * s],
+    ]
 }
 
 /// Signed distance of a world point from the theoretical straight line of action [m], positive on

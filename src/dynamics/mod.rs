@@ -45,11 +45,13 @@
 //! - **Stiff bearings** ([`DynamicsOptions::stiff_bearings`]) hold the four bearing
 //!   coordinates at zero; the bearing force is then the sum of the tooth forces.
 
+pub mod bearing_forces;
 pub mod equations;
 pub mod integrator;
 pub mod reference_models;
 pub mod state;
 
+pub use bearing_forces::{BearingForce, BearingForces};
 pub use equations::{
     external_mode_frequencies, ContactForce, DynamicsOptions, Forces, GearTrain, InputDrive,
 };

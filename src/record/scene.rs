@@ -375,19 +375,19 @@ fn check_frame(frame: &SceneFrame) -> Result<()> {
         ("gear deflection y", frame.gear_deflection[1]),
         (
             "pinion bearing force (normal)",
-            frame.pinion_bearing_force_normal,
+            frame.bearing_forces.pinion.normal,
         ),
         (
             "pinion bearing force (frictional)",
-            frame.pinion_bearing_force_frictional,
+            frame.bearing_forces.pinion.frictional,
         ),
         (
             "gear bearing force (normal)",
-            frame.gear_bearing_force_normal,
+            frame.bearing_forces.gear.normal,
         ),
         (
             "gear bearing force (frictional)",
-            frame.gear_bearing_force_frictional,
+            frame.bearing_forces.gear.frictional,
         ),
         ("transmission error", frame.transmission_error),
         ("mesh stiffness", frame.mesh_stiffness),

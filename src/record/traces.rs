@@ -124,25 +124,25 @@ pub fn log_traces(
             paths::PINION_BEARING_NORMAL,
             "pinion bearing, normal [N]",
             [31, 119, 180],
-            |f| f.pinion_bearing_force_normal,
+            |f| f.bearing_forces.pinion.normal,
         ),
         (
             paths::PINION_BEARING_FRICTIONAL,
             "pinion bearing, frictional [N]",
             [174, 199, 232],
-            |f| f.pinion_bearing_force_frictional,
+            |f| f.bearing_forces.pinion.frictional,
         ),
         (
             paths::GEAR_BEARING_NORMAL,
             "gear bearing, normal [N]",
             [214, 39, 40],
-            |f| f.gear_bearing_force_normal,
+            |f| f.bearing_forces.gear.normal,
         ),
         (
             paths::GEAR_BEARING_FRICTIONAL,
             "gear bearing, frictional [N]",
             [255, 152, 150],
-            |f| f.gear_bearing_force_frictional,
+            |f| f.bearing_forces.gear.frictional,
         ),
     ];
     for (path, name, color, get) in scalars {
