@@ -24,11 +24,8 @@ pub struct Pose {
 impl Pose {
     /// Maps a point of the gear's local frame into the world.
     pub fn apply(&self, local: [f64; 2]) -> [f64; 2] {
-        let (s, c) = self.angle.sin_cos();
-        [
-            self.centre[0] + c * local[0] - s * local[1],
-            self.centre[1] + s * local[0] + c * local[1],
-        ]
+        let r = crate::geometry::rotate(local, self.angle);
+        [self.centre[0] + r[0], self.centre[1] + r[1]]
     }
 }
 

@@ -12,6 +12,8 @@ use gearscope::params::{MaterialParams, PlaneModel};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
+mod common;
+
 /// Counts heap allocations per thread, so a test can show a hot path allocates nothing.
 struct CountingAllocator;
 
@@ -392,12 +394,7 @@ use gearscope::contact::BearingDeflection;
 use gearscope::geometry::{GearPair, ToothProfile};
 use gearscope::Params;
 
-fn no_cache() -> ComplianceSettings {
-    ComplianceSettings {
-        use_cache: false,
-        ..ComplianceSettings::default()
-    }
-}
+use common::no_cache;
 
 /// A coarse mesh for tests that check bookkeeping, not accuracy.
 fn coarse() -> ComplianceSettings {
@@ -661,11 +658,12 @@ fn the_cache_returns_the_built_table_and_rebuilds_a_corrupt_or_stale_file() {
     let second = FeMesh::new(&params, &st).unwrap();
     assert!(second.origin[0].from_cache && second.origin[1].from_cache);
     use gearscope::geometry::Member;
-    let (t1, t2) = (first.table(Member::Pinion), second.table(Member::Pinion));
-    for (a, b) in t1.loaded_tooth.iter().zip(&t2.loaded_tooth) {
+    // Bit for bit: a run with a warm cache must give the same numbers as one that built the
+    // tables (serde_json's float_roundtrip parser; the default one can be an ulp off).
+    for member in [Member::Pinion, Member::Gear] {
         assert!(
-            (a - b).abs() <= 1e-15 * a.abs(),
-            "cached {b:e} vs built {a:e}"
+            first.table(member) == second.table(member),
+            "the cached {member:?} table differs from the built one"
         );
     }
     // Corrupt every file: flip one byte in the payload.

@@ -5,8 +5,11 @@ use gearscope::config::{self, PAPER_PRESET_TOML};
 use gearscope::params::table::{self, Kind, Limit, ParamSpec, PARAMETERS};
 use gearscope::Params;
 
+mod common;
+
+/// Table 1's values pass through mm/GPa/… → SI and back: 1e-12 relative is a few roundings.
 fn rel_close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
+    common::close(a, b, 1e-12)
 }
 
 #[test]

@@ -13,9 +13,9 @@ use gearscope::contact::{
 use gearscope::geometry::GearPair;
 use gearscope::Params;
 
-fn paper() -> Params {
-    Params::default()
-}
+use common::paper;
+
+mod common;
 
 /// z = 17 / 43, x = 0.3 / −0.1.
 fn shifted() -> Params {

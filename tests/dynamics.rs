@@ -28,6 +28,8 @@ use gearscope::geometry::GearPair;
 use gearscope::{Error, Params};
 use std::f64::consts::TAU;
 
+mod common;
+
 /// Single-pair stiffness of the stand-in mesh [N/m].
 const K: f64 = 2.0e8;
 
@@ -388,7 +390,7 @@ fn at_10_rpm_the_tooth_force_is_the_static_one_and_the_shaft_torque_follows_the_
     // 3. against the static analysis at M_brake it differs by no more than 1 % plus the
     //    chain's predicted torque swing (printed: ≈ 1.4 %; not < 1 % with Table 1's J_2 and d_2).
     let params0 = Params::default();
-    let model = fe(&params0);
+    let model = common::fe_model(&params0);
     let pair = GearPair::new(&params0);
     let zp = f64::from(params0.pinion.teeth);
     let start = -std::f64::consts::PI / zp;
@@ -605,22 +607,13 @@ fn with_stiff_bearings_the_bearing_force_is_the_tooth_force_sum() {
     }
 }
 
-/// The finite-element compliance model (issue 3) for the paper set.
-fn fe(params: &Params) -> gearscope::compliance::FeMesh {
-    gearscope::compliance::FeMesh::new(
-        params,
-        &gearscope::compliance::ComplianceSettings::default(),
-    )
-    .unwrap()
-}
-
 #[test]
 fn with_the_fe_model_halving_the_step_or_the_friction_scale_changes_the_peak_to_peak_below_half_a_percent(
 ) {
     // The method's own mesh model at 2000 rpm (paper Fig. 7): 5 µs → 2.5 µs, and at 2.5 µs
     // v_ε = 0.01 → 0.005 m/s; both comparisons settled to 0.1 %.
     let params = Params::default();
-    let model = fe(&params);
+    let model = common::fe_model(&params);
     let floor = 0.01 * params.drive.brake_torque / GearPair::new(&params).gear.base_radius;
     let coarse = steady_state(&model, &params, &tight(2000.0)).unwrap();
     let fine_settings = RunSettings {
@@ -657,7 +650,7 @@ fn starting_on_the_forced_orbit_reaches_the_same_steady_state_in_fewer_cycles() 
     // The start only shortens the transient: with and without it the settled peak-to-peak
     // values agree within the settling tolerance (0.1 % each, so 0.5 % apart at most).
     let params = Params::default();
-    let model = fe(&params);
+    let model = common::fe_model(&params);
     let floor = 0.01 * params.drive.brake_torque / GearPair::new(&params).gear.base_radius;
     for rpm in [600.0, 2000.0] {
         let on = steady_state(&model, &params, &tight(rpm)).unwrap();

@@ -8,9 +8,9 @@ use gearscope::geometry::involute::inv;
 use gearscope::geometry::{GearPair, Member, ToothProfile};
 use gearscope::Params;
 
-fn paper() -> GearPair {
-    GearPair::new(&Params::default())
-}
+use common::paper_pair as paper;
+
+mod common;
 
 /// z = 17 / 43 with profile shift 0.3 / −0.1: unequal, shifted, near the undercut limit.
 fn shifted() -> GearPair {

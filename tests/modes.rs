@@ -12,9 +12,9 @@ use gearscope::Params;
 /// The paper's approximate mesh stiffness [N/m] (§4).
 const PAPER_MESH_STIFFNESS: f64 = 3.0e8;
 
-fn rel(a: f64, b: f64) -> f64 {
-    ((a - b) / b).abs()
-}
+use common::relative_error as rel;
+
+mod common;
 
 #[test]
 fn paper_critical_speeds_are_reproduced_within_one_percent() {
@@ -31,10 +31,8 @@ fn paper_critical_speeds_are_reproduced_within_one_percent() {
     ];
     for (computed, paper, name) in expected {
         eprintln!("{name}: computed {computed:.1} rad/s, paper {paper} rad/s");
-        assert!(
-            rel(computed, paper) < 0.01,
-            "{name}: {computed} vs paper {paper}"
-        );
+        // The paper prints its frequencies to three or four digits: 1 % covers the rounding.
+        common::assert_relative(name, computed, paper, 0.01);
     }
 }
 

@@ -24,6 +24,8 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
+mod common;
+
 /// Single-pair stiffness of the stand-in mesh [N/m] (as in tests/dynamics.rs).
 const K: f64 = 2.0e8;
 
@@ -366,11 +368,7 @@ fn with_the_fe_model_at_2000_rpm_a_cancel_is_seen_within_one_check() {
     // steps. Prints the time from the cancel to the run's return (the worker starts the new run
     // right after it), which the issue wants ≤ 100 ms; asserts only the step bound.
     let params = Params::default();
-    let model = gearscope::compliance::FeMesh::new(
-        &params,
-        &gearscope::compliance::ComplianceSettings::default(),
-    )
-    .unwrap();
+    let model = common::fe_model(&params);
     let cancel = AtomicBool::new(false);
     let steps = AtomicU64::new(0);
     let progress = |p: RunProgress| steps.store(p.steps, Ordering::SeqCst);

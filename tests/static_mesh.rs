@@ -12,6 +12,8 @@ use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
 use gearscope::geometry::GearPair;
 use gearscope::Params;
 
+mod common;
+
 /// Single-pair stiffness of the stand-in mesh [N/m] (the paper's mean mesh stiffness is ≈ 3e8).
 const K: f64 = 2.0e8;
 
@@ -218,15 +220,6 @@ fn tooth_force_builds_up_from_zero_at_entry_and_ends_at_zero_at_exit_off_the_lin
     assert!(largest > 1e-5, "largest tip-contact distance {largest:e} m");
 }
 
-/// The finite-element compliance model (issue 3) for the paper set.
-fn fe(params: &Params) -> gearscope::compliance::FeMesh {
-    gearscope::compliance::FeMesh::new(
-        params,
-        &gearscope::compliance::ComplianceSettings::default(),
-    )
-    .unwrap()
-}
-
 #[test]
 fn with_the_fe_model_every_position_balances_the_brake_torque_and_force_starts_and_ends_at_zero() {
     // The same checks as above on the method's own mesh model: moment balance 1e-6 at every
@@ -234,7 +227,7 @@ fn with_the_fe_model_every_position_balances_the_brake_torque_and_force_starts_a
     // zero at exit of pair 0 (first/last loaded values < 5 % of F_nom, see the linear case), and
     // the tip contacts off the line of action.
     let params = Params::default();
-    let m = fe(&params);
+    let m = common::fe_model(&params);
     let rows = static_mesh(
         &m,
         &params,
@@ -313,7 +306,7 @@ fn with_the_fe_model_every_position_balances_the_brake_torque_and_force_starts_a
 
     let mut without = params;
     without.mesh.friction_coefficient = 0.0;
-    let m0 = fe(&without);
+    let m0 = common::fe_model(&without);
     let tan_a = GearPair::new(&params).working_pressure_angle.tan();
     let settings = StaticSettings::default();
     for (angle, sign) in [(-0.5f64.to_radians(), 1.0), (0.5f64.to_radians(), -1.0)] {

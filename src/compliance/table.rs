@@ -26,7 +26,7 @@ use super::error::FeError;
 use super::fe::{FeModel, MeshPoint};
 use super::mesh::mesh_region;
 use super::settings::ComplianceSettings;
-use crate::geometry::ToothProfile;
+use crate::geometry::{rotate, ToothProfile};
 use crate::params::MaterialParams;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
@@ -254,12 +254,6 @@ pub struct GearBoundary {
 }
 
 #[inline]
-fn rot(p: [f64; 2], a: f64) -> [f64; 2] {
-    let (s, c) = a.sin_cos();
-    [c * p[0] - s * p[1], s * p[0] + c * p[1]]
-}
-
-#[inline]
 fn polar(p: [f64; 2]) -> f64 {
     p[1].atan2(p[0])
 }
@@ -394,12 +388,12 @@ pub fn gear_boundary(
         upper_half(false, seg, &mut lower, &mut Vec::new());
         // Lower half: mirror, from the space middle (excluded: already in the polygon) up to the tip.
         for p in lower.iter().rev().skip(1) {
-            polygon.push(rot([p[0], -p[1]], turn));
+            polygon.push(rotate([p[0], -p[1]], turn));
         }
         let base = polygon.len();
         // Upper half from the tip centre (skip: it is the lower half's last point).
         for p in upper.iter().skip(1) {
-            polygon.push(rot(*p, turn));
+            polygon.push(rotate(*p, turn));
         }
         if k == 0 {
             load_vertices = loads.iter().map(|&i| base + i - 1).collect();
@@ -515,14 +509,14 @@ pub fn build_table(
                 fp.position[0] - settings.depth * fp.normal[0],
                 fp.position[1] - settings.depth * fp.normal[1],
             ];
-            let p = rot(p, turn);
+            let p = rotate(p, turn);
             let mp = model.mesh.locate(p).ok_or(FeError::OutsideMesh {
                 delta,
                 s_m: s,
                 depth_m: settings.depth,
             })?;
             pts.push(mp);
-            normals.push(rot(fp.normal, turn));
+            normals.push(rotate(fp.normal, turn));
         }
         let mut v = vec![0.0; n * n];
         for i in 0..n {

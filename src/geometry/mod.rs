@@ -10,4 +10,4 @@ pub mod involute;
 pub mod profile;
 
 pub use basic::{GearGeometry, GearPair, Member};
-pub use profile::{FlankLimits, FlankPoint, ToothProfile};
+pub use profile::{rotate, FlankLimits, FlankPoint, ToothProfile};

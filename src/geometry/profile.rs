@@ -41,11 +41,12 @@ pub(crate) fn unit(theta: f64) -> [f64; 2] {
     [c, s]
 }
 
-/// Rotates `p` by `angle` (counter-clockwise).
+/// Rotates `p` by `angle` [rad] (counter-clockwise) about the origin: the one 2-D rotation of
+/// the crate (nalgebra's), used by the flanks, the FE evaluation points and the scene poses.
 #[inline]
-pub(crate) fn rotate(p: [f64; 2], angle: f64) -> [f64; 2] {
-    let (s, c) = angle.sin_cos();
-    [c * p[0] - s * p[1], s * p[0] + c * p[1]]
+pub fn rotate(p: [f64; 2], angle: f64) -> [f64; 2] {
+    let r = nalgebra::Rotation2::new(angle) * nalgebra::Vector2::new(p[0], p[1]);
+    [r.x, r.y]
 }
 
 /// A point of the working flank.
