@@ -78,6 +78,72 @@ const REPORTED_PROMINENCE: f64 = 0.05;
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let params = super::with_friction(params, args.mu)?;
+    let (settings, total) = checked_settings(args)?;
+    let (model, model_name, mean_stiffness, _) = super::modes::solver_model(&args.model, &params)?;
+    let warnings = plausibility_warnings(args, &params, mean_stiffness);
+
+    let started = std::time::Instant::now();
+    let (rows, interrupted) = sweep_with_progress(model.as_ref(), &params, &settings, total)?;
+    let elapsed = started.elapsed().as_secs_f64();
+
+    let status = SweepStatus {
+        finished: rows.len(),
+        requested: total,
+    };
+    let csv_written = match &args.csv {
+        Some(path) => Some(write_csv(path, &rows, status)?),
+        None => None,
+    };
+    let m = modes(&params, mean_stiffness)?;
+    let critical: Vec<(&'static str, f64)> = m
+        .critical_speeds()
+        .iter()
+        .map(|c| (c.name, rad_s_to_rpm(c.rad_s)))
+        .collect();
+    if let Some(path) = &args.out {
+        write_recording(&status.output_path(path), &rows, &m, status)?;
+    }
+    let peaks = reported_peaks(&rows, status);
+    if args.json {
+        let out = SweepJson {
+            model: model_name.clone(),
+            friction_coefficient: params.mesh.friction_coefficient,
+            stiff_bearings: args.stiff_bearings,
+            interrupted,
+            speeds_requested: total,
+            critical_speeds_rpm: critical,
+            peaks,
+            warnings,
+            rows: &rows,
+        };
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        let summary = Summary {
+            model_name: &model_name,
+            friction_coefficient: params.mesh.friction_coefficient,
+            total,
+            elapsed,
+            mesh_stiffness: m.mesh_stiffness,
+        };
+        print_human(args, &summary, &rows, &critical, &peaks);
+    }
+    warn_back_flank_contact(&rows);
+    if interrupted {
+        anyhow::bail!(
+            "interrupted: {} of {} speeds finished (no peaks computed){}",
+            rows.len(),
+            total,
+            csv_written
+                .map(|p| format!(", finished rows written to {}", p.display()))
+                .unwrap_or_default()
+        );
+    }
+    Ok(())
+}
+
+/// The sweep's settings and number of speeds, after every flag and output path is checked
+/// (before any computing; a huge speed count allocates nothing).
+fn checked_settings(args: &Args) -> anyhow::Result<(SweepSettings, usize)> {
     if args.out.is_some() && !cfg!(feature = "rerun") {
         // Say so before the sweep, not after minutes of solving.
         return Err(recording_unsupported());
@@ -98,31 +164,43 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         )
         .into());
     }
-    // Counted before the grid is built, so that a huge count allocates nothing.
     let count = ((args.to - args.from) / args.step + 1e-9).floor() as u64 + 1;
     gearscope::params::limits::SWEEP_SPEEDS
         .check("--from/--to/--step (number of speeds)", count)?;
     let total = settings.speeds()?.len();
-
-    // Every output path is checked before any computing, with its interrupted-run name too.
+    // Every output path is checked with its interrupted-run name too.
     for (flag, path) in [("--csv", &args.csv), ("--out", &args.out)] {
         if let Some(path) = path {
             super::prepare_output(flag, path)?;
             gearscope::output::check_writable(flag, &partial_name(path))?;
         }
     }
-    let (model, model_name, mean_stiffness, _) = super::modes::solver_model(&args.model, &params)?;
-    let warnings = {
-        use gearscope::analysis::plausibility as p;
-        let mut w: Vec<p::Warning> = p::tooth_force_check(&params, p::nominal_tooth_force(&params));
-        if args.model.model == super::ModelKind::Fe {
-            w.extend(p::mesh_stiffness_check(&params, mean_stiffness));
-        }
-        super::report_warnings(w)
-    };
+    Ok((settings, total))
+}
 
-    // First Ctrl-C: finish the speeds in flight, keep and write the finished rows.
-    // Second Ctrl-C: leave at once (no output file is left half-written).
+/// The plausibility warnings of the sweep's parameters and model (printed now, kept for JSON).
+fn plausibility_warnings(
+    args: &Args,
+    params: &gearscope::Params,
+    mean_stiffness: f64,
+) -> Vec<gearscope::analysis::plausibility::Warning> {
+    use gearscope::analysis::plausibility as p;
+    let mut w: Vec<p::Warning> = p::tooth_force_check(params, p::nominal_tooth_force(params));
+    if args.model.model == super::ModelKind::Fe {
+        w.extend(p::mesh_stiffness_check(params, mean_stiffness));
+    }
+    super::report_warnings(w)
+}
+
+/// Runs the sweep with a progress bar. First Ctrl-C: the speeds in flight finish and the
+/// finished rows are kept (`true`: interrupted); second Ctrl-C: leave at once (no output file
+/// is left half-written).
+fn sweep_with_progress(
+    model: &dyn gearscope::compliance::MeshForceModel,
+    params: &gearscope::Params,
+    settings: &SweepSettings,
+    total: usize,
+) -> anyhow::Result<(Vec<SweepRow>, bool)> {
     super::interrupt::graceful(true);
     let cancel = super::interrupt::cancel_flag();
     let bar = indicatif::ProgressBar::new(total as u64);
@@ -136,35 +214,20 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         bar.set_position(p.done as u64);
         bar.set_message(format!("{:.0} rpm", p.rpm));
     };
-    let started = std::time::Instant::now();
-    let rows = sweep(model.as_ref(), &params, &settings, &progress, &cancel)?;
+    let rows = sweep(model, params, settings, &progress, &cancel)?;
     bar.finish_and_clear();
-    let elapsed = started.elapsed().as_secs_f64();
     let interrupted = cancel.load(Ordering::SeqCst) && rows.len() < total;
+    Ok((rows, interrupted))
+}
 
-    let status = SweepStatus {
-        finished: rows.len(),
-        requested: total,
-    };
-    let csv_written = match &args.csv {
-        Some(path) => Some(write_csv(path, &rows, status)?),
-        None => None,
-    };
-    let m = modes(&params, mean_stiffness)?;
-    let critical: Vec<(&'static str, f64)> = m
-        .critical_speeds()
-        .iter()
-        .map(|c| (c.name, rad_s_to_rpm(c.rad_s)))
-        .collect();
-    if let Some(path) = &args.out {
-        write_recording(&status.output_path(path), &rows, &m, status)?;
-    }
-    // Peaks are never looked for across missing speeds: an interrupted sweep reports none.
-    let peaks: Vec<PeakJson> = CURVES
+/// The peaks of every curve, or none for an incomplete sweep: peaks are never looked for
+/// across missing speeds.
+fn reported_peaks(rows: &[SweepRow], status: SweepStatus) -> Vec<PeakJson> {
+    CURVES
         .iter()
         .filter(|_| status.complete())
         .flat_map(|&(curve, name)| {
-            curve_peaks(&rows, curve, REPORTED_PROMINENCE)
+            curve_peaks(rows, curve, REPORTED_PROMINENCE)
                 .into_iter()
                 .map(move |p| PeakJson {
                     curve: name,
@@ -173,84 +236,94 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
                     prominence_n: p.prominence,
                 })
         })
-        .collect();
-    if args.json {
-        let out = SweepJson {
-            model: model_name.clone(),
-            friction_coefficient: params.mesh.friction_coefficient,
-            stiff_bearings: args.stiff_bearings,
-            interrupted,
-            speeds_requested: total,
-            critical_speeds_rpm: critical,
-            peaks,
-            warnings,
-            rows: &rows,
-        };
-        println!("{}", serde_json::to_string_pretty(&out)?);
-    } else {
+        .collect()
+}
+
+/// What the human summary says about the sweep as a whole.
+struct Summary<'a> {
+    model_name: &'a str,
+    friction_coefficient: f64,
+    total: usize,
+    elapsed: f64,
+    mesh_stiffness: f64,
+}
+
+/// The human summary: a title line, the table of rows, the critical speeds, the peaks and the
+/// unconverged speeds and losses of contact.
+fn print_human(
+    args: &Args,
+    s: &Summary,
+    rows: &[SweepRow],
+    critical: &[(&'static str, f64)],
+    peaks: &[PeakJson],
+) {
+    println!(
+        "Sweep {}–{} rpm step {} ({}, μ = {}, {} bearings): {} of {} speeds in {:.1} s",
+        args.from,
+        args.to,
+        args.step,
+        s.model_name,
+        s.friction_coefficient,
+        if args.stiff_bearings {
+            "stiff"
+        } else {
+            "elastic"
+        },
+        rows.len(),
+        s.total,
+        s.elapsed
+    );
+    println!(
+        "{:>7} {:>11} {:>11} {:>11} {:>11} {:>11} {:>5} {:>6}",
+        "rpm", "pin_n_pp", "pin_f_pp", "gear_n_pp", "gear_f_pp", "max_F", "conv", "cycles"
+    );
+    for r in rows {
         println!(
-            "Sweep {}–{} rpm step {} ({model_name}, μ = {}, {} bearings): {} of {} speeds in {elapsed:.1} s",
-            args.from,
-            args.to,
-            args.step,
-            params.mesh.friction_coefficient,
-            if args.stiff_bearings {
-                "stiff"
-            } else {
-                "elastic"
-            },
-            rows.len(),
-            total
+            "{:>7.0} {:>11.1} {:>11.1} {:>11.1} {:>11.1} {:>11.1} {:>5} {:>6}",
+            r.rpm,
+            r.pinion_normal_pp_n,
+            r.pinion_frictional_pp_n,
+            r.gear_normal_pp_n,
+            r.gear_frictional_pp_n,
+            r.max_tooth_force_n,
+            r.converged,
+            r.cycles
         );
-        println!(
-            "{:>7} {:>11} {:>11} {:>11} {:>11} {:>11} {:>5} {:>6}",
-            "rpm", "pin_n_pp", "pin_f_pp", "gear_n_pp", "gear_f_pp", "max_F", "conv", "cycles"
-        );
-        for r in &rows {
-            println!(
-                "{:>7.0} {:>11.1} {:>11.1} {:>11.1} {:>11.1} {:>11.1} {:>5} {:>6}",
-                r.rpm,
-                r.pinion_normal_pp_n,
-                r.pinion_frictional_pp_n,
-                r.gear_normal_pp_n,
-                r.gear_frictional_pp_n,
-                r.max_tooth_force_n,
-                r.converged,
-                r.cycles
-            );
-        }
-        println!(
-            "Critical speeds (eqs 41–43, c = {:.3e} N/m):",
-            m.mesh_stiffness
-        );
-        for (name, rpm) in &critical {
-            println!("  {name:<24} {rpm:>7.0} rpm");
-        }
-        println!(
-            "Peaks (prominence ≥ {:.0} % of the median):",
-            REPORTED_PROMINENCE * 100.0
-        );
-        for p in &peaks {
-            println!(
-                "  {:<24} {:>7.0} rpm  {:>10.1} N (prominence {:.1} N)",
-                p.curve, p.rpm, p.value_n, p.prominence_n
-            );
-        }
-        let unconverged = rows.iter().filter(|r| !r.converged).count();
-        if unconverged > 0 {
-            println!("warning: {unconverged} speeds did not reach the steady-state criterion");
-        }
-        let parted = speeds_where(&rows, |r| r.contact_loss_fraction > 0.0);
-        if !parted.is_empty() {
-            println!(
-                "loss of contact (teeth parted) at {} speeds: {} rpm",
-                parted.len(),
-                parted.join(", ")
-            );
-        }
     }
-    // Back-flank contact is outside eqs 1–17: say so on stderr whatever the output format.
-    let closed = speeds_where(&rows, SweepRow::back_flank_contact);
+    println!(
+        "Critical speeds (eqs 41–43, c = {:.3e} N/m):",
+        s.mesh_stiffness
+    );
+    for (name, rpm) in critical {
+        println!("  {name:<24} {rpm:>7.0} rpm");
+    }
+    println!(
+        "Peaks (prominence ≥ {:.0} % of the median):",
+        REPORTED_PROMINENCE * 100.0
+    );
+    for p in peaks {
+        println!(
+            "  {:<24} {:>7.0} rpm  {:>10.1} N (prominence {:.1} N)",
+            p.curve, p.rpm, p.value_n, p.prominence_n
+        );
+    }
+    let unconverged = rows.iter().filter(|r| !r.converged).count();
+    if unconverged > 0 {
+        println!("warning: {unconverged} speeds did not reach the steady-state criterion");
+    }
+    let parted = speeds_where(rows, |r| r.contact_loss_fraction > 0.0);
+    if !parted.is_empty() {
+        println!(
+            "loss of contact (teeth parted) at {} speeds: {} rpm",
+            parted.len(),
+            parted.join(", ")
+        );
+    }
+}
+
+/// Back-flank contact is outside eqs 1–17: said on stderr whatever the output format.
+fn warn_back_flank_contact(rows: &[SweepRow]) {
+    let closed = speeds_where(rows, SweepRow::back_flank_contact);
     if !closed.is_empty() {
         eprintln!(
             "warning: the back flanks touched (backlash closed) at {} speeds: {} rpm \
@@ -259,17 +332,6 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             closed.join(", ")
         );
     }
-    if interrupted {
-        anyhow::bail!(
-            "interrupted: {} of {} speeds finished (no peaks computed){}",
-            rows.len(),
-            total,
-            csv_written
-                .map(|p| format!(", finished rows written to {}", p.display()))
-                .unwrap_or_default()
-        );
-    }
-    Ok(())
 }
 
 /// The speeds [rpm] of the rows that satisfy `pred`.
