@@ -100,6 +100,8 @@ impl Error {
             | Error::ConfigSyntax { .. }
             | Error::InputFile { .. } => true,
             Error::InFile { source, .. } | Error::AtSpeed { source, .. } => source.is_bad_input(),
+            // A gear too large for the FE model is the input's doing, refused before any work.
+            Error::FiniteElement(FeError::MeshTooLarge { .. }) => true,
             _ => false,
         }
     }

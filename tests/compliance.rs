@@ -840,3 +840,17 @@ mod fe_errors {
         assert!(std::error::Error::source(&fe).is_some());
     }
 }
+
+#[test]
+fn the_fe_mesh_size_estimate_is_within_five_percent_of_the_mesh_built() {
+    // The estimate that refuses oversized gears before meshing (compliance::table::
+    // estimated_elements) against the element count of the paper pinion's production mesh.
+    // 5 %: the spread of the fit over z = 26 … 200 (m = 5 and 10 mm), see its docs.
+    use gearscope::compliance::table::estimated_elements;
+    let params = Params::default();
+    let settings = no_cache();
+    let (profile, built) = paper_pinion(&settings, &params);
+    let estimate = estimated_elements(&profile, params.pinion.shaft_radius, &settings).unwrap();
+    let actual = built.model.mesh.elements.len();
+    common::assert_relative("estimated elements", estimate as f64, actual as f64, 0.05);
+}

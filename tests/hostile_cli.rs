@@ -325,3 +325,22 @@ fn a_load_the_face_cannot_carry_is_flagged_in_the_json() {
     assert!(codes.contains(&"contact_half_width"), "{codes:?}");
     assert!(e.contains("load too high for this face width"), "{e}");
 }
+
+#[test]
+fn a_gear_whose_fe_mesh_would_exceed_the_memory_budget_is_refused_before_meshing() {
+    // A 400-tooth gear at m = 5 mm: about 2.3 million elements (the paper's gear: 30 000).
+    // Refused at once (no meshing: well under a second even in a debug build), exit 2, saying
+    // the estimate, the limit and what to do; the linear stand-in still runs it.
+    let started = Instant::now();
+    refused(
+        &["--set", "gear.teeth=400", "static"],
+        &["elements", "888888", "memory budget", "--model linear"],
+    );
+    assert!(
+        started.elapsed() < Duration::from_secs(5),
+        "took {:?}",
+        started.elapsed()
+    );
+    let o = gearscope(&["--set", "gear.teeth=400", "static", "--model", "linear"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}

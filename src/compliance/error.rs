@@ -6,6 +6,18 @@ use thiserror::Error;
 /// the load cases, the flexibility table, or the contact-force solve of eqs 30–31.
 #[derive(Debug, Error)]
 pub enum FeError {
+    /// The gears' meshes would not fit the memory budget: refused before meshing.
+    #[error(
+        "the finite-element meshes would have about {estimated_elements} elements, more than the \
+         {limit} that fit the memory budget of {budget_gb} GB ({what}); gears this large are far \
+         from the paper's: use the linear stand-in model (`--model linear` of static, run, sweep …) or smaller gears"
+    )]
+    MeshTooLarge {
+        estimated_elements: usize,
+        limit: usize,
+        budget_gb: f64,
+        what: String,
+    },
     /// A boundary loop with fewer than three vertices.
     #[error("a boundary loop with {vertices} vertices cannot be meshed")]
     TooFewVertices { vertices: usize },

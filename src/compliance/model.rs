@@ -65,12 +65,41 @@ thread_local! {
     static SCRATCH: RefCell<Vec<Contact>> = RefCell::new(Vec::with_capacity(2 * MAX_CONTACTS));
 }
 
+/// Refuses, before any meshing, gears whose two FE meshes would exceed the memory budget
+/// ([`super::table::MAX_FE_ELEMENTS`]).
+fn check_mesh_size(
+    kin: &MeshKinematics,
+    params: &Params,
+    settings: &ComplianceSettings,
+) -> Result<()> {
+    use super::table::{estimated_elements, FE_MEMORY_BUDGET_BYTES, MAX_FE_ELEMENTS};
+    let pinion = estimated_elements(kin.pinion_profile(), params.pinion.shaft_radius, settings)?;
+    let gear = estimated_elements(kin.gear_profile(), params.gear.shaft_radius, settings)?;
+    if pinion + gear <= MAX_FE_ELEMENTS {
+        return Ok(());
+    }
+    let pair = kin.pair();
+    Err(super::error::FeError::MeshTooLarge {
+        estimated_elements: pinion + gear,
+        limit: MAX_FE_ELEMENTS,
+        budget_gb: FE_MEMORY_BUDGET_BYTES / 1e9,
+        what: format!(
+            "pinion z = {} about {pinion}, gear z = {} about {gear}, module {} mm",
+            pair.pinion.teeth,
+            pair.gear.teeth,
+            params.geometry.module * 1e3
+        ),
+    }
+    .into())
+}
+
 impl FeMesh {
     /// Builds (or loads from the cache) both gears' tables for `params`.
     pub fn new(params: &Params, settings: &ComplianceSettings) -> Result<Self> {
         settings.validate()?;
         let pair = GearPair::new(params);
         let kin = MeshKinematics::new(&pair)?;
+        check_mesh_size(&kin, params, settings)?;
         // The two gears' models are independent: build them side by side.
         let (p, g) = rayon::join(
             || cache::table_for(&kin, Member::Pinion, params, settings),

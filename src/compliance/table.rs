@@ -450,6 +450,45 @@ pub struct BuiltModel {
     pub load_nodes: Vec<usize>,
 }
 
+/// The memory budget of the finite-element models of both gears [bytes].
+pub const FE_MEMORY_BUDGET_BYTES: f64 = 8.0e9;
+
+/// Peak memory per element of a gear's FE model and its table [bytes], measured: the tables of
+/// a z = 200 and a z = 26 gear (m = 5 mm, 579 000 elements together) took 4.9 GB peak.
+pub const FE_BYTES_PER_ELEMENT: f64 = 9.0e3;
+
+/// The most elements the two gears' meshes may have together (the budget over the bytes per
+/// element: about 890 000).
+pub const MAX_FE_ELEMENTS: usize = (FE_MEMORY_BUDGET_BYTES / FE_BYTES_PER_ELEMENT) as usize;
+
+/// The element count the mesher will produce for a gear, estimated from its outline without
+/// meshing: 1.52 A / A_max + 2.38 N_b (A the body's area, A_max the largest element area, N_b
+/// the outline's vertices), the least-squares fit (relative) to the production meshes of
+/// z = 20 … 200 at m = 5 and 10 mm, all within 5 %.
+pub fn estimated_elements(
+    profile: &ToothProfile,
+    shaft_radius: f64,
+    settings: &ComplianceSettings,
+) -> Result<usize> {
+    let grid = flank_grid(profile, settings)?;
+    let boundary = gear_boundary(profile, &grid, settings, shaft_radius)?;
+    let area = polygon_area(&boundary.outline) - polygon_area(&boundary.shaft);
+    let estimate = 1.52 * area / settings.max_element_area + 2.38 * boundary.outline.len() as f64;
+    Ok(estimate.ceil() as usize)
+}
+
+/// The area enclosed by a closed polygon [m²] (shoelace formula).
+fn polygon_area(polygon: &[[f64; 2]]) -> f64 {
+    let n = polygon.len();
+    let twice: f64 = (0..n)
+        .map(|i| {
+            let (a, b) = (polygon[i], polygon[(i + 1) % n]);
+            a[0] * b[1] - b[0] * a[1]
+        })
+        .sum();
+    0.5 * twice.abs()
+}
+
 /// Builds the FE model of one gear and its flexibility table (see the module docs).
 pub fn build_table(
     profile: &ToothProfile,
