@@ -27,11 +27,17 @@ pub const MAX_INPUT_FILE_BYTES: u64 = 4 * 1024 * 1024;
 /// Parses a configuration from TOML text and validates it. Keys left out take the paper's
 /// values. Every problem is reported at once.
 pub fn parse(text: &str) -> Result<Params> {
+    parse_in(text, None)
+}
+
+/// [`parse`] for a file in the folder `base`: a relative `profile_deviation_csv` path is read
+/// from there (from the working directory when `base` is None).
+pub fn parse_in(text: &str, base: Option<&Path>) -> Result<Params> {
     let user: toml::Table = toml::from_str(text).map_err(|e| Error::ConfigSyntax {
         source: Box::new(e),
     })?;
     let mut params = Params::default();
-    let mut errors = apply_table(&mut params, &user);
+    let mut errors = apply_table(&mut params, &user, base);
     for (section, gear) in [("pinion", &mut params.pinion), ("gear", &mut params.gear)] {
         let given = user
             .get(section)
@@ -57,7 +63,7 @@ pub fn parse(text: &str) -> Result<Params> {
 
 /// Sets every key of `user` on `params`; returns the keys that cannot be used (unknown, wrong
 /// type, an integer that is not whole) — ranges are checked afterwards, on the whole set.
-fn apply_table(params: &mut Params, user: &toml::Table) -> Vec<FieldError> {
+fn apply_table(params: &mut Params, user: &toml::Table, base: Option<&Path>) -> Vec<FieldError> {
     let mut errors = Vec::new();
     for (section_name, value) in user {
         let Some(section) = Section::ALL.iter().find(|s| s.name() == section_name) else {
@@ -90,23 +96,71 @@ fn apply_table(params: &mut Params, user: &toml::Table) -> Vec<FieldError> {
             });
             continue;
         };
-        for (name, value) in keys {
-            let key = format!("{section_name}.{name}");
-            match table::spec(&key) {
-                None => errors.push(FieldError {
-                    field: key,
-                    value: "(unknown key)".into(),
-                    allowed: format!("one of the keys {}", key_list(*section)),
-                }),
-                Some(spec) => {
-                    if let Err(e) = apply_value(params, spec, value) {
-                        errors.push(e);
-                    }
-                }
-            }
-        }
+        apply_keys(params, *section, section_name, keys, base, &mut errors);
     }
     errors
+}
+
+/// Sets the keys of the table `prefix` (`pinion`, `pinion.modification`) of `section`; a
+/// sub-table whose keys belong to the section (`[pinion.modification]`) is read in turn.
+fn apply_keys(
+    params: &mut Params,
+    section: Section,
+    prefix: &str,
+    keys: &toml::Table,
+    base: Option<&Path>,
+    errors: &mut Vec<FieldError>,
+) {
+    for (name, value) in keys {
+        let key = format!("{prefix}.{name}");
+        match (table::spec(&key), value) {
+            (Some(spec), _) => {
+                if let Err(e) = apply_value(params, spec, value, base) {
+                    errors.push(e);
+                }
+            }
+            (None, toml::Value::Table(sub))
+                if section
+                    .parameters()
+                    .any(|s| s.key.starts_with(&format!("{key}."))) =>
+            {
+                apply_keys(params, section, &key, sub, base, errors)
+            }
+            (None, _) => errors.push(FieldError {
+                field: key,
+                value: "(unknown key)".into(),
+                allowed: format!("one of the keys {}", key_list(section)),
+            }),
+        }
+    }
+}
+
+/// Reads a measured profile deviation CSV for the key `spec` (the path as written, relative to
+/// `base` when given): an empty path clears it.
+pub fn read_profile_deviation(
+    spec: &ParamSpec,
+    written: &str,
+    base: Option<&Path>,
+) -> Result<crate::geometry::modification::MeasuredProfile, FieldError> {
+    use crate::geometry::modification::{parse_profile_csv, MeasuredProfile};
+    if written.is_empty() {
+        return Ok(MeasuredProfile::default());
+    }
+    let bad = |why: String| FieldError {
+        field: spec.key.to_string(),
+        value: table::toml_string(written),
+        allowed: why,
+    };
+    let path = Path::new(written);
+    let full = match base {
+        Some(b) if path.is_relative() => b.join(path),
+        _ => path.to_path_buf(),
+    };
+    let text =
+        read_input_file(&full).map_err(|e| bad(format!("a readable file ({})", e.report())))?;
+    let samples =
+        parse_profile_csv(&text).map_err(|why| bad(format!("a profile CSV with {why}")))?;
+    MeasuredProfile::new(written, &samples).map_err(|why| bad(format!("a profile CSV with {why}")))
 }
 
 /// Sets one key from its TOML value (in the key's unit).
@@ -114,6 +168,7 @@ fn apply_value(
     params: &mut Params,
     spec: &ParamSpec,
     value: &toml::Value,
+    base: Option<&Path>,
 ) -> Result<(), FieldError> {
     let wrong = |what: &str| FieldError {
         field: spec.key.to_string(),
@@ -121,6 +176,39 @@ fn apply_value(
         allowed: what.to_string(),
     };
     let shown = match (spec.kind, value) {
+        (Kind::Path(access), toml::Value::String(s)) => {
+            let profile = read_profile_deviation(spec, s, base)?;
+            (access.set)(params, profile);
+            return Ok(());
+        }
+        (Kind::Path(_), _) => {
+            return Err(wrong(&format!("a quoted path: {}", spec.allowed(params))))
+        }
+        (Kind::ToothList(access), toml::Value::Array(items)) => {
+            let mut values = Vec::with_capacity(items.len());
+            for item in items {
+                match item {
+                    toml::Value::Float(f) => values.push(spec.conversion.to_si(*f)),
+                    toml::Value::Integer(i) => values.push(spec.conversion.to_si(*i as f64)),
+                    _ => {
+                        return Err(wrong(&format!(
+                            "a list of numbers: {}",
+                            spec.allowed(params)
+                        )))
+                    }
+                }
+            }
+            if !(access.set)(params, &values) {
+                return Err(wrong(&spec.allowed(params)));
+            }
+            return Ok(());
+        }
+        (Kind::ToothList(_), _) => {
+            return Err(wrong(&format!(
+                "a list of numbers: {}",
+                spec.allowed(params)
+            )))
+        }
         (Kind::Choice(names), toml::Value::String(s)) => names
             .iter()
             .position(|n| n == s)
@@ -203,7 +291,7 @@ pub fn read_input_file(path: &Path) -> Result<String> {
 /// Reads, parses and validates a configuration file; errors name the file.
 pub fn load(path: &Path) -> Result<Params> {
     let text = read_input_file(path)?;
-    parse(&text).map_err(|e| Error::InFile {
+    parse_in(&text, path.parent()).map_err(|e| Error::InFile {
         path: path.display().to_string(),
         source: Box::new(e),
     })
@@ -251,14 +339,16 @@ pub fn apply_overrides(params: &Params, overrides: &[String]) -> Result<Params> 
         // The value is read as TOML (a number, or a quoted or bare choice name).
         let value = value.trim();
         let parsed = match spec.kind {
-            Kind::Choice(_) => Ok(toml::Value::String(value.trim_matches('"').to_string())),
+            Kind::Choice(_) | Kind::Path(_) => {
+                Ok(toml::Value::String(value.trim_matches('"').to_string()))
+            }
             _ => format!("v = {value}")
                 .parse::<toml::Table>()
                 .map(|mut t| t.remove("v").unwrap_or(toml::Value::Boolean(false))),
         };
         match parsed {
             Ok(v) => {
-                if let Err(mut e) = apply_value(&mut out, spec, &v) {
+                if let Err(mut e) = apply_value(&mut out, spec, &v, None) {
                     e.field = spec.key.to_string();
                     errors.push(e);
                 }
@@ -299,34 +389,22 @@ pub fn to_toml(params: &Params) -> Result<String> {
     );
     for section in Section::ALL {
         out.push_str(&format!("\n[{}]  # {}\n", section.name(), section.doc()));
+        // Keys of sub-tables (`modification.tip_relief_um`) follow under their own header.
+        let mut table = String::new();
         for spec in section.parameters() {
-            let shown = spec.shown(params);
-            let value = match spec.kind {
-                Kind::Choice(_) => format!("\"{}\"", spec.format_shown(shown)),
-                Kind::Integer => format!("{shown}"),
-                Kind::Real => toml_float(shown),
+            let (sub, name) = match spec.name().rsplit_once('.') {
+                Some((sub, name)) => (sub, name),
+                None => ("", spec.name()),
             };
-            let line = format!("{} = {value}", spec.name());
+            if sub != table {
+                out.push_str(&format!("\n[{}.{sub}]\n", section.name()));
+                table = sub.to_string();
+            }
+            let line = format!("{name} = {}", spec.toml_value(params));
             out.push_str(&format!("{line:<40} # {}\n", spec.doc));
         }
     }
     Ok(out)
-}
-
-/// A float as TOML writes it, shortest round-trip form, always with a `.` or an exponent.
-fn toml_float(v: f64) -> String {
-    if v.is_nan() {
-        return "nan".into();
-    }
-    if v.is_infinite() {
-        return if v > 0.0 { "inf".into() } else { "-inf".into() };
-    }
-    let text = table::fmt_number(v);
-    if text.contains(['.', 'e']) {
-        text
-    } else {
-        format!("{text}.0")
-    }
 }
 
 /// Every problem of `params` at once: each field's range, then (when those all hold) the
@@ -362,6 +440,20 @@ fn geometry_problems(p: &Params) -> Vec<FieldError> {
     let alpha = p.geometry.pressure_angle;
     let rack = &p.geometry.rack;
     let mut errors = Vec::new();
+    for (name, m) in [
+        ("pinion", &p.pinion.modification),
+        ("gear", &p.gear.modification),
+    ] {
+        for (what, relief) in [("tip", &m.tip_relief), ("root", &m.root_relief)] {
+            if relief.amount > 0.0 && !(relief.roll_length > 0.0) {
+                errors.push(FieldError {
+                    field: format!("{name}.modification.{what}_relief_roll_length_mm"),
+                    value: table::fmt_number(relief.roll_length / MM),
+                    allowed: format!("> 0 when {what}_relief_um > 0 (the relief needs a length)"),
+                });
+            }
+        }
+    }
     for (name, gear, params) in [
         ("pinion", &pair.pinion, &p.pinion),
         ("gear", &pair.gear, &p.gear),

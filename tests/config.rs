@@ -281,6 +281,8 @@ fn toml_setting(spec: &ParamSpec, shown: f64) -> String {
     let (section, name) = spec.key.split_once('.').unwrap();
     let value = match spec.kind {
         Kind::Integer => format!("{}", shown as i64),
+        // A per-tooth list: the value on every tooth of the paper's 20.
+        Kind::ToothList(_) => format!("[{}]", vec![format!("{shown:?}"); 20].join(", ")),
         _ => format!("{shown:?}"),
     };
     format!("[{section}]\n{name} = {value}\n")
@@ -307,10 +309,11 @@ fn every_keys_range_is_enforced_at_both_ends() {
     let defaults = Params::default();
     let mut checked = 0;
     let mut failures = Vec::new();
-    for spec in PARAMETERS
+    let numbers: Vec<&ParamSpec> = PARAMETERS
         .iter()
-        .filter(|s| !matches!(s.kind, Kind::Choice(_)))
-    {
+        .filter(|s| !matches!(s.kind, Kind::Choice(_) | Kind::Path(_)))
+        .collect();
+    for spec in numbers.iter().copied() {
         for (bound, sign) in [(&spec.min, -1.0), (&spec.max, 1.0)] {
             let v = bound
                 .value(&defaults)
@@ -346,6 +349,10 @@ fn every_keys_range_is_enforced_at_both_ends() {
         }
         for bad in ["nan", "inf", "-inf"] {
             let (section, name) = spec.key.split_once('.').unwrap();
+            let bad = match spec.kind {
+                Kind::ToothList(_) => format!("[{}]", vec![bad; 20].join(", ")),
+                _ => bad.to_string(),
+            };
             let result = config::parse(&format!("[{section}]\n{name} = {bad}\n"));
             match result {
                 Err(e) if e.fields().iter().any(|f| f.field == spec.key) => {}
@@ -353,7 +360,7 @@ fn every_keys_range_is_enforced_at_both_ends() {
             }
         }
     }
-    assert_eq!(checked, 2 * (PARAMETERS.len() - 1));
+    assert_eq!(checked, 2 * numbers.len());
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 

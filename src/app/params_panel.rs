@@ -61,6 +61,10 @@ pub struct ParamsPanel {
     pub errors: Vec<(String, String)>,
     pub file: String,
     pub file_message: Option<(bool, String)>,
+    /// Text being edited in the list and path fields (by key), and the problems of texts that
+    /// could not be read (never applied).
+    texts: std::collections::HashMap<&'static str, String>,
+    text_errors: Vec<(String, String)>,
 }
 
 impl ParamsPanel {
@@ -70,6 +74,8 @@ impl ParamsPanel {
             errors: validate(params),
             file: "gearscope.toml".into(),
             file_message: None,
+            texts: Default::default(),
+            text_errors: Vec::new(),
         }
     }
 
@@ -84,6 +90,8 @@ impl ParamsPanel {
                 .clicked()
             {
                 self.draft = Params::default();
+                self.texts.clear();
+                self.text_errors.clear();
                 changed = true;
             }
             if ui
@@ -92,6 +100,8 @@ impl ParamsPanel {
                 .clicked()
             {
                 self.draft = *applied;
+                self.texts.clear();
+                self.text_errors.clear();
                 changed = true;
             }
         });
@@ -111,6 +121,7 @@ impl ParamsPanel {
         }
         if changed {
             self.errors = validate(&self.draft);
+            self.errors.extend(self.text_errors.iter().cloned());
         }
         if !self.errors.is_empty() {
             ui.colored_label(
@@ -150,6 +161,8 @@ impl ParamsPanel {
                 match load_toml(Path::new(&self.file)) {
                     Ok(p) => {
                         self.draft = p;
+                        self.texts.clear();
+                        self.text_errors.clear();
                         self.errors = validate(&p);
                         self.file_message =
                             Some((true, format!("loaded {} (press Apply)", self.file)));
@@ -229,6 +242,11 @@ impl ParamsPanel {
                 }
                 resp
             }
+            Kind::ToothList(_) | Kind::Path(_) => {
+                let (resp, edited) = self.text_field(ui, spec, label.id);
+                changed |= edited;
+                resp
+            }
         };
         if let Some(msg) = &error {
             resp = resp.on_hover_text(msg);
@@ -242,6 +260,63 @@ impl ParamsPanel {
         ui.label(spec.unit);
         ui.end_row();
         changed
+    }
+}
+
+impl ParamsPanel {
+    /// A list (comma-separated values in the key's unit) or path field: applied to the draft
+    /// when it reads, else listed as a problem of its key. Returns the response and whether
+    /// the draft (or the problems) changed.
+    fn text_field(
+        &mut self,
+        ui: &mut egui::Ui,
+        spec: &ParamSpec,
+        label: egui::Id,
+    ) -> (egui::Response, bool) {
+        let shown = match spec.kind {
+            Kind::Path(access) => (access.get)(&self.draft).path().to_string(),
+            _ => {
+                let v = spec.toml_value(&self.draft);
+                v.trim_start_matches('[').trim_end_matches(']').to_string()
+            }
+        };
+        let buf = self.texts.entry(spec.key).or_insert(shown);
+        let resp = ui.text_edit_singleline(buf).labelled_by(label);
+        let commit = match spec.kind {
+            Kind::Path(_) => resp.lost_focus(),
+            _ => resp.changed(),
+        };
+        if !commit {
+            return (resp, false);
+        }
+        let text = buf.trim().to_string();
+        let result = match spec.kind {
+            Kind::Path(access) => crate::config::read_profile_deviation(spec, &text, None)
+                .map(|m| (access.set)(&mut self.draft, m))
+                .map_err(|e| e.to_string()),
+            Kind::ToothList(access) => {
+                let values: Result<Vec<f64>, _> = text
+                    .split(',')
+                    .map(str::trim)
+                    .filter(|t| !t.is_empty())
+                    .map(|t| t.parse::<f64>().map(|v| spec.conversion.to_si(v)))
+                    .collect();
+                match values {
+                    Ok(v) if (access.set)(&mut self.draft, &v) => Ok(()),
+                    _ => Err(format!(
+                        "{} = {text} is not a list of numbers: {}",
+                        spec.key,
+                        spec.allowed(&self.draft)
+                    )),
+                }
+            }
+            _ => Ok(()),
+        };
+        self.text_errors.retain(|(k, _)| k != spec.key);
+        if let Err(msg) = result {
+            self.text_errors.push((spec.key.to_string(), msg));
+        }
+        (resp, true)
     }
 }
 
@@ -289,13 +364,15 @@ mod tests {
             .collect();
         assert_eq!(panel, config_keys);
         let written = crate::config::to_toml(&Params::default()).unwrap();
+        let table: toml::Table = written.parse().unwrap();
         for key in panel {
-            let (section, name) = key.split_once('.').unwrap();
-            let table: toml::Table = written.parse().unwrap();
-            assert!(
-                table[section].get(name).is_some(),
-                "{key} not in the saved file"
-            );
+            let mut parts = key.split('.');
+            let mut node = &table[parts.next().unwrap()];
+            for part in parts {
+                node = node
+                    .get(part)
+                    .unwrap_or_else(|| panic!("{key} not in the saved file"));
+            }
         }
     }
 

@@ -33,6 +33,8 @@ use crate::geometry::{GearPair, ToothProfile};
 use crate::Result;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
+mod modified;
+
 /// Per-gear constants of the search.
 #[derive(Debug, Clone, PartialEq)]
 struct Side {
@@ -102,6 +104,9 @@ pub struct MeshKinematics {
     gear: ToothProfile,
     p: Side,
     g: Side,
+    /// Both gears' modifications evaluated on their flanks; None for ideal gears, whose search
+    /// is then exactly that of eqs 1–17.
+    modified: Option<Box<modified::Modified>>,
 }
 
 /// Rigid start and end of the active profile, as pinion roll lengths on the line of action [m].
@@ -129,13 +134,40 @@ impl MeshKinematics {
     pub fn new(pair: &GearPair) -> Result<Self> {
         let pinion = ToothProfile::new(&pair.pinion)?;
         let gear = ToothProfile::new(&pair.gear)?;
-        Ok(Self {
+        let mut kin = Self {
             pair: *pair,
             p: Side::new(&pinion),
             g: Side::new(&gear),
             pinion,
             gear,
-        })
+            modified: None,
+        };
+        if !(pair.pinion_modification.is_none() && pair.gear_modification.is_none()) {
+            kin.modified = Some(Box::new(modified::Modified::new(&kin)));
+        }
+        Ok(kin)
+    }
+
+    /// Each gear's modification evaluated on its flank (pinion, gear), or None for the ideal
+    /// pair. The fields are public for drawing: relief starts, per-tooth turns and offsets.
+    pub fn modifiers(
+        &self,
+    ) -> Option<(
+        &crate::geometry::modification::FlankModifier,
+        &crate::geometry::modification::FlankModifier,
+    )> {
+        self.modified.as_deref().map(|m| (&m.p, &m.g))
+    }
+
+    /// Roll length where the active profile of `member` starts (rigid, undeflected) [m]: the
+    /// pinion's at the gear's involute end, the gear's at the pinion's (each at least its form
+    /// point). Root reliefs are measured from here.
+    pub fn active_start_roll_length(&self, member: crate::geometry::Member) -> f64 {
+        let l0 = self.pair.center_distance * self.pair.working_pressure_angle.sin();
+        match member {
+            crate::geometry::Member::Pinion => (l0 - self.g.rho_end).max(self.p.rho_form),
+            crate::geometry::Member::Gear => (l0 - self.p.rho_end).max(self.g.rho_form),
+        }
     }
 
     pub fn pair(&self) -> &GearPair {
@@ -183,8 +215,12 @@ impl MeshKinematics {
 /// The line of centres at a deflected position.
 #[derive(Debug, Clone, Copy)]
 struct Centres {
+    /// Centres of the tooth rings [m] (the axes, unless a ring is eccentric).
     cp: [f64; 2],
     cg: [f64; 2],
+    /// The axes of rotation [m]: the lever arms are taken about them.
+    axis_p: [f64; 2],
+    axis_g: [f64; 2],
     /// Centre distance a (eq 1) and τ (eq 2).
     a: f64,
     tau: f64,
@@ -194,10 +230,26 @@ struct Centres {
 }
 
 fn centres(kin: &MeshKinematics, deflection: &BearingDeflection) -> Option<Centres> {
+    let (axis_p, axis_g) = axes(kin, deflection);
+    line_of_centres(kin, axis_p, axis_g, axis_p, axis_g)
+}
+
+/// The axes of rotation at the bearing deflections, world frame [m].
+fn axes(kin: &MeshKinematics, deflection: &BearingDeflection) -> ([f64; 2], [f64; 2]) {
     let dp = pinion_deflection_world(deflection);
     let dg = gear_deflection_world(deflection);
-    let cp = dp;
-    let cg = [kin.pair.center_distance + dg[0], dg[1]];
+    (dp, [kin.pair.center_distance + dg[0], dg[1]])
+}
+
+/// The line of centres of the tooth rings centred at `cp`, `cg`, turning about the axes
+/// `axis_p`, `axis_g` (eqs 1–2, 5).
+fn line_of_centres(
+    kin: &MeshKinematics,
+    cp: [f64; 2],
+    cg: [f64; 2],
+    axis_p: [f64; 2],
+    axis_g: [f64; 2],
+) -> Option<Centres> {
     let d = [cg[0] - cp[0], cg[1] - cp[1]];
     let a = d[0].hypot(d[1]);
     let sum = kin.p.base + kin.g.base;
@@ -209,6 +261,8 @@ fn centres(kin: &MeshKinematics, deflection: &BearingDeflection) -> Option<Centr
     Some(Centres {
         cp,
         cg,
+        axis_p,
+        axis_g,
         a,
         tau,
         phi: -tau - alpha,
@@ -315,8 +369,8 @@ type Teeth = (i32, i32);
 /// The contact of a candidate pair found by [`search`]: lever arms and normal slope from its
 /// points and normal.
 fn contact(c: &Centres, (pinion_tooth, gear_tooth): Teeth, geo: &Geometric) -> Contact {
-    let dp = sub(geo.xp, c.cp);
-    let dg = sub(geo.xg, c.cg);
+    let dp = sub(geo.xp, c.axis_p);
+    let dg = sub(geo.xg, c.axis_g);
     Contact {
         pinion_tooth,
         gear_tooth,
@@ -352,6 +406,9 @@ fn search(
     let margin = window.margin;
     if !(gamma_pinion.is_finite() && gamma_gear.is_finite() && margin.is_finite()) {
         return;
+    }
+    if let Some(m) = kin.modified.as_deref() {
+        return modified::search(kin, m, gamma_pinion, gamma_gear, deflection, window, emit);
     }
     let Some(c) = centres(kin, deflection) else {
         return;

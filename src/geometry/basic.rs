@@ -7,6 +7,7 @@
 //! - Tooth k of a gear is tooth 0 turned by k·2π/z (k may be negative).
 
 use super::involute::{inv, inv_inverse};
+use super::modification::FlankModification;
 use crate::params::{PairGeometryParams, Params};
 
 /// Which member of the pair.
@@ -150,6 +151,10 @@ pub struct GearPair {
     pub working_pressure_angle: f64,
     /// Face width L [m].
     pub face_width: f64,
+    /// Each gear's profile modifications and deviations (none for the paper's set); the contact
+    /// search meets the modified flanks ([`crate::contact::MeshKinematics`]).
+    pub pinion_modification: FlankModification,
+    pub gear_modification: FlankModification,
 }
 
 impl GearPair {
@@ -187,6 +192,8 @@ impl GearPair {
             center_distance,
             working_pressure_angle,
             face_width: geo.face_width,
+            pinion_modification: params.pinion.modification,
+            gear_modification: params.gear.modification,
         }
     }
 

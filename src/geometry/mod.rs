@@ -4,10 +4,14 @@
 //! - [`basic`]: closed-form radii, working pressure angle, contact ratio ([`GearGeometry`], [`GearPair`]).
 //! - [`profile`]: the rack-generated tooth outline (involute, trochoidal fillet, tip rounding) and
 //!   the working flank by flank coordinate ([`ToothProfile`]).
+//! - [`modification`]: profile modifications (tip/root relief, a measured deviation) and
+//!   manufacturing deviations (pitch, flank offsets, eccentricity) of a gear.
 
 pub mod basic;
 pub mod involute;
+pub mod modification;
 pub mod profile;
 
 pub use basic::{GearGeometry, GearPair, Member};
+pub use modification::{FlankModification, Relief, ReliefShape};
 pub use profile::{FlankLimits, FlankPoint, ToothProfile};

@@ -83,6 +83,10 @@ pub struct GearParams {
     /// steel disc (ρπL·r² = 1.53 kg at r ≈ 49.8 mm), so the body is modelled solid down to a
     /// 30 mm shaft seat.
     pub shaft_radius: f64,
+    /// Profile modifications and manufacturing deviations (config `[pinion.modification]` /
+    /// `[gear.modification]`). Default: none (the paper's ideal involute).
+    #[serde(default)]
+    pub modification: crate::geometry::modification::FlankModification,
 }
 
 impl GearParams {
@@ -95,6 +99,7 @@ impl GearParams {
             bearing_stiffness,
             bearing_damping: 1400.0,
             shaft_radius: 15.0e-3,
+            modification: Default::default(),
         }
     }
 }

@@ -9,6 +9,7 @@
 //! Values are *shown* in the key's engineering unit (mm, deg, GPa …) and stored in SI in
 //! [`Params`]; [`Conversion`] converts between the two exactly as the config file always did.
 
+use crate::geometry::modification::{MeasuredProfile, ReliefShape, ToothValues, RELIEF_SHAPES};
 use crate::params::{Params, PlaneModel};
 
 /// The sections of the configuration file, in file order.
@@ -82,6 +83,8 @@ pub enum Conversion {
     Factor(f64),
     /// SI [rad] = shown [deg] converted by `to_radians`.
     Degrees,
+    /// SI = shown / divisor (µm: 1e6; exact round trips where a factor 1e-6 is not).
+    Divisor(f64),
 }
 
 impl Conversion {
@@ -89,18 +92,20 @@ impl Conversion {
         match self {
             Conversion::Factor(f) => shown * f,
             Conversion::Degrees => shown.to_radians(),
+            Conversion::Divisor(d) => shown / d,
         }
     }
     pub fn from_si(self, si: f64) -> f64 {
         match self {
             Conversion::Factor(f) => si / f,
             Conversion::Degrees => si.to_degrees(),
+            Conversion::Divisor(d) => si * d,
         }
     }
 }
 
 /// What kind of value a parameter takes.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub enum Kind {
     /// A real number.
     Real,
@@ -108,6 +113,41 @@ pub enum Kind {
     Integer,
     /// One of the listed names; the accessor's value is the index into the list.
     Choice(&'static [&'static str]),
+    /// One real number per tooth of a gear (its length must equal that gear's tooth count; an
+    /// empty list: none), each in the parameter's range and unit. The scalar accessors are
+    /// unused; [`ListAccess`] reads and writes the list.
+    ToothList(ListAccess),
+    /// The path of a measured profile-deviation CSV file, read at the edge (config, panel);
+    /// empty: none. [`PathAccess`] reads and writes what was read.
+    Path(PathAccess),
+}
+
+impl PartialEq for Kind {
+    /// Kinds are equal when they are the same variant (choices: with the same names).
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (Kind::Choice(a), Kind::Choice(b)) => a == b,
+            _ => std::mem::discriminant(self) == std::mem::discriminant(other),
+        }
+    }
+}
+
+/// Accessors of a per-tooth list (SI values).
+#[derive(Debug, Clone, Copy)]
+pub struct ListAccess {
+    /// The tooth count the list's length must equal.
+    pub teeth: fn(&Params) -> u32,
+    pub get: fn(&Params) -> &[f64],
+    /// Sets the list; false (nothing set) when it is longer than
+    /// [`crate::geometry::modification::MAX_LISTED_TEETH`].
+    pub set: fn(&mut Params, &[f64]) -> bool,
+}
+
+/// Accessors of a measured profile deviation read from a file.
+#[derive(Debug, Clone, Copy)]
+pub struct PathAccess {
+    pub get: fn(&Params) -> &MeasuredProfile,
+    pub set: fn(&mut Params, MeasuredProfile),
 }
 
 /// One end of an allowed range, in the shown unit.
@@ -243,7 +283,33 @@ impl ParamSpec {
                 .get(shown as usize)
                 .map_or_else(|| fmt_number(shown), |n| (*n).to_string()),
             Kind::Integer => format!("{shown}"),
-            Kind::Real => fmt_number(shown),
+            Kind::Real | Kind::ToothList(_) | Kind::Path(_) => fmt_number(shown),
+        }
+    }
+
+    /// The value in `p` as written in a configuration file: a number, a quoted choice name,
+    /// a list of numbers in the key's unit, or a quoted path.
+    pub fn toml_value(&self, p: &Params) -> String {
+        match self.kind {
+            Kind::ToothList(list) => {
+                let items: Vec<String> = (list.get)(p)
+                    .iter()
+                    .map(|v| toml_float(self.conversion.from_si(*v)))
+                    .collect();
+                format!("[{}]", items.join(", "))
+            }
+            Kind::Path(path) => toml_string((path.get)(p).path()),
+            Kind::Choice(_) => toml_string(&self.format_shown(self.shown(p))),
+            Kind::Integer => format!("{}", self.shown(p)),
+            Kind::Real => toml_float(self.shown(p)),
+        }
+    }
+
+    /// The default as the README shows it.
+    pub fn default_text(&self) -> String {
+        match self.kind {
+            Kind::ToothList(_) | Kind::Path(_) => "none".into(),
+            _ => self.format_shown(self.default_shown()),
         }
     }
 
@@ -253,6 +319,14 @@ impl ParamSpec {
         if let Kind::Choice(names) = self.kind {
             let list: Vec<String> = names.iter().map(|n| format!("\"{n}\"")).collect();
             return format!("one of {}", list.join(", "));
+        }
+        if let Kind::Path(_) = self.kind {
+            return format!(
+                "\"\" (none) or a CSV file of at most {} bytes with the columns roll_length_mm, \
+                 deviation_um: 2 to {} rows, roll length strictly increasing, finite numbers",
+                crate::config::MAX_INPUT_FILE_BYTES,
+                crate::geometry::modification::MAX_PROFILE_SAMPLES
+            );
         }
         let end = |b: &Bound, is_lower: bool| match b.limit {
             Limit::None => "∞".to_string(),
@@ -271,11 +345,19 @@ impl ParamSpec {
         } else {
             ""
         };
-        format!(
+        let range = format!(
             "{lo}{}, {}{hi}{whole}",
             end(&self.min, true),
             end(&self.max, false)
-        )
+        );
+        match self.kind {
+            Kind::ToothList(list) => format!(
+                "[] (none) or one value per tooth ({} values, at most {}), each in {range}",
+                (list.teeth)(p),
+                crate::geometry::modification::MAX_LISTED_TEETH
+            ),
+            _ => range,
+        }
     }
 
     /// Whether `shown` (in the key's unit) lies in the allowed range for the parameter set `p`.
@@ -313,7 +395,28 @@ impl ParamSpec {
 
     /// The error for this parameter's value in `p`, if it is out of range.
     pub fn check(&self, p: &Params) -> Option<FieldError> {
-        self.check_named(self.key, p, self.shown(p))
+        match self.kind {
+            Kind::ToothList(list) => {
+                let values = (list.get)(p);
+                let teeth = (list.teeth)(p) as usize;
+                let scalar = ParamSpec {
+                    kind: Kind::Real,
+                    ..*self
+                };
+                let bad_length = !values.is_empty() && values.len() != teeth;
+                let bad_value = values
+                    .iter()
+                    .any(|v| !scalar.accepts(p, self.conversion.from_si(*v)));
+                (bad_length || bad_value).then(|| FieldError {
+                    field: self.key.to_string(),
+                    value: format!("{} ({} values)", self.toml_value(p), values.len()),
+                    allowed: self.allowed(p),
+                })
+            }
+            // What was read was checked when it was read (see `crate::config`).
+            Kind::Path(_) => None,
+            _ => self.check_named(self.key, p, self.shown(p)),
+        }
     }
 
     /// Whether either end of the range follows from other parameters.
@@ -379,7 +482,7 @@ pub fn markdown() -> String {
             "| `{}` | {} | {} | {} | {} |\n",
             s.key,
             unit,
-            s.format_shown(s.default_shown()),
+            s.default_text(),
             s.allowed(&p).replace('|', "\\|"),
             s.doc
         ));
@@ -407,7 +510,29 @@ fn round_inward(v: f64, is_lower: bool) -> f64 {
     }
 }
 
+/// A float as TOML writes it, shortest round-trip form, always with a `.` or an exponent.
+pub fn toml_float(v: f64) -> String {
+    if v.is_nan() {
+        return "nan".into();
+    }
+    if v.is_infinite() {
+        return if v > 0.0 { "inf".into() } else { "-inf".into() };
+    }
+    let text = fmt_number(v);
+    if text.contains(['.', 'e']) {
+        text
+    } else {
+        format!("{text}.0")
+    }
+}
+
+/// A TOML basic string.
+pub fn toml_string(v: &str) -> String {
+    toml::Value::String(v.to_string()).to_string()
+}
+
 const MM: Conversion = Conversion::Factor(1e-3);
+const UM: Conversion = Conversion::Divisor(1e6);
 const GPA: Conversion = Conversion::Factor(1e9);
 const SI: Conversion = Conversion::Factor(1.0);
 
@@ -527,6 +652,226 @@ macro_rules! gear_parameters {
         ]
     };
 }
+
+/// Length of the active profile of a gear (from its start to the start of the tip rounding,
+/// rigid) [mm]: the longest a relief may be. NaN when the pair cannot be built.
+fn active_profile_mm(p: &Params, pinion: bool) -> f64 {
+    let mut ideal = *p;
+    ideal.pinion.modification = Default::default();
+    ideal.gear.modification = Default::default();
+    let pair = crate::geometry::GearPair::new(&ideal);
+    match crate::contact::MeshKinematics::new(&pair) {
+        Ok(kin) => {
+            let member = if pinion {
+                crate::geometry::Member::Pinion
+            } else {
+                crate::geometry::Member::Gear
+            };
+            let profile = if pinion {
+                kin.pinion_profile()
+            } else {
+                kin.gear_profile()
+            };
+            (profile.involute_roll_range().1 - kin.active_start_roll_length(member)) / 1e-3
+        }
+        Err(_) => f64::NAN,
+    }
+}
+
+/// Declares the `[pinion.modification]` / `[gear.modification]` keys of one gear.
+macro_rules! modification_parameters {
+    ($section:expr, $who:ident, $is_pinion:literal) => {
+        [
+            ParamSpec {
+                key: concat!(stringify!($who), ".modification.tip_relief_um"),
+                section: $section,
+                label: "tip relief C_a",
+                unit: "µm",
+                conversion: UM,
+                kind: Kind::Real,
+                min: closed(0.0),
+                max: closed(1000.0),
+                doc: "not in the paper: tip relief amount C_a at the start of the tip rounding (VDI 2608), material removed normal to the flank; 0: none",
+                get: |p| p.$who.modification.tip_relief.amount,
+                set: |p, v| p.$who.modification.tip_relief.amount = v,
+                flag: None,
+            },
+            ParamSpec {
+                key: concat!(stringify!($who), ".modification.tip_relief_roll_length_mm"),
+                section: $section,
+                label: "tip relief length L_a",
+                unit: "mm",
+                conversion: MM,
+                kind: Kind::Real,
+                min: closed(0.0),
+                max: Bound {
+                    limit: Limit::Derived(|p| active_profile_mm(p, $is_pinion), "the active profile's length"),
+                    open: false,
+                },
+                doc: "not in the paper: tip relief length L_a along the line of action, back from the start of the tip rounding (> 0 with a relief)",
+                get: |p| p.$who.modification.tip_relief.roll_length,
+                set: |p, v| p.$who.modification.tip_relief.roll_length = v,
+                flag: None,
+            },
+            ParamSpec {
+                key: concat!(stringify!($who), ".modification.tip_relief_shape"),
+                section: $section,
+                label: "tip relief shape",
+                unit: "",
+                conversion: SI,
+                kind: Kind::Choice(RELIEF_SHAPES),
+                min: NONE,
+                max: NONE,
+                doc: "not in the paper: tip relief over its length, linear (C_a t) or parabolic (C_a t²)",
+                get: |p| p.$who.modification.tip_relief.shape.index() as f64,
+                set: |p, v| p.$who.modification.tip_relief.shape = ReliefShape::from_index(v),
+                flag: None,
+            },
+            ParamSpec {
+                key: concat!(stringify!($who), ".modification.root_relief_um"),
+                section: $section,
+                label: "root relief C_f",
+                unit: "µm",
+                conversion: UM,
+                kind: Kind::Real,
+                min: closed(0.0),
+                max: closed(1000.0),
+                doc: "not in the paper: root relief amount C_f at the start of the active profile; 0: none",
+                get: |p| p.$who.modification.root_relief.amount,
+                set: |p, v| p.$who.modification.root_relief.amount = v,
+                flag: None,
+            },
+            ParamSpec {
+                key: concat!(stringify!($who), ".modification.root_relief_roll_length_mm"),
+                section: $section,
+                label: "root relief length L_f",
+                unit: "mm",
+                conversion: MM,
+                kind: Kind::Real,
+                min: closed(0.0),
+                max: Bound {
+                    limit: Limit::Derived(|p| active_profile_mm(p, $is_pinion), "the active profile's length"),
+                    open: false,
+                },
+                doc: "not in the paper: root relief length L_f along the line of action from the start of the active profile (> 0 with a relief)",
+                get: |p| p.$who.modification.root_relief.roll_length,
+                set: |p, v| p.$who.modification.root_relief.roll_length = v,
+                flag: None,
+            },
+            ParamSpec {
+                key: concat!(stringify!($who), ".modification.root_relief_shape"),
+                section: $section,
+                label: "root relief shape",
+                unit: "",
+                conversion: SI,
+                kind: Kind::Choice(RELIEF_SHAPES),
+                min: NONE,
+                max: NONE,
+                doc: "not in the paper: root relief over its length, linear or parabolic",
+                get: |p| p.$who.modification.root_relief.shape.index() as f64,
+                set: |p, v| p.$who.modification.root_relief.shape = ReliefShape::from_index(v),
+                flag: None,
+            },
+            ParamSpec {
+                key: concat!(stringify!($who), ".modification.profile_deviation_csv"),
+                section: $section,
+                label: "measured profile (CSV)",
+                unit: "",
+                conversion: SI,
+                kind: Kind::Path(PathAccess {
+                    get: |p| &p.$who.modification.measured_profile,
+                    set: |p, v| p.$who.modification.measured_profile = v,
+                }),
+                min: NONE,
+                max: NONE,
+                doc: "not in the paper: measured profile deviation (roll_length_mm, deviation_um; material removed positive), interpolated smoothly and added to the reliefs; a relative path is read from the config file's folder",
+                get: |_| 0.0,
+                set: |_, _| {},
+                flag: None,
+            },
+            ParamSpec {
+                key: concat!(stringify!($who), ".modification.pitch_deviations_um"),
+                section: $section,
+                label: "pitch deviations f_pt,k",
+                unit: "µm",
+                conversion: UM,
+                kind: Kind::ToothList(ListAccess {
+                    teeth: |p| p.$who.teeth,
+                    get: |p| p.$who.modification.pitch_deviations.as_slice(),
+                    set: |p, v| match ToothValues::new(v) {
+                        Some(t) => {
+                            p.$who.modification.pitch_deviations = t;
+                            true
+                        }
+                        None => false,
+                    },
+                }),
+                min: closed(-1000.0),
+                max: closed(1000.0),
+                doc: "not in the paper: single pitch deviation f_pt,k of each tooth (ISO 1328-1: actual minus theoretical pitch from tooth k−1 to k on the reference circle), accumulated into the tooth's place",
+                get: |_| 0.0,
+                set: |_, _| {},
+                flag: None,
+            },
+            ParamSpec {
+                key: concat!(stringify!($who), ".modification.flank_offsets_um"),
+                section: $section,
+                label: "flank offsets",
+                unit: "µm",
+                conversion: UM,
+                kind: Kind::ToothList(ListAccess {
+                    teeth: |p| p.$who.teeth,
+                    get: |p| p.$who.modification.flank_offsets.as_slice(),
+                    set: |p, v| match ToothValues::new(v) {
+                        Some(t) => {
+                            p.$who.modification.flank_offsets = t;
+                            true
+                        }
+                        None => false,
+                    },
+                }),
+                min: closed(-1000.0),
+                max: closed(1000.0),
+                doc: "not in the paper: material removed uniformly from each tooth's working flank (a tooth ground back)",
+                get: |_| 0.0,
+                set: |_, _| {},
+                flag: None,
+            },
+            ParamSpec {
+                key: concat!(stringify!($who), ".modification.eccentricity_um"),
+                section: $section,
+                label: "eccentricity e",
+                unit: "µm",
+                conversion: UM,
+                kind: Kind::Real,
+                min: closed(0.0),
+                max: closed(1000.0),
+                doc: "not in the paper: offset e of the tooth ring's centre from the axis, turning with the gear (radial runout F_r = 2e)",
+                get: |p| p.$who.modification.eccentricity,
+                set: |p, v| p.$who.modification.eccentricity = v,
+                flag: None,
+            },
+            ParamSpec {
+                key: concat!(stringify!($who), ".modification.eccentricity_phase_deg"),
+                section: $section,
+                label: "eccentricity phase φ_e",
+                unit: "°",
+                conversion: Conversion::Degrees,
+                kind: Kind::Real,
+                min: closed(-360.0),
+                max: closed(360.0),
+                doc: "not in the paper: direction of the eccentricity in the gear's local frame, from the line through tooth 0's working flank at the pitch point",
+                get: |p| p.$who.modification.eccentricity_phase,
+                set: |p, v| p.$who.modification.eccentricity_phase = v,
+                flag: None,
+            },
+        ]
+    };
+}
+
+const PINION_MODIFICATION: [ParamSpec; 11] =
+    modification_parameters!(Section::Pinion, pinion, true);
+const GEAR_MODIFICATION: [ParamSpec; 11] = modification_parameters!(Section::Gear, gear, false);
 
 const PINION: [ParamSpec; 7] =
     gear_parameters!(Section::Pinion, pinion, "z_p", "c_p", "d_p", "J_p", "m_p");
@@ -849,7 +1194,7 @@ const MESH: [ParamSpec; 2] = [
     },
 ];
 
-const fn concat_specs<const N: usize>(groups: [&[ParamSpec]; 6]) -> [ParamSpec; N] {
+const fn concat_specs<const N: usize>(groups: [&[ParamSpec]; 8]) -> [ParamSpec; N] {
     let mut out = [GEOMETRY[0]; N];
     let mut n = 0;
     let mut g = 0;
@@ -867,8 +1212,16 @@ const fn concat_specs<const N: usize>(groups: [&[ParamSpec]; 6]) -> [ParamSpec; 
 }
 
 /// Every user parameter, in file order (the sections of [`Section::ALL`]).
-pub static PARAMETERS: [ParamSpec; 34] =
-    concat_specs([&GEOMETRY, &PINION, &GEAR, &MATERIAL, &DRIVE, &MESH]);
+pub static PARAMETERS: [ParamSpec; 56] = concat_specs([
+    &GEOMETRY,
+    &PINION,
+    &PINION_MODIFICATION,
+    &GEAR,
+    &GEAR_MODIFICATION,
+    &MATERIAL,
+    &DRIVE,
+    &MESH,
+]);
 
 #[cfg(test)]
 mod tests {
@@ -892,7 +1245,7 @@ mod tests {
     #[test]
     fn every_number_parameter_is_bounded_on_both_sides() {
         for s in &PARAMETERS {
-            if !matches!(s.kind, Kind::Choice(_)) {
+            if !matches!(s.kind, Kind::Choice(_) | Kind::Path(_)) {
                 assert!(
                     !matches!(s.min.limit, Limit::None),
                     "{} has no lower bound",
@@ -909,12 +1262,15 @@ mod tests {
 
     #[test]
     fn every_accessor_reads_back_what_it_writes_and_touches_only_its_field() {
-        for s in &PARAMETERS {
+        for s in PARAMETERS
+            .iter()
+            .filter(|s| !matches!(s.kind, Kind::ToothList(_) | Kind::Path(_)))
+        {
             let mut p = Params::default();
             let v = match s.kind {
                 Kind::Integer => 23.0,
                 Kind::Choice(_) => 1.0,
-                Kind::Real => 0.123,
+                _ => 0.123,
             };
             (s.set)(&mut p, v);
             assert_eq!((s.get)(&p), v, "{}", s.key);
