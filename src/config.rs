@@ -445,7 +445,9 @@ fn geometry_problems(p: &Params) -> Vec<FieldError> {
         ("gear", &p.gear.modification),
     ] {
         for (what, relief) in [("tip", &m.tip_relief), ("root", &m.root_relief)] {
-            if relief.amount > 0.0 && !(relief.roll_length > 0.0) {
+            if relief.amount > 0.0
+                && relief.roll_length.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+            {
                 errors.push(FieldError {
                     field: format!("{name}.modification.{what}_relief_roll_length_mm"),
                     value: table::fmt_number(relief.roll_length / MM),

@@ -38,6 +38,8 @@ enum Command {
     Stiffness(cli::stiffness::Args),
     /// Static analysis through one tooth mesh (paper Fig. 6).
     Static(cli::static_mesh::Args),
+    /// Loaded static transmission error over a mesh cycle for a family of torques.
+    TeMap(cli::te_map::Args),
     /// Approximate natural frequencies and critical speeds (eqs 41–43).
     Modes(cli::modes::Args),
     /// Frictional-direction bearing force estimate from the static force (eqs 44–47).
@@ -90,6 +92,7 @@ fn main() -> ExitCode {
         Some(Command::Contact(a)) => cli::contact::run(a, &params),
         Some(Command::Stiffness(a)) => cli::stiffness::run(a, &params),
         Some(Command::Static(a)) => cli::static_mesh::run(a, &params),
+        Some(Command::TeMap(a)) => cli::te_map::run(a, &params),
         Some(Command::Modes(a)) => cli::modes::run(a, &params),
         Some(Command::FrictionEstimate(a)) => cli::friction_estimate::run(a, &params),
         Some(Command::Run(a)) => cli::run::run(a, &params),

@@ -443,3 +443,57 @@ fn overrides_name_the_key_and_are_validated_with_the_file() {
     assert!(fields.iter().any(|f| f.contains("nokey")), "{fields:?}");
     assert!(err.is_bad_input());
 }
+
+#[test]
+fn every_preset_file_parses_and_the_modification_presets_modify() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/presets");
+    for name in [
+        "paper_tip_relief.toml",
+        "paper_pitch_error_eccentricity.toml",
+    ] {
+        let p = config::load(&dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e:?}"));
+        assert!(
+            !(p.pinion.modification.is_none() && p.gear.modification.is_none()),
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn bad_modification_input_is_refused_naming_each_key_and_its_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let unsorted = dir.path().join("unsorted.csv");
+    std::fs::write(&unsorted, "roll_length_mm,deviation_um\n10,1\n9,2\n").unwrap();
+    let text = format!(
+        "[pinion.modification]\ntip_relief_um = -5\npitch_deviations_um = [1, 2]\n\
+         flank_offsets_um = [inf]\n[gear.modification]\nprofile_deviation_csv = {:?}\n\
+         eccentricity_um = nan\n",
+        unsorted.display().to_string()
+    );
+    let err = config::parse(&text).unwrap_err();
+    assert!(err.is_bad_input());
+    let fields: Vec<&str> = err.fields().iter().map(|f| f.field.as_str()).collect();
+    for key in [
+        "pinion.modification.tip_relief_um",
+        "pinion.modification.pitch_deviations_um",
+        "pinion.modification.flank_offsets_um",
+        "gear.modification.profile_deviation_csv",
+        "gear.modification.eccentricity_um",
+    ] {
+        assert!(fields.contains(&key), "{key} not in {fields:?}");
+    }
+    let csv = err
+        .fields()
+        .into_iter()
+        .find(|f| f.field == "gear.modification.profile_deviation_csv")
+        .unwrap();
+    assert!(csv.allowed.contains("strictly increasing"), "{csv:?}");
+    // A relief longer than the active profile, alone: the derived end names its reason.
+    let err = config::parse(
+        "[pinion.modification]\ntip_relief_um = 20\ntip_relief_roll_length_mm = 40\n",
+    )
+    .unwrap_err();
+    let f = &err.fields()[0];
+    assert_eq!(f.field, "pinion.modification.tip_relief_roll_length_mm");
+    assert!(f.allowed.contains("active profile"), "{f:?}");
+}

@@ -265,3 +265,41 @@ fn without_a_modification_the_pair_and_its_contacts_are_the_papers_bit_for_bit()
     let kin = MeshKinematics::new(&GearPair::new(&p)).unwrap();
     assert!(kin.modifiers().is_none());
 }
+
+#[test]
+fn the_overlap_on_relieved_flanks_is_continuous_in_the_gear_angle() {
+    // Newton's central differences need δ(Γ_g) free of jumps: over a fine sweep of the gear
+    // angle the overlap changes by g_g ΔΓ_g to first order (dδ/d(g_g Γ_g) = −1 on the line of
+    // action, less on a tip), never by more than twice that.
+    let mut p = relieved(ReliefShape::Linear, 7e-3);
+    p.gear.modification.tip_relief = p.pinion.modification.tip_relief;
+    let kin = MeshKinematics::new(&GearPair::new(&p)).unwrap();
+    let g_g = kin.pair().gear.base_radius;
+    let d = BearingDeflection {
+        pinion_x: -5e-6,
+        pinion_y: 3e-6,
+        gear_x: -4e-6,
+        gear_y: 2e-6,
+    };
+    let step = 1e-10;
+    let mut worst = 0.0_f64;
+    for i in 0..400 {
+        let gp = -0.3 + 0.6 * f64::from(i) / 400.0;
+        let gg0 = kin.rigid_gear_angle(gp) - 30e-6 / g_g;
+        let at = |k: f64| {
+            let mut out = Vec::new();
+            find_contacts(&kin, gp, gg0 + k * step / g_g, &d, 1e-4, &mut out);
+            out.iter()
+                .map(|c| ((c.pinion_tooth, c.gear_tooth), c.overlap))
+                .collect::<Vec<_>>()
+        };
+        let (a, b) = (at(0.0), at(1.0));
+        for (x, y) in a.iter().zip(&b) {
+            if x.0 == y.0 {
+                let r = (x.1 - y.1).abs() / step;
+                worst = worst.max(r);
+            }
+        }
+    }
+    assert!(worst < 2.0, "largest |dδ| / (g_g dΓ_g) = {worst}");
+}

@@ -12,4 +12,5 @@ pub mod spectrum;
 pub mod static_mesh;
 pub mod steady_state;
 pub mod sweep;
+pub mod te_map;
 pub mod torsional_chain;

@@ -604,6 +604,39 @@ pub fn static_mesh(
     Ok(rows)
 }
 
+/// Pinion angles [rad] of `revolutions` pinion revolutions, from the start of
+/// [`mesh_angle_range`] (teeth that differ — pitch deviations, eccentricity — repeat only once
+/// per revolution).
+pub fn revolutions_angle_range(pair: &GearPair, revolutions: f64) -> (f64, f64) {
+    let (from, _) = mesh_angle_range(pair);
+    (from, from + revolutions * std::f64::consts::TAU)
+}
+
+/// The static analysis over `revolutions` pinion revolutions: `settings.positions` equally
+/// spaced pinion angles over [`revolutions_angle_range`], each warm-started from its neighbour.
+pub fn static_revolutions(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    settings: &StaticSettings,
+    revolutions: f64,
+) -> Result<Vec<StaticSolution>> {
+    if settings.positions < 2 {
+        return Err(Error::out_of_range("positions", settings.positions, "≥ 2"));
+    }
+    if !(revolutions.is_finite() && revolutions > 0.0) {
+        return Err(Error::out_of_range("revolutions", revolutions, "> 0"));
+    }
+    let pair = GearPair::new(params);
+    let (from, to) = revolutions_angle_range(&pair, revolutions);
+    let mut rows: Vec<StaticSolution> = Vec::with_capacity(settings.positions);
+    for i in 0..settings.positions {
+        let angle = from + (to - from) * i as f64 / (settings.positions - 1) as f64;
+        let sol = static_equilibrium(model, params, angle, settings, rows.last())?;
+        rows.push(sol);
+    }
+    Ok(rows)
+}
+
 /// The kind of the contact as the JSON/CSV name.
 pub fn contact_kind_name(kind: ContactKind) -> &'static str {
     kind.name()

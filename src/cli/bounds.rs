@@ -87,3 +87,17 @@ count_parser!(
 count_parser!(
     /// Image width or height [px].
     image_side, limits::IMAGE_SIDE_PX, u32);
+
+/// Brake torque of a TE map [N m].
+pub fn te_map_torque(s: &str) -> Result<f64, String> {
+    real(s, limits::TE_MAP_TORQUE_N_M)
+}
+
+/// Pinion revolutions of a static analysis.
+pub fn revolutions(s: &str) -> Result<f64, String> {
+    real(s, limits::STATIC_REVOLUTIONS)
+}
+
+count_parser!(
+    /// Torques of a TE map.
+    te_map_steps, limits::TE_MAP_STEPS, usize);

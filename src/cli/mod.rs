@@ -22,6 +22,7 @@ pub mod spectrum;
 pub mod static_mesh;
 pub mod stiffness;
 pub mod sweep;
+pub mod te_map;
 
 use gearscope::analysis::mesh_model::MeshModelChoice;
 

@@ -1,7 +1,9 @@
 //! `gearscope static`: the static analysis through one tooth mesh (paper Fig. 6).
 
 use super::run::{build_model, ModelArgs};
-use gearscope::analysis::static_mesh::{static_mesh, StaticSettings, StaticSolution};
+use gearscope::analysis::static_mesh::{
+    static_mesh, static_revolutions, StaticSettings, StaticSolution,
+};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -14,9 +16,14 @@ pub struct Args {
     /// Rigid bearings.
     #[arg(long)]
     pub stiff_bearings: bool,
-    /// Number of pinion positions from entry to exit.
-    #[arg(long, default_value_t = 241, value_parser = super::bounds::positions)]
-    pub positions: usize,
+    /// Number of pinion positions from entry to exit (with --revolutions: over the whole
+    /// range; default 12 per mesh cycle).
+    #[arg(long, value_parser = super::bounds::positions)]
+    pub positions: Option<usize>,
+    /// Cover K pinion revolutions instead of one tooth mesh (needed once teeth differ: pitch
+    /// deviations, flank offsets, eccentricity).
+    #[arg(long, value_name = "K", value_parser = super::bounds::revolutions)]
+    pub revolutions: Option<f64>,
     /// Write the rows as CSV to FILE.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -171,15 +178,30 @@ fn static_warnings(
     out
 }
 
+/// The positions asked for: `--positions`, else 241 over one mesh or 12 per mesh cycle over
+/// `--revolutions` (at most the bound of `--positions`).
+fn positions(args: &Args, params: &gearscope::Params) -> usize {
+    match (args.positions, args.revolutions) {
+        (Some(n), _) => n,
+        (None, None) => 241,
+        (None, Some(k)) => {
+            let cycles = k * f64::from(params.pinion.teeth);
+            let max = gearscope::params::limits::POSITIONS.max as f64;
+            ((12.0 * cycles).ceil() + 1.0).min(max) as usize
+        }
+    }
+}
+
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let params = super::with_friction(params, args.mu)?;
     if let Some(path) = &args.csv {
         super::prepare_output("--csv", path)?;
     }
     let (model, model_name) = build_model(&args.model, &params)?;
+    let positions = positions(args, &params);
     let settings = StaticSettings {
         stiff_bearings: args.stiff_bearings,
-        positions: args.positions,
+        positions,
         ..StaticSettings::default()
     };
     // Loads the face cannot carry are said before the solve, which may then fail on them.
@@ -188,15 +210,18 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             &params,
             gearscope::analysis::plausibility::nominal_tooth_force(&params),
         ));
-    let rows = static_mesh(model.as_ref(), &params, &settings).map_err(|e| {
+    let rows = match args.revolutions {
+        Some(k) => static_revolutions(model.as_ref(), &params, &settings, k),
+        None => static_mesh(model.as_ref(), &params, &settings),
+    }
+    .map_err(|e| {
         let hint = if warnings.is_empty() {
             "check the load (drive.brake_torque_n_m) and the bearing stiffnesses"
         } else {
             "see the warning above"
         };
         anyhow::Error::from(e).context(format!(
-            "static analysis over {} positions found no equilibrium ({hint})",
-            args.positions
+            "static analysis over {positions} positions found no equilibrium ({hint})"
         ))
     })?;
     if let Some(path) = &args.csv {

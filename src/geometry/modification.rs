@@ -543,9 +543,11 @@ mod tests {
 
     #[test]
     fn accumulated_pitch_deviations_take_tooth_zero_as_datum_and_close_the_circle() {
-        let mut m = FlankModification::default();
         // f_pt of +10 µm on tooth 2 of 4, mean 2.5 µm.
-        m.pitch_deviations = ToothValues::new(&[0.0, 0.0, 10e-6, 0.0]).unwrap();
+        let m = FlankModification {
+            pitch_deviations: ToothValues::new(&[0.0, 0.0, 10e-6, 0.0]).unwrap(),
+            ..Default::default()
+        };
         let f = FlankModifier::new(&m, 0.0, 1.0, 0.0, 1.0, 0.1);
         let fp: Vec<f64> = (0..4).map(|k| f.tooth_turn(k) * 0.1 * 1e6).collect();
         let expected = [0.0, -2.5, 5.0, 2.5];

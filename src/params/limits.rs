@@ -117,3 +117,17 @@ pub const CONTACT_PATH_CYCLES: RealRange = RealRange {
     max: 1000.0,
     unit: "mesh cycles",
 };
+/// Brake torque of a TE map [N m] (the range of `drive.brake_torque_n_m`, above zero).
+pub const TE_MAP_TORQUE_N_M: RealRange = RealRange {
+    min: 1e-3,
+    max: 1e7,
+    unit: "N m",
+};
+/// Torques in one TE map.
+pub const TE_MAP_STEPS: CountRange = CountRange { min: 1, max: 1000 };
+/// Pinion revolutions of a static analysis over whole revolutions (each ~20 mesh cycles).
+pub const STATIC_REVOLUTIONS: RealRange = RealRange {
+    min: 1e-3,
+    max: 100.0,
+    unit: "revolutions",
+};

@@ -288,7 +288,7 @@ fn refine(
     let range = m.p.profile_range + m.g.profile_range;
     let reach = 1.1 * (2.0 * rel_radius * range).sqrt() + 1e-6;
     let (mut lo, mut hi) = ((s0 - reach).max(s_lo), (s0 + reach).min(s_hi));
-    if !(lo < hi) {
+    if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
         return None;
     }
     if m.measured {
@@ -304,7 +304,8 @@ fn refine(
             );
         (lo, hi) = ((best.0 - step).max(lo), (best.0 + step).min(hi));
     }
-    let s = brent_max(depth_at, lo, hi, 1e-10);
+    // Tight enough that the overlap is smooth to the static Newton's 1e-10 m Jacobian step.
+    let s = brent_max(depth_at, lo, hi, 1e-14);
     let (y, curv) = point_a(s);
     let (depth, rho_b, phi, u) = penetration(y)?;
     let removal_b = fb.modifier.profile_removal(rho_b) + fb.offset;
@@ -361,7 +362,7 @@ fn brent_max(f: impl Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> f64 {
     let (mut d, mut e) = (0.0_f64, 0.0_f64);
     for _ in 0..100 {
         let mid = 0.5 * (a + b);
-        let tol1 = tol + 1e-12 * x.abs();
+        let tol1 = tol + 1e-13 * x.abs();
         let tol2 = 2.0 * tol1;
         if (x - mid).abs() <= tol2 - 0.5 * (b - a) {
             break;
