@@ -104,10 +104,10 @@ fn golden_min(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
 /// The independent overlap of pinion tooth `tp` and gear tooth `tg` at rigid, undeflected
 /// positions Γ_p, Γ_g: max over pinion flank points of their depth below the gear's modified
 /// flank (nearest-point distance, signed by the side).
-fn exact_overlap(p: &Params, kin: &MeshKinematics, gp: f64, gg: f64, c: &Contact) -> f64 {
+fn exact_overlap(p: &Params, kin: &MeshKinematics, gamma_p: f64, gamma_g: f64, c: &Contact) -> f64 {
     let (pp, pg) = (kin.pinion_profile(), kin.gear_profile());
-    let pose_p = ([0.0, 0.0], gp);
-    let pose_g = ([kin.pair().center_distance, 0.0], -gg);
+    let pose_p = ([0.0, 0.0], gamma_p);
+    let pose_g = ([kin.pair().center_distance, 0.0], -gamma_g);
     let lim_p = pp.flank_limits();
     let lim_g = pg.flank_limits();
     let gear_point = |s: f64| modified_point(p, kin, Member::Gear, pg, pose_g, c.gear_tooth, s);
@@ -128,7 +128,7 @@ fn exact_overlap(p: &Params, kin: &MeshKinematics, gp: f64, gg: f64, c: &Contact
         let (a, b) = (gear_point(s - 1e-7), gear_point(s + 1e-7));
         let t = [b[0] - a[0], b[1] - a[1]];
         let n_unmod = pg.flank_point(c.gear_tooth, s).normal;
-        let (sn, cs) = (-gg).sin_cos();
+        let (sn, cs) = (-gamma_g).sin_cos();
         let n_world = [
             cs * n_unmod[0] - sn * n_unmod[1],
             sn * n_unmod[0] + cs * n_unmod[1],
@@ -175,14 +175,14 @@ fn the_overlap_on_a_50_um_relief_matches_the_exact_modified_geometry_within_0_1_
         // (relieved) meets the gear's root (relieved); the gear lags so that the ideal overlap
         // is 20 … 80 µm.
         for i in 0..12 {
-            let gp = 0.2 * pitch + 0.9 * pitch * f64::from(i) / 11.0;
+            let gamma_p = 0.2 * pitch + 0.9 * pitch * f64::from(i) / 11.0;
             for lag in [20e-6, 50e-6, 80e-6] {
-                let gg = kin.rigid_gear_angle(gp) - lag / g_g;
+                let gamma_g = kin.rigid_gear_angle(gamma_p) - lag / g_g;
                 let mut found = Vec::new();
                 find_contacts(
                     &kin,
-                    gp,
-                    gg,
+                    gamma_p,
+                    gamma_g,
                     &BearingDeflection::default(),
                     1e-4,
                     &mut found,
@@ -190,8 +190,8 @@ fn the_overlap_on_a_50_um_relief_matches_the_exact_modified_geometry_within_0_1_
                 let mut ideal_found = Vec::new();
                 find_contacts(
                     &ideal,
-                    gp,
-                    gg,
+                    gamma_p,
+                    gamma_g,
                     &BearingDeflection::default(),
                     1e-4,
                     &mut ideal_found,
@@ -200,10 +200,10 @@ fn the_overlap_on_a_50_um_relief_matches_the_exact_modified_geometry_within_0_1_
                     .iter()
                     .filter(|c| c.pinion_tooth == 0 && c.overlap > 0.0)
                 {
-                    let exact = exact_overlap(&p, &kin, gp, gg, c);
+                    let exact = exact_overlap(&p, &kin, gamma_p, gamma_g, c);
                     assert!(
                         (c.overlap - exact).abs() < 0.1e-6,
-                        "{shape:?} L = {length} Γ_p = {gp}, lag {lag}: search {:.4} µm, exact {:.4} µm",
+                        "{shape:?} L = {length} Γ_p = {gamma_p}, lag {lag}: search {:.4} µm, exact {:.4} µm",
                         c.overlap * 1e6,
                         exact * 1e6
                     );
@@ -239,11 +239,11 @@ fn a_uniform_flank_offset_lowers_every_overlap_by_its_amount() {
     let ideal = MeshKinematics::new(&GearPair::new(&Params::default())).unwrap();
     let d = BearingDeflection::default();
     for i in 0..50 {
-        let gp = 0.01 * f64::from(i);
-        let gg = ideal.rigid_gear_angle(gp) - 2e-4;
+        let gamma_p = 0.01 * f64::from(i);
+        let gamma_g = ideal.rigid_gear_angle(gamma_p) - 2e-4;
         let (mut a, mut b) = (Vec::new(), Vec::new());
-        find_contacts(&kin, gp, gg, &d, 1e-3, &mut a);
-        find_contacts(&ideal, gp, gg, &d, 1e-3, &mut b);
+        find_contacts(&kin, gamma_p, gamma_g, &d, 1e-3, &mut a);
+        find_contacts(&ideal, gamma_p, gamma_g, &d, 1e-3, &mut b);
         assert_eq!(a.len(), b.len());
         for (x, y) in a.iter().zip(&b) {
             assert!(
@@ -284,11 +284,11 @@ fn the_overlap_on_relieved_flanks_is_continuous_in_the_gear_angle() {
     let step = 1e-10;
     let mut worst = 0.0_f64;
     for i in 0..400 {
-        let gp = -0.3 + 0.6 * f64::from(i) / 400.0;
-        let gg0 = kin.rigid_gear_angle(gp) - 30e-6 / g_g;
+        let gamma_p = -0.3 + 0.6 * f64::from(i) / 400.0;
+        let gg0 = kin.rigid_gear_angle(gamma_p) - 30e-6 / g_g;
         let at = |k: f64| {
             let mut out = Vec::new();
-            find_contacts(&kin, gp, gg0 + k * step / g_g, &d, 1e-4, &mut out);
+            find_contacts(&kin, gamma_p, gg0 + k * step / g_g, &d, 1e-4, &mut out);
             out.iter()
                 .map(|c| ((c.pinion_tooth, c.gear_tooth), c.overlap))
                 .collect::<Vec<_>>()
