@@ -43,6 +43,12 @@ pub enum Error {
         iterations: usize,
         residual: f64,
     },
+    /// A failure of the static analysis at one pinion position.
+    #[error("at pinion angle {pinion_angle_deg:.3}°")]
+    AtPosition {
+        pinion_angle_deg: f64,
+        source: Box<Error>,
+    },
     /// A non-finite value in the solver state.
     #[error("non-finite {quantity} at t = {time_s} s (pinion angle {pinion_angle_deg}°)")]
     NonFinite {
@@ -63,7 +69,7 @@ pub enum Error {
         source: Box<dyn std::error::Error + Send + Sync>,
     },
     /// A failure at one speed of a sweep (the sweep stops at the first one).
-    #[error("at {rpm} rpm: {source}")]
+    #[error("at {rpm} rpm")]
     AtSpeed { rpm: f64, source: Box<Error> },
     /// A run stopped by its cancel flag ([`crate::analysis::steady_state::RunControl`]) after
     /// `steps` time steps.
@@ -99,7 +105,9 @@ impl Error {
             | Error::InvalidFields { .. }
             | Error::ConfigSyntax { .. }
             | Error::InputFile { .. } => true,
-            Error::InFile { source, .. } | Error::AtSpeed { source, .. } => source.is_bad_input(),
+            Error::InFile { source, .. }
+            | Error::AtSpeed { source, .. }
+            | Error::AtPosition { source, .. } => source.is_bad_input(),
             // A gear too large for the FE model is the input's doing, refused before any work.
             Error::FiniteElement(FeError::MeshTooLarge { .. }) => true,
             _ => false,

@@ -344,3 +344,88 @@ fn a_gear_whose_fe_mesh_would_exceed_the_memory_budget_is_refused_before_meshing
     let o = gearscope(&["--set", "gear.teeth=400", "static", "--model", "linear"]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+#[test]
+fn extreme_but_valid_inputs_give_a_result_or_say_what_to_change() {
+    // A bearing a thousand times stiffer than steel on steel: the run takes a shorter step
+    // (the integrator's stable step, dynamics::stability) and converges.
+    let o = gearscope(&[
+        "--set",
+        "pinion.bearing_stiffness_n_per_m=1e13",
+        "run",
+        "--model",
+        "linear",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!(json["converged"], true);
+    assert!(
+        json["time_step_s"].as_f64().unwrap() < 1e-6,
+        "{}",
+        json["time_step_s"]
+    );
+    // A mesh damping no explicit step can integrate: refused at once, naming the key.
+    refused(
+        &[
+            "--set",
+            "mesh.damping_n_s_per_m=1e9",
+            "run",
+            "--model",
+            "linear",
+        ],
+        &["mesh.damping_n_s_per_m", "integrable", "1e-8 s"],
+    );
+    refused(
+        &[
+            "--set",
+            "mesh.damping_n_s_per_m=1e9",
+            "sweep",
+            "--model",
+            "linear",
+        ],
+        &["mesh.damping_n_s_per_m"],
+    );
+    // A load lighter than double precision resolves: refused with the range.
+    refused(
+        &["--set", "drive.brake_torque_n_m=1e-6", "static"],
+        &["drive.brake_torque_n_m", "[0.1, 1e7]"],
+    );
+    // A load the face cannot carry: the warning says what to change, the failure says where
+    // and points at it, in words rather than solver internals; no panic on the sweep.
+    for args in [
+        &[
+            "--set",
+            "drive.brake_torque_n_m=1e7",
+            "run",
+            "--model",
+            "linear",
+        ][..],
+        &[
+            "--set",
+            "drive.brake_torque_n_m=1e7",
+            "sweep",
+            "--from",
+            "1000",
+            "--to",
+            "1100",
+            "--step",
+            "100",
+            "--model",
+            "linear",
+        ][..],
+    ] {
+        let o = gearscope(args);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {e}");
+        assert!(
+            !e.contains("panicked") && !e.contains("Newton"),
+            "{args:?}: {e}"
+        );
+        assert!(
+            e.contains("lower drive.brake_torque_n_m or widen geometry.face_width_mm"),
+            "{e}"
+        );
+        assert!(e.contains("see the warning above"), "{e}");
+    }
+}

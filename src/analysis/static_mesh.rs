@@ -400,7 +400,7 @@ fn newton(
                 break;
             }
             return Err(Error::NoConvergence {
-                what: "static equilibrium (Newton)",
+                what: "the static force balance",
                 iterations,
                 residual: norm,
             });
@@ -427,7 +427,7 @@ fn newton(
             None if norm <= settings.acceptable_residual => break,
             None => {
                 return Err(Error::NoConvergence {
-                    what: "static equilibrium (Newton, no descent)",
+                    what: "the static force balance (no step reduces its residual)",
                     iterations,
                     residual: norm,
                 })
@@ -586,10 +586,19 @@ pub fn static_mesh(
     let mut rows: Vec<StaticSolution> = Vec::with_capacity(settings.positions);
     for i in 0..settings.positions {
         let angle = from + (to - from) * i as f64 / (settings.positions - 1) as f64;
-        let sol = static_equilibrium(model, params, angle, settings, rows.last())?;
+        let sol = static_equilibrium(model, params, angle, settings, rows.last())
+            .map_err(|e| at_position(angle, e))?;
         rows.push(sol);
     }
     Ok(rows)
+}
+
+/// The error of the position at pinion angle `angle` [rad], saying where.
+fn at_position(angle: f64, e: Error) -> Error {
+    Error::AtPosition {
+        pinion_angle_deg: angle.to_degrees(),
+        source: Box::new(e),
+    }
 }
 
 /// Pinion angles [rad] of `revolutions` pinion revolutions, from the start of
@@ -619,7 +628,8 @@ pub fn static_revolutions(
     let mut rows: Vec<StaticSolution> = Vec::with_capacity(settings.positions);
     for i in 0..settings.positions {
         let angle = from + (to - from) * i as f64 / (settings.positions - 1) as f64;
-        let sol = static_equilibrium(model, params, angle, settings, rows.last())?;
+        let sol = static_equilibrium(model, params, angle, settings, rows.last())
+            .map_err(|e| at_position(angle, e))?;
         rows.push(sol);
     }
     Ok(rows)

@@ -38,6 +38,7 @@ use super::static_mesh::{static_equilibrium, StaticSettings};
 use super::torsional_chain::{forced_response, static_excitation, ChainExcitation};
 use crate::compliance::MeshForceModel;
 use crate::contact::{back_flank_clearance, MeshKinematics};
+use crate::dynamics::stability::check_integrable;
 use crate::dynamics::state::idx;
 use crate::dynamics::{
     BearingForces, ContactForce, DynamicsOptions, Forces, GearTrain, InputDrive, Rk4, State,
@@ -340,7 +341,7 @@ pub fn steady_state_with(
 ) -> Result<SteadyState> {
     settings.validate()?;
     let pair = GearPair::new(params);
-    let grid = TimeGrid::new(params, settings);
+    let grid = TimeGrid::new(params, settings)?;
     let y = start_state(model, params, settings, grid.speed)?;
     let options = DynamicsOptions {
         stiff_bearings: settings.stiff_bearings,
@@ -401,18 +402,23 @@ struct TimeGrid {
 }
 
 impl TimeGrid {
-    fn new(params: &Params, settings: &RunSettings) -> Self {
+    /// The grid of a run: Δt at most `max_time_step` and at most the integrator's stable step
+    /// for these parameters ([`check_integrable`]). Parameters whose stable step is shorter than
+    /// the shortest step allowed are refused, naming the stiffness or damping that limits it.
+    fn new(params: &Params, settings: &RunSettings) -> Result<Self> {
         let zp = f64::from(params.pinion.teeth);
         let speed = settings.rpm * TAU / 60.0;
         let mesh_period = TAU / (speed * zp);
+        let stable = check_integrable(params, settings.stiff_bearings)?;
+        let dt_max = settings.max_time_step.min(stable.dt);
         let steps = settings
             .steps_per_mesh_cycle
-            .max((mesh_period / settings.max_time_step).ceil() as usize);
-        Self {
+            .max((mesh_period / dt_max).ceil() as usize);
+        Ok(Self {
             speed,
             steps,
             dt: mesh_period / steps as f64,
-        }
+        })
     }
 }
 
@@ -434,7 +440,14 @@ pub fn start_state(
         stiff_bearings: settings.stiff_bearings,
         ..StaticSettings::default()
     };
-    let initial = static_equilibrium(model, params, start, &static_settings, None)?;
+    // The start state is the static equilibrium there: its failure says where.
+    let initial =
+        static_equilibrium(model, params, start, &static_settings, None).map_err(|e| {
+            Error::AtPosition {
+                pinion_angle_deg: start.to_degrees(),
+                source: Box::new(e),
+            }
+        })?;
     let mut y = initial.to_state(params, speed);
     // The input shaft is twisted by the cycle-mean static drive torque rather than the one at
     // the start position: a mismatch ΔM would set the nearly undamped low external mode

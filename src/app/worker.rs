@@ -327,6 +327,10 @@ impl Solver {
             }),
             _ if stale() => true,
             Ok(r) => self.send(WorkerEvent::Run(Box::new(r))),
+            Err(JobError::Solver(e)) => self.send(WorkerEvent::Failed {
+                generation,
+                error: e.report(),
+            }),
             Err(e) => self.send(WorkerEvent::Failed {
                 generation,
                 error: e.to_string(),
@@ -342,7 +346,7 @@ impl Solver {
             .and_then(|_| self.cache.model(&req.params, req.model))
         {
             Ok(m) => m,
-            Err(e) => return self.send(WorkerEvent::SweepFailed(e.to_string())),
+            Err(e) => return self.send(WorkerEvent::SweepFailed(e.report())),
         };
         let tx = self.events.clone();
         let wake = Arc::clone(&self.wake);
@@ -381,7 +385,7 @@ impl Solver {
                     critical_speeds: cs,
                 })
             }
-            Err(e) => self.send(WorkerEvent::SweepFailed(e.to_string())),
+            Err(e) => self.send(WorkerEvent::SweepFailed(e.report())),
         }
     }
 }

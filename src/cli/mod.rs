@@ -141,6 +141,40 @@ pub fn report_warnings(
     warnings
 }
 
+/// A solver failure of `what` with a context that points at the plausibility warnings printed
+/// before it, or else at the inputs that most often cause one. Bad input (a refusal that
+/// already names the key and its range) passes unchanged.
+pub fn explain_failure<T>(
+    result: anyhow::Result<T>,
+    what: &str,
+    warned: bool,
+) -> anyhow::Result<T> {
+    result.map_err(|e| {
+        let bad_input = e.chain().any(|c| {
+            c.downcast_ref::<gearscope::Error>()
+                .is_some_and(gearscope::Error::is_bad_input)
+        });
+        if bad_input {
+            return e;
+        }
+        let hint = if warned {
+            "see the warning above"
+        } else {
+            "check the load (drive.brake_torque_n_m) and the bearing stiffnesses"
+        };
+        e.context(format!("{what} failed ({hint})"))
+    })
+}
+
+/// The plausibility warnings of the nominal tooth force M_brake/g_g, printed before any solving
+/// (the solve may then fail on them).
+pub fn nominal_load_warnings(
+    params: &gearscope::Params,
+) -> Vec<gearscope::analysis::plausibility::Warning> {
+    use gearscope::analysis::plausibility as p;
+    report_warnings(p::tooth_force_check(params, p::nominal_tooth_force(params)))
+}
+
 /// Writes to stdout; a closed pipe (`| head`) ends quietly.
 pub fn emit(text: &str) -> anyhow::Result<()> {
     use std::io::Write as _;

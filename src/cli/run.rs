@@ -257,13 +257,25 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         max_time_step: args.max_time_step,
         ..RunSettings::default()
     };
-    let r = steady_state(model.as_ref(), &params, &settings)?;
+    let early = super::nominal_load_warnings(&params);
+    let r = super::explain_failure(
+        steady_state(model.as_ref(), &params, &settings).map_err(Into::into),
+        &format!("the run at {} rpm", args.rpm),
+        !early.is_empty(),
+    )?;
     // A transient is never written as a result unless asked for, and then it says so.
     let write_results = r.converged || args.allow_unconverged;
-    let warnings = super::report_warnings(gearscope::analysis::plausibility::tooth_force_check(
+    // The largest tooth force of the run, where the nominal one did not already warn.
+    let mut warnings = early;
+    let late = gearscope::analysis::plausibility::tooth_force_check(
         &params,
         r.peak_to_peak.max_tooth_force,
-    ));
+    );
+    for w in late {
+        if !warnings.iter().any(|o| o.code == w.code) {
+            warnings.extend(super::report_warnings(vec![w]));
+        }
+    }
     if let (Some(path), true) = (&args.csv, write_results) {
         write_csv(path, &r)?;
     }

@@ -79,11 +79,21 @@ const REPORTED_PROMINENCE: f64 = 0.05;
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let params = super::with_friction(params, args.mu)?;
     let (settings, total) = checked_settings(args)?;
-    let (model, model_name, mean_stiffness, _) = super::modes::solver_model(&args.model, &params)?;
-    let warnings = plausibility_warnings(args, &params, mean_stiffness);
+    let early = super::nominal_load_warnings(&params);
+    gearscope::dynamics::stability::check_integrable(&params, args.stiff_bearings)?;
+    let (model, model_name, mean_stiffness, _) = super::explain_failure(
+        super::modes::solver_model(&args.model, &params),
+        "the sweep's mesh model",
+        !early.is_empty(),
+    )?;
+    let warnings = stiffness_warnings(args, &params, mean_stiffness, early);
 
     let started = std::time::Instant::now();
-    let (rows, interrupted) = sweep_with_progress(model.as_ref(), &params, &settings, total)?;
+    let (rows, interrupted) = super::explain_failure(
+        sweep_with_progress(model.as_ref(), &params, &settings, total),
+        "the sweep",
+        !warnings.is_empty(),
+    )?;
     let elapsed = started.elapsed().as_secs_f64();
 
     let status = SweepStatus {
@@ -178,18 +188,24 @@ fn checked_settings(args: &Args) -> anyhow::Result<(SweepSettings, usize)> {
     Ok((settings, total))
 }
 
-/// The plausibility warnings of the sweep's parameters and model (printed now, kept for JSON).
-fn plausibility_warnings(
+/// The plausibility warnings of the sweep: those of the nominal load (`early`, already
+/// printed) and the FE model's mean stiffness against ISO 6336-1 (printed now); kept for JSON.
+fn stiffness_warnings(
     args: &Args,
     params: &gearscope::Params,
     mean_stiffness: f64,
+    early: Vec<gearscope::analysis::plausibility::Warning>,
 ) -> Vec<gearscope::analysis::plausibility::Warning> {
     use gearscope::analysis::plausibility as p;
-    let mut w: Vec<p::Warning> = p::tooth_force_check(params, p::nominal_tooth_force(params));
+    let mut w = early;
     if args.model.model == super::ModelKind::Fe {
-        w.extend(p::mesh_stiffness_check(params, mean_stiffness));
+        w.extend(super::report_warnings(
+            p::mesh_stiffness_check(params, mean_stiffness)
+                .into_iter()
+                .collect(),
+        ));
     }
-    super::report_warnings(w)
+    w
 }
 
 /// Runs the sweep with a progress bar. First Ctrl-C: the speeds in flight finish and the

@@ -76,7 +76,8 @@ pub fn static_mesh_point(
         doublings += 1;
         if doublings > 60 {
             return Err(Error::NoConvergence {
-                what: "bracketing the static torque balance",
+                what: "the static torque balance of the mesh stiffness (the teeth never carried \
+                       the brake torque, however far the gear was turned back)",
                 iterations: doublings,
                 residual: m_hi,
             });

@@ -91,8 +91,9 @@ impl Side {
     }
 
     fn physical(&self, local: i64, n: i64) -> i32 {
-        // rem_euclid lies in [0, z), z < 2³¹.
-        (local - n).rem_euclid(self.teeth) as i32
+        // rem_euclid lies in [0, z), z < 2³¹. Wrapping: a diverged state (Γ = ±∞ saturates n)
+        // must reach the non-finite checks downstream, not overflow here.
+        local.wrapping_sub(n).rem_euclid(self.teeth) as i32
     }
 }
 
@@ -642,10 +643,16 @@ impl BackFlankMirror {
     pub fn to_world(&self, c: &Contact) -> Contact {
         let flip = |v: [f64; 2]| [v[0], -v[1]];
         Contact {
-            pinion_tooth: (-(i64::from(c.pinion_tooth) + self.pinion_pitches))
+            // Wrapping: a diverged state (pitches saturated at ±2⁶³) must reach the non-finite
+            // checks downstream, not overflow here.
+            pinion_tooth: i64::from(c.pinion_tooth)
+                .wrapping_add(self.pinion_pitches)
+                .wrapping_neg()
                 .rem_euclid(self.pinion_teeth) as i32,
-            gear_tooth: (-(i64::from(c.gear_tooth) + self.gear_pitches)).rem_euclid(self.gear_teeth)
-                as i32,
+            gear_tooth: i64::from(c.gear_tooth)
+                .wrapping_add(self.gear_pitches)
+                .wrapping_neg()
+                .rem_euclid(self.gear_teeth) as i32,
             normal_angle: PI - c.normal_angle,
             tau: -c.tau,
             lever_arm_normal_pinion: -c.lever_arm_normal_pinion,

@@ -49,6 +49,7 @@ pub mod bearing_forces;
 pub mod equations;
 pub mod integrator;
 pub mod reference_models;
+pub mod stability;
 pub mod state;
 
 pub use bearing_forces::{BearingForce, BearingForces};

@@ -117,12 +117,18 @@ pub const CONTACT_PATH_CYCLES: RealRange = RealRange {
     max: 1000.0,
     unit: "mesh cycles",
 };
-/// Brake torque of a TE map [N m] (the range of `drive.brake_torque_n_m`, above zero).
-pub const TE_MAP_TORQUE_N_M: RealRange = RealRange {
-    min: 1e-3,
+/// The brake torque M_brake [N m] (`drive.brake_torque_n_m`, and the torques of a TE map).
+/// Below 0.1 N m the paper set's tooth deflections (≈ 1e-11 m) come within a few thousand ulps
+/// of the contact geometry's coordinates (≈ 0.05 m, ulp 7e-18 m): the static force balance then
+/// stalls at a relative residual of 2.5e-8 (measured at 0.01 N m) instead of the 1e-8 it needs,
+/// so such a load is refused rather than solved to noise.
+pub const BRAKE_TORQUE_N_M: RealRange = RealRange {
+    min: 0.1,
     max: 1e7,
     unit: "N m",
 };
+/// Brake torque of a TE map [N m]: the range of `drive.brake_torque_n_m`.
+pub const TE_MAP_TORQUE_N_M: RealRange = BRAKE_TORQUE_N_M;
 /// Torques in one TE map.
 pub const TE_MAP_STEPS: CountRange = CountRange { min: 1, max: 1000 };
 /// Pinion revolutions of a static analysis over whole revolutions (each ~20 mesh cycles).

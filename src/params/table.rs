@@ -1154,9 +1154,10 @@ const DRIVE: [ParamSpec; 7] = [
         unit: "N m",
         conversion: SI,
         kind: Kind::Real,
-        min: open(0.0),
-        max: closed(1e7),
-        doc: "braking torque M_brake on the output",
+        min: closed(crate::params::limits::BRAKE_TORQUE_N_M.min),
+        max: closed(crate::params::limits::BRAKE_TORQUE_N_M.max),
+        doc: "braking torque M_brake on the output (from 0.1 N m: lighter loads deflect the \
+              teeth less than double precision resolves)",
         get: |p| p.drive.brake_torque,
         set: |p, v| p.drive.brake_torque = v,
         flag: None,
