@@ -703,3 +703,27 @@ fn the_explorers_export_writes_a_recording_with_the_runs_tooth_forces() {
         "only {matched} logged tooth forces match the run"
     );
 }
+
+#[test]
+fn the_size_estimate_brackets_the_recordings_written_and_warns_only_above_a_gigabyte() {
+    // record::size is what `record` warns from before it solves: it must not underestimate a
+    // real recording by more than a little, nor overestimate it wildly (within 30 %).
+    let params = Params::default();
+    let scene = scene(&params);
+    let dir = tempfile::tempdir().expect("tempdir");
+    for cycles in [4, 16] {
+        let frames = frames(&params, 2000.0, cycles, 50);
+        let path = temp_rrd(&dir, &format!("s{cycles}.rrd"));
+        let (size, summary) =
+            record_to_file(&path, &params, &scene, &frames, &RecordSettings::default());
+        let estimate = record::size::estimated_bytes(summary.logged.len());
+        let ratio = estimate / size as f64;
+        eprintln!("{cycles} cycles: {size} B written, {estimate:.0} B estimated");
+        assert!((0.95..=1.3).contains(&ratio), "estimate/size = {ratio}");
+    }
+    // The largest recording the bounds allow (200 cycles × 1000 frames) and the threshold.
+    let per_gb = ((1e9 - record::size::FIXED_BYTES) / record::size::BYTES_PER_FRAME) as usize;
+    assert!(record::size::large_recording_warning(per_gb).is_none());
+    let w = record::size::large_recording_warning(per_gb + 10).expect("a warning above 1 GB");
+    assert!(w.contains("--frames-per-cycle"), "{w}");
+}

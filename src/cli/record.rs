@@ -121,6 +121,13 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     if let Some(out) = &args.out {
         super::prepare_output("--out", out)?;
     }
+    // Before minutes of solving: say when the file would be very large (logged frames are at
+    // most --frames-per-cycle per mesh cycle).
+    if let Some(w) =
+        record::size::large_recording_warning(args.cycles.saturating_mul(args.frames_per_cycle))
+    {
+        eprintln!("warning: {w}");
+    }
 
     // Connect first, so that a missing viewer is reported before minutes of solving.
     let streaming = match &args.connect {
