@@ -26,5 +26,11 @@ pub mod app;
 #[cfg(feature = "gui")]
 pub mod render;
 
+/// The explorer as a web page (wasm32 only): `scripts/web.sh` builds it.
+#[cfg(all(feature = "web", target_arch = "wasm32"))]
+pub mod web;
+#[cfg(all(target_arch = "wasm32", feature = "gui", not(feature = "web")))]
+compile_error!("in a browser (wasm32) the explorer needs the `web` feature: see scripts/web.sh");
+
 pub use error::{Error, Result};
 pub use params::Params;

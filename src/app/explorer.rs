@@ -24,7 +24,8 @@ use eframe::egui;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 use std::sync::{Arc, OnceLock};
-use std::time::Instant;
+// std's Instant panics in a browser; web_time's is std's natively.
+use web_time::Instant;
 
 /// Options of `gearscope explore`.
 #[derive(Debug, Clone, Default)]
@@ -170,6 +171,16 @@ impl ExportPanel {
     fn sibling(&self, extension: &str) -> PathBuf {
         PathBuf::from(self.path.replace(".csv", extension))
     }
+
+    /// The download's name: the last part of [`ExportPanel::sibling`].
+    #[cfg(target_arch = "wasm32")]
+    fn file_name(&self, extension: &str) -> String {
+        let p = self.sibling(extension);
+        p.file_name().map_or_else(
+            || format!("gearscope{extension}"),
+            |n| n.to_string_lossy().into_owned(),
+        )
+    }
 }
 
 /// Whether a screenshot was saved; set once by egui's screenshot callback.
@@ -205,6 +216,9 @@ pub struct ExplorerApp {
     plot_tab: PlotTab,
     export: ExportPanel,
     screenshot: ScreenshotMode,
+    /// The browser's file dialog for a TOML (the page has no file system).
+    #[cfg(target_arch = "wasm32")]
+    toml_picker: super::browser::FilePicker,
 }
 
 impl ExplorerApp {
@@ -272,6 +286,8 @@ impl ExplorerApp {
                 },
                 None => ScreenshotMode::Off,
             },
+            #[cfg(target_arch = "wasm32")]
+            toml_picker: Default::default(),
         };
         app.restart();
         if let Some([from_rpm, to_rpm, step_rpm]) = opts.sweep {
@@ -295,6 +311,42 @@ impl ExplorerApp {
     /// The speed-sweep panel (its rows, and where its plot was drawn).
     pub fn sweep_panel(&self) -> &SweepPanel {
         &self.sweep
+    }
+
+    /// The sweep panel's settings (the web page sets its range from the address).
+    pub fn sweep_panel_mut(&mut self) -> &mut SweepPanel {
+        &mut self.sweep
+    }
+
+    /// The run shown, if one has arrived.
+    pub fn shown_run(&self) -> Option<&RunResult> {
+        self.solver.run.as_ref()
+    }
+
+    /// The frame shown (of the run shown), if any.
+    pub fn shown_frame(&self) -> Option<&SceneFrame> {
+        let frames = self.solver.frames();
+        frames.get(self.playback.index(frames.len()))
+    }
+
+    /// Where the world point `p` [m] was drawn in the last frame [pt] (automation checks).
+    pub fn world_to_screen(&self, p: [f64; 2]) -> Option<egui::Pos2> {
+        self.view.world_to_screen(p)
+    }
+
+    /// Where the contact `c` of the frame shown was drawn [pt] (moved with the exaggerated
+    /// deflections as the renderer draws it).
+    pub fn contact_on_screen(&self, c: &ContactFrame) -> Option<egui::Pos2> {
+        let frame = self.shown_frame()?;
+        let e = self.view.options.exaggeration;
+        self.world_to_screen(crate::render::draw_list::exaggerated_contact_point(
+            frame, c.point, e,
+        ))
+    }
+
+    /// The solver's error shown in the status line, if any.
+    pub fn solver_error(&self) -> Option<&str> {
+        self.solver.error.as_deref()
     }
 
     /// One frame of the whole window: the panels, then their commands, then the
@@ -375,6 +427,8 @@ impl ExplorerApp {
                 if let Some(p) = self.params_panel.ui(ui, &self.params) {
                     commands.push(Command::ApplyParams(p));
                 }
+                #[cfg(target_arch = "wasm32")]
+                self.browser_toml(ui);
             });
         egui::CollapsingHeader::new("Export")
             .default_open(false)
@@ -411,12 +465,22 @@ impl ExplorerApp {
                 self.controls.mode = RunMode::Dynamic;
                 self.restart();
             }
+            #[cfg(not(target_arch = "wasm32"))]
             Command::ExportCsv => {
                 let path = self.export.path.clone();
                 self.export.message = Some(self.export_with(|r| {
                     super::plots::write_csv(Path::new(&path), &r.frames)
                         .map(|()| format!("wrote {path}"))
                         .map_err(|e| e.to_string())
+                }));
+            }
+            #[cfg(target_arch = "wasm32")]
+            Command::ExportCsv => {
+                let name = self.export.file_name(".csv");
+                self.export.message = Some(self.export_with(|r| {
+                    let bytes = super::plots::csv_bytes(&r.frames).map_err(|e| e.to_string())?;
+                    super::browser::download(&name, "text/csv", &bytes)
+                        .map(|()| format!("downloaded {name}"))
                 }));
             }
             #[cfg(feature = "rerun")]
@@ -432,7 +496,11 @@ impl ExplorerApp {
             }
             Command::Screenshot(path) => {
                 request_screenshot(ctx, path.clone());
-                self.export.message = Some(format!("screenshot saved to {}", path.display()));
+                #[cfg(not(target_arch = "wasm32"))]
+                let message = format!("screenshot saved to {}", path.display());
+                #[cfg(target_arch = "wasm32")]
+                let message = format!("screenshot downloaded as {}", path.display());
+                self.export.message = Some(message);
             }
         }
     }
@@ -443,6 +511,56 @@ impl ExplorerApp {
             Some(r) => write(r).unwrap_or_else(|e| format!("Error: {e}")),
             None => "nothing computed yet".into(),
         }
+    }
+
+    /// The browser's TOML rows: open a file through the browser's dialog into the editor's
+    /// draft (validated as a file given to `--config`), or download the parameters in use.
+    #[cfg(target_arch = "wasm32")]
+    fn browser_toml(&mut self, ui: &mut egui::Ui) {
+        if let Some(picked) = self.toml_picker.take() {
+            let panel = &mut self.params_panel;
+            panel.file_message = Some(match picked {
+                Ok((name, text)) => match crate::config::parse(&text) {
+                    Ok(p) => {
+                        panel.draft = p;
+                        panel.errors = super::params_panel::validate(&p);
+                        (true, format!("loaded {name} (press Apply)"))
+                    }
+                    Err(e) => (false, format!("{name}: {}", e.report())),
+                },
+                Err(e) => (false, e),
+            });
+        }
+        ui.horizontal(|ui| {
+            if ui
+                .button("Open TOML…")
+                .on_hover_text("a configuration file, as `gearscope --config FILE`")
+                .clicked()
+            {
+                let ctx = ui.ctx().clone();
+                if let Err(e) = self
+                    .toml_picker
+                    .open(".toml", move || ctx.request_repaint())
+                {
+                    self.params_panel.file_message = Some((false, e));
+                }
+            }
+            if ui
+                .button("Download TOML")
+                .on_hover_text("the parameters in use")
+                .clicked()
+            {
+                let saved = crate::config::to_toml(&self.params)
+                    .map_err(|e| e.report())
+                    .and_then(|t| {
+                        super::browser::download("gearscope.toml", "application/toml", t.as_bytes())
+                    });
+                self.params_panel.file_message = Some(match saved {
+                    Ok(()) => (true, "downloaded gearscope.toml".into()),
+                    Err(e) => (false, e),
+                });
+            }
+        });
     }
 
     /// (Re)starts the worker on the current parameters and run settings.
@@ -590,7 +708,8 @@ impl ExplorerApp {
     }
 }
 
-/// Asks egui for a picture of the window and saves it to `path` as a PNG when it arrives.
+/// Asks egui for a picture of the window and saves it to `path` as a PNG when it arrives
+/// (in a browser: offers it as a download named after `path`).
 fn request_screenshot(ctx: &egui::Context, path: PathBuf) -> ShotOutcome {
     let outcome = ShotOutcome::default();
     let reported = Arc::clone(&outcome);
@@ -602,7 +721,12 @@ fn request_screenshot(ctx: &egui::Context, path: PathBuf) -> ShotOutcome {
             .iter()
             .flat_map(|c| c.to_srgba_unmultiplied())
             .collect();
+        #[cfg(not(target_arch = "wasm32"))]
         let ok = crate::render::offscreen::write_png(&path, w as u32, h as u32, &rgba);
+        #[cfg(target_arch = "wasm32")]
+        let ok = super::browser::png_bytes(w as u32, h as u32, &rgba).and_then(|png| {
+            super::browser::download(&path.display().to_string(), "image/png", &png)
+        });
         if let Err(e) = &ok {
             eprintln!("gearscope: screenshot: {e}");
         }
@@ -806,10 +930,9 @@ fn playback_controls(
     commands: &mut Vec<Command>,
 ) {
     ui.horizontal(|ui| {
-        if ui
-            .button(if playback.playing { "Pause" } else { "Play" })
-            .clicked()
-        {
+        let play = ui.button(if playback.playing { "Pause" } else { "Play" });
+        super::marks::mark(ui.ctx(), super::marks::PLAY_PAUSE, play.rect);
+        if play.clicked() {
             commands.push(Command::TogglePlay);
         }
         if ui.button("< step").on_hover_text("step back").clicked() {
@@ -874,6 +997,11 @@ fn export_controls(ui: &mut egui::Ui, export: &mut ExportPanel, commands: &mut V
             commands.push(Command::Screenshot(export.sibling(".png")));
         }
     });
+    #[cfg(target_arch = "wasm32")]
+    ui.weak(
+        "In the browser the files are downloads. Rerun recordings (.rrd) need the desktop \
+         build: `gearscope record` or the desktop explorer's Export.",
+    );
     if let Some(m) = &export.message {
         ui.label(m.as_str());
     }
@@ -886,6 +1014,7 @@ impl eframe::App for ExplorerApp {
 }
 
 /// Opens the explorer window. Without a display it says how to run headless instead.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run_native(params: Params, opts: ExploreOptions) -> anyhow::Result<()> {
     let has_display = ["DISPLAY", "WAYLAND_DISPLAY"]
         .iter()

@@ -3,15 +3,21 @@
 //!
 //! - [`source`]: scenes from the solver (geometry, contacts, poses);
 //! - [`snapshot`]: one scene rendered offscreen (`gearscope snapshot`);
-//! - [`worker`]: the solver on a background thread (the UI never blocks);
+//! - [`worker`]: the solver on a background thread, in a browser a Web Worker (the UI never
+//!   blocks);
+//! - `browser` (wasm32): downloads and the file dialog in place of the file system;
+//! - [`marks`]: where named widgets were drawn (automation hooks);
 //! - [`params_panel`], [`plots`], [`sweep_panel`]: the parameter editor, the live plots, the
 //!   speed sweep;
 //! - [`scene_view`]: the central view (camera input, the paint callback, the overlay);
 //! - [`explorer`]: the eframe application and its window.
 
+#[cfg(target_arch = "wasm32")]
+pub mod browser;
 pub mod explorer;
 #[cfg(feature = "rerun")]
 pub mod export;
+pub mod marks;
 pub mod params_panel;
 pub mod plots;
 pub mod scene_view;
@@ -20,4 +26,6 @@ pub mod source;
 pub mod sweep_panel;
 pub mod worker;
 
-pub use explorer::{run_native, ExploreOptions, ExplorerApp};
+#[cfg(not(target_arch = "wasm32"))]
+pub use explorer::run_native;
+pub use explorer::{ExploreOptions, ExplorerApp};

@@ -140,11 +140,14 @@ impl ParamsPanel {
             }
         });
         ui.separator();
+        // In a browser the explorer offers the browser's file dialog and a download instead.
+        #[cfg(not(target_arch = "wasm32"))]
         ui.horizontal(|ui| {
             let label = ui.label("TOML");
             ui.text_edit_singleline(&mut self.file)
                 .labelled_by(label.id);
         });
+        #[cfg(not(target_arch = "wasm32"))]
         ui.horizontal(|ui| {
             if ui.button("Load").clicked() {
                 match load_toml(Path::new(&self.file)) {

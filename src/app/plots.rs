@@ -107,7 +107,8 @@ pub fn plots_ui(
         ui.selectable_value(tab, PlotTab::BearingForces, "Bearing forces");
         ui.selectable_value(tab, PlotTab::Overlap, "Overlap δ");
         ui.selectable_value(tab, PlotTab::TransmissionError, "Transmission error");
-        ui.selectable_value(tab, PlotTab::Sweep, "Speed sweep");
+        let sweep = ui.selectable_value(tab, PlotTab::Sweep, "Speed sweep");
+        super::marks::mark(ui.ctx(), super::marks::SWEEP_TAB, sweep.rect);
     });
     let cursor = |plot: &mut egui_plot::PlotUi<'_>| {
         if let Some(x) = cursor_deg {
@@ -176,9 +177,23 @@ pub fn plots_ui(
     false
 }
 
-/// Writes the run's traces as CSV: one row per frame, up to three tooth contacts per row.
+/// Writes the run's traces as CSV ([`csv_bytes`]).
 /// Complete or absent: written through [`crate::output::write_atomically`].
 pub fn write_csv(path: &Path, frames: &[SceneFrame]) -> std::io::Result<()> {
+    let w = csv_bytes(frames)?;
+    crate::output::write_atomically(path, |out| {
+        out.write_all(&w).map_err(|e| crate::Error::Io {
+            path: path.display().to_string(),
+            source: e,
+        })
+    })
+    .map(|_| ())
+    .map_err(|e| std::io::Error::other(e.report()))
+}
+
+/// The run's traces as CSV: one row per frame, up to three tooth contacts per row (what
+/// [`write_csv`] writes, and the web page downloads).
+pub fn csv_bytes(frames: &[SceneFrame]) -> std::io::Result<Vec<u8>> {
     let mut w: Vec<u8> = Vec::new();
     write!(
         w,
@@ -218,14 +233,7 @@ pub fn write_csv(path: &Path, frames: &[SceneFrame]) -> std::io::Result<()> {
         }
         writeln!(w)?;
     }
-    crate::output::write_atomically(path, |out| {
-        out.write_all(&w).map_err(|e| crate::Error::Io {
-            path: path.display().to_string(),
-            source: e,
-        })
-    })
-    .map(|_| ())
-    .map_err(|e| std::io::Error::other(e.report()))
+    Ok(w)
 }
 
 #[cfg(test)]

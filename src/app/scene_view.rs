@@ -18,6 +18,8 @@ const EMPTY_BACKGROUND: egui::Color32 = egui::Color32::from_rgb(24, 27, 33);
 /// The scene's camera, display options and draw-list builder (CPU state only).
 pub struct SceneView {
     camera: Option<Camera>,
+    /// The viewport the scene was last drawn in.
+    last_viewport: Option<Viewport>,
     /// A framing asked for, applied on the next frame (its size is known only then).
     pending_view: Option<View>,
     pub options: RenderOptions,
@@ -27,7 +29,7 @@ pub struct SceneView {
 }
 
 /// Where the view lies on screen: its rect [pt], points → pixels, and its size [px].
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Debug, Clone, Copy)]
 struct Viewport {
     rect: egui::Rect,
     pixels_per_point: f64,
@@ -74,11 +76,23 @@ impl SceneView {
     pub fn new(view: View, options: RenderOptions, has_wgpu: bool) -> Self {
         Self {
             camera: None,
+            last_viewport: None,
             pending_view: Some(view),
             options,
             builder: Builder::new(),
             has_wgpu,
         }
+    }
+
+    /// Where the world point `p` [m] was drawn in the last frame [pt]; `None` before the scene
+    /// was first drawn.
+    pub fn world_to_screen(&self, p: [f64; 2]) -> Option<egui::Pos2> {
+        let (cam, vp) = (self.camera.as_ref()?, self.last_viewport.as_ref()?);
+        let px = cam.world_to_px(p, vp.size_px);
+        Some(egui::pos2(
+            vp.rect.left() + (px[0] / vp.pixels_per_point) as f32,
+            vp.rect.top() + (px[1] / vp.pixels_per_point) as f32,
+        ))
     }
 
     /// Frames the camera on `view` on the next frame.
@@ -99,6 +113,8 @@ impl SceneView {
             return;
         };
         let scene = &run.source.scene;
+        self.last_viewport = Some(vp);
+        super::marks::mark(ui.ctx(), super::marks::SCENE, rect);
         self.input(ui, &response, &vp, scene);
         let Some(frame) = run.frames.get(shown.index) else {
             return;

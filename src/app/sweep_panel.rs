@@ -83,7 +83,9 @@ impl SweepPanel {
                     .suffix(" rpm"),
             );
             if self.running {
-                if ui.button("Cancel").clicked() {
+                let cancel = ui.button("Cancel");
+                super::marks::mark(ui.ctx(), super::marks::CANCEL_SWEEP, cancel.rect);
+                if cancel.clicked() {
                     action = Some(SweepAction::Cancel);
                 }
                 let frac = self
@@ -93,7 +95,11 @@ impl SweepPanel {
                     format!("{}/{} speeds, last {:.0} rpm", p.done, p.total, p.rpm)
                 });
                 ui.add(egui::ProgressBar::new(frac).text(text).desired_width(260.0));
-            } else if ui.button("Run sweep").clicked() {
+            } else if {
+                let run = ui.button("Run sweep");
+                super::marks::mark(ui.ctx(), super::marks::RUN_SWEEP, run.rect);
+                run.clicked()
+            } {
                 if self.to_rpm < self.from_rpm {
                     self.message = Some("'to' must not be below 'from'".into());
                 } else {

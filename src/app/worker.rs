@@ -1,4 +1,5 @@
-//! The solver on a background thread: the UI sends jobs and polls results, and never blocks.
+//! The solver on a background thread (natively; in a browser a Web Worker, [`web`]): the UI
+//! sends jobs and polls results, and never blocks.
 //!
 //! Every job carries a generation number and a cancel handle; submitting a new run (a parameter
 //! change, a new speed) makes every older run stale and sets the running one's cancel flag, which
@@ -9,6 +10,11 @@
 //! sweep has its own cancel flag. The mesh force model (the finite-element tables take a while
 //! on first use; they are cached on disk by the compliance module) is built once per parameter
 //! set and shared by the runs and the sweep.
+//!
+//! In a browser (wasm32) the same jobs run in a Web Worker ([`web`]): the page's thread keeps
+//! the same [`Worker`] interface; a run made stale inside its time stepping, and a cancelled
+//! sweep, stop by ending that Worker and starting a fresh one (JavaScript cannot interrupt a
+//! running call), which gets the finite-element tables built so far.
 
 use super::source::SceneSource;
 use crate::analysis::modes::{modes, CriticalSpeed};
@@ -21,11 +27,17 @@ use crate::geometry::GearPair;
 use crate::scene::SceneFrame;
 use crate::Params;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+#[cfg(not(target_arch = "wasm32"))]
 use std::sync::mpsc::{channel, Receiver, Sender};
 use std::sync::{Arc, Mutex};
 
+#[cfg(target_arch = "wasm32")]
+pub mod web;
+#[cfg(target_arch = "wasm32")]
+pub use web::Worker;
+
 /// How the live view's frames are computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum RunMode {
     /// Rigid teeth turned by the kinematic ratio: geometry and the contact search only.
     Kinematic,
@@ -111,12 +123,14 @@ pub enum WorkerEvent {
     },
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 enum Job {
     Run(u64, RunRequest, Arc<RunHandle>),
     Sweep(RunRequest, SweepSettings),
 }
 
 /// Handle to the worker thread.
+#[cfg(not(target_arch = "wasm32"))]
 pub struct Worker {
     jobs: Sender<Job>,
     events: Receiver<WorkerEvent>,
@@ -177,24 +191,47 @@ fn model_busy_text(choice: ModelChoice) -> &'static str {
 
 /// Critical speeds with the mean mesh stiffness of `frames` (frames without load are skipped).
 fn critical_speeds(params: &Params, frames: &[SceneFrame]) -> Vec<CriticalSpeed> {
+    mean_mesh_stiffness(frames).map_or_else(Vec::new, |k| critical_speeds_at(params, k))
+}
+
+/// The mean mesh stiffness [N/m] of the loaded frames; `None` when none is loaded.
+fn mean_mesh_stiffness(frames: &[SceneFrame]) -> Option<f64> {
     let k: Vec<f64> = frames
         .iter()
         .map(|f| f.mesh_stiffness)
         .filter(|k| *k > 0.0)
         .collect();
-    if k.is_empty() {
-        return Vec::new();
-    }
-    let mean = k.iter().sum::<f64>() / k.len() as f64;
-    modes(params, mean)
+    (!k.is_empty()).then(|| k.iter().sum::<f64>() / k.len() as f64)
+}
+
+/// Critical speeds of the eigen-analysis (eqs 41–43) with mean mesh stiffness `k` [N/m].
+fn critical_speeds_at(params: &Params, k: f64) -> Vec<CriticalSpeed> {
+    modes(params, k)
         .map(|m| m.critical_speeds().to_vec())
         .unwrap_or_default()
+}
+
+/// The mean mesh stiffness [N/m] of a quick static pass through one mesh (21 positions), for
+/// the critical speeds drawn on a sweep.
+fn sweep_mesh_stiffness(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    stiff_bearings: bool,
+) -> Option<f64> {
+    let st = StaticSettings {
+        positions: 21,
+        stiff_bearings,
+        ..StaticSettings::default()
+    };
+    let rows = static_mesh(model, params, &st).ok()?;
+    mean_mesh_stiffness(&frames_from_static(&GearPair::new(params), &rows))
 }
 
 /// The cancel handle of one submitted run: [`Worker::submit`] sets its flag when a newer run
 /// is submitted, and the run's steady state sees it within
 /// [`CANCEL_CHECK_STEPS`](crate::analysis::steady_state::CANCEL_CHECK_STEPS) steps.
 #[derive(Default)]
+#[cfg(not(target_arch = "wasm32"))]
 struct RunHandle {
     cancel: AtomicBool,
     /// Steps the run had done at its last progress report.
@@ -204,6 +241,7 @@ struct RunHandle {
     steps_at_cancel: Mutex<Option<u64>>,
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 impl RunHandle {
     fn cancel(&self) {
         let mut at = self
@@ -251,6 +289,7 @@ impl From<crate::Error> for JobError {
 }
 
 /// The worker thread's side: its channels, the generation counter and the model cache.
+#[cfg(not(target_arch = "wasm32"))]
 struct Solver {
     events: Sender<WorkerEvent>,
     wake: Arc<dyn Fn() + Send + Sync>,
@@ -259,6 +298,7 @@ struct Solver {
     cache: Cache,
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 impl Solver {
     /// Sends an event and wakes the UI; false once the UI has gone.
     fn send(&self, e: WorkerEvent) -> bool {
@@ -365,16 +405,8 @@ impl Solver {
             &self.cancel_sweep,
         ) {
             Ok(rows) => {
-                // Critical speeds from a quick static pass for the mean stiffness.
-                let pair = GearPair::new(&params);
-                let st = StaticSettings {
-                    positions: 21,
-                    stiff_bearings: req.stiff_bearings,
-                    ..StaticSettings::default()
-                };
-                let cs = static_mesh(model.as_ref(), &params, &st)
-                    .map(|rows| critical_speeds(&params, &frames_from_static(&pair, &rows)))
-                    .unwrap_or_default();
+                let cs = sweep_mesh_stiffness(model.as_ref(), &params, req.stiff_bearings)
+                    .map_or_else(Vec::new, |k| critical_speeds_at(&params, k));
                 self.send(WorkerEvent::SweepDone {
                     rows,
                     cancelled: self.cancel_sweep.load(Ordering::Acquire),
@@ -386,6 +418,7 @@ impl Solver {
     }
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 impl Worker {
     /// Starts the thread; `wake` is called after each event (e.g. `ctx.request_repaint()`).
     pub fn spawn(wake: impl Fn() + Send + Sync + 'static) -> std::io::Result<Self> {

@@ -16,7 +16,8 @@ use crate::params::Params;
 use crate::{Error, Result};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+// std's Instant panics in a browser (wasm32); web_time is std's natively.
+use web_time::Instant;
 
 const MAGIC: &[u8] = b"gearscope flexibility table v1\n";
 
@@ -81,7 +82,17 @@ pub fn cache_path(dir: &Path, key: &[u8; 32]) -> PathBuf {
 
 /// Reads a table; `None` if absent, stale, corrupt or unreadable.
 pub fn read_table(path: &Path, key: &[u8; 32]) -> Option<FlexibilityTable> {
-    let bytes = std::fs::read(path).ok()?;
+    decode_table(&std::fs::read(path).ok()?, key)
+}
+
+/// The key of a cache file's bytes (the 32 bytes after the magic line); `None` if not one.
+pub fn file_key(bytes: &[u8]) -> Option<[u8; 32]> {
+    bytes.strip_prefix(MAGIC)?.get(..32)?.try_into().ok()
+}
+
+/// A table from the bytes of a cache file (shipped with the web page, or built by an earlier
+/// browser worker); `None` if the key or checksum does not match or it does not parse.
+pub fn decode_table(bytes: &[u8], key: &[u8; 32]) -> Option<FlexibilityTable> {
     let rest = bytes.strip_prefix(MAGIC)?;
     if rest.len() < 64 || &rest[..32] != key {
         return None;
@@ -108,6 +119,14 @@ pub fn write_table(path: &Path, key: &[u8; 32], table: &FlexibilityTable) -> Res
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(io)?;
     }
+    let bytes = encode_table(key, table)?;
+    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+    std::fs::write(&tmp, &bytes).map_err(io)?;
+    std::fs::rename(&tmp, path).map_err(io)
+}
+
+/// The bytes of a cache file: magic line, key, SHA-256 of the payload, payload (JSON).
+pub fn encode_table(key: &[u8; 32], table: &FlexibilityTable) -> Result<Vec<u8>> {
     let payload = serde_json::to_vec(table)
         .map_err(|e| Error::FiniteElement(format!("serialising the table: {e}")))?;
     let sum: [u8; 32] = Sha256::digest(&payload).into();
@@ -116,9 +135,7 @@ pub fn write_table(path: &Path, key: &[u8; 32], table: &FlexibilityTable) -> Res
     bytes.extend_from_slice(key);
     bytes.extend_from_slice(&sum);
     bytes.extend_from_slice(&payload);
-    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
-    std::fs::write(&tmp, &bytes).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)
+    Ok(bytes)
 }
 
 /// One gear's table: from the cache when a valid file exists, else built (and cached).

@@ -1,0 +1,330 @@
+#!/usr/bin/env python3
+"""Drives the web page (web/dist) in headless Chromium for tests/web_page.rs.
+
+Serves DIST with `python3 -m http.server --bind 127.0.0.1`, starts Chromium headless with the
+DevTools protocol over a pipe (--remote-debugging-pipe: no port, no WebSocket library), and:
+
+1. loads the page (the finite-element tables shipped in DIST/tables), waits for the first
+   dynamic steady state and ~120 played frames, pauses through the Pause button, and takes a
+   screenshot (page.png) with the page's own report (`window.gearscopeStats`) of where it drew
+   the gear bodies and the contact markers;
+2. clicks the *Speed sweep* tab and *Run sweep*, clicks *Cancel* once two speeds are done;
+   then runs the sweep again to its end and takes a screenshot (sweep.png) with where the
+   sweep's points were drawn;
+3. loads the page again with ?tables=build (the tables built in the browser) and times its
+   first steady state.
+
+Writes OUT/result.json (stats of each step, timings, console messages of the page and its
+Worker); the assertions are in tests/web_page.rs. Exits 2 on a timeout or a browser failure.
+"""
+import argparse
+import base64
+import fcntl
+import json
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import urllib.request
+
+
+class Cdp:
+    """The DevTools protocol over Chromium's pipe (fd 3 in, fd 4 out; messages end with NUL)."""
+
+    def __init__(self, chromium, args):
+        to_child_r, self._w = os.pipe()
+        self._r, from_child_w = os.pipe()
+        # Out of the way of 3 and 4 before the child's dup2.
+        to_child_r = fcntl.fcntl(to_child_r, fcntl.F_DUPFD, 10)
+        from_child_w = fcntl.fcntl(from_child_w, fcntl.F_DUPFD, 10)
+
+        def child_fds():
+            os.dup2(to_child_r, 3)
+            os.dup2(from_child_w, 4)
+
+        self.proc = subprocess.Popen(
+            [chromium, "--remote-debugging-pipe", *args],
+            preexec_fn=child_fds,
+            close_fds=False,
+            stdout=subprocess.DEVNULL,
+            stderr=open(os.path.join(tempfile.gettempdir(), "gearscope-chromium.log"), "w"),
+        )
+        os.close(to_child_r)
+        os.close(from_child_w)
+        self._id = 0
+        self._lock = threading.Condition()
+        self._replies = {}
+        self.events = []
+        threading.Thread(target=self._read, daemon=True).start()
+
+    def _read(self):
+        buf = b""
+        while True:
+            chunk = os.read(self._r, 1 << 16)
+            if not chunk:
+                with self._lock:
+                    self._replies["closed"] = True
+                    self._lock.notify_all()
+                return
+            buf += chunk
+            while b"\0" in buf:
+                raw, buf = buf.split(b"\0", 1)
+                msg = json.loads(raw)
+                with self._lock:
+                    if "id" in msg:
+                        self._replies[msg["id"]] = msg
+                    else:
+                        self.events.append(msg)
+                    self._lock.notify_all()
+
+    def send(self, method, params=None, session=None, timeout=60):
+        with self._lock:
+            self._id += 1
+            mid = self._id
+        msg = {"id": mid, "method": method, "params": params or {}}
+        if session:
+            msg["sessionId"] = session
+        os.write(self._w, json.dumps(msg).encode() + b"\0")
+        deadline = time.time() + timeout
+        with self._lock:
+            while mid not in self._replies:
+                if "closed" in self._replies:
+                    raise RuntimeError("chromium closed the DevTools pipe")
+                left = deadline - time.time()
+                if left <= 0:
+                    raise TimeoutError(f"no reply to {method} in {timeout} s")
+                self._lock.wait(left)
+            reply = self._replies.pop(mid)
+        if "error" in reply:
+            raise RuntimeError(f"{method}: {reply['error']}")
+        return reply.get("result", {})
+
+    def close(self):
+        try:
+            self.send("Browser.close", timeout=10)
+        except Exception:
+            pass
+        try:
+            self.proc.wait(10)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class Page:
+    def __init__(self, cdp):
+        self.cdp = cdp
+        target = cdp.send("Target.createTarget", {"url": "about:blank"})["targetId"]
+        self.session = cdp.send("Target.attachToTarget", {"targetId": target, "flatten": True})[
+            "sessionId"
+        ]
+        for m in ("Runtime.enable", "Log.enable", "Page.enable"):
+            self.send(m)
+        # The solver's Worker: its console too.
+        self.send(
+            "Target.setAutoAttach",
+            {"autoAttach": True, "waitForDebuggerOnStart": False, "flatten": True},
+        )
+        self.send(
+            "Emulation.setDeviceMetricsOverride",
+            {"width": 1280, "height": 800, "deviceScaleFactor": 1, "mobile": False},
+        )
+        self.seen_events = 0
+        self.workers = set()
+
+    def send(self, method, params=None, timeout=60):
+        return self.cdp.send(method, params, self.session, timeout)
+
+    def pump_events(self):
+        """Enables Runtime on newly attached Workers (their console messages then arrive)."""
+        with self.cdp._lock:
+            new = self.cdp.events[self.seen_events :]
+            self.seen_events = len(self.cdp.events)
+        for e in new:
+            if e.get("method") == "Target.attachedToTarget":
+                s = e["params"]["sessionId"]
+                if s not in self.workers:
+                    self.workers.add(s)
+                    try:
+                        self.cdp.send("Runtime.enable", session=s, timeout=10)
+                        self.cdp.send("Runtime.runIfWaitingForDebugger", session=s, timeout=10)
+                    except Exception:
+                        pass
+
+    def stats(self):
+        self.pump_events()
+        r = self.send(
+            "Runtime.evaluate",
+            {"expression": "window.gearscopeStats || null", "returnByValue": True},
+        )
+        v = r.get("result", {}).get("value")
+        return json.loads(v) if v else None
+
+    def wait(self, what, cond, timeout):
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            s = self.stats()
+            if s is not None and cond(s):
+                return s
+            time.sleep(0.1)
+        raise TimeoutError(f"timed out after {timeout} s waiting for {what}; last stats: {self.stats()}")
+
+    def click(self, rect):
+        x, y = (rect[0] + rect[2]) / 2, (rect[1] + rect[3]) / 2
+        for kind in ("mouseMoved", "mousePressed", "mouseReleased"):
+            p = {"type": kind, "x": x, "y": y}
+            if kind != "mouseMoved":
+                p.update({"button": "left", "clickCount": 1, "buttons": 1 if kind == "mousePressed" else 0})
+            self.send("Input.dispatchMouseEvent", p)
+            time.sleep(0.05)
+
+    def screenshot(self, path):
+        data = self.send("Page.captureScreenshot", {"format": "png"})["data"]
+        with open(path, "wb") as f:
+            f.write(base64.b64decode(data))
+
+
+def console_messages(cdp):
+    """Every console call, exception and log entry of the page and its Worker."""
+    out = []
+    with cdp._lock:
+        events = list(cdp.events)
+    for e in events:
+        m, p = e.get("method"), e.get("params", {})
+        if m == "Runtime.consoleAPICalled":
+            text = " ".join(str(a.get("value", a.get("description", ""))) for a in p.get("args", []))
+            out.append({"level": p.get("type"), "text": text, "session": e.get("sessionId")})
+        elif m == "Runtime.exceptionThrown":
+            d = p.get("exceptionDetails", {})
+            text = d.get("exception", {}).get("description") or d.get("text")
+            out.append({"level": "exception", "text": text, "session": e.get("sessionId")})
+        elif m == "Log.entryAdded":
+            en = p.get("entry", {})
+            out.append({"level": en.get("level"), "text": en.get("text"), "source": en.get("source")})
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--dist", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--chromium", default="chromium")
+    ap.add_argument("--sweep-range", default="1000,3000,250")
+    ap.add_argument("--timeout", type=float, default=240)
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    port = free_port()
+    server = subprocess.Popen(
+        [sys.executable, "-m", "http.server", str(port), "--bind", "127.0.0.1", "--directory", a.dist],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    base = f"http://127.0.0.1:{port}/"
+    for _ in range(100):
+        try:
+            urllib.request.urlopen(base, timeout=1).read()
+            break
+        except OSError:
+            time.sleep(0.1)
+    profile = tempfile.mkdtemp(prefix="gearscope-chromium-")
+    cdp = Cdp(
+        a.chromium,
+        [
+            "--headless",
+            "--no-sandbox",
+            "--use-angle=swiftshader",
+            "--enable-unsafe-swiftshader",
+            "--window-size=1280,800",
+            "--force-device-scale-factor=1",
+            "--no-first-run",
+            "--no-default-browser-check",
+            f"--user-data-dir={profile}",
+            "about:blank",
+        ],
+    )
+    result = {"url": base, "steps": {}}
+    t = time.time()
+    try:
+        result["browser"] = cdp.send("Browser.getVersion")
+        page = Page(cdp)
+        # 1. The page with the shipped tables.
+        t0 = time.time()
+        page.send("Page.navigate", {"url": f"{base}?sweep_range={a.sweep_range}"})
+        s = page.wait("the first steady state", lambda s: s.get("steady_state_ms") is not None, a.timeout)
+        result["steps"]["steady"] = s
+        result["steady_wall_s"] = time.time() - t0
+        n = s["frames"]
+        s = page.wait("120 played frames", lambda s: s["frames"] >= n + 120, 120)
+        result["steps"]["played"] = s
+        page.click(s["marks"]["play_pause"])
+        s = page.wait("the pause", lambda s: "play_pause" in s["marks"], 10)
+        time.sleep(0.5)
+        s = page.stats()
+        page.screenshot(os.path.join(a.out, "page.png"))
+        result["steps"]["paused"] = s
+        # 2. The sweep tab, a cancelled sweep, a whole sweep.
+        page.click(s["marks"]["sweep_tab"])
+        s = page.wait("the Run sweep button", lambda s: "run_sweep" in s["marks"], 20)
+        page.click(s["marks"]["run_sweep"])
+        s = page.wait(
+            "two speeds of the sweep",
+            lambda s: (s.get("sweep_done") or [0])[0] >= 2 and "cancel_sweep" in s["marks"],
+            a.timeout,
+        )
+        result["steps"]["sweep_progress"] = s
+        page.click(s["marks"]["cancel_sweep"])
+        s = page.wait("the cancel", lambda s: not s["sweep_running"] and "run_sweep" in s["marks"], 30)
+        result["steps"]["cancelled"] = s
+        page.click(s["marks"]["run_sweep"])
+        t1 = time.time()
+        page.wait("the sweep to start", lambda s: s["sweep_running"], 20)
+        s = page.wait(
+            "the whole sweep",
+            lambda s: not s["sweep_running"] and s["sweep_rows"] > 0 and len(s["sweep_points"]) == s["sweep_rows"],
+            a.timeout,
+        )
+        result["sweep_wall_s"] = time.time() - t1
+        time.sleep(0.5)
+        s = page.stats()
+        page.screenshot(os.path.join(a.out, "sweep.png"))
+        result["steps"]["sweep"] = s
+        # 3. The tables built in the browser.
+        t2 = time.time()
+        page.send("Page.navigate", {"url": f"{base}?tables=build"})
+        page.wait("the reload", lambda s: s["frames"] < 50 and s.get("steady_state_ms") is None, 60)
+        s = page.wait("the steady state with tables built in the browser",
+                      lambda s: s.get("steady_state_ms") is not None, a.timeout)
+        result["steps"]["built_tables"] = s
+        result["built_tables_wall_s"] = time.time() - t2
+        time.sleep(0.5)
+        code = 0
+    except (TimeoutError, RuntimeError, KeyError) as e:
+        result["failure"] = f"{type(e).__name__}: {e}"
+        try:
+            page.screenshot(os.path.join(a.out, "failure.png"))
+        except Exception:
+            pass
+        code = 2
+    finally:
+        result["console"] = console_messages(cdp)
+        result["total_wall_s"] = time.time() - t
+        cdp.close()
+        server.terminate()
+        server.wait()
+    with open(os.path.join(a.out, "result.json"), "w") as f:
+        json.dump(result, f, indent=1)
+    if code:
+        print(result["failure"], file=sys.stderr)
+    sys.exit(code)
+
+
+if __name__ == "__main__":
+    main()
