@@ -11,7 +11,8 @@
 # web/dist/tables/, so that the page's first run does not build them.
 #
 # Environment: GEARSCOPE_WEB_OUT (default web/dist), CARGO_TARGET_DIR (default target),
-# GEARSCOPE_WEB_TABLES=0 to ship no tables (the browser builds them).
+# GEARSCOPE_WEB_TABLES=0 to ship no tables (the browser builds them), GEARSCOPE_BIN=PATH to build
+# the tables with an existing native gearscope instead of `cargo build --release`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${GEARSCOPE_WEB_OUT:-web/dist}
@@ -62,8 +63,12 @@ cp web/index.html web/worker.js "$out/"
 echo "== the paper preset's finite-element tables"
 mkdir -p "$out/tables"
 if [ "${GEARSCOPE_WEB_TABLES:-1}" != 0 ]; then
-  cargo build -q --release --no-default-features --bin gearscope
-  "$target_dir/release/gearscope" stiffness --steps 2 --cache-dir "$out/tables" >/dev/null
+  bin=${GEARSCOPE_BIN:-}
+  if [ -z "$bin" ]; then
+    cargo build -q --release --no-default-features --bin gearscope
+    bin="$target_dir/release/gearscope"
+  fi
+  "$bin" stiffness --steps 2 --cache-dir "$out/tables" >/dev/null
 fi
 (cd "$out/tables" && python3 -c 'import json, glob; print(json.dumps({"files": sorted(glob.glob("flex-*.bin"))}))' > manifest.json)
 

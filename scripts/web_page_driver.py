@@ -5,14 +5,13 @@ Serves DIST with `python3 -m http.server --bind 127.0.0.1`, starts Chromium head
 DevTools protocol over a pipe (--remote-debugging-pipe: no port, no WebSocket library), and:
 
 1. loads the page (the finite-element tables shipped in DIST/tables), waits for the first
-   dynamic steady state and ~120 played frames, pauses through the Pause button, and takes a
+   dynamic steady state and 30 played frames, pauses through the Pause button, and takes a
    screenshot (page.png) with the page's own report (`window.gearscopeStats`) of where it drew
    the gear bodies and the contact markers;
-2. clicks the *Speed sweep* tab and *Run sweep*, clicks *Cancel* once two speeds are done;
-   then runs the sweep again to its end and takes a screenshot (sweep.png) with where the
-   sweep's points were drawn;
-3. loads the page again with ?tables=build (the tables built in the browser) and times its
-   first steady state.
+2. clicks the *Speed sweep* tab and *Run sweep* (9 speeds), and takes a screenshot (sweep.png)
+   with where the sweep's points were drawn;
+3. loads the page again with ?tables=build (the tables built in the browser), times its first
+   steady state, runs a 641-speed sweep and clicks *Cancel* once two speeds are done.
 
 Writes OUT/result.json (stats of each step, timings, console messages of the page and its
 Worker); the assertions are in tests/web_page.rs. Exits 2 on a timeout or a browser failure.
@@ -262,7 +261,7 @@ def main():
         result["steps"]["steady"] = s
         result["steady_wall_s"] = time.time() - t0
         n = s["frames"]
-        s = page.wait("120 played frames", lambda s: s["frames"] >= n + 120, 120)
+        s = page.wait("30 played frames", lambda s: s["frames"] >= n + 30, 150)
         result["steps"]["played"] = s
         page.click(s["marks"]["play_pause"])
         s = page.wait("the pause", lambda s: "play_pause" in s["marks"], 10)
@@ -270,7 +269,35 @@ def main():
         s = page.stats()
         page.screenshot(os.path.join(a.out, "page.png"))
         result["steps"]["paused"] = s
-        # 2. The sweep tab, a cancelled sweep, a whole sweep.
+        # 2. The sweep tab and a whole sweep.
+        page.click(s["marks"]["sweep_tab"])
+        s = page.wait("the Run sweep button", lambda s: "run_sweep" in s["marks"], 20)
+        page.click(s["marks"]["run_sweep"])
+        t1 = time.time()
+        s = page.wait(
+            "the whole sweep",
+            lambda s: not s["sweep_running"] and s["sweep_rows"] > 0 and len(s["sweep_points"]) == s["sweep_rows"],
+            a.timeout,
+        )
+        result["sweep_wall_s"] = time.time() - t1
+        # The picture and the report of one and the same frame: a pointer move asks for a
+        # frame, then the report before and after the picture must name the same frame.
+        for attempt in range(5):
+            page.send("Input.dispatchMouseEvent", {"type": "mouseMoved", "x": 100 + attempt, "y": 500})
+            time.sleep(1.5)
+            s = page.stats()
+            page.screenshot(os.path.join(a.out, "sweep.png"))
+            if page.stats()["frames"] == s["frames"]:
+                break
+        result["steps"]["sweep"] = s
+        # 3. The tables built in the browser; a long sweep (641 speeds) cancelled after two.
+        t2 = time.time()
+        page.send("Page.navigate", {"url": f"{base}?tables=build&sweep_range=600,7000,10"})
+        page.wait("the reload", lambda s: s["frames"] < 50 and s.get("steady_state_ms") is None, 60)
+        s = page.wait("the steady state with tables built in the browser",
+                      lambda s: s.get("steady_state_ms") is not None, a.timeout)
+        result["steps"]["built_tables"] = s
+        result["built_tables_wall_s"] = time.time() - t2
         page.click(s["marks"]["sweep_tab"])
         s = page.wait("the Run sweep button", lambda s: "run_sweep" in s["marks"], 20)
         page.click(s["marks"]["run_sweep"])
@@ -283,27 +310,6 @@ def main():
         page.click(s["marks"]["cancel_sweep"])
         s = page.wait("the cancel", lambda s: not s["sweep_running"] and "run_sweep" in s["marks"], 30)
         result["steps"]["cancelled"] = s
-        page.click(s["marks"]["run_sweep"])
-        t1 = time.time()
-        page.wait("the sweep to start", lambda s: s["sweep_running"], 20)
-        s = page.wait(
-            "the whole sweep",
-            lambda s: not s["sweep_running"] and s["sweep_rows"] > 0 and len(s["sweep_points"]) == s["sweep_rows"],
-            a.timeout,
-        )
-        result["sweep_wall_s"] = time.time() - t1
-        time.sleep(0.5)
-        s = page.stats()
-        page.screenshot(os.path.join(a.out, "sweep.png"))
-        result["steps"]["sweep"] = s
-        # 3. The tables built in the browser.
-        t2 = time.time()
-        page.send("Page.navigate", {"url": f"{base}?tables=build"})
-        page.wait("the reload", lambda s: s["frames"] < 50 and s.get("steady_state_ms") is None, 60)
-        s = page.wait("the steady state with tables built in the browser",
-                      lambda s: s.get("steady_state_ms") is not None, a.timeout)
-        result["steps"]["built_tables"] = s
-        result["built_tables_wall_s"] = time.time() - t2
         time.sleep(0.5)
         code = 0
     except (TimeoutError, RuntimeError, KeyError) as e:

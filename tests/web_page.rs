@@ -208,15 +208,21 @@ fn the_web_page_draws_the_gears_and_contacts_and_runs_a_cancellable_sweep_in_hea
     let progress = &steps["sweep_progress"]["sweep_done"];
     assert_eq!(
         progress[1].as_u64(),
-        Some(9),
-        "1000..3000 step 250: 9 speeds"
+        Some(641),
+        "600..7000 step 10: 641 speeds"
     );
     let cancelled = &steps["cancelled"];
     let message = cancelled["sweep_message"].as_str().unwrap_or_default();
-    assert!(message.contains("cancelled"), "after Cancel: {message:?}");
-    assert!(cancelled["sweep_rows"].as_u64().unwrap() < 9);
+    assert!(message.contains("(cancelled)"), "after Cancel: {message:?}");
+    let kept = cancelled["sweep_rows"].as_u64().unwrap();
+    assert!(
+        (2..641).contains(&kept),
+        "{kept} rows kept after the cancel"
+    );
     // The whole sweep: every speed, and its pinion-normal curve drawn where the plot put its
-    // points (a saturated plot colour within 2 px; the plot background and grid are grey).
+    // points (a saturated plot colour within 4 px: a 1-px line, and the plot's transform is
+    // the one of the frame the page last reported, which may lie a frame before the picture;
+    // the plot background and grid are grey).
     let sweep = &steps["sweep"];
     assert_eq!(sweep["sweep_rows"].as_u64(), Some(9));
     assert_eq!(sweep["sweep_message"].as_str(), Some("9 speeds"));

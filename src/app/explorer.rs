@@ -21,7 +21,9 @@ use crate::render::{RenderOptions, View};
 use crate::scene::{ContactFrame, SceneFrame};
 use crate::Params;
 use eframe::egui;
-use std::path::{Path, PathBuf};
+#[cfg(not(target_arch = "wasm32"))]
+use std::path::Path;
+use std::path::PathBuf;
 use std::sync::atomic::Ordering;
 use std::sync::{Arc, OnceLock};
 // std's Instant panics in a browser; web_time's is std's natively.

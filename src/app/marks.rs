@@ -13,7 +13,7 @@ pub const PLAY_PAUSE: &str = "play_pause";
 pub const SCENE: &str = "scene";
 
 fn id(name: &str) -> egui::Id {
-    egui::Id::new(("gearscope-mark", name))
+    egui::Id::unique(("gearscope-mark", name))
 }
 
 /// Records that `name` was drawn at `rect` [pt] in this frame.

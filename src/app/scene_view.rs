@@ -29,7 +29,7 @@ pub struct SceneView {
 }
 
 /// Where the view lies on screen: its rect [pt], points → pixels, and its size [px].
-#[derive(Debug, Clone, Copy, Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy)]
 struct Viewport {
     rect: egui::Rect,
     pixels_per_point: f64,

@@ -21,15 +21,20 @@ use crate::analysis::modes::{modes, CriticalSpeed};
 use crate::analysis::scene_frames::{frames_from_history, frames_from_static};
 use crate::analysis::static_mesh::{static_mesh, StaticSettings};
 use crate::analysis::steady_state::{steady_state_with, RunControl, RunProgress, RunSettings};
-use crate::analysis::sweep::{sweep, SweepProgress, SweepRow, SweepSettings};
+#[cfg(not(target_arch = "wasm32"))]
+use crate::analysis::sweep::{sweep, SweepSettings};
+use crate::analysis::sweep::{SweepProgress, SweepRow};
 use crate::compliance::{ComplianceSettings, MeshForceModel};
 use crate::geometry::GearPair;
 use crate::scene::SceneFrame;
 use crate::Params;
+#[cfg(not(target_arch = "wasm32"))]
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 #[cfg(not(target_arch = "wasm32"))]
 use std::sync::mpsc::{channel, Receiver, Sender};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
+#[cfg(not(target_arch = "wasm32"))]
+use std::sync::Mutex;
 
 #[cfg(target_arch = "wasm32")]
 pub mod web;
