@@ -130,7 +130,6 @@ fn tip_relieved(amount: f64, length: f64) -> Params {
 }
 
 #[test]
-#[ignore = "known failure: the static Newton finds no equilibrium at the first (cold-start) position of a tip-relieved pair; see the branch report"]
 fn a_measured_profile_sampling_a_linear_relief_reproduces_its_te_within_1_percent() {
     let (amount, length) = (20e-6, 5e-3);
     let relieved = tip_relieved(amount, length);
@@ -173,45 +172,94 @@ fn a_measured_profile_sampling_a_linear_relief_reproduces_its_te_within_1_percen
     assert!(worst < 0.01 * scale, "{worst:e} of {scale:e}");
 }
 
-#[test]
-#[ignore = "known failure: the static Newton finds no equilibrium at the first (cold-start) position of a tip-relieved pair; see the branch report"]
-fn a_tip_relief_map_has_its_te_minimum_near_the_single_pair_deflection() {
-    let fe_settings = gearscope::compliance::ComplianceSettings::default();
-    let ideal = Params::default();
-    let fe = gearscope::compliance::FeMesh::new(&ideal, &fe_settings).unwrap();
-    // c_single as `gearscope stiffness` reports it: at the pitch point, one pair in contact.
-    let pitch =
-        gearscope::compliance::stiffness::static_mesh_point(&fe, 0.0, ideal.drive.brake_torque)
-            .unwrap();
-    let pair = GearPair::new(&ideal);
-    let f_n = ideal.drive.brake_torque / pair.gear.base_radius;
-    let predicted = f_n / pitch.mesh_stiffness;
-    // Long relief: from the end of single contact to the tip, (ε − 1) p_b.
+/// The TE peak-to-peak of the static analysis with a linear tip relief of `amount` on both gears
+/// over the long length (ε − 1) p_b (from the end of single contact to the tip), for each amount.
+fn relief_map(
+    amounts: &[f64],
+    model_of: impl Fn(&Params) -> Box<dyn gearscope::compliance::MeshForceModel>,
+) -> Vec<(f64, f64)> {
+    let pair = GearPair::new(&Params::default());
     let length = (pair.contact_ratio() - 1.0) * pair.base_pitch();
     let s = settings(61);
-    let mut map = Vec::new();
-    for i in 0..=8 {
-        let amount = 0.25 * predicted * f64::from(i);
-        let p = tip_relieved(amount, length);
-        let model = gearscope::compliance::FeMesh::new(&p, &fe_settings).unwrap();
-        let rows = static_mesh(&model, &p, &s).unwrap();
-        let (pp, _) = te_statistics(&rows, &pair, None);
-        map.push((amount, pp));
-    }
-    for (c, pp) in &map {
-        eprintln!("C_a = {:6.2} µm: TE p-p {:6.3} µm", c * 1e6, pp * 1e6);
-    }
-    let best = map
+    amounts
         .iter()
+        .map(|&amount| {
+            let p = tip_relieved(amount, length);
+            let rows = static_mesh(model_of(&p).as_ref(), &p, &s).unwrap();
+            (amount, te_statistics(&rows, &pair, None).0)
+        })
+        .collect()
+}
+
+fn minimum(map: &[(f64, f64)]) -> (f64, f64) {
+    map.iter()
         .cloned()
-        .fold(map[0], |b, v| if v.1 < b.1 { v } else { b });
+        .fold(map[0], |b, v| if v.1 < b.1 { v } else { b })
+}
+
+/// Why the optimum is where it is: in the double-contact zone the two pairs' long reliefs add
+/// up to C at every position (one falls along the path as the other rises), so with the
+/// double-contact mesh stiffness c_double the deflection there is F_n / c_double + C / 2
+/// against F_n / c_single in single contact. The TE steps vanish at
+///   C* = 2 F_n (1 / c_single − 1 / c_double),
+/// which is the issue's F_n / c_single exactly when c_double = 2 c_single (two equal linear
+/// pairs, checked first), and smaller for the FE pair, whose pairs near the tips are softer
+/// than at the pitch point (`gearscope stiffness`: c_double = max 3.84e8 against c_single
+/// = 2.79e8 N/m, not 5.6e8), so that C* ≈ 0.55 F_n / c_single there.
+#[test]
+fn a_tip_relief_map_has_its_te_minimum_near_the_single_pair_deflection() {
+    let ideal = Params::default();
+    let pair = GearPair::new(&ideal);
+    let f_n = ideal.drive.brake_torque / pair.gear.base_radius;
+
+    // Linear pairs (c_double = 2 c_single = 2K): the minimum at F_n / K.
+    let predicted = f_n / K;
+    let amounts: Vec<f64> = (0..=12).map(|i| 0.1 * predicted * f64::from(i)).collect();
+    let map = relief_map(&amounts, |p| Box::new(LinearMesh::new(p, K).unwrap()));
+    let best = minimum(&map);
+    for (c, pp) in &map {
+        eprintln!("linear pairs: C_a = {:6.2} µm: TE p-p {:6.3} µm", c * 1e6, pp * 1e6);
+    }
     eprintln!(
-        "predicted F_n/c_single = {:.2} µm, map minimum at {:.2} µm",
+        "linear pairs: F_n/c_single = {:.2} µm, map minimum at {:.2} µm",
         predicted * 1e6,
         best.0 * 1e6
     );
+    // The map's grid is 0.1 F_n/K: the minimum at the grid point nearest F_n/K.
+    assert!((best.0 / predicted - 1.0).abs() <= 0.1 + 1e-9, "{map:?}");
+
+    // The FE pair at M_brake, with c_single and c_double as `gearscope stiffness` gives them.
+    let fe_settings = gearscope::compliance::ComplianceSettings::default();
+    let fe = gearscope::compliance::FeMesh::new(&ideal, &fe_settings).unwrap();
+    let c_single =
+        gearscope::compliance::stiffness::static_mesh_point(&fe, 0.0, ideal.drive.brake_torque)
+            .unwrap()
+            .mesh_stiffness;
+    let cycle =
+        gearscope::compliance::stiffness::mesh_cycle(&fe, ideal.drive.brake_torque, 48).unwrap();
+    let (_, _, c_double) = gearscope::compliance::stiffness::stiffness_summary(&cycle);
+    let single = f_n / c_single;
+    let predicted = 2.0 * f_n * (1.0 / c_single - 1.0 / c_double);
+    let amounts: Vec<f64> = (0..=12).map(|i| 0.1 * single * f64::from(i)).collect();
+    let map = relief_map(&amounts, |p| {
+        Box::new(gearscope::compliance::FeMesh::new(p, &fe_settings).unwrap())
+    });
+    for (c, pp) in &map {
+        eprintln!("FE: C_a = {:6.2} µm: TE p-p {:6.3} µm", c * 1e6, pp * 1e6);
+    }
+    let best = minimum(&map);
+    eprintln!(
+        "FE: c_single {c_single:.4e}, c_double {c_double:.4e} N/m; F_n/c_single = {:.2} µm, \
+         predicted C* = {:.2} µm, map minimum at {:.2} µm (TE p-p {:.3} µm, unmodified {:.3} µm)",
+        single * 1e6,
+        predicted * 1e6,
+        best.0 * 1e6,
+        best.1 * 1e6,
+        map[0].1 * 1e6
+    );
     assert!((best.0 / predicted - 1.0).abs() <= 0.3, "{map:?}");
-    // The relief must cut the unmodified p-p by at least half: without relief the TE jumps by
-    // the single/double-pair deflection difference, which the right relief all but removes.
+    // The relief must cut the unmodified p-p by at least half: without relief the TE steps by
+    // F_n (1/c_single − 1/c_double) ≈ 21 µm between the zones, most of the unmodified p-p; the
+    // right relief removes that step, leaving the variation of the stiffness within each zone.
     assert!(best.1 < 0.5 * map[0].1, "{map:?}");
 }

@@ -3,6 +3,7 @@
 
 pub mod campbell;
 pub mod dynamic_factor;
+pub mod events;
 pub mod friction_estimate;
 pub mod mesh_model;
 pub mod modes;

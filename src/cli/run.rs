@@ -40,8 +40,58 @@ pub struct Args {
     /// `converged: false` / a first comment line); the exit code stays 1.
     #[arg(long)]
     pub allow_unconverged: bool,
+    /// Write the contact events of the output window (entry, exit, separation, reimpact, back
+    /// flanks, pairs in contact changed), each located between the integration steps, to
+    /// FILE.csv or FILE.json.
+    #[arg(long, value_name = "FILE.csv|FILE.json", value_parser = events_path)]
+    pub events: Option<PathBuf>,
     #[command(flatten)]
     pub model: ModelArgs,
+}
+
+/// The format of an events file, from its extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EventsFormat {
+    Csv,
+    Json,
+}
+
+impl EventsFormat {
+    /// `.csv` or `.json` (any case); None for anything else.
+    pub fn of(path: &std::path::Path) -> Option<Self> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "csv" => Some(Self::Csv),
+            "json" => Some(Self::Json),
+            _ => None,
+        }
+    }
+}
+
+/// clap parser of `--events`: a path ending in .csv or .json.
+fn events_path(s: &str) -> Result<PathBuf, String> {
+    let p = PathBuf::from(s);
+    match EventsFormat::of(&p) {
+        Some(_) => Ok(p),
+        None => Err("allowed: a file name ending in .csv or .json".into()),
+    }
+}
+
+/// Writes `events` to `path` (CSV or JSON by its extension) through a temporary file.
+pub fn write_events(
+    path: &std::path::Path,
+    events: &[gearscope::analysis::events::ContactEvent],
+) -> anyhow::Result<()> {
+    use gearscope::analysis::events::{events_csv, EventRecord};
+    let text = match EventsFormat::of(path) {
+        Some(EventsFormat::Json) => {
+            let rows: Vec<EventRecord> = events.iter().map(EventRecord::from).collect();
+            serde_json::to_string_pretty(&rows)? + "\n"
+        }
+        _ => events_csv(events),
+    };
+    gearscope::output::write_text_atomically(path, &text)?;
+    Ok(())
 }
 
 #[derive(Serialize)]
@@ -248,6 +298,9 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     if let Some(path) = &args.csv {
         super::prepare_output("--csv", path)?;
     }
+    if let Some(path) = &args.events {
+        super::prepare_output("--events", path)?;
+    }
     let (model, model_name) = build_model(&args.model, &params)?;
     let settings = RunSettings {
         rpm: args.rpm,
@@ -267,6 +320,14 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     if let (Some(path), true) = (&args.csv, write_results) {
         write_csv(path, &r)?;
     }
+    let events = match (&args.events, write_results) {
+        (Some(path), true) => {
+            let events = run_events(model.as_ref(), &params, &settings, &r)?;
+            write_events(path, &events)?;
+            Some((path, events.len()))
+        }
+        _ => None,
+    };
     if args.json {
         if write_results {
             let out = output_json(
@@ -349,7 +410,34 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         ),
         None => {}
     }
+    if let Some((path, n)) = events {
+        println!("  {n} contact events written to {}", path.display());
+    }
     unconverged_error(&r)
+}
+
+/// The contact events of a run's output window, with the run's dynamics options.
+pub fn run_events(
+    model: &dyn gearscope::compliance::MeshForceModel,
+    params: &gearscope::Params,
+    settings: &RunSettings,
+    r: &SteadyState,
+) -> anyhow::Result<Vec<gearscope::analysis::events::ContactEvent>> {
+    use gearscope::analysis::events::{locate_events, EventSettings};
+    let options = gearscope::dynamics::DynamicsOptions {
+        stiff_bearings: settings.stiff_bearings,
+        input: gearscope::dynamics::InputDrive::ConstantSpeed {
+            speed_rad_s: r.requested_pinion_speed,
+        },
+        friction_velocity_scale: settings.friction_velocity_scale,
+    };
+    Ok(locate_events(
+        model,
+        params,
+        options,
+        &r.history,
+        &EventSettings::default(),
+    )?)
 }
 
 /// Exit code 1 for a run without a steady state, in text and JSON mode alike.

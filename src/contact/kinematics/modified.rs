@@ -304,8 +304,13 @@ fn refine(
             );
         (lo, hi) = ((best.0 - step).max(lo), (best.0 + step).min(hi));
     }
-    // Tight enough that the overlap is smooth to the static Newton's 1e-10 m Jacobian step.
-    let s = brent_max(depth_at, lo, hi, 1e-14);
+    // Brent brackets the maximiser: to 1e-12 m where it is a kink of a relief (the start of a
+    // linear relief, where the overlap's error is the relief's slope times the error), to what
+    // function values resolve where it is smooth (δ is flat to rounding within ~1e-9 m of it);
+    // the derivative polish then locates a smooth one to ~1e-12 m, so that the
+    // overlap, the contact point and the lever arms are smooth functions of the configuration
+    // to the static Newton's 1e-10 m Jacobian step.
+    let s = polish_max(&depth_at, brent_max(&depth_at, lo, hi, 1e-12), lo, hi);
     let (y, curv) = point_a(s);
     let (depth, rho_b, phi, u) = penetration(y)?;
     let removal_b = fb.modifier.profile_removal(rho_b) + fb.offset;
@@ -347,6 +352,37 @@ fn refine(
             curv_g: curv,
         },
     })
+}
+
+/// Newton steps on the central-difference derivative of `f` from `x` (a maximiser located
+/// by function values, accurate only to ~√ε): each step (at most 10 h) x − h (f₊ − f₋) / (2 (f₊ − 2f₀ + f₋))
+/// with h = 1e-7 m, whose rounding noise moves the root by ~ε|f| / (h |f''|) ≈ 1e-12 m. Kept
+/// only while it stays inside [a, b], the curvature is negative and the value does not fall.
+fn polish_max(f: &impl Fn(f64) -> f64, x: f64, a: f64, b: f64) -> f64 {
+    const H: f64 = 1e-7;
+    let mut x = x;
+    for _ in 0..4 {
+        if x - H < a || x + H > b {
+            break;
+        }
+        let (fm, f0, fp) = (f(x - H), f(x), f(x + H));
+        let curvature = fp - 2.0 * f0 + fm;
+        if !(curvature < 0.0) {
+            break;
+        }
+        let step = (-H * (fp - fm) / (2.0 * curvature)).clamp(-10.0 * H, 10.0 * H);
+        let next = x + step;
+        // A fall of more than the rounding of f (a difference of roll lengths ~0.1 m, so
+        // ~1e-17 m) means the step left the concave neighbourhood.
+        if !(next > a && next < b) || f(next) < f0 - 1e-15 {
+            break;
+        }
+        x = next;
+        if step.abs() < 1e-13 {
+            break;
+        }
+    }
+    x
 }
 
 /// The maximiser of `f` on [a, b] by Brent's method (golden section with parabolic steps;
