@@ -1,17 +1,29 @@
 //! One simulated mesh cycle at 2000 rpm (300 RK4 steps of 5 µs, 1200 right-hand-side
 //! evaluations), with the two stand-in meshes of `dynamics::reference_models`: the eqs 1–6
 //! involute pair, the linear spring on the real contact kinematics (`find_contacts`), and the
-//! finite-element compliance model (`FeMesh`, tables from the cache or built once).
+//! finite-element compliance model (`FeMesh`, tables from the cache or built once); the FE
+//! model again on the tip-relief preset's modified flanks (issue 12: modifications may add
+//! < 10 %); and the contact events of one such cycle located afterwards (issue 12: < 5 %;
+//! a run computes them only when asked, so without `--events` they cost nothing).
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use gearscope::analysis::events::{locate_events, EventSettings};
 use gearscope::analysis::static_mesh::{static_equilibrium, StaticSettings};
+use gearscope::analysis::steady_state::{HistorySample, TimeHistory};
 use gearscope::compliance::MeshForceModel;
 use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh, LinearMesh};
+use gearscope::dynamics::state::idx;
+use gearscope::dynamics::BearingForces;
 use gearscope::dynamics::{DynamicsOptions, GearTrain, InputDrive, Rk4};
+use gearscope::geometry::modification::{Relief, ReliefShape};
 use gearscope::Params;
 use std::f64::consts::TAU;
 
-fn bench_model(c: &mut Criterion, name: &str, model: &dyn MeshForceModel, params: &Params) {
+/// The train, its start state and the step of one mesh cycle at 2000 rpm in 300 steps.
+fn setup<'a>(
+    model: &'a dyn MeshForceModel,
+    params: &Params,
+) -> (GearTrain<'a>, gearscope::dynamics::State, f64, usize) {
     let speed = 2000.0 * TAU / 60.0;
     let st = static_equilibrium(model, params, -TAU / 40.0, &StaticSettings::default(), None)
         .expect("static start");
@@ -20,9 +32,55 @@ fn bench_model(c: &mut Criterion, name: &str, model: &dyn MeshForceModel, params
         input: InputDrive::ConstantSpeed { speed_rad_s: speed },
         ..DynamicsOptions::default()
     };
-    let mut train = GearTrain::new(model, params, options).expect("train");
+    let train = GearTrain::new(model, params, options).expect("train");
     let steps = 300;
-    let dt = TAU / (speed * 20.0) / steps as f64;
+    (train, y0, TAU / (speed * 20.0) / steps as f64, steps)
+}
+
+/// Locating the events of one recorded mesh cycle (the work `run --events` adds).
+fn bench_events(c: &mut Criterion, name: &str, model: &dyn MeshForceModel, params: &Params) {
+    let (mut train, mut y, dt, steps) = setup(model, params);
+    let options = *train.options();
+    let mut rk = Rk4::new();
+    let mut history = TimeHistory::default();
+    for i in 0..=steps {
+        let t = i as f64 * dt;
+        let before = y;
+        rk.step_observed(&mut train, t, dt, &mut y, |f| {
+            history.samples.push(HistorySample {
+                time: t,
+                state: before,
+                contacts: f.contacts.clone(),
+                bearing_forces: BearingForces::default(),
+                transmission_error: before.q(idx::GAMMA_P),
+            })
+        })
+        .expect("step");
+    }
+    let n = locate_events(model, params, options, &history, &EventSettings::default())
+        .expect("events")
+        .len();
+    assert!(n >= 2, "{n} events in a mesh cycle");
+    c.bench_function(name, |b| {
+        b.iter(|| locate_events(model, params, options, &history, &EventSettings::default()))
+    });
+}
+
+/// The paper set with the tip-relief preset's linear relief (15 µm over 7.7 mm) on both gears.
+fn tip_relieved() -> Params {
+    let mut p = Params::default();
+    for m in [&mut p.pinion.modification, &mut p.gear.modification] {
+        m.tip_relief = Relief {
+            amount: 15e-6,
+            roll_length: 7.7e-3,
+            shape: ReliefShape::Linear,
+        };
+    }
+    p
+}
+
+fn bench_model(c: &mut Criterion, name: &str, model: &dyn MeshForceModel, params: &Params) {
+    let (mut train, y0, dt, steps) = setup(model, params);
     let mut rk = Rk4::new();
     c.bench_function(name, |b| {
         b.iter(|| {
@@ -59,6 +117,24 @@ fn one_mesh_cycle(c: &mut Criterion) {
     )
     .expect("FE model");
     bench_model(c, "mesh cycle at 2000 rpm, FE model", &fe, &params);
+    let relieved = tip_relieved();
+    let fe_relieved = gearscope::compliance::FeMesh::new(
+        &relieved,
+        &gearscope::compliance::ComplianceSettings::default(),
+    )
+    .expect("FE model");
+    bench_model(
+        c,
+        "mesh cycle at 2000 rpm, FE model, tip relief on both gears",
+        &fe_relieved,
+        &relieved,
+    );
+    bench_events(
+        c,
+        "events of one mesh cycle at 2000 rpm, FE model, tip relief",
+        &fe_relieved,
+        &relieved,
+    );
 }
 
 criterion_group!(benches, one_mesh_cycle);

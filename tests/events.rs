@@ -183,7 +183,10 @@ fn run_writes_its_events_as_csv_and_json_and_refuses_other_extensions() {
         if name.ends_with(".csv") {
             let mut lines = text.lines();
             let header = lines.next().unwrap();
-            assert!(header.starts_with("time_s,pinion_angle_deg,kind,"), "{header}");
+            assert!(
+                header.starts_with("time_s,pinion_angle_deg,kind,"),
+                "{header}"
+            );
             assert!(lines.any(|l| l.contains(",entry,")), "{text}");
         } else {
             let v: serde_json::Value = serde_json::from_str(&text).unwrap();

@@ -318,3 +318,50 @@ fn with_the_fe_model_every_position_balances_the_brake_torque_and_force_starts_a
         assert!((ratio / expected - 1.0).abs() < 2e-3);
     }
 }
+
+/// `gearscope static --json` keeps its keys and adds `contact_events`: the entry and exit of
+/// pair (0, 0), located by bisection between the positions. Independent check: the entry lies
+/// between the last unloaded and the first loaded of the rows (the bracket it was found in),
+/// and its distance from the line of action is that of the rows' first loaded contact of the
+/// pair to within the change over one position step.
+#[test]
+fn static_json_reports_the_entry_and_exit_between_its_positions() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args(["static", "--model", "linear", "--positions", "121", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in ["friction_coefficient", "largest_distance_from_line_of_action_m", "rows"] {
+        assert!(v.get(key).is_some(), "{key}");
+    }
+    let events = v["contact_events"].as_array().unwrap();
+    let kinds: Vec<&str> = events.iter().map(|e| e["kind"].as_str().unwrap()).collect();
+    assert_eq!(kinds, ["entry", "exit"]);
+    let rows = v["rows"].as_array().unwrap();
+    let pair0 = |r: &serde_json::Value| {
+        r["tooth_forces_n"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["pinion_tooth"] == 0 && c["gear_tooth"] == 0 && c["force_n"].as_f64().unwrap() > 0.0)
+            .cloned()
+    };
+    let first = rows.iter().position(|r| pair0(r).is_some()).unwrap();
+    let angle = |r: &serde_json::Value| r["pinion_angle_deg"].as_f64().unwrap();
+    let entry = &events[0];
+    let a = entry["pinion_angle_deg"].as_f64().unwrap();
+    assert!(angle(&rows[first - 1]) < a && a <= angle(&rows[first]), "{a}");
+    let d_event = entry["distance_from_line_of_action_m"].as_f64().unwrap();
+    let d_row = pair0(&rows[first]).unwrap()["distance_from_line_of_action_m"]
+        .as_f64()
+        .unwrap();
+    let d_next = pair0(&rows[first + 1]).unwrap()["distance_from_line_of_action_m"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        (d_event - d_row).abs() <= (d_next - d_row).abs() + 1e-9,
+        "{d_event} {d_row} {d_next}"
+    );
+    assert!(entry["time_s"].is_null());
+}

@@ -218,7 +218,11 @@ fn a_tip_relief_map_has_its_te_minimum_near_the_single_pair_deflection() {
     let map = relief_map(&amounts, |p| Box::new(LinearMesh::new(p, K).unwrap()));
     let best = minimum(&map);
     for (c, pp) in &map {
-        eprintln!("linear pairs: C_a = {:6.2} µm: TE p-p {:6.3} µm", c * 1e6, pp * 1e6);
+        eprintln!(
+            "linear pairs: C_a = {:6.2} µm: TE p-p {:6.3} µm",
+            c * 1e6,
+            pp * 1e6
+        );
     }
     eprintln!(
         "linear pairs: F_n/c_single = {:.2} µm, map minimum at {:.2} µm",

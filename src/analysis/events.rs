@@ -135,7 +135,12 @@ fn key(c: &ContactForce) -> PairKey {
 /// fraction `s` ∈ [0, 1]; velocities from the interpolant's derivative.
 fn hermite(a: &State, b: &State, h: f64, s: f64) -> State {
     let (s2, s3) = (s * s, s * s * s);
-    let (h00, h10, h01, h11) = (2.0 * s3 - 3.0 * s2 + 1.0, s3 - 2.0 * s2 + s, -2.0 * s3 + 3.0 * s2, s3 - s2);
+    let (h00, h10, h01, h11) = (
+        2.0 * s3 - 3.0 * s2 + 1.0,
+        s3 - 2.0 * s2 + s,
+        -2.0 * s3 + 3.0 * s2,
+        s3 - s2,
+    );
     let (d00, d10, d01, d11) = (
         (6.0 * s2 - 6.0 * s) / h,
         3.0 * s2 - 4.0 * s + 1.0,

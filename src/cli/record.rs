@@ -57,6 +57,8 @@ struct Run {
     /// Critical speeds of eqs 41–43 at the model's mean mesh stiffness.
     critical: Vec<record::CriticalSpeed>,
     critical_source: String,
+    /// Contact events of the recorded window (issue 12).
+    events: Vec<gearscope::analysis::events::ContactEvent>,
 }
 
 /// Largest segment of the recorded tooth outlines [m] (1/50 of the paper's module).
@@ -83,6 +85,7 @@ fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
     };
     let result = steady_state(model.as_ref(), params, &settings)?;
     let frames = frames_from_history(&pair, &result.history.samples);
+    let events = super::run::run_events(model.as_ref(), params, &settings, &result)?;
     let description = format!(
         "Steady state at {} rpm, {} mesh cycles recorded after {} cycles (converged: {}), \
          μ = {}, {} bearings, model: {model_name}.",
@@ -106,6 +109,7 @@ fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
         description,
         critical,
         critical_source,
+        events,
     })
 }
 
@@ -140,7 +144,10 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         record::log_config(rec, &params, &settings, &run.description)?;
         record::log_critical_speeds(rec, &run.critical, &run.critical_source)?;
         record::log_static(rec, &run.scene, &settings)?;
-        Ok(record::log_frames(rec, &run.scene, &run.frames, &settings)?)
+        record::log_modification(rec, &params)?;
+        let summary = record::log_frames(rec, &run.scene, &run.frames, &settings)?;
+        record::log_events(rec, &run.events)?;
+        Ok(summary)
     };
 
     if let Some(rec) = streaming {

@@ -65,6 +65,9 @@ struct OutputJson {
     largest_distance_from_line_of_action_m: f64,
     /// Results that are probably wrong, with what to check (empty when none).
     warnings: Vec<gearscope::analysis::plausibility::Warning>,
+    /// Entry and exit of tooth pair (0, 0), each located between the positions by bisection,
+    /// in the terms of `run --events` (no time).
+    contact_events: Vec<gearscope::analysis::events::EventRecord>,
     rows: Vec<RowJson>,
 }
 
@@ -227,6 +230,14 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     if let Some(path) = &args.csv {
         write_csv(path, &rows)?;
     }
+    // Entry and exit of pair (0, 0) to 1e-9 rad of pinion angle (≈ 5e-11 m of roll length).
+    let events = gearscope::analysis::events::static_events(
+        model.as_ref(),
+        &params,
+        &settings,
+        &rows,
+        1e-9,
+    )?;
     let largest = largest_distance(&rows);
     // After the solve: the stiffness, and the largest real tooth force (reported only where
     // the nominal force had not already raised the same warning).
@@ -242,6 +253,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             model: model_name,
             largest_distance_from_line_of_action_m: largest,
             warnings,
+            contact_events: events.iter().map(Into::into).collect(),
             rows: rows.iter().map(row_json).collect(),
         };
         println!("{}", serde_json::to_string_pretty(&out)?);
@@ -289,6 +301,18 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     println!("  bearing force, frictional    {bf_min:10.1} … {bf_max:.1} N");
     println!("  mean mesh stiffness (loaded) {mean_k:10.4e} N/m");
     println!("  largest distance of a loaded contact from the line of action {largest:.3e} m");
+    for e in &events {
+        println!(
+            "  {:5} of pair (0, 0) at Γp = {:.4}° ({}): {:.3e} m from the line of action, roll \
+             lengths {:.4e} m (pinion) / {:.4e} m (gear)",
+            e.kind.name(),
+            e.pinion_angle.to_degrees(),
+            e.contact_type.name(),
+            e.distance_from_line_of_action,
+            e.roll_length_pinion,
+            e.roll_length_gear
+        );
+    }
     if let Some(path) = &args.csv {
         println!("  rows written to {}", path.display());
     }

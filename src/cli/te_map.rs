@@ -35,6 +35,10 @@ pub struct Args {
     /// Print JSON instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Draw the map to FILE.png or FILE.svg (with, dashed, the same pair without its
+    /// modifications when it has any).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
     #[command(flatten)]
     pub model: ModelArgs,
 }
@@ -65,6 +69,10 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     if let Some(path) = &args.csv {
         super::prepare_output("--csv", path)?;
     }
+    super::check_plot_flag(args.plot.as_deref())?;
+    if let Some(path) = &args.plot {
+        super::prepare_output("--plot", path)?;
+    }
     let (model, model_name) = build_model(&args.model, &params)?;
     let positions = match (args.positions, args.revolutions) {
         (Some(n), _) => n,
@@ -88,6 +96,9 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     )?;
     if let Some(path) = &args.csv {
         gearscope::output::write_text_atomically(path, &csv_text(&rows))?;
+    }
+    if let Some(path) = &args.plot {
+        write_plot(path, args, &params, &settings, &torques, &rows)?;
     }
     if args.json {
         #[derive(serde::Serialize)]
@@ -121,4 +132,57 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         ));
     }
     super::emit(&text)
+}
+
+/// The map as a figure; a modified pair is drawn against the same pair without modifications.
+#[cfg(feature = "plot")]
+fn write_plot(
+    path: &std::path::Path,
+    args: &Args,
+    params: &gearscope::Params,
+    settings: &StaticSettings,
+    torques: &[f64],
+    rows: &[TeMapRow],
+) -> anyhow::Result<()> {
+    let modified =
+        !(params.pinion.modification.is_none() && params.gear.modification.is_none());
+    let baseline = if modified {
+        let mut ideal = *params;
+        ideal.pinion.modification = Default::default();
+        ideal.gear.modification = Default::default();
+        let (model, _) = build_model(&args.model, &ideal)?;
+        Some(te_map(
+            model.as_ref(),
+            &ideal,
+            settings,
+            torques,
+            args.revolutions,
+        )?)
+    } else {
+        None
+    };
+    let label = if modified {
+        "modified flanks"
+    } else {
+        "unmodified flanks"
+    };
+    let chart = crate::plot::te_map_chart(
+        rows,
+        baseline.as_deref(),
+        label,
+        params.drive.brake_torque,
+    );
+    crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
+}
+
+#[cfg(not(feature = "plot"))]
+fn write_plot(
+    path: &std::path::Path,
+    _args: &Args,
+    _params: &gearscope::Params,
+    _settings: &StaticSettings,
+    _torques: &[f64],
+    _rows: &[TeMapRow],
+) -> anyhow::Result<()> {
+    super::check_plot_flag(Some(path))
 }

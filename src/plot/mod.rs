@@ -325,3 +325,44 @@ fn format_tick(v: f64) -> String {
         format!("{v:.2e}")
     }
 }
+
+/// The TE map (issue 12): the loaded transmission error's peak-to-peak over the brake torque
+/// [µm against N m], solid for `rows`, dashed for `baseline` (the same pair without its
+/// modifications) when given, with a marker at the design torque `design_torque` [N m].
+pub fn te_map_chart(
+    rows: &[gearscope::analysis::te_map::TeMapRow],
+    baseline: Option<&[gearscope::analysis::te_map::TeMapRow]>,
+    label: &str,
+    design_torque: f64,
+) -> Chart {
+    let curve = |rs: &[gearscope::analysis::te_map::TeMapRow]| {
+        rs.iter()
+            .map(|r| (r.torque_n_m, r.te_pp_m * 1e6))
+            .collect::<Vec<_>>()
+    };
+    let mut series = vec![Series {
+        label: format!("TE peak-to-peak, {label}"),
+        points: curve(rows),
+        style: Style::Line,
+        colour: Some((200, 40, 40)),
+    }];
+    if let Some(b) = baseline {
+        series.push(Series {
+            label: "TE peak-to-peak, unmodified flanks".into(),
+            points: curve(b),
+            style: Style::Dashed,
+            colour: Some((40, 80, 200)),
+        });
+    }
+    Chart {
+        title: "Loaded static transmission error over the brake torque".into(),
+        x_label: "brake torque M_brake [N m]".into(),
+        y_label: "transmission error, peak-to-peak [µm]".into(),
+        series,
+        markers: vec![Marker {
+            x: design_torque,
+            label: format!("design torque {design_torque:.0} N m"),
+        }],
+        ..Chart::default()
+    }
+}

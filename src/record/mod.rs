@@ -33,6 +33,7 @@
 //! # Entity paths (an interface: the README lists them)
 //! See [`paths`].
 
+mod events;
 pub mod paths;
 mod scene;
 mod settings;
@@ -40,6 +41,7 @@ mod sink;
 mod sweep;
 mod traces;
 
+pub use events::{event_text, log_events, log_modification};
 pub use scene::{log_blueprint, log_config, log_frame, log_frames, log_static, ContactTrail};
 pub use settings::{decimate, RecordSettings};
 pub use sink::{

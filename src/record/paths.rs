@@ -22,6 +22,9 @@
 //! | `analysis/critical_speeds` | TextDocument (table of critical pinion speeds) | static |
 //! | `sweep/peak_to_peak/{pinion_normal,pinion_frictional,gear_normal,gear_frictional,max_tooth_force}` | Scalars [N] on `rpm` | per speed |
 //! | `sweep/critical_speeds/{label}` | Scalars 0 at the critical speed, drawn as a marker | on `rpm` |
+//! | `events/log` | TextLog, one entry per contact event (entry, exit, separation, …) | at the event's time |
+//! | `world/events/{kind}` | Points2D, every event of that kind so far, at its contact point | at the event's time |
+//! | `config/modification` | TextDocument (markdown: both gears' flank modifications) | static |
 
 /// Timeline of simulated time (duration, seconds).
 pub const TIME: &str = "time";
@@ -113,4 +116,17 @@ pub fn sweep_critical_speed(label: &str) -> String {
         })
         .collect();
     format!("{SWEEP_CRITICAL_SPEEDS}/{clean}")
+}
+
+/// `events/log`: a TextLog entry at each contact event's time (issue 12).
+pub const EVENTS_LOG: &str = "events/log";
+/// `world/events`: the contact events' points, one entity per kind.
+pub const EVENT_POINTS: &str = "world/events";
+/// `config/modification`: TextDocument (markdown) of both gears' flank modifications, static.
+pub const CONFIG_MODIFICATION: &str = "config/modification";
+
+/// `world/events/{kind}` (`entry`, `exit`, `separation`, …): Points2D of every event of that
+/// kind so far.
+pub fn event_points(kind: &str) -> String {
+    format!("{EVENT_POINTS}/{kind}")
 }
