@@ -327,12 +327,27 @@ fn with_the_fe_model_every_position_balances_the_brake_torque_and_force_starts_a
 #[test]
 fn static_json_reports_the_entry_and_exit_between_its_positions() {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .args(["static", "--model", "linear", "--positions", "121", "--json"])
+        .args([
+            "static",
+            "--model",
+            "linear",
+            "--positions",
+            "121",
+            "--json",
+        ])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    for key in ["friction_coefficient", "largest_distance_from_line_of_action_m", "rows"] {
+    for key in [
+        "friction_coefficient",
+        "largest_distance_from_line_of_action_m",
+        "rows",
+    ] {
         assert!(v.get(key).is_some(), "{key}");
     }
     let events = v["contact_events"].as_array().unwrap();
@@ -344,14 +359,21 @@ fn static_json_reports_the_entry_and_exit_between_its_positions() {
             .as_array()
             .unwrap()
             .iter()
-            .find(|c| c["pinion_tooth"] == 0 && c["gear_tooth"] == 0 && c["force_n"].as_f64().unwrap() > 0.0)
+            .find(|c| {
+                c["pinion_tooth"] == 0
+                    && c["gear_tooth"] == 0
+                    && c["force_n"].as_f64().unwrap() > 0.0
+            })
             .cloned()
     };
     let first = rows.iter().position(|r| pair0(r).is_some()).unwrap();
     let angle = |r: &serde_json::Value| r["pinion_angle_deg"].as_f64().unwrap();
     let entry = &events[0];
     let a = entry["pinion_angle_deg"].as_f64().unwrap();
-    assert!(angle(&rows[first - 1]) < a && a <= angle(&rows[first]), "{a}");
+    assert!(
+        angle(&rows[first - 1]) < a && a <= angle(&rows[first]),
+        "{a}"
+    );
     let d_event = entry["distance_from_line_of_action_m"].as_f64().unwrap();
     let d_row = pair0(&rows[first]).unwrap()["distance_from_line_of_action_m"]
         .as_f64()

@@ -238,7 +238,8 @@ pub fn locate_events(
     for (k, w) in history.samples.windows(2).enumerate() {
         let (a, b) = (&w[0], &w[1]);
         let h = b.time - a.time;
-        if !(h > 0.0) {
+        // Also skips a NaN step.
+        if h.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             continue;
         }
         let loaded = |cs: &[ContactForce], key_: PairKey| {

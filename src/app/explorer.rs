@@ -57,7 +57,7 @@ pub enum Command {
     /// Recompute the live view with the current run settings.
     Restart,
     /// Use these (validated) parameters, frame the whole pair and recompute.
-    ApplyParams(Params),
+    ApplyParams(Box<Params>),
     /// The run panel's friction coefficient μ: applied at once and kept in the editor's draft.
     SetFriction(f64),
     /// Frame the camera on a view.
@@ -427,7 +427,7 @@ impl ExplorerApp {
             .default_open(false)
             .show(ui, |ui| {
                 if let Some(p) = self.params_panel.ui(ui, &self.params) {
-                    commands.push(Command::ApplyParams(p));
+                    commands.push(Command::ApplyParams(Box::new(p)));
                 }
                 #[cfg(target_arch = "wasm32")]
                 self.browser_toml(ui);
@@ -443,7 +443,7 @@ impl ExplorerApp {
         match command {
             Command::Restart => self.restart(),
             Command::ApplyParams(p) => {
-                self.params = p;
+                self.params = *p;
                 self.view.frame_view(View::Pair);
                 self.restart();
             }

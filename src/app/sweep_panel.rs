@@ -50,6 +50,13 @@ pub enum SweepAction {
 }
 
 impl SweepPanel {
+    /// The "Run sweep" button, marked for the browser page's driver.
+    fn run_sweep_button(&self, ui: &mut egui::Ui) -> egui::Response {
+        let run = ui.button("Run sweep");
+        super::marks::mark(ui.ctx(), super::marks::RUN_SWEEP, run.rect);
+        run
+    }
+
     /// Where the plot point (`rpm`, `force_n` [N]) was drawn in the last frame [pt]; `None`
     /// before the plot was first shown. (What a click there picks: [`SweepAction::JumpTo`].)
     pub fn screen_position(&self, rpm: f64, force_n: f64) -> Option<egui::Pos2> {
@@ -95,11 +102,7 @@ impl SweepPanel {
                     format!("{}/{} speeds, last {:.0} rpm", p.done, p.total, p.rpm)
                 });
                 ui.add(egui::ProgressBar::new(frac).text(text).desired_width(260.0));
-            } else if {
-                let run = ui.button("Run sweep");
-                super::marks::mark(ui.ctx(), super::marks::RUN_SWEEP, run.rect);
-                run.clicked()
-            } {
+            } else if self.run_sweep_button(ui).clicked() {
                 if self.to_rpm < self.from_rpm {
                     self.message = Some("'to' must not be below 'from'".into());
                 } else {

@@ -144,8 +144,7 @@ fn write_plot(
     torques: &[f64],
     rows: &[TeMapRow],
 ) -> anyhow::Result<()> {
-    let modified =
-        !(params.pinion.modification.is_none() && params.gear.modification.is_none());
+    let modified = !(params.pinion.modification.is_none() && params.gear.modification.is_none());
     let baseline = if modified {
         let mut ideal = *params;
         ideal.pinion.modification = Default::default();
@@ -166,12 +165,8 @@ fn write_plot(
     } else {
         "unmodified flanks"
     };
-    let chart = crate::plot::te_map_chart(
-        rows,
-        baseline.as_deref(),
-        label,
-        params.drive.brake_torque,
-    );
+    let chart =
+        crate::plot::te_map_chart(rows, baseline.as_deref(), label, params.drive.brake_torque);
     crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
 }
 

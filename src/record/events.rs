@@ -71,16 +71,14 @@ pub fn log_events(rec: &RecordingStream, events: &[ContactEvent]) -> Result<()> 
         let path = paths::event_points(e.kind.name());
         rec.log(
             path.as_str(),
-            &rerun::Points2D::new(
-                same.iter()
-                    .map(|o| [o.point[0] as f32, o.point[1] as f32]),
-            )
-            .with_colors(same.iter().map(|o| colour(o.kind)))
-            .with_radii([rerun::Radius::new_ui_points(5.0)])
-            .with_labels(
-                same.iter()
-                    .map(|o| format!("{} p{}/g{}", o.kind.name(), o.pinion_tooth, o.gear_tooth)),
-            ),
+            &rerun::Points2D::new(same.iter().map(|o| [o.point[0] as f32, o.point[1] as f32]))
+                .with_colors(same.iter().map(|o| colour(o.kind)))
+                .with_radii([rerun::Radius::new_ui_points(5.0)])
+                .with_labels(
+                    same.iter().map(|o| {
+                        format!("{} p{}/g{}", o.kind.name(), o.pinion_tooth, o.gear_tooth)
+                    }),
+                ),
         )
         .map_err(|err| sdk_error(path.as_str(), err))?;
     }
@@ -90,7 +88,9 @@ pub fn log_events(rec: &RecordingStream, events: &[ContactEvent]) -> Result<()> 
 /// Markdown rows of one gear's modification (SI values converted to the config keys' units).
 fn modification_rows(name: &str, m: &FlankModification) -> String {
     if m.is_none() {
-        return format!("## {name}\n\nNo modification (the ideal involute at its ideal place).\n\n");
+        return format!(
+            "## {name}\n\nNo modification (the ideal involute at its ideal place).\n\n"
+        );
     }
     let mut s = format!("## {name}\n\n| key | value |\n|---|---|\n");
     for (label, r) in [("tip", &m.tip_relief), ("root", &m.root_relief)] {
@@ -129,7 +129,10 @@ fn modification_rows(name: &str, m: &FlankModification) -> String {
         );
     }
     if !m.flank_offsets.is_empty() {
-        s += &format!("| flank_offsets_um | {} |\n", list(m.flank_offsets.as_slice()));
+        s += &format!(
+            "| flank_offsets_um | {} |\n",
+            list(m.flank_offsets.as_slice())
+        );
     }
     if m.eccentricity != 0.0 {
         s += &format!(

@@ -310,7 +310,7 @@ fn refine(
     // the derivative polish then locates a smooth one to ~1e-12 m, so that the
     // overlap, the contact point and the lever arms are smooth functions of the configuration
     // to the static Newton's 1e-10 m Jacobian step.
-    let s = polish_max(&depth_at, brent_max(&depth_at, lo, hi, 1e-12), lo, hi);
+    let s = polish_max(&depth_at, brent_max(depth_at, lo, hi, 1e-12), lo, hi);
     let (y, curv) = point_a(s);
     let (depth, rho_b, phi, u) = penetration(y)?;
     let removal_b = fb.modifier.profile_removal(rho_b) + fb.offset;
@@ -367,7 +367,8 @@ fn polish_max(f: &impl Fn(f64) -> f64, x: f64, a: f64, b: f64) -> f64 {
         }
         let (fm, f0, fp) = (f(x - H), f(x), f(x + H));
         let curvature = fp - 2.0 * f0 + fm;
-        if !(curvature < 0.0) {
+        // Not a maximum (or NaN): stop.
+        if curvature.partial_cmp(&0.0) != Some(std::cmp::Ordering::Less) {
             break;
         }
         let step = (-H * (fp - fm) / (2.0 * curvature)).clamp(-10.0 * H, 10.0 * H);
