@@ -256,10 +256,8 @@ fn ensure_fe_model(
     let settings = ComplianceSettings::default();
     settings.validate()?;
     let kin = MeshKinematics::new(&GearPair::new(params))?;
-    let mut tables = Vec::with_capacity(2);
-    let mut origins = Vec::with_capacity(2);
     let mut built = Vec::new();
-    for (i, member) in [Member::Pinion, Member::Gear].into_iter().enumerate() {
+    let mut table_of = |i: usize, member: Member| {
         let key = cache::table_key(&kin, member, params, &settings);
         let t0 = web_time::Instant::now();
         let known = state
@@ -301,19 +299,17 @@ fn ensure_fe_model(
                 (t, origin)
             }
         };
-        tables.push(table);
-        origins.push(origin);
-    }
-    let (Some(gear), Some(pinion)) = (tables.pop(), tables.pop()) else {
-        return Err(crate::Error::FiniteElement("no tables".into()));
+        Ok::<_, crate::Error>((table, origin))
     };
+    let (pinion, pinion_origin) = table_of(0, Member::Pinion)?;
+    let (gear, gear_origin) = table_of(1, Member::Gear)?;
     let model = FeMesh::from_tables(
         kin,
         pinion,
         gear,
         params,
         &settings,
-        [origins[0], origins[1]],
+        [pinion_origin, gear_origin],
     );
     state.cache.model = Some((ModelChoice::FiniteElement, Arc::new(model)));
     if !built.is_empty() {
