@@ -84,7 +84,7 @@ pub struct ContactFrame {
 }
 
 /// The state at one instant, ready to draw.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct SceneFrame {
     /// Simulated time [s] (0 for static positions).
     pub time: f64,
@@ -105,4 +105,18 @@ pub struct SceneFrame {
     pub transmission_error: f64,
     /// Mesh stiffness (total load over overlap) [N/m]; 0 when unloaded.
     pub mesh_stiffness: f64,
+}
+
+/// The marker colour of a contact event's kind (sRGB, straight alpha), the same in the explorer
+/// (event list, plot marks, scene markers) and the recording (`world/events/{kind}`).
+pub fn event_colour(kind: crate::analysis::events::EventKind) -> [u8; 4] {
+    use crate::analysis::events::EventKind;
+    match kind {
+        EventKind::Entry => [40, 200, 80, 255],
+        EventKind::Exit => [230, 60, 60, 255],
+        EventKind::Separation => [250, 170, 30, 255],
+        EventKind::Reimpact => [200, 40, 200, 255],
+        EventKind::BackFlankEntry | EventKind::BackFlankExit => [120, 120, 255, 255],
+        EventKind::PairsInContactChanged => [200, 200, 200, 255],
+    }
 }

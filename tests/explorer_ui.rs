@@ -36,6 +36,7 @@ mod ui {
     use egui::accesskit::Role;
     use egui_kittest::kittest::{NodeT, Queryable};
     use egui_kittest::{Harness, Node};
+    use gearscope::analysis::events::{ContactEvent, EventKind};
     use gearscope::analysis::sweep::SweepRow;
     use gearscope::app::explorer::{ExploreOptions, ExplorerApp};
     use gearscope::app::plots::PlotTab;
@@ -357,6 +358,83 @@ mod ui {
                 ),
                 _ => assert_eq!(*a, b, "{key}"),
             }
+        }
+    }
+
+    #[test]
+    fn clicking_a_contact_event_shows_that_instant() {
+        // A dynamic run on the linear stand-in at 2000 rpm: its events are located after the run.
+        let opts = ExploreOptions {
+            mode: Some(RunMode::Dynamic),
+            ..fast_options(PlotTab::ToothForces)
+        };
+        let mut h = harness_for(ExplorerApp::with_renderer(
+            None,
+            || {},
+            Params::default(),
+            &opts,
+        ));
+        step_until(&mut h, "dynamic run", |h| {
+            h.state()
+                .shown_run()
+                .is_some_and(|r| r.request.mode == RunMode::Dynamic)
+        });
+        open_section(&mut h, "Contact events");
+        let run = h.state().shown_run().expect("run").clone();
+        let events = run.events.clone().expect("events located");
+        let exits: Vec<&ContactEvent> = events
+            .iter()
+            .filter(|e| e.kind == EventKind::Exit)
+            .collect();
+        assert!(!exits.is_empty(), "{events:#?}");
+        // The list shows every event but the pair-count changes, each as a button of its kind.
+        let listed = events
+            .iter()
+            .filter(|e| e.kind != EventKind::PairsInContactChanged)
+            .count();
+        assert!(shows(&h, &format!("{listed} events")), "list header");
+        let buttons = h.query_all_by_role_and_label(Role::Button, "exit").count();
+        assert_eq!(buttons, exits.len());
+        // Click the last exit: playback pauses on the frame nearest its time, i.e. within half a
+        // frame interval of it.
+        h.query_all_by_role_and_label(Role::Button, "exit")
+            .last()
+            .expect("an exit button")
+            .click_accesskit();
+        h.run_steps(3);
+        let t = exits.last().and_then(|e| e.time).expect("a timed event");
+        let interval = (run.frames[1].time - run.frames[0].time).abs();
+        let shown = h.state().shown_frame().expect("a frame").time;
+        assert!(
+            (shown - t).abs() <= 0.5 * interval * (1.0 + 1e-9),
+            "shown {shown} s for an exit at {t} s (frames {interval} s apart)"
+        );
+        assert!(
+            h.query_by_role_and_label(Role::Button, "Play").is_some(),
+            "playback paused"
+        );
+    }
+
+    #[test]
+    fn the_flank_modification_drawing_is_offered_for_a_modified_pair_only() {
+        let preset =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/presets/paper_tip_relief.toml");
+        let relieved = gearscope::config::load(&preset).expect("the tip-relief preset");
+        for (params, offered) in [(relieved, true), (Params::default(), false)] {
+            let mut h = harness_for(ExplorerApp::with_renderer(
+                None,
+                || {},
+                params,
+                &fast_options(PlotTab::ToothForces),
+            ));
+            wait_for_kinematic_run(&mut h);
+            h.run_steps(2);
+            assert_eq!(
+                h.query_by_label("flank modification ×").is_some(),
+                offered,
+                "tip relief {}",
+                params.pinion.modification.tip_relief.amount
+            );
         }
     }
 

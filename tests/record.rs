@@ -670,6 +670,7 @@ fn the_explorers_export_writes_a_recording_with_the_runs_tooth_forces() {
         frames: frames.clone(),
         description: "synthetic run".into(),
         critical_speeds: Vec::new(),
+        events: Ok(Vec::new()),
     };
     let dir = tempfile::tempdir().expect("tempdir");
     let path = temp_rrd(&dir, "export.rrd");

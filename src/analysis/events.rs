@@ -23,7 +23,7 @@
 //! pairs is followed by a `pairs_in_contact_changed` at the same instant.
 
 use super::static_mesh::{static_equilibrium, StaticSettings, StaticSolution};
-use super::steady_state::TimeHistory;
+use super::steady_state::{RunSettings, SteadyState, TimeHistory};
 use crate::compliance::MeshForceModel;
 use crate::contact::{
     distance_from_line_of_action, gear_deflection_world, pinion_deflection_world, Contact,
@@ -106,6 +106,30 @@ pub struct ContactEvent {
     pub peak_force: Option<f64>,
     /// Number of loaded pairs just after the event.
     pub pairs_in_contact: usize,
+}
+
+impl ContactEvent {
+    /// The event in one line of words and numbers (mm, m/s, N): the recording's log line and
+    /// the explorer's hover text.
+    pub fn summary(&self) -> String {
+        format!(
+            "{} of pinion tooth {} / gear tooth {} ({}{}): {:.3} mm off the line of action, roll \
+             lengths {:.3} / {:.3} mm, Δv_n = {:.4} m/s, Σ F = {:.0} N{}, {} pair(s) in contact",
+            self.kind.name(),
+            self.pinion_tooth,
+            self.gear_tooth,
+            self.contact_type.name(),
+            if self.back_flank { ", back flank" } else { "" },
+            self.distance_from_line_of_action * 1e3,
+            self.roll_length_pinion * 1e3,
+            self.roll_length_gear * 1e3,
+            self.normal_velocity,
+            self.total_force,
+            self.peak_force
+                .map_or(String::new(), |f| format!(", peak {f:.0} N")),
+            self.pairs_in_contact
+        )
+    }
 }
 
 /// Settings of the event location.
@@ -203,6 +227,23 @@ struct Transition {
 
 fn loaded_count(contacts: &[ContactForce]) -> usize {
     contacts.iter().filter(|c| c.elastic_force > 0.0).count()
+}
+
+/// The contact events of a finished run's output window, located with the run's own dynamics
+/// options ([`RunSettings::dynamics_options`]) and the default [`EventSettings`].
+pub fn events_of_run(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    settings: &RunSettings,
+    run: &SteadyState,
+) -> Result<Vec<ContactEvent>> {
+    locate_events(
+        model,
+        params,
+        settings.dynamics_options(run.requested_pinion_speed),
+        &run.history,
+        &EventSettings::default(),
+    )
 }
 
 /// The events of a run's history (see the module docs). `options` are the run's dynamics

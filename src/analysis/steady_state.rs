@@ -292,6 +292,16 @@ impl RunControl<'static> {
 }
 
 impl RunSettings {
+    /// The dynamics options of a run at pinion speed `speed_rad_s` [rad/s] (driven at constant
+    /// speed, eq 18 with Γ̇_p fixed): the one place that turns run settings into them.
+    pub fn dynamics_options(&self, speed_rad_s: f64) -> DynamicsOptions {
+        DynamicsOptions {
+            stiff_bearings: self.stiff_bearings,
+            input: InputDrive::ConstantSpeed { speed_rad_s },
+            friction_velocity_scale: self.friction_velocity_scale,
+        }
+    }
+
     /// Checks every setting before any work; the error names the setting and its allowed range.
     pub fn validate(&self) -> Result<()> {
         if !(self.rpm.is_finite() && self.rpm > 0.0) {
@@ -343,14 +353,7 @@ pub fn steady_state_with(
     let pair = GearPair::new(params);
     let grid = TimeGrid::new(params, settings)?;
     let y = start_state(model, params, settings, grid.speed)?;
-    let options = DynamicsOptions {
-        stiff_bearings: settings.stiff_bearings,
-        input: InputDrive::ConstantSpeed {
-            speed_rad_s: grid.speed,
-        },
-        friction_velocity_scale: settings.friction_velocity_scale,
-    };
-    let train = GearTrain::new(model, params, options)?;
+    let train = GearTrain::new(model, params, settings.dynamics_options(grid.speed))?;
     let cycles_bound =
         (settings.max_cycles.max(settings.window_cycles)).saturating_add(settings.output_cycles);
     let mut stepper = Stepper {

@@ -14,6 +14,7 @@ use super::plots::{PlotTab, Traces};
 use super::scene_view::{SceneView, Shown};
 use super::sweep_panel::{SweepAction, SweepPanel};
 use super::worker::{ModelChoice, RunMode, RunRequest, RunResult, Worker, WorkerEvent};
+use crate::analysis::events::EventKind;
 use crate::analysis::sweep::SweepSettings;
 use crate::render::callback::SceneRenderResources;
 use crate::render::style::EXAGGERATION_LIMITS;
@@ -87,6 +88,8 @@ struct Solver {
     /// Contacts over one mesh cycle of the run (the traced path of contact).
     trace: Vec<ContactFrame>,
     traces: Traces,
+    /// The run's contact events as plot marks (pinion angle [deg], kind).
+    event_marks: Vec<(f64, EventKind)>,
 }
 
 impl Solver {
@@ -258,6 +261,7 @@ impl ExplorerApp {
                 run: None,
                 trace: Vec::new(),
                 traces: Traces::default(),
+                event_marks: Vec::new(),
             },
             controls: RunControls {
                 mode: opts.mode.unwrap_or(RunMode::Dynamic),
@@ -384,7 +388,8 @@ impl ExplorerApp {
             .default_size(250.0)
             .show(ui, |ui| {
                 let traces = &self.solver.traces;
-                if super::plots::plots_ui(ui, &mut self.plot_tab, traces, cursor_angle) {
+                let marks = &self.solver.event_marks;
+                if super::plots::plots_ui(ui, &mut self.plot_tab, traces, cursor_angle, marks) {
                     if let Some(a) = self.sweep.ui(ui, self.controls.stiff_bearings) {
                         commands.push(Command::Sweep(a));
                     }
@@ -420,9 +425,26 @@ impl ExplorerApp {
                 );
                 playback_controls(ui, &self.playback, self.solver.frames().len(), commands);
             });
+        if let Some(run) = &self.solver.run {
+            egui::CollapsingHeader::new("Contact events")
+                .default_open(false)
+                .show(ui, |ui| {
+                    super::events_panel::events_ui(ui, &run.events, &run.frames, commands);
+                });
+        }
         egui::CollapsingHeader::new("Display")
             .default_open(true)
-            .show(ui, |ui| display_controls(ui, &mut self.view.options));
+            .show(ui, |ui| {
+                display_controls(ui, &mut self.view.options);
+                let modified = self
+                    .solver
+                    .run
+                    .as_ref()
+                    .is_some_and(|r| r.source.kinematics.modifiers().is_some());
+                if modified {
+                    flank_controls(ui, &mut self.view.flank);
+                }
+            });
         egui::CollapsingHeader::new("Parameters")
             .default_open(false)
             .show(ui, |ui| {
@@ -657,6 +679,7 @@ impl ExplorerApp {
             .flat_map(|f| f.contacts.iter().copied())
             .collect();
         self.solver.traces = Traces::from_frames(&r.frames);
+        self.solver.event_marks = super::events_panel::plot_marks(&r.events);
         self.playback.cursor = self
             .playback
             .cursor
@@ -953,6 +976,22 @@ fn playback_controls(
             commands.push(Command::Seek(index));
         }
     }
+}
+
+/// The modified-flank drawing: on or off, and its magnification.
+fn flank_controls(ui: &mut egui::Ui, flank: &mut super::scene_view::FlankOverlay) {
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut flank.show, "flank modification ×");
+        ui.add_enabled(
+            flank.show,
+            egui::Slider::new(&mut flank.exaggeration, super::scene_view::FLANK_EXAGGERATION)
+                .logarithmic(true),
+        );
+    })
+    .response
+    .on_hover_text(
+        "each modified flank (yellow) with its removal from the involute (grey) magnified; dots: relief starts",
+    );
 }
 
 /// Magnifications of the trace and overlaps, and the force arrows' reference.

@@ -1,5 +1,6 @@
 //! Export of the current run as a Rerun recording (features `gui` + `rerun`): the same logging
-//! helpers as `gearscope record`, so the file matches what the headless mode writes.
+//! helpers as `gearscope record`, so the file matches what the headless mode writes (contact
+//! events and the flank modification included).
 
 use super::worker::RunResult;
 use crate::record::{self, CriticalSpeed, RecordSettings};
@@ -32,6 +33,11 @@ pub fn write_recording(path: &Path, run: &RunResult) -> crate::Result<u64> {
         "Eqs 41–43 with the run's mean mesh stiffness.",
     )?;
     record::log_static(&rec, scene, &settings)?;
+    record::log_modification(&rec, params)?;
     record::log_frames(&rec, scene, &run.frames, &settings)?;
+    // Events the explorer could not locate are left out, as they are left out of its list.
+    if let Ok(events) = &run.events {
+        record::log_events(&rec, events)?;
+    }
     record::save_atomically(path, &storage)
 }

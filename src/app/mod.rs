@@ -7,13 +7,14 @@
 //!   blocks);
 //! - `browser` (wasm32): downloads and the file dialog in place of the file system;
 //! - [`marks`]: where named widgets were drawn (automation hooks);
-//! - [`params_panel`], [`plots`], [`sweep_panel`]: the parameter editor, the live plots, the
-//!   speed sweep;
+//! - [`params_panel`], [`plots`], [`sweep_panel`], [`events_panel`]: the parameter editor, the
+//!   live plots, the speed sweep, the run's contact events;
 //! - [`scene_view`]: the central view (camera input, the paint callback, the overlay);
 //! - [`explorer`]: the eframe application and its window.
 
 #[cfg(target_arch = "wasm32")]
 pub mod browser;
+pub mod events_panel;
 pub mod explorer;
 #[cfg(feature = "rerun")]
 pub mod export;

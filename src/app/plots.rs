@@ -2,8 +2,10 @@
 //!
 //! Tooth forces per tooth pair against the pinion angle (as the paper's Figs 6–7), bearing forces
 //! of pinion and gear in the normal and frictional directions, overlap per tooth pair and the
-//! transmission error; a vertical cursor line marks the frame shown in the scene.
+//! transmission error; a vertical cursor line marks the frame shown in the scene, thin lines of
+//! their kind's colour the run's contact events.
 
+use crate::analysis::events::EventKind;
 use crate::scene::SceneFrame;
 use eframe::egui;
 use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
@@ -101,6 +103,7 @@ pub fn plots_ui(
     tab: &mut PlotTab,
     traces: &Traces,
     cursor_deg: Option<f64>,
+    event_marks: &[(f64, EventKind)],
 ) -> bool {
     ui.horizontal(|ui| {
         ui.selectable_value(tab, PlotTab::ToothForces, "Tooth forces");
@@ -110,7 +113,15 @@ pub fn plots_ui(
         let sweep = ui.selectable_value(tab, PlotTab::Sweep, "Speed sweep");
         super::marks::mark(ui.ctx(), super::marks::SWEEP_TAB, sweep.rect);
     });
+    // The frame shown, and a thin line of its kind's colour at each contact event.
     let cursor = |plot: &mut egui_plot::PlotUi<'_>| {
+        for &(x, kind) in event_marks {
+            plot.vline(
+                VLine::new(kind.name(), x)
+                    .color(super::events_panel::colour(kind))
+                    .width(1.0),
+            );
+        }
         if let Some(x) = cursor_deg {
             plot.vline(VLine::new("frame", x).color(egui::Color32::from_gray(200)));
         }

@@ -6,7 +6,10 @@
 //! [`paint_overlay`] writes the readouts on top.
 
 use super::worker::RunResult;
+use crate::contact::flank_view::flank_view;
+use crate::geometry::Member;
 use crate::render::callback::SceneCallback;
+use crate::render::draw_list::exaggerated_pose;
 use crate::render::{Builder, Camera, RenderOptions, SceneInput, View};
 use crate::scene::{ContactFrame, SceneFrame, SceneStatic};
 use eframe::egui;
@@ -26,6 +29,36 @@ pub struct SceneView {
     builder: Builder,
     /// Whether the wgpu callback resources are installed (otherwise a fallback is shown).
     has_wgpu: bool,
+    /// The modified flanks drawn over the teeth.
+    pub flank: FlankOverlay,
+}
+
+/// The modified working flanks (issue 12; [`crate::contact::flank_view`]): each modified tooth's
+/// flank with its removal from the involute exaggerated, over the unmodified flank, the relief
+/// starts marked. Drawn only for a gear with a modification.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlankOverlay {
+    pub show: bool,
+    /// Magnification of the removal (micrometres to the scale of a tooth), in
+    /// [`FLANK_EXAGGERATION`].
+    pub exaggeration: f64,
+}
+
+/// Range of the flank overlay's magnification (the issue asks for ×100 … ×2000).
+pub const FLANK_EXAGGERATION: std::ops::RangeInclusive<f64> = 100.0..=2000.0;
+/// Points per drawn flank.
+const FLANK_SAMPLES: usize = 48;
+const FLANK_COLOUR: egui::Color32 = egui::Color32::from_rgb(255, 215, 90);
+const IDEAL_FLANK_COLOUR: egui::Color32 =
+    egui::Color32::from_rgba_premultiplied(140, 140, 150, 160);
+
+impl Default for FlankOverlay {
+    fn default() -> Self {
+        Self {
+            show: true,
+            exaggeration: 500.0,
+        }
+    }
 }
 
 /// Where the view lies on screen: its rect [pt], points → pixels, and its size [px].
@@ -81,6 +114,7 @@ impl SceneView {
             options,
             builder: Builder::new(),
             has_wgpu,
+            flank: FlankOverlay::default(),
         }
     }
 
@@ -130,6 +164,70 @@ impl SceneView {
                     .map(|p| cam.px_to_world(vp.px(p), vp.size_px)),
             };
             paint_overlay(&ui.painter_at(rect), &vp, cam, &self.options, &overlay);
+        }
+        self.flank_overlay(&ui.painter_at(rect), run, frame);
+        self.event_rings(&ui.painter_at(rect), run);
+    }
+
+    /// Each modified tooth's working flank, placed with its gear's (exaggerated) pose as the
+    /// renderer places the teeth: the unmodified flank thin and grey, the modified one over it,
+    /// the relief starts as dots.
+    fn flank_overlay(&self, painter: &egui::Painter, run: &RunResult, frame: &SceneFrame) {
+        if !self.flank.show {
+            return;
+        }
+        let source = &run.source;
+        let gears = [
+            (
+                Member::Pinion,
+                &frame.pinion_pose,
+                frame.pinion_deflection,
+                source.params.pinion.teeth,
+            ),
+            (
+                Member::Gear,
+                &frame.gear_pose,
+                frame.gear_deflection,
+                source.params.gear.teeth,
+            ),
+        ];
+        for (member, pose, deflection, teeth) in gears {
+            let pose = exaggerated_pose(pose, deflection, self.options.exaggeration);
+            let screen = |p: &[f64; 2]| self.world_to_screen(pose.apply(*p));
+            for tooth in 0..teeth as i32 {
+                let Some(view) = flank_view(
+                    &source.kinematics,
+                    member,
+                    tooth,
+                    self.flank.exaggeration,
+                    FLANK_SAMPLES,
+                ) else {
+                    continue;
+                };
+                let ideal: Option<Vec<egui::Pos2>> = view.ideal.iter().map(screen).collect();
+                let modified: Option<Vec<egui::Pos2>> = view.modified.iter().map(screen).collect();
+                let (Some(ideal), Some(modified)) = (ideal, modified) else {
+                    return;
+                };
+                painter.line(ideal, egui::Stroke::new(1.0, IDEAL_FLANK_COLOUR));
+                painter.line(modified, egui::Stroke::new(1.6, FLANK_COLOUR));
+                for p in view.relief_starts.iter().filter_map(screen) {
+                    painter.circle_filled(p, 2.5, FLANK_COLOUR);
+                }
+            }
+        }
+    }
+
+    /// A ring of its kind's colour where each contact event of the run happened (true
+    /// positions; the contact points of the frames share them up to the exaggerated bearing
+    /// deflection).
+    fn event_rings(&self, painter: &egui::Painter, run: &RunResult) {
+        let Ok(events) = &run.events else { return };
+        for e in events.iter().filter(|e| super::events_panel::is_shown(e)) {
+            if let Some(p) = self.world_to_screen(e.point) {
+                let colour = super::events_panel::colour(e.kind);
+                painter.circle_stroke(p, 6.0, egui::Stroke::new(1.5, colour));
+            }
         }
     }
 

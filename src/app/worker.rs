@@ -17,6 +17,7 @@
 //! running call), which gets the finite-element tables built so far.
 
 use super::source::SceneSource;
+use crate::analysis::events::{events_of_run, static_events, ContactEvent};
 use crate::analysis::modes::{modes, CriticalSpeed};
 use crate::analysis::scene_frames::{frames_from_history, frames_from_static};
 use crate::analysis::static_mesh::{static_mesh, StaticSettings};
@@ -91,7 +92,13 @@ pub struct RunResult {
     pub description: String,
     /// Critical speeds of the eigen-analysis (eqs 41–43) with the run's mean mesh stiffness.
     pub critical_speeds: Vec<CriticalSpeed>,
+    /// The run's contact events (entry, exit, …; [`crate::analysis::events`]).
+    pub events: RunEvents,
 }
+
+/// The contact events of a run, or why they could not be located (the run itself stands). A
+/// kinematic run has none.
+pub type RunEvents = Result<Vec<ContactEvent>, String>;
 
 /// A message from the worker.
 pub enum WorkerEvent {
@@ -502,8 +509,11 @@ fn run_job(
 ) -> Result<RunResult, JobError> {
     let source = cache.source(&req.params)?;
     let params = req.params;
-    let (frames, description) = match req.mode {
-        RunMode::Kinematic => kinematic_frames(req, &source),
+    let (frames, description, events) = match req.mode {
+        RunMode::Kinematic => {
+            let (frames, description) = kinematic_frames(req, &source);
+            (frames, description, Ok(Vec::new()))
+        }
         RunMode::Static | RunMode::Dynamic => {
             busy(model_busy_text(req.model));
             let model = cache.model(&params, req.model)?;
@@ -528,6 +538,7 @@ fn run_job(
         frames,
         description,
         critical_speeds: critical,
+        events,
     })
 }
 
@@ -536,7 +547,7 @@ fn static_frames(
     req: &RunRequest,
     model: &dyn MeshForceModel,
     busy: &dyn Fn(&str) -> bool,
-) -> Result<(Vec<SceneFrame>, String), JobError> {
+) -> Result<(Vec<SceneFrame>, String, RunEvents), JobError> {
     let params = req.params;
     busy("static equilibrium through one mesh");
     let st = StaticSettings {
@@ -545,12 +556,15 @@ fn static_frames(
         ..StaticSettings::default()
     };
     let rows = static_mesh(model, &params, &st)?;
+    // Entry and exit of pair (0, 0) to 1e-9 rad of pinion angle, as `gearscope static`.
+    let events = static_events(model, &params, &st, &rows, 1e-9).map_err(|e| e.report());
     Ok((
         frames_from_static(&GearPair::new(&params), &rows),
         format!(
             "static through one mesh, μ = {}",
             params.mesh.friction_coefficient
         ),
+        events,
     ))
 }
 
@@ -560,7 +574,7 @@ fn dynamic_frames(
     model: &dyn MeshForceModel,
     busy: &dyn Fn(&str) -> bool,
     control: &RunControl<'_>,
-) -> Result<(Vec<SceneFrame>, String), JobError> {
+) -> Result<(Vec<SceneFrame>, String, RunEvents), JobError> {
     let params = req.params;
     busy(&format!("steady state at {:.0} rpm", req.speed_rpm));
     let run = RunSettings {
@@ -570,6 +584,7 @@ fn dynamic_frames(
     };
     let s = steady_state_with(model, &params, &run, control)?;
     let frames = frames_from_history(&GearPair::new(&params), &s.history.samples);
+    let events = events_of_run(model, &params, &run, &s).map_err(|e| e.report());
     let d = format!(
         "steady state at {:.0} rpm after {} mesh cycles{}, μ = {}",
         req.speed_rpm,
@@ -577,7 +592,7 @@ fn dynamic_frames(
         if s.converged { "" } else { " (not converged)" },
         params.mesh.friction_coefficient
     );
-    Ok((frames, d))
+    Ok((frames, d, events))
 }
 
 /// Rigid kinematics through two mesh cycles, time-stamped at the requested speed.

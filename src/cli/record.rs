@@ -85,7 +85,8 @@ fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
     };
     let result = steady_state(model.as_ref(), params, &settings)?;
     let frames = frames_from_history(&pair, &result.history.samples);
-    let events = super::run::run_events(model.as_ref(), params, &settings, &result)?;
+    let events =
+        gearscope::analysis::events::events_of_run(model.as_ref(), params, &settings, &result)?;
     let description = format!(
         "Steady state at {} rpm, {} mesh cycles recorded after {} cycles (converged: {}), \
          μ = {}, {} bearings, model: {model_name}.",

@@ -334,7 +334,8 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     }
     let events = match (&args.events, write_results) {
         (Some(path), true) => {
-            let events = run_events(model.as_ref(), &params, &settings, &r)?;
+            let events =
+                gearscope::analysis::events::events_of_run(model.as_ref(), &params, &settings, &r)?;
             write_events(path, &events)?;
             Some((path, events.len()))
         }
@@ -426,30 +427,6 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         println!("  {n} contact events written to {}", path.display());
     }
     unconverged_error(&r)
-}
-
-/// The contact events of a run's output window, with the run's dynamics options.
-pub fn run_events(
-    model: &dyn gearscope::compliance::MeshForceModel,
-    params: &gearscope::Params,
-    settings: &RunSettings,
-    r: &SteadyState,
-) -> anyhow::Result<Vec<gearscope::analysis::events::ContactEvent>> {
-    use gearscope::analysis::events::{locate_events, EventSettings};
-    let options = gearscope::dynamics::DynamicsOptions {
-        stiff_bearings: settings.stiff_bearings,
-        input: gearscope::dynamics::InputDrive::ConstantSpeed {
-            speed_rad_s: r.requested_pinion_speed,
-        },
-        friction_velocity_scale: settings.friction_velocity_scale,
-    };
-    Ok(locate_events(
-        model,
-        params,
-        options,
-        &r.history,
-        &EventSettings::default(),
-    )?)
 }
 
 /// Exit code 1 for a run without a steady state, in text and JSON mode alike.

@@ -25,6 +25,7 @@
 //!   (−F cos(α+τ), F sin(α+τ)) in both bearing frames.
 //! - Flank coordinate: see [`crate::geometry::profile`].
 
+pub mod flank_view;
 pub mod frames;
 pub mod kinematics;
 

@@ -15,37 +15,14 @@ use crate::geometry::modification::FlankModification;
 use crate::params::Params;
 use rerun::RecordingStream;
 
-/// Colour of an event kind's points (RGBA).
+/// Colour of an event kind's points (RGBA): the explorer's ([`crate::scene::event_colour`]).
 fn colour(kind: EventKind) -> [u8; 4] {
-    match kind {
-        EventKind::Entry => [40, 200, 80, 255],
-        EventKind::Exit => [230, 60, 60, 255],
-        EventKind::Separation => [250, 170, 30, 255],
-        EventKind::Reimpact => [200, 40, 200, 255],
-        EventKind::BackFlankEntry | EventKind::BackFlankExit => [120, 120, 255, 255],
-        EventKind::PairsInContactChanged => [200, 200, 200, 255],
-    }
+    crate::scene::event_colour(kind)
 }
 
-/// One line of the event log.
+/// One line of the event log ([`ContactEvent::summary`]).
 pub fn event_text(e: &ContactEvent) -> String {
-    format!(
-        "{} of pinion tooth {} / gear tooth {} ({}{}): {:.3} mm off the line of action, roll \
-         lengths {:.3} / {:.3} mm, Δv_n = {:.4} m/s, Σ F = {:.0} N{}, {} pair(s) in contact",
-        e.kind.name(),
-        e.pinion_tooth,
-        e.gear_tooth,
-        e.contact_type.name(),
-        if e.back_flank { ", back flank" } else { "" },
-        e.distance_from_line_of_action * 1e3,
-        e.roll_length_pinion * 1e3,
-        e.roll_length_gear * 1e3,
-        e.normal_velocity,
-        e.total_force,
-        e.peak_force
-            .map_or(String::new(), |f| format!(", peak {f:.0} N")),
-        e.pairs_in_contact
-    )
+    e.summary()
 }
 
 /// Logs every timed event of `events` (see the module docs); events without a time (the

@@ -19,7 +19,7 @@
 
 use super::{
     critical_speeds, critical_speeds_at, run_job, sweep_mesh_stiffness, Cache, JobError,
-    ModelChoice, RunMode, RunRequest, RunResult, SceneSource, WorkerEvent,
+    ModelChoice, RunEvents, RunMode, RunRequest, RunResult, SceneSource, WorkerEvent,
 };
 use crate::analysis::steady_state::{RunControl, RunProgress, RunStage};
 use crate::analysis::sweep::{sweep, SweepProgress, SweepRow, SweepSettings};
@@ -114,6 +114,7 @@ enum FromWorker {
         generation: u64,
         frames: Vec<SceneFrame>,
         description: String,
+        events: RunEvents,
     },
     Failed {
         generation: u64,
@@ -384,6 +385,7 @@ fn serve_run(state: &mut WorkerState, generation: u64, req: &RunRequest) {
             generation,
             frames: r.frames,
             description: r.description,
+            events: r.events,
         }),
         Err(e) => post(&FromWorker::Failed {
             generation,
@@ -590,6 +592,7 @@ impl Host {
                 generation,
                 frames,
                 description,
+                events,
             } => {
                 let Some(req) = self.request_of(generation) else {
                     return;
@@ -613,6 +616,7 @@ impl Host {
                                 frames,
                                 description,
                                 critical_speeds,
+                                events,
                             }))
                         }
                     }
