@@ -181,6 +181,26 @@ fn temp_rrd(dir: &tempfile::TempDir, name: &str) -> std::path::PathBuf {
     dir.path().join(name)
 }
 
+/// Logged frames before the first contact entry, from the synthetic kinematics: pair k rolls at
+/// s = g_p tan α_w + g_p (Γ_p − k·2π/z_p) from T_p along the line of action, so it reaches the
+/// start s_A of the scene's path of contact at Γ_p = k·2π/z_p + (s_A − g_p tan α_w)/g_p; the
+/// recording starts at the first frame at or after the first such angle ≥ 0.
+fn frames_before_entry(params: &Params, scene: &SceneStatic, frames_per_cycle: usize) -> usize {
+    let pair = GearPair::new(params);
+    let g_p = pair.pinion.base_radius;
+    let pitch = TAU / f64::from(pair.pinion.teeth);
+    let t_p = scene.line_of_action[0];
+    let s_a = scene
+        .path_of_contact
+        .iter()
+        .map(|p| (p[0] - t_p[0]).hypot(p[1] - t_p[1]))
+        .fold(f64::INFINITY, f64::min);
+    let entry = ((s_a - g_p * pair.working_pressure_angle.tan()) / g_p).rem_euclid(pitch);
+    let skipped = (entry / (pitch / frames_per_cycle as f64) - 1e-6).ceil() as usize;
+    assert!(skipped > 0 && skipped < frames_per_cycle, "{skipped}");
+    skipped
+}
+
 /// Settings of the tests: 20 frames per mesh cycle from 200 solver steps per cycle.
 fn test_settings() -> RecordSettings {
     RecordSettings {
@@ -205,6 +225,8 @@ fn a_saved_recording_holds_every_documented_entity_path() {
         paths::GEAR,
         paths::PINION_OUTLINE,
         paths::GEAR_OUTLINE,
+        paths::BACKDROP,
+        paths::LABELS,
         paths::LINE_OF_ACTION,
         paths::PATH_OF_CONTACT_THEORETICAL,
         paths::CONTACT_POINTS,
@@ -222,6 +244,7 @@ fn a_saved_recording_holds_every_documented_entity_path() {
     .map(String::from)
     .to_vec();
     for gear in ["pinion", "gear"] {
+        expected.push(paths::fill(gear));
         for name in paths::CIRCLE_NAMES {
             expected.push(paths::circle(gear, name));
         }
@@ -251,9 +274,12 @@ fn the_number_of_logged_frames_matches_the_decimation() {
     let path = temp_rrd(&dir, "run.rrd");
     let settings = test_settings();
     let (_, summary) = record_to_file(&path, &params, &scene, &frames, &settings);
-    // 3 mesh cycles × 20 frames, plus the frame that closes the last cycle.
-    let expected = 3 * settings.frames_per_mesh_cycle + 1;
+    // 3 mesh cycles × 20 frames, plus the frame that closes the last cycle, less the frames
+    // before the first contact entry.
+    let skipped = frames_before_entry(&params, &scene, settings.frames_per_mesh_cycle);
+    let expected = 3 * settings.frames_per_mesh_cycle + 1 - skipped;
     assert_eq!(summary.logged.len(), expected);
+    assert_eq!(summary.logged[0], skipped * 10, "every 10th of 200 steps per cycle");
     let chunks = decode(&path);
     for path in [paths::PINION, paths::GEAR, paths::CONTACT_POINTS] {
         let times: BTreeSet<i64> = chunks
@@ -310,8 +336,9 @@ fn a_logged_tooth_force_equals_the_source_value_at_that_step() {
     }
     // Pair 1 is in contact over ε ≈ 1.56 mesh cycles ≈ 31 of the 20-per-cycle frames.
     assert!(compared >= 25, "compared {compared} frames");
-    // Outside contact the force series drops to exactly zero (the padding frames).
-    assert!(force.first().is_some_and(|r| r.1 == 0.0));
+    // The recording starts at pair 1's entry (the first contact entry); after its exit the force
+    // series drops to exactly zero (the padding frames).
+    assert!(force.first().is_some_and(|r| r.1 > 0.0));
     assert!(force.last().is_some_and(|r| r.1 == 0.0));
     // Bearing forces: every logged frame, same values.
     let bearing = scalars(&chunks, paths::GEAR_BEARING_FRICTIONAL);
@@ -417,7 +444,8 @@ fn a_three_cycle_2000_rpm_recording_stays_under_10_mb() {
     let path = temp_rrd(&dir, "run.rrd");
     let (size, summary) =
         record_to_file(&path, &params, &scene, &frames, &RecordSettings::default());
-    assert_eq!(summary.logged.len(), 151);
+    let skipped = frames_before_entry(&params, &scene, 50);
+    assert_eq!(summary.logged.len(), 151 - skipped);
     assert_eq!(std::fs::metadata(&path).expect("file").len(), size);
     eprintln!("3 cycles at 2000 rpm, 50 frames per cycle: {size} bytes");
     // To inspect it with the official tools (`rerun rrd verify`, `rerun FILE`), keep a copy.
@@ -702,4 +730,48 @@ fn the_explorers_export_writes_a_recording_with_the_runs_tooth_forces() {
         matched >= 25,
         "only {matched} logged tooth forces match the run"
     );
+}
+
+/// One colour vocabulary: the recording draws with the explorer's palette, value for value.
+#[cfg(feature = "gui")]
+#[test]
+fn the_recordings_colours_are_the_explorers() {
+    use gearscope::record::style::palette as rec;
+    use gearscope::render::style::Palette;
+    let explorer = Palette::default();
+    let to8 = |c: [f32; 4]| c.map(|v| (v * 255.0).round() as u8);
+    for (name, recorded, explorer) in [
+        ("background", rec::BACKGROUND, explorer.background),
+        ("pinion fill", rec::PINION_FILL, explorer.pinion_fill),
+        ("gear fill", rec::GEAR_FILL, explorer.gear_fill),
+        ("outline", rec::OUTLINE, explorer.outline),
+        ("ghost", rec::GHOST, explorer.ghost),
+        ("base circle", rec::BASE_CIRCLE, explorer.base_circle),
+        ("pitch circle", rec::PITCH_CIRCLE, explorer.pitch_circle),
+        ("tip circle", rec::TIP_CIRCLE, explorer.tip_circle),
+        ("line of action", rec::LINE_OF_ACTION, explorer.line_of_action),
+        ("path of contact", rec::PATH_OF_CONTACT, explorer.path_of_contact),
+        ("involute contact", rec::INVOLUTE_CONTACT, explorer.involute_contact),
+        ("pinion tip contact", rec::PINION_TIP_CONTACT, explorer.pinion_tip_contact),
+        ("gear tip contact", rec::GEAR_TIP_CONTACT, explorer.gear_tip_contact),
+        ("back flank contact", rec::BACK_FLANK_CONTACT, explorer.back_flank_contact),
+        ("force arrow", rec::FORCE_ARROW, explorer.force_arrow),
+        ("centre mark", rec::CENTRE_MARK, explorer.centre_mark),
+    ] {
+        assert_eq!(recorded, to8(explorer), "{name}");
+    }
+}
+
+/// The recording's contact markers have the explorer's radii (UI points = its pixels).
+#[cfg(feature = "gui")]
+#[test]
+fn the_contact_marker_radius_is_the_explorers() {
+    let options = gearscope::render::RenderOptions::default();
+    for force in [0.0, 5e3, 21e3, 60e3] {
+        let recorded = f64::from(gearscope::record::style::marker_radius(
+            force,
+            options.reference_force,
+        ));
+        assert!((recorded - options.marker_radius_px(force)).abs() < 1e-5, "{force} N");
+    }
 }

@@ -37,6 +37,7 @@ pub mod paths;
 mod scene;
 mod settings;
 mod sink;
+pub mod style;
 mod sweep;
 mod traces;
 

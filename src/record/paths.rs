@@ -5,10 +5,13 @@
 //! |---|---|---|
 //! | `world` | Transform3D (reflection y → −y, so y is up in the 2-D view) | static |
 //! | `world/pinion`, `world/gear` | Transform3D: rotation + (exaggerated) deflected centre | per frame |
+//! | `world/backdrop` | LineStrips2D, one strip as wide as the scene: the explorer's background | static |
+//! | `world/{pinion,gear}/fill` | LineStrips2D, scanline strips filling the gear body, local frame | static |
 //! | `world/{pinion,gear}/outline` | LineStrips2D, whole gear, local frame | static |
 //! | `world/{pinion,gear}/circles/{base,pitch,tip,root}` | LineStrips2D, local frame | static |
 //! | `world/line_of_action` | LineStrips2D, tangent point to tangent point | static |
 //! | `world/path_of_contact/theoretical` | LineStrips2D, between the tip circles | static |
+//! | `world/labels` | Points2D, the one label ("line of action", at the pinion's tangent point) | static |
 //! | `world/contacts/points` | Points2D, colour = contact type, radius grows with force, label = tooth pair | per frame |
 //! | `world/contacts/forces` | Arrows2D along the contact normal (force on the gear) | per frame |
 //! | `world/contacts/path/p{i}_g{j}` | LineStrips2D, the loaded contact points of one tooth meeting so far (unwrapped tooth indices) | when that meeting moves |
@@ -40,6 +43,18 @@ pub const PATH_OF_CONTACT_THEORETICAL: &str = "world/path_of_contact/theoretical
 pub const CONTACT_POINTS: &str = "world/contacts/points";
 pub const CONTACT_FORCES: &str = "world/contacts/forces";
 pub const CONTACT_PATH: &str = "world/contacts/path";
+pub const BACKDROP: &str = "world/backdrop";
+pub const LABELS: &str = "world/labels";
+
+/// `world/{gear}/fill` for `gear` = `"pinion"` or `"gear"`.
+pub fn fill(gear: &str) -> String {
+    format!("world/{gear}/fill")
+}
+
+/// `world/{gear}/outline` for `gear` = `"pinion"` or `"gear"`.
+pub fn outline(gear: &str) -> String {
+    format!("world/{gear}/outline")
+}
 
 /// The path of contact of one tooth meeting (pinion tooth `p`, gear tooth `g`, unwrapped).
 pub fn contact_path_meeting(p: i32, g: i32) -> String {

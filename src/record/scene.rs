@@ -2,6 +2,7 @@
 
 use super::paths;
 use super::settings::{decimate, RecordSettings};
+use super::style;
 use super::traces::log_traces;
 use super::{millidegrees, sdk_error, FramesSummary};
 use crate::contact::ContactKind;
@@ -11,27 +12,9 @@ use rerun::RecordingStream;
 use std::collections::BTreeMap;
 use std::f64::consts::TAU;
 
-/// Colours: pinion, gear, reference circles, line of action, path of contact.
-const PINION_COLOR: [u8; 3] = [70, 110, 200];
-const GEAR_COLOR: [u8; 3] = [200, 110, 60];
-const CIRCLE_COLOR: [u8; 3] = [150, 150, 150];
-const LINE_OF_ACTION_COLOR: [u8; 3] = [90, 90, 90];
-const PATH_COLOR: [u8; 3] = [214, 39, 40];
-
-/// Line widths (radii) [m].
-const OUTLINE_RADIUS: f32 = 0.12e-3;
-const CIRCLE_RADIUS: f32 = 0.04e-3;
-const LINE_OF_ACTION_RADIUS: f32 = 0.08e-3;
-const PATH_RADIUS: f32 = 0.15e-3;
-
-/// Colour of a contact point by contact type.
-pub fn contact_color(kind: ContactKind) -> [u8; 3] {
-    match kind {
-        ContactKind::InvoluteInvolute => [31, 119, 180],
-        ContactKind::PinionTipOnGearFlank => [255, 127, 14],
-        ContactKind::GearTipOnPinionFlank => [44, 160, 44],
-    }
-}
+/// Rows of the scanline fill per tip radius: 0.17 mm apart on the paper's 55 mm pinion, so the
+/// fill stays solid down to a view of a single tooth.
+const FILL_ROWS_PER_TIP_RADIUS: f64 = 320.0;
 
 fn to_f32(p: [f64; 2]) -> [f32; 2] {
     [p[0] as f32, p[1] as f32]
@@ -69,23 +52,23 @@ fn closed_strip(outline: &[[f64; 2]]) -> Vec<[f32; 2]> {
         .collect()
 }
 
+/// A line style: colour, half-width in UI points, draw order.
+fn styled(strips: rerun::LineStrips2D, color: style::Rgba8, width: f32, order: f32) -> rerun::LineStrips2D {
+    strips
+        .with_colors([style::rr(color)])
+        .with_radii([rerun::Radius::new_ui_points(width)])
+        .with_draw_order(order)
+}
+
 fn log_gear_static(
     rec: &RecordingStream,
     gear: &str,
     outline: &[[f64; 2]],
     circles: &GearCircles,
-    color: [u8; 3],
+    fill: style::Rgba8,
     settings: &RecordSettings,
 ) -> Result<()> {
     finite_points(&format!("{gear} outline"), outline)?;
-    let outline_path = format!("world/{gear}/outline");
-    rec.log_static(
-        outline_path.as_str(),
-        &rerun::LineStrips2D::new([closed_strip(outline)])
-            .with_colors([rerun::Color::from_rgb(color[0], color[1], color[2])])
-            .with_radii([OUTLINE_RADIUS]),
-    )
-    .map_err(|e| sdk_error(&outline_path, e))?;
     let radii = [
         circles.base_radius,
         circles.pitch_radius,
@@ -93,31 +76,91 @@ fn log_gear_static(
         circles.root_radius,
     ];
     for (name, radius) in paths::CIRCLE_NAMES.iter().zip(radii) {
-        let path = paths::circle(gear, name);
         if !(radius.is_finite() && radius > 0.0) {
             return Err(Error::recording(
-                path,
+                paths::circle(gear, name),
                 format!("radius {radius} m is not finite and positive"),
             ));
         }
+    }
+    // The body: scanline strips of the explorer's fill colour, half a row wider than the rows'
+    // spacing so that no seam shows, under a dark outline in UI points.
+    let spacing = circles.tip_radius / FILL_ROWS_PER_TIP_RADIUS;
+    let fill_path = paths::fill(gear);
+    rec.log_static(
+        fill_path.as_str(),
+        &rerun::LineStrips2D::new(style::scanline_fill(outline, spacing))
+            .with_colors([style::rr(fill)])
+            .with_radii([rerun::Radius::new_scene_units(0.75 * spacing as f32)])
+            .with_draw_order(style::order::FILL),
+    )
+    .map_err(|e| sdk_error(&fill_path, e))?;
+    let outline_path = paths::outline(gear);
+    rec.log_static(
+        outline_path.as_str(),
+        &styled(
+            rerun::LineStrips2D::new([closed_strip(outline)]),
+            style::palette::OUTLINE,
+            style::width::OUTLINE,
+            style::order::OUTLINE,
+        ),
+    )
+    .map_err(|e| sdk_error(&outline_path, e))?;
+    // Reference circles: thin, translucent, unlabelled (their names are in the entity paths and
+    // the README), as in the explorer; the root circle in the explorer's ghost colour.
+    let colors = [
+        style::palette::BASE_CIRCLE,
+        style::palette::PITCH_CIRCLE,
+        style::palette::TIP_CIRCLE,
+        style::palette::GHOST,
+    ];
+    for ((name, radius), color) in paths::CIRCLE_NAMES.iter().zip(radii).zip(colors) {
+        let path = paths::circle(gear, name);
         rec.log_static(
             path.as_str(),
-            &rerun::LineStrips2D::new([circle_strip(radius, settings.circle_segments)])
-                .with_colors([rerun::Color::from_rgb(
-                    CIRCLE_COLOR[0],
-                    CIRCLE_COLOR[1],
-                    CIRCLE_COLOR[2],
-                )])
-                .with_radii([CIRCLE_RADIUS])
-                .with_labels([format!("{gear} {name} circle, r = {:.3} mm", radius * 1e3)]),
+            &styled(
+                rerun::LineStrips2D::new([circle_strip(radius, settings.circle_segments)]),
+                color,
+                style::width::CIRCLE,
+                style::order::CIRCLES,
+            ),
         )
         .map_err(|e| sdk_error(&path, e))?;
     }
     Ok(())
 }
 
-/// Logs what never changes: the reflection that puts y up, each gear's outline and reference
-/// circles in its own frame, the line of action and the theoretical path of contact.
+/// The backdrop: a rectangle of the explorer's background colour around both gears (their tip
+/// circles plus 8 % of the centre distance), drawn as one strip as wide as the rectangle is
+/// high, so that the scene reads the same on the viewer's light and dark theme.
+fn log_backdrop(rec: &RecordingStream, scene: &SceneStatic) -> Result<()> {
+    let rp = scene.pinion_circles.tip_radius;
+    let rg = scene.gear_circles.tip_radius;
+    let [xp, yp] = scene.pinion_centre;
+    let [xg, yg] = scene.gear_centre;
+    let margin = 0.08 * (xg - xp).hypot(yg - yp);
+    let (x0, x1) = ((xp - rp).min(xg - rg), (xp + rp).max(xg + rg));
+    let (y0, y1) = ((yp - rp).min(yg - rg) - margin, (yp + rp).max(yg + rg) + margin);
+    let half = 0.5 * (y1 - y0);
+    let y = 0.5 * (y0 + y1);
+    // Round caps of radius `half` end the strip: start and end it `half` inside the margin.
+    let strip = [
+        to_f32([x0 - margin + half, y]),
+        to_f32([x1 + margin - half, y]),
+    ];
+    rec.log_static(
+        paths::BACKDROP,
+        &rerun::LineStrips2D::new([strip])
+            .with_colors([style::rr(style::palette::BACKGROUND)])
+            .with_radii([rerun::Radius::new_scene_units(half as f32)])
+            .with_draw_order(style::order::BACKDROP),
+    )
+    .map_err(|e| sdk_error(paths::BACKDROP, e))
+}
+
+/// Logs what never changes: the reflection that puts y up, the backdrop, each gear's filled body,
+/// outline and reference circles in its own frame, the line of action (labelled once, at the
+/// pinion's tangent point, away from the mesh zone) and the theoretical path of contact.
 pub fn log_static(
     rec: &RecordingStream,
     scene: &SceneStatic,
@@ -135,7 +178,7 @@ pub fn log_static(
         "pinion",
         &scene.pinion_outline,
         &scene.pinion_circles,
-        PINION_COLOR,
+        style::palette::PINION_FILL,
         settings,
     )?;
     log_gear_static(
@@ -143,7 +186,7 @@ pub fn log_static(
         "gear",
         &scene.gear_outline,
         &scene.gear_circles,
-        GEAR_COLOR,
+        style::palette::GEAR_FILL,
         settings,
     )?;
     // The poses come per frame (a static transform would shadow them); check the centres here.
@@ -155,26 +198,37 @@ pub fn log_static(
     }
     finite_points("line of action", &scene.line_of_action)?;
     finite_points("path of contact", &scene.path_of_contact)?;
+    log_backdrop(rec, scene)?;
     rec.log_static(
         paths::LINE_OF_ACTION,
-        &rerun::LineStrips2D::new([scene.line_of_action.map(to_f32)])
-            .with_colors([rerun::Color::from_rgb(
-                LINE_OF_ACTION_COLOR[0],
-                LINE_OF_ACTION_COLOR[1],
-                LINE_OF_ACTION_COLOR[2],
-            )])
-            .with_radii([LINE_OF_ACTION_RADIUS])
-            .with_labels(["line of action"]),
+        &styled(
+            rerun::LineStrips2D::new([scene.line_of_action.map(to_f32)]),
+            style::palette::LINE_OF_ACTION,
+            style::width::LINE_OF_ACTION,
+            style::order::LINE_OF_ACTION,
+        ),
     )
     .map_err(|e| sdk_error(paths::LINE_OF_ACTION, e))?;
     rec.log_static(
         paths::PATH_OF_CONTACT_THEORETICAL,
-        &rerun::LineStrips2D::new([scene.path_of_contact.map(to_f32)])
-            .with_colors([rerun::Color::from_rgb(0, 0, 0)])
-            .with_radii([2.0 * LINE_OF_ACTION_RADIUS])
-            .with_labels(["theoretical path of contact"]),
+        &styled(
+            rerun::LineStrips2D::new([scene.path_of_contact.map(to_f32)]),
+            style::palette::LINE_OF_ACTION,
+            style::width::PATH_OF_CONTACT,
+            style::order::PATH_OF_CONTACT,
+        ),
     )
     .map_err(|e| sdk_error(paths::PATH_OF_CONTACT_THEORETICAL, e))?;
+    // One label, at the pinion's tangent point T_p, far from the mesh zone.
+    rec.log_static(
+        paths::LABELS,
+        &rerun::Points2D::new([to_f32(scene.line_of_action[0])])
+            .with_colors([style::rr(style::palette::LINE_OF_ACTION)])
+            .with_radii([rerun::Radius::new_ui_points(2.0)])
+            .with_labels(["line of action"])
+            .with_draw_order(style::order::LABELS),
+    )
+    .map_err(|e| sdk_error(paths::LABELS, e))?;
     Ok(())
 }
 
@@ -210,8 +264,9 @@ pub fn log_config(
          | force arrow length | {:.1} mm per F_ref |\n\
          | path of contact shown over | {path_window} |\n\
          | `pinion_angle` timeline unit | millidegree |\n\n\
-         Contact colours: blue involute–involute, orange pinion tip on gear flank, \
-         green gear tip on pinion flank.\n",
+         Colours (the explorer's): pinion blue, gear bronze; contact markers green \
+         involute–involute, red pinion tip on gear flank, purple gear tip on pinion flank, \
+         orange back flank; yellow line of action, pale path of contact.\n",
         settings.frames_per_mesh_cycle,
         settings.deflection_exaggeration,
         settings.reference_force,
@@ -227,35 +282,30 @@ pub fn log_config(
     Ok(())
 }
 
-/// Sends a blueprint: the mesh in a 2-D view with its origin at the root (so the y-up reflection
-/// on `world` applies), beside time-series views of the tooth forces, the bearing forces and the
-/// transmission error and mesh stiffness, and the configuration.
+/// Sends the blueprint, activated and made the default (the viewer's "reset to default
+/// blueprint" returns to it): the mesh in a 2-D view (origin at the root, so that the y-up
+/// reflection on `world` applies) on three fifths of the width, beside the tooth and bearing
+/// forces and, in tabs, the sweep, the transmission error, the mesh stiffness and the documents.
+/// The side panels start collapsed and the time panel paused on `time`: the viewer then opens at
+/// the timeline's start, which [`log_frames`] puts at the first contact entry.
 pub fn log_blueprint(rec: &RecordingStream) -> Result<()> {
     use rerun::blueprint::{
-        Blueprint, BlueprintActivation, Horizontal, Spatial2DView, Tabs, TextDocumentView,
-        TimeSeriesView, Vertical,
+        components::{PanelState, PlayState},
+        Blueprint, BlueprintActivation, BlueprintPanel, Horizontal, SelectionPanel,
+        Spatial2DView, Tabs, TextDocumentView, TimePanel, TimeSeriesView, Vertical,
     };
     let mesh = Spatial2DView::new("gear mesh")
         .with_origin("/")
         .with_contents(["/world/**"]);
-    let traces = Vertical::new([
-        TimeSeriesView::new("tooth forces [N]")
-            .with_origin("/traces/tooth_force")
-            .into(),
-        TimeSeriesView::new("bearing forces [N]")
-            .with_origin("/traces/bearing_force")
+    let more = Tabs::new([
+        TimeSeriesView::new("sweep: peak-to-peak [N]")
+            .with_origin("/sweep")
             .into(),
         TimeSeriesView::new("transmission error [m]")
             .with_origin("/traces/transmission_error")
             .into(),
         TimeSeriesView::new("mesh stiffness [N/m]")
             .with_origin("/traces/mesh_stiffness")
-            .into(),
-    ]);
-    let side = Tabs::new([
-        traces.into(),
-        TimeSeriesView::new("sweep: peak-to-peak [N]")
-            .with_origin("/sweep")
             .into(),
         TextDocumentView::new("parameters")
             .with_origin("/config/parameters")
@@ -267,7 +317,26 @@ pub fn log_blueprint(rec: &RecordingStream) -> Result<()> {
             .with_origin("/analysis/critical_speeds")
             .into(),
     ]);
-    let blueprint = Blueprint::new(Horizontal::new([mesh.into(), side.into()]));
+    let side = Vertical::new([
+        TimeSeriesView::new("tooth forces [N]")
+            .with_origin("/traces/tooth_force")
+            .into(),
+        TimeSeriesView::new("bearing forces [N]")
+            .with_origin("/traces/bearing_force")
+            .into(),
+        more.into(),
+    ]);
+    let blueprint = Blueprint::new(
+        Horizontal::new([mesh.into(), side.into()]).with_column_shares([3.0, 2.0]),
+    )
+    .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
+    .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+    .with_time_panel(
+        TimePanel::new()
+            .with_state(PanelState::Collapsed)
+            .with_timeline(paths::TIME)
+            .with_play_state(PlayState::Paused),
+    );
     blueprint
         .send(rec, BlueprintActivation::default())
         .map_err(|e| sdk_error("blueprint", e))
@@ -474,19 +543,13 @@ pub fn log_frame(
     let colors: Vec<rerun::Color> = frame
         .contacts
         .iter()
-        .map(|c| {
-            let [r, g, b] = contact_color(c.kind);
-            rerun::Color::from_rgb(r, g, b)
-        })
+        .map(|c| style::rr(style::contact_color(c)))
         .collect();
-    let radii: Vec<f32> = frame
+    // Marker radii in UI points, as the explorer's in pixels: the same size at any zoom.
+    let radii: Vec<rerun::Radius> = frame
         .contacts
         .iter()
-        .map(|c| {
-            (settings.point_radius_min
-                + settings.point_radius_per_reference_force * c.force.max(0.0) / f_ref)
-                as f32
-        })
+        .map(|c| rerun::Radius::new_ui_points(style::marker_radius(c.force, f_ref)))
         .collect();
     let labels: Vec<String> = frame
         .contacts
@@ -505,12 +568,15 @@ pub fn log_frame(
             )
         })
         .collect();
+    // The labels are kept for hover and selection but not drawn: they would cover the mesh zone.
     rec.log(
         paths::CONTACT_POINTS,
         &rerun::Points2D::new(points.iter().copied())
-            .with_colors(colors.iter().copied())
+            .with_colors(colors)
             .with_radii(radii)
-            .with_labels(labels),
+            .with_labels(labels)
+            .with_show_labels(false)
+            .with_draw_order(style::order::CONTACT_POINTS),
     )
     .map_err(|e| sdk_error(paths::CONTACT_POINTS, e))?;
     let vectors: Vec<[f32; 2]> = frame
@@ -525,7 +591,9 @@ pub fn log_frame(
         paths::CONTACT_FORCES,
         &rerun::Arrows2D::from_vectors(vectors)
             .with_origins(points)
-            .with_colors(colors),
+            .with_colors([style::rr(style::palette::FORCE_ARROW)])
+            .with_radii([rerun::Radius::new_ui_points(style::width::FORCE_ARROW)])
+            .with_draw_order(style::order::FORCE_ARROWS),
     )
     .map_err(|e| sdk_error(paths::CONTACT_FORCES, e))?;
     // The path of contact: one entity per tooth meeting, logged again only when it grows (or
@@ -534,13 +602,12 @@ pub fn log_frame(
         let path = paths::contact_path_meeting(p, g);
         rec.log(
             path.as_str(),
-            &rerun::LineStrips2D::new([strip])
-                .with_colors([rerun::Color::from_rgb(
-                    PATH_COLOR[0],
-                    PATH_COLOR[1],
-                    PATH_COLOR[2],
-                )])
-                .with_radii([PATH_RADIUS]),
+            &styled(
+                rerun::LineStrips2D::new([strip]),
+                style::palette::PATH_OF_CONTACT,
+                style::width::PATH_OF_CONTACT,
+                style::order::PATH_OF_CONTACT,
+            ),
         )
         .map_err(|e| sdk_error(&path, e))?;
     }
@@ -552,8 +619,65 @@ pub fn log_frame(
     Ok(())
 }
 
+/// The entry angle of a pinion tooth [rad]: where its contact, moving along the line of action at
+/// ds/dΓ_p = ±r_b,p (the sign seen in the frames), would reach the start of the theoretical path
+/// of contact (the end the contacts come from). Rigid geometry from one loaded contact, so the
+/// result moves with the load only by the contact point's µm shift (≈ 10⁻⁴ of a frame).
+fn entry_angle(scene: &SceneStatic, frames: &[SceneFrame], logged: &[usize]) -> Option<f64> {
+    let [t, u] = scene.line_of_action;
+    let length = (u[0] - t[0]).hypot(u[1] - t[1]);
+    let dir = [(u[0] - t[0]) / length, (u[1] - t[1]) / length];
+    let along = |p: [f64; 2]| (p[0] - t[0]) * dir[0] + (p[1] - t[1]) * dir[1];
+    let loaded = |i: usize| {
+        frames[i]
+            .contacts
+            .iter()
+            .filter(|c| c.force > 0.0 && c.kind == ContactKind::InvoluteInvolute)
+            .map(move |c| ((c.pinion_tooth, c.gear_tooth), frames[i].pinion_angle, along(c.point)))
+    };
+    // Two logged frames sharing a loaded involute contact give the direction of travel.
+    let (first, second) = logged.iter().zip(logged.iter().skip(1)).find_map(|(&i, &j)| {
+        let a = loaded(i).next()?;
+        let b = loaded(j).find(|b| b.0 == a.0)?;
+        Some((a, b))
+    })?;
+    let slope = (second.2 - first.2) / (second.1 - first.1);
+    if !slope.is_finite() || slope == 0.0 {
+        return None;
+    }
+    let [p, q] = scene.path_of_contact.map(along);
+    let start = if slope > 0.0 { p.min(q) } else { p.max(q) };
+    let r_b = scene.pinion_circles.base_radius * slope.signum();
+    Some(first.1 - (first.2 - start) / r_b)
+}
+
+/// Index into `logged` of the first frame at or after the first contact entry in the frames (a
+/// pinion tooth's entry angle, [`entry_angle`], plus whole tooth pitches 2π/z_p); 0 when no
+/// entry can be found (no loaded contact, a run shorter than a mesh cycle).
+fn first_entry(scene: &SceneStatic, frames: &[SceneFrame], logged: &[usize]) -> usize {
+    let (Some(&i0), Some(&last)) = (logged.first(), logged.last()) else {
+        return 0;
+    };
+    let Some(entry) = entry_angle(scene, frames, logged) else {
+        return 0;
+    };
+    let pitch = TAU / f64::from(scene.pinion_teeth.max(1));
+    let start = frames[i0].pinion_angle;
+    let first = entry + ((start - entry) / pitch).ceil() * pitch;
+    // A frame within 10⁻⁶ of a frame spacing of the entry counts as at it (rounding of Γ).
+    let slack = 1e-6 * pitch;
+    if !first.is_finite() || first > frames[last].pinion_angle + slack {
+        return 0;
+    }
+    logged
+        .iter()
+        .position(|&i| frames[i].pinion_angle >= first - slack)
+        .unwrap_or(0)
+}
+
 /// Logs a run: decimates `frames` to `settings.frames_per_mesh_cycle` frames per mesh cycle
-/// ([`decimate`]), logs each kept frame's geometry ([`log_frame`]) and the scalar traces of the
+/// ([`decimate`]), drops the decimated frames before the first contact entry ([`first_entry`],
+/// less than one mesh cycle: the timeline, where the viewer opens, then starts there), logs each kept frame's geometry ([`log_frame`]) and the scalar traces of the
 /// same frames ([`log_traces`]). Every frame is checked for non-finite values before anything of
 /// it is logged.
 pub fn log_frames(
@@ -566,7 +690,9 @@ pub fn log_frames(
     for frame in frames {
         check_frame(frame)?;
     }
-    let logged = decimate(frames, scene.pinion_teeth, settings.frames_per_mesh_cycle)?;
+    let mut logged = decimate(frames, scene.pinion_teeth, settings.frames_per_mesh_cycle)?;
+    let from = first_entry(scene, frames, &logged);
+    logged.drain(..from);
     let window = settings
         .contact_path_cycles
         .map(|cycles| cycles * TAU / f64::from(scene.pinion_teeth.max(1)));
