@@ -39,6 +39,7 @@ mod scene;
 mod settings;
 mod sink;
 pub mod size;
+pub mod style;
 mod sweep;
 mod traces;
 
