@@ -387,3 +387,36 @@ fn static_json_reports_the_entry_and_exit_between_its_positions() {
     );
     assert!(entry["time_s"].is_null());
 }
+
+#[test]
+fn a_position_whose_warm_start_fails_is_solved_by_continuation_to_the_same_equilibrium() {
+    // The paper pair at 1810 N m over 121 positions: at Γp = −13.209° Newton from the previous
+    // position's solution stalls (residual 4.5e-3; seen with `te-map`), and the position is
+    // solved by continuation. Independent value: the same angle inside a 241-position sweep
+    // (there the warm start is half as far away and converges at once). Both are converged to
+    // the same tolerance, so their transmission errors agree far inside 1e-6 of the TE.
+    let mut params = Params::default();
+    params.drive.brake_torque = 1810.0;
+    let m = common::fe_model(&params);
+    let sweep = |positions| {
+        static_mesh(
+            &m,
+            &params,
+            &StaticSettings {
+                positions,
+                ..StaticSettings::default()
+            },
+        )
+        .expect("every position solved")
+    };
+    let (coarse, fine) = (sweep(121), sweep(241));
+    let mut worst = 0.0_f64;
+    for (i, c) in coarse.iter().enumerate() {
+        let f = &fine[2 * i];
+        assert!((c.pinion_angle - f.pinion_angle).abs() < 1e-12);
+        let scale = f.transmission_error.abs().max(1e-9);
+        worst = worst.max((c.transmission_error - f.transmission_error).abs() / scale);
+    }
+    eprintln!("121 vs 241 positions at 1810 N m: largest TE difference {worst:e} (relative)");
+    assert!(worst < 1e-6, "{worst:e}");
+}

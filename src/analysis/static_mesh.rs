@@ -586,11 +586,53 @@ pub fn static_mesh(
     let mut rows: Vec<StaticSolution> = Vec::with_capacity(settings.positions);
     for i in 0..settings.positions {
         let angle = from + (to - from) * i as f64 / (settings.positions - 1) as f64;
-        let sol = static_equilibrium(model, params, angle, settings, rows.last())
-            .map_err(|e| at_position(angle, e))?;
+        let sol = solve_position(model, params, angle, settings, rows.last())?;
         rows.push(sol);
     }
     Ok(rows)
+}
+
+/// Sub-steps of the continuation of [`solve_position`].
+const CONTINUATION_STEPS: usize = 8;
+
+/// One position of a sweep over pinion angles: [`static_equilibrium`] warm-started from the
+/// previous position's solution. Where Newton does not converge from there (a contact that
+/// appears between the two positions can leave the warm start outside Newton's basin), it is
+/// retried from the cold start, then by continuation: [`CONTINUATION_STEPS`] equal steps of the
+/// pinion angle from the previous position, each warm-started from the last. The first of these
+/// that converges is the solution (each is held to the same tolerance); when none does, the
+/// warm start's error, saying where. A position that converges at once is unchanged.
+fn solve_position(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    angle: f64,
+    settings: &StaticSettings,
+    previous: Option<&StaticSolution>,
+) -> Result<StaticSolution> {
+    let first = match static_equilibrium(model, params, angle, settings, previous) {
+        Err(e @ Error::NoConvergence { .. }) => e,
+        done => return done.map_err(|e| at_position(angle, e)),
+    };
+    let Some(previous) = previous else {
+        return Err(at_position(angle, first));
+    };
+    if let Ok(sol) = static_equilibrium(model, params, angle, settings, None) {
+        return Ok(sol);
+    }
+    let mut last = previous.clone();
+    for k in 1..=CONTINUATION_STEPS {
+        let a = if k == CONTINUATION_STEPS {
+            angle
+        } else {
+            previous.pinion_angle
+                + (angle - previous.pinion_angle) * k as f64 / CONTINUATION_STEPS as f64
+        };
+        match static_equilibrium(model, params, a, settings, Some(&last)) {
+            Ok(sol) => last = sol,
+            Err(_) => return Err(at_position(angle, first)),
+        }
+    }
+    Ok(last)
 }
 
 /// The error of the position at pinion angle `angle` [rad], saying where.
@@ -628,8 +670,7 @@ pub fn static_revolutions(
     let mut rows: Vec<StaticSolution> = Vec::with_capacity(settings.positions);
     for i in 0..settings.positions {
         let angle = from + (to - from) * i as f64 / (settings.positions - 1) as f64;
-        let sol = static_equilibrium(model, params, angle, settings, rows.last())
-            .map_err(|e| at_position(angle, e))?;
+        let sol = solve_position(model, params, angle, settings, rows.last())?;
         rows.push(sol);
     }
     Ok(rows)
