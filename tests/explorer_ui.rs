@@ -302,8 +302,10 @@ mod ui {
     }
 
     /// The paper's configuration with every value changed: floats × 1.02 (0 → 0.05), integers + 1,
-    /// the plane model swapped. Written in the config's own keys and units.
-    fn every_key_changed() -> String {
+    /// the plane model swapped, relief shapes swapped; each gear's per-tooth lists get one value
+    /// per (changed) tooth and its measured profile a CSV written into `dir`. Written in the
+    /// config's own keys and units.
+    fn every_key_changed(dir: &Path) -> String {
         let text = gearscope::config::to_toml(&Params::default()).expect("to_toml");
         let mut table: toml::Table = text.parse().expect("config parses");
         fn change(v: &mut toml::Value) {
@@ -312,11 +314,29 @@ mod ui {
                 toml::Value::Integer(n) => *n += 1,
                 toml::Value::String(s) if s == "plane_strain" => *s = "plane_stress".into(),
                 toml::Value::String(s) if s == "plane_stress" => *s = "plane_strain".into(),
+                toml::Value::String(s) if s == "linear" => *s = "parabolic".into(),
                 toml::Value::Table(t) => t.iter_mut().for_each(|(_, v)| change(v)),
+                // Per-tooth lists and the profile file: set per gear below.
+                toml::Value::Array(_) | toml::Value::String(_) => {}
                 other => panic!("a config value this test cannot change: {other:?}"),
             }
         }
         table.iter_mut().for_each(|(_, v)| change(v));
+        for who in ["pinion", "gear"] {
+            let gear = table[who].as_table_mut().expect("gear table");
+            let teeth = gear["teeth"].as_integer().expect("teeth");
+            let csv = dir.join(format!("{who}_profile.csv"));
+            std::fs::write(&csv, "roll_length_mm,deviation_um\n5,0\n15,1.5\n30,3\n").expect("csv");
+            let m = gear["modification"]
+                .as_table_mut()
+                .expect("modification table");
+            for (key, step) in [("pitch_deviations_um", 0.25), ("flank_offsets_um", 0.5)] {
+                let values = (0..teeth).map(|k| toml::Value::Float(step * (k % 4) as f64));
+                m.insert(key.into(), toml::Value::Array(values.collect()));
+            }
+            let path = csv.to_str().expect("utf-8 path").to_string();
+            m.insert("profile_deviation_csv".into(), toml::Value::String(path));
+        }
         toml::to_string(&table).expect("toml")
     }
 
@@ -325,7 +345,7 @@ mod ui {
         let dir = tempfile::tempdir().expect("tempdir");
         let loaded_path = dir.path().join("changed.toml");
         let saved_path = dir.path().join("saved.toml");
-        std::fs::write(&loaded_path, every_key_changed()).expect("write");
+        std::fs::write(&loaded_path, every_key_changed(dir.path())).expect("write");
         let expected = gearscope::config::load(&loaded_path).expect("the changed file is valid");
         // Every field of the file differs from the paper's (so a field the panel dropped shows).
         for ((key, a), (_, b)) in param_leaves(&expected)
@@ -392,7 +412,11 @@ mod ui {
             .iter()
             .filter(|e| e.kind != EventKind::PairsInContactChanged)
             .count();
-        assert!(shows(&h, &format!("{listed} events")), "list header");
+        let header = format!("{listed} events");
+        assert!(
+            h.query_all_by_label_contains(&header).next().is_some(),
+            "list header {header:?}"
+        );
         let buttons = h.query_all_by_role_and_label(Role::Button, "exit").count();
         assert_eq!(buttons, exits.len());
         // Click the last exit: playback pauses on the frame nearest its time, i.e. within half a
