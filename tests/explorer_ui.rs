@@ -463,6 +463,39 @@ mod ui {
     }
 
     #[test]
+    fn the_frame_slider_counts_frames_as_the_readout_does() {
+        // The readout says "frame i/n" with i counted from 1; the slider shows the same i.
+        let mut h = explorer(PlotTab::ToothForces);
+        wait_for_kinematic_run(&mut h);
+        for _ in 0..3 {
+            press(&mut h, "step >");
+        }
+        let run = h.state().shown_run().expect("run");
+        let shown = h.state().shown_frame().expect("frame");
+        let index = run
+            .frames
+            .iter()
+            .position(|f| std::ptr::eq(f, shown))
+            .expect("the shown frame is one of the run's");
+        let sliders: Vec<(String, Option<f64>)> = h
+            .query_all_by_role(Role::Slider)
+            .map(|n| {
+                (
+                    n.accesskit_node().label().unwrap_or_default(),
+                    n.accesskit_node().numeric_value(),
+                )
+            })
+            .collect();
+        let frame_slider = sliders
+            .iter()
+            .find(|(label, _)| label.contains("frame"))
+            .unwrap_or_else(|| panic!("no frame slider among {sliders:?}"));
+        assert_eq!(frame_slider.1, Some((index + 1) as f64), "{sliders:?}");
+        let n = run.frames.len();
+        assert!((1..=n).contains(&(index + 1)));
+    }
+
+    #[test]
     fn the_export_buttons_write_the_files() {
         let mut h = explorer(PlotTab::ToothForces);
         wait_for_kinematic_run(&mut h);

@@ -967,13 +967,14 @@ fn playback_controls(
             commands.push(Command::Step(1));
         }
     });
+    // Counted from 1, as the scene's readout counts them ("frame i/n").
     if frames > 1 {
-        let mut index = playback.index(frames);
+        let mut number = playback.index(frames) + 1;
         if ui
-            .add(egui::Slider::new(&mut index, 0..=frames - 1).text("frame"))
+            .add(egui::Slider::new(&mut number, 1..=frames).text("frame"))
             .changed()
         {
-            commands.push(Command::Seek(index));
+            commands.push(Command::Seek(number - 1));
         }
     }
 }

@@ -346,38 +346,29 @@ fn paint_overlay(
 
 /// The frame's angle, time, exaggeration and transmission error, then one line per contact.
 fn readouts(painter: &egui::Painter, rect: egui::Rect, options: &RenderOptions, o: &Overlay<'_>) {
-    let mut y = rect.top() + 8.0;
-    let mut line = |text: String, colour: egui::Color32| {
-        painter.text(
-            egui::pos2(rect.left() + 10.0, y),
-            egui::Align2::LEFT_TOP,
-            text,
-            egui::FontId::monospace(13.0),
-            colour,
-        );
-        y += 17.0;
-    };
     let frame = o.frame;
-    line(
-        format!(
-            "Γp = {:8.3}°   t = {:.5} s   frame {}/{}",
-            frame.pinion_angle.to_degrees(),
-            frame.time,
-            o.index + 1,
-            o.frames
+    let mut lines = vec![
+        (
+            format!(
+                "Γp = {:8.3}°   t = {:.5} s   frame {}/{}",
+                frame.pinion_angle.to_degrees(),
+                frame.time,
+                o.index + 1,
+                o.frames
+            ),
+            OVERLAY_GREY,
         ),
-        OVERLAY_GREY,
-    );
-    line(
-        format!(
-            "deflection × {:.0}   TE = {:+.3} µm",
-            options.exaggeration,
-            frame.transmission_error * 1e6
+        (
+            format!(
+                "deflection × {:.0}   TE = {:+.3} µm",
+                options.exaggeration,
+                frame.transmission_error * 1e6
+            ),
+            OVERLAY_GREY,
         ),
-        OVERLAY_GREY,
-    );
+    ];
     for c in &frame.contacts {
-        line(
+        lines.push((
             format!(
                 "tooth {:>3}/{:<3} {:<26} F = {:8.1} N  δ = {:+7.2} µm  off-line {:+6.2} µm{}",
                 c.pinion_tooth,
@@ -389,7 +380,38 @@ fn readouts(painter: &egui::Painter, rect: egui::Rect, options: &RenderOptions, 
                 if c.back_flank { "  BACK FLANK" } else { "" }
             ),
             rgba_to_color32(options.palette.contact_frame(c)),
-        );
+        ));
+    }
+    text_panel(
+        painter,
+        egui::pos2(rect.left() + 10.0, rect.top() + 8.0),
+        lines,
+    );
+}
+
+/// Line spacing of the overlay's text panels [pt].
+const LINE_HEIGHT: f32 = 17.0;
+
+/// Lines of monospace text from `origin` down, on a translucent dark panel so that they read
+/// over the teeth as over the background.
+fn text_panel(painter: &egui::Painter, origin: egui::Pos2, lines: Vec<(String, egui::Color32)>) {
+    let galleys: Vec<_> = lines
+        .into_iter()
+        .map(|(text, colour)| painter.layout_no_wrap(text, egui::FontId::monospace(13.0), colour))
+        .collect();
+    let width = galleys.iter().map(|g| g.size().x).fold(0.0, f32::max);
+    let height = LINE_HEIGHT * galleys.len() as f32;
+    painter.rect_filled(
+        egui::Rect::from_min_size(
+            origin - egui::vec2(6.0, 4.0),
+            egui::vec2(width + 12.0, height + 6.0),
+        ),
+        4.0,
+        egui::Color32::from_black_alpha(150),
+    );
+    for (i, galley) in galleys.into_iter().enumerate() {
+        let pos = origin + egui::vec2(0.0, LINE_HEIGHT * i as f32);
+        painter.galley(pos, galley, OVERLAY_GREY);
     }
 }
 
