@@ -496,6 +496,47 @@ mod ui {
     }
 
     #[test]
+    fn labels_of_close_critical_speeds_do_not_overlap() {
+        // Three critical speeds 30 rpm apart (a few pixels at this plot's scale): their labels
+        // would lie on top of each other in one row.
+        use gearscope::analysis::modes::CriticalSpeed;
+        let mut h = explorer(PlotTab::Sweep);
+        let at = |name, rpm: f64| CriticalSpeed {
+            name,
+            rad_s: rpm * std::f64::consts::TAU / 60.0,
+        };
+        h.state_mut().handle_worker_event(WorkerEvent::SweepDone {
+            rows: resonant_sweep(3150.0),
+            cancelled: false,
+            critical_speeds: vec![
+                at("ω_n,1", 3000.0),
+                at("ω_p,f", 3030.0),
+                at("ω_g,f", 3060.0),
+            ],
+        });
+        h.run_steps(3);
+        let rects = h.state().sweep_panel().label_rects().to_vec();
+        assert_eq!(rects.len(), 3, "{rects:?}");
+        let centres: Vec<f32> = rects.iter().map(|r| r.center().x).collect();
+        assert!(
+            centres
+                .windows(2)
+                .all(|w| (w[1] - w[0]).abs() < 0.5 * rects[0].width()),
+            "the test's speeds must be closer than a label's width: {rects:?}"
+        );
+        for i in 0..3 {
+            for j in i + 1..3 {
+                assert!(
+                    !rects[i].intersects(rects[j]),
+                    "labels {i} and {j} overlap: {:?} {:?}",
+                    rects[i],
+                    rects[j]
+                );
+            }
+        }
+    }
+
+    #[test]
     fn the_export_buttons_write_the_files() {
         let mut h = explorer(PlotTab::ToothForces);
         wait_for_kinematic_run(&mut h);

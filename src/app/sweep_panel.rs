@@ -21,6 +21,48 @@ pub struct SweepPanel {
     pub show_fractions: bool,
     /// The plot's screen ↔ plot mapping of the last frame drawn.
     transform: Option<PlotTransform>,
+    /// Where the critical speeds' labels were drawn in the last frame [pt].
+    label_rects: Vec<egui::Rect>,
+}
+
+/// Colour of the critical speeds' labels.
+const LABEL_COLOUR: egui::Color32 = egui::Color32::from_rgb(235, 130, 130);
+/// Least horizontal space between two labels of one row [pt].
+const LABEL_GAP_PX: f32 = 6.0;
+/// Height of a label [pt] (egui_plot's text in the body font).
+const LABEL_HEIGHT_PX: f32 = 16.0;
+
+/// Width of a label [pt] in the font egui_plot draws it with (the body text style).
+fn label_width(ui: &egui::Ui, text: &str) -> f32 {
+    let font = egui::TextStyle::Body.resolve(ui.style());
+    ui.painter()
+        .layout_no_wrap(text.to_string(), font, LABEL_COLOUR)
+        .size()
+        .x
+}
+
+/// Rows for labels centred at `centres` with `widths` (same unit, any order): in order of their
+/// centre each label takes the lowest row where it keeps `gap` from the label last put there, so
+/// that no two labels of one row overlap. Row 0 is the top row.
+pub fn label_rows(centres: &[f32], widths: &[f32], gap: f32) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..centres.len()).collect();
+    order.sort_by(|&a, &b| centres[a].total_cmp(&centres[b]));
+    let mut right_ends: Vec<f32> = Vec::new();
+    let mut rows = vec![0; centres.len()];
+    for i in order {
+        let left = centres[i] - 0.5 * widths[i];
+        let row = right_ends
+            .iter()
+            .position(|&end| end + gap <= left)
+            .unwrap_or(right_ends.len());
+        let right = centres[i] + 0.5 * widths[i];
+        match right_ends.get_mut(row) {
+            Some(end) => *end = right,
+            None => right_ends.push(right),
+        }
+        rows[i] = row;
+    }
+    rows
 }
 
 impl Default for SweepPanel {
@@ -36,6 +78,7 @@ impl Default for SweepPanel {
             message: None,
             show_fractions: true,
             transform: None,
+            label_rects: Vec::new(),
         }
     }
 }
@@ -63,6 +106,11 @@ impl SweepPanel {
         self.transform
             .as_ref()
             .map(|t| t.position_from_point(&PlotPoint::new(rpm, force_n)))
+    }
+
+    /// Where the critical speeds' labels were drawn in the last frame [pt].
+    pub fn label_rects(&self) -> &[egui::Rect] {
+        &self.label_rects
     }
 
     pub fn ui(&mut self, ui: &mut egui::Ui, stiff_bearings: bool) -> Option<SweepAction> {
@@ -125,6 +173,37 @@ impl SweepPanel {
         let curve = |f: fn(&SweepRow) -> f64| -> Vec<[f64; 2]> {
             rows.iter().map(|r| [r.rpm, f(r)]).collect()
         };
+        // The critical speeds inside the swept range (the stiff-bearing mode ω_n,0 only with
+        // stiff bearings, the others only without), and their labels' rows: close speeds get
+        // their labels one above the other instead of on top of each other (laid out with the
+        // last frame's scale; the first frame has none and puts them in one row).
+        let in_range = |rpm: f64| rpm >= 0.95 * self.from_rpm && rpm <= 1.05 * self.to_rpm;
+        let shown: Vec<CriticalSpeed> = self
+            .critical_speeds
+            .iter()
+            .filter(|c| c.name.starts_with("ω_n,0") == stiff_bearings && in_range(c.rpm()))
+            .copied()
+            .collect();
+        let widths: Vec<f32> = shown.iter().map(|c| label_width(ui, c.name)).collect();
+        let px_per_rpm = self.transform.as_ref().map_or(0.0, |t| t.dpos_dvalue_x()) as f32;
+        let centres: Vec<f32> = shown.iter().map(|c| c.rpm() as f32 * px_per_rpm).collect();
+        let rows_of_labels = label_rows(&centres, &widths, LABEL_GAP_PX);
+        let top = rows
+            .iter()
+            .map(|r| {
+                r.pinion_normal_pp_n
+                    .max(r.gear_normal_pp_n)
+                    .max(r.pinion_frictional_pp_n)
+                    .max(r.gear_frictional_pp_n)
+            })
+            .fold(0.0, f64::max);
+        // A label's place: above the curves, each row a label's height (plus 2 pt) lower,
+        // in force units at the last frame's scale (before it: 6 % of the top value).
+        let row_step = self.transform.as_ref().map_or(0.06 * top, |t| {
+            f64::from(LABEL_HEIGHT_PX + 2.0) / t.dpos_dvalue_y().abs().max(1e-12)
+        });
+        let label_point =
+            |rpm: f64, row: usize| PlotPoint::new(rpm, 1.04 * top - row_step * row as f64);
         let response = Plot::new("sweep")
             .legend(Legend::default())
             .x_axis_label("pinion speed [rpm]")
@@ -146,37 +225,11 @@ impl SweepPanel {
                     "gear frictional",
                     PlotPoints::from(curve(|r| r.gear_frictional_pp_n)),
                 ));
-                // Markers inside the swept range only (the stiff-bearing mode ω_n,0 only with
-                // stiff bearings, the others only without), one legend entry per kind.
-                let top = rows
-                    .iter()
-                    .map(|r| {
-                        r.pinion_normal_pp_n
-                            .max(r.gear_normal_pp_n)
-                            .max(r.pinion_frictional_pp_n)
-                            .max(r.gear_frictional_pp_n)
-                    })
-                    .fold(0.0, f64::max);
-                let in_range = |rpm: f64| rpm >= 0.95 * self.from_rpm && rpm <= 1.05 * self.to_rpm;
-                for c in self
-                    .critical_speeds
-                    .iter()
-                    .filter(|c| c.name.starts_with("ω_n,0") == stiff_bearings)
-                {
-                    if in_range(c.rpm()) {
-                        p.vline(
-                            VLine::new("critical speeds (eqs 41–43)", c.rpm())
-                                .color(egui::Color32::from_rgb(235, 90, 90)),
-                        );
-                        p.text(
-                            egui_plot::Text::new(
-                                "",
-                                egui_plot::PlotPoint::new(c.rpm(), top * 1.04),
-                                c.name,
-                            )
-                            .color(egui::Color32::from_rgb(235, 130, 130)),
-                        );
-                    }
+                for c in &shown {
+                    p.vline(
+                        VLine::new("critical speeds (eqs 41–43)", c.rpm())
+                            .color(egui::Color32::from_rgb(235, 90, 90)),
+                    );
                     if self.show_fractions {
                         for k in 2..=5 {
                             if in_range(c.fraction_rpm(k)) {
@@ -189,6 +242,12 @@ impl SweepPanel {
                         }
                     }
                 }
+                for (c, row) in shown.iter().zip(&rows_of_labels) {
+                    p.text(
+                        egui_plot::Text::new("", label_point(c.rpm(), *row), c.name)
+                            .color(LABEL_COLOUR),
+                    );
+                }
                 if p.response().clicked() {
                     p.pointer_coordinate().map(|c| c.x)
                 } else {
@@ -196,11 +255,68 @@ impl SweepPanel {
                 }
             });
         self.transform = Some(response.transform);
+        self.label_rects = shown
+            .iter()
+            .zip(&rows_of_labels)
+            .zip(&widths)
+            .map(|((c, row), w)| {
+                let centre = response
+                    .transform
+                    .position_from_point(&label_point(c.rpm(), *row));
+                egui::Rect::from_center_size(centre, egui::vec2(*w, LABEL_HEIGHT_PX))
+            })
+            .collect();
         if let Some(rpm) = response.inner {
             if rpm > 0.0 {
                 action = Some(SweepAction::JumpTo(rpm));
             }
         }
         action
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::label_rows;
+
+    /// Whether two labels of one row overlap (closer than `gap`).
+    fn overlap(c: &[f32], w: &[f32], rows: &[usize], gap: f32) -> Option<(usize, usize)> {
+        for i in 0..c.len() {
+            for j in i + 1..c.len() {
+                let apart = (c[i] - c[j]).abs() - 0.5 * (w[i] + w[j]);
+                if rows[i] == rows[j] && apart < gap - 1e-4 {
+                    return Some((i, j));
+                }
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn close_labels_take_separate_rows_and_distant_ones_share_the_top_row() {
+        // Three labels 30 px wide, 10 px apart: one row each; a fourth far right: the top row.
+        let (c, w) = ([100.0, 110.0, 120.0, 400.0], [30.0; 4]);
+        let rows = label_rows(&c, &w, 6.0);
+        assert_eq!(rows, vec![0, 1, 2, 0]);
+        // Labels in any order, pseudo-random places: never two of one row overlapping, and a
+        // label leaves the top row only when it would overlap there.
+        let mut x = 12345u32;
+        let mut next = || {
+            x = x.wrapping_mul(1_103_515_245).wrapping_add(12345);
+            (x >> 8) as f32 / (1u32 << 24) as f32
+        };
+        for _ in 0..200 {
+            let n = 1 + (next() * 12.0) as usize;
+            let c: Vec<f32> = (0..n).map(|_| 600.0 * next()).collect();
+            let w: Vec<f32> = (0..n).map(|_| 20.0 + 40.0 * next()).collect();
+            let rows = label_rows(&c, &w, 6.0);
+            assert_eq!(overlap(&c, &w, &rows, 6.0), None, "{c:?} {w:?} {rows:?}");
+            let lonely = (0..n).filter(|&i| {
+                (0..n).all(|j| j == i || (c[i] - c[j]).abs() - 0.5 * (w[i] + w[j]) >= 6.0)
+            });
+            for i in lonely {
+                assert_eq!(rows[i], 0, "a label with room is on the top row");
+            }
+        }
     }
 }
