@@ -93,7 +93,11 @@ pub fn render_frame(
 ) -> Result<Snapshot, RenderError> {
     let trace = trace_cycle(source, spec.trace_samples);
     let size = [f64::from(spec.width), f64::from(spec.height)];
-    let camera = Camera::framing(spec.view, &source.scene, size);
+    // The gears stay in view with their deflection exaggerated (the renderer's displacement).
+    let x = spec.options.exaggeration;
+    let displacement =
+        [frame.pinion_deflection, frame.gear_deflection].map(|d| [x * d[0], x * d[1]]);
+    let camera = Camera::framing_displaced(spec.view, &source.scene, displacement, size);
     let mut builder = Builder::new();
     let list = builder.build(
         &SceneInput {

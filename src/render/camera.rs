@@ -98,19 +98,48 @@ impl Camera {
 
     /// The standard view `view` of `scene` in a viewport of `size` pixels.
     pub fn framing(view: View, scene: &SceneStatic, size: [f64; 2]) -> Self {
+        Self::framing_displaced(view, scene, [[0.0; 2]; 2], size)
+    }
+
+    /// [`Self::framing`] with the gears drawn `displacement` [m] (pinion, gear) away from their
+    /// nominal centres (the exaggerated bearing deflection): the whole-pair view holds both the
+    /// nominal and the displaced tip circles, so that the gears stay in view at any
+    /// exaggeration. The mesh view frames the mesh zone as before.
+    pub fn framing_displaced(
+        view: View,
+        scene: &SceneStatic,
+        displacement: [[f64; 2]; 2],
+        size: [f64; 2],
+    ) -> Self {
         match view {
             View::Pair => {
                 let rp = scene.pinion_circles.tip_radius;
                 let rg = scene.gear_circles.tip_radius;
-                let (cp, cg) = (scene.pinion_centre, scene.gear_centre);
                 let margin = 0.04 * (rp + rg);
+                let (cp, cg) = (scene.pinion_centre, scene.gear_centre);
+                let [dp, dg] = displacement;
+                let circles = [
+                    (cp, rp),
+                    ([cp[0] + dp[0], cp[1] + dp[1]], rp),
+                    (cg, rg),
+                    ([cg[0] + dg[0], cg[1] + dg[1]], rg),
+                ];
+                let mut b = [
+                    f64::INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::NEG_INFINITY,
+                ];
+                for (c, r) in circles {
+                    b = [
+                        b[0].min(c[0] - r),
+                        b[1].min(c[1] - r),
+                        b[2].max(c[0] + r),
+                        b[3].max(c[1] + r),
+                    ];
+                }
                 Self::fit(
-                    [
-                        (cp[0] - rp).min(cg[0] - rg) - margin,
-                        (cp[1] - rp).min(cg[1] - rg) - margin,
-                        (cp[0] + rp).max(cg[0] + rg) + margin,
-                        (cp[1] + rp).max(cg[1] + rg) + margin,
-                    ],
+                    [b[0] - margin, b[1] - margin, b[2] + margin, b[3] + margin],
                     size,
                 )
             }
@@ -139,6 +168,48 @@ impl Camera {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_whole_pair_view_keeps_displaced_gears_in_view() {
+        // The paper pair, its gear drawn 20 mm off (10 µm of deflection × 2000): every extreme
+        // point of both tip circles, nominal and displaced, lies inside the viewport.
+        let pair = crate::geometry::GearPair::new(&crate::Params::default());
+        let kin = crate::contact::MeshKinematics::new(&pair).expect("paper geometry");
+        let scene = crate::contact::scene_static(&kin, 1e-3);
+        let size = [1280.0, 800.0];
+        let displacement = [[0.0, -0.012], [0.020, 0.015]];
+        let inside = |cam: &Camera| {
+            let mut all = true;
+            for (c, r, d) in [
+                (
+                    scene.pinion_centre,
+                    scene.pinion_circles.tip_radius,
+                    displacement[0],
+                ),
+                (
+                    scene.gear_centre,
+                    scene.gear_circles.tip_radius,
+                    displacement[1],
+                ),
+            ] {
+                for centre in [c, [c[0] + d[0], c[1] + d[1]]] {
+                    for (dx, dy) in [(r, 0.0), (-r, 0.0), (0.0, r), (0.0, -r)] {
+                        let px = cam.world_to_px([centre[0] + dx, centre[1] + dy], size);
+                        all &= (0.0..=size[0]).contains(&px[0]) && (0.0..=size[1]).contains(&px[1]);
+                    }
+                }
+            }
+            all
+        };
+        assert!(inside(&Camera::framing_displaced(
+            View::Pair,
+            &scene,
+            displacement,
+            size
+        )));
+        // The nominal framing does not: the displacement matters at this size.
+        assert!(!inside(&Camera::framing(View::Pair, &scene, size)));
+    }
 
     #[test]
     fn world_to_pixel_and_back_is_the_identity() {
