@@ -451,7 +451,9 @@ fn geometry_problems(p: &Params) -> Vec<FieldError> {
                 errors.push(FieldError {
                     field: format!("{name}.modification.{what}_relief_roll_length_mm"),
                     value: table::fmt_number(relief.roll_length / MM),
-                    allowed: format!("> 0 when {what}_relief_um > 0 (the relief needs a length)"),
+                    allowed: format!(
+                        "> 0 when {name}.modification.{what}_relief_um > 0 (the relief needs a length)"
+                    ),
                 });
             }
         }
