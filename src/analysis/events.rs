@@ -416,6 +416,10 @@ fn peak_after(history: &TimeHistory, from: usize, kk: PairKey) -> f64 {
     peak
 }
 
+/// Angle tolerance [rad] of [`static_events`] as `gearscope static` and the explorer use it:
+/// 1e-9 rad of pinion angle, ≈ 5e-11 m of roll length on the paper's pinion.
+pub const STATIC_EVENT_ANGLE_TOLERANCE: f64 = 1e-9;
+
 /// The static analysis's entry and exit of tooth pair (0, 0) (the pair [`super::static_mesh::static_mesh`]
 /// follows), each located by bisection on the pinion angle between the two static positions
 /// that bracket it (each trial a [`static_equilibrium`] warm-started from the bracket's loaded

@@ -17,7 +17,9 @@
 //! running call), which gets the finite-element tables built so far.
 
 use super::source::SceneSource;
-use crate::analysis::events::{events_of_run, static_events, ContactEvent};
+use crate::analysis::events::{
+    events_of_run, static_events, ContactEvent, STATIC_EVENT_ANGLE_TOLERANCE,
+};
 use crate::analysis::modes::{modes, CriticalSpeed};
 use crate::analysis::scene_frames::{frames_from_history, frames_from_static};
 use crate::analysis::static_mesh::{static_mesh, StaticSettings};
@@ -556,8 +558,9 @@ fn static_frames(
         ..StaticSettings::default()
     };
     let rows = static_mesh(model, &params, &st)?;
-    // Entry and exit of pair (0, 0) to 1e-9 rad of pinion angle, as `gearscope static`.
-    let events = static_events(model, &params, &st, &rows, 1e-9).map_err(|e| e.report());
+    // Entry and exit of pair (0, 0), as `gearscope static` locates them.
+    let events = static_events(model, &params, &st, &rows, STATIC_EVENT_ANGLE_TOLERANCE)
+        .map_err(|e| e.report());
     Ok((
         frames_from_static(&GearPair::new(&params), &rows),
         format!(

@@ -230,13 +230,13 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     if let Some(path) = &args.csv {
         write_csv(path, &rows)?;
     }
-    // Entry and exit of pair (0, 0) to 1e-9 rad of pinion angle (≈ 5e-11 m of roll length).
+    // Entry and exit of pair (0, 0).
     let events = gearscope::analysis::events::static_events(
         model.as_ref(),
         &params,
         &settings,
         &rows,
-        1e-9,
+        gearscope::analysis::events::STATIC_EVENT_ANGLE_TOLERANCE,
     )?;
     let largest = largest_distance(&rows);
     // After the solve: the stiffness, and the largest real tooth force (reported only where

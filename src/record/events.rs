@@ -15,16 +15,6 @@ use crate::geometry::modification::FlankModification;
 use crate::params::Params;
 use rerun::RecordingStream;
 
-/// Colour of an event kind's points (RGBA): the explorer's ([`crate::scene::event_colour`]).
-fn colour(kind: EventKind) -> [u8; 4] {
-    crate::scene::event_colour(kind)
-}
-
-/// One line of the event log ([`ContactEvent::summary`]).
-pub fn event_text(e: &ContactEvent) -> String {
-    e.summary()
-}
-
 /// Logs every timed event of `events` (see the module docs); events without a time (the
 /// static analysis's) are skipped.
 pub fn log_events(rec: &RecordingStream, events: &[ContactEvent]) -> Result<()> {
@@ -40,7 +30,7 @@ pub fn log_events(rec: &RecordingStream, events: &[ContactEvent]) -> Result<()> 
         };
         rec.log(
             paths::EVENTS_LOG,
-            &rerun::TextLog::new(event_text(e)).with_level(level),
+            &rerun::TextLog::new(e.summary()).with_level(level),
         )
         .map_err(|err| sdk_error(paths::EVENTS_LOG, err))?;
         so_far.push(e);
@@ -49,7 +39,7 @@ pub fn log_events(rec: &RecordingStream, events: &[ContactEvent]) -> Result<()> 
         rec.log(
             path.as_str(),
             &rerun::Points2D::new(same.iter().map(|o| [o.point[0] as f32, o.point[1] as f32]))
-                .with_colors(same.iter().map(|o| colour(o.kind)))
+                .with_colors(same.iter().map(|o| crate::scene::event_colour(o.kind)))
                 .with_radii([rerun::Radius::new_ui_points(5.0)])
                 .with_labels(
                     same.iter().map(|o| {

@@ -43,7 +43,7 @@ pub mod style;
 mod sweep;
 mod traces;
 
-pub use events::{event_text, log_events, log_modification};
+pub use events::{log_events, log_modification};
 pub use scene::{log_blueprint, log_config, log_frame, log_frames, log_static, ContactTrail};
 pub use settings::{decimate, RecordSettings};
 pub use sink::{
