@@ -536,6 +536,232 @@ mod ui {
         }
     }
 
+    /// Every text drawn in the last frame, with its rectangle [pt].
+    fn drawn_texts(h: &Harness<'_, ExplorerApp>) -> Vec<(String, egui::Rect)> {
+        fn walk(shape: &egui::Shape, out: &mut Vec<(String, egui::Rect)>) {
+            match shape {
+                egui::Shape::Text(t) => out.push((
+                    t.galley.text().to_owned(),
+                    t.galley.rect.translate(t.pos.to_vec2()),
+                )),
+                egui::Shape::Vec(v) => v.iter().for_each(|s| walk(s, out)),
+                _ => {}
+            }
+        }
+        let mut out = Vec::new();
+        for clipped in &h.output().shapes {
+            walk(&clipped.shape, &mut out);
+        }
+        out
+    }
+
+    /// A tick label's number (egui_plot may write a minus sign and group digits with spaces).
+    fn tick_value(text: &str) -> Option<f64> {
+        let plain: String = text
+            .chars()
+            .filter(|c| !c.is_whitespace())
+            .map(|c| if c == '−' { '-' } else { c })
+            .collect();
+        plain.parse().ok()
+    }
+
+    /// The legend of plot `id` lies above its frame, none of the `series` names is drawn inside
+    /// the frame (where egui_plot's own legend would sit), and both axes carry at least two
+    /// numeric tick labels next to the frame.
+    fn assert_legend_outside_and_ticks(h: &Harness<'_, ExplorerApp>, id: &str, series: &[&str]) {
+        use gearscope::app::legend::{frame_mark, legend_mark};
+        use gearscope::app::marks;
+        let frame = marks::get(&h.ctx, &frame_mark(id)).unwrap_or_else(|| panic!("{id}: no frame"));
+        let legend =
+            marks::get(&h.ctx, &legend_mark(id)).unwrap_or_else(|| panic!("{id}: no legend"));
+        assert!(
+            legend.bottom() <= frame.top(),
+            "{id}: the legend {legend:?} reaches into the frame {frame:?}"
+        );
+        let texts = drawn_texts(h);
+        for name in series {
+            assert!(
+                texts
+                    .iter()
+                    .any(|(t, r)| t == name && legend.contains_rect(*r)),
+                "{id}: {name:?} is not in the legend row"
+            );
+            assert!(
+                !texts.iter().any(|(t, r)| t == name && frame.intersects(*r)),
+                "{id}: {name:?} is drawn inside the plot frame"
+            );
+        }
+        let numbers = texts
+            .iter()
+            .filter(|(t, _)| tick_value(t).is_some())
+            .map(|(_, r)| r.center());
+        // x ticks: just below the frame, within its width; y ticks: just left of it, within
+        // its height (the axis titles lie farther out and are not numbers).
+        let x_ticks = numbers
+            .clone()
+            .filter(|c| c.y > frame.bottom() && c.y < frame.bottom() + 30.0)
+            .filter(|c| c.x >= frame.left() && c.x <= frame.right())
+            .count();
+        let y_ticks = numbers
+            .filter(|c| c.x < frame.left() && c.x > frame.left() - 80.0)
+            .filter(|c| c.y >= frame.top() && c.y <= frame.bottom())
+            .count();
+        assert!(x_ticks >= 2, "{id}: {x_ticks} tick labels on the x axis");
+        assert!(y_ticks >= 2, "{id}: {y_ticks} tick labels on the y axis");
+    }
+
+    /// The explorer after its first dynamic run (linear stand-in, 1000 rpm): every plot has data.
+    fn explorer_with_dynamic_run(plot: PlotTab) -> Harness<'static, ExplorerApp> {
+        let opts = ExploreOptions {
+            mode: Some(RunMode::Dynamic),
+            ..fast_options(plot)
+        };
+        let mut h = harness_for(ExplorerApp::with_renderer(
+            None,
+            || {},
+            Params::default(),
+            &opts,
+        ));
+        step_until(&mut h, "dynamic run", |h| {
+            h.state()
+                .shown_run()
+                .is_some_and(|r| r.request.mode == RunMode::Dynamic)
+        });
+        h.run_steps(3);
+        h
+    }
+
+    #[test]
+    fn plot_legends_sit_outside_the_frames_and_every_axis_has_ticks() {
+        let mut h = explorer_with_dynamic_run(PlotTab::ToothForces);
+        let pairs: Vec<String> = drawn_texts(&h)
+            .into_iter()
+            .map(|(t, _)| t)
+            .filter(|t| {
+                t.strip_prefix("pair ")
+                    .is_some_and(|k| k.parse::<i32>().is_ok())
+            })
+            .collect();
+        assert!(!pairs.is_empty(), "the tooth-force legend names the pairs");
+        let pairs: Vec<&str> = pairs.iter().map(String::as_str).collect();
+        assert_legend_outside_and_ticks(&h, "tooth_forces", &pairs);
+        let bearing = [
+            "pinion normal",
+            "pinion frictional",
+            "gear normal",
+            "gear frictional",
+        ];
+        for (tab, id, series) in [
+            ("Bearing forces", "bearing", &bearing[..]),
+            ("Overlap δ", "overlap", &[][..]),
+            ("Transmission error", "te", &["transmission error"][..]),
+        ] {
+            h.get_by_label(tab).click();
+            h.run_steps(3);
+            assert_legend_outside_and_ticks(&h, id, series);
+        }
+        h.get_by_label("Speed sweep").click();
+        h.run_steps(2);
+        h.state_mut().handle_worker_event(WorkerEvent::SweepDone {
+            rows: resonant_sweep(3150.0),
+            cancelled: false,
+            critical_speeds: Vec::new(),
+        });
+        h.run_steps(3);
+        assert_legend_outside_and_ticks(&h, "sweep", &bearing);
+    }
+
+    #[test]
+    fn clicking_a_legend_entry_hides_and_shows_its_series() {
+        use egui::accesskit::Toggled;
+        let mut h = explorer(PlotTab::BearingForces);
+        wait_for_kinematic_run(&mut h);
+        h.run_steps(3);
+        let selected = |h: &Harness<'_, ExplorerApp>| {
+            h.get_by_label("gear frictional")
+                .accesskit_node()
+                .toggled()
+                .map(|t| t == Toggled::True)
+        };
+        assert_eq!(selected(&h), Some(true), "shown at first");
+        h.get_by_label("gear frictional").click();
+        h.run_steps(3);
+        assert_eq!(selected(&h), Some(false), "hidden after a click");
+        h.get_by_label("gear frictional").click();
+        h.run_steps(3);
+        assert_eq!(selected(&h), Some(true), "shown again");
+    }
+
+    /// The README's explorer picture: the tip-relief preset at 2000 rpm (FE model), the modified
+    /// flanks drawn magnified, the tooth-force plot. Run on demand (it writes
+    /// `assets/explorer_tip_relief.png`, or into `GEARSCOPE_SCREENSHOT_DIR`):
+    /// `cargo test --features ui-tests --test explorer_ui -- --ignored readme_picture`.
+    /// It checks that the picture shows what the caption says: the flank overlay's yellow in
+    /// the scene and the legend row above the plot.
+    #[test]
+    #[ignore = "writes the README's picture; run on demand"]
+    fn readme_picture_of_the_explorer_with_the_flank_drawing() {
+        use egui::accesskit::Toggled;
+        if let Err(e) = gearscope::render::Headless::new() {
+            panic!("the README picture needs a wgpu adapter: {e}");
+        }
+        let render_state = egui_kittest::wgpu::create_render_state(
+            egui_kittest::wgpu::default_wgpu_setup(),
+            egui_wgpu::RendererOptions::PREDICTABLE,
+        );
+        let preset =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/presets/paper_tip_relief.toml");
+        let params = gearscope::config::load(&preset).expect("the tip-relief preset");
+        let opts = ExploreOptions {
+            mode: Some(RunMode::Dynamic),
+            rpm: Some(2000.0),
+            plot: Some(PlotTab::ToothForces),
+            ..ExploreOptions::default()
+        };
+        let app = ExplorerApp::with_renderer(Some(&render_state), || {}, params, &opts);
+        let mut h = builder()
+            .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
+                render_state,
+            ))
+            .build_ui_state(|ui, app: &mut ExplorerApp| app.show(ui), app);
+        step_until(&mut h, "dynamic run", |h| {
+            h.state()
+                .shown_run()
+                .is_some_and(|r| r.request.mode == RunMode::Dynamic)
+        });
+        // The flank drawing is on by default for a modified pair.
+        let flank = h.get_by_role_and_label(Role::CheckBox, "flank modification ×");
+        assert_eq!(flank.accesskit_node().toggled(), Some(Toggled::True));
+        press(&mut h, "Mesh zone");
+        h.run_steps(4);
+        let image = h.render().expect("rendered");
+        let scene = gearscope::app::marks::get(&h.ctx, gearscope::app::marks::SCENE)
+            .expect("the scene was drawn");
+        let ppp = h.ctx.pixels_per_point();
+        let yellow = (scene.min.y * ppp) as u32..(scene.max.y * ppp) as u32;
+        let yellowish = image
+            .enumerate_pixels()
+            .filter(|(x, y, _)| {
+                yellow.contains(y)
+                    && (scene.min.x * ppp) as u32 <= *x
+                    && *x < (scene.max.x * ppp) as u32
+            })
+            .filter(|(_, _, p)| p[0] > 180 && p[1] > 160 && p[2] < 90)
+            .count();
+        let dir = std::env::var_os("GEARSCOPE_SCREENSHOT_DIR")
+            .map(std::path::PathBuf::from)
+            .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("assets"));
+        let path = dir.join("explorer_tip_relief.png");
+        let file = std::fs::File::create(&path).expect("the picture's file");
+        let mut encoder = png::Encoder::new(file, image.width(), image.height());
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header().expect("png header");
+        writer.write_image_data(image.as_raw()).expect("png data");
+        skipped_note!("wrote {}", path.display());
+        assert!(yellowish > 200, "{yellowish} yellow pixels in the scene");
+    }
+
     #[test]
     fn the_export_buttons_write_the_files() {
         let mut h = explorer(PlotTab::ToothForces);

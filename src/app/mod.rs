@@ -7,6 +7,7 @@
 //!   blocks);
 //! - `browser` (wasm32): downloads and the file dialog in place of the file system;
 //! - [`marks`]: where named widgets were drawn (automation hooks);
+//! - [`legend`], [`plot_axes`]: every plot's legend (a row above its frame) and its 1-2-5 ticks;
 //! - [`params_panel`], [`plots`], [`sweep_panel`], [`events_panel`]: the parameter editor, the
 //!   live plots, the speed sweep, the run's contact events;
 //! - [`scene_view`]: the central view (camera input, the paint callback, the overlay);
@@ -18,8 +19,10 @@ pub mod events_panel;
 pub mod explorer;
 #[cfg(feature = "rerun")]
 pub mod export;
+pub mod legend;
 pub mod marks;
 pub mod params_panel;
+pub mod plot_axes;
 pub mod plots;
 pub mod scene_view;
 pub mod snapshot;

@@ -5,10 +5,11 @@
 //! transmission error; a vertical cursor line marks the frame shown in the scene, thin lines of
 //! their kind's colour the run's contact events.
 
+use super::legend::{legend_row, mark_frame, Entry, Hidden};
 use crate::analysis::events::EventKind;
 use crate::scene::SceneFrame;
 use eframe::egui;
-use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
+use egui_plot::{Line, Plot, PlotPoints, VLine};
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::Path;
@@ -75,15 +76,31 @@ impl Traces {
     }
 }
 
-fn tooth_lines<'a>(plot: &mut egui_plot::PlotUi<'a>, map: &BTreeMap<i32, Vec<Vec<[f64; 2]>>>) {
+fn tooth_lines(plot: &mut egui_plot::PlotUi<'_>, map: &TraceRuns, hidden: &Hidden) {
     for (tooth, runs) in map {
-        let colour = tooth_colour(*tooth);
+        let name = pair_name(*tooth);
+        if hidden.hides(&name) {
+            continue;
+        }
         for run in runs {
             plot.line(
-                Line::new(format!("pair {tooth}"), PlotPoints::from(run.clone())).color(colour),
+                Line::new(name.as_str(), PlotPoints::from(run.clone())).color(tooth_colour(*tooth)),
             );
         }
     }
+}
+
+/// Contiguous runs of (angle [deg], value) per pinion tooth.
+type TraceRuns = BTreeMap<i32, Vec<Vec<[f64; 2]>>>;
+
+fn pair_name(tooth: i32) -> String {
+    format!("pair {tooth}")
+}
+
+fn tooth_entries(map: &TraceRuns) -> Vec<Entry> {
+    map.keys()
+        .map(|&t| Entry::new(pair_name(t), tooth_colour(t)))
+        .collect()
 }
 
 fn tooth_colour(tooth: i32) -> egui::Color32 {
@@ -94,6 +111,32 @@ fn tooth_colour(tooth: i32) -> egui::Color32 {
         egui::Color32::from_rgb(230, 110, 200),
     ];
     C[tooth.rem_euclid(4) as usize]
+}
+
+/// The four bearing-force series (pinion, gear × normal, frictional), in the order of
+/// [`Traces::bearing`], with their colours; the sweep plot draws its peak-to-peak curves of the
+/// same forces in the same colours.
+pub const BEARING_SERIES: [(&str, egui::Color32); 4] = [
+    ("pinion normal", egui::Color32::from_rgb(90, 170, 255)),
+    ("pinion frictional", egui::Color32::from_rgb(120, 220, 120)),
+    ("gear normal", egui::Color32::from_rgb(255, 160, 70)),
+    ("gear frictional", egui::Color32::from_rgb(230, 110, 200)),
+];
+
+const TE_COLOUR: egui::Color32 = egui::Color32::from_rgb(90, 170, 255);
+const CURSOR_COLOUR: egui::Color32 = egui::Color32::from_gray(200);
+const CURSOR_NAME: &str = "frame shown";
+
+/// The frame cursor and the contact events' lines, as legend entries (each kind once).
+fn mark_entries(cursor_deg: Option<f64>, event_marks: &[(f64, EventKind)]) -> Vec<Entry> {
+    let mut entries: Vec<Entry> = event_marks
+        .iter()
+        .map(|&(_, kind)| Entry::new(kind.name(), super::events_panel::colour(kind)))
+        .collect();
+    if cursor_deg.is_some() {
+        entries.push(Entry::new(CURSOR_NAME, CURSOR_COLOUR));
+    }
+    entries
 }
 
 /// Draws the plot panel's tabs and the selected run plot; returns `true` when the sweep tab is
@@ -114,77 +157,74 @@ pub fn plots_ui(
         super::marks::mark(ui.ctx(), super::marks::SWEEP_TAB, sweep.rect);
     });
     // The frame shown, and a thin line of its kind's colour at each contact event.
-    let cursor = |plot: &mut egui_plot::PlotUi<'_>| {
+    let marks = |plot: &mut egui_plot::PlotUi<'_>, hidden: &Hidden| {
         for &(x, kind) in event_marks {
-            plot.vline(
-                VLine::new(kind.name(), x)
-                    .color(super::events_panel::colour(kind))
-                    .width(1.0),
-            );
+            if !hidden.hides(kind.name()) {
+                plot.vline(
+                    VLine::new(kind.name(), x)
+                        .color(super::events_panel::colour(kind))
+                        .width(1.0),
+                );
+            }
         }
-        if let Some(x) = cursor_deg {
-            plot.vline(VLine::new("frame", x).color(egui::Color32::from_gray(200)));
+        if let Some(x) = cursor_deg.filter(|_| !hidden.hides(CURSOR_NAME)) {
+            plot.vline(VLine::new(CURSOR_NAME, x).color(CURSOR_COLOUR));
         }
     };
-    match *tab {
-        PlotTab::ToothForces => {
-            Plot::new("tooth_forces")
-                .legend(Legend::default())
-                .x_axis_label("pinion angle Γp [°]")
-                .y_axis_label("tooth force F [N]")
-                .show(ui, |p| {
-                    tooth_lines(p, &traces.tooth_force);
-                    cursor(p);
-                });
-        }
-        PlotTab::Overlap => {
-            Plot::new("overlap")
-                .legend(Legend::default())
-                .x_axis_label("pinion angle Γp [°]")
-                .y_axis_label("overlap δ [µm]")
-                .show(ui, |p| {
-                    tooth_lines(p, &traces.overlap);
-                    cursor(p);
-                });
-        }
-        PlotTab::BearingForces => {
-            Plot::new("bearing")
-                .legend(Legend::default())
-                .x_axis_label("pinion angle Γp [°]")
-                .y_axis_label("bearing force [N]")
-                .show(ui, |p| {
-                    for (k, name) in [
-                        "pinion normal",
-                        "pinion frictional",
-                        "gear normal",
-                        "gear frictional",
-                    ]
-                    .iter()
-                    .enumerate()
-                    {
-                        p.line(Line::new(
-                            *name,
-                            PlotPoints::from(traces.bearing[k].clone()),
-                        ));
-                    }
-                    cursor(p);
-                });
-        }
-        PlotTab::TransmissionError => {
-            Plot::new("te")
-                .legend(Legend::default())
-                .x_axis_label("pinion angle Γp [°]")
-                .y_axis_label("TE = g_p Γ_p − g_g Γ_g [µm]")
-                .show(ui, |p| {
-                    p.line(Line::new(
-                        "transmission error",
-                        PlotPoints::from(traces.transmission_error.clone()),
-                    ));
-                    cursor(p);
-                });
-        }
+    let (id, y_label, mut entries) = match *tab {
+        PlotTab::ToothForces => (
+            "tooth_forces",
+            "tooth force F [N]",
+            tooth_entries(&traces.tooth_force),
+        ),
+        PlotTab::Overlap => ("overlap", "overlap δ [µm]", tooth_entries(&traces.overlap)),
+        PlotTab::BearingForces => (
+            "bearing",
+            "bearing force [N]",
+            BEARING_SERIES
+                .iter()
+                .map(|&(n, c)| Entry::new(n, c))
+                .collect(),
+        ),
+        PlotTab::TransmissionError => (
+            "te",
+            "TE = g_p Γ_p − g_g Γ_g [µm]",
+            vec![Entry::new("transmission error", TE_COLOUR)],
+        ),
         PlotTab::Sweep => return true,
-    }
+    };
+    entries.extend(mark_entries(cursor_deg, event_marks));
+    let hidden = legend_row(ui, id, &entries);
+    let response = super::plot_axes::with_ticks(Plot::new(id))
+        .x_axis_label("pinion angle Γp [°]")
+        .y_axis_label(y_label)
+        .show(ui, |p| {
+            match *tab {
+                PlotTab::ToothForces => tooth_lines(p, &traces.tooth_force, &hidden),
+                PlotTab::Overlap => tooth_lines(p, &traces.overlap, &hidden),
+                PlotTab::BearingForces => {
+                    for (&(name, colour), series) in BEARING_SERIES.iter().zip(&traces.bearing) {
+                        if !hidden.hides(name) {
+                            p.line(Line::new(name, PlotPoints::from(series.clone())).color(colour));
+                        }
+                    }
+                }
+                PlotTab::TransmissionError => {
+                    if !hidden.hides("transmission error") {
+                        p.line(
+                            Line::new(
+                                "transmission error",
+                                PlotPoints::from(traces.transmission_error.clone()),
+                            )
+                            .color(TE_COLOUR),
+                        );
+                    }
+                }
+                PlotTab::Sweep => {}
+            }
+            marks(p, &hidden);
+        });
+    mark_frame(ui, id, response.response.rect);
     false
 }
 

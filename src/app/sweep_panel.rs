@@ -2,10 +2,12 @@
 //! curves with the critical speeds of the eigen-analysis and their fractions; a click on the plot
 //! picks that speed for the live view.
 
+use super::legend::{legend_row, mark_frame, Entry};
+use super::plots::BEARING_SERIES;
 use crate::analysis::modes::CriticalSpeed;
 use crate::analysis::sweep::{SweepProgress, SweepRow, SweepSettings};
 use eframe::egui;
-use egui_plot::{Legend, Line, Plot, PlotPoint, PlotPoints, PlotTransform, VLine};
+use egui_plot::{Line, Plot, PlotPoint, PlotPoints, PlotTransform, VLine};
 
 /// State of the sweep panel.
 pub struct SweepPanel {
@@ -27,6 +29,11 @@ pub struct SweepPanel {
 
 /// Colour of the critical speeds' labels.
 const LABEL_COLOUR: egui::Color32 = egui::Color32::from_rgb(235, 130, 130);
+/// The critical speeds' lines and their fractions', as their legend entries name them.
+const CRITICAL_NAME: &str = "critical speeds (eqs 41–43)";
+const CRITICAL_COLOUR: egui::Color32 = egui::Color32::from_rgb(235, 90, 90);
+const FRACTIONS_NAME: &str = "fractions 1/2…1/5";
+const FRACTIONS_COLOUR: egui::Color32 = egui::Color32::from_rgba_premultiplied(55, 21, 21, 60);
 /// Least horizontal space between two labels of one row [pt].
 const LABEL_GAP_PX: f32 = 6.0;
 /// Height of a label [pt] (egui_plot's text in the body font).
@@ -204,45 +211,46 @@ impl SweepPanel {
         });
         let label_point =
             |rpm: f64, row: usize| PlotPoint::new(rpm, 1.04 * top - row_step * row as f64);
-        let response = Plot::new("sweep")
-            .legend(Legend::default())
+        let mut entries: Vec<Entry> = BEARING_SERIES
+            .iter()
+            .map(|&(n, c)| Entry::new(n, c))
+            .collect();
+        entries.push(Entry::new(CRITICAL_NAME, CRITICAL_COLOUR));
+        if self.show_fractions {
+            entries.push(Entry::new(FRACTIONS_NAME, FRACTIONS_COLOUR));
+        }
+        let hidden = legend_row(ui, "sweep", &entries);
+        let response = super::plot_axes::with_ticks(Plot::new("sweep"))
             .x_axis_label("pinion speed [rpm]")
             .y_axis_label("peak-to-peak bearing force [N]")
             .show(ui, |p| {
-                p.line(Line::new(
-                    "pinion normal",
-                    PlotPoints::from(curve(|r| r.pinion_normal_pp_n)),
-                ));
-                p.line(Line::new(
-                    "gear normal",
-                    PlotPoints::from(curve(|r| r.gear_normal_pp_n)),
-                ));
-                p.line(Line::new(
-                    "pinion frictional",
-                    PlotPoints::from(curve(|r| r.pinion_frictional_pp_n)),
-                ));
-                p.line(Line::new(
-                    "gear frictional",
-                    PlotPoints::from(curve(|r| r.gear_frictional_pp_n)),
-                ));
-                for c in &shown {
-                    p.vline(
-                        VLine::new("critical speeds (eqs 41–43)", c.rpm())
-                            .color(egui::Color32::from_rgb(235, 90, 90)),
-                    );
-                    if self.show_fractions {
-                        for k in 2..=5 {
-                            if in_range(c.fraction_rpm(k)) {
-                                p.vline(
-                                    VLine::new("fractions 1/2…1/5", c.fraction_rpm(k)).color(
-                                        egui::Color32::from_rgba_unmultiplied(235, 90, 90, 60),
-                                    ),
-                                );
-                            }
-                        }
+                let values: [fn(&SweepRow) -> f64; 4] = [
+                    |r| r.pinion_normal_pp_n,
+                    |r| r.pinion_frictional_pp_n,
+                    |r| r.gear_normal_pp_n,
+                    |r| r.gear_frictional_pp_n,
+                ];
+                for (&(name, colour), value) in BEARING_SERIES.iter().zip(values) {
+                    if !hidden.hides(name) {
+                        p.line(Line::new(name, PlotPoints::from(curve(value))).color(colour));
                     }
                 }
-                for (c, row) in shown.iter().zip(&rows_of_labels) {
+                for c in shown.iter().filter(|_| !hidden.hides(CRITICAL_NAME)) {
+                    p.vline(VLine::new(CRITICAL_NAME, c.rpm()).color(CRITICAL_COLOUR));
+                }
+                let fractions = self.show_fractions && !hidden.hides(FRACTIONS_NAME);
+                for c in shown.iter().filter(|_| fractions) {
+                    for k in (2..=5).filter(|&k| in_range(c.fraction_rpm(k))) {
+                        p.vline(
+                            VLine::new(FRACTIONS_NAME, c.fraction_rpm(k)).color(FRACTIONS_COLOUR),
+                        );
+                    }
+                }
+                for (c, row) in shown
+                    .iter()
+                    .zip(&rows_of_labels)
+                    .filter(|_| !hidden.hides(CRITICAL_NAME))
+                {
                     p.text(
                         egui_plot::Text::new("", label_point(c.rpm(), *row), c.name)
                             .color(LABEL_COLOUR),
@@ -254,6 +262,7 @@ impl SweepPanel {
                     None
                 }
             });
+        mark_frame(ui, "sweep", response.response.rect);
         self.transform = Some(response.transform);
         self.label_rects = shown
             .iter()
