@@ -763,6 +763,61 @@ mod ui {
     }
 
     #[test]
+    fn a_per_tooth_list_is_edited_as_a_table_and_applied() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let saved_path = dir.path().join("saved.toml");
+        let mut h = explorer(PlotTab::ToothForces);
+        open_section(&mut h, "Parameters");
+        open_section(&mut h, "Pinion");
+        // The "table" button on the row of the pinion's pitch deviations (the nearest one below
+        // or beside that row's label).
+        let row = h.get_by_label("pitch deviations f_pt,k").rect();
+        let at = h
+            .get_all_by_role_and_label(Role::Button, "table")
+            .map(|b| b.rect())
+            .min_by(|a, b| {
+                (a.center().y - row.center().y)
+                    .abs()
+                    .total_cmp(&(b.center().y - row.center().y).abs())
+            })
+            .expect("a table button");
+        h.get_all_by_role_and_label(Role::Button, "table")
+            .find(|b| b.rect() == at)
+            .expect("the button")
+            .click_accesskit();
+        h.run_steps(3);
+        assert!(shows(
+            &h,
+            "pinion.modification.pitch_deviations_um: one value per tooth, 20 teeth"
+        ));
+        press(&mut h, "20 values");
+        assert!(h.query_by_label("tooth 19").is_some(), "a row per tooth");
+        assert!(
+            h.query_by_label("tooth 20").is_none(),
+            "no row past the last tooth"
+        );
+        field(&h, "tooth 3").set_value_accesskit(10.0);
+        h.run_steps(3);
+        assert!(is_enabled(&button(&h, "Apply")), "a valid list applies");
+        press(&mut h, "Apply");
+        set_toml_path(&mut h, &saved_path);
+        press(&mut h, "Save");
+        let saved = gearscope::config::load(&saved_path).expect("the saved file loads");
+        let list = saved.pinion.modification.pitch_deviations.as_slice();
+        assert_eq!(list.len(), 20);
+        // 10 µm through the key's unit: one multiplication by 1e-6.
+        assert!((list[3] - 10e-6).abs() < 1e-20, "{list:?}");
+        assert!(list.iter().enumerate().all(|(k, &v)| k == 3 || v == 0.0));
+        // An out-of-range value (the key allows ±1000 µm) is marked and not applied.
+        field(&h, "tooth 5").set_value_accesskit(5000.0);
+        h.run_steps(3);
+        assert!(
+            !is_enabled(&button(&h, "Apply")),
+            "an invalid list is never applied"
+        );
+    }
+
+    #[test]
     fn the_export_buttons_write_the_files() {
         let mut h = explorer(PlotTab::ToothForces);
         wait_for_kinematic_run(&mut h);

@@ -65,6 +65,8 @@ pub struct ParamsPanel {
     /// could not be read (never applied).
     texts: std::collections::HashMap<&'static str, String>,
     text_errors: Vec<(String, String)>,
+    /// The per-tooth list open in its table window (config key).
+    table_open: Option<&'static str>,
 }
 
 impl ParamsPanel {
@@ -76,6 +78,7 @@ impl ParamsPanel {
             file_message: None,
             texts: Default::default(),
             text_errors: Vec::new(),
+            table_open: None,
         }
     }
 
@@ -119,6 +122,7 @@ impl ParamsPanel {
                         });
                 });
         }
+        changed |= self.tooth_table(ui.ctx());
         if changed {
             self.errors = validate(&self.draft);
             self.errors.extend(self.text_errors.iter().cloned());
@@ -284,7 +288,20 @@ impl ParamsPanel {
             }
         };
         let buf = self.texts.entry(spec.key).or_insert(shown);
-        let resp = ui.text_edit_singleline(buf).labelled_by(label);
+        let (resp, table) = ui
+            .horizontal(|ui| {
+                let resp = ui.text_edit_singleline(buf).labelled_by(label);
+                let table = matches!(spec.kind, Kind::ToothList(_))
+                    && ui
+                        .small_button("table")
+                        .on_hover_text("edit the list tooth by tooth")
+                        .clicked();
+                (resp, table)
+            })
+            .inner;
+        if table {
+            self.table_open = Some(spec.key);
+        }
         let commit = match spec.kind {
             Kind::Path(_) => resp.lost_focus(),
             _ => resp.changed(),
@@ -320,6 +337,92 @@ impl ParamsPanel {
             self.text_errors.push((spec.key.to_string(), msg));
         }
         (resp, true)
+    }
+}
+
+impl ParamsPanel {
+    /// The open per-tooth list as a table (one value per tooth, numbered as the solver numbers
+    /// the teeth, from 0), in a window; the list is set on the draft as it is edited, and then
+    /// validated as any field. Returns whether the draft changed.
+    fn tooth_table(&mut self, ctx: &egui::Context) -> bool {
+        let Some(key) = self.table_open else {
+            return false;
+        };
+        let Some((spec, access)) = crate::params::table::spec(key).and_then(|s| match s.kind {
+            Kind::ToothList(a) => Some((s, a)),
+            _ => None,
+        }) else {
+            self.table_open = None;
+            return false;
+        };
+        let teeth = (access.teeth)(&self.draft) as usize;
+        let mut values: Vec<f64> = (access.get)(&self.draft)
+            .iter()
+            .map(|&v| spec.conversion.from_si(v))
+            .collect();
+        let (mut open, mut changed) = (true, false);
+        egui::Window::new(format!("{} [{}]", spec.label, spec.unit))
+            .id(egui::Id::unique(("tooth table", key)))
+            .open(&mut open)
+            .resizable(true)
+            .show(ctx, |ui| {
+                ui.label(format!("{key}: one value per tooth, {teeth} teeth"));
+                ui.horizontal(|ui| {
+                    if values.len() != teeth
+                        && ui
+                            .button(format!("{teeth} values"))
+                            .on_hover_text("pads with 0 or drops the values past the last tooth")
+                            .clicked()
+                    {
+                        values.resize(teeth, 0.0);
+                        changed = true;
+                    }
+                    if !values.is_empty() && ui.button("no list").clicked() {
+                        values.clear();
+                        changed = true;
+                    }
+                });
+                if !values.is_empty() && values.len() != teeth {
+                    ui.colored_label(
+                        egui::Color32::from_rgb(235, 110, 110),
+                        format!("{} values for {teeth} teeth", values.len()),
+                    );
+                }
+                egui::ScrollArea::vertical()
+                    .max_height(320.0)
+                    .show(ui, |ui| {
+                        egui::Grid::new(("tooth table grid", key))
+                            .striped(true)
+                            .show(ui, |ui| {
+                                for (k, v) in values.iter_mut().enumerate() {
+                                    let label = ui.label(format!("tooth {k}"));
+                                    changed |= ui
+                                        .add(egui::DragValue::new(v).speed(0.1).max_decimals(6))
+                                        .labelled_by(label.id)
+                                        .changed();
+                                    ui.label(spec.unit);
+                                    ui.end_row();
+                                }
+                            });
+                    });
+            });
+        if !open {
+            self.table_open = None;
+        }
+        if !changed {
+            return false;
+        }
+        let si: Vec<f64> = values.iter().map(|&v| spec.conversion.to_si(v)).collect();
+        self.text_errors.retain(|(k, _)| k != key);
+        if !(access.set)(&mut self.draft, &si) {
+            self.text_errors.push((
+                key.to_string(),
+                format!("{key}: {} values: {}", si.len(), spec.allowed(&self.draft)),
+            ));
+        }
+        // The row's text shows the edited list.
+        self.texts.remove(key);
+        true
     }
 }
 
