@@ -142,7 +142,7 @@ pub fn read_profile_deviation(
     written: &str,
     base: Option<&Path>,
 ) -> Result<crate::geometry::modification::MeasuredProfile, FieldError> {
-    use crate::geometry::modification::{parse_profile_csv, MeasuredProfile};
+    use crate::geometry::modification::MeasuredProfile;
     if written.is_empty() {
         return Ok(MeasuredProfile::default());
     }
@@ -158,9 +158,24 @@ pub fn read_profile_deviation(
     };
     let text =
         read_input_file(&full).map_err(|e| bad(format!("a readable file ({})", e.report())))?;
-    let samples =
-        parse_profile_csv(&text).map_err(|why| bad(format!("a profile CSV with {why}")))?;
-    MeasuredProfile::new(written, &samples).map_err(|why| bad(format!("a profile CSV with {why}")))
+    profile_from_text(spec, written, &text)
+}
+
+/// A measured profile deviation from the text of its CSV file, named `written` (a path, or in a
+/// browser the chosen file's name); errors name `spec`'s key.
+pub fn profile_from_text(
+    spec: &ParamSpec,
+    written: &str,
+    text: &str,
+) -> Result<crate::geometry::modification::MeasuredProfile, FieldError> {
+    use crate::geometry::modification::{parse_profile_csv, MeasuredProfile};
+    let bad = |why: String| FieldError {
+        field: spec.key.to_string(),
+        value: table::toml_string(written),
+        allowed: format!("a profile CSV with {why}"),
+    };
+    let samples = parse_profile_csv(text).map_err(bad)?;
+    MeasuredProfile::new(written, &samples).map_err(bad)
 }
 
 /// Sets one key from its TOML value (in the key's unit).

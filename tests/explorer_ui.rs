@@ -818,6 +818,47 @@ mod ui {
     }
 
     #[test]
+    fn a_profile_csv_chosen_in_the_file_dialog_is_read_and_applied() {
+        const KEY: &str = "gear.modification.profile_deviation_csv";
+        let dir = tempfile::tempdir().expect("tempdir");
+        let good = dir.path().join("measured.csv");
+        std::fs::write(&good, "roll_length_mm,deviation_um\n5,0\n15,1.5\n30,3\n").expect("csv");
+        let bad = dir.path().join("not_monotone.csv");
+        std::fs::write(&bad, "roll_length_mm,deviation_um\n5,0\n4,1\n").expect("csv");
+        let saved_path = dir.path().join("saved.toml");
+        let mut h = explorer(PlotTab::ToothForces);
+        open_section(&mut h, "Parameters");
+        open_section(&mut h, "Gear");
+        assert!(
+            h.get_all_by_role_and_label(Role::Button, "browse").count() == 1,
+            "the open gear section's profile CSV row has a browse button"
+        );
+        // The dialog's answer (the desktop's dialog cannot be driven from a test): a file that
+        // does not read is marked on its key and never applied ...
+        h.state_mut().params_panel_mut().file_chosen(KEY, &bad);
+        h.run_steps(3);
+        assert!(
+            !is_enabled(&button(&h, "Apply")),
+            "a bad CSV is never applied"
+        );
+        assert!(shows(&h, KEY), "the problem names the key");
+        // ... a good one is read as if typed, applied and saved.
+        h.state_mut().params_panel_mut().file_chosen(KEY, &good);
+        h.run_steps(3);
+        assert!(is_enabled(&button(&h, "Apply")));
+        press(&mut h, "Apply");
+        set_toml_path(&mut h, &saved_path);
+        press(&mut h, "Save");
+        let saved = gearscope::config::load(&saved_path).expect("the saved file loads");
+        let profile = &saved.gear.modification.measured_profile;
+        assert_eq!(profile.path(), good.display().to_string());
+        let (roll, deviation) = profile.samples();
+        assert_eq!(roll.len(), 3);
+        // 15 mm and 1.5 µm through the keys' units.
+        assert!((roll[1] - 15e-3).abs() < 1e-18 && (deviation[1] - 1.5e-6).abs() < 1e-21);
+    }
+
+    #[test]
     fn the_export_buttons_write_the_files() {
         let mut h = explorer(PlotTab::ToothForces);
         wait_for_kinematic_run(&mut h);

@@ -325,6 +325,11 @@ impl ExplorerApp {
     }
 
     /// The run shown, if one has arrived.
+    /// The parameter editor (for tests: what a file dialog's answer does).
+    pub fn params_panel_mut(&mut self) -> &mut ParamsPanel {
+        &mut self.params_panel
+    }
+
     pub fn shown_run(&self) -> Option<&RunResult> {
         self.solver.run.as_ref()
     }

@@ -67,7 +67,17 @@ pub struct ParamsPanel {
     text_errors: Vec<(String, String)>,
     /// The per-tooth list open in its table window (config key).
     table_open: Option<&'static str>,
+    /// The file dialog open for a path field (its config key), until it answers.
+    picking: Option<(&'static str, Picking)>,
 }
+
+/// Where a file dialog's answer arrives: on the desktop the chosen path, from the thread that
+/// waits on the desktop's dialog (`None`: cancelled, or no dialog available); in a browser the
+/// chosen file's name and text.
+#[cfg(not(target_arch = "wasm32"))]
+type Picking = std::sync::mpsc::Receiver<Option<std::path::PathBuf>>;
+#[cfg(target_arch = "wasm32")]
+type Picking = super::browser::FilePicker;
 
 impl ParamsPanel {
     pub fn new(params: &Params) -> Self {
@@ -79,6 +89,7 @@ impl ParamsPanel {
             texts: Default::default(),
             text_errors: Vec::new(),
             table_open: None,
+            picking: None,
         }
     }
 
@@ -123,6 +134,7 @@ impl ParamsPanel {
                 });
         }
         changed |= self.tooth_table(ui.ctx());
+        changed |= self.take_picked_file();
         if changed {
             self.errors = validate(&self.draft);
             self.errors.extend(self.text_errors.iter().cloned());
@@ -288,15 +300,24 @@ impl ParamsPanel {
             }
         };
         let buf = self.texts.entry(spec.key).or_insert(shown);
-        let (resp, table) = ui
+        let (resp, table, browse) = ui
             .horizontal(|ui| {
                 let resp = ui.text_edit_singleline(buf).labelled_by(label);
-                let table = matches!(spec.kind, Kind::ToothList(_))
-                    && ui
-                        .small_button("table")
-                        .on_hover_text("edit the list tooth by tooth")
-                        .clicked();
-                (resp, table)
+                let (table, browse) = match spec.kind {
+                    Kind::ToothList(_) => (
+                        ui.small_button("table")
+                            .on_hover_text("edit the list tooth by tooth")
+                            .clicked(),
+                        false,
+                    ),
+                    _ => (
+                        false,
+                        ui.small_button("browse")
+                            .on_hover_text("choose the CSV file in a file dialog")
+                            .clicked(),
+                    ),
+                };
+                (resp, table, browse)
             })
             .inner;
         if table {
@@ -306,10 +327,22 @@ impl ParamsPanel {
             Kind::Path(_) => resp.lost_focus(),
             _ => resp.changed(),
         };
+        let text = buf.trim().to_string();
+        if browse {
+            self.open_file_dialog(ui.ctx(), spec.key);
+        }
         if !commit {
             return (resp, false);
         }
-        let text = buf.trim().to_string();
+        self.commit_text(spec, &text);
+        (resp, true)
+    }
+}
+
+impl ParamsPanel {
+    /// Sets a list or path field from its text, or lists the text's problem under its key.
+    fn commit_text(&mut self, spec: &ParamSpec, text: &str) {
+        let text = text.to_string();
         let result = match spec.kind {
             Kind::Path(access) => crate::config::read_profile_deviation(spec, &text, None)
                 .map(|m| (access.set)(&mut self.draft, m))
@@ -336,11 +369,116 @@ impl ParamsPanel {
         if let Err(msg) = result {
             self.text_errors.push((spec.key.to_string(), msg));
         }
-        (resp, true)
     }
-}
 
-impl ParamsPanel {
+    /// What a path field's file dialog answers: the chosen file's path, read as if typed.
+    pub fn file_chosen(&mut self, key: &str, path: &Path) {
+        let Some(spec) = crate::params::table::spec(key) else {
+            return;
+        };
+        let text = path.display().to_string();
+        self.texts.insert(spec.key, text.clone());
+        self.commit_text(spec, &text);
+        self.errors = validate(&self.draft);
+        self.errors.extend(self.text_errors.iter().cloned());
+    }
+
+    /// Opens the desktop's file dialog for the path field `key`, on a thread of its own (the
+    /// dialog blocks until answered; the UI keeps drawing).
+    #[cfg(not(target_arch = "wasm32"))]
+    fn open_file_dialog(&mut self, ctx: &egui::Context, key: &'static str) {
+        let (tx, rx) = std::sync::mpsc::channel();
+        let ctx = ctx.clone();
+        let start = self
+            .texts
+            .get(key)
+            .and_then(|t| Path::new(t).parent().map(Path::to_path_buf))
+            .filter(|d| d.is_dir());
+        let spawned = std::thread::Builder::new()
+            .name("file dialog".into())
+            .spawn(move || {
+                let mut dialog = rfd::FileDialog::new().add_filter("profile CSV", &["csv"]);
+                if let Some(dir) = start {
+                    dialog = dialog.set_directory(dir);
+                }
+                let _ = tx.send(dialog.pick_file());
+                ctx.request_repaint();
+            });
+        match spawned {
+            Ok(_) => self.picking = Some((key, rx)),
+            Err(e) => self.file_message = Some((false, format!("no file dialog: {e}"))),
+        }
+    }
+
+    /// Opens the browser's file dialog for the path field `key`.
+    #[cfg(target_arch = "wasm32")]
+    fn open_file_dialog(&mut self, ctx: &egui::Context, key: &'static str) {
+        let picker = super::browser::FilePicker::default();
+        let ctx = ctx.clone();
+        match picker.open(".csv", move || ctx.request_repaint()) {
+            Ok(()) => self.picking = Some((key, picker)),
+            Err(e) => self.file_message = Some((false, e)),
+        }
+    }
+
+    /// Applies the open file dialog's answer once it has come; returns whether it did.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn take_picked_file(&mut self) -> bool {
+        let Some((key, rx)) = &self.picking else {
+            return false;
+        };
+        let key = *key;
+        match rx.try_recv() {
+            Err(std::sync::mpsc::TryRecvError::Empty) => false,
+            Ok(Some(path)) => {
+                self.picking = None;
+                self.file_chosen(key, &path);
+                true
+            }
+            Ok(None) | Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                self.picking = None;
+                self.file_message = Some((
+                    false,
+                    "no file chosen (where the desktop has no XDG file-chooser portal, type the path)"
+                        .into(),
+                ));
+                false
+            }
+        }
+    }
+
+    /// Applies the browser's chosen file (read as text there) once it has come.
+    #[cfg(target_arch = "wasm32")]
+    fn take_picked_file(&mut self) -> bool {
+        let Some((key, picker)) = &self.picking else {
+            return false;
+        };
+        let key = *key;
+        let Some(picked) = picker.take() else {
+            return false;
+        };
+        self.picking = None;
+        let Some(spec) = crate::params::table::spec(key) else {
+            return false;
+        };
+        let Kind::Path(access) = spec.kind else {
+            return false;
+        };
+        self.text_errors.retain(|(k, _)| k != key);
+        match picked.map_err(|e| e).and_then(|(name, text)| {
+            crate::config::profile_from_text(spec, &name, &text)
+                .map(|m| (name, m))
+                .map_err(|e| e.to_string())
+        }) {
+            Ok((name, m)) => {
+                (access.set)(&mut self.draft, m);
+                self.texts.insert(spec.key, name);
+            }
+            Err(msg) => self.text_errors.push((key.to_string(), msg)),
+        }
+        true
+    }
+
     /// The open per-tooth list as a table (one value per tooth, numbered as the solver numbers
     /// the teeth, from 0), in a window; the list is set on the draft as it is edited, and then
     /// validated as any field. Returns whether the draft changed.
