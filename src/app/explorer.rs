@@ -9,6 +9,7 @@
 //! [`Command`]s for everything else; [`ExplorerApp::apply`] carries them out in one place after
 //! the panels are drawn (egui's `WrapApp` + `Command` pattern).
 
+use super::analysis_tabs::{AnalysisTabs, TabAction, TabInputs};
 use super::params_panel::ParamsPanel;
 use super::plots::{PlotTab, Traces};
 use super::scene_view::{SceneView, Shown};
@@ -216,6 +217,8 @@ pub struct ExplorerApp {
     solver: Solver,
     controls: RunControls,
     sweep: SweepPanel,
+    /// The Spectrum, Waterfall, Campbell and Dynamic factor tabs.
+    analysis: AnalysisTabs,
     playback: Playback,
     view: SceneView,
     plot_tab: PlotTab,
@@ -271,6 +274,7 @@ impl ExplorerApp {
                 stiff_bearings: false,
             },
             sweep: SweepPanel::default(),
+            analysis: AnalysisTabs::default(),
             playback: Playback {
                 playing: true,
                 slow_motion: 2000.0,
@@ -322,6 +326,11 @@ impl ExplorerApp {
     /// The sweep panel's settings (the web page sets its range from the address).
     pub fn sweep_panel_mut(&mut self) -> &mut SweepPanel {
         &mut self.sweep
+    }
+
+    /// The analysis tabs (what they computed, and where their plots were drawn).
+    pub fn analysis_tabs(&self) -> &AnalysisTabs {
+        &self.analysis
     }
 
     /// The run shown, if one has arrived.
@@ -390,9 +399,7 @@ impl ExplorerApp {
                 let traces = &self.solver.traces;
                 let marks = &self.solver.event_marks;
                 if super::plots::plots_ui(ui, &mut self.plot_tab, traces, cursor_angle, marks) {
-                    if let Some(a) = self.sweep.ui(ui, self.controls.stiff_bearings) {
-                        commands.push(Command::Sweep(a));
-                    }
+                    self.caller_drawn_tab(ui, &mut commands);
                 }
             });
         egui::CentralPanel::no_frame().show(ui, |ui| {
@@ -408,6 +415,25 @@ impl ExplorerApp {
             self.apply(c, &ctx);
         }
         self.screenshot_mode(&ctx);
+    }
+
+    /// The plot tabs the plot panel leaves to the app: the sweep panel and the analysis tabs.
+    fn caller_drawn_tab(&mut self, ui: &mut egui::Ui, commands: &mut Vec<Command>) {
+        if self.plot_tab == PlotTab::Sweep {
+            if let Some(a) = self.sweep.ui(ui, self.controls.stiff_bearings) {
+                commands.push(Command::Sweep(a));
+            }
+            return;
+        }
+        let inputs = TabInputs {
+            current_rpm: self.controls.speed_rpm,
+            sweep_rows: &self.sweep.rows,
+            sweep_from_rpm: self.sweep.from_rpm,
+            sweep_to_rpm: self.sweep.to_rpm,
+        };
+        if let Some(TabAction::JumpTo(rpm)) = self.analysis.ui(ui, self.plot_tab, &inputs) {
+            commands.push(Command::Sweep(SweepAction::JumpTo(rpm)));
+        }
     }
 
     /// The left panel: run controls, display, parameters, export.
@@ -602,6 +628,7 @@ impl ExplorerApp {
             self.sweep.running = true;
             self.sweep.progress = None;
             self.sweep.rows.clear();
+            self.analysis.sweep_started();
             w.submit_sweep(self.request(), settings);
         }
     }
@@ -662,6 +689,21 @@ impl ExplorerApp {
                 self.sweep.running = false;
                 self.sweep.message = Some(format!("Error: {e}"));
             }
+            WorkerEvent::SweepAnalysis(a) => self.analysis.set_sweep_analysis(&self.sweep.rows, *a),
+            WorkerEvent::RunSpectra {
+                generation,
+                spectra,
+            } if generation == latest => {
+                if let Some(r) = self
+                    .solver
+                    .run
+                    .as_ref()
+                    .filter(|r| r.generation == generation)
+                {
+                    let (rpm, z_p) = (r.request.speed_rpm, r.request.params.pinion.teeth);
+                    self.analysis.set_run_spectra(rpm, z_p, *spectra);
+                }
+            }
             _ => {}
         }
     }
@@ -687,6 +729,8 @@ impl ExplorerApp {
         if !r.critical_speeds.is_empty() {
             self.sweep.critical_speeds = r.critical_speeds.clone();
         }
+        self.analysis
+            .set_run_modes(super::worker::run_modes(&r.request.params, &r.frames));
         self.solver.run = Some(r);
     }
 

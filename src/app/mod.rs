@@ -9,9 +9,11 @@
 //! - [`marks`]: where named widgets were drawn (automation hooks);
 //! - [`params_panel`], [`plots`], [`sweep_panel`], [`events_panel`]: the parameter editor, the
 //!   live plots, the speed sweep, the run's contact events;
+//! - [`analysis_tabs`]: the plot panel's Spectrum, Waterfall, Campbell and Dynamic factor tabs;
 //! - [`scene_view`]: the central view (camera input, the paint callback, the overlay);
 //! - [`explorer`]: the eframe application and its window.
 
+pub mod analysis_tabs;
 #[cfg(target_arch = "wasm32")]
 pub mod browser;
 pub mod events_panel;

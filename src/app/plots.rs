@@ -21,6 +21,29 @@ pub enum PlotTab {
     Overlap,
     TransmissionError,
     Sweep,
+    /// Spectrum of the current steady-state run ([`super::analysis_tabs`]).
+    Spectrum,
+    /// Spectra over the sweep's speeds as a colour map.
+    Waterfall,
+    /// Natural frequencies and mesh harmonics over speed.
+    Campbell,
+    /// K_v,sim of the sweep beside ISO 6336-1 method B.
+    DynamicFactor,
+}
+
+impl PlotTab {
+    /// Whether the caller draws this tab (the sweep panel, the analysis tabs): the run plots
+    /// are drawn by [`plots_ui`].
+    pub fn drawn_by_caller(self) -> bool {
+        matches!(
+            self,
+            PlotTab::Sweep
+                | PlotTab::Spectrum
+                | PlotTab::Waterfall
+                | PlotTab::Campbell
+                | PlotTab::DynamicFactor
+        )
+    }
 }
 
 /// Plot series of a run, x = pinion angle [deg].
@@ -96,8 +119,8 @@ fn tooth_colour(tooth: i32) -> egui::Color32 {
     C[tooth.rem_euclid(4) as usize]
 }
 
-/// Draws the plot panel's tabs and the selected run plot; returns `true` when the sweep tab is
-/// selected (the caller then draws the sweep panel).
+/// Draws the plot panel's tabs and the selected run plot; returns `true` when the selected tab
+/// is one the caller draws ([`PlotTab::drawn_by_caller`]: the sweep panel, the analysis tabs).
 pub fn plots_ui(
     ui: &mut egui::Ui,
     tab: &mut PlotTab,
@@ -112,6 +135,7 @@ pub fn plots_ui(
         ui.selectable_value(tab, PlotTab::TransmissionError, "Transmission error");
         let sweep = ui.selectable_value(tab, PlotTab::Sweep, "Speed sweep");
         super::marks::mark(ui.ctx(), super::marks::SWEEP_TAB, sweep.rect);
+        super::analysis_tabs::tab_buttons(ui, tab);
     });
     // The frame shown, and a thin line of its kind's colour at each contact event.
     let cursor = |plot: &mut egui_plot::PlotUi<'_>| {
@@ -183,7 +207,8 @@ pub fn plots_ui(
                     cursor(p);
                 });
         }
-        PlotTab::Sweep => return true,
+        t if t.drawn_by_caller() => return true,
+        _ => {}
     }
     false
 }

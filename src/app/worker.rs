@@ -17,13 +17,21 @@
 //! running call), which gets the finite-element tables built so far.
 
 use super::source::SceneSource;
+use crate::analysis::dynamic_factor::{
+    iso_method_b, static_max_tooth_force, IsoMethodB, IsoSettings,
+};
 use crate::analysis::events::{
     events_of_run, static_events, ContactEvent, STATIC_EVENT_ANGLE_TOLERANCE,
 };
-use crate::analysis::modes::{modes, CriticalSpeed};
+use crate::analysis::modes::{modes, CriticalSpeed, Modes};
 use crate::analysis::scene_frames::{frames_from_history, frames_from_static};
+use crate::analysis::spectrum::{
+    amplitude_spectrum, signal_record, Signal, Spectrum, SpectrumSettings,
+};
 use crate::analysis::static_mesh::{static_mesh, StaticSettings};
-use crate::analysis::steady_state::{steady_state_with, RunControl, RunProgress, RunSettings};
+use crate::analysis::steady_state::{
+    steady_state_with, RunControl, RunProgress, RunSettings, SteadyState,
+};
 #[cfg(not(target_arch = "wasm32"))]
 use crate::analysis::sweep::{sweep, SweepSettings};
 use crate::analysis::sweep::{SweepProgress, SweepRow};
@@ -102,6 +110,30 @@ pub struct RunResult {
 /// kinematic run has none.
 pub type RunEvents = Result<Vec<ContactEvent>, String>;
 
+/// The amplitude spectra of a run's signals ([`crate::analysis::spectrum`]), for the
+/// *Spectrum* tab; computed on the worker right after the run's frames are sent.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RunSpectra {
+    /// One per signal that has a spectrum, in [`Signal::ALL`]'s order.
+    pub spectra: Vec<Spectrum>,
+    /// Why a signal (or the whole run) has none, and whether the run missed its steady state.
+    pub notes: Vec<String>,
+}
+
+/// What the analysis tabs need of a finished sweep besides its rows: the modes of its mesh
+/// stiffness (*Campbell*), the static tooth force and ISO 6336-1 method B (*Dynamic factor*).
+#[derive(Debug, Clone)]
+pub struct SweepAnalysis {
+    /// The modes (eqs 41–43) with the mean mesh stiffness of a static pass, as the sweep
+    /// plot's critical speeds; `None` when that pass failed.
+    pub modes: Option<Modes>,
+    /// Largest static tooth force through one mesh at the sweep's torque [N] (the K_v,sim
+    /// denominator, [`crate::analysis::dynamic_factor::static_max_tooth_force`]).
+    pub static_max_tooth_force: Result<f64, String>,
+    /// ISO 6336-1 method B at the default settings (accuracy grade 6, K_A = 1).
+    pub iso: Result<IsoMethodB, String>,
+}
+
 /// A message from the worker.
 pub enum WorkerEvent {
     /// Work started (show a spinner with this text).
@@ -122,6 +154,13 @@ pub enum WorkerEvent {
         critical_speeds: Vec<CriticalSpeed>,
     },
     SweepFailed(String),
+    /// Sent right after [`WorkerEvent::SweepDone`] (also after a cancelled sweep).
+    SweepAnalysis(Box<SweepAnalysis>),
+    /// The spectra of run `generation`, sent right after its [`WorkerEvent::Run`].
+    RunSpectra {
+        generation: u64,
+        spectra: Box<RunSpectra>,
+    },
     /// Progress of a run's time stepping, once per mesh cycle.
     RunProgress {
         generation: u64,
@@ -208,6 +247,13 @@ fn critical_speeds(params: &Params, frames: &[SceneFrame]) -> Vec<CriticalSpeed>
     mean_mesh_stiffness(frames).map_or_else(Vec::new, |k| critical_speeds_at(params, k))
 }
 
+/// The modes (eqs 41–43) with the mean mesh stiffness of `frames`; `None` when no frame is
+/// loaded (a kinematic run) or the eigen-analysis fails. (A 4 × 4 and a 3 × 3 symmetric
+/// eigenproblem: cheap enough to compute where the frames arrive.)
+pub fn run_modes(params: &Params, frames: &[SceneFrame]) -> Option<Modes> {
+    mean_mesh_stiffness(frames).and_then(|k| modes(params, k).ok())
+}
+
 /// The mean mesh stiffness [N/m] of the loaded frames; `None` when none is loaded.
 fn mean_mesh_stiffness(frames: &[SceneFrame]) -> Option<f64> {
     let k: Vec<f64> = frames
@@ -239,6 +285,43 @@ fn sweep_mesh_stiffness(
     };
     let rows = static_mesh(model, params, &st).ok()?;
     mean_mesh_stiffness(&frames_from_static(&GearPair::new(params), &rows))
+}
+
+/// The sweep's analysis besides its rows ([`SweepAnalysis`]): one static pass for the mesh
+/// stiffness of the modes, one for the static tooth force, ISO 6336-1 method B.
+fn sweep_analysis(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    stiff_bearings: bool,
+) -> SweepAnalysis {
+    SweepAnalysis {
+        modes: sweep_mesh_stiffness(model, params, stiff_bearings)
+            .and_then(|k| modes(params, k).ok()),
+        static_max_tooth_force: static_max_tooth_force(model, params, stiff_bearings)
+            .map_err(|e| e.report()),
+        iso: iso_method_b(params, &IsoSettings::default()).map_err(|e| e.report()),
+    }
+}
+
+/// The spectra of every signal of a steady-state run; a signal without one says why.
+fn run_spectra(run: &SteadyState, params: &Params) -> RunSpectra {
+    let settings = SpectrumSettings::default();
+    let mut out = RunSpectra::default();
+    if !run.converged {
+        out.notes.push(format!(
+            "not converged after {} mesh cycles: the spectra are of the last cycles run",
+            run.cycles
+        ));
+    }
+    for signal in Signal::ALL {
+        match signal_record(run, params, signal).and_then(|r| amplitude_spectrum(&r, &settings)) {
+            Ok(s) => out.spectra.push(s),
+            Err(e) => out
+                .notes
+                .push(format!("{}: {}", signal.label(), e.report())),
+        }
+    }
+    out
 }
 
 /// The cancel handle of one submitted run: [`Worker::submit`] sets its flag when a newer run
@@ -380,7 +463,13 @@ impl Solver {
                 steps_at_request: handle.steps_at_cancel().unwrap_or(steps),
             }),
             _ if stale() => true,
-            Ok(r) => self.send(WorkerEvent::Run(Box::new(r))),
+            Ok((r, spectra)) => {
+                self.send(WorkerEvent::Run(Box::new(r)))
+                    && self.send(WorkerEvent::RunSpectra {
+                        generation,
+                        spectra: Box::new(spectra),
+                    })
+            }
             Err(JobError::Solver(e)) => self.send(WorkerEvent::Failed {
                 generation,
                 error: e.report(),
@@ -423,13 +512,15 @@ impl Solver {
             &self.cancel_sweep,
         ) {
             Ok(rows) => {
-                let cs = sweep_mesh_stiffness(model.as_ref(), &params, req.stiff_bearings)
-                    .map_or_else(Vec::new, |k| critical_speeds_at(&params, k));
+                let analysis = sweep_analysis(model.as_ref(), &params, settings.stiff_bearings);
+                let critical_speeds = analysis
+                    .modes
+                    .map_or_else(Vec::new, |m| m.critical_speeds().to_vec());
                 self.send(WorkerEvent::SweepDone {
                     rows,
                     cancelled: self.cancel_sweep.load(Ordering::Acquire),
-                    critical_speeds: cs,
-                })
+                    critical_speeds,
+                }) && self.send(WorkerEvent::SweepAnalysis(Box::new(analysis)))
             }
             Err(e) => self.send(WorkerEvent::SweepFailed(e.report())),
         }
@@ -499,8 +590,28 @@ impl Worker {
     }
 }
 
-/// One run job: the frames of `req`'s mode and their critical speeds. A stale run stops before
-/// its solve ([`JobError::Stale`]) or inside its time stepping ([`JobError::Cancelled`]).
+/// What one run mode computed.
+struct ModeOutput {
+    frames: Vec<SceneFrame>,
+    description: String,
+    events: RunEvents,
+    spectra: RunSpectra,
+}
+
+/// The spectra of a mode without a steady state: none, and why.
+fn no_spectra(mode: RunMode) -> RunSpectra {
+    RunSpectra {
+        spectra: Vec::new(),
+        notes: vec![format!(
+            "spectra are of a dynamic steady-state run; the solver is set to {}",
+            mode.name()
+        )],
+    }
+}
+
+/// One run job: the frames of `req`'s mode, their critical speeds and (dynamic runs) their
+/// spectra. A stale run stops before its solve ([`JobError::Stale`]) or inside its time
+/// stepping ([`JobError::Cancelled`]).
 fn run_job(
     generation: u64,
     req: &RunRequest,
@@ -508,13 +619,18 @@ fn run_job(
     busy: &dyn Fn(&str) -> bool,
     stale: &dyn Fn() -> bool,
     control: &RunControl<'_>,
-) -> Result<RunResult, JobError> {
+) -> Result<(RunResult, RunSpectra), JobError> {
     let source = cache.source(&req.params)?;
     let params = req.params;
-    let (frames, description, events) = match req.mode {
+    let out = match req.mode {
         RunMode::Kinematic => {
             let (frames, description) = kinematic_frames(req, &source);
-            (frames, description, Ok(Vec::new()))
+            ModeOutput {
+                frames,
+                description,
+                events: Ok(Vec::new()),
+                spectra: no_spectra(req.mode),
+            }
         }
         RunMode::Static | RunMode::Dynamic => {
             busy(model_busy_text(req.model));
@@ -529,19 +645,22 @@ fn run_job(
             }
         }
     };
-    if frames.is_empty() {
+    if out.frames.is_empty() {
         return Err(JobError::NoFrames);
     }
-    let critical = critical_speeds(&params, &frames);
-    Ok(RunResult {
-        generation,
-        request: *req,
-        source,
-        frames,
-        description,
-        critical_speeds: critical,
-        events,
-    })
+    let critical = critical_speeds(&params, &out.frames);
+    Ok((
+        RunResult {
+            generation,
+            request: *req,
+            source,
+            frames: out.frames,
+            description: out.description,
+            critical_speeds: critical,
+            events: out.events,
+        },
+        out.spectra,
+    ))
 }
 
 /// The static equilibrium through one mesh (paper Fig. 6).
@@ -549,7 +668,7 @@ fn static_frames(
     req: &RunRequest,
     model: &dyn MeshForceModel,
     busy: &dyn Fn(&str) -> bool,
-) -> Result<(Vec<SceneFrame>, String, RunEvents), JobError> {
+) -> Result<ModeOutput, JobError> {
     let params = req.params;
     busy("static equilibrium through one mesh");
     let st = StaticSettings {
@@ -561,23 +680,25 @@ fn static_frames(
     // Entry and exit of pair (0, 0), as `gearscope static` locates them.
     let events = static_events(model, &params, &st, &rows, STATIC_EVENT_ANGLE_TOLERANCE)
         .map_err(|e| e.report());
-    Ok((
-        frames_from_static(&GearPair::new(&params), &rows),
-        format!(
+    Ok(ModeOutput {
+        frames: frames_from_static(&GearPair::new(&params), &rows),
+        description: format!(
             "static through one mesh, μ = {}",
             params.mesh.friction_coefficient
         ),
         events,
-    ))
+        spectra: no_spectra(req.mode),
+    })
 }
 
-/// The steady state at the requested speed (paper Fig. 7), cancellable through `control`.
+/// The steady state at the requested speed (paper Fig. 7) and its spectra, cancellable through
+/// `control`.
 fn dynamic_frames(
     req: &RunRequest,
     model: &dyn MeshForceModel,
     busy: &dyn Fn(&str) -> bool,
     control: &RunControl<'_>,
-) -> Result<(Vec<SceneFrame>, String, RunEvents), JobError> {
+) -> Result<ModeOutput, JobError> {
     let params = req.params;
     busy(&format!("steady state at {:.0} rpm", req.speed_rpm));
     let run = RunSettings {
@@ -595,7 +716,12 @@ fn dynamic_frames(
         if s.converged { "" } else { " (not converged)" },
         params.mesh.friction_coefficient
     );
-    Ok((frames, d, events))
+    Ok(ModeOutput {
+        frames,
+        description: d,
+        events,
+        spectra: run_spectra(&s, &params),
+    })
 }
 
 /// Rigid kinematics through two mesh cycles, time-stamped at the requested speed.

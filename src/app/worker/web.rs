@@ -18,9 +18,11 @@
 //! Messages are serde enums as CBOR bytes.
 
 use super::{
-    critical_speeds, critical_speeds_at, run_job, sweep_mesh_stiffness, Cache, JobError,
-    ModelChoice, RunEvents, RunMode, RunRequest, RunResult, SceneSource, WorkerEvent,
+    critical_speeds, run_job, sweep_mesh_stiffness, Cache, JobError, ModelChoice, RunEvents,
+    RunMode, RunRequest, RunResult, RunSpectra, SceneSource, SweepAnalysis, WorkerEvent,
 };
+use crate::analysis::dynamic_factor::{iso_method_b, static_max_tooth_force, IsoSettings};
+use crate::analysis::modes::modes;
 use crate::analysis::steady_state::{RunControl, RunProgress, RunStage};
 use crate::analysis::sweep::{sweep, SweepProgress, SweepRow, SweepSettings};
 use crate::compliance::{cache, ComplianceSettings, FeMesh, MeshForceModel};
@@ -115,6 +117,7 @@ enum FromWorker {
         frames: Vec<SceneFrame>,
         description: String,
         events: RunEvents,
+        spectra: RunSpectra,
     },
     Failed {
         generation: u64,
@@ -133,9 +136,11 @@ enum FromWorker {
         row: SweepRow,
     },
     /// The sweep finished; the mean mesh stiffness of a static pass [N/m] for its critical
-    /// speeds.
+    /// speeds and the largest static tooth force [N] for its dynamic factor (the page adds the
+    /// closed forms: the modes of eqs 41–43 and ISO 6336-1 method B).
     SweepDone {
         mean_stiffness: Option<f64>,
+        static_max_tooth_force: Result<f64, String>,
     },
     SweepFailed(String),
     /// Finite-element tables this Worker built (cache-file bytes), for the next one.
@@ -377,11 +382,12 @@ fn serve_run(state: &mut WorkerState, generation: u64, req: &RunRequest) {
         &|| false,
         &control,
     ) {
-        Ok(r) => post(&FromWorker::Run {
+        Ok((r, spectra)) => post(&FromWorker::Run {
             generation,
             frames: r.frames,
             description: r.description,
             events: r.events,
+            spectra,
         }),
         Err(e) => post(&FromWorker::Failed {
             generation,
@@ -425,6 +431,12 @@ fn serve_sweep(state: &mut WorkerState, req: &RunRequest, settings: &SweepSettin
     }
     post(&FromWorker::SweepDone {
         mean_stiffness: sweep_mesh_stiffness(model.as_ref(), &req.params, settings.stiff_bearings),
+        static_max_tooth_force: static_max_tooth_force(
+            model.as_ref(),
+            &req.params,
+            settings.stiff_bearings,
+        )
+        .map_err(|e| e.report()),
     });
 }
 
@@ -589,6 +601,7 @@ impl Host {
                 frames,
                 description,
                 events,
+                spectra,
             } => {
                 let Some(req) = self.request_of(generation) else {
                     return;
@@ -621,7 +634,14 @@ impl Host {
                         error: e.to_string(),
                     },
                 };
+                let shown = matches!(event, WorkerEvent::Run(_));
                 out.push(event);
+                if shown {
+                    out.push(WorkerEvent::RunSpectra {
+                        generation,
+                        spectra: Box::new(spectra),
+                    });
+                }
             }
             FromWorker::Failed { generation, error } => {
                 out.push(WorkerEvent::Failed { generation, error });
@@ -664,17 +684,27 @@ impl Host {
                     rpm: row.rpm,
                 }));
             }
-            FromWorker::SweepDone { mean_stiffness } => {
+            FromWorker::SweepDone {
+                mean_stiffness,
+                static_max_tooth_force,
+            } => {
                 let params = self.sweep.take().map(|r| r.params);
-                let critical_speeds = match (params, mean_stiffness) {
-                    (Some(p), Some(k)) => critical_speeds_at(&p, k),
-                    _ => Vec::new(),
+                let m = match (params, mean_stiffness) {
+                    (Some(p), Some(k)) => modes(&p, k).ok(),
+                    _ => None,
                 };
                 out.push(WorkerEvent::SweepDone {
                     rows: self.take_sweep_rows(),
                     cancelled: false,
-                    critical_speeds,
+                    critical_speeds: m.map_or_else(Vec::new, |m| m.critical_speeds().to_vec()),
                 });
+                if let Some(p) = params {
+                    out.push(WorkerEvent::SweepAnalysis(Box::new(SweepAnalysis {
+                        modes: m,
+                        static_max_tooth_force,
+                        iso: iso_method_b(&p, &IsoSettings::default()).map_err(|e| e.report()),
+                    })));
+                }
             }
             FromWorker::SweepFailed(e) => {
                 self.sweep = None;
