@@ -254,3 +254,160 @@ fn over_two_mesh_cycles_the_lines_between_the_harmonics_hold_what_is_not_mesh_pe
     // The beat is small beside the signal: below 0.1 % of max |TE|.
     assert!(harmonic_only < 1e-3, "{harmonic_only:e}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// The waterfall of a sweep (analysis::waterfall).
+// ---------------------------------------------------------------------------------------------
+
+mod waterfall {
+    use gearscope::analysis::spectrum::{run_spectra, Signal, SpectrumSettings};
+    use gearscope::analysis::steady_state::{steady_state, RunSettings};
+    use gearscope::analysis::sweep::{curve_peaks, find_peaks, sweep, SweepCurve, SweepSettings};
+    use gearscope::analysis::waterfall::{sweep_with_spectra, WaterfallSettings};
+    use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
+    use gearscope::Params;
+    use std::sync::atomic::AtomicBool;
+
+    /// The paper pair on the linear stand-in mesh (sharp tips: the number of loaded pairs
+    /// alternates, the parametric excitation of the real mesh), fast in the test profile.
+    fn model(params: &Params) -> InvoluteLinearMesh {
+        InvoluteLinearMesh::new(params, 1.9e8, ContactLimits::SharpTips)
+    }
+
+    #[test]
+    fn the_sweep_with_spectra_returns_the_sweeps_rows_bit_for_bit_and_the_spectrum_commands_lines()
+    {
+        let params = Params::default();
+        let model = model(&params);
+        let settings = SweepSettings {
+            from_rpm: 1000.0,
+            to_rpm: 3000.0,
+            step_rpm: 1000.0,
+            threads: 2,
+            ..SweepSettings::default()
+        };
+        let never = AtomicBool::new(false);
+        let plain = sweep(&model, &params, &settings, &|_| {}, &never).unwrap();
+        let ws = WaterfallSettings::for_params(&params);
+        let (rows, w) =
+            sweep_with_spectra(&model, &params, &settings, &ws, &|_| {}, &never).unwrap();
+        // Bit for bit: the CSV lines print the shortest round-trip form of every f64.
+        assert_eq!(rows.len(), 3);
+        for (a, b) in rows.iter().zip(&plain) {
+            assert_eq!(a.csv_line(), b.csv_line());
+        }
+        assert_eq!(
+            w.columns.iter().map(|c| c.rpm).collect::<Vec<_>>(),
+            vec![1000.0, 2000.0, 3000.0]
+        );
+        // Each column is what `gearscope spectrum` computes from a separate run at that speed
+        // (runs are deterministic), cut at the largest order kept.
+        let run = steady_state(
+            &model,
+            &params,
+            &RunSettings {
+                rpm: 2000.0,
+                ..settings.run
+            },
+        )
+        .unwrap();
+        let direct = run_spectra(&run, &params, &ws.signals, &SpectrumSettings::default()).unwrap();
+        let column = &w.columns[1];
+        assert_eq!(column.spectra.len(), Signal::ALL.len());
+        for (c, d) in column.spectra.iter().zip(&direct) {
+            assert_eq!(c.signal, d.signal);
+            assert_eq!(c.window, d.window);
+            let kept: Vec<_> = d
+                .lines
+                .iter()
+                .filter(|l| l.order <= ws.max_order + 1e-9)
+                .copied()
+                .collect();
+            assert!(!kept.is_empty());
+            assert_eq!(c.lines, kept, "{}", c.signal.name());
+        }
+    }
+
+    #[test]
+    fn at_the_sweeps_resonances_the_mesh_order_amplitude_of_the_bearing_force_peaks() {
+        // 4000–7000 rpm holds this stand-in's two normal-direction resonances: the pinion's
+        // (≈ 4600 rpm) and the gear's (≈ 6300 rpm), found by a 200 rpm sweep over 600–7000.
+        let params = Params::default();
+        let model = model(&params);
+        let step = 50.0;
+        let settings = SweepSettings {
+            from_rpm: 4000.0,
+            to_rpm: 7000.0,
+            step_rpm: step,
+            threads: 2,
+            ..SweepSettings::default()
+        };
+        let ws = WaterfallSettings {
+            signals: vec![Signal::PinionBearingNormal, Signal::GearBearingNormal],
+            max_order: 25.0,
+        };
+        let (rows, w) = sweep_with_spectra(
+            &model,
+            &params,
+            &settings,
+            &ws,
+            &|_| {},
+            &AtomicBool::new(false),
+        )
+        .unwrap();
+        assert_eq!(w.columns.len(), rows.len());
+        let zp = f64::from(params.pinion.teeth);
+        for (curve, signal) in [
+            (SweepCurve::PinionNormal, Signal::PinionBearingNormal),
+            (SweepCurve::GearNormal, Signal::GearBearingNormal),
+        ] {
+            // The sweep's own main resonance: its largest peak-to-peak peak.
+            let main = curve_peaks(&rows, curve, 0.1)
+                .into_iter()
+                .max_by(|a, b| a.value.total_cmp(&b.value))
+                .unwrap();
+            let track = w.order_track(signal, zp);
+            assert_eq!(track.len(), rows.len());
+            let (x, y): (Vec<f64>, Vec<f64>) = track.iter().copied().unzip();
+            // The track's peaks, with the prominence the sweep's curve peaks are taken with (10 %
+            // of the median), nearest to the resonance.
+            let mut sorted = y.clone();
+            sorted.sort_by(f64::total_cmp);
+            let median = sorted[sorted.len() / 2];
+            let largest = find_peaks(&x, &y, 0.1 * median)
+                .into_iter()
+                .min_by(|a, b| {
+                    (a.rpm - main.rpm)
+                        .abs()
+                        .total_cmp(&(b.rpm - main.rpm).abs())
+                })
+                .unwrap();
+            eprintln!(
+                "{}: peak-to-peak peak {:.0} rpm, nearest mesh-order amplitude peak {:.0} rpm ({:.0} N)",
+                signal.name(),
+                main.rpm,
+                largest.rpm,
+                largest.value
+            );
+            // Both are sampled on the same 50 rpm grid and refined by a parabola through three
+            // samples (each within half a step of its sample); near a main resonance the
+            // peak-to-peak is dominated by the mesh harmonic, so the two maxima share a sample
+            // or are neighbours: one step apart at most.
+            assert!(
+                (largest.rpm - main.rpm).abs() <= step,
+                "{}: {} vs {}",
+                signal.name(),
+                largest.rpm,
+                main.rpm
+            );
+            // And it is the resonance's hump, not a ripple beside it: the largest amplitude
+            // within ±500 rpm (about ±10 % of the speed, wider than either hump's half-width).
+            let around = track
+                .iter()
+                .filter(|p| (p.0 - main.rpm).abs() <= 500.0)
+                .map(|p| p.1)
+                .fold(0.0, f64::max);
+            assert_eq!(largest.value, around, "{}", signal.name());
+        }
+    }
+}

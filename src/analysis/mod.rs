@@ -1,5 +1,6 @@
 //! Analyses built on the solver: static mesh, steady-state run, speed sweep, modes (eqs 41–43),
-//! friction estimate (eqs 44–47), spectra, Campbell diagram, dynamic factor beside ISO 6336-1.
+//! friction estimate (eqs 44–47), spectra and their waterfall over a sweep, Campbell diagram,
+//! dynamic factor beside ISO 6336-1.
 
 pub mod campbell;
 pub mod dynamic_factor;
@@ -15,3 +16,4 @@ pub mod steady_state;
 pub mod sweep;
 pub mod te_map;
 pub mod torsional_chain;
+pub mod waterfall;

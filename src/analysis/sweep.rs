@@ -154,11 +154,32 @@ pub fn sweep_with<F>(
 where
     F: Fn(f64) -> Result<SweepRow> + Sync,
 {
+    let mut rows: Vec<SweepRow> = sweep_map(speeds, threads, solve, progress, cancel)?
+        .into_iter()
+        .map(|(_, row)| row)
+        .collect();
+    rows.sort_by(|a, b| a.rpm.total_cmp(&b.rpm));
+    Ok(rows)
+}
+
+/// [`sweep_with`] for any per-speed result `T`: the pairs (speed, result) sorted by speed, with
+/// the same threads, progress, cancel and error rules.
+pub fn sweep_map<T, F>(
+    speeds: &[f64],
+    threads: usize,
+    solve: F,
+    progress: &(dyn Fn(SweepProgress) + Sync),
+    cancel: &AtomicBool,
+) -> Result<Vec<(f64, T)>>
+where
+    T: Send,
+    F: Fn(f64) -> Result<T> + Sync,
+{
     let total = speeds.len();
     let done = AtomicUsize::new(0);
     let failed = AtomicBool::new(false);
     let first_error: Mutex<Option<Error>> = Mutex::new(None);
-    let work = || -> Vec<SweepRow> {
+    let work = || -> Vec<(f64, T)> {
         speeds
             .par_iter()
             .filter_map(|&rpm| {
@@ -173,7 +194,7 @@ where
                             total,
                             rpm,
                         });
-                        Some(row)
+                        Some((rpm, row))
                     }
                     // A speed stopped by the sweep's own cancel flag is not a failure.
                     Err(Error::Cancelled { .. }) if cancel.load(Ordering::Relaxed) => None,
@@ -209,7 +230,7 @@ where
     if let Some(e) = error {
         return Err(e);
     }
-    rows.sort_by(|a, b| a.rpm.total_cmp(&b.rpm));
+    rows.sort_by(|a, b| a.0.total_cmp(&b.0));
     Ok(rows)
 }
 
@@ -280,8 +301,23 @@ pub fn sweep(
     progress: &(dyn Fn(SweepProgress) + Sync),
     cancel: &AtomicBool,
 ) -> Result<Vec<SweepRow>> {
+    let rows = sweep_runs(model, params, settings, &|_, _| Ok(()), progress, cancel)?;
+    Ok(rows.into_iter().map(|(row, ())| row).collect())
+}
+
+/// [`sweep`] with a hook: `per_run` sees each speed's steady-state run (the one its row is
+/// taken from, no second run) and returns what it derives from it, kept beside the row. The
+/// rows are those of [`sweep`] bit for bit (the same run per speed).
+pub fn sweep_runs<T: Send>(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    settings: &SweepSettings,
+    per_run: &(dyn Fn(f64, &SteadyState) -> Result<T> + Sync),
+    progress: &(dyn Fn(SweepProgress) + Sync),
+    cancel: &AtomicBool,
+) -> Result<Vec<(SweepRow, T)>> {
     let speeds = settings.speeds()?;
-    sweep_with(
+    let pairs = sweep_map(
         &speeds,
         settings.threads,
         |rpm| {
@@ -295,11 +331,13 @@ pub fn sweep(
                 ..RunControl::none()
             };
             let s = steady_state_with(model, params, &run, &control)?;
-            Ok(SweepRow::from_steady_state(rpm, &s))
+            let extra = per_run(rpm, &s)?;
+            Ok((SweepRow::from_steady_state(rpm, &s), extra))
         },
         progress,
         cancel,
-    )
+    )?;
+    Ok(pairs.into_iter().map(|(_, pair)| pair).collect())
 }
 
 /// A local maximum of a sampled curve.
