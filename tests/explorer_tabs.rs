@@ -11,6 +11,8 @@
 //!   mean mesh stiffness, and its first-harmonic crossings the worker's critical speeds;
 //! - K_v,sim is each converged sweep row's largest tooth force over the static one computed
 //!   here, and ≥ 1 (the dynamic load adds to the static one);
+//! - the waterfall's column at 1000 rpm holds the spectrum of a separate live run at 1000 rpm,
+//!   and its hover readout gives f = order · n/60;
 //! - a click on a speed plot sets the live run's speed to the speed under the cursor, within
 //!   half the sweep's step.
 //!
@@ -306,6 +308,67 @@ mod ui {
             .analysis_tabs()
             .dynamic_factor
             .screen_position(2240.0, y)
+            .expect("plot drawn");
+        click_at(&mut h, at);
+        let speed = speed_field(&h);
+        assert!(
+            (speed - 2240.0).abs() <= 250.0,
+            "clicked 2240 rpm, the run asks for {speed} rpm (step 500 rpm)"
+        );
+    }
+
+    #[test]
+    fn the_waterfall_holds_the_live_runs_spectrum_reads_out_a_cell_and_a_click_jumps_there() {
+        let mut h = swept();
+        // The live run (1000 rpm, run before the sweep) has its own spectra.
+        wait_for_spectra(&mut h);
+        select_tab(&mut h, "Waterfall");
+        let z_p = f64::from(Params::default().pinion.teeth);
+        let tabs = h.state().analysis_tabs();
+        let grid = tabs
+            .waterfall
+            .grid()
+            .expect("the waterfall was drawn")
+            .clone();
+        assert_eq!(grid.columns, 5, "1000 … 3000 rpm in steps of 500");
+        assert_eq!(grid.step_rpm, 500.0);
+        // The sweep's column at 1000 rpm is the spectrum of the live run at 1000 rpm, computed
+        // by a separate run of the same settings: equal to round-off at the mesh order.
+        let live = tabs.spectrum.shown_spectrum().expect("live spectrum");
+        let live_amplitude = live.at_order(z_p).expect("mesh order line").amplitude;
+        let cell = grid.cell(1000.0, z_p).expect("cell");
+        assert_eq!((cell.rpm, cell.order), (1000.0, z_p));
+        let a = cell.amplitude.expect("data");
+        assert!(
+            (a - live_amplitude).abs() <= 1e-9 * live_amplitude,
+            "waterfall {a} m vs live run {live_amplitude} m"
+        );
+        // Hovering over (2000 rpm, order z_p) reads out f = z_p · 2000/60 Hz.
+        let at = tabs
+            .waterfall
+            .screen_position(2000.0, z_p)
+            .expect("plot drawn");
+        h.hover_at(at);
+        h.run_steps(2);
+        let hovered = h
+            .state()
+            .analysis_tabs()
+            .waterfall
+            .hovered()
+            .expect("a cell under the cursor");
+        assert_eq!((hovered.rpm, hovered.order), (2000.0, z_p));
+        let hz = z_p * 2000.0 / 60.0;
+        assert!((hovered.frequency_hz - hz).abs() < 1e-9 * hz);
+        assert!(
+            shows(&h, &format!("f = {hz:.1} Hz")),
+            "the readout shows {hz:.1} Hz"
+        );
+        // A click at 2240 rpm picks that speed.
+        let at = h
+            .state()
+            .analysis_tabs()
+            .waterfall
+            .screen_position(2240.0, z_p)
             .expect("plot drawn");
         click_at(&mut h, at);
         let speed = speed_field(&h);

@@ -430,6 +430,7 @@ impl ExplorerApp {
             sweep_rows: &self.sweep.rows,
             sweep_from_rpm: self.sweep.from_rpm,
             sweep_to_rpm: self.sweep.to_rpm,
+            pinion_teeth: f64::from(self.params.pinion.teeth),
         };
         if let Some(TabAction::JumpTo(rpm)) = self.analysis.ui(ui, self.plot_tab, &inputs) {
             commands.push(Command::Sweep(SweepAction::JumpTo(rpm)));

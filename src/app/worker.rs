@@ -33,8 +33,11 @@ use crate::analysis::steady_state::{
     steady_state_with, RunControl, RunProgress, RunSettings, SteadyState,
 };
 #[cfg(not(target_arch = "wasm32"))]
-use crate::analysis::sweep::{sweep, SweepSettings};
+use crate::analysis::sweep::SweepSettings;
 use crate::analysis::sweep::{SweepProgress, SweepRow};
+use crate::analysis::waterfall::Waterfall;
+#[cfg(not(target_arch = "wasm32"))]
+use crate::analysis::waterfall::{sweep_with_spectra, WaterfallSettings};
 use crate::compliance::{ComplianceSettings, MeshForceModel};
 use crate::geometry::GearPair;
 use crate::scene::SceneFrame;
@@ -132,6 +135,9 @@ pub struct SweepAnalysis {
     pub static_max_tooth_force: Result<f64, String>,
     /// ISO 6336-1 method B at the default settings (accuracy grade 6, K_A = 1).
     pub iso: Result<IsoMethodB, String>,
+    /// The spectra of every finished speed (*Waterfall*), and the sweep's speed step [rpm].
+    pub waterfall: Option<Waterfall>,
+    pub step_rpm: f64,
 }
 
 /// A message from the worker.
@@ -287,14 +293,19 @@ fn sweep_mesh_stiffness(
     mean_mesh_stiffness(&frames_from_static(&GearPair::new(params), &rows))
 }
 
-/// The sweep's analysis besides its rows ([`SweepAnalysis`]): one static pass for the mesh
-/// stiffness of the modes, one for the static tooth force, ISO 6336-1 method B.
+/// The sweep's analysis besides its rows and spectra ([`SweepAnalysis`], no waterfall): one
+/// static pass for the mesh stiffness of the modes, one for the static tooth force, ISO 6336-1
+/// method B.
+#[cfg(not(target_arch = "wasm32"))]
 fn sweep_analysis(
     model: &dyn MeshForceModel,
     params: &Params,
-    stiff_bearings: bool,
+    settings: &crate::analysis::sweep::SweepSettings,
 ) -> SweepAnalysis {
+    let stiff_bearings = settings.stiff_bearings;
     SweepAnalysis {
+        waterfall: None,
+        step_rpm: settings.step_rpm,
         modes: sweep_mesh_stiffness(model, params, stiff_bearings)
             .and_then(|k| modes(params, k).ok()),
         static_max_tooth_force: static_max_tooth_force(model, params, stiff_bearings)
@@ -504,15 +515,19 @@ impl Solver {
             }
         };
         let params = req.params;
-        match sweep(
+        match sweep_with_spectra(
             model.as_ref(),
             &params,
             settings,
+            &WaterfallSettings::for_params(&params),
             &report,
             &self.cancel_sweep,
         ) {
-            Ok(rows) => {
-                let analysis = sweep_analysis(model.as_ref(), &params, settings.stiff_bearings);
+            Ok((rows, waterfall)) => {
+                let analysis = SweepAnalysis {
+                    waterfall: Some(waterfall),
+                    ..sweep_analysis(model.as_ref(), &params, settings)
+                };
                 let critical_speeds = analysis
                     .modes
                     .map_or_else(Vec::new, |m| m.critical_speeds().to_vec());

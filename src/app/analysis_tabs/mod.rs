@@ -15,6 +15,7 @@
 pub mod campbell;
 pub mod dynamic_factor;
 pub mod spectrum;
+pub mod waterfall;
 
 use super::plots::PlotTab;
 use super::worker::{RunSpectra, SweepAnalysis};
@@ -31,6 +32,8 @@ pub struct TabInputs<'a> {
     pub sweep_rows: &'a [SweepRow],
     pub sweep_from_rpm: f64,
     pub sweep_to_rpm: f64,
+    /// Pinion teeth z_p (the mesh order).
+    pub pinion_teeth: f64,
 }
 
 /// What the user asked of an analysis tab.
@@ -46,6 +49,7 @@ pub struct AnalysisTabs {
     pub spectrum: spectrum::SpectrumTab,
     pub campbell: campbell::CampbellTab,
     pub dynamic_factor: dynamic_factor::DynamicFactorTab,
+    pub waterfall: waterfall::WaterfallTab,
 }
 
 impl AnalysisTabs {
@@ -65,10 +69,14 @@ impl AnalysisTabs {
     /// A sweep started: its analyses are no longer those of the rows.
     pub fn sweep_started(&mut self) {
         self.dynamic_factor.clear();
+        self.waterfall.clear();
     }
 
     /// The sweep's analysis arrived (after its rows).
-    pub fn set_sweep_analysis(&mut self, rows: &[SweepRow], analysis: SweepAnalysis) {
+    pub fn set_sweep_analysis(&mut self, rows: &[SweepRow], mut analysis: SweepAnalysis) {
+        if let Some(w) = analysis.waterfall.take() {
+            self.waterfall.set(w, analysis.step_rpm);
+        }
         if analysis.modes.is_some() {
             self.campbell
                 .set_modes(analysis.modes, "a static pass at the sweep's torque");
@@ -90,10 +98,7 @@ impl AnalysisTabs {
             }
             PlotTab::Campbell => self.campbell.ui(ui, inputs),
             PlotTab::DynamicFactor => self.dynamic_factor.ui(ui, inputs),
-            PlotTab::Waterfall => {
-                ui.label("Waterfall: the sweep's spectra are not computed in this build yet.");
-                None
-            }
+            PlotTab::Waterfall => self.waterfall.ui(ui, inputs),
             _ => None,
         }
     }

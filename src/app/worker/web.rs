@@ -24,7 +24,8 @@ use super::{
 use crate::analysis::dynamic_factor::{iso_method_b, static_max_tooth_force, IsoSettings};
 use crate::analysis::modes::modes;
 use crate::analysis::steady_state::{RunControl, RunProgress, RunStage};
-use crate::analysis::sweep::{sweep, SweepProgress, SweepRow, SweepSettings};
+use crate::analysis::sweep::{SweepProgress, SweepRow, SweepSettings};
+use crate::analysis::waterfall::{sweep_with_spectra, SpeedSpectra, Waterfall, WaterfallSettings};
 use crate::compliance::{cache, ComplianceSettings, FeMesh, MeshForceModel};
 use crate::contact::MeshKinematics;
 use crate::geometry::{GearPair, Member};
@@ -134,6 +135,8 @@ enum FromWorker {
         done: usize,
         total: usize,
         row: SweepRow,
+        /// The speed's spectra (the waterfall's column).
+        spectra: SpeedSpectra,
     },
     /// The sweep finished; the mean mesh stiffness of a static pass [N/m] for its critical
     /// speeds and the largest static tooth force [N] for its dynamic factor (the page adds the
@@ -397,8 +400,8 @@ fn serve_run(state: &mut WorkerState, generation: u64, req: &RunRequest) {
 }
 
 /// The sweep one speed at a time (the library's sweep of a single speed, so each row is the
-/// one `gearscope sweep` computes), each row posted as it finishes: a sweep cancelled by ending
-/// the Worker keeps its rows.
+/// one `gearscope sweep` computes, with the spectra of its run), each row posted as it
+/// finishes: a sweep cancelled by ending the Worker keeps its rows and spectra.
 fn serve_sweep(state: &mut WorkerState, req: &RunRequest, settings: &SweepSettings) {
     let model = match model_for(state, req, &|_| {}) {
         Ok(m) => m,
@@ -416,13 +419,15 @@ fn serve_sweep(state: &mut WorkerState, req: &RunRequest, settings: &SweepSettin
             step_rpm: 1.0,
             ..settings.clone()
         };
-        match sweep(model.as_ref(), &req.params, &one, &|_| {}, &never) {
-            Ok(rows) => {
-                for row in rows {
+        let spectra = WaterfallSettings::for_params(&req.params);
+        match sweep_with_spectra(model.as_ref(), &req.params, &one, &spectra, &|_| {}, &never) {
+            Ok((rows, waterfall)) => {
+                for (row, spectra) in rows.into_iter().zip(waterfall.columns) {
                     post(&FromWorker::SweepRow {
                         done: i + 1,
                         total: speeds.len(),
                         row,
+                        spectra,
                     });
                 }
             }
@@ -468,9 +473,10 @@ struct Host {
     pending_run: Option<(u64, RunRequest)>,
     sent_runs: Vec<(u64, RunRequest)>,
     pending_sweep: Option<(RunRequest, SweepSettings)>,
-    /// The request of the sweep in flight and its rows so far.
-    sweep: Option<RunRequest>,
+    /// The request and speed step [rpm] of the sweep in flight, its rows and spectra so far.
+    sweep: Option<(RunRequest, f64)>,
     sweep_rows: Vec<SweepRow>,
+    sweep_columns: Vec<SpeedSpectra>,
     /// Tables built by the Workers so far, handed to each new one.
     built_tables: Vec<Vec<u8>>,
     /// The scene of the last result's parameters (built on the page: geometry only).
@@ -565,8 +571,9 @@ impl Host {
                 step_rpm: s.step_rpm,
                 stiff_bearings: s.stiff_bearings,
             });
-            self.sweep = Some(req);
+            self.sweep = Some((req, s.step_rpm));
             self.sweep_rows.clear();
+            self.sweep_columns.clear();
             self.in_flight = Some(InFlight::Sweep);
         }
     }
@@ -676,8 +683,14 @@ impl Host {
                     },
                 });
             }
-            FromWorker::SweepRow { done, total, row } => {
+            FromWorker::SweepRow {
+                done,
+                total,
+                row,
+                spectra,
+            } => {
                 self.sweep_rows.push(row);
+                self.sweep_columns.push(spectra);
                 out.push(WorkerEvent::SweepProgress(SweepProgress {
                     done,
                     total,
@@ -688,9 +701,9 @@ impl Host {
                 mean_stiffness,
                 static_max_tooth_force,
             } => {
-                let params = self.sweep.take().map(|r| r.params);
-                let m = match (params, mean_stiffness) {
-                    (Some(p), Some(k)) => modes(&p, k).ok(),
+                let sweep = self.sweep.take();
+                let m = match (sweep, mean_stiffness) {
+                    (Some((r, _)), Some(k)) => modes(&r.params, k).ok(),
                     _ => None,
                 };
                 out.push(WorkerEvent::SweepDone {
@@ -698,11 +711,14 @@ impl Host {
                     cancelled: false,
                     critical_speeds: m.map_or_else(Vec::new, |m| m.critical_speeds().to_vec()),
                 });
-                if let Some(p) = params {
+                if let Some((r, step_rpm)) = sweep {
                     out.push(WorkerEvent::SweepAnalysis(Box::new(SweepAnalysis {
                         modes: m,
                         static_max_tooth_force,
-                        iso: iso_method_b(&p, &IsoSettings::default()).map_err(|e| e.report()),
+                        iso: iso_method_b(&r.params, &IsoSettings::default())
+                            .map_err(|e| e.report()),
+                        waterfall: Some(self.take_waterfall()),
+                        step_rpm,
                     })));
                 }
             }
@@ -755,6 +771,13 @@ impl Host {
         req
     }
 
+    /// The spectra of the sweep's finished speeds, sorted by speed.
+    fn take_waterfall(&mut self) -> Waterfall {
+        let mut columns = std::mem::take(&mut self.sweep_columns);
+        columns.sort_by(|a, b| a.rpm.total_cmp(&b.rpm));
+        Waterfall { columns }
+    }
+
     fn take_sweep_rows(&mut self) -> Vec<SweepRow> {
         let mut rows = std::mem::take(&mut self.sweep_rows);
         rows.sort_by(|a, b| a.rpm.total_cmp(&b.rpm));
@@ -784,6 +807,7 @@ impl Worker {
                 pending_sweep: None,
                 sweep: None,
                 sweep_rows: Vec::new(),
+                sweep_columns: Vec::new(),
                 built_tables: Vec::new(),
                 source: None,
             }),
@@ -851,12 +875,25 @@ impl Worker {
                 host.respawn();
             }
             if was_running || was_pending {
-                host.sweep = None;
+                let sweep = host.sweep.take();
                 out.push(WorkerEvent::SweepDone {
                     rows: host.take_sweep_rows(),
                     cancelled: true,
                     critical_speeds: Vec::new(),
                 });
+                // The finished speeds' spectra; no static pass ran.
+                if let Some((r, step_rpm)) = sweep {
+                    out.push(WorkerEvent::SweepAnalysis(Box::new(SweepAnalysis {
+                        modes: None,
+                        static_max_tooth_force: Err(
+                            "the sweep was cancelled before its static pass".into(),
+                        ),
+                        iso: iso_method_b(&r.params, &IsoSettings::default())
+                            .map_err(|e| e.report()),
+                        waterfall: Some(host.take_waterfall()),
+                        step_rpm,
+                    })));
+                }
             }
         }
         host.pump();
