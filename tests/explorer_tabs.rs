@@ -300,6 +300,7 @@ mod ui {
             assert!((k - r.max_tooth_force_n / f_static).abs() <= 1e-12 * k);
             assert!(*k >= 1.0, "K_v,sim = {k} at {rpm} rpm");
         }
+        eprintln!("K_v,sim of the sweep (rpm, K_v): {kv:?}; static tooth force {f_static:.1} N");
         assert!(shows(&h, "Dynamic factor: K_v,sim = largest dynamic"));
         // A click at 2240 rpm on the K_v level of the curve picks that speed.
         let y = kv.iter().map(|p| p[1]).sum::<f64>() / kv.len() as f64;
@@ -376,5 +377,75 @@ mod ui {
             (speed - 2240.0).abs() <= 250.0,
             "clicked 2240 rpm, the run asks for {speed} rpm (step 500 rpm)"
         );
+    }
+
+    /// The waterfall drawn through wgpu (a software adapter such as lavapipe is enough): at the
+    /// centre of each speed's mesh-order cell the window shows that cell's colour, so the
+    /// texture is drawn and placed on its speeds and orders. Without an adapter it prints
+    /// `SKIPPED …` and passes, unless `GEARSCOPE_REQUIRE_GPU_TESTS=1` (CI).
+    #[test]
+    fn the_waterfall_texture_shows_each_cells_colour_where_its_speed_and_order_are() {
+        use gearscope::app::analysis_tabs::waterfall::colour;
+        if let Err(e) = gearscope::render::Headless::new() {
+            if std::env::var("GEARSCOPE_REQUIRE_GPU_TESTS").as_deref() == Ok("1") {
+                panic!("explorer tab test: {e} (GEARSCOPE_REQUIRE_GPU_TESTS=1)");
+            }
+            eprintln!("SKIPPED explorer tab test the_waterfall_texture_…: {e}");
+            return;
+        }
+        let render_state = egui_kittest::wgpu::create_render_state(
+            egui_kittest::wgpu::default_wgpu_setup(),
+            egui_wgpu::RendererOptions::PREDICTABLE,
+        );
+        let app = ExplorerApp::with_renderer(
+            Some(&render_state),
+            || {},
+            Params::default(),
+            &options(1000.0, PlotTab::Waterfall, Some([1000.0, 3000.0, 500.0])),
+        );
+        let mut h = Harness::builder()
+            .with_size(egui::vec2(1280.0, 800.0))
+            .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
+                render_state,
+            ))
+            .build_ui_state(|ui, app: &mut ExplorerApp| app.show(ui), app);
+        step_until(&mut h, "the sweep's spectra", |h| {
+            h.state().analysis_tabs().waterfall.has_data()
+        });
+        select_tab(&mut h, "Waterfall");
+        // Away from the map, so that no hover line covers a cell.
+        h.hover_at(egui::pos2(5.0, 5.0));
+        h.run_steps(3);
+        let z_p = f64::from(Params::default().pinion.teeth);
+        let grid = h
+            .state()
+            .analysis_tabs()
+            .waterfall
+            .grid()
+            .expect("grid")
+            .clone();
+        let image = h.render().expect("rendered");
+        let ppp = h.ctx.pixels_per_point();
+        for c in 0..grid.columns {
+            let rpm = grid.rpm0 + c as f64 * grid.step_rpm;
+            let cell = grid.cell(rpm, z_p).expect("cell");
+            let want = colour(cell.amplitude.unwrap_or(f64::NAN), grid.largest);
+            // A quarter cell off the centre: the live run's line and the mesh-order lines run
+            // through the centres.
+            let at = h
+                .state()
+                .analysis_tabs()
+                .waterfall
+                .screen_position(rpm + 0.25 * grid.step_rpm, z_p + 0.25 * grid.bin_order)
+                .expect("plot drawn");
+            let (x, y) = ((at.x * ppp) as u32, (at.y * ppp) as u32);
+            let got = image.get_pixel(x, y).0;
+            // Texture sampling and sRGB blending round by at most a few levels.
+            let close = (0..3).all(|i| (i32::from(got[i]) - i32::from(want[i])).abs() <= 4);
+            assert!(
+                close,
+                "{rpm} rpm, order {z_p}: pixel {got:?} at ({x}, {y}), the cell's colour {want:?}"
+            );
+        }
     }
 }

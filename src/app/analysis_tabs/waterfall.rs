@@ -209,7 +209,12 @@ impl WaterfallTab {
         self.step_rpm = step_rpm;
     }
 
-    /// The grid drawn (once drawn).
+    /// Whether a sweep's spectra have arrived.
+    pub fn has_data(&self) -> bool {
+        self.waterfall.is_some()
+    }
+
+    /// The grid drawn (once the tab was drawn).
     pub fn grid(&self) -> Option<&Grid> {
         self.grid.as_ref().and_then(|g| g.as_ref().ok())
     }
