@@ -17,9 +17,9 @@
 //! running call), which gets the finite-element tables built so far.
 
 use super::source::SceneSource;
-use crate::analysis::dynamic_factor::{
-    iso_method_b, static_max_tooth_force, IsoMethodB, IsoSettings,
-};
+use crate::analysis::dynamic_factor::IsoMethodB;
+#[cfg(not(target_arch = "wasm32"))]
+use crate::analysis::dynamic_factor::{iso_method_b, static_max_tooth_force, IsoSettings};
 use crate::analysis::events::{
     events_of_run, static_events, ContactEvent, STATIC_EVENT_ANGLE_TOLERANCE,
 };

@@ -97,11 +97,17 @@ impl CampbellTab {
             ("crossings: critical speeds", colours::CROSSING),
             ("live run's speed", colours::CURRENT),
         ];
+        let unconverged = inputs.sweep_rows.iter().filter(|r| !r.converged).count();
+        let response_label = if unconverged > 0 {
+            format!(
+                "sweep: pinion normal peak-to-peak (right axis; {unconverged} speeds not \
+                 converged, left out)"
+            )
+        } else {
+            "sweep: pinion normal peak-to-peak (right axis)".to_string()
+        };
         if response.is_some() {
-            key.push((
-                "sweep: pinion normal peak-to-peak (right axis)",
-                colours::RESPONSE,
-            ));
+            key.push((&response_label, colours::RESPONSE));
         }
         colour_key(ui, &key);
         let scale = response.as_ref().map_or(1.0, |(_, s)| *s);
@@ -160,11 +166,12 @@ impl CampbellTab {
 
 /// The sweep's pinion normal peak-to-peak force scaled onto the frequency axis (its largest
 /// value at the highest natural frequency), and the scale [Hz/N]; `None` without a sweep.
-/// Non-finite rows are left out.
+/// Speeds that did not converge, and values that are not finite, are left out.
 fn response_curve(inputs: &TabInputs<'_>, d: &Campbell) -> Option<(Vec<[f64; 2]>, f64)> {
     let curve: Vec<[f64; 2]> = inputs
         .sweep_rows
         .iter()
+        .filter(|r| r.converged)
         .map(|r| [r.rpm, r.pinion_normal_pp_n])
         .filter(|[x, y]| x.is_finite() && y.is_finite())
         .collect();

@@ -204,3 +204,91 @@ fn regime_bands(
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::dynamic_factor::{iso_method_b, IsoSettings};
+    use crate::Params;
+
+    fn row(rpm: f64, max_force: f64, converged: bool) -> SweepRow {
+        SweepRow {
+            rpm,
+            pinion_normal_pp_n: 1.0,
+            pinion_frictional_pp_n: 1.0,
+            gear_normal_pp_n: 1.0,
+            gear_frictional_pp_n: 1.0,
+            max_tooth_force_n: max_force,
+            converged,
+            cycles: 10,
+            mean_rpm: rpm,
+            contact_loss_fraction: 0.0,
+            min_back_flank_clearance_m: 1e-4,
+        }
+    }
+
+    #[test]
+    fn unconverged_and_non_finite_speeds_are_left_out_and_counted() {
+        let iso = iso_method_b(&Params::default(), &IsoSettings::default()).expect("iso");
+        let rows = [
+            row(1000.0, 1100.0, true),
+            row(2000.0, 1300.0, false),
+            row(3000.0, f64::NAN, true),
+            row(4000.0, 1500.0, true),
+        ];
+        let c = compute(
+            &rows,
+            SweepAnalysis {
+                modes: None,
+                static_max_tooth_force: Ok(1000.0),
+                iso: Ok(iso),
+                waterfall: None,
+                step_rpm: 1000.0,
+            },
+        )
+        .expect("computed");
+        assert_eq!(c.skipped, 2);
+        let kv: Vec<[f64; 2]> = c.rows.iter().map(|r| [r.rpm, r.kv_sim]).collect();
+        assert_eq!(kv, vec![[1000.0, 1.1], [4000.0, 1.5]]);
+        // The ISO curve spans the kept speeds and is the closed form at each point.
+        assert_eq!(c.iso_curve.len(), ISO_CURVE_POINTS + 1);
+        let [n, k] = c.iso_curve[ISO_CURVE_POINTS / 2];
+        assert_eq!(n, 2500.0);
+        assert_eq!(k, iso.k_v(2500.0 / iso.n_e1_rpm));
+    }
+
+    #[test]
+    fn the_regime_bands_meet_at_the_standards_resonance_ratios() {
+        let iso = iso_method_b(&Params::default(), &IsoSettings::default()).expect("iso");
+        let n = iso.n_e1_rpm;
+        // A range from well below N_S to well above N = 1.5: all four bands, in order.
+        let curve = [[0.5 * n, 1.0], [2.0 * n, 1.0]];
+        let bands = regime_bands(&iso, &curve);
+        let names: Vec<&str> = bands.iter().map(|b| b.0).collect();
+        assert_eq!(
+            names,
+            [
+                "sub-critical",
+                "main resonance",
+                "intermediate",
+                "super-critical"
+            ]
+        );
+        let ends: Vec<(f64, f64)> = bands.iter().map(|b| (*b.1.start(), *b.1.end())).collect();
+        assert_eq!(ends[0], (0.5 * n, iso.n_s * n));
+        assert_eq!(ends[1], (iso.n_s * n, 1.15 * n));
+        assert_eq!(ends[2], (1.15 * n, 1.5 * n));
+        assert_eq!(ends[3], (1.5 * n, 2.0 * n));
+        // Each band's regime is the standard's at its middle.
+        for ((_, r, _), regime) in bands.iter().zip([
+            crate::analysis::dynamic_factor::Regime::Subcritical,
+            crate::analysis::dynamic_factor::Regime::MainResonance,
+            crate::analysis::dynamic_factor::Regime::Intermediate,
+            crate::analysis::dynamic_factor::Regime::Supercritical,
+        ]) {
+            assert_eq!(iso.regime(0.5 * (r.start() + r.end()) / n), regime);
+        }
+        // The paper's sweep (600–7000 rpm) lies wholly below N_S: one band.
+        assert_eq!(regime_bands(&iso, &[[600.0, 1.0], [7000.0, 1.0]]).len(), 1);
+    }
+}

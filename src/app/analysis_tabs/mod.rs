@@ -75,7 +75,7 @@ impl AnalysisTabs {
     /// The sweep's analysis arrived (after its rows).
     pub fn set_sweep_analysis(&mut self, rows: &[SweepRow], mut analysis: SweepAnalysis) {
         if let Some(w) = analysis.waterfall.take() {
-            self.waterfall.set(w, analysis.step_rpm);
+            self.waterfall.set(w, analysis.step_rpm, rows);
         }
         if analysis.modes.is_some() {
             self.campbell

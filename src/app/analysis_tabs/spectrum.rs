@@ -213,3 +213,46 @@ fn window_text(s: &Spectrum) -> String {
         ),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::spectrum::SpectralLine;
+
+    #[test]
+    fn bars_leave_out_the_mean_what_is_above_the_order_range_and_what_is_not_finite() {
+        let f1 = 10.0;
+        let line = |bin: usize, amplitude: f64| SpectralLine {
+            bin,
+            order: bin as f64 * 0.5,
+            frequency_hz: bin as f64 * 0.5 * f1,
+            amplitude,
+            phase: 0.0,
+        };
+        let s = Spectrum {
+            signal: Signal::TransmissionError,
+            window: Window::Rectangular,
+            periods: 2.0,
+            fundamental_hz: f1,
+            rotation_hz: f1,
+            sample_step: 0.01,
+            samples: 20,
+            lines: vec![
+                line(0, 5e-6),
+                line(1, 1e-6),
+                line(2, f64::NAN),
+                line(3, 2e-6),
+                line(4, 3e-6),
+            ],
+        };
+        let (_, scale) = display_unit(Signal::TransmissionError);
+        // Orders 0.5 … 1.5 kept (≤ 1.5), in µm; order 1's NaN left out.
+        let b = bars(&s, 1.5, false, scale);
+        assert_eq!(b.len(), 2);
+        assert_eq!(b[0][0], 0.5);
+        assert!((b[0][1] - 1.0).abs() < 1e-9 && (b[1][1] - 2.0).abs() < 1e-9);
+        // In Hz: x = order · f_1.
+        let hz = bars(&s, 1.5, true, scale);
+        assert_eq!((hz[0][0], hz[1][0]), (5.0, 15.0));
+    }
+}

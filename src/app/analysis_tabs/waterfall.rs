@@ -14,6 +14,7 @@
 use super::spectrum::display_unit;
 use super::{clicked_x, colour_key, colours, jump, Clickable, TabAction, TabInputs};
 use crate::analysis::spectrum::Signal;
+use crate::analysis::sweep::SweepRow;
 use crate::analysis::waterfall::Waterfall;
 use eframe::egui;
 use egui_plot::{HLine, Plot, PlotImage, PlotPoint};
@@ -184,6 +185,8 @@ pub struct WaterfallTab {
     waterfall: Option<Waterfall>,
     /// Speed step of the sweep [rpm].
     step_rpm: f64,
+    /// Speeds left out because their run did not converge.
+    unconverged: usize,
     pub signal: Option<Signal>,
     /// The grid of the chosen signal and its texture (made again when either changes).
     grid: Option<Result<Grid, String>>,
@@ -202,9 +205,18 @@ impl WaterfallTab {
         self.hovered = None;
     }
 
-    /// The spectra of a finished sweep of speed step `step_rpm`.
-    pub fn set(&mut self, waterfall: Waterfall, step_rpm: f64) {
+    /// The spectra of a finished sweep of speed step `step_rpm`; the speeds whose `rows` did
+    /// not reach their steady state are left out (drawn as no data, and counted).
+    pub fn set(&mut self, mut waterfall: Waterfall, step_rpm: f64, rows: &[SweepRow]) {
         self.clear();
+        let unconverged: Vec<f64> = rows
+            .iter()
+            .filter(|r| !r.converged)
+            .map(|r| r.rpm)
+            .collect();
+        let before = waterfall.columns.len();
+        waterfall.columns.retain(|c| !unconverged.contains(&c.rpm));
+        self.unconverged = before - waterfall.columns.len();
         self.waterfall = Some(waterfall);
         self.step_rpm = step_rpm;
     }
@@ -276,11 +288,16 @@ impl WaterfallTab {
         let (unit, scale) = display_unit(signal);
         ui.label(format!(
             "Waterfall of the {}: {} speeds × orders up to {:.0}; colour 20 log10(A / A_max) from \
-             -{DYNAMIC_RANGE_DB:.0} dB (dark blue) to 0 dB (red), A_max = {:.4} {unit}; grey: no data",
+             -{DYNAMIC_RANGE_DB:.0} dB (dark blue) to 0 dB (red), A_max = {:.4} {unit}; grey: no data{}",
             signal.label(),
             grid.columns,
             grid.rows as f64 * grid.bin_order,
-            grid.largest * scale
+            grid.largest * scale,
+            if self.unconverged > 0 {
+                format!(" ({} speeds not converged, left out)", self.unconverged)
+            } else {
+                String::new()
+            }
         ));
         colour_key(
             ui,
@@ -422,6 +439,45 @@ mod tests {
         assert_eq!(img.size, [4, 3]);
         assert_eq!(img.pixels[3], colour(1.0, 1.0));
         assert_eq!(img.pixels[2], NO_DATA);
+    }
+
+    #[test]
+    fn a_speed_that_did_not_converge_is_left_out_of_the_map_and_counted() {
+        let row = |rpm: f64, converged: bool| SweepRow {
+            rpm,
+            pinion_normal_pp_n: 1.0,
+            pinion_frictional_pp_n: 1.0,
+            gear_normal_pp_n: 1.0,
+            gear_frictional_pp_n: 1.0,
+            max_tooth_force_n: 1.0,
+            converged,
+            cycles: 10,
+            mean_rpm: rpm,
+            contact_loss_fraction: 0.0,
+            min_back_flank_clearance_m: 1e-4,
+        };
+        let w = Waterfall {
+            columns: [1000.0, 1100.0, 1200.0]
+                .iter()
+                .map(|&rpm| SpeedSpectra {
+                    rpm,
+                    spectra: vec![spectrum(rpm, &[1.0, 2.0, 3.0])],
+                })
+                .collect(),
+        };
+        let mut tab = WaterfallTab::default();
+        let rows = [row(1000.0, true), row(1100.0, false), row(1200.0, true)];
+        tab.set(w.clone(), 100.0, &rows);
+        assert_eq!(tab.unconverged, 1);
+        let g = Grid::new(
+            tab.waterfall.as_ref().expect("kept"),
+            Signal::TransmissionError,
+            100.0,
+        )
+        .expect("grid");
+        assert_eq!(g.columns, 3);
+        assert_eq!(g.cell(1100.0, 1.0).expect("inside").amplitude, None);
+        assert_eq!(g.cell(1200.0, 1.0).expect("inside").amplitude, Some(2.0));
     }
 
     #[test]
