@@ -655,6 +655,8 @@ mod ui {
             ("Bearing forces", "bearing", &bearing[..]),
             ("Overlap δ", "overlap", &[][..]),
             ("Transmission error", "te", &["transmission error"][..]),
+            ("Spectrum", "spectrum", &["mesh orders k z_p"][..]),
+            ("Campbell", "campbell", &[][..]),
         ] {
             h.get_by_label(tab).click();
             h.run_steps(3);

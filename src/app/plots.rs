@@ -22,6 +22,29 @@ pub enum PlotTab {
     Overlap,
     TransmissionError,
     Sweep,
+    /// Spectrum of the current steady-state run ([`super::analysis_tabs`]).
+    Spectrum,
+    /// Spectra over the sweep's speeds as a colour map.
+    Waterfall,
+    /// Natural frequencies and mesh harmonics over speed.
+    Campbell,
+    /// K_v,sim of the sweep beside ISO 6336-1 method B.
+    DynamicFactor,
+}
+
+impl PlotTab {
+    /// Whether the caller draws this tab (the sweep panel, the analysis tabs): the run plots
+    /// are drawn by [`plots_ui`].
+    pub fn drawn_by_caller(self) -> bool {
+        matches!(
+            self,
+            PlotTab::Sweep
+                | PlotTab::Spectrum
+                | PlotTab::Waterfall
+                | PlotTab::Campbell
+                | PlotTab::DynamicFactor
+        )
+    }
 }
 
 /// Plot series of a run, x = pinion angle [deg].
@@ -139,8 +162,8 @@ fn mark_entries(cursor_deg: Option<f64>, event_marks: &[(f64, EventKind)]) -> Ve
     entries
 }
 
-/// Draws the plot panel's tabs and the selected run plot; returns `true` when the sweep tab is
-/// selected (the caller then draws the sweep panel).
+/// Draws the plot panel's tabs and the selected run plot; returns `true` when the selected tab
+/// is one the caller draws ([`PlotTab::drawn_by_caller`]: the sweep panel, the analysis tabs).
 pub fn plots_ui(
     ui: &mut egui::Ui,
     tab: &mut PlotTab,
@@ -155,6 +178,7 @@ pub fn plots_ui(
         ui.selectable_value(tab, PlotTab::TransmissionError, "Transmission error");
         let sweep = ui.selectable_value(tab, PlotTab::Sweep, "Speed sweep");
         super::marks::mark(ui.ctx(), super::marks::SWEEP_TAB, sweep.rect);
+        super::analysis_tabs::tab_buttons(ui, tab);
     });
     // The frame shown, and a thin line of its kind's colour at each contact event.
     let marks = |plot: &mut egui_plot::PlotUi<'_>, hidden: &Hidden| {
@@ -191,7 +215,8 @@ pub fn plots_ui(
             "TE = g_p Γ_p − g_g Γ_g [µm]",
             vec![Entry::new("transmission error", TE_COLOUR)],
         ),
-        PlotTab::Sweep => return true,
+        t if t.drawn_by_caller() => return true,
+        _ => return false,
     };
     entries.extend(mark_entries(cursor_deg, event_marks));
     let hidden = legend_row(ui, id, &entries);
@@ -220,7 +245,7 @@ pub fn plots_ui(
                         );
                     }
                 }
-                PlotTab::Sweep => {}
+                _ => {}
             }
             marks(p, &hidden);
         });

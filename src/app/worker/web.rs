@@ -18,11 +18,14 @@
 //! Messages are serde enums as CBOR bytes.
 
 use super::{
-    critical_speeds, critical_speeds_at, run_job, sweep_mesh_stiffness, Cache, JobError,
-    ModelChoice, RunEvents, RunMode, RunRequest, RunResult, SceneSource, WorkerEvent,
+    critical_speeds, run_job, sweep_mesh_stiffness, Cache, JobError, ModelChoice, RunEvents,
+    RunMode, RunRequest, RunResult, RunSpectra, SceneSource, SweepAnalysis, WorkerEvent,
 };
+use crate::analysis::dynamic_factor::{iso_method_b, static_max_tooth_force, IsoSettings};
+use crate::analysis::modes::modes;
 use crate::analysis::steady_state::{RunControl, RunProgress, RunStage};
-use crate::analysis::sweep::{sweep, SweepProgress, SweepRow, SweepSettings};
+use crate::analysis::sweep::{SweepProgress, SweepRow, SweepSettings};
+use crate::analysis::waterfall::{sweep_with_spectra, SpeedSpectra, Waterfall, WaterfallSettings};
 use crate::compliance::{cache, ComplianceSettings, FeMesh, MeshForceModel};
 use crate::contact::MeshKinematics;
 use crate::geometry::{GearPair, Member};
@@ -115,6 +118,7 @@ enum FromWorker {
         frames: Vec<SceneFrame>,
         description: String,
         events: RunEvents,
+        spectra: RunSpectra,
     },
     Failed {
         generation: u64,
@@ -131,11 +135,15 @@ enum FromWorker {
         done: usize,
         total: usize,
         row: SweepRow,
+        /// The speed's spectra (the waterfall's column).
+        spectra: SpeedSpectra,
     },
     /// The sweep finished; the mean mesh stiffness of a static pass [N/m] for its critical
-    /// speeds.
+    /// speeds and the largest static tooth force [N] for its dynamic factor (the page adds the
+    /// closed forms: the modes of eqs 41–43 and ISO 6336-1 method B).
     SweepDone {
         mean_stiffness: Option<f64>,
+        static_max_tooth_force: Result<f64, String>,
     },
     SweepFailed(String),
     /// Finite-element tables this Worker built (cache-file bytes), for the next one.
@@ -377,11 +385,12 @@ fn serve_run(state: &mut WorkerState, generation: u64, req: &RunRequest) {
         &|| false,
         &control,
     ) {
-        Ok(r) => post(&FromWorker::Run {
+        Ok((r, spectra)) => post(&FromWorker::Run {
             generation,
             frames: r.frames,
             description: r.description,
             events: r.events,
+            spectra,
         }),
         Err(e) => post(&FromWorker::Failed {
             generation,
@@ -391,8 +400,8 @@ fn serve_run(state: &mut WorkerState, generation: u64, req: &RunRequest) {
 }
 
 /// The sweep one speed at a time (the library's sweep of a single speed, so each row is the
-/// one `gearscope sweep` computes), each row posted as it finishes: a sweep cancelled by ending
-/// the Worker keeps its rows.
+/// one `gearscope sweep` computes, with the spectra of its run), each row posted as it
+/// finishes: a sweep cancelled by ending the Worker keeps its rows and spectra.
 fn serve_sweep(state: &mut WorkerState, req: &RunRequest, settings: &SweepSettings) {
     let model = match model_for(state, req, &|_| {}) {
         Ok(m) => m,
@@ -410,13 +419,15 @@ fn serve_sweep(state: &mut WorkerState, req: &RunRequest, settings: &SweepSettin
             step_rpm: 1.0,
             ..settings.clone()
         };
-        match sweep(model.as_ref(), &req.params, &one, &|_| {}, &never) {
-            Ok(rows) => {
-                for row in rows {
+        let spectra = WaterfallSettings::for_params(&req.params);
+        match sweep_with_spectra(model.as_ref(), &req.params, &one, &spectra, &|_| {}, &never) {
+            Ok((rows, waterfall)) => {
+                for (row, spectra) in rows.into_iter().zip(waterfall.columns) {
                     post(&FromWorker::SweepRow {
                         done: i + 1,
                         total: speeds.len(),
                         row,
+                        spectra,
                     });
                 }
             }
@@ -425,6 +436,12 @@ fn serve_sweep(state: &mut WorkerState, req: &RunRequest, settings: &SweepSettin
     }
     post(&FromWorker::SweepDone {
         mean_stiffness: sweep_mesh_stiffness(model.as_ref(), &req.params, settings.stiff_bearings),
+        static_max_tooth_force: static_max_tooth_force(
+            model.as_ref(),
+            &req.params,
+            settings.stiff_bearings,
+        )
+        .map_err(|e| e.report()),
     });
 }
 
@@ -456,9 +473,10 @@ struct Host {
     pending_run: Option<(u64, RunRequest)>,
     sent_runs: Vec<(u64, RunRequest)>,
     pending_sweep: Option<(RunRequest, SweepSettings)>,
-    /// The request of the sweep in flight and its rows so far.
-    sweep: Option<RunRequest>,
+    /// The request and speed step [rpm] of the sweep in flight, its rows and spectra so far.
+    sweep: Option<(RunRequest, f64)>,
     sweep_rows: Vec<SweepRow>,
+    sweep_columns: Vec<SpeedSpectra>,
     /// Tables built by the Workers so far, handed to each new one.
     built_tables: Vec<Vec<u8>>,
     /// The scene of the last result's parameters (built on the page: geometry only).
@@ -553,8 +571,9 @@ impl Host {
                 step_rpm: s.step_rpm,
                 stiff_bearings: s.stiff_bearings,
             });
-            self.sweep = Some(req);
+            self.sweep = Some((req, s.step_rpm));
             self.sweep_rows.clear();
+            self.sweep_columns.clear();
             self.in_flight = Some(InFlight::Sweep);
         }
     }
@@ -589,6 +608,7 @@ impl Host {
                 frames,
                 description,
                 events,
+                spectra,
             } => {
                 let Some(req) = self.request_of(generation) else {
                     return;
@@ -621,7 +641,14 @@ impl Host {
                         error: e.to_string(),
                     },
                 };
+                let shown = matches!(event, WorkerEvent::Run(_));
                 out.push(event);
+                if shown {
+                    out.push(WorkerEvent::RunSpectra {
+                        generation,
+                        spectra: Box::new(spectra),
+                    });
+                }
             }
             FromWorker::Failed { generation, error } => {
                 out.push(WorkerEvent::Failed { generation, error });
@@ -656,25 +683,44 @@ impl Host {
                     },
                 });
             }
-            FromWorker::SweepRow { done, total, row } => {
+            FromWorker::SweepRow {
+                done,
+                total,
+                row,
+                spectra,
+            } => {
                 self.sweep_rows.push(row);
+                self.sweep_columns.push(spectra);
                 out.push(WorkerEvent::SweepProgress(SweepProgress {
                     done,
                     total,
                     rpm: row.rpm,
                 }));
             }
-            FromWorker::SweepDone { mean_stiffness } => {
-                let params = self.sweep.take().map(|r| r.params);
-                let critical_speeds = match (params, mean_stiffness) {
-                    (Some(p), Some(k)) => critical_speeds_at(&p, k),
-                    _ => Vec::new(),
+            FromWorker::SweepDone {
+                mean_stiffness,
+                static_max_tooth_force,
+            } => {
+                let sweep = self.sweep.take();
+                let m = match (sweep, mean_stiffness) {
+                    (Some((r, _)), Some(k)) => modes(&r.params, k).ok(),
+                    _ => None,
                 };
                 out.push(WorkerEvent::SweepDone {
                     rows: self.take_sweep_rows(),
                     cancelled: false,
-                    critical_speeds,
+                    critical_speeds: m.map_or_else(Vec::new, |m| m.critical_speeds().to_vec()),
                 });
+                if let Some((r, step_rpm)) = sweep {
+                    out.push(WorkerEvent::SweepAnalysis(Box::new(SweepAnalysis {
+                        modes: m,
+                        static_max_tooth_force,
+                        iso: iso_method_b(&r.params, &IsoSettings::default())
+                            .map_err(|e| e.report()),
+                        waterfall: Some(self.take_waterfall()),
+                        step_rpm,
+                    })));
+                }
             }
             FromWorker::SweepFailed(e) => {
                 self.sweep = None;
@@ -725,6 +771,13 @@ impl Host {
         req
     }
 
+    /// The spectra of the sweep's finished speeds, sorted by speed.
+    fn take_waterfall(&mut self) -> Waterfall {
+        let mut columns = std::mem::take(&mut self.sweep_columns);
+        columns.sort_by(|a, b| a.rpm.total_cmp(&b.rpm));
+        Waterfall { columns }
+    }
+
     fn take_sweep_rows(&mut self) -> Vec<SweepRow> {
         let mut rows = std::mem::take(&mut self.sweep_rows);
         rows.sort_by(|a, b| a.rpm.total_cmp(&b.rpm));
@@ -754,6 +807,7 @@ impl Worker {
                 pending_sweep: None,
                 sweep: None,
                 sweep_rows: Vec::new(),
+                sweep_columns: Vec::new(),
                 built_tables: Vec::new(),
                 source: None,
             }),
@@ -821,12 +875,25 @@ impl Worker {
                 host.respawn();
             }
             if was_running || was_pending {
-                host.sweep = None;
+                let sweep = host.sweep.take();
                 out.push(WorkerEvent::SweepDone {
                     rows: host.take_sweep_rows(),
                     cancelled: true,
                     critical_speeds: Vec::new(),
                 });
+                // The finished speeds' spectra; no static pass ran.
+                if let Some((r, step_rpm)) = sweep {
+                    out.push(WorkerEvent::SweepAnalysis(Box::new(SweepAnalysis {
+                        modes: None,
+                        static_max_tooth_force: Err(
+                            "the sweep was cancelled before its static pass".into(),
+                        ),
+                        iso: iso_method_b(&r.params, &IsoSettings::default())
+                            .map_err(|e| e.report()),
+                        waterfall: Some(host.take_waterfall()),
+                        step_rpm,
+                    })));
+                }
             }
         }
         host.pump();
