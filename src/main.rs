@@ -54,6 +54,8 @@ enum Command {
     Campbell(cli::campbell::Args),
     /// Dynamic factor over speed: simulated beside ISO 6336-1 method B.
     DynamicFactor(cli::dynamic_factor::Args),
+    /// The paper's analyses as figures (PNG + SVG), CSVs and a static index.html in a folder.
+    Report(cli::report::Args),
     /// Compare two results (run/sweep/static CSV or JSON, or .rrd recordings): a regression gate.
     Compare(cli::compare::Args),
     /// Save or stream a Rerun recording of a run.
@@ -100,6 +102,7 @@ fn main() -> ExitCode {
         Some(Command::Spectrum(a)) => cli::spectrum::run(a, &params),
         Some(Command::Campbell(a)) => cli::campbell::run(a, &params),
         Some(Command::DynamicFactor(a)) => cli::dynamic_factor::run(a, &params),
+        Some(Command::Report(a)) => cli::report::run(a, &params),
         // Exit codes of its own: 0 within tolerance, 1 moved, 2 unusable input.
         Some(Command::Compare(a)) => return cli::compare::run(a),
         #[cfg(feature = "rerun")]

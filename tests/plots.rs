@@ -136,3 +136,227 @@ fn a_plot_name_without_png_or_svg_exits_2_naming_the_flag() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--rpm"));
 }
+
+/// `sweep` on the linear stand-in over three speeds with every figure and the spectra CSV; the
+/// sweep CSV then feeds `campbell --sweep`.
+#[test]
+fn sweep_writes_its_figure_waterfall_and_spectra_and_campbell_draws_the_sweep_on_top() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let (csv, spectra, plot, water) = (
+        p("sweep.csv"),
+        p("spectra.csv"),
+        p("sweep.png"),
+        p("waterfall.svg"),
+    );
+    ok(&[
+        "sweep",
+        "--model",
+        "linear",
+        "--from",
+        "1000",
+        "--to",
+        "3000",
+        "--step",
+        "1000",
+        "--threads",
+        "2",
+        "--csv",
+        &csv,
+        "--spectra",
+        &spectra,
+        "--plot",
+        &plot,
+        "--spectra-plot",
+        &water,
+    ]);
+    check_png(Path::new(&plot));
+    check_svg(
+        Path::new(&water),
+        &[
+            "pinion speed n [rpm]",
+            "order of the pinion rotation [-]",
+            "amplitude [dB re 1 N]",
+        ],
+    );
+    // The long format: a header, then one row per speed × signal × line up to 5 z_p = 100.
+    let text = std::fs::read_to_string(&spectra).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "rpm,signal,order,frequency_hz,amplitude"
+    );
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    assert!(rows.iter().all(|r| r.len() == 5));
+    let speeds: std::collections::BTreeSet<&str> = rows.iter().map(|r| r[0].as_str()).collect();
+    assert_eq!(
+        speeds.into_iter().collect::<Vec<_>>(),
+        ["1000", "2000", "3000"]
+    );
+    for r in &rows {
+        let (rpm, order, hz): (f64, f64, f64) = (
+            r[0].parse().unwrap(),
+            r[2].parse().unwrap(),
+            r[3].parse().unwrap(),
+        );
+        // f = order · n/60: the two frequency columns agree (to the rounding of the order).
+        assert!(
+            (hz - order * rpm / 60.0).abs() <= 1e-9 * hz.max(1.0),
+            "{r:?}"
+        );
+        assert!(order <= 100.0 + 1e-9);
+        assert!(r[4].parse::<f64>().unwrap().is_finite());
+    }
+    // Every signal of the spectrum command at every speed.
+    assert!(rows.iter().any(|r| r[1] == "transmission_error"));
+    assert!(rows.iter().any(|r| r[1] == "output_shaft_torque"));
+    // The Campbell diagram with the sweep's response on the right axis.
+    let campbell = p("campbell.svg");
+    ok(&[
+        "campbell",
+        "--mesh-stiffness",
+        "3.3e8",
+        "--to",
+        "8000",
+        "--sweep",
+        &csv,
+        "--plot",
+        &campbell,
+    ]);
+    check_svg(
+        Path::new(&campbell),
+        &[
+            "pinion speed n [rpm]",
+            "frequency [Hz]",
+            "sweep response, peak-to-peak [N]",
+        ],
+    );
+    // Nothing but the asked files.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 5);
+}
+
+#[test]
+fn static_and_run_write_the_fig_6_and_fig_7_style_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("static.png");
+    let svg = dir.path().join("static.svg");
+    for p in [&png, &svg] {
+        ok(&[
+            "static",
+            "--model",
+            "linear",
+            "--positions",
+            "31",
+            "--plot",
+            p.to_str().unwrap(),
+        ]);
+    }
+    check_png(&png);
+    check_svg(&svg, &["pinion angle Γp [deg]", "force [N]"]);
+    let run = dir.path().join("run.svg");
+    ok(&[
+        "run",
+        "--model",
+        "linear",
+        "--rpm",
+        "2000",
+        "--plot",
+        run.to_str().unwrap(),
+    ]);
+    check_svg(
+        &run,
+        &[
+            "time t [ms] from the start of the steady-state window",
+            "force [N]",
+        ],
+    );
+}
+
+#[test]
+fn campbell_refuses_a_sweep_file_that_is_not_a_sweep_csv_naming_the_flag_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, "rpm,pinion_normal_pp_n\n1000,12\n2000,abc\n").unwrap();
+    let svg = dir.path().join("c.svg");
+    let out = gearscope(&[
+        "campbell",
+        "--mesh-stiffness",
+        "3e8",
+        "--sweep",
+        bad.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("--sweep line 3") && e.contains("abc"), "{e}");
+    assert!(!svg.exists());
+}
+
+#[test]
+fn an_interrupted_sweep_marks_its_spectra_and_figure_partial() {
+    use std::process::Stdio;
+    use std::time::{Duration, Instant};
+    let dir = tempfile::tempdir().unwrap();
+    let spectra = dir.path().join("spectra.csv");
+    let plot = dir.path().join("sweep.svg");
+    let bin =
+        std::env::var_os("GEARSCOPE_BIN").unwrap_or_else(|| env!("CARGO_BIN_EXE_gearscope").into());
+    let mut child = Command::new(bin)
+        .args([
+            "sweep",
+            "--model",
+            "linear",
+            "--from",
+            "600",
+            "--to",
+            "7000",
+            "--step",
+            "10",
+            "--threads",
+            "1",
+        ])
+        .args(["--spectra", spectra.to_str().unwrap()])
+        .args(["--plot", plot.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("spawn sweep");
+    // A few speeds finish in this time; 641 take far longer in any build.
+    std::thread::sleep(Duration::from_secs(4));
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let start = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        assert!(start.elapsed() < Duration::from_secs(120), "no stop");
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    assert_eq!(status.code(), Some(1));
+    assert!(!spectra.exists() && !plot.exists());
+    let text = std::fs::read_to_string(dir.path().join("spectra.partial.csv")).unwrap();
+    let mark = text.lines().next().unwrap();
+    assert!(
+        mark.starts_with("# interrupted:") && mark.contains("of 641 speeds"),
+        "{mark}"
+    );
+    assert_eq!(
+        text.lines().nth(1).unwrap(),
+        "rpm,signal,order,frequency_hz,amplitude"
+    );
+    let svg = std::fs::read_to_string(dir.path().join("sweep.partial.svg")).unwrap();
+    assert!(svg.contains("INTERRUPTED"), "the figure says it is partial");
+    let mut names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["spectra.partial.csv", "sweep.partial.svg"]);
+}

@@ -30,6 +30,13 @@ pub struct Args {
     /// Write the Campbell diagram to FILE.png or FILE.svg.
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+    /// A sweep CSV (`gearscope sweep --csv`): its response is drawn on top of the diagram
+    /// (right axis) and its largest peak-to-peak speeds listed beside the crossings.
+    #[arg(long, value_name = "FILE.csv")]
+    pub sweep: Option<PathBuf>,
+    /// The sweep curve drawn with --sweep: a column of the sweep CSV.
+    #[arg(long, default_value = "pinion_normal_pp_n", value_parser = sweep_column)]
+    pub sweep_curve: String,
     #[command(flatten)]
     pub model: super::run::ModelArgs,
 }
@@ -40,7 +47,109 @@ fn validate(args: &Args) -> anyhow::Result<()> {
     if let Some(c) = args.mesh_stiffness {
         super::check_range("--mesh-stiffness", c, 1.0, 1e13)?;
     }
-    super::check_plot_flag(args.plot.as_deref())
+    super::check_plot_flag(args.plot.as_deref())?;
+    if args.sweep.is_some() && args.plot.is_none() && !args.json {
+        return Err(gearscope::Error::out_of_range(
+            "--sweep",
+            "without --plot or --json",
+            "together with --plot FILE (the response is drawn) or --json",
+        )
+        .into());
+    }
+    Ok(())
+}
+
+/// The sweep CSV columns `--sweep-curve` may name.
+const SWEEP_COLUMNS: [&str; 5] = [
+    "pinion_normal_pp_n",
+    "pinion_frictional_pp_n",
+    "gear_normal_pp_n",
+    "gear_frictional_pp_n",
+    "max_tooth_force_n",
+];
+
+fn sweep_column(s: &str) -> Result<String, String> {
+    if SWEEP_COLUMNS.contains(&s) {
+        Ok(s.to_string())
+    } else {
+        Err(format!("allowed: {}", SWEEP_COLUMNS.join(", ")))
+    }
+}
+
+/// One curve of a sweep CSV: (rpm, value [N]) and its legend.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct SweepResponse {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+    /// Whether the CSV says it is an interrupted sweep (`# interrupted: …`).
+    pub partial: bool,
+}
+
+/// Reads column `column` of the sweep CSV `path` (as `gearscope sweep --csv` writes it; a
+/// first `#` line marks an interrupted sweep). Errors name `--sweep`, the line and the column.
+pub fn read_sweep_csv(path: &std::path::Path, column: &str) -> anyhow::Result<SweepResponse> {
+    let text = gearscope::config::read_input_file(path)
+        .map_err(|e| anyhow::Error::from(e).context("reading --sweep"))?;
+    let mut partial = false;
+    let mut lines = text.lines().enumerate().filter(|(_, l)| {
+        let comment = l.starts_with('#');
+        partial |= comment && l.contains("interrupted");
+        !comment && !l.trim().is_empty()
+    });
+    let bad = |line: usize, what: String| -> anyhow::Error {
+        gearscope::Error::InputFile {
+            path: path.display().to_string(),
+            reason: format!("--sweep line {}: {what}", line + 1),
+        }
+        .into()
+    };
+    let (hl, header) = lines.next().ok_or_else(|| {
+        bad(
+            0,
+            "no header (a sweep CSV from `gearscope sweep --csv`)".into(),
+        )
+    })?;
+    let names: Vec<&str> = header.split(',').collect();
+    let find = |name: &str| names.iter().position(|n| n.trim() == name);
+    let (Some(rpm_col), Some(col)) = (find("rpm"), find(column)) else {
+        return Err(bad(
+            hl,
+            format!("the header has no `rpm` and `{column}` columns"),
+        ));
+    };
+    let mut points = Vec::new();
+    for (i, l) in lines {
+        let fields: Vec<&str> = l.split(',').collect();
+        let num = |c: usize| -> anyhow::Result<f64> {
+            let f = fields
+                .get(c)
+                .ok_or_else(|| bad(i, format!("no column {}", c + 1)))?;
+            let v: f64 = f
+                .trim()
+                .parse()
+                .map_err(|_| bad(i, format!("{f:?} is not a number")))?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(bad(i, format!("{f} is not finite")))
+            }
+        };
+        points.push((num(rpm_col)?, num(col)?));
+    }
+    if points.is_empty() {
+        return Err(bad(hl, "no rows".into()));
+    }
+    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(SweepResponse {
+        label: format!(
+            "{column} from {}{}",
+            path.file_name()
+                .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+            if partial { " (interrupted sweep)" } else { "" }
+        ),
+        points,
+        partial,
+    })
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
@@ -52,23 +161,37 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             (c, source)
         }
     };
+    let response = match &args.sweep {
+        Some(path) => Some(read_sweep_csv(path, &args.sweep_curve)?),
+        None => None,
+    };
     let m = modes(params, c)?;
     let d = campbell(&m, args.from, args.to, args.harmonics)?;
     if let Some(path) = &args.csv {
         super::write_atomically(path, &csv(&d))?;
     }
     if let Some(path) = &args.plot {
-        write_plot(path, &d)?;
+        write_plot(path, &d, response.as_ref())?;
     }
     if args.json {
-        super::emit(&format!("{}\n", serde_json::to_string_pretty(&d)?))
+        #[derive(serde::Serialize)]
+        struct WithSweep<'a> {
+            #[serde(flatten)]
+            campbell: &'a Campbell,
+            sweep: Option<&'a SweepResponse>,
+        }
+        let out = WithSweep {
+            campbell: &d,
+            sweep: response.as_ref(),
+        };
+        super::emit(&format!("{}\n", serde_json::to_string_pretty(&out)?))
     } else {
         super::emit(&human(&d, &source))
     }
 }
 
 /// CSV: one row per natural frequency (`kind` = line, harmonic empty) and per crossing.
-fn csv(d: &Campbell) -> String {
+pub(crate) fn csv(d: &Campbell) -> String {
     let mut t = String::from("kind,name,harmonic,rpm,hz\n");
     for l in &d.lines {
         let _ = writeln!(t, "line,{},,,{}", l.name, l.hz);
@@ -106,60 +229,24 @@ fn human(d: &Campbell, source: &str) -> String {
 }
 
 #[cfg(feature = "plot")]
-fn write_plot(path: &std::path::Path, d: &Campbell) -> anyhow::Result<()> {
-    use crate::plot::{draw, Chart, Series, Style, DEFAULT_SIZE};
-    let mut series: Vec<Series> = d
-        .lines
-        .iter()
-        .map(|l| Series {
-            label: format!("{} = {:.0} Hz", l.name, l.hz),
-            points: vec![(d.from_rpm, l.hz), (d.to_rpm, l.hz)],
-            style: Style::Line,
-            colour: None,
-        })
-        .collect();
-    let top = d.lines.iter().map(|l| l.hz).fold(0.0, f64::max) * 1.15;
-    let mut notes = Vec::new();
-    for k in 1..=d.harmonics {
-        // Clip each ray at the top of the frequency axis.
-        let n_top = (60.0 * top / (f64::from(k) * f64::from(d.pinion_teeth))).min(d.to_rpm);
-        series.push(Series {
-            label: if k == 1 {
-                "mesh harmonics k z_p n/60, k = 1…".to_string() + &d.harmonics.to_string()
-            } else {
-                String::new()
-            },
-            points: vec![
-                (d.from_rpm, d.ray_hz(k, d.from_rpm)),
-                (n_top, d.ray_hz(k, n_top)),
-            ],
-            style: Style::Dashed,
-            colour: Some((120, 120, 120)),
-        });
-        // The label just inside the end of the ray (the right edge would cut it).
-        let n_label = n_top - 0.05 * (d.to_rpm - d.from_rpm);
-        notes.push((n_label, d.ray_hz(k, n_label), format!("k = {k}")));
-    }
-    series.push(Series {
-        label: "crossings (critical speeds)".into(),
-        points: d.crossings.iter().map(|x| (x.rpm, x.hz)).collect(),
-        style: Style::Points,
-        colour: Some((0, 0, 0)),
-    });
-    let chart = Chart {
-        title: "Campbell diagram".into(),
-        x_label: "pinion speed n [rpm]".into(),
-        y_label: "frequency [Hz]".into(),
-        series,
-        x_range: Some((d.from_rpm, d.to_rpm)),
-        y_range: Some((0.0, top)),
-        notes,
-        ..Chart::default()
-    };
-    draw(&chart, path, DEFAULT_SIZE)
+fn write_plot(
+    path: &std::path::Path,
+    d: &Campbell,
+    response: Option<&SweepResponse>,
+) -> anyhow::Result<()> {
+    let response = response.map(|r| (r.label.as_str(), r.points.clone()));
+    crate::plot::draw(
+        &crate::plot::figures::campbell_chart(d, response),
+        path,
+        crate::plot::DEFAULT_SIZE,
+    )
 }
 
 #[cfg(not(feature = "plot"))]
-fn write_plot(path: &std::path::Path, _d: &Campbell) -> anyhow::Result<()> {
+fn write_plot(
+    path: &std::path::Path,
+    _d: &Campbell,
+    _response: Option<&SweepResponse>,
+) -> anyhow::Result<()> {
     super::check_plot_flag(Some(path))
 }

@@ -215,32 +215,8 @@ fn write_plot(
     rows: &[DynamicFactorRow],
     iso: &IsoMethodB,
 ) -> anyhow::Result<()> {
-    use crate::plot::{draw, Chart, Marker, Series, Style, DEFAULT_SIZE};
-    let chart = Chart {
-        title: "Dynamic factor over speed".into(),
-        x_label: "pinion speed n [rpm]".into(),
-        y_label: "dynamic factor K_v [-]".into(),
-        series: vec![
-            Series {
-                label: "K_v,sim = max dynamic / max static tooth force".into(),
-                points: rows.iter().map(|r| (r.rpm, r.kv_sim)).collect(),
-                style: Style::Line,
-                colour: None,
-            },
-            Series {
-                label: "K_v, ISO 6336-1 method B".into(),
-                points: rows.iter().map(|r| (r.rpm, r.kv_iso)).collect(),
-                style: Style::Dashed,
-                colour: None,
-            },
-        ],
-        markers: vec![Marker {
-            x: iso.n_e1_rpm,
-            label: format!("n_E1 = {:.0} rpm", iso.n_e1_rpm),
-        }],
-        ..Chart::default()
-    };
-    draw(&chart, path, DEFAULT_SIZE)
+    let chart = crate::plot::figures::dynamic_factor_chart(rows, iso);
+    crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
 }
 
 #[cfg(not(feature = "plot"))]

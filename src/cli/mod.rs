@@ -15,6 +15,7 @@ pub mod modes;
 pub mod parameters;
 #[cfg(feature = "rerun")]
 pub mod record;
+pub mod report;
 pub mod run;
 #[cfg(feature = "gui")]
 pub mod snapshot;
@@ -208,15 +209,20 @@ pub fn check_range(flag: &str, value: f64, lo: f64, hi: f64) -> anyhow::Result<f
 /// Checks a `--plot FILE` flag before any work: `.png` or `.svg`, and a build with the `plot`
 /// feature (exit code 2 otherwise).
 pub fn check_plot_flag(path: Option<&std::path::Path>) -> anyhow::Result<()> {
+    check_figure_flag("--plot", path)
+}
+
+/// [`check_plot_flag`] for a figure flag of another name (`--spectra-plot`).
+pub fn check_figure_flag(flag: &str, path: Option<&std::path::Path>) -> anyhow::Result<()> {
     let Some(path) = path else { return Ok(()) };
     #[cfg(feature = "plot")]
     {
-        crate::plot::Format::of(path, "--plot").map(|_| ())
+        crate::plot::Format::of(path, flag).map(|_| ())
     }
     #[cfg(not(feature = "plot"))]
     {
         Err(gearscope::Error::out_of_range(
-            "--plot",
+            flag,
             path.display(),
             "only in a build with the `plot` feature (cargo build --features plot)",
         )

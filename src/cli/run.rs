@@ -36,6 +36,9 @@ pub struct Args {
     /// Print JSON instead of the human summary.
     #[arg(long)]
     pub json: bool,
+    /// Write the figure (tooth and bearing forces over time, paper Fig. 7) to FILE.png or FILE.svg.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
     /// Write the CSV/JSON even when no steady state was reached (the output then says
     /// `converged: false` / a first comment line); the exit code stays 1.
     #[arg(long)]
@@ -230,7 +233,7 @@ fn output_json(
     }
 }
 
-fn write_csv(path: &std::path::Path, r: &SteadyState) -> anyhow::Result<()> {
+pub(crate) fn write_csv(path: &std::path::Path, r: &SteadyState) -> anyhow::Result<()> {
     let samples = &r.history.samples;
     let max_contacts = samples.iter().map(|s| s.contacts.len()).max().unwrap_or(0);
     use std::fmt::Write as _;
@@ -301,6 +304,10 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     if let Some(path) = &args.events {
         super::prepare_output("--events", path)?;
     }
+    super::check_plot_flag(args.plot.as_deref())?;
+    if let Some(path) = &args.plot {
+        super::prepare_output("--plot", path)?;
+    }
     let (model, model_name) = build_model(&args.model, &params)?;
     let settings = RunSettings {
         rpm: args.rpm,
@@ -331,6 +338,15 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     }
     if let (Some(path), true) = (&args.csv, write_results) {
         write_csv(path, &r)?;
+    }
+    if let (Some(path), true) = (&args.plot, write_results) {
+        let title = format!(
+            "Steady state at {} rpm, μ = {}{}",
+            args.rpm,
+            params.mesh.friction_coefficient,
+            if r.converged { "" } else { " (NOT CONVERGED)" }
+        );
+        write_plot(path, &r, &title)?;
     }
     let events = match (&args.events, write_results) {
         (Some(path), true) => {
@@ -440,4 +456,15 @@ fn unconverged_error(r: &SteadyState) -> anyhow::Result<()> {
             r.last_change
         )
     }
+}
+
+#[cfg(feature = "plot")]
+fn write_plot(path: &std::path::Path, r: &SteadyState, title: &str) -> anyhow::Result<()> {
+    let chart = crate::plot::figures::run_chart(r, title);
+    crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
+}
+
+#[cfg(not(feature = "plot"))]
+fn write_plot(path: &std::path::Path, _r: &SteadyState, _title: &str) -> anyhow::Result<()> {
+    super::check_plot_flag(Some(path))
 }

@@ -128,30 +128,8 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let max_order = args
         .max_order
         .unwrap_or(5.0 * f64::from(params.pinion.teeth));
-    let within = |s: &'_ Spectrum| -> Vec<gearscope::analysis::spectrum::SpectralLine> {
-        s.lines
-            .iter()
-            .filter(|l| l.order <= max_order + 1e-9)
-            .copied()
-            .collect()
-    };
     if let Some(path) = &args.csv {
-        let mut text = String::from("signal,unit,window,order,frequency_hz,amplitude,phase_rad\n");
-        for s in &spectra {
-            for l in within(s) {
-                let _ = writeln!(
-                    text,
-                    "{},{},{},{},{},{:e},{}",
-                    s.signal.name(),
-                    s.signal.unit(),
-                    window_name(s),
-                    l.order,
-                    l.frequency_hz,
-                    l.amplitude,
-                    l.phase
-                );
-            }
-        }
+        let text = csv_text(&spectra, max_order);
         super::write_atomically(path, &text)?;
     }
     if let Some(path) = &args.plot {
@@ -191,6 +169,27 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         anyhow::bail!("no steady state within {} mesh cycles", r.cycles);
     }
     Ok(())
+}
+
+/// The lines up to `max_order` as long-format CSV text (as `--csv` writes it).
+pub(crate) fn csv_text(spectra: &[Spectrum], max_order: f64) -> String {
+    let mut text = String::from("signal,unit,window,order,frequency_hz,amplitude,phase_rad\n");
+    for s in spectra {
+        for l in s.lines.iter().filter(|l| l.order <= max_order + 1e-9) {
+            let _ = writeln!(
+                text,
+                "{},{},{},{},{},{:e},{}",
+                s.signal.name(),
+                s.signal.unit(),
+                window_name(s),
+                l.order,
+                l.frequency_hz,
+                l.amplitude,
+                l.phase
+            );
+        }
+    }
+    text
 }
 
 fn window_name(s: &Spectrum) -> &'static str {
@@ -260,33 +259,8 @@ fn write_plot(
     max_order: f64,
     rpm: f64,
 ) -> anyhow::Result<()> {
-    use crate::plot::{draw, Chart, Series, Style, DEFAULT_SIZE};
-    // One unit per figure: the first signal's; the others of the same unit go beside it.
-    let unit = spectra.first().map_or("", |s| s.signal.unit());
-    let series = spectra
-        .iter()
-        .filter(|s| s.signal.unit() == unit)
-        .map(|s| Series {
-            label: s.signal.label().to_string(),
-            points: s
-                .lines
-                .iter()
-                .filter(|l| l.bin > 0 && l.order <= max_order + 1e-9)
-                .map(|l| (l.order, l.amplitude))
-                .collect(),
-            style: Style::Stems,
-            colour: None,
-        })
-        .collect();
-    let chart = Chart {
-        title: format!("Amplitude spectrum at {rpm} rpm"),
-        x_label: "order of the pinion rotation [-]".into(),
-        y_label: format!("amplitude [{unit}]"),
-        series,
-        x_range: Some((0.0, max_order * 1.02)),
-        ..Chart::default()
-    };
-    draw(&chart, path, DEFAULT_SIZE)
+    let chart = crate::plot::figures::spectrum_chart(spectra, max_order, rpm);
+    crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
 }
 
 #[cfg(not(feature = "plot"))]

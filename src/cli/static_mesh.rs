@@ -30,6 +30,9 @@ pub struct Args {
     /// Print JSON instead of the human summary.
     #[arg(long)]
     pub json: bool,
+    /// Write the figure (tooth and bearing forces over the pinion angle, paper Fig. 6) to FILE.png or FILE.svg.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
     #[command(flatten)]
     pub model: ModelArgs,
 }
@@ -105,7 +108,7 @@ fn largest_distance(rows: &[StaticSolution]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-fn write_csv(path: &std::path::Path, rows: &[StaticSolution]) -> anyhow::Result<()> {
+pub(crate) fn write_csv(path: &std::path::Path, rows: &[StaticSolution]) -> anyhow::Result<()> {
     let max_contacts = rows.iter().map(|r| r.contacts.len()).max().unwrap_or(0);
     use std::fmt::Write as _;
     let mut f = String::new();
@@ -200,6 +203,10 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     if let Some(path) = &args.csv {
         super::prepare_output("--csv", path)?;
     }
+    super::check_plot_flag(args.plot.as_deref())?;
+    if let Some(path) = &args.plot {
+        super::prepare_output("--plot", path)?;
+    }
     let (model, model_name) = build_model(&args.model, &params)?;
     let positions = positions(args, &params);
     let settings = StaticSettings {
@@ -229,6 +236,13 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     })?;
     if let Some(path) = &args.csv {
         write_csv(path, &rows)?;
+    }
+    if let Some(path) = &args.plot {
+        let title = format!(
+            "Static tooth and bearing forces, μ = {}, M_brake = {} N m",
+            params.mesh.friction_coefficient, params.drive.brake_torque
+        );
+        write_plot(path, &rows, &title)?;
     }
     // Entry and exit of pair (0, 0).
     let events = gearscope::analysis::events::static_events(
@@ -317,4 +331,19 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         println!("  rows written to {}", path.display());
     }
     Ok(())
+}
+
+#[cfg(feature = "plot")]
+fn write_plot(path: &std::path::Path, rows: &[StaticSolution], title: &str) -> anyhow::Result<()> {
+    let chart = crate::plot::figures::static_chart(rows, title);
+    crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
+}
+
+#[cfg(not(feature = "plot"))]
+fn write_plot(
+    path: &std::path::Path,
+    _rows: &[StaticSolution],
+    _title: &str,
+) -> anyhow::Result<()> {
+    super::check_plot_flag(Some(path))
 }

@@ -3,7 +3,9 @@
 
 use anyhow::Context;
 use gearscope::analysis::modes::{modes, rad_s_to_rpm};
+use gearscope::analysis::spectrum::Signal;
 use gearscope::analysis::sweep::{curve_peaks, sweep, SweepCurve, SweepRow, SweepSettings};
+use gearscope::analysis::waterfall::{sweep_with_spectra, Waterfall, WaterfallSettings};
 use std::path::PathBuf;
 use std::sync::atomic::Ordering;
 
@@ -35,6 +37,25 @@ pub struct Args {
     /// markers at the critical speeds); needs the `rerun` feature.
     #[arg(long, value_name = "FILE.rrd")]
     pub out: Option<PathBuf>,
+    /// Write the waterfall (the spectra of every speed's steady-state run, from the same runs)
+    /// as long-format CSV to FILE: rpm, signal, order, frequency_hz, amplitude.
+    #[arg(long, value_name = "FILE.csv")]
+    pub spectra: Option<PathBuf>,
+    /// Write the sweep figure (peak-to-peak curves, critical speeds marked; paper Figs 8–15)
+    /// to FILE.png or FILE.svg.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    /// Write the waterfall of --spectra-signal (colour map speed × order, dB) to FILE.png or
+    /// FILE.svg.
+    #[arg(long, value_name = "FILE")]
+    pub spectra_plot: Option<PathBuf>,
+    /// The signal of --spectra-plot (a signal name of the spectra CSV).
+    #[arg(long, default_value = "gear_bearing_normal", value_parser = signal_name)]
+    pub spectra_signal: String,
+    /// Highest order kept in the spectra (orders of the pinion rotation; 1 ..= 10 000;
+    /// default 5 z_p).
+    #[arg(long)]
+    pub max_order: Option<f64>,
     /// Worker threads (0: one per core).
     #[arg(long, default_value_t = 0, value_parser = super::bounds::threads)]
     pub threads: usize,
@@ -65,6 +86,25 @@ struct SweepJson<'a> {
     rows: &'a [SweepRow],
 }
 
+/// clap parser of a signal name (`Signal::name`).
+fn signal_name(s: &str) -> Result<String, String> {
+    match Signal::ALL.iter().find(|x| x.name() == s) {
+        Some(x) => Ok(x.name().to_string()),
+        None => Err(format!(
+            "allowed: {}",
+            Signal::ALL.map(Signal::name).join(", ")
+        )),
+    }
+}
+
+/// The signal a name from [`signal_name`] stands for.
+fn signal_of(name: &str) -> Signal {
+    Signal::ALL
+        .into_iter()
+        .find(|x| x.name() == name)
+        .unwrap_or(Signal::GearBearingNormal)
+}
+
 const CURVES: [(SweepCurve, &str); 5] = [
     (SweepCurve::PinionNormal, "pinion_normal_pp_n"),
     (SweepCurve::PinionFrictional, "pinion_frictional_pp_n"),
@@ -88,9 +128,10 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     )?;
     let warnings = stiffness_warnings(args, &params, mean_stiffness, early);
 
+    let spectra = spectra_settings(args, &params);
     let started = std::time::Instant::now();
-    let (rows, interrupted) = super::explain_failure(
-        sweep_with_progress(model.as_ref(), &params, &settings, total),
+    let (rows, waterfall, interrupted) = super::explain_failure(
+        sweep_with_progress(model.as_ref(), &params, &settings, spectra.as_ref(), total),
         "the sweep",
         !warnings.is_empty(),
     )?;
@@ -104,14 +145,34 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         Some(path) => Some(write_csv(path, &rows, status)?),
         None => None,
     };
+    if let (Some(path), Some(w)) = (&args.spectra, &waterfall) {
+        write_spectra_csv(path, w, status)?;
+    }
     let m = modes(&params, mean_stiffness)?;
     let critical: Vec<(&'static str, f64)> = m
         .critical_speeds()
         .iter()
         .map(|c| (c.name, rad_s_to_rpm(c.rad_s)))
         .collect();
+    if let Some(path) = &args.plot {
+        let title = figure_title(args, &params, status);
+        write_sweep_plot(&status.output_path(path), &rows, &critical, &title)?;
+    }
+    if let (Some(path), Some(w)) = (&args.spectra_plot, &waterfall) {
+        write_waterfall_plot(
+            &status.output_path(path),
+            w,
+            signal_of(&args.spectra_signal),
+        )?;
+    }
     if let Some(path) = &args.out {
-        write_recording(&status.output_path(path), &rows, &m, status)?;
+        write_recording(
+            &status.output_path(path),
+            &rows,
+            waterfall.as_ref(),
+            &m,
+            status,
+        )?;
     }
     let peaks = reported_peaks(&rows, status);
     if args.json {
@@ -178,8 +239,19 @@ fn checked_settings(args: &Args) -> anyhow::Result<(SweepSettings, usize)> {
     gearscope::params::limits::SWEEP_SPEEDS
         .check("--from/--to/--step (number of speeds)", count)?;
     let total = settings.speeds()?.len();
+    if let Some(o) = args.max_order {
+        super::check_range("--max-order", o, 1.0, 1e4)?;
+    }
+    super::check_plot_flag(args.plot.as_deref())?;
+    super::check_figure_flag("--spectra-plot", args.spectra_plot.as_deref())?;
     // Every output path is checked with its interrupted-run name too.
-    for (flag, path) in [("--csv", &args.csv), ("--out", &args.out)] {
+    for (flag, path) in [
+        ("--csv", &args.csv),
+        ("--out", &args.out),
+        ("--spectra", &args.spectra),
+        ("--plot", &args.plot),
+        ("--spectra-plot", &args.spectra_plot),
+    ] {
         if let Some(path) = path {
             super::prepare_output(flag, path)?;
             gearscope::output::check_writable(flag, &partial_name(path))?;
@@ -208,15 +280,50 @@ fn stiffness_warnings(
     w
 }
 
-/// Runs the sweep with a progress bar. First Ctrl-C: the speeds in flight finish and the
-/// finished rows are kept (`true`: interrupted); second Ctrl-C: leave at once (no output file
-/// is left half-written).
+/// The waterfall's settings when an output needs the spectra (--spectra, --spectra-plot, and
+/// --out, whose recording then holds them), else `None` (a plain sweep).
+fn spectra_settings(args: &Args, params: &gearscope::Params) -> Option<WaterfallSettings> {
+    let wanted = args.spectra.is_some() || args.spectra_plot.is_some();
+    wanted.then(|| {
+        let mut s = WaterfallSettings::for_params(params);
+        if let Some(o) = args.max_order {
+            s.max_order = o;
+        }
+        s
+    })
+}
+
+/// The title of the sweep's figures: μ, the bearings, and a partial sweep's note.
+fn figure_title(args: &Args, params: &gearscope::Params, status: SweepStatus) -> String {
+    format!(
+        "Peak-to-peak bearing forces, μ = {}, {} bearings{}",
+        params.mesh.friction_coefficient,
+        if args.stiff_bearings {
+            "stiff"
+        } else {
+            "elastic"
+        },
+        if status.complete() {
+            String::new()
+        } else {
+            format!(
+                " (INTERRUPTED: {} of {} speeds)",
+                status.finished, status.requested
+            )
+        }
+    )
+}
+
+/// Runs the sweep with a progress bar (and the spectra when `spectra` is given). First Ctrl-C:
+/// the speeds in flight finish and the finished rows are kept (`true`: interrupted); second
+/// Ctrl-C: leave at once (no output file is left half-written).
 fn sweep_with_progress(
     model: &dyn gearscope::compliance::MeshForceModel,
     params: &gearscope::Params,
     settings: &SweepSettings,
+    spectra: Option<&WaterfallSettings>,
     total: usize,
-) -> anyhow::Result<(Vec<SweepRow>, bool)> {
+) -> anyhow::Result<(Vec<SweepRow>, Option<Waterfall>, bool)> {
     super::interrupt::graceful(true);
     let cancel = super::interrupt::cancel_flag();
     let bar = indicatif::ProgressBar::new(total as u64);
@@ -230,10 +337,16 @@ fn sweep_with_progress(
         bar.set_position(p.done as u64);
         bar.set_message(format!("{:.0} rpm", p.rpm));
     };
-    let rows = sweep(model, params, settings, &progress, &cancel)?;
+    let (rows, waterfall) = match spectra {
+        Some(s) => {
+            let (rows, w) = sweep_with_spectra(model, params, settings, s, &progress, &cancel)?;
+            (rows, Some(w))
+        }
+        None => (sweep(model, params, settings, &progress, &cancel)?, None),
+    };
     bar.finish_and_clear();
     let interrupted = cancel.load(Ordering::SeqCst) && rows.len() < total;
-    Ok((rows, interrupted))
+    Ok((rows, waterfall, interrupted))
 }
 
 /// The peaks of every curve, or none for an incomplete sweep: peaks are never looked for
@@ -425,11 +538,92 @@ fn write_csv(
     Ok(target)
 }
 
+/// The waterfall as long-format CSV text: a header, then rpm, signal, order, frequency_hz,
+/// amplitude (in the signal's unit) per line.
+pub(crate) fn spectra_csv(w: &Waterfall) -> String {
+    use std::fmt::Write as _;
+    let mut text = String::from("rpm,signal,order,frequency_hz,amplitude\n");
+    for p in w.points() {
+        let _ = writeln!(
+            text,
+            "{},{},{},{},{:e}",
+            p.rpm,
+            p.signal.name(),
+            p.order,
+            p.frequency_hz,
+            p.amplitude
+        );
+    }
+    text
+}
+
+/// Writes the waterfall as long-format CSV (atomically), the interrupted sweep's to
+/// `NAME.partial.csv` with its first comment line, as [`write_csv`].
+fn write_spectra_csv(
+    path: &std::path::Path,
+    w: &Waterfall,
+    status: SweepStatus,
+) -> anyhow::Result<std::path::PathBuf> {
+    use std::fmt::Write as _;
+    let target = status.output_path(path);
+    let mut text = String::new();
+    if !status.complete() {
+        let _ = writeln!(text, "# {}", status.note());
+    }
+    text.push_str(&spectra_csv(w));
+    gearscope::output::write_text_atomically(&target, &text)
+        .with_context(|| format!("writing {}", target.display()))?;
+    Ok(target)
+}
+
+#[cfg(feature = "plot")]
+fn write_sweep_plot(
+    path: &std::path::Path,
+    rows: &[SweepRow],
+    critical: &[(&'static str, f64)],
+    title: &str,
+) -> anyhow::Result<()> {
+    let critical: Vec<(String, f64)> = critical.iter().map(|&(n, r)| (n.to_string(), r)).collect();
+    let chart = crate::plot::figures::sweep_chart(rows, &critical, title);
+    crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
+}
+
+#[cfg(feature = "plot")]
+fn write_waterfall_plot(
+    path: &std::path::Path,
+    w: &Waterfall,
+    signal: Signal,
+) -> anyhow::Result<()> {
+    let map = crate::plot::figures::waterfall_map(w, signal)
+        .ok_or_else(|| anyhow::anyhow!("--spectra-plot: no {} spectra to draw", signal.name()))?;
+    crate::plot::draw_figure(&map, path, crate::plot::DEFAULT_SIZE)
+}
+
+#[cfg(not(feature = "plot"))]
+fn write_sweep_plot(
+    path: &std::path::Path,
+    _rows: &[SweepRow],
+    _critical: &[(&'static str, f64)],
+    _title: &str,
+) -> anyhow::Result<()> {
+    super::check_plot_flag(Some(path))
+}
+
+#[cfg(not(feature = "plot"))]
+fn write_waterfall_plot(
+    path: &std::path::Path,
+    _w: &Waterfall,
+    _signal: Signal,
+) -> anyhow::Result<()> {
+    super::check_figure_flag("--spectra-plot", Some(path))
+}
+
 /// Saves the sweep as a Rerun recording (written to a temporary name, renamed when complete).
 #[cfg(feature = "rerun")]
 fn write_recording(
     path: &std::path::Path,
     rows: &[SweepRow],
+    _waterfall: Option<&Waterfall>,
     m: &gearscope::analysis::modes::Modes,
     status: SweepStatus,
 ) -> anyhow::Result<()> {
@@ -459,6 +653,7 @@ fn write_recording(
 fn write_recording(
     _path: &std::path::Path,
     _rows: &[SweepRow],
+    _waterfall: Option<&Waterfall>,
     _m: &gearscope::analysis::modes::Modes,
     _status: SweepStatus,
 ) -> anyhow::Result<()> {

@@ -5,13 +5,21 @@
 //! Ubuntu Light face embedded by `epaint_default_fonts` through plotters' `ab_glyph` backend, so
 //! no system font (fontconfig) is needed; in an SVG the text stays text.
 //!
-//! Files are written completely or not at all: drawn to a temporary name beside the target
-//! (same extension, so plotters picks the encoder), then renamed.
+//! Files are written completely or not at all: the figure is drawn in memory (an SVG string,
+//! or RGB pixels that the `png` crate encodes) and written through
+//! [`gearscope::output::write_atomically`] (a registered temporary, renamed when complete; the
+//! signal handler removes it on Ctrl-C).
+//!
+//! [`figures`] builds the charts of the analyses (Figs 6–15 style); [`heatmap`] draws a colour
+//! map with a colour bar (the waterfall).
+
+pub mod figures;
+pub mod heatmap;
 
 use anyhow::{bail, Context};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Once;
 
 /// Default figure size [px]: readable at 1200 × 800.
@@ -59,6 +67,18 @@ pub struct Chart {
     pub y_range: Option<(f64, f64)>,
     /// Text notes at data coordinates.
     pub notes: Vec<(f64, f64, String)>,
+    /// Series on a second y axis at the right (another quantity over the same x).
+    pub secondary: Option<SecondaryAxis>,
+}
+
+/// A second y axis at the right of a chart, with its own series.
+#[derive(Debug, Clone, Default)]
+pub struct SecondaryAxis {
+    /// Axis title with its unit.
+    pub label: String,
+    pub series: Vec<Series>,
+    /// Range; `None`: from the data.
+    pub range: Option<(f64, f64)>,
 }
 
 /// Image format, from the file's extension.
@@ -104,19 +124,6 @@ fn register_font() {
     });
 }
 
-/// Temporary name beside `path` with the same extension.
-fn temp_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "figure".into());
-    let ext = path
-        .extension()
-        .map(|e| e.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!(".{name}.{}.partial.{ext}", std::process::id()))
-}
-
 /// Checks the figure size flag: each side 200 ..= 8000 px.
 pub fn check_size(size: (u32, u32), flag: &str) -> anyhow::Result<()> {
     for v in [size.0, size.1] {
@@ -129,25 +136,75 @@ pub fn check_size(size: (u32, u32), flag: &str) -> anyhow::Result<()> {
 
 /// Draws `chart` into `path` (PNG or SVG by extension) at `size` pixels.
 pub fn draw(chart: &Chart, path: &Path, size: (u32, u32)) -> anyhow::Result<()> {
+    draw_figure(chart, path, size)
+}
+
+impl Figure for Chart {
+    fn render_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        render(self, root)
+    }
+}
+
+/// Something that draws itself on a plotters drawing area of either backend.
+pub trait Figure {
+    fn render_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
+    where
+        DB::ErrorType: 'static;
+}
+
+/// Draws `figure` into `path` (PNG or SVG by extension) at `size` pixels, atomically.
+pub fn draw_figure<F: Figure>(figure: &F, path: &Path, size: (u32, u32)) -> anyhow::Result<()> {
     let format = Format::of(path, "--plot")?;
     check_size(size, "--plot-size")?;
     register_font();
-    let tmp = temp_path(path);
-    let result = match format {
-        Format::Png => {
-            let root = BitMapBackend::new(&tmp, size).into_drawing_area();
-            render(chart, &root).and_then(|()| root.present().map_err(|e| anyhow::anyhow!("{e}")))
-        }
+    let context = || format!("drawing {}", path.display());
+    match format {
         Format::Svg => {
-            let root = SVGBackend::new(&tmp, size).into_drawing_area();
-            render(chart, &root).and_then(|()| root.present().map_err(|e| anyhow::anyhow!("{e}")))
+            let mut text = String::new();
+            {
+                let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+                figure.render_on(&root).with_context(context)?;
+                root.present()
+                    .map_err(|e| anyhow::anyhow!("{e}"))
+                    .with_context(context)?;
+            }
+            gearscope::output::write_text_atomically(path, &text)?;
         }
-    };
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(e.context(format!("drawing {}", path.display())));
+        Format::Png => {
+            let mut pixels = vec![0u8; size.0 as usize * size.1 as usize * 3];
+            {
+                let root = BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area();
+                figure.render_on(&root).with_context(context)?;
+                root.present()
+                    .map_err(|e| anyhow::anyhow!("{e}"))
+                    .with_context(context)?;
+            }
+            gearscope::output::write_atomically(path, |w| encode_png(w, &pixels, size, path))?;
+        }
     }
-    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))
+    Ok(())
+}
+
+/// Encodes RGB pixels as an 8-bit PNG into `w`.
+fn encode_png(
+    w: &mut impl std::io::Write,
+    pixels: &[u8],
+    (width, height): (u32, u32),
+    path: &Path,
+) -> gearscope::Result<()> {
+    let io = |e: png::EncodingError| gearscope::Error::Io {
+        path: path.display().to_string(),
+        source: std::io::Error::other(e),
+    };
+    let mut encoder = png::Encoder::new(w, width, height);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    let mut writer = encoder.write_header().map_err(io)?;
+    writer.write_image_data(pixels).map_err(io)?;
+    writer.finish().map_err(io)
 }
 
 /// Data bounds of the chart's series and markers, padded.
@@ -225,13 +282,28 @@ where
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("{e}");
     root.fill(&WHITE).map_err(err)?;
     let ((x0, x1), (y0, y1)) = bounds(chart)?;
+    // The secondary axis' range (a unit range when there is none: nothing is drawn on it).
+    let (s0, s1) = match &chart.secondary {
+        Some(sec) => {
+            bounds(&Chart {
+                series: sec.series.clone(),
+                x_range: Some((x0, x1)),
+                y_range: sec.range,
+                ..Chart::default()
+            })?
+            .1
+        }
+        None => (0.0, 1.0),
+    };
     let mut c = ChartBuilder::on(root)
         .caption(&chart.title, ("sans-serif", 30))
         .margin(20)
         .x_label_area_size(70)
         .y_label_area_size(110)
+        .right_y_label_area_size(if chart.secondary.is_some() { 110 } else { 0 })
         .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(err)?;
+        .map_err(err)?
+        .set_secondary_coord(x0..x1, s0..s1);
     c.configure_mesh()
         .x_desc(chart.x_label.as_str())
         .y_desc(chart.y_label.as_str())
@@ -242,35 +314,53 @@ where
         .draw()
         .map_err(err)?;
     for (i, s) in chart.series.iter().enumerate() {
-        let colour = s
-            .colour
-            .map_or(COLOURS[i % COLOURS.len()], |(r, g, b)| RGBColor(r, g, b));
-        let style = colour.stroke_width(3);
-        let pts: Vec<(f64, f64)> = s
-            .points
-            .iter()
-            .copied()
-            .filter(|(x, y)| x.is_finite() && y.is_finite())
-            .collect();
-        let legend_style = style;
-        let anno =
-            match s.style {
-                Style::Line => c.draw_series(LineSeries::new(pts, style)).map_err(err)?,
-                Style::Dashed => c
-                    .draw_series(DashedLineSeries::new(pts, 12, 8, style))
-                    .map_err(err)?,
-                Style::Points => c
-                    .draw_series(pts.into_iter().map(|p| Circle::new(p, 5, colour.filled())))
-                    .map_err(err)?,
-                Style::Stems => c
-                    .draw_series(pts.into_iter().map(|(x, y)| {
-                        PathElement::new(vec![(x, 0.0), (x, y)], colour.stroke_width(4))
-                    }))
-                    .map_err(err)?,
-            };
+        let (shape, legend) = series_shape(s, i);
+        let anno = match shape {
+            Shape::Line(pts, style) => c.draw_series(LineSeries::new(pts, style)),
+            Shape::Dashed(pts, style) => c.draw_series(DashedLineSeries::new(pts, 12, 8, style)),
+            Shape::Points(pts, colour) => {
+                c.draw_series(pts.into_iter().map(|p| Circle::new(p, 5, colour.filled())))
+            }
+            Shape::Stems(pts, colour) => c
+                .draw_series(pts.into_iter().map(|(x, y)| {
+                    PathElement::new(vec![(x, 0.0), (x, y)], colour.stroke_width(4))
+                })),
+        }
+        .map_err(err)?;
         if !s.label.is_empty() {
             anno.label(s.label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], legend_style));
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], legend));
+        }
+    }
+    if let Some(sec) = &chart.secondary {
+        c.configure_secondary_axes()
+            .y_desc(sec.label.as_str())
+            .axis_desc_style(("sans-serif", 24))
+            .label_style(("sans-serif", 20))
+            .y_label_formatter(&|v| format_tick(*v))
+            .draw()
+            .map_err(err)?;
+        for (i, s) in sec.series.iter().enumerate() {
+            let (shape, legend) = series_shape(s, chart.series.len() + i);
+            let anno = match shape {
+                Shape::Line(pts, style) => c.draw_secondary_series(LineSeries::new(pts, style)),
+                Shape::Dashed(pts, style) => {
+                    c.draw_secondary_series(DashedLineSeries::new(pts, 12, 8, style))
+                }
+                Shape::Points(pts, colour) => c.draw_secondary_series(
+                    pts.into_iter().map(|p| Circle::new(p, 5, colour.filled())),
+                ),
+                Shape::Stems(pts, colour) => {
+                    c.draw_secondary_series(pts.into_iter().map(|(x, y)| {
+                        PathElement::new(vec![(x, 0.0), (x, y)], colour.stroke_width(4))
+                    }))
+                }
+            }
+            .map_err(err)?;
+            if !s.label.is_empty() {
+                anno.label(s.label.as_str())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], legend));
+            }
         }
     }
     for (x, y, text) in &chart.notes {
@@ -300,7 +390,13 @@ where
         )))
         .map_err(err)?;
     }
-    if chart.series.iter().any(|s| !s.label.is_empty()) {
+    let labelled = |ss: &[Series]| ss.iter().any(|s| !s.label.is_empty());
+    if labelled(&chart.series)
+        || chart
+            .secondary
+            .as_ref()
+            .is_some_and(|s| labelled(&s.series))
+    {
         c.configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
@@ -310,6 +406,38 @@ where
             .map_err(err)?;
     }
     Ok(())
+}
+
+/// A series' finite points in the form it is drawn in.
+enum Shape {
+    Line(Vec<(f64, f64)>, ShapeStyle),
+    Dashed(Vec<(f64, f64)>, ShapeStyle),
+    Points(Vec<(f64, f64)>, RGBColor),
+    Stems(Vec<(f64, f64)>, RGBColor),
+}
+
+/// The shape of series `s` (the `index`-th of the chart: its palette colour) and its legend's
+/// line style.
+fn series_shape(s: &Series, index: usize) -> (Shape, ShapeStyle) {
+    let colour = s
+        .colour
+        .map_or(COLOURS[index % COLOURS.len()], |(r, g, b)| {
+            RGBColor(r, g, b)
+        });
+    let style = colour.stroke_width(3);
+    let pts: Vec<(f64, f64)> = s
+        .points
+        .iter()
+        .copied()
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
+        .collect();
+    let shape = match s.style {
+        Style::Line => Shape::Line(pts, style),
+        Style::Dashed => Shape::Dashed(pts, style),
+        Style::Points => Shape::Points(pts, colour),
+        Style::Stems => Shape::Stems(pts, colour),
+    };
+    (shape, style)
 }
 
 /// Tick labels: plain for moderate magnitudes, scientific otherwise.
