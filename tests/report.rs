@@ -1,0 +1,174 @@
+//! `gearscope report` through the real binary (feature `plot`): every file its index.html names
+//! is written, and nothing else; every PNG has the asked size and is not blank; every SVG has
+//! the asked size and keeps its axis titles as text; a folder that cannot be written is refused
+//! before any work, naming `--out`.
+#![cfg(feature = "plot")]
+
+use std::collections::BTreeSet;
+use std::path::Path;
+use std::process::Command;
+
+fn gearscope(args: &[&str]) -> std::process::Output {
+    let bin =
+        std::env::var_os("GEARSCOPE_BIN").unwrap_or_else(|| env!("CARGO_BIN_EXE_gearscope").into());
+    Command::new(bin)
+        .args(args)
+        .output()
+        .expect("run gearscope")
+}
+
+/// The values of every `src="…"` and `href="…"` attribute of an HTML text.
+fn linked_files(html: &str) -> BTreeSet<String> {
+    let mut out = BTreeSet::new();
+    for attr in ["src=\"", "href=\""] {
+        for (i, _) in html.match_indices(attr) {
+            let rest = &html[i + attr.len()..];
+            let end = rest.find('"').expect("a closed attribute");
+            out.insert(rest[..end].to_string());
+        }
+    }
+    out
+}
+
+/// Width, height and the variance of the grey level of a PNG.
+fn png_stats(path: &Path) -> (u32, u32, f64) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let channels = info.color_type.samples();
+    let px: Vec<f64> = buf[..info.buffer_size()]
+        .chunks(channels)
+        .map(|c| c.iter().take(3).map(|&v| f64::from(v)).sum::<f64>() / 3.0)
+        .collect();
+    let mean = px.iter().sum::<f64>() / px.len() as f64;
+    let var = px.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / px.len() as f64;
+    (info.width, info.height, var)
+}
+
+/// The axis titles each figure must carry (its x axis; the y axis where it is fixed).
+fn titles(stem: &str) -> &'static [&'static str] {
+    match stem {
+        "static" => &["pinion angle Γp [deg]", "force [N]"],
+        "run" => &[
+            "time t [ms] from the start of the steady-state window",
+            "force [N]",
+        ],
+        "spectrum" => &["order of the pinion rotation [-]", "amplitude [N]"],
+        "waterfall" => &[
+            "pinion speed n [rpm]",
+            "order of the pinion rotation [-]",
+            "amplitude [dB re 1 N]",
+        ],
+        "campbell" => &[
+            "pinion speed n [rpm]",
+            "frequency [Hz]",
+            "sweep response, peak-to-peak [N]",
+        ],
+        "dynamic_factor" => &["pinion speed n [rpm]", "dynamic factor K_v [-]"],
+        "friction_estimate" => &[
+            "pinion speed n [rpm]",
+            "bearing force, frictional, peak-to-peak [N]",
+        ],
+        s if s.starts_with("sweep_") => &[
+            "pinion speed n [rpm]",
+            "bearing force, peak-to-peak [N]",
+            "largest tooth force [N]",
+        ],
+        other => panic!("a figure the test does not know: {other}"),
+    }
+}
+
+#[test]
+fn report_writes_every_file_its_index_names_and_each_figure_is_a_real_figure() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("report");
+    // The linear stand-in and two speeds per sweep: the report's paths, fast in a debug build.
+    let o = gearscope(&[
+        "report",
+        "--out",
+        out.to_str().unwrap(),
+        "--model",
+        "linear",
+        "--from",
+        "1000",
+        "--to",
+        "4000",
+        "--step",
+        "3000",
+        "--size",
+        "800x600",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(!html.contains("<script"), "a static page");
+    let named = linked_files(&html);
+    let written: BTreeSet<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n != "index.html")
+        .collect();
+    // Every named file exists, and every file written is named (no temporaries left).
+    assert_eq!(named, written);
+    let stems: BTreeSet<&str> = named
+        .iter()
+        .filter_map(|n| n.strip_suffix(".png"))
+        .collect();
+    // Figs 6, 7, 8–15 (three sweeps), spectra, waterfall, friction estimate, Campbell, K_v.
+    assert_eq!(stems.len(), 10, "{stems:?}");
+    for stem in stems {
+        let (w, h, var) = png_stats(&out.join(format!("{stem}.png")));
+        assert_eq!((w, h), (800, 600), "{stem}.png");
+        // A blank figure has variance 0; axes, text and curves on white give hundreds.
+        assert!(var > 50.0, "{stem}.png: grey variance {var}");
+        let svg = std::fs::read_to_string(out.join(format!("{stem}.svg")))
+            .unwrap_or_else(|e| panic!("{stem}.svg: {e}"));
+        assert!(
+            svg.contains("width=\"800\"") && svg.contains("height=\"600\""),
+            "{stem}.svg"
+        );
+        for t in titles(stem) {
+            assert!(svg.contains(t), "{stem}.svg: axis title {t:?} missing");
+        }
+        // Each figure has a line in the index saying which paper figure it is.
+        assert!(html.contains(&format!("src=\"{stem}.png\"")));
+    }
+    for csv in named.iter().filter(|n| n.ends_with(".csv")) {
+        let text = std::fs::read_to_string(out.join(csv)).unwrap();
+        assert!(text.lines().count() >= 2, "{csv}: a header and rows");
+    }
+    assert!(html.matches("Paper: ").count() >= 10);
+}
+
+#[test]
+fn an_output_folder_that_is_a_file_is_refused_naming_out_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("taken");
+    std::fs::write(&file, "x").unwrap();
+    let o = gearscope(&[
+        "report",
+        "--out",
+        file.to_str().unwrap(),
+        "--model",
+        "linear",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("--out"), "{e}");
+    let o = gearscope(&[
+        "report",
+        "--out",
+        "/proc/gearscope-report",
+        "--model",
+        "linear",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let o = gearscope(&["report", "--out", "x", "--size", "10x10"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--size"));
+}
