@@ -59,6 +59,9 @@ struct Run {
     critical_source: String,
     /// Contact events of the recorded window (issue 12).
     events: Vec<gearscope::analysis::events::ContactEvent>,
+    /// Spectra of the recorded window (issue 14) and the highest order logged (5 z_p).
+    spectra: Vec<gearscope::analysis::spectrum::Spectrum>,
+    max_order: f64,
 }
 
 /// Largest segment of the recorded tooth outlines [m] (1/50 of the paper's module).
@@ -87,6 +90,12 @@ fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
     let frames = frames_from_history(&pair, &result.history.samples);
     let events =
         gearscope::analysis::events::events_of_run(model.as_ref(), params, &settings, &result)?;
+    let spectra = gearscope::analysis::spectrum::run_spectra(
+        &result,
+        params,
+        &gearscope::analysis::spectrum::Signal::ALL,
+        &gearscope::analysis::spectrum::SpectrumSettings::default(),
+    )?;
     let description = format!(
         "Steady state at {} rpm, {} mesh cycles recorded after {} cycles (converged: {}), \
          μ = {}, {} bearings, model: {model_name}.",
@@ -111,6 +120,8 @@ fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
         critical,
         critical_source,
         events,
+        spectra,
+        max_order: 5.0 * f64::from(params.pinion.teeth),
     })
 }
 
@@ -155,6 +166,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         record::log_modification(rec, &params)?;
         let summary = record::log_frames(rec, &run.scene, &run.frames, &settings)?;
         record::log_events(rec, &run.events)?;
+        record::log_run_spectra(rec, &run.spectra, run.max_order)?;
         Ok(summary)
     };
 

@@ -281,9 +281,9 @@ fn stiffness_warnings(
 }
 
 /// The waterfall's settings when an output needs the spectra (--spectra, --spectra-plot, and
-/// --out, whose recording then holds them), else `None` (a plain sweep).
+/// --out, whose recording holds them on the `rpm` timeline), else `None` (a plain sweep).
 fn spectra_settings(args: &Args, params: &gearscope::Params) -> Option<WaterfallSettings> {
-    let wanted = args.spectra.is_some() || args.spectra_plot.is_some();
+    let wanted = args.spectra.is_some() || args.spectra_plot.is_some() || args.out.is_some();
     wanted.then(|| {
         let mut s = WaterfallSettings::for_params(params);
         if let Some(o) = args.max_order {
@@ -623,7 +623,7 @@ fn write_waterfall_plot(
 fn write_recording(
     path: &std::path::Path,
     rows: &[SweepRow],
-    _waterfall: Option<&Waterfall>,
+    waterfall: Option<&Waterfall>,
     m: &gearscope::analysis::modes::Modes,
     status: SweepStatus,
 ) -> anyhow::Result<()> {
@@ -632,6 +632,9 @@ fn write_recording(
     let critical = CriticalSpeed::from_modes(m, 5);
     let (rec, storage) = record::memory_recording()?;
     record::log_sweep(&rec, &points, &critical)?;
+    if let Some(w) = waterfall {
+        record::log_waterfall(&rec, w)?;
+    }
     let text = if status.complete() {
         format!("complete: {} speeds", status.finished)
     } else {

@@ -5,7 +5,9 @@
 //! (the style of Rerun's own Rust examples). What never changes goes through `log_static`
 //! ([`log_static`], [`log_config`], [`log_critical_speeds`], [`log_blueprint`]); what changes per
 //! solver output step is logged per decimated frame ([`log_frames`]); the scalar traces go
-//! column-wise with `send_columns`; a speed sweep goes on its own `rpm` timeline ([`log_sweep`]).
+//! column-wise with `send_columns`; a speed sweep goes on its own `rpm` timeline ([`log_sweep`]),
+//! its waterfall too ([`log_waterfall`]); a run's spectra are static bar charts
+//! ([`log_run_spectra`]).
 //! [`save_atomically`] writes a finished recording to a temporary name and renames it, and
 //! [`connect`] streams to a running viewer.
 //!
@@ -39,6 +41,7 @@ mod scene;
 mod settings;
 mod sink;
 pub mod size;
+pub mod spectra;
 pub mod style;
 mod sweep;
 mod traces;
@@ -50,6 +53,7 @@ pub use sink::{
     connect, finish_stream, memory_recording, save_atomically, write_atomically, write_rrd,
     APPLICATION_ID,
 };
+pub use spectra::{log_run_spectra, log_waterfall};
 pub use sweep::{log_critical_speeds, log_sweep, CriticalSpeed, SweepPoint};
 pub use traces::log_traces;
 
