@@ -136,6 +136,25 @@ fn report_writes_every_file_its_index_names_and_each_figure_is_a_real_figure() {
     for csv in named.iter().filter(|n| n.ends_with(".csv")) {
         let text = std::fs::read_to_string(out.join(csv)).unwrap();
         assert!(text.lines().count() >= 2, "{csv}: a header and rows");
+        // Every row has the header's number of fields (commas inside quotes do not count:
+        // mode names such as "ω_n,1" are quoted).
+        let fields = |l: &str| {
+            let mut quoted = false;
+            1 + l
+                .chars()
+                .filter(|&ch| {
+                    if ch == '"' {
+                        quoted = !quoted;
+                    }
+                    ch == ',' && !quoted
+                })
+                .count()
+        };
+        let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+        let width = fields(lines.next().unwrap());
+        for l in lines {
+            assert_eq!(fields(l), width, "{csv}: {l}");
+        }
     }
     assert!(html.matches("Paper: ").count() >= 10);
 }

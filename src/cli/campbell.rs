@@ -193,11 +193,16 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
 /// CSV: one row per natural frequency (`kind` = line, harmonic empty) and per crossing.
 pub(crate) fn csv(d: &Campbell) -> String {
     let mut t = String::from("kind,name,harmonic,rpm,hz\n");
+    // The mode names hold commas (ω_n,1): quoted, as RFC 4180 has it.
     for l in &d.lines {
-        let _ = writeln!(t, "line,{},,,{}", l.name, l.hz);
+        let _ = writeln!(t, "line,\"{}\",,,{}", l.name, l.hz);
     }
     for x in &d.crossings {
-        let _ = writeln!(t, "crossing,{},{},{},{}", x.name, x.harmonic, x.rpm, x.hz);
+        let _ = writeln!(
+            t,
+            "crossing,\"{}\",{},{},{}",
+            x.name, x.harmonic, x.rpm, x.hz
+        );
     }
     t
 }

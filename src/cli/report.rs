@@ -331,7 +331,8 @@ fn modes_section(r: &mut Report, m: &Modes, source: &str) -> anyhow::Result<()> 
     r.stage("modes (eqs 41–43)");
     let mut t = String::from("name,critical_pinion_speed_rad_s,critical_pinion_speed_rpm\n");
     for c in m.critical_speeds() {
-        let _ = writeln!(t, "{},{},{}", c.name, c.rad_s, rad_s_to_rpm(c.rad_s));
+        // The names hold commas (ω_n,1): quoted, as RFC 4180 has it.
+        let _ = writeln!(t, "\"{}\",{},{}", c.name, c.rad_s, rad_s_to_rpm(c.rad_s));
     }
     r.csv("modes.csv", &t)?;
     r.entries.push(Entry {
