@@ -122,7 +122,7 @@ fn record_to_file(
     settings: &RecordSettings,
 ) -> (u64, record::FramesSummary) {
     let (rec, storage) = record::memory_recording().expect("memory recording");
-    record::log_blueprint(&rec).expect("blueprint");
+    record::log_blueprint(&rec, scene).expect("blueprint");
     record::log_config(&rec, params, settings, "synthetic rigid run").expect("config");
     let speeds = [CriticalSpeed {
         key: "normal_1".into(),

@@ -25,7 +25,7 @@ pub fn write_recording(path: &Path, run: &RunResult) -> crate::Result<u64> {
         })
         .collect();
     let (rec, storage) = record::memory_recording()?;
-    record::log_blueprint(&rec)?;
+    record::log_blueprint(&rec, scene)?;
     record::log_config(&rec, params, &settings, &run.description)?;
     record::log_critical_speeds(
         &rec,

@@ -148,7 +148,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     settings.validate()?;
 
     let log_all = |rec: &rerun::RecordingStream| -> anyhow::Result<record::FramesSummary> {
-        record::log_blueprint(rec)?;
+        record::log_blueprint(rec, &run.scene)?;
         record::log_config(rec, &params, &settings, &run.description)?;
         record::log_critical_speeds(rec, &run.critical, &run.critical_source)?;
         record::log_static(rec, &run.scene, &settings)?;

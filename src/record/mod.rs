@@ -33,6 +33,7 @@
 //! # Entity paths (an interface: the README lists them)
 //! See [`paths`].
 
+mod blueprint;
 mod events;
 pub mod paths;
 mod scene;
@@ -43,8 +44,9 @@ pub mod style;
 mod sweep;
 mod traces;
 
+pub use blueprint::{log_blueprint, MESH_VIEW};
 pub use events::{log_events, log_modification};
-pub use scene::{log_blueprint, log_config, log_frame, log_frames, log_static, ContactTrail};
+pub use scene::{log_config, log_frame, log_frames, log_static, ContactTrail};
 pub use settings::{decimate, RecordSettings};
 pub use sink::{
     connect, finish_stream, memory_recording, save_atomically, write_atomically, write_rrd,

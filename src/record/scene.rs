@@ -135,27 +135,36 @@ fn log_gear_static(
     Ok(())
 }
 
-/// The backdrop: a rectangle of the explorer's background colour around both gears (their tip
-/// circles plus 8 % of the centre distance), drawn as one strip as wide as the rectangle is
-/// high, so that the scene reads the same on the viewer's light and dark theme.
-fn log_backdrop(rec: &RecordingStream, scene: &SceneStatic) -> Result<()> {
+/// The backdrop's rectangle [[x0, y0], [x1, y1]] in the world frame [m]: both gears' tip circles
+/// plus a margin of 8 % of the centre distance on every side. The blueprint frames the 2-D view
+/// on it ([`super::blueprint`]).
+pub(crate) fn backdrop_rect(scene: &SceneStatic) -> [[f64; 2]; 2] {
     let rp = scene.pinion_circles.tip_radius;
     let rg = scene.gear_circles.tip_radius;
     let [xp, yp] = scene.pinion_centre;
     let [xg, yg] = scene.gear_centre;
     let margin = 0.08 * (xg - xp).hypot(yg - yp);
-    let (x0, x1) = ((xp - rp).min(xg - rg), (xp + rp).max(xg + rg));
-    let (y0, y1) = (
-        (yp - rp).min(yg - rg) - margin,
-        (yp + rp).max(yg + rg) + margin,
-    );
+    [
+        [
+            (xp - rp).min(xg - rg) - margin,
+            (yp - rp).min(yg - rg) - margin,
+        ],
+        [
+            (xp + rp).max(xg + rg) + margin,
+            (yp + rp).max(yg + rg) + margin,
+        ],
+    ]
+}
+
+/// The backdrop: the explorer's background colour over [`backdrop_rect`], drawn as one strip as
+/// wide as the rectangle is high, so that the scene reads the same on the viewer's light and dark
+/// theme.
+fn log_backdrop(rec: &RecordingStream, scene: &SceneStatic) -> Result<()> {
+    let [[x0, y0], [x1, y1]] = backdrop_rect(scene);
     let half = 0.5 * (y1 - y0);
     let y = 0.5 * (y0 + y1);
-    // Round caps of radius `half` end the strip: start and end it `half` inside the margin.
-    let strip = [
-        to_f32([x0 - margin + half, y]),
-        to_f32([x1 + margin - half, y]),
-    ];
+    // Round caps of radius `half` end the strip: start and end it `half` inside the rectangle.
+    let strip = [to_f32([x0 + half, y]), to_f32([x1 - half, y])];
     rec.log_static(
         paths::BACKDROP,
         &rerun::LineStrips2D::new([strip])
@@ -288,65 +297,6 @@ pub fn log_config(
     )
     .map_err(|e| sdk_error(paths::CONFIG_RECORDING, e))?;
     Ok(())
-}
-
-/// Sends the blueprint, activated and made the default (the viewer's "reset to default
-/// blueprint" returns to it): the mesh in a 2-D view (origin at the root, so that the y-up
-/// reflection on `world` applies) on three fifths of the width, beside the tooth and bearing
-/// forces and, in tabs, the sweep, the transmission error, the mesh stiffness and the documents.
-/// The side panels start collapsed and the time panel paused on `time`: the viewer then opens at
-/// the timeline's start, which [`log_frames`] puts at the first contact entry.
-pub fn log_blueprint(rec: &RecordingStream) -> Result<()> {
-    use rerun::blueprint::{
-        components::{PanelState, PlayState},
-        Blueprint, BlueprintActivation, BlueprintPanel, Horizontal, SelectionPanel, Spatial2DView,
-        Tabs, TextDocumentView, TimePanel, TimeSeriesView, Vertical,
-    };
-    let mesh = Spatial2DView::new("gear mesh")
-        .with_origin("/")
-        .with_contents(["/world/**"]);
-    let more = Tabs::new([
-        TimeSeriesView::new("sweep: peak-to-peak [N]")
-            .with_origin("/sweep")
-            .into(),
-        TimeSeriesView::new("transmission error [m]")
-            .with_origin("/traces/transmission_error")
-            .into(),
-        TimeSeriesView::new("mesh stiffness [N/m]")
-            .with_origin("/traces/mesh_stiffness")
-            .into(),
-        TextDocumentView::new("parameters")
-            .with_origin("/config/parameters")
-            .into(),
-        TextDocumentView::new("recording")
-            .with_origin("/config/recording")
-            .into(),
-        TextDocumentView::new("critical speeds")
-            .with_origin("/analysis/critical_speeds")
-            .into(),
-    ]);
-    let side = Vertical::new([
-        TimeSeriesView::new("tooth forces [N]")
-            .with_origin("/traces/tooth_force")
-            .into(),
-        TimeSeriesView::new("bearing forces [N]")
-            .with_origin("/traces/bearing_force")
-            .into(),
-        more.into(),
-    ]);
-    let blueprint =
-        Blueprint::new(Horizontal::new([mesh.into(), side.into()]).with_column_shares([3.0, 2.0]))
-            .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
-            .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
-            .with_time_panel(
-                TimePanel::new()
-                    .with_state(PanelState::Collapsed)
-                    .with_timeline(paths::TIME)
-                    .with_play_state(PlayState::Paused),
-            );
-    blueprint
-        .send(rec, BlueprintActivation::default())
-        .map_err(|e| sdk_error("blueprint", e))
 }
 
 /// A point of the path of contact: (pinion angle [rad], world point [m]).
