@@ -9,7 +9,8 @@ DevTools protocol over a pipe (--remote-debugging-pipe: no port, no WebSocket li
    screenshot (page.png) with the page's own report (`window.gearscopeStats`) of where it drew
    the gear bodies and the contact markers;
 2. clicks the *Speed sweep* tab and *Run sweep* (9 speeds), and takes a screenshot (sweep.png)
-   with where the sweep's points were drawn;
+   with where the sweep's points were drawn; then clicks the highest point of the pinion-normal
+   curve and waits for the live run at that speed (click-to-jump);
 3. loads the page again with ?tables=build (the tables built in the browser), times its first
    steady state, runs a 641-speed sweep and clicks *Cancel* once two speeds are done.
 
@@ -290,6 +291,29 @@ def main():
             if page.stats()["frames"] == s["frames"]:
                 break
         result["steps"]["sweep"] = s
+        # Click-to-jump: a click on the sweep's highest pinion-normal point asks for a live run
+        # at that speed (rounded to 10 rpm); tests/web_page.rs checks the new run's speed.
+        lo, hi, step = (float(v) for v in a.sweep_range.split(","))
+        rpms = [lo + k * step for k in range(int(round((hi - lo) / step)) + 1)]
+        points = s["sweep_points"]
+        if len(points) != len(rpms):
+            raise KeyError(f"{len(points)} sweep points for {len(rpms)} speeds")
+        # The highest point at another speed than the run shown (else no change could be seen).
+        shown = s.get("run_rpm")
+        peak = min((k for k in range(len(points)) if rpms[k] != shown), key=lambda k: points[k][1])
+        x, y = points[peak]
+        result["jump"] = {
+            "target_rpm": rpms[peak],
+            "px_per_rpm": (points[-1][0] - points[0][0]) / (rpms[-1] - rpms[0]),
+            "at": [x, y],
+        }
+        page.click([x, y, x, y])
+        s = page.wait(
+            "a run at another speed after the click",
+            lambda s: s.get("run_rpm") != shown and s.get("run_mode") == "Dynamic",
+            120,
+        )
+        result["steps"]["jumped"] = s
         # 3. The tables built in the browser; a long sweep (641 speeds) cancelled after two.
         t2 = time.time()
         page.send("Page.navigate", {"url": f"{base}?tables=build&sweep_range=600,7000,10"})

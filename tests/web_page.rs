@@ -8,7 +8,8 @@
 //!   (the page's camera, as `tests/render.rs` uses the offscreen camera);
 //! - a click on the *Speed sweep* tab and *Run sweep* runs the sweep in the solver's Web
 //!   Worker with progress; *Cancel* stops it early and says so; a whole sweep returns every
-//!   speed and its curve is drawn where the plot puts its points;
+//!   speed and its curve is drawn where the plot puts its points; a click on the curve's highest
+//!   point (click-to-jump) starts the live run at that point's speed;
 //! - neither the page nor its Worker logged an error;
 //! - the times (first frame, first steady state at 2000 rpm with the tables shipped and built
 //!   in the browser, frame time) are printed for the README.
@@ -235,6 +236,28 @@ fn the_web_page_draws_the_gears_and_contacts_and_runs_a_cancellable_sweep_in_hea
             "no curve at sweep point {at:?}"
         );
     }
+
+    // Click-to-jump: a click on the highest pinion-normal point of the sweep (at another speed
+    // than the run shown) started a live run at that point's speed. The click is at the point's
+    // drawn position (CDP takes fractional pixels) and JumpTo rounds the clicked speed to 10 rpm,
+    // so it gives the point's speed (a multiple of 250 rpm) while the click is within 5 rpm of
+    // it: within 5 rpm × the plot's scale in px, checked to exceed 1 px.
+    let jump = &r["jump"];
+    let target = jump["target_rpm"]
+        .as_f64()
+        .expect("the jump's target speed");
+    let px_per_rpm = jump["px_per_rpm"].as_f64().expect("the sweep plot's scale");
+    assert!(
+        5.0 * px_per_rpm > 1.0,
+        "sweep plot scale {px_per_rpm} px/rpm"
+    );
+    assert_eq!(
+        steps["jumped"]["run_rpm"].as_f64(),
+        Some(target),
+        "after the click at {} on the sweep point of {target} rpm",
+        jump["at"]
+    );
+    assert_eq!(steps["jumped"]["run_mode"].as_str(), Some("Dynamic"));
 
     // The figures for the README.
     let played = &steps["played"];
