@@ -234,16 +234,14 @@ pub fn plots_ui(
                         }
                     }
                 }
-                PlotTab::TransmissionError => {
-                    if !hidden.hides("transmission error") {
-                        p.line(
-                            Line::new(
-                                "transmission error",
-                                PlotPoints::from(traces.transmission_error.clone()),
-                            )
-                            .color(TE_COLOUR),
-                        );
-                    }
+                PlotTab::TransmissionError if !hidden.hides("transmission error") => {
+                    p.line(
+                        Line::new(
+                            "transmission error",
+                            PlotPoints::from(traces.transmission_error.clone()),
+                        )
+                        .color(TE_COLOUR),
+                    );
                 }
                 _ => {}
             }
