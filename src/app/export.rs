@@ -34,10 +34,10 @@ pub fn write_recording(path: &Path, run: &RunResult) -> crate::Result<u64> {
     )?;
     record::log_static(&rec, scene, &settings)?;
     record::log_modification(&rec, params)?;
-    record::log_frames(&rec, scene, &run.frames, &settings)?;
+    let summary = record::log_frames(&rec, scene, &run.frames, &settings)?;
     // Events the explorer could not locate are left out, as they are left out of its list.
     if let Ok(events) = &run.events {
-        record::log_events(&rec, events)?;
+        record::log_events(&rec, events, summary.time_span(&run.frames))?;
     }
     record::save_atomically(path, &storage)
 }

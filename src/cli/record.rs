@@ -165,7 +165,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         record::log_static(rec, &run.scene, &settings)?;
         record::log_modification(rec, &params)?;
         let summary = record::log_frames(rec, &run.scene, &run.frames, &settings)?;
-        record::log_events(rec, &run.events)?;
+        record::log_events(rec, &run.events, summary.time_span(&run.frames))?;
         record::log_run_spectra(rec, &run.spectra, run.max_order)?;
         Ok(summary)
     };

@@ -15,12 +15,24 @@ use crate::geometry::modification::FlankModification;
 use crate::params::Params;
 use rerun::RecordingStream;
 
-/// Logs every timed event of `events` (see the module docs); events without a time (the
-/// static analysis's) are skipped.
-pub fn log_events(rec: &RecordingStream, events: &[ContactEvent]) -> Result<()> {
+/// Logs every timed event of `events` that lies within `span` — the times of the first and the
+/// last logged frame ([`super::FramesSummary::time_span`]; `None`: no frame, nothing logged):
+/// an event before the first frame would put the viewer's cursor where the scene has no pose
+/// yet, and the gears would not be drawn. Events without a time (the static analysis's) are
+/// skipped.
+pub fn log_events(
+    rec: &RecordingStream,
+    events: &[ContactEvent],
+    span: Option<(f64, f64)>,
+) -> Result<()> {
+    let Some((first, last)) = span else {
+        return Ok(());
+    };
     let mut so_far: Vec<&ContactEvent> = Vec::with_capacity(events.len());
     for e in events {
-        let Some(time) = e.time else { continue };
+        let Some(time) = e.time.filter(|t| (first..=last).contains(t)) else {
+            continue;
+        };
         rec.set_duration_secs(paths::TIME, time);
         rec.set_time_sequence(paths::PINION_ANGLE, millidegrees(e.pinion_angle));
         let level = match e.kind {

@@ -68,6 +68,15 @@ pub struct FramesSummary {
     pub tooth_pair_entities: Vec<String>,
 }
 
+impl FramesSummary {
+    /// The times [s] of the first and the last logged frame of `frames` (the frames given to
+    /// [`log_frames`]); `None` when none was logged.
+    pub fn time_span(&self, frames: &[crate::scene::SceneFrame]) -> Option<(f64, f64)> {
+        let time = |i: &usize| frames.get(*i).map(|f| f.time);
+        Some((time(self.logged.first()?)?, time(self.logged.last()?)?))
+    }
+}
+
 /// Converts an angle in radians into the `pinion_angle` timeline's integer millidegrees.
 pub fn millidegrees(angle_rad: f64) -> i64 {
     (angle_rad.to_degrees() * 1000.0).round() as i64
