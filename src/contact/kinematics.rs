@@ -317,6 +317,50 @@ pub fn find_contacts(
     margin: f64,
     out: &mut Vec<Contact>,
 ) {
+    find_contacts_by(
+        kin,
+        gamma_pinion,
+        gamma_gear,
+        deflection,
+        margin,
+        modified::Method::Fast,
+        out,
+    );
+}
+
+/// [`find_contacts`] with each modified pair's contact found by the exhaustive search (Brent's
+/// method and the derivative polish on every pair, no fast path): the reference that
+/// `tests/modified_search.rs` holds the fast path to. Identical to [`find_contacts`] for
+/// unmodified flanks.
+#[doc(hidden)]
+pub fn find_contacts_exhaustive(
+    kin: &MeshKinematics,
+    gamma_pinion: f64,
+    gamma_gear: f64,
+    deflection: &BearingDeflection,
+    margin: f64,
+    out: &mut Vec<Contact>,
+) {
+    find_contacts_by(
+        kin,
+        gamma_pinion,
+        gamma_gear,
+        deflection,
+        margin,
+        modified::Method::Exhaustive,
+        out,
+    );
+}
+
+fn find_contacts_by(
+    kin: &MeshKinematics,
+    gamma_pinion: f64,
+    gamma_gear: f64,
+    deflection: &BearingDeflection,
+    margin: f64,
+    method: modified::Method,
+    out: &mut Vec<Contact>,
+) {
     out.clear();
     let window = CandidateWindow::near_the_flanks(margin);
     search(
@@ -325,6 +369,7 @@ pub fn find_contacts(
         gamma_gear,
         deflection,
         window,
+        method,
         |c, teeth, geo| out.push(contact(c, teeth, &geo)),
     );
 }
@@ -402,6 +447,7 @@ fn search(
     gamma_gear: f64,
     deflection: &BearingDeflection,
     window: CandidateWindow,
+    method: modified::Method,
     mut emit: impl FnMut(&Centres, Teeth, Geometric),
 ) {
     let margin = window.margin;
@@ -409,7 +455,16 @@ fn search(
         return;
     }
     if let Some(m) = kin.modified.as_deref() {
-        return modified::search(kin, m, gamma_pinion, gamma_gear, deflection, window, emit);
+        return modified::search(
+            kin,
+            m,
+            gamma_pinion,
+            gamma_gear,
+            deflection,
+            window,
+            method,
+            emit,
+        );
     }
     let Some(c) = centres(kin, deflection) else {
         return;
@@ -582,6 +637,7 @@ pub fn back_flank_clearance(
         m.gamma_gear,
         &m.deflection,
         window,
+        modified::Method::Fast,
         |_, _, geo| worst = worst.max(geo.overlap),
     );
     -worst
@@ -689,6 +745,7 @@ mod tests {
             gamma.1,
             deflection,
             window,
+            modified::Method::Fast,
             |c, teeth, geo| out.push(contact(c, teeth, &geo)),
         );
         out

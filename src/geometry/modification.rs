@@ -483,9 +483,69 @@ impl FlankModifier {
         v
     }
 
+    /// Slope dΔ/dρ of the reliefs' removal at roll length ρ [m/m] (0 on the tip rounding,
+    /// ρ > ρ_e, where the removal is held; the slope above ρ at a relief's start). The measured
+    /// profile is not included.
+    pub fn relief_slope(&self, rho: f64) -> f64 {
+        let m = &self.modification;
+        let rho_e = self.involute_end_roll_length;
+        if rho > rho_e {
+            return 0.0;
+        }
+        let slope = |r: &Relief, depth: f64| {
+            if !removes(r) || depth < 0.0 {
+                return 0.0;
+            }
+            match r.shape {
+                ReliefShape::Linear => r.amount / r.roll_length,
+                ReliefShape::Parabolic => 2.0 * r.amount * depth / (r.roll_length * r.roll_length),
+            }
+        };
+        let (tip, root) = (&m.tip_relief, &m.root_relief);
+        slope(tip, rho - (rho_e - tip.roll_length))
+            - slope(root, self.active_start_roll_length + root.roll_length - rho)
+    }
+
     /// Profile removal at flank coordinate s [m] (involute: ρ = √(2 g s); rounding: its start).
     pub fn removal_at_flank(&self, s: f64) -> f64 {
         self.profile_removal((2.0 * self.base_radius * s.max(0.0)).sqrt())
+    }
+
+    /// Roll lengths [m] where the profile removal's slope or curvature jumps: the start of a
+    /// tip relief ρ_e − L_a, the involute's end ρ_e under a tip relief (the removal is held
+    /// beyond it), the start of a root relief ρ_s + L_f. NaN where there is none. A measured
+    /// profile's samples are not listed (see [`Self::flat_over`]).
+    pub fn breaks(&self) -> [f64; 3] {
+        let m = &self.modification;
+        let (tip, root) = (&m.tip_relief, &m.root_relief);
+        let rho_e = self.involute_end_roll_length;
+        let (tip_start, tip_end) = if removes(tip) {
+            (rho_e - tip.roll_length, rho_e)
+        } else {
+            (f64::NAN, f64::NAN)
+        };
+        let root_start = if removes(root) {
+            self.active_start_roll_length + root.roll_length
+        } else {
+            f64::NAN
+        };
+        [tip_start, tip_end, root_start]
+    }
+
+    /// The profile removal [m] where it is one and the same over the whole roll-length interval
+    /// [lo, hi] [m] (no relief reaches into it, or all of it lies on the tip rounding), else
+    /// None; always None with a measured profile.
+    pub fn flat_over(&self, lo: f64, hi: f64) -> Option<f64> {
+        let m = &self.modification;
+        if !m.measured_profile.is_empty() || !(lo <= hi) {
+            return None;
+        }
+        let rho_e = self.involute_end_roll_length;
+        let (lo, hi) = (lo.min(rho_e), hi.min(rho_e));
+        let (tip, root) = (&m.tip_relief, &m.root_relief);
+        let tip_flat = !removes(tip) || hi <= rho_e - tip.roll_length || lo >= rho_e;
+        let root_flat = !removes(root) || lo >= self.active_start_roll_length + root.roll_length;
+        (tip_flat && root_flat).then(|| self.profile_removal(lo))
     }
 
     /// Turn of physical tooth `k` from the accumulated pitch deviation [rad].
@@ -504,6 +564,11 @@ impl FlankModifier {
         let (s, c) = m.eccentricity_phase.sin_cos();
         [m.eccentricity * c, m.eccentricity * s]
     }
+}
+
+/// Whether a relief removes anything ([`Relief::removal`] is zero without amount or length).
+fn removes(r: &Relief) -> bool {
+    r.amount != 0.0 && r.roll_length > 0.0
 }
 
 #[cfg(test)]

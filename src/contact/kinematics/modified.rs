@@ -20,6 +20,13 @@
 //! on both flanks); Brent's method finds it there (the reliefs make δ(s) concave; a measured
 //! profile may not, so it is scanned first). Flank offsets shift δ by their amount.
 //!
+//! The search per pair ([`Method::Fast`], see [`fast`]): none where neither flank's removal
+//! changes over the bracket (the contact is then the involute contact moved by the removals);
+//! elsewhere Newton's method on central differences from a predicted start, the bracketed
+//! Brent search ([`Method::Exhaustive`]) only where Newton's answer cannot be trusted (a
+//! measured profile, a maximum at a relief's start, the tip rounding's start under a tip
+//! relief). `tests/modified_search.rs` holds the two to 1e-15 m in the overlap.
+//!
 //! The back flanks are searched through the mirrored pair (`BackFlankMirror`) like the working
 //! flanks, so they see the same profile modification (reliefs are ground on both flanks); the
 //! per-tooth deviations and the eccentricity they see are those of the mirrored teeth, an
@@ -33,6 +40,7 @@ use crate::contact::{BearingDeflection, ContactKind};
 use crate::geometry::modification::FlankModifier;
 use crate::geometry::profile::rotate;
 use crate::geometry::{Member, ToothProfile};
+use std::cmp::Ordering::Less;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// Both gears' modifiers and the extremes of their removal.
@@ -94,12 +102,21 @@ pub(super) fn search(
     gamma_gear: f64,
     deflection: &BearingDeflection,
     window: CandidateWindow,
+    method: Method,
     mut emit: impl FnMut(&Centres, Teeth, Geometric),
 ) {
     let margin = window.margin;
     let (axis_p, axis_g) = axes(kin, deflection);
-    let ep = rotate(m.p.eccentricity_local(), gamma_pinion);
-    let eg = rotate(m.g.eccentricity_local(), -gamma_gear);
+    // The turn of a zero eccentricity is zero: no sine and cosine for it.
+    let ring_offset = |f: &FlankModifier, angle: f64| {
+        if f.modification.eccentricity == 0.0 {
+            [0.0, 0.0]
+        } else {
+            rotate(f.eccentricity_local(), angle)
+        }
+    };
+    let ep = ring_offset(&m.p, gamma_pinion);
+    let eg = ring_offset(&m.g, -gamma_gear);
     let ring_p = [axis_p[0] + ep[0], axis_p[1] + ep[1]];
     let ring_g = [axis_g[0] + eg[0], axis_g[1] + eg[1]];
     let Some(c) = line_of_centres(kin, ring_p, ring_g, axis_p, axis_g) else {
@@ -185,7 +202,7 @@ pub(super) fn search(
                 Member::Pinion => [angle_p, angle_g],
                 Member::Gear => [angle_g, angle_p],
             };
-            refine(kin, m, &c, a, angles, offsets, &ideal)
+            refine(kin, m, &c, a, angles, offsets, &ideal, method)
         } else {
             Some(offset_only(&ideal, offsets))
         };
@@ -208,6 +225,17 @@ fn offset_only(ideal: &Geometric, [off_p, off_g]: [f64; 2]) -> Geometric {
     }
 }
 
+/// How [`search`] locates the contact of a pair whose flanks carry a profile modification.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Method {
+    /// [`fast`]: no search where the removal is flat around the contact, else Newton's method
+    /// from the involute contact, with [`Method::Exhaustive`] where that cannot be trusted.
+    Fast,
+    /// Brent's method to 1e-12 m and the derivative polish on every pair: the reference the
+    /// fast path is tested against (`tests/modified_search.rs`).
+    Exhaustive,
+}
+
 /// One side of a refinement: the gear's profile, modifier, search constants, ring centre and
 /// its tooth's world angle.
 struct Flank<'a> {
@@ -219,8 +247,124 @@ struct Flank<'a> {
     offset: f64,
 }
 
+/// The search for one candidate pair: flank A's modified points against flank B's modified
+/// involute, over the flank coordinates [lo, hi] of A around the involute contact s0.
+struct Refinement<'a> {
+    fa: Flank<'a>,
+    fb: Flank<'a>,
+    /// sin and cos of A's tooth angle.
+    sin_a: f64,
+    cos_a: f64,
+    /// B's roll length at the involute contact [m] (picks the branch of its roll angle).
+    rho_b0: f64,
+    /// A's radius of curvature at the involute contact [m].
+    curv_a: f64,
+    s0: f64,
+    lo: f64,
+    hi: f64,
+    limits: crate::geometry::profile::FlankLimits,
+}
+
+impl Refinement<'_> {
+    /// A's modified point at flank coordinate s, world frame, and its radius of curvature.
+    fn point_a(&self, s: f64) -> ([f64; 2], f64) {
+        let fa = &self.fa;
+        let (sin_a, cos_a) = (self.sin_a, self.cos_a);
+        let fp = fa.profile.flank_point_tooth_frame(s);
+        let x = [
+            fa.centre[0] + cos_a * fp.position[0] - sin_a * fp.position[1],
+            fa.centre[1] + sin_a * fp.position[0] + cos_a * fp.position[1],
+        ];
+        let n = [
+            cos_a * fp.normal[0] - sin_a * fp.normal[1],
+            sin_a * fp.normal[0] + cos_a * fp.normal[1],
+        ];
+        let d = fa.modifier.removal_at_flank(s) + fa.offset;
+        ([x[0] - d * n[0], x[1] - d * n[1]], fp.curvature_radius)
+    }
+
+    /// Penetration of a point into B's modified involute, with B's roll length there, the
+    /// tangent's polar angle and its direction (B's outward normal).
+    fn penetration(&self, y: [f64; 2]) -> Option<(f64, f64, f64, [f64; 2])> {
+        let fb = &self.fb;
+        let g_b = fb.side.base;
+        let (phi, l, u) = tangent_from(y, fb.centre, g_b)?;
+        let mut x = fb.angle + fb.side.eta - phi;
+        x -= TAU * ((x - self.rho_b0 / g_b) / TAU).round();
+        let rho = g_b * x;
+        let depth = rho - l - fb.modifier.profile_removal(rho) - fb.offset;
+        Some((depth, rho, phi, u))
+    }
+
+    /// The depth δ(s) of the module docs (−∞ where A's point lies inside B's base circle).
+    fn depth_at(&self, s: f64) -> f64 {
+        self.penetration(self.point_a(s).0)
+            .map_or(f64::NEG_INFINITY, |v| v.0)
+    }
+
+    /// [`Self::point_a`] with one sine–cosine: on the involute A's point is
+    /// g e(φ) + ρ e(φ + π/2), φ = η − ρ/g, its outward normal e(φ + π/2). Agrees with
+    /// [`Self::point_a`] to rounding (~1e-17 m).
+    fn point_a_fast(&self, s: f64) -> ([f64; 2], f64) {
+        let fa = &self.fa;
+        let g = fa.side.base;
+        let rho_a = (2.0 * g * s.max(0.0)).sqrt();
+        let (p, n, curv) = if s <= fa.side.s_end {
+            let (sin, cos) = (fa.side.eta - rho_a / g).sin_cos();
+            (
+                [g * cos - rho_a * sin, g * sin + rho_a * cos],
+                [-sin, cos],
+                rho_a,
+            )
+        } else {
+            let fp = fa.profile.flank_point_tooth_frame(s);
+            (fp.position, fp.normal, fp.curvature_radius)
+        };
+        let (sin_a, cos_a) = (self.sin_a, self.cos_a);
+        let d = fa.modifier.profile_removal(rho_a) + fa.offset;
+        let p = [p[0] - d * n[0], p[1] - d * n[1]];
+        let y = [
+            fa.centre[0] + cos_a * p[0] - sin_a * p[1],
+            fa.centre[1] + sin_a * p[0] + cos_a * p[1],
+        ];
+        (y, curv)
+    }
+
+    /// [`Self::penetration`] with one arctangent and no sine or cosine: the tangent from y
+    /// touches B's base circle at e(φ), and y − C_B = g e(φ) + ℓ e(φ + π/2), so
+    /// e(φ) = (g w + ℓ w⊥)/|w|² with w⊥ = (w_y, −w_x). Returns the depth, B's roll length and
+    /// e(φ); agrees with [`Self::penetration`] to rounding.
+    fn penetration_fast(&self, y: [f64; 2]) -> Option<(f64, f64, [f64; 2])> {
+        let fb = &self.fb;
+        let g_b = fb.side.base;
+        let w = [y[0] - fb.centre[0], y[1] - fb.centre[1]];
+        let d2 = w[0] * w[0] + w[1] * w[1];
+        if d2.is_nan() || d2 <= g_b * g_b {
+            return None;
+        }
+        let l = (d2 - g_b * g_b).sqrt();
+        let e = [(g_b * w[0] + l * w[1]) / d2, (g_b * w[1] - l * w[0]) / d2];
+        let phi = e[1].atan2(e[0]);
+        let mut x = fb.angle + fb.side.eta - phi;
+        x -= TAU * ((x - self.rho_b0 / g_b) / TAU).round();
+        let rho = g_b * x;
+        let depth = rho - l - fb.modifier.profile_removal(rho) - fb.offset;
+        Some((depth, rho, e))
+    }
+
+    /// [`Self::depth_at`] and B's roll length there, for the Newton iteration, from
+    /// [`Self::point_a_fast`] and [`Self::penetration_fast`].
+    fn depth_and_roll(&self, s: f64) -> (f64, f64) {
+        self.penetration_fast(self.point_a_fast(s).0)
+            .map_or((f64::NEG_INFINITY, f64::NAN), |(depth, rho, _)| {
+                (depth, rho)
+            })
+    }
+}
+
 /// The largest penetration of flank A's modified points into flank B's modified involute near the
 /// ideal contact `ideal` (see the module docs); `angles` and `offsets` are A's then B's.
+#[allow(clippy::too_many_arguments)]
 fn refine(
     kin: &MeshKinematics,
     m: &Modified,
@@ -229,6 +373,7 @@ fn refine(
     angles: [f64; 2],
     [off_p, off_g]: [f64; 2],
     ideal: &Geometric,
+    method: Method,
 ) -> Option<Geometric> {
     let pinion = Flank {
         profile: &kin.pinion,
@@ -253,32 +398,6 @@ fn refine(
     fa.angle = angles[0];
     fb.angle = angles[1];
     let (sin_a, cos_a) = fa.angle.sin_cos();
-    // A's modified point and outward normal at flank coordinate s, world frame.
-    let point_a = |s: f64| {
-        let fp = fa.profile.flank_point_tooth_frame(s);
-        let x = [
-            fa.centre[0] + cos_a * fp.position[0] - sin_a * fp.position[1],
-            fa.centre[1] + sin_a * fp.position[0] + cos_a * fp.position[1],
-        ];
-        let n = [
-            cos_a * fp.normal[0] - sin_a * fp.normal[1],
-            sin_a * fp.normal[0] + cos_a * fp.normal[1],
-        ];
-        let d = fa.modifier.removal_at_flank(s) + fa.offset;
-        ([x[0] - d * n[0], x[1] - d * n[1]], fp.curvature_radius)
-    };
-    let g_b = fb.side.base;
-    // Penetration of a point into B's modified involute, with B's roll length there, the
-    // tangent's polar angle and its direction (B's outward normal).
-    let penetration = |y: [f64; 2]| {
-        let (phi, l, u) = tangent_from(y, fb.centre, g_b)?;
-        let mut x = fb.angle + fb.side.eta - phi;
-        x -= TAU * ((x - rho_b0 / g_b) / TAU).round();
-        let rho = g_b * x;
-        let depth = rho - l - fb.modifier.profile_removal(rho) - fb.offset;
-        Some((depth, rho, phi, u))
-    };
-    let depth_at = |s: f64| penetration(point_a(s).0).map_or(f64::NEG_INFINITY, |v| v.0);
     let limits = fa.profile.flank_limits();
     let (s_lo, s_hi) = (limits.form, limits.tip_rounding_end);
     // The flatter of A's surfaces near s0 (a tip contact may move onto the involute below the
@@ -287,11 +406,44 @@ fn refine(
     let rel_radius = 1.0 / (1.0 / rho_a.max(1e-9) + 1.0 / rho_b0.max(1e-9));
     let range = m.p.profile_range + m.g.profile_range;
     let reach = 1.1 * (2.0 * rel_radius * range).sqrt() + 1e-6;
-    let (mut lo, mut hi) = ((s0 - reach).max(s_lo), (s0 + reach).min(s_hi));
+    let (lo, hi) = ((s0 - reach).max(s_lo), (s0 + reach).min(s_hi));
     if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
         return None;
     }
-    if m.measured {
+    let r = Refinement {
+        fa,
+        fb,
+        sin_a,
+        cos_a,
+        rho_b0,
+        curv_a,
+        s0,
+        lo,
+        hi,
+        limits,
+    };
+    let (s, fast_finish) = match method {
+        Method::Exhaustive => (exhaustive(&r, m.measured), false),
+        Method::Fast => match fast(&r, m.measured) {
+            Fast::Flat(removal_a, removal_b) => {
+                let removals = match a {
+                    Member::Pinion => [off_p + removal_a, off_g + removal_b],
+                    Member::Gear => [off_p + removal_b, off_g + removal_a],
+                };
+                return Some(offset_only(ideal, removals));
+            }
+            Fast::At(s) => (s, true),
+            Fast::Undecided => (exhaustive(&r, m.measured), false),
+        },
+    };
+    finish(&r, a, s, fast_finish)
+}
+
+/// The exhaustive search of [`Refinement`]'s bracket for the maximiser of δ(s).
+fn exhaustive(r: &Refinement, measured: bool) -> f64 {
+    let depth_at = |s: f64| r.depth_at(s);
+    let (mut lo, mut hi) = (r.lo, r.hi);
+    if measured {
         // A measured profile need not give a unimodal depth: bracket the best of a scan.
         let n = 32;
         let step = (hi - lo) / f64::from(n);
@@ -310,16 +462,161 @@ fn refine(
     // the derivative polish then locates a smooth one to ~1e-12 m, so that the
     // overlap, the contact point and the lever arms are smooth functions of the configuration
     // to the static Newton's 1e-10 m Jacobian step.
-    let s = polish_max(&depth_at, brent_max(depth_at, lo, hi, 1e-12), lo, hi);
-    let (y, curv) = point_a(s);
-    let (depth, rho_b, phi, u) = penetration(y)?;
+    polish_max(&depth_at, brent_max(depth_at, lo, hi, 1e-12), lo, hi)
+}
+
+/// What [`fast`] found.
+enum Fast {
+    /// Both flanks' removals are constant (A's, B's [m]) wherever the contact can lie.
+    Flat(f64, f64),
+    /// The maximiser, a stationary point of δ away from the removals' breaks.
+    At(f64),
+    /// Neither: the exhaustive search decides.
+    Undecided,
+}
+
+/// The fast path of [`refine`]. First, where neither flank's removal changes over the bracket
+/// (A's roll lengths of [lo, hi]; B's of the flank coordinates s_B0 ± 2 max(s0 − lo, hi − s0):
+/// the foot of B's normal through A's point moves along B as that point moves along A, to a
+/// factor 1 + d/ρ_B with d, its distance from B, far below ρ_B), the contact is the
+/// involute contact moved by the removals, exactly what [`offset_only`] gives: no search.
+/// Otherwise Newton's method on δ'(s) from s0 with the central differences of [`polish_max`]
+/// (h = 1e-7 m), to a step below 1e-12 m. Its fixed point is a stationary point of δ; where no
+/// break of either removal lies within the last stencil it is a smooth maximum and, δ being
+/// unimodal on the bracket for reliefs (which Brent's method assumes as well), the maximiser
+/// the exhaustive search polishes to the same ~1e-12 m. A maximum at a break (the start of a
+/// linear relief), a bracket across a break where δ' jumps up (where δ may have two maxima),
+/// a measured profile, a step that leaves the bracket or goes downhill, a non-negative
+/// curvature, or no convergence in 8 steps: [`Fast::Undecided`].
+fn fast(r: &Refinement, measured: bool) -> Fast {
+    if measured {
+        return Fast::Undecided;
+    }
+    let (fa, fb) = (&r.fa, &r.fb);
+    let roll_a = |s: f64| (2.0 * fa.side.base * s.max(0.0)).sqrt();
+    let g_b = fb.side.base;
+    let s_b0 = r.rho_b0 * r.rho_b0 / (2.0 * g_b);
+    let travel = 2.0 * (r.s0 - r.lo).max(r.hi - r.s0);
+    let roll_b = |s: f64| (2.0 * g_b * s.max(0.0)).sqrt();
+    if let (Some(da), Some(db)) = (
+        fa.modifier.flat_over(roll_a(r.lo), roll_a(r.hi)),
+        fb.modifier
+            .flat_over(roll_b(s_b0 - travel), roll_b(s_b0 + travel)),
+    ) {
+        return Fast::Flat(da, db);
+    }
+    // Below A's rounding a tip relief's removal rises, on the rounding it is held: δ' jumps up
+    // at the rounding's start s_e (likewise where B's roll length passes its involute's end
+    // ρ_e,B under a tip relief). Past such a break the depth is still monotone when the
+    // involute contact lies on the near side: for s0 ≤ s_e, δ(s) = δ_ideal(s) − Δ_A(s_e) −
+    // Δ_B(ρ_B(s)) on the rounding falls from s_e, δ_ideal falling beyond s0 and Δ_B not falling
+    // as ρ_B falls unless B's tip relief reaches below ρ_B0 (mirrored for B's break, which
+    // lies below s0: unless A's tip relief reaches below ρ_A(s0)). Otherwise δ may have a
+    // maximum on either side, and the exhaustive search decides as before.
+    let (breaks_rho_a, breaks_rho_b) = (fa.modifier.breaks(), fb.modifier.breaks());
+    let convex_a = !breaks_rho_a[1].is_nan()
+        && r.lo < fa.side.s_end
+        && r.hi > fa.side.s_end
+        && (r.s0 > fa.side.s_end || breaks_rho_b[0] < r.rho_b0);
+    let rho_e_b = breaks_rho_b[1];
+    let convex_b = rho_e_b >= roll_b(s_b0 - travel)
+        && rho_e_b <= roll_b(s_b0 + travel)
+        && (r.rho_b0 > rho_e_b || breaks_rho_a[0] < roll_a(r.s0));
+    if convex_a || convex_b {
+        return Fast::Undecided;
+    }
+    const H: f64 = 1e-7;
+    let breaks_a = fa
+        .modifier
+        .breaks()
+        .map(|rho| rho * rho / (2.0 * fa.side.base));
+    let breaks_b = fb.modifier.breaks();
+    // Newton's error after a step d is ~|δ‴/(2δ″)| d², and |δ‴/δ″| is at most the larger
+    // curvature of the two surfaces: a step below √(1e-12 m · R_min) leaves ≲ 1e-12 m.
+    let converged = (1e-12 * r.curv_a.min(r.rho_b0)).sqrt();
+    let mut x = predict(r);
+    let mut f_last = f64::NEG_INFINITY;
+    for _ in 0..8 {
+        if !(x - H > r.lo && x + H < r.hi) {
+            return Fast::Undecided;
+        }
+        let (fm, rho_m) = r.depth_and_roll(x - H);
+        let (f0, _) = r.depth_and_roll(x);
+        let (fp, rho_p) = r.depth_and_roll(x + H);
+        let curvature = fp - 2.0 * f0 + fm;
+        if f0 < f_last - 1e-15 || curvature.partial_cmp(&0.0) != Some(Less) {
+            return Fast::Undecided;
+        }
+        let step = -H * (fp - fm) / (2.0 * curvature);
+        if !step.is_finite() {
+            return Fast::Undecided;
+        }
+        // No break within the stencil widened by the step: A's in s, B's in its roll length,
+        // which moves at (ρ₊ − ρ₋)/(2h) per unit of s.
+        let reach = H + step.abs();
+        let reach_b = (rho_p - rho_m).abs() * reach / (2.0 * H);
+        let mid_b = 0.5 * (rho_m + rho_p);
+        let near_break = breaks_a.iter().any(|&b| (b - x).abs() <= reach)
+            || breaks_b.iter().any(|&b| (b - mid_b).abs() <= reach_b);
+        if near_break {
+            return Fast::Undecided;
+        }
+        x += step;
+        f_last = f0;
+        if step.abs() <= converged {
+            return if x > r.lo && x < r.hi {
+                Fast::At(x)
+            } else {
+                Fast::Undecided
+            };
+        }
+    }
+    Fast::Undecided
+}
+
+/// The start of [`fast`]'s Newton iteration: one Newton step from s0 on a model of δ near the
+/// involute contact, where the unmodified depth has its maximum: δ'(s0) = −dΔ_A/ds − dΔ_B/ds,
+/// with dρ_A/ds = g_A/ρ_A on A's involute (0 on its rounding, where the removal is held) and
+/// dρ_B/ds = −g_B/ρ_B (B's contact moves towards its root as A's moves towards its tip, at
+/// the same speed along the flanks), and δ''(s0) = −(1/R_A + 1/R_B), R the radii of curvature
+/// there. Only a start: Newton's steps on δ itself follow.
+fn predict(r: &Refinement) -> f64 {
+    let (fa, fb) = (&r.fa, &r.fb);
+    let (g_a, g_b) = (fa.side.base, fb.side.base);
+    let rho_a = (2.0 * g_a * r.s0.max(0.0)).sqrt();
+    let slope_a = fa.modifier.relief_slope(rho_a) * g_a / rho_a;
+    let slope_b = -fb.modifier.relief_slope(r.rho_b0) * g_b / r.rho_b0;
+    let curvature = -(1.0 / r.curv_a + 1.0 / r.rho_b0);
+    let x = r.s0 + (slope_a + slope_b) / curvature;
+    if x.is_finite() && x > r.lo && x < r.hi {
+        x
+    } else {
+        r.s0
+    }
+}
+
+/// The contact of [`Refinement`] at A's flank coordinate `s`.
+/// `fast`: from [`Refinement::point_a_fast`] and [`Refinement::penetration_fast`] (the same
+/// to rounding), else as the exhaustive search always did.
+fn finish(r: &Refinement, a: Member, s: f64, fast: bool) -> Option<Geometric> {
+    let fb = &r.fb;
+    let g_b = fb.side.base;
+    let (y, curv, depth, rho_b, e, u) = if fast {
+        let (y, curv) = r.point_a_fast(s);
+        let (depth, rho_b, e) = r.penetration_fast(y)?;
+        (y, curv, depth, rho_b, e, [-e[1], e[0]])
+    } else {
+        let (y, curv) = r.point_a(s);
+        let (depth, rho_b, phi, u) = r.penetration(y)?;
+        (y, curv, depth, rho_b, [phi.cos(), phi.sin()], u)
+    };
     let removal_b = fb.modifier.profile_removal(rho_b) + fb.offset;
     let xb = [
-        fb.centre[0] + g_b * phi.cos() + (rho_b - removal_b) * u[0],
-        fb.centre[1] + g_b * phi.sin() + (rho_b - removal_b) * u[1],
+        fb.centre[0] + g_b * e[0] + (rho_b - removal_b) * u[0],
+        fb.centre[1] + g_b * e[1] + (rho_b - removal_b) * u[1],
     ];
     let s_b = rho_b * rho_b / (2.0 * g_b);
-    let on_rounding = s > limits.involute_end;
+    let on_rounding = s > r.limits.involute_end;
     Some(match a {
         Member::Pinion => Geometric {
             kind: if on_rounding {
