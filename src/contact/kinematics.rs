@@ -362,14 +362,16 @@ fn find_contacts_by(
     out: &mut Vec<Contact>,
 ) {
     out.clear();
-    let window = CandidateWindow::near_the_flanks(margin);
+    let window = CandidateWindow {
+        method,
+        ..CandidateWindow::near_the_flanks(margin)
+    };
     search(
         kin,
         gamma_pinion,
         gamma_gear,
         deflection,
         window,
-        method,
         |c, teeth, geo| out.push(contact(c, teeth, &geo)),
     );
 }
@@ -389,6 +391,8 @@ struct CandidateWindow {
     padding_pitches: f64,
     /// Contacts with overlap ≤ −margin [m] are dropped.
     margin: f64,
+    /// How a modified pair's contact is located.
+    method: modified::Method,
 }
 
 impl CandidateWindow {
@@ -397,6 +401,7 @@ impl CandidateWindow {
         Self {
             padding_pitches: FIND_PADDING_PITCHES,
             margin,
+            method: modified::Method::Fast,
         }
     }
     /// Every pair with a point on both flanks, up to a whole pitch past the tips
@@ -405,6 +410,7 @@ impl CandidateWindow {
         Self {
             padding_pitches: 1.0,
             margin: 1.0,
+            method: modified::Method::Fast,
         }
     }
 }
@@ -447,7 +453,6 @@ fn search(
     gamma_gear: f64,
     deflection: &BearingDeflection,
     window: CandidateWindow,
-    method: modified::Method,
     mut emit: impl FnMut(&Centres, Teeth, Geometric),
 ) {
     let margin = window.margin;
@@ -455,16 +460,7 @@ fn search(
         return;
     }
     if let Some(m) = kin.modified.as_deref() {
-        return modified::search(
-            kin,
-            m,
-            gamma_pinion,
-            gamma_gear,
-            deflection,
-            window,
-            method,
-            emit,
-        );
+        return modified::search(kin, m, gamma_pinion, gamma_gear, deflection, window, emit);
     }
     let Some(c) = centres(kin, deflection) else {
         return;
@@ -637,7 +633,6 @@ pub fn back_flank_clearance(
         m.gamma_gear,
         &m.deflection,
         window,
-        modified::Method::Fast,
         |_, _, geo| worst = worst.max(geo.overlap),
     );
     -worst
@@ -738,6 +733,7 @@ mod tests {
         let window = CandidateWindow {
             padding_pitches,
             margin,
+            method: modified::Method::Fast,
         };
         search(
             kin,
@@ -745,7 +741,6 @@ mod tests {
             gamma.1,
             deflection,
             window,
-            modified::Method::Fast,
             |c, teeth, geo| out.push(contact(c, teeth, &geo)),
         );
         out

@@ -537,7 +537,7 @@ impl FlankModifier {
     /// None; always None with a measured profile.
     pub fn flat_over(&self, lo: f64, hi: f64) -> Option<f64> {
         let m = &self.modification;
-        if !m.measured_profile.is_empty() || !(lo <= hi) {
+        if !m.measured_profile.is_empty() || lo.partial_cmp(&hi).is_none_or(|o| o.is_gt()) {
             return None;
         }
         let rho_e = self.involute_end_roll_length;
@@ -604,6 +604,51 @@ mod tests {
         assert!((rows[1].0 - 11e-3).abs() < 1e-15 && (rows[1].1 - 3e-6).abs() < 1e-18);
         assert!(parse_profile_csv("a,b\n1,2\n").is_err());
         assert!(parse_profile_csv("roll_length_mm,deviation_um\n1,x\n").is_err());
+    }
+
+    #[test]
+    fn flat_intervals_breaks_and_slopes_follow_the_relief_definitions() {
+        // Active start 10 mm, involute end 30 mm; tip relief 20 µm over 5 mm (start 25 mm),
+        // parabolic root relief 8 µm over 4 mm (start 14 mm).
+        let m = FlankModification {
+            tip_relief: Relief {
+                amount: 20e-6,
+                roll_length: 5e-3,
+                shape: ReliefShape::Linear,
+            },
+            root_relief: Relief {
+                amount: 8e-6,
+                roll_length: 4e-3,
+                shape: ReliefShape::Parabolic,
+            },
+            ..Default::default()
+        };
+        let f = FlankModifier::new(&m, 10e-3, 30e-3, 9e-3, 0.05, 0.055);
+        assert_eq!(f.breaks(), [30e-3 - 5e-3, 30e-3, 10e-3 + 4e-3]);
+        assert_eq!(f.flat_over(14e-3, 24.9e-3), Some(0.0));
+        assert_eq!(f.flat_over(13.9e-3, 20e-3), None);
+        assert_eq!(f.flat_over(20e-3, 25.1e-3), None);
+        // On the rounding only: the removal held at the involute's end, C_a.
+        assert_eq!(f.flat_over(30e-3, 31e-3), Some(f.profile_removal(30e-3)));
+        assert!((f.profile_removal(30e-3) - 20e-6).abs() < 1e-18);
+        assert_eq!(f.flat_over(20e-3, 19e-3), None);
+        // The slope against central differences of the removal (h = 1 µm: the parabola's
+        // difference quotient is exact, the line's too, away from the breaks).
+        for rho in [11e-3, 12.5e-3, 18e-3, 26e-3, 29e-3, 30.5e-3] {
+            let h = 1e-6;
+            let fd = (f.profile_removal(rho + h) - f.profile_removal(rho - h)) / (2.0 * h);
+            assert!((f.relief_slope(rho) - fd).abs() < 1e-9, "{rho}: {fd}");
+        }
+        let none = FlankModifier::new(
+            &FlankModification::default(),
+            10e-3,
+            30e-3,
+            9e-3,
+            0.05,
+            0.055,
+        );
+        assert!(none.breaks().iter().all(|b| b.is_nan()));
+        assert_eq!(none.flat_over(0.0, 1.0), Some(0.0));
     }
 
     #[test]

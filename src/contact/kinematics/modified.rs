@@ -102,7 +102,6 @@ pub(super) fn search(
     gamma_gear: f64,
     deflection: &BearingDeflection,
     window: CandidateWindow,
-    method: Method,
     mut emit: impl FnMut(&Centres, Teeth, Geometric),
 ) {
     let margin = window.margin;
@@ -202,7 +201,7 @@ pub(super) fn search(
                 Member::Pinion => [angle_p, angle_g],
                 Member::Gear => [angle_g, angle_p],
             };
-            refine(kin, m, &c, a, angles, offsets, &ideal, method)
+            refine(kin, m, &c, a, angles, offsets, &ideal, window.method)
         } else {
             Some(offset_only(&ideal, offsets))
         };
