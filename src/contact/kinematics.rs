@@ -317,8 +317,55 @@ pub fn find_contacts(
     margin: f64,
     out: &mut Vec<Contact>,
 ) {
+    find_contacts_by(
+        kin,
+        gamma_pinion,
+        gamma_gear,
+        deflection,
+        margin,
+        modified::Method::Fast,
+        out,
+    );
+}
+
+/// [`find_contacts`] with each modified pair's contact found by the exhaustive search (Brent's
+/// method and the derivative polish on every pair, no fast path): the reference that
+/// `tests/modified_search.rs` holds the fast path to. Identical to [`find_contacts`] for
+/// unmodified flanks.
+#[doc(hidden)]
+pub fn find_contacts_exhaustive(
+    kin: &MeshKinematics,
+    gamma_pinion: f64,
+    gamma_gear: f64,
+    deflection: &BearingDeflection,
+    margin: f64,
+    out: &mut Vec<Contact>,
+) {
+    find_contacts_by(
+        kin,
+        gamma_pinion,
+        gamma_gear,
+        deflection,
+        margin,
+        modified::Method::Exhaustive,
+        out,
+    );
+}
+
+fn find_contacts_by(
+    kin: &MeshKinematics,
+    gamma_pinion: f64,
+    gamma_gear: f64,
+    deflection: &BearingDeflection,
+    margin: f64,
+    method: modified::Method,
+    out: &mut Vec<Contact>,
+) {
     out.clear();
-    let window = CandidateWindow::near_the_flanks(margin);
+    let window = CandidateWindow {
+        method,
+        ..CandidateWindow::near_the_flanks(margin)
+    };
     search(
         kin,
         gamma_pinion,
@@ -344,6 +391,8 @@ struct CandidateWindow {
     padding_pitches: f64,
     /// Contacts with overlap ≤ −margin [m] are dropped.
     margin: f64,
+    /// How a modified pair's contact is located.
+    method: modified::Method,
 }
 
 impl CandidateWindow {
@@ -352,6 +401,7 @@ impl CandidateWindow {
         Self {
             padding_pitches: FIND_PADDING_PITCHES,
             margin,
+            method: modified::Method::Fast,
         }
     }
     /// Every pair with a point on both flanks, up to a whole pitch past the tips
@@ -360,6 +410,7 @@ impl CandidateWindow {
         Self {
             padding_pitches: 1.0,
             margin: 1.0,
+            method: modified::Method::Fast,
         }
     }
 }
@@ -682,6 +733,7 @@ mod tests {
         let window = CandidateWindow {
             padding_pitches,
             margin,
+            method: modified::Method::Fast,
         };
         search(
             kin,
