@@ -150,11 +150,16 @@ const TE_COLOUR: egui::Color32 = egui::Color32::from_rgb(90, 170, 255);
 const CURSOR_COLOUR: egui::Color32 = egui::Color32::from_gray(200);
 const CURSOR_NAME: &str = "frame shown";
 
+/// The legend's name of the lines of one kind of contact event ("exit events").
+fn event_series(kind: EventKind) -> String {
+    format!("{} events", kind.name())
+}
+
 /// The frame cursor and the contact events' lines, as legend entries (each kind once).
 fn mark_entries(cursor_deg: Option<f64>, event_marks: &[(f64, EventKind)]) -> Vec<Entry> {
     let mut entries: Vec<Entry> = event_marks
         .iter()
-        .map(|&(_, kind)| Entry::new(kind.name(), super::events_panel::colour(kind)))
+        .map(|&(_, kind)| Entry::new(event_series(kind), super::events_panel::colour(kind)))
         .collect();
     if cursor_deg.is_some() {
         entries.push(Entry::new(CURSOR_NAME, CURSOR_COLOUR));
@@ -183,9 +188,10 @@ pub fn plots_ui(
     // The frame shown, and a thin line of its kind's colour at each contact event.
     let marks = |plot: &mut egui_plot::PlotUi<'_>, hidden: &Hidden| {
         for &(x, kind) in event_marks {
-            if !hidden.hides(kind.name()) {
+            let name = event_series(kind);
+            if !hidden.hides(&name) {
                 plot.vline(
-                    VLine::new(kind.name(), x)
+                    VLine::new(name, x)
                         .color(super::events_panel::colour(kind))
                         .width(1.0),
                 );
