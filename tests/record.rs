@@ -8,17 +8,17 @@
 //! depending on the solver, so this file checks the recorder alone.
 #![cfg(feature = "rerun")]
 
+mod common;
+use common::rrd::{decode, entity, scalars};
 use gearscope::contact::{scene_static, ContactKind, MeshKinematics};
 use gearscope::dynamics::{BearingForce, BearingForces};
 use gearscope::geometry::GearPair;
 use gearscope::record::{self, paths, CriticalSpeed, RecordSettings, SweepPoint};
 use gearscope::scene::{ContactFrame, Pose, SceneFrame, SceneStatic};
 use gearscope::Params;
-use rerun::external::re_log_encoding::DecoderApp;
 use rerun::log::{Chunk, LogMsg};
 use std::collections::{BTreeMap, BTreeSet};
 use std::f64::consts::{PI, TAU};
-use std::io::BufReader;
 use std::path::Path;
 
 /// Largest segment of the drawn tooth outlines [m]: 0.1 mm, 1/50 of the module.
@@ -134,47 +134,6 @@ fn record_to_file(
     let summary = record::log_frames(&rec, scene, frames, settings).expect("frames");
     let size = record::save_atomically(path, &storage).expect("save");
     (size, summary)
-}
-
-/// The recording's data chunks (the recording store, not the blueprint), decoded from the file
-/// with the SDK's decoder.
-fn decode(path: &Path) -> Vec<Chunk> {
-    let file = std::fs::File::open(path).expect("open rrd");
-    let mut chunks = Vec::new();
-    for msg in DecoderApp::decode_eager(BufReader::new(file)).expect("rrd header") {
-        if let LogMsg::ArrowMsg(store, arrow) = msg.expect("decodable message") {
-            if store.is_recording() {
-                chunks.push(Chunk::from_arrow_msg(&arrow).expect("chunk"));
-            }
-        }
-    }
-    chunks
-}
-
-fn entity(chunk: &Chunk) -> String {
-    chunk
-        .entity_path()
-        .to_string()
-        .trim_start_matches('/')
-        .to_string()
-}
-
-/// (time [ns], value) of every Scalars row of `path`, sorted by time.
-fn scalars(chunks: &[Chunk], path: &str) -> Vec<(i64, f64)> {
-    let component = rerun::Scalars::descriptor_scalars().component;
-    let mut rows = Vec::new();
-    for chunk in chunks
-        .iter()
-        .filter(|c| entity(c) == path && !c.is_static())
-    {
-        let times = chunk.iter_component_indices(paths::TIME.into(), component);
-        let values = chunk.iter_slices::<f64>(component);
-        for ((t, _), v) in times.zip(values) {
-            rows.push((t.as_i64(), v[0]));
-        }
-    }
-    rows.sort_by_key(|r| r.0);
-    rows
 }
 
 fn temp_rrd(dir: &tempfile::TempDir, name: &str) -> std::path::PathBuf {

@@ -4,13 +4,12 @@
 //! compared with the same sweep's `--spectra` CSV, an output written by another path.
 #![cfg(feature = "rerun")]
 
+mod common;
+use common::rrd::{decode, entity};
 use gearscope::analysis::spectrum::Signal;
 use gearscope::record::{paths, spectra};
-use rerun::external::re_log_encoding::DecoderApp;
-use rerun::log::{Chunk, LogMsg};
+use rerun::log::Chunk;
 use std::collections::BTreeSet;
-use std::io::BufReader;
-use std::path::Path;
 use std::process::Command;
 
 fn ok(args: &[&str]) {
@@ -27,44 +26,9 @@ fn ok(args: &[&str]) {
     );
 }
 
-/// The recording's data chunks, decoded with the SDK's decoder (as tests/record.rs does).
-fn decode(path: &Path) -> Vec<Chunk> {
-    let file = std::fs::File::open(path).expect("open rrd");
-    let mut chunks = Vec::new();
-    for msg in DecoderApp::decode_eager(BufReader::new(file)).expect("rrd header") {
-        if let LogMsg::ArrowMsg(store, arrow) = msg.expect("decodable message") {
-            if store.is_recording() {
-                chunks.push(Chunk::from_arrow_msg(&arrow).expect("chunk"));
-            }
-        }
-    }
-    chunks
-}
-
-fn entity(chunk: &Chunk) -> String {
-    chunk
-        .entity_path()
-        .to_string()
-        .trim_start_matches('/')
-        .to_string()
-}
-
 /// (rpm, value) of every Scalars row of `path` on the `rpm` timeline.
 fn rpm_scalars(chunks: &[Chunk], path: &str) -> Vec<(i64, f64)> {
-    let component = rerun::Scalars::descriptor_scalars().component;
-    let mut rows = Vec::new();
-    for chunk in chunks
-        .iter()
-        .filter(|c| entity(c) == path && !c.is_static())
-    {
-        let times = chunk.iter_component_indices(paths::RPM.into(), component);
-        let values = chunk.iter_slices::<f64>(component);
-        for ((t, _), v) in times.zip(values) {
-            rows.push((t.as_i64(), v[0]));
-        }
-    }
-    rows.sort_by_key(|r| r.0);
-    rows
+    common::rrd::scalars_on(chunks, path, paths::RPM)
 }
 
 #[test]

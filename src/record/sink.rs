@@ -21,10 +21,19 @@ use std::time::Duration;
 /// The application id of every gearscope recording.
 pub const APPLICATION_ID: &str = "gearscope";
 
+/// How a file recording is cut into chunks: by size only (the SDK's default 2 MiB), never by
+/// the clock. The SDK's default also flushes every 200 ms, so the same run gave different
+/// chunks, and sizes, on a busy machine; now the same run is cut into the same chunks.
+const FILE_BATCHING: rerun::log::ChunkBatcherConfig = rerun::log::ChunkBatcherConfig {
+    flush_tick: Duration::MAX,
+    ..rerun::log::ChunkBatcherConfig::DEFAULT
+};
+
 /// A recording stream whose messages stay in memory until [`save_atomically`] (or a test) takes
 /// them.
 pub fn memory_recording() -> Result<(RecordingStream, MemorySinkStorage)> {
     rerun::RecordingStreamBuilder::new(APPLICATION_ID)
+        .batcher_config(FILE_BATCHING)
         .memory()
         .map_err(|e| sdk_error("in memory", e))
 }

@@ -3,6 +3,9 @@
 //! with `mod common;`; not every file uses every item.
 #![allow(dead_code)]
 
+#[cfg(feature = "rerun")]
+pub mod rrd;
+
 use gearscope::compliance::{ComplianceSettings, FeMesh};
 use gearscope::geometry::GearPair;
 use gearscope::Params;
