@@ -179,6 +179,31 @@ fn sweep_writes_its_figure_waterfall_and_spectra_and_campbell_draws_the_sweep_on
             "amplitude [dB re 1 N]",
         ],
     );
+    // The same waterfall over frequency.
+    let water_hz = p("waterfall_hz.svg");
+    ok(&[
+        "sweep",
+        "--model",
+        "linear",
+        "--from",
+        "1000",
+        "--to",
+        "3000",
+        "--step",
+        "1000",
+        "--spectra-plot",
+        &water_hz,
+        "--spectra-axis",
+        "hz",
+    ]);
+    check_svg(
+        Path::new(&water_hz),
+        &[
+            "pinion speed n [rpm]",
+            "frequency f [Hz]",
+            "amplitude [dB re 1 N]",
+        ],
+    );
     // The long format: a header, then one row per speed × signal × line up to 5 z_p = 100.
     let text = std::fs::read_to_string(&spectra).unwrap();
     let mut lines = text.lines();
@@ -234,7 +259,7 @@ fn sweep_writes_its_figure_waterfall_and_spectra_and_campbell_draws_the_sweep_on
         ],
     );
     // Nothing but the asked files.
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 5);
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 6);
 }
 
 #[test]

@@ -60,6 +60,11 @@ fn titles(stem: &str) -> &'static [&'static str] {
             "order of the pinion rotation [-]",
             "amplitude [dB re 1 N]",
         ],
+        "waterfall_hz" => &[
+            "pinion speed n [rpm]",
+            "frequency f [Hz]",
+            "amplitude [dB re 1 N]",
+        ],
         "campbell" => &[
             "pinion speed n [rpm]",
             "frequency [Hz]",
@@ -114,8 +119,9 @@ fn report_writes_every_file_its_index_names_and_each_figure_is_a_real_figure() {
         .iter()
         .filter_map(|n| n.strip_suffix(".png"))
         .collect();
-    // Figs 6, 7, 8–15 (three sweeps), spectra, waterfall, friction estimate, Campbell, K_v.
-    assert_eq!(stems.len(), 10, "{stems:?}");
+    // Figs 6, 7, 8–15 (three sweeps), spectra, the waterfall over order and over frequency,
+    // friction estimate, Campbell, K_v.
+    assert_eq!(stems.len(), 11, "{stems:?}");
     for stem in stems {
         let (w, h, var) = png_stats(&out.join(format!("{stem}.png")));
         assert_eq!((w, h), (800, 600), "{stem}.png");

@@ -385,7 +385,7 @@ fn sweep_sections(
     r.csv("waterfall.csv", &super::sweep::spectra_csv(&waterfall))?;
     #[cfg(feature = "plot")]
     {
-        use crate::plot::figures::{sweep_chart, waterfall_map};
+        use crate::plot::figures::{sweep_chart, waterfall_map, waterfall_map_hz};
         r.figure(
             "sweep_mu005",
             &sweep_chart(
@@ -397,6 +397,9 @@ fn sweep_sections(
         let map = waterfall_map(&waterfall, Signal::GearBearingNormal)
             .ok_or_else(|| anyhow::anyhow!("the waterfall has no gear bearing force spectra"))?;
         r.figure("waterfall", &map)?;
+        let map = waterfall_map_hz(&waterfall, Signal::GearBearingNormal)
+            .ok_or_else(|| anyhow::anyhow!("the waterfall has no gear bearing force spectra"))?;
+        r.figure("waterfall_hz", &map)?;
     }
     r.entries.push(Entry {
         title: "Speed sweep, μ = 0.05, elastic bearings".into(),
@@ -416,6 +419,16 @@ fn sweep_sections(
                holds every signal."
             .into(),
         figure: Some("waterfall".into()),
+        csv: vec!["waterfall.csv".into()],
+    });
+    r.entries.push(Entry {
+        title: "The same waterfall over speed and frequency".into(),
+        paper: "— (issue 14)",
+        what: "Each speed's orders at order · n / 60 Hz: the mesh harmonics are rays from the \
+               origin, and a resonance is a horizontal band at its natural frequency, where \
+               the rays light up as they cross it (the Campbell diagram's picture, measured)."
+            .into(),
+        figure: Some("waterfall_hz".into()),
         csv: vec!["waterfall.csv".into()],
     });
     for (stem, title, paper, p, stiff, what) in [

@@ -49,6 +49,10 @@ pub struct Args {
     /// FILE.svg.
     #[arg(long, value_name = "FILE")]
     pub spectra_plot: Option<PathBuf>,
+    /// The y axis of --spectra-plot: `order` (orders of the pinion rotation) or `hz` (each
+    /// speed's orders at order · n / 60 Hz).
+    #[arg(long, value_enum, default_value_t = SpectraAxis::Order)]
+    pub spectra_axis: SpectraAxis,
     /// The signal of --spectra-plot (a signal name of the spectra CSV).
     #[arg(long, default_value = "gear_bearing_normal", value_parser = signal_name)]
     pub spectra_signal: String,
@@ -163,6 +167,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             &status.output_path(path),
             w,
             signal_of(&args.spectra_signal),
+            args.spectra_axis,
         )?;
     }
     if let Some(path) = &args.out {
@@ -588,14 +593,27 @@ fn write_sweep_plot(
     crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
 }
 
+/// The y axis of the waterfall figure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SpectraAxis {
+    /// Orders of the pinion rotation.
+    Order,
+    /// Frequency [Hz].
+    Hz,
+}
+
 #[cfg(feature = "plot")]
 fn write_waterfall_plot(
     path: &std::path::Path,
     w: &Waterfall,
     signal: Signal,
+    axis: SpectraAxis,
 ) -> anyhow::Result<()> {
-    let map = crate::plot::figures::waterfall_map(w, signal)
-        .ok_or_else(|| anyhow::anyhow!("--spectra-plot: no {} spectra to draw", signal.name()))?;
+    let map = match axis {
+        SpectraAxis::Order => crate::plot::figures::waterfall_map(w, signal),
+        SpectraAxis::Hz => crate::plot::figures::waterfall_map_hz(w, signal),
+    }
+    .ok_or_else(|| anyhow::anyhow!("--spectra-plot: no {} spectra to draw", signal.name()))?;
     crate::plot::draw_figure(&map, path, crate::plot::DEFAULT_SIZE)
 }
 
@@ -614,6 +632,7 @@ fn write_waterfall_plot(
     path: &std::path::Path,
     _w: &Waterfall,
     _signal: Signal,
+    _axis: SpectraAxis,
 ) -> anyhow::Result<()> {
     super::check_figure_flag("--spectra-plot", Some(path))
 }

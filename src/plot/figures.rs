@@ -301,6 +301,18 @@ pub fn waterfall_map(w: &Waterfall, signal: Signal) -> Option<HeatMap> {
         y: orders,
         values,
         range: Some((top - WATERFALL_RANGE_DB, top)),
+        column_scale: None,
+    })
+}
+
+/// [`waterfall_map`] over speed and frequency: each speed's orders drawn at order · n / 60 Hz.
+pub fn waterfall_map_hz(w: &Waterfall, signal: Signal) -> Option<HeatMap> {
+    let map = waterfall_map(w, signal)?;
+    Some(HeatMap {
+        title: format!("Waterfall: {} over speed and frequency", signal.label()),
+        y_label: "frequency f [Hz]".into(),
+        column_scale: Some(map.x.iter().map(|rpm| rpm / 60.0).collect()),
+        ..map
     })
 }
 

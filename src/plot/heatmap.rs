@@ -24,6 +24,9 @@ pub struct HeatMap {
     pub values: Vec<Vec<f64>>,
     /// Colour range (low, high); `None`: the finite values' range.
     pub range: Option<(f64, f64)>,
+    /// Per column, a factor on its y values (`None`: 1): the waterfall over frequency draws
+    /// column i's orders at order × n_i / 60 Hz, so each column keeps its own cells.
+    pub column_scale: Option<Vec<f64>>,
 }
 
 /// Edges of the cells around increasing centres `c`: midpoints, the ends half a spacing out.
@@ -65,6 +68,14 @@ impl HeatMap {
         })
     }
 
+    /// The corners of cell (`i`, `j`): between the midpoints of its neighbours in x and in y,
+    /// the y edges times its column's scale.
+    pub fn cell(&self, i: usize, j: usize) -> [(f64, f64); 2] {
+        let (xe, ye) = (edges(&self.x), edges(&self.y));
+        let f = self.column_scale.as_ref().map_or(1.0, |s| s[i]);
+        [(xe[i], f * ye[j]), (xe[i + 1], f * ye[j + 1])]
+    }
+
     fn check(&self) -> anyhow::Result<()> {
         if self.x.is_empty() || self.y.is_empty() {
             anyhow::bail!("nothing to plot: an empty colour map");
@@ -72,6 +83,11 @@ impl HeatMap {
         if self.values.len() != self.x.len() || self.values.iter().any(|c| c.len() != self.y.len())
         {
             anyhow::bail!("colour map: values do not match the grid");
+        }
+        if let Some(s) = &self.column_scale {
+            if s.len() != self.x.len() || s.iter().any(|f| !(f.is_finite() && *f > 0.0)) {
+                anyhow::bail!("colour map: a column scale for every column, each finite and > 0");
+            }
         }
         Ok(())
     }
@@ -96,8 +112,13 @@ impl Figure for HeatMap {
         let bar_width = 190.min(w / 4);
         let (main, bar) = root.split_horizontally(w - bar_width);
         let (xe, ye) = (edges(&self.x), edges(&self.y));
+        let scale = |i: usize| self.column_scale.as_ref().map_or(1.0, |s| s[i]);
         let (x0, x1) = (xe[0], xe[xe.len() - 1]);
-        let (y0, y1) = (ye[0], ye[ye.len() - 1]);
+        let scales = (0..self.x.len()).map(scale);
+        let (lo, hi) = scales.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), f| {
+            (a.min(f), b.max(f))
+        });
+        let (y0, y1) = ((ye[0] * lo).min(ye[0] * hi), ye[ye.len() - 1] * hi);
         let mut c = ChartBuilder::on(&main)
             .caption(&self.title, ("sans-serif", 30))
             .margin(20)
@@ -110,12 +131,7 @@ impl Figure for HeatMap {
                 col.iter()
                     .enumerate()
                     .filter(|(_, v)| v.is_finite())
-                    .map(|(j, &v)| {
-                        Rectangle::new(
-                            [(xe[i], ye[j]), (xe[i + 1], ye[j + 1])],
-                            colour(v, range).filled(),
-                        )
-                    }),
+                    .map(|(j, &v)| Rectangle::new(self.cell(i, j), colour(v, range).filled())),
             )
             .map_err(err)?;
         }
@@ -168,6 +184,30 @@ mod tests {
     fn cell_edges_lie_midway_and_half_a_spacing_beyond_the_ends() {
         assert_eq!(edges(&[1.0, 2.0, 4.0]), vec![0.5, 1.5, 3.0, 5.0]);
         assert_eq!(edges(&[3.0]), vec![2.5, 3.5]);
+    }
+
+    #[test]
+    fn a_column_scale_puts_each_order_at_its_frequency() {
+        // The waterfall over frequency: orders 10, 20, 30 at 1000 and 3000 rpm, each column
+        // scaled by n / 60; order 20 at 3000 rpm is f = 20 · 3000 / 60 = 1000 Hz.
+        let map = HeatMap {
+            x: vec![1000.0, 3000.0],
+            y: vec![10.0, 20.0, 30.0],
+            values: vec![vec![0.0; 3]; 2],
+            column_scale: Some(vec![1000.0 / 60.0, 3000.0 / 60.0]),
+            ..HeatMap::default()
+        };
+        let [(_, f0), (_, f1)] = map.cell(1, 1);
+        assert!((f0 - 15.0 * 50.0).abs() < 1e-9 && (f1 - 25.0 * 50.0).abs() < 1e-9);
+        assert!(f0 < 1000.0 && 1000.0 < f1);
+        let [(x0, _), (x1, _)] = map.cell(0, 0);
+        assert_eq!((x0, x1), (0.0, 2000.0));
+        assert!(map.check().is_ok());
+        let bad = HeatMap {
+            column_scale: Some(vec![1.0]),
+            ..map
+        };
+        assert!(bad.check().is_err(), "a scale for every column");
     }
 
     #[test]
