@@ -33,8 +33,10 @@ pub struct Args {
     /// Start a speed sweep at once, `FROM:TO:STEP` in rpm (e.g. `600:7000:50`), on the sweep tab.
     #[arg(long, value_name = "FROM:TO:STEP")]
     pub sweep: Option<String>,
-    /// Plot shown first: `tooth-forces`, `bearing-forces`, `overlap`, `te` or `sweep`.
-    #[arg(long, value_parser = ["tooth-forces", "bearing-forces", "overlap", "te", "sweep"])]
+    /// Plot shown first: `tooth-forces`, `bearing-forces`, `overlap`, `te`, `sweep`,
+    /// `spectrum`, `waterfall`, `campbell` or `dynamic-factor`.
+    #[arg(long, value_parser = ["tooth-forces", "bearing-forces", "overlap", "te", "sweep",
+        "spectrum", "waterfall", "campbell", "dynamic-factor"])]
     pub plot: Option<String>,
 }
 
@@ -91,6 +93,10 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
                 "overlap" => PlotTab::Overlap,
                 "te" => PlotTab::TransmissionError,
                 "sweep" => PlotTab::Sweep,
+                "spectrum" => PlotTab::Spectrum,
+                "waterfall" => PlotTab::Waterfall,
+                "campbell" => PlotTab::Campbell,
+                "dynamic-factor" => PlotTab::DynamicFactor,
                 _ => PlotTab::ToothForces,
             }),
         },
