@@ -6,6 +6,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearscope::analysis::sweep::{sweep, SweepSettings};
+use gearscope::analysis::waterfall::{sweep_with_spectra, WaterfallSettings};
 use gearscope::compliance::{ComplianceSettings, FeMesh};
 use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
 use gearscope::geometry::basic::GearPair;
@@ -31,6 +32,17 @@ fn reduced_sweep(c: &mut Criterion) {
     group.bench_function(
         "9 speeds 600-7000 rpm to steady state (finite-element mesh)",
         |b| b.iter(|| sweep(&fe, &params, &settings, &|_| {}, &cancel).expect("sweep")),
+    );
+    // The same sweep keeping every speed's spectra (the waterfall, issue 14: < 5 % more).
+    let spectra = WaterfallSettings::for_params(&params);
+    group.bench_function(
+        "9 speeds 600-7000 rpm to steady state with spectra (finite-element mesh)",
+        |b| {
+            b.iter(|| {
+                sweep_with_spectra(&fe, &params, &settings, &spectra, &|_| {}, &cancel)
+                    .expect("sweep")
+            })
+        },
     );
     group.bench_function(
         "9 speeds 600-7000 rpm to steady state (linear stand-in mesh)",

@@ -385,3 +385,33 @@ fn an_interrupted_sweep_marks_its_spectra_and_figure_partial() {
     names.sort();
     assert_eq!(names, ["spectra.partial.csv", "sweep.partial.svg"]);
 }
+
+/// `stiffness --plot` (FE model, 6 positions) and `friction-estimate --plot` (linear stand-in)
+/// write their figures: the asked size, not blank, the axis titles in the SVG.
+#[test]
+fn stiffness_and_friction_estimate_write_their_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let (stiff_png, stiff_svg, fric) = (p("stiffness.png"), p("stiffness.svg"), p("friction.svg"));
+    for path in [&stiff_png, &stiff_svg] {
+        ok(&["stiffness", "--steps", "6", "--plot", path]);
+    }
+    check_png(Path::new(&stiff_png));
+    check_svg(
+        Path::new(&stiff_svg),
+        &[
+            "pinion angle Γp [°]",
+            "mesh stiffness ΣF/δ [1e8 N/m]",
+            "ISO 6336-1: c_γα b",
+        ],
+    );
+    ok(&["friction-estimate", "--model", "linear", "--plot", &fric]);
+    check_svg(
+        Path::new(&fric),
+        &[
+            "pinion speed n [rpm]",
+            "bearing force, frictional, peak-to-peak [N]",
+            "pinion, estimate at ω_p,f / i (eq 47)",
+        ],
+    );
+}

@@ -277,6 +277,18 @@ pub struct Record {
     pub rotation_hz: f64,
 }
 
+thread_local! {
+    /// One FFT planner per thread: it keeps the plans it made, so a sweep's many records of the
+    /// same length (every signal at every speed) are planned once per worker thread.
+    static PLANNER: std::cell::RefCell<RealFftPlanner<f64>> =
+        std::cell::RefCell::new(RealFftPlanner::new());
+}
+
+/// The forward real FFT of length `n`, from this thread's planner.
+fn forward_plan(n: usize) -> std::sync::Arc<dyn realfft::RealToComplex<f64>> {
+    PLANNER.with(|p| p.borrow_mut().plan_fft_forward(n))
+}
+
 /// The amplitude spectrum of `record` (module docs): rectangular when the record covers a whole
 /// number of periods within `settings.periodicity_tolerance`, Hann-windowed otherwise.
 pub fn amplitude_spectrum(record: &Record, settings: &SpectrumSettings) -> Result<Spectrum> {
@@ -325,7 +337,7 @@ pub fn amplitude_spectrum(record: &Record, settings: &SpectrumSettings) -> Resul
             sum
         }
     };
-    let fft = RealFftPlanner::<f64>::new().plan_fft_forward(n);
+    let fft = forward_plan(n);
     let mut output = fft.make_output_vec();
     fft.process(&mut input, &mut output)
         .map_err(|e| Error::out_of_range("spectrum record", n, format!("an FFT: {e}")))?;

@@ -22,6 +22,10 @@ pub struct Args {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Draw the estimate at its speeds (points), and the --sweep-csv's frictional curves when
+    /// given, to FILE.png or FILE.svg.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
     #[command(flatten)]
     pub model: super::run::ModelArgs,
 }
@@ -50,6 +54,10 @@ struct EstimateJson {
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
+    super::check_plot_flag(args.plot.as_deref())?;
+    if let Some(path) = &args.plot {
+        super::prepare_output("--plot", path)?;
+    }
     let settings = FrictionEstimateSettings {
         harmonics: args.harmonics,
         ..FrictionEstimateSettings::default()
@@ -62,12 +70,16 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         &settings,
     )?;
     let e = friction_estimate(&samples, params, &settings)?;
-    let from_sweep = match &args.sweep_csv {
+    let curves = match &args.sweep_csv {
         Some(path) => Some(
-            sweep_peaks(path, &e).with_context(|| format!("reading sweep {}", path.display()))?,
+            frictional_curves(path).with_context(|| format!("reading sweep {}", path.display()))?,
         ),
         None => None,
     };
+    let from_sweep = curves.as_ref().map(|rows| sweep_peaks(rows, &e));
+    if let Some(path) = &args.plot {
+        write_plot(path, &e, curves.as_deref().unwrap_or(&[]))?;
+    }
     // The paper's numbers belong to the paper's gear set: shown beside ours only for it.
     let paper = (*params == gearscope::Params::default()).then_some(PAPER_DELTA_F);
     if args.json {
@@ -139,9 +151,50 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Largest pinion and gear frictional peak-to-peak forces of a sweep CSV within ±3 % of each
-/// critical speed of the estimate (NaN where the sweep does not cover it).
-fn sweep_peaks(path: &Path, e: &FrictionEstimate) -> anyhow::Result<([f64; 4], [f64; 4])> {
+/// The figure: the estimate's points and the sweep's frictional curves (rpm, pinion, gear).
+#[cfg(feature = "plot")]
+fn write_plot(path: &Path, e: &FrictionEstimate, sweep: &[(f64, f64, f64)]) -> anyhow::Result<()> {
+    let pts = |rpm: &[f64; 4], f: &[f64; 4]| -> Vec<(f64, f64)> {
+        rpm.iter().copied().zip(f.iter().copied()).collect()
+    };
+    let chart = crate::plot::figures::friction_estimate_chart(
+        &sweep.iter().map(|r| (r.0, r.1)).collect::<Vec<_>>(),
+        &sweep.iter().map(|r| (r.0, r.2)).collect::<Vec<_>>(),
+        &pts(&e.pinion_rpm, &e.delta_f_pinion),
+        &pts(&e.gear_rpm, &e.delta_f_gear),
+    );
+    crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
+}
+
+#[cfg(not(feature = "plot"))]
+fn write_plot(
+    path: &Path,
+    _e: &FrictionEstimate,
+    _sweep: &[(f64, f64, f64)],
+) -> anyhow::Result<()> {
+    super::check_plot_flag(Some(path))
+}
+
+/// Largest pinion and gear frictional peak-to-peak forces of the sweep's rows within ±3 % of
+/// each critical speed of the estimate (NaN where the sweep does not cover it).
+fn sweep_peaks(rows: &[(f64, f64, f64)], e: &FrictionEstimate) -> ([f64; 4], [f64; 4]) {
+    let window_max = |target: f64, pick: fn(&(f64, f64, f64)) -> f64| {
+        rows.iter()
+            .filter(|r| ((r.0 - target) / target).abs() <= 0.03)
+            .map(pick)
+            .fold(f64::NAN, f64::max)
+    };
+    let mut p = [f64::NAN; 4];
+    let mut g = [f64::NAN; 4];
+    for k in 0..4 {
+        p[k] = window_max(e.pinion_rpm[k], |r| r.1);
+        g[k] = window_max(e.gear_rpm[k], |r| r.2);
+    }
+    (p, g)
+}
+
+/// (rpm, pinion, gear frictional peak-to-peak [N]) of every row of a sweep CSV.
+fn frictional_curves(path: &Path) -> anyhow::Result<Vec<(f64, f64, f64)>> {
     let text = gearscope::config::read_input_file(path)?;
     let mut lines = text.lines().filter(|l| !l.starts_with('#'));
     let header: Vec<&str> = lines.next().context("empty file")?.split(',').collect();
@@ -171,17 +224,5 @@ fn sweep_peaks(path: &Path, e: &FrictionEstimate) -> anyhow::Result<([f64; 4], [
         };
         rows.push((get(c_rpm)?, get(c_p)?, get(c_g)?));
     }
-    let window_max = |target: f64, pick: fn(&(f64, f64, f64)) -> f64| {
-        rows.iter()
-            .filter(|r| ((r.0 - target) / target).abs() <= 0.03)
-            .map(pick)
-            .fold(f64::NAN, f64::max)
-    };
-    let mut p = [f64::NAN; 4];
-    let mut g = [f64::NAN; 4];
-    for k in 0..4 {
-        p[k] = window_max(e.pinion_rpm[k], |r| r.1);
-        g[k] = window_max(e.gear_rpm[k], |r| r.2);
-    }
-    Ok((p, g))
+    Ok(rows)
 }

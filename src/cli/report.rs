@@ -11,6 +11,12 @@
 //! Every file is written atomically ([`gearscope::output::write_atomically`], the figures too),
 //! and `index.html` last: Ctrl-C (the default handler of [`super::interrupt`]) removes the file
 //! in flight and leaves only complete files and no index.
+// Without the `plot` feature the command refuses at once (`run`), so the figure helpers and
+// what only they use are dead code there.
+#![cfg_attr(
+    not(feature = "plot"),
+    allow(dead_code, unused_imports, unused_variables)
+)]
 
 use super::run::ModelArgs;
 use gearscope::analysis::campbell::campbell;
@@ -504,7 +510,14 @@ fn friction_section(
         r.figure(
             "friction_estimate",
             &crate::plot::figures::friction_estimate_chart(
-                rows,
+                &rows
+                    .iter()
+                    .map(|r| (r.rpm, r.pinion_frictional_pp_n))
+                    .collect::<Vec<_>>(),
+                &rows
+                    .iter()
+                    .map(|r| (r.rpm, r.gear_frictional_pp_n))
+                    .collect::<Vec<_>>(),
                 &pts(&e.pinion_rpm, &e.delta_f_pinion),
                 &pts(&e.gear_rpm, &e.delta_f_gear),
             ),

@@ -15,6 +15,10 @@ pub struct Args {
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Draw the mesh stiffness over the mesh cycle beside ISO 6336-1's c_γα·b to FILE.png or
+    /// FILE.svg.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
     /// Static positions over one mesh cycle (one angular pitch of the pinion).
     #[arg(long, default_value_t = 48, value_parser = super::bounds::positions)]
     pub steps: usize,
@@ -75,6 +79,10 @@ struct Report {
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
+    super::check_plot_flag(args.plot.as_deref())?;
+    if let Some(path) = &args.plot {
+        super::prepare_output("--plot", path)?;
+    }
     let settings = ComplianceSettings {
         use_cache: !args.no_cache,
         cache_dir: args.cache_dir.clone(),
@@ -90,6 +98,9 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let (c_prime, c_ga) = iso6336_stiffness(pair, params.geometry.rack.dedendum_factor);
     // 1 N/(mm µm) = 1e9 N/m²: times the face width L [m] gives N/m.
     let per_m = pair.face_width * 1e9;
+    if let Some(path) = &args.plot {
+        write_plot(path, &points, c_ga * per_m)?;
+    }
     let mut fe_model = std::collections::BTreeMap::new();
     for (name, member, origin, shaft) in [
         (
@@ -176,4 +187,27 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+#[cfg(feature = "plot")]
+fn write_plot(
+    path: &std::path::Path,
+    points: &[gearscope::compliance::stiffness::StaticMeshPoint],
+    iso_mean: f64,
+) -> anyhow::Result<()> {
+    let chart = crate::plot::figures::stiffness_chart(
+        points,
+        iso_mean,
+        "Mesh stiffness over one mesh cycle at the brake torque",
+    );
+    crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
+}
+
+#[cfg(not(feature = "plot"))]
+fn write_plot(
+    path: &std::path::Path,
+    _points: &[gearscope::compliance::stiffness::StaticMeshPoint],
+    _iso_mean: f64,
+) -> anyhow::Result<()> {
+    super::check_plot_flag(Some(path))
 }

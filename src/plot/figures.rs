@@ -373,28 +373,29 @@ pub fn dynamic_factor_chart(rows: &[DynamicFactorRow], iso: &IsoMethodB) -> Char
     }
 }
 
-/// The frictional peak-to-peak bearing forces of a sweep (Figs 10–11) with the estimate of
-/// eqs 44–47 at its speeds ω_f/i as points: `pinion`, `gear` as (rpm, ΔF_f [N]).
+/// The frictional peak-to-peak bearing forces of a sweep (Figs 10–11), `sweep_pinion` and
+/// `sweep_gear` as (rpm, ΔF_f [N]) (empty: no sweep), with the estimate of eqs 44–47 at its
+/// speeds ω_f/i as points: `pinion`, `gear` as (rpm, ΔF_f [N]).
 pub fn friction_estimate_chart(
-    rows: &[SweepRow],
+    sweep_pinion: &[(f64, f64)],
+    sweep_gear: &[(f64, f64)],
     pinion: &[(f64, f64)],
     gear: &[(f64, f64)],
 ) -> Chart {
-    let curve = |c: SweepCurve| rows.iter().map(|r| (r.rpm, r.value(c))).collect();
     Chart {
         title: "Frictional bearing forces: sweep and the estimate of eqs 44–47".into(),
         x_label: "pinion speed n [rpm]".into(),
         y_label: "bearing force, frictional, peak-to-peak [N]".into(),
-        series: vec![
+        series: [
             Series {
                 label: "pinion, sweep (Fig. 10)".into(),
-                points: curve(SweepCurve::PinionFrictional),
+                points: sweep_pinion.to_vec(),
                 style: Style::Line,
                 colour: Some((31, 119, 180)),
             },
             Series {
                 label: "gear, sweep (Fig. 11)".into(),
-                points: curve(SweepCurve::GearFrictional),
+                points: sweep_gear.to_vec(),
                 style: Style::Line,
                 colour: Some((214, 39, 40)),
             },
@@ -408,6 +409,47 @@ pub fn friction_estimate_chart(
                 label: "gear, estimate at ω_g,f / i (eq 47)".into(),
                 points: gear.to_vec(),
                 style: Style::Points,
+                colour: Some((214, 39, 40)),
+            },
+        ]
+        .into_iter()
+        .filter(|s| !s.points.is_empty())
+        .collect(),
+        ..Chart::default()
+    }
+}
+
+/// The loaded mesh stiffness Σ F_i / δ over one mesh cycle (`gearscope stiffness`), in 1e8 N/m,
+/// beside ISO 6336-1's c_γα · b (the mean it predicts) as a dashed level.
+pub fn stiffness_chart(
+    points: &[gearscope::compliance::stiffness::StaticMeshPoint],
+    iso_mean: f64,
+    title: &str,
+) -> Chart {
+    let angles: Vec<f64> = points.iter().map(|p| p.pinion_angle.to_degrees()).collect();
+    let (lo, hi) = angles
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    Chart {
+        title: title.into(),
+        x_label: "pinion angle Γp [°]".into(),
+        y_label: "mesh stiffness ΣF/δ [1e8 N/m]".into(),
+        series: vec![
+            Series {
+                label: "finite element + Hertz".into(),
+                points: points
+                    .iter()
+                    .map(|p| (p.pinion_angle.to_degrees(), p.mesh_stiffness / 1e8))
+                    .collect(),
+                style: Style::Line,
+                colour: Some((31, 119, 180)),
+            },
+            Series {
+                label: "ISO 6336-1: c_γα b".into(),
+                points: vec![(lo, iso_mean / 1e8), (hi, iso_mean / 1e8)],
+                style: Style::Line,
                 colour: Some((214, 39, 40)),
             },
         ],
