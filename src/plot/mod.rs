@@ -282,6 +282,12 @@ where
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("{e}");
     root.fill(&WHITE).map_err(err)?;
     let ((x0, x1), (y0, y1)) = bounds(chart)?;
+    // The legend goes in a strip below the chart, never over the data.
+    let entries = legend_entries(chart);
+    let (w, h) = root.dim_in_pixel();
+    let strip = legend_strip_height(entries.len(), h);
+    let (root, legend_area) = root.split_vertically(h - strip);
+    let root = &root;
     // The secondary axis' range (a unit range when there is none: nothing is drawn on it).
     let (s0, s1) = match &chart.secondary {
         Some(sec) => {
@@ -314,8 +320,8 @@ where
         .draw()
         .map_err(err)?;
     for (i, s) in chart.series.iter().enumerate() {
-        let (shape, legend) = series_shape(s, i);
-        let anno = match shape {
+        let (shape, _) = series_shape(s, i);
+        match shape {
             Shape::Line(pts, style) => c.draw_series(LineSeries::new(pts, style)),
             Shape::Dashed(pts, style) => c.draw_series(DashedLineSeries::new(pts, 12, 8, style)),
             Shape::Points(pts, colour) => {
@@ -327,10 +333,6 @@ where
                 })),
         }
         .map_err(err)?;
-        if !s.label.is_empty() {
-            anno.label(s.label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], legend));
-        }
     }
     if let Some(sec) = &chart.secondary {
         c.configure_secondary_axes()
@@ -341,8 +343,8 @@ where
             .draw()
             .map_err(err)?;
         for (i, s) in sec.series.iter().enumerate() {
-            let (shape, legend) = series_shape(s, chart.series.len() + i);
-            let anno = match shape {
+            let (shape, _) = series_shape(s, chart.series.len() + i);
+            match shape {
                 Shape::Line(pts, style) => c.draw_secondary_series(LineSeries::new(pts, style)),
                 Shape::Dashed(pts, style) => {
                     c.draw_secondary_series(DashedLineSeries::new(pts, 12, 8, style))
@@ -357,10 +359,6 @@ where
                 }
             }
             .map_err(err)?;
-            if !s.label.is_empty() {
-                anno.label(s.label.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], legend));
-            }
         }
     }
     for (x, y, text) in &chart.notes {
@@ -390,20 +388,64 @@ where
         )))
         .map_err(err)?;
     }
-    let labelled = |ss: &[Series]| ss.iter().any(|s| !s.label.is_empty());
-    if labelled(&chart.series)
-        || chart
-            .secondary
-            .as_ref()
-            .is_some_and(|s| labelled(&s.series))
-    {
-        c.configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 20))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(err)?;
+    draw_legend(&legend_area, &entries, w).map_err(err)?;
+    Ok(())
+}
+
+/// Legend rows [px] and the font size of the legend strip.
+const LEGEND_ROW: u32 = 24;
+const LEGEND_FONT: u32 = 17;
+
+/// The labelled series of `chart` (primary, then the secondary axis') with their line styles.
+fn legend_entries(chart: &Chart) -> Vec<(String, ShapeStyle, bool)> {
+    let primary = chart.series.iter().enumerate();
+    let secondary = chart
+        .secondary
+        .iter()
+        .flat_map(|sec| sec.series.iter())
+        .enumerate()
+        .map(|(i, s)| (chart.series.len() + i, s));
+    primary
+        .chain(secondary)
+        .filter(|(_, s)| !s.label.is_empty())
+        .map(|(i, s)| {
+            let points = matches!(s.style, Style::Points);
+            (s.label.clone(), series_shape(s, i).1, points)
+        })
+        .collect()
+}
+
+/// Height [px] of the legend strip for `n` entries in two columns (at most a third of `h`).
+fn legend_strip_height(n: usize, h: u32) -> u32 {
+    let rows = n.div_ceil(2) as u32;
+    if rows == 0 {
+        0
+    } else {
+        (rows * LEGEND_ROW + 16).min(h / 3)
+    }
+}
+
+/// Draws the legend entries in two columns on `area`, `width` px wide: a swatch of each
+/// series' line (or point) and its label.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(String, ShapeStyle, bool)],
+    width: u32,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let column = (width as i32 - 160) / 2;
+    for (k, (label, style, points)) in entries.iter().enumerate() {
+        let x = 130 + column * (k % 2) as i32;
+        let y = 8 + LEGEND_ROW as i32 * (k / 2) as i32 + LEGEND_ROW as i32 / 2;
+        if *points {
+            area.draw(&Circle::new((x + 15, y), 5, style.color.filled()))?;
+        } else {
+            area.draw(&PathElement::new(vec![(x, y), (x + 30, y)], *style))?;
+        }
+        area.draw(&Text::new(
+            label.clone(),
+            (x + 40, y - LEGEND_FONT as i32 / 2 - 1),
+            ("sans-serif", LEGEND_FONT).into_font().color(&BLACK),
+        ))?;
     }
     Ok(())
 }
