@@ -95,26 +95,22 @@ fn k_v_of_method_b_for_the_paper_pair_matches_the_hand_calculation() {
 
 #[test]
 fn a_finer_grade_lowers_the_deviations_by_root_two_per_grade() {
-    let params = Params::default();
-    let q5 = iso_method_b(
-        &params,
-        &IsoSettings {
-            accuracy_grade: 5,
-            ..IsoSettings::default()
-        },
-    )
-    .unwrap();
-    let q6 = iso_method_b(&params, &IsoSettings::default()).unwrap();
+    // The grade is a configuration key (rating.accuracy_grade), read as any other.
+    let q5 = gearscope::config::parse("[rating]\naccuracy_grade = 5\n").unwrap();
+    let q5 = iso_method_b(&q5, &IsoSettings::default()).unwrap();
+    let q6 = iso_method_b(&Params::default(), &IsoSettings::default()).unwrap();
+    assert_eq!((q5.accuracy_grade, q6.accuracy_grade), (5, 6));
     assert!((q6.f_pb_um / q5.f_pb_um - 2f64.sqrt()).abs() < 1e-12);
-    let e = iso_method_b(
-        &params,
-        &IsoSettings {
-            accuracy_grade: 13,
-            ..IsoSettings::default()
-        },
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("accuracy_grade"), "{e}");
+    assert!((q6.f_f_alpha_um / q5.f_f_alpha_um - 2f64.sqrt()).abs() < 1e-12);
+    for bad in ["13", "0", "5.5"] {
+        let e = gearscope::config::parse(&format!("[rating]\naccuracy_grade = {bad}\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("rating.accuracy_grade") && e.contains("12"),
+            "grade {bad}: {e}"
+        );
+    }
 }
 
 #[test]

@@ -30,13 +30,17 @@
 //! its opening subclauses, the four speed ranges in the following ones). The sub-clause and
 //! equation numbers were not checked against the text of the standard here and are left out.
 //!
-//! Default deviations when the configuration gives none: ISO 1328-1:1995 tolerances at the
-//! accuracy grade Q ([`IsoSettings::accuracy_grade`]) for the actual m and d (not the standard's
-//! interval means, and unrounded): single pitch f_pt = 0.3 (m + 0.4 √d + 4) · 2^{(Q−5)/2},
-//! profile form f_fα = (2.5 √m + 0.17 √d + 0.5) · 2^{(Q−5)/2} [µm]; the base-pitch deviation is
-//! taken as f_pb = f_pt cos α. The paper's gears have no tip relief (C_a = 0, only tip
-//! rounding), so B_k = 1 unless a tip relief is given.
+//! The deviations, each from the first of: the settings' override (the CLI flags), the
+//! configuration's modification ([`super::iso_deviations`]: the pitch deviations, flank offsets
+//! and eccentricity give f_pb, the measured profile f_fα, the tip relief C_a), the defaults of the
+//! accuracy grade Q (`rating.accuracy_grade`). [`IsoMethodB`] says which ([`DeviationSource`]).
+//! The grade's defaults are the ISO 1328-1:1995 tolerances for the actual m and d (not the
+//! standard's interval means, and unrounded): single pitch f_pt = 0.3 (m + 0.4 √d + 4) ·
+//! 2^{(Q−5)/2}, profile form f_fα = (2.5 √m + 0.17 √d + 0.5) · 2^{(Q−5)/2} [µm]; the base-pitch
+//! deviation is taken as f_pb = f_pt cos α. Without a tip relief C_a = 0 (the paper's teeth have
+//! only tip rounding), so B_k = 1.
 
+use super::iso_deviations;
 use super::static_mesh::{static_mesh, StaticSettings};
 use super::sweep::SweepRow;
 use crate::compliance::stiffness::iso6336_stiffness;
@@ -44,19 +48,16 @@ use crate::compliance::MeshForceModel;
 use crate::geometry::basic::GearPair;
 use crate::{Error, Params, Result};
 
-/// Settings of the ISO 6336-1 method B dynamic factor.
+/// Settings of the ISO 6336-1 method B dynamic factor beyond the configuration (whose
+/// `[rating]` gives the accuracy grade and K_A, and whose modification the deviations).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct IsoSettings {
-    /// ISO 1328-1 accuracy grade Q (1 ..= 12) for the default deviations. Default 6.
-    pub accuracy_grade: u32,
-    /// Application factor K_A. Default 1 (the simulation's load is steady).
-    pub application_factor: f64,
-    /// Base pitch deviation f_pb [µm]; `None`: from the grade (module docs).
+    /// Base pitch deviation f_pb [µm]; `None`: from the modification, else the grade.
     pub pitch_deviation_um: Option<f64>,
-    /// Profile form deviation f_fα [µm]; `None`: from the grade.
+    /// Profile form deviation f_fα [µm]; `None`: from the measured profile, else the grade.
     pub profile_form_deviation_um: Option<f64>,
-    /// Tip relief C_a [µm]. Default 0 (the paper's teeth have none).
-    pub tip_relief_um: f64,
+    /// Tip relief C_a [µm]; `None`: from the modification, else 0.
+    pub tip_relief_um: Option<f64>,
     /// Running-in allowance as a fraction of the deviation, y = `running_in_factor` · f, capped
     /// at `running_in_cap_um`. Default 0.075 and 3 µm (the running-in allowance y_α of
     /// ISO 6336-1 for case-hardened or nitrided steel).
@@ -67,13 +68,36 @@ pub struct IsoSettings {
 impl Default for IsoSettings {
     fn default() -> Self {
         Self {
-            accuracy_grade: 6,
-            application_factor: 1.0,
             pitch_deviation_um: None,
             profile_form_deviation_um: None,
-            tip_relief_um: 0.0,
+            tip_relief_um: None,
             running_in_factor: 0.075,
             running_in_cap_um: 3.0,
+        }
+    }
+}
+
+/// Where a deviation of method B came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DeviationSource {
+    /// The settings' override (a CLI flag).
+    Given,
+    /// The configuration's modification and deviations.
+    Modification,
+    /// The tolerance of the accuracy grade.
+    Grade,
+    /// None given, none assumed (the tip relief: 0).
+    None,
+}
+
+impl DeviationSource {
+    pub fn name(self) -> &'static str {
+        match self {
+            DeviationSource::Given => "given",
+            DeviationSource::Modification => "modification",
+            DeviationSource::Grade => "grade",
+            DeviationSource::None => "none",
         }
     }
 }
@@ -118,12 +142,19 @@ pub struct IsoMethodB {
     /// Nominal tangential load F_t [N] and the line load F_t K_A / b [N/mm].
     pub tangential_load_n: f64,
     pub line_load_n_per_mm: f64,
+    /// ISO 1328-1 accuracy grade Q and application factor K_A (the configuration's `[rating]`).
+    pub accuracy_grade: u32,
+    pub application_factor: f64,
     /// Deviations used [µm]: f_pb, f_fα, their effective values after running-in, C_a.
     pub f_pb_um: f64,
     pub f_f_alpha_um: f64,
     pub f_pb_eff_um: f64,
     pub f_f_eff_um: f64,
     pub tip_relief_um: f64,
+    /// Where f_pb, f_fα and C_a came from.
+    pub f_pb_source: DeviationSource,
+    pub f_f_alpha_source: DeviationSource,
+    pub tip_relief_source: DeviationSource,
     /// B_p, B_f, B_k.
     pub b_p: f64,
     pub b_f: f64,
@@ -177,16 +208,17 @@ pub fn c_v_factors(eps: f64) -> [f64; 7] {
 
 /// The speed-independent part of method B for the pair of `params` (module docs).
 pub fn iso_method_b(params: &Params, settings: &IsoSettings) -> Result<IsoMethodB> {
-    if !(1..=12).contains(&settings.accuracy_grade) {
+    let grade = params.rating.accuracy_grade;
+    if !(1..=12).contains(&grade) {
         return Err(Error::out_of_range(
-            "accuracy_grade",
-            settings.accuracy_grade,
+            "rating.accuracy_grade",
+            grade,
             "1 ..= 12 (ISO 1328-1)",
         ));
     }
-    let ka = settings.application_factor;
+    let ka = params.rating.application_factor;
     if !(ka.is_finite() && ka >= 1.0) {
-        return Err(Error::out_of_range("application_factor", ka, ">= 1"));
+        return Err(Error::out_of_range("rating.application_factor", ka, ">= 1"));
     }
     for (field, v) in [
         ("pitch_deviation_um", settings.pitch_deviation_um),
@@ -194,7 +226,7 @@ pub fn iso_method_b(params: &Params, settings: &IsoSettings) -> Result<IsoMethod
             "profile_form_deviation_um",
             settings.profile_form_deviation_um,
         ),
-        ("tip_relief_um", Some(settings.tip_relief_um)),
+        ("tip_relief_um", settings.tip_relief_um),
         ("running_in_factor", Some(settings.running_in_factor)),
         ("running_in_cap_um", Some(settings.running_in_cap_um)),
     ] {
@@ -223,13 +255,25 @@ pub fn iso_method_b(params: &Params, settings: &IsoSettings) -> Result<IsoMethod
     };
     let m_mm = pair.pinion.module * 1e3;
     let d_mm = 2.0 * pair.pinion.pitch_radius * 1e3;
-    let q = settings.accuracy_grade;
-    let f_pb = settings.pitch_deviation_um.unwrap_or_else(|| {
-        iso1328_single_pitch_um(m_mm, d_mm, q) * pair.pinion.pressure_angle.cos()
-    });
-    let f_fa = settings
-        .profile_form_deviation_um
-        .unwrap_or_else(|| iso1328_profile_form_um(m_mm, d_mm, q));
+    let um = |m: f64| m * 1e6;
+    let (f_pb, f_pb_source) = pick(
+        settings.pitch_deviation_um,
+        iso_deviations::base_pitch_deviation(params).map(um),
+        || iso1328_single_pitch_um(m_mm, d_mm, grade) * pair.pinion.pressure_angle.cos(),
+    );
+    let (f_fa, f_f_alpha_source) = pick(
+        settings.profile_form_deviation_um,
+        iso_deviations::profile_form_deviation(params)?.map(um),
+        || iso1328_profile_form_um(m_mm, d_mm, grade),
+    );
+    let (tip_relief_um, tip_relief_source) = match (
+        settings.tip_relief_um,
+        iso_deviations::tip_relief(params).map(um),
+    ) {
+        (Some(c), _) => (c, DeviationSource::Given),
+        (None, Some(c)) => (c, DeviationSource::Modification),
+        (None, None) => (0.0, DeviationSource::None),
+    };
     let running_in = |f: f64| (settings.running_in_factor * f).min(settings.running_in_cap_um);
     let f_pb_eff = (f_pb - running_in(f_pb)).max(0.0);
     let f_f_eff = (f_fa - running_in(f_fa)).max(0.0);
@@ -246,13 +290,31 @@ pub fn iso_method_b(params: &Params, settings: &IsoSettings) -> Result<IsoMethod
         f_f_alpha_um: f_fa,
         f_pb_eff_um: f_pb_eff,
         f_f_eff_um: f_f_eff,
-        tip_relief_um: settings.tip_relief_um,
+        tip_relief_um,
+        f_pb_source,
+        f_f_alpha_source,
+        tip_relief_source,
+        accuracy_grade: grade,
+        application_factor: ka,
         b_p: c_prime * f_pb_eff / line,
         b_f: c_prime * f_f_eff / line,
-        b_k: (1.0 - c_prime * settings.tip_relief_um / line).abs(),
+        b_k: (1.0 - c_prime * tip_relief_um / line).abs(),
         contact_ratio: eps,
         c_v: c_v_factors(eps),
     })
+}
+
+/// The first of a given value, the modification's, the grade's, with its source.
+fn pick(
+    given: Option<f64>,
+    modification: Option<f64>,
+    grade: impl FnOnce() -> f64,
+) -> (f64, DeviationSource) {
+    match (given, modification) {
+        (Some(v), _) => (v, DeviationSource::Given),
+        (None, Some(v)) => (v, DeviationSource::Modification),
+        (None, None) => (grade(), DeviationSource::Grade),
+    }
 }
 
 impl IsoMethodB {

@@ -6,6 +6,7 @@ pub mod campbell;
 pub mod dynamic_factor;
 pub mod events;
 pub mod friction_estimate;
+pub mod iso_deviations;
 pub mod mesh_model;
 pub mod modes;
 pub mod plausibility;

@@ -133,7 +133,7 @@ pub struct SweepAnalysis {
     /// Largest static tooth force through one mesh at the sweep's torque [N] (the K_v,sim
     /// denominator, [`crate::analysis::dynamic_factor::static_max_tooth_force`]).
     pub static_max_tooth_force: Result<f64, String>,
-    /// ISO 6336-1 method B at the default settings (accuracy grade 6, K_A = 1).
+    /// ISO 6336-1 method B for the run's parameters (their `[rating]` and modification).
     pub iso: Result<IsoMethodB, String>,
     /// The spectra of every finished speed (*Waterfall*), and the sweep's speed step [rpm].
     pub waterfall: Option<Waterfall>,

@@ -28,21 +28,26 @@ pub struct Args {
     /// Rigid bearings, for the sweep and the static analysis.
     #[arg(long)]
     pub stiff_bearings: bool,
-    /// ISO 1328-1 accuracy grade Q for the default deviations (1 ..= 12).
-    #[arg(long, default_value_t = 6)]
-    pub grade: u32,
-    /// Application factor K_A (1 ..= 5).
-    #[arg(long, default_value_t = 1.0)]
-    pub application_factor: f64,
-    /// Base pitch deviation f_pb [µm] (0 ..= 500); default: from --grade.
+    /// ISO 1328-1 accuracy grade Q for the deviations the modification does not give
+    /// (1 ..= 12); default: the configuration's rating.accuracy_grade (6).
+    #[arg(long)]
+    pub grade: Option<f64>,
+    /// Application factor K_A (1 ..= 5); default: the configuration's
+    /// rating.application_factor (1).
+    #[arg(long)]
+    pub application_factor: Option<f64>,
+    /// Base pitch deviation f_pb [µm] (0 ..= 500); default: from the configuration's pitch
+    /// deviations, flank offsets and eccentricity, else from the grade.
     #[arg(long, value_name = "UM")]
     pub pitch_deviation: Option<f64>,
-    /// Profile form deviation f_fα [µm] (0 ..= 500); default: from --grade.
+    /// Profile form deviation f_fα [µm] (0 ..= 500); default: from the configuration's
+    /// measured profile, else from the grade.
     #[arg(long, value_name = "UM")]
     pub profile_deviation: Option<f64>,
-    /// Tip relief C_a [µm] (0 ..= 500).
-    #[arg(long, default_value_t = 0.0, value_name = "UM")]
-    pub tip_relief: f64,
+    /// Tip relief C_a [µm] (0 ..= 500); default: the configuration's (the larger of the two
+    /// gears'), else 0.
+    #[arg(long, value_name = "UM")]
+    pub tip_relief: Option<f64>,
     /// Worker threads (0: one per core; ≤ 256).
     #[arg(long, default_value_t = 0, value_parser = super::bounds::threads)]
     pub threads: usize,
@@ -69,12 +74,10 @@ fn validate(args: &Args) -> anyhow::Result<IsoSettings> {
         )
         .into());
     }
-    super::check_range("--grade", f64::from(args.grade), 1.0, 12.0)?;
-    super::check_range("--application-factor", args.application_factor, 1.0, 5.0)?;
     for (flag, v) in [
         ("--pitch-deviation", args.pitch_deviation),
         ("--profile-deviation", args.profile_deviation),
-        ("--tip-relief", Some(args.tip_relief)),
+        ("--tip-relief", args.tip_relief),
     ] {
         if let Some(v) = v {
             super::check_range(flag, v, 0.0, 500.0)?;
@@ -82,8 +85,6 @@ fn validate(args: &Args) -> anyhow::Result<IsoSettings> {
     }
     super::check_plot_flag(args.plot.as_deref())?;
     Ok(IsoSettings {
-        accuracy_grade: args.grade,
-        application_factor: args.application_factor,
         pitch_deviation_um: args.pitch_deviation,
         profile_form_deviation_um: args.profile_deviation,
         tip_relief_um: args.tip_relief,
@@ -104,6 +105,8 @@ struct OutputJson<'a> {
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let iso_settings = validate(args)?;
     let params = super::with_friction(params, args.mu)?;
+    let params = super::with_flag(&params, "--grade", args.grade)?;
+    let params = super::with_flag(&params, "--application-factor", args.application_factor)?;
     let iso = iso_method_b(&params, &iso_settings)?;
     let (model, model_name) = super::run::build_model(&args.model, &params)?;
     let f_static = static_max_tooth_force(model.as_ref(), &params, args.stiff_bearings)?;
@@ -143,7 +146,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         };
         super::emit(&format!("{}\n", serde_json::to_string_pretty(&out)?))?;
     } else {
-        super::emit(&human(&rows, &iso, f_static, &model_name, args))?;
+        super::emit(&human(&rows, &iso, f_static, &model_name))?;
     }
     let unconverged = rows.iter().filter(|r| !r.converged).count();
     if unconverged > 0 {
@@ -152,13 +155,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn human(
-    rows: &[DynamicFactorRow],
-    iso: &IsoMethodB,
-    f_static: f64,
-    model: &str,
-    args: &Args,
-) -> String {
+fn human(rows: &[DynamicFactorRow], iso: &IsoMethodB, f_static: f64, model: &str) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -168,8 +165,8 @@ fn human(
         o,
         "ISO 6336-1 method B (grade {}, K_A = {}): c′ = {:.3}, c_γα = {:.3} N/(mm µm), \
          m_red = {:.5} kg/mm, n_E1 = {:.0} rpm, N_S = {:.3}",
-        args.grade,
-        args.application_factor,
+        iso.accuracy_grade,
+        iso.application_factor,
         iso.c_prime,
         iso.c_gamma_alpha,
         iso.reduced_mass_kg_per_mm,
@@ -178,13 +175,16 @@ fn human(
     );
     let _ = writeln!(
         o,
-        "  f_pb = {:.2} µm (eff {:.2}), f_fα = {:.2} µm (eff {:.2}), C_a = {} µm: \
+        "  f_pb = {:.2} µm ({}; eff {:.2}), f_fα = {:.2} µm ({}; eff {:.2}), C_a = {} µm ({}): \
          B_p = {:.4}, B_f = {:.4}, B_k = {:.4}",
         iso.f_pb_um,
+        iso.f_pb_source.name(),
         iso.f_pb_eff_um,
         iso.f_f_alpha_um,
+        iso.f_f_alpha_source.name(),
         iso.f_f_eff_um,
         iso.tip_relief_um,
+        iso.tip_relief_source.name(),
         iso.b_p,
         iso.b_f,
         iso.b_k

@@ -573,7 +573,8 @@ fn campbell_section(r: &mut Report, m: &Modes, rows: &[SweepRow]) -> anyhow::Res
     Ok(())
 }
 
-/// K_v,sim from the μ = 0.05 sweep beside ISO 6336-1 method B (default grade).
+/// K_v,sim from the μ = 0.05 sweep beside ISO 6336-1 method B (the configuration's rating and
+/// deviations).
 fn dynamic_factor_section(
     r: &mut Report,
     p: &Params,
@@ -598,9 +599,15 @@ fn dynamic_factor_section(
         paper: "§1 (the introduction's criticism of monotonic dynamic factors)",
         what: format!(
             "K_v,sim = largest dynamic / largest static tooth force over speed against ISO \
-             6336-1 method B (grade {}, n_E1 = {:.0} rpm): the standard knows one resonance, \
-             the simulation shows several.",
-            IsoSettings::default().accuracy_grade,
+             6336-1 method B (grade {}, f_pb = {:.1} µm from the {}, f_fα = {:.1} µm from the \
+             {}, C_a = {:.1} µm, n_E1 = {:.0} rpm): the standard knows one resonance, the \
+             simulation shows several.",
+            iso.accuracy_grade,
+            iso.f_pb_um,
+            iso.f_pb_source.name(),
+            iso.f_f_alpha_um,
+            iso.f_f_alpha_source.name(),
+            iso.tip_relief_um,
             iso.n_e1_rpm
         ),
         figure: Some("dynamic_factor".into()),

@@ -187,6 +187,27 @@ impl Default for MeshParams {
     }
 }
 
+/// The pair's rating after ISO 6336-1 (not in the paper): what the dynamic factor of method B
+/// ([`crate::analysis::dynamic_factor`]) needs beyond the model.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RatingParams {
+    /// ISO 1328-1 accuracy grade Q (1 ..= 12): the deviations K_v assumes where the
+    /// modification gives none. Default 6.
+    pub accuracy_grade: u32,
+    /// Application factor K_A (ISO 6336-1 clause 5) in the line load of K_v. Default 1 (the
+    /// simulation's load is steady).
+    pub application_factor: f64,
+}
+
+impl Default for RatingParams {
+    fn default() -> Self {
+        Self {
+            accuracy_grade: 6,
+            application_factor: 1.0,
+        }
+    }
+}
+
 /// Every parameter of the model, SI units. `Default` is the paper's Table 1.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Params {
@@ -196,6 +217,9 @@ pub struct Params {
     pub material: MaterialParams,
     pub drive: DriveParams,
     pub mesh: MeshParams,
+    /// Not a model parameter: the ISO 6336-1 rating shown beside the simulation.
+    #[serde(default)]
+    pub rating: RatingParams,
 }
 
 impl Default for Params {
@@ -207,6 +231,7 @@ impl Default for Params {
             material: MaterialParams::default(),
             drive: DriveParams::default(),
             mesh: MeshParams::default(),
+            rating: RatingParams::default(),
         }
     }
 }

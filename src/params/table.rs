@@ -21,17 +21,19 @@ pub enum Section {
     Material,
     Drive,
     Mesh,
+    Rating,
 }
 
 impl Section {
     /// Every section, in file order.
-    pub const ALL: [Section; 6] = [
+    pub const ALL: [Section; 7] = [
         Section::Geometry,
         Section::Pinion,
         Section::Gear,
         Section::Material,
         Section::Drive,
         Section::Mesh,
+        Section::Rating,
     ];
 
     /// The TOML table name (`[geometry]`).
@@ -43,6 +45,7 @@ impl Section {
             Section::Material => "material",
             Section::Drive => "drive",
             Section::Mesh => "mesh",
+            Section::Rating => "rating",
         }
     }
 
@@ -55,6 +58,7 @@ impl Section {
             Section::Material => "Material",
             Section::Drive => "Drive",
             Section::Mesh => "Mesh",
+            Section::Rating => "Rating (ISO 6336-1)",
         }
     }
 
@@ -67,6 +71,10 @@ impl Section {
             Section::Material => "elastic material of both gears",
             Section::Drive => "the external systems of Fig. 3 and the load",
             Section::Mesh => "damping and friction in the tooth contacts",
+            Section::Rating => {
+                "not in the paper: the ISO 6336-1 rating that `dynamic-factor` and `report` \
+                 set beside the simulated dynamic factor"
+            }
         }
     }
 
@@ -1195,7 +1203,40 @@ const MESH: [ParamSpec; 2] = [
     },
 ];
 
-const fn concat_specs<const N: usize>(groups: [&[ParamSpec]; 8]) -> [ParamSpec; N] {
+const RATING: [ParamSpec; 2] = [
+    ParamSpec {
+        key: "rating.accuracy_grade",
+        section: Section::Rating,
+        label: "accuracy grade Q",
+        unit: "",
+        conversion: SI,
+        kind: Kind::Integer,
+        min: closed(1.0),
+        max: closed(12.0),
+        doc: "not in the paper: ISO 1328-1 accuracy grade Q; K_v (ISO 6336-1 method B) takes \
+              its pitch and profile tolerances where the modification lists no deviation",
+        get: |p| f64::from(p.rating.accuracy_grade),
+        set: |p, v| p.rating.accuracy_grade = v.round().clamp(0.0, f64::from(u32::MAX)) as u32,
+        flag: Some("--grade"),
+    },
+    ParamSpec {
+        key: "rating.application_factor",
+        section: Section::Rating,
+        label: "application factor K_A",
+        unit: "",
+        conversion: SI,
+        kind: Kind::Real,
+        min: closed(1.0),
+        max: closed(5.0),
+        doc: "not in the paper: application factor K_A (ISO 6336-1) in the line load of K_v's \
+              method B; 1: the steady load the simulation applies",
+        get: |p| p.rating.application_factor,
+        set: |p, v| p.rating.application_factor = v,
+        flag: Some("--application-factor"),
+    },
+];
+
+const fn concat_specs<const N: usize>(groups: [&[ParamSpec]; 9]) -> [ParamSpec; N] {
     let mut out = [GEOMETRY[0]; N];
     let mut n = 0;
     let mut g = 0;
@@ -1213,7 +1254,7 @@ const fn concat_specs<const N: usize>(groups: [&[ParamSpec]; 8]) -> [ParamSpec; 
 }
 
 /// Every user parameter, in file order (the sections of [`Section::ALL`]).
-pub static PARAMETERS: [ParamSpec; 56] = concat_specs([
+pub static PARAMETERS: [ParamSpec; 58] = concat_specs([
     &GEOMETRY,
     &PINION,
     &PINION_MODIFICATION,
@@ -1222,6 +1263,7 @@ pub static PARAMETERS: [ParamSpec; 56] = concat_specs([
     &MATERIAL,
     &DRIVE,
     &MESH,
+    &RATING,
 ]);
 
 #[cfg(test)]

@@ -87,9 +87,17 @@ impl DynamicFactorTab {
         };
         ui.label(format!(
             "Dynamic factor: K_v,sim = largest dynamic / largest static tooth force ({:.0} N) \
-             beside ISO 6336-1 method B (n_E1 = {:.0} rpm, grade 6, K_A = 1){}",
+             beside ISO 6336-1 method B (n_E1 = {:.0} rpm, grade {}, K_A = {}; f_pb = {:.1} µm \
+             from the {}, f_fα = {:.1} µm from the {}, C_a = {:.1} µm){}",
             c.static_force_n,
             c.iso.n_e1_rpm,
+            c.iso.accuracy_grade,
+            c.iso.application_factor,
+            c.iso.f_pb_um,
+            c.iso.f_pb_source.name(),
+            c.iso.f_f_alpha_um,
+            c.iso.f_f_alpha_source.name(),
+            c.iso.tip_relief_um,
             if c.skipped > 0 {
                 format!(
                     "; {} speeds left out (not converged or not finite)",
