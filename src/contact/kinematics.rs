@@ -58,12 +58,16 @@ struct Side {
     psi_max: f64,
     start_normal: f64,
     s_end: f64,
+    /// Flank coordinates of the form point and of the rounding's end [m].
+    s_form: f64,
+    s_rounding_end: f64,
 }
 
 impl Side {
     fn new(p: &ToothProfile) -> Self {
         let g = p.gear();
         let (rho_form, rho_end) = p.involute_roll_range();
+        let limits = p.flank_limits();
         Side {
             base: g.base_radius,
             base_pitch: g.base_pitch,
@@ -78,7 +82,9 @@ impl Side {
             centre: p.tip_rounding_centre(),
             psi_max: p.tip_rounding_angle(),
             start_normal: p.rounding_start_normal_angle(),
-            s_end: p.flank_limits().involute_end,
+            s_end: limits.involute_end,
+            s_form: limits.form,
+            s_rounding_end: limits.tip_rounding_end,
         }
     }
 

@@ -506,6 +506,38 @@ impl FlankModifier {
             - slope(root, self.active_start_roll_length + root.roll_length - rho)
     }
 
+    /// The reliefs' removal Δ(ρ) [m] with its first and second derivatives in the roll length
+    /// ρ [m/m, 1/m] (the measured profile is not included): linear C t (slope C/L), parabolic
+    /// C t² (slope 2C t/L, curvature 2C/L²), t the depth into the relief over its length; on
+    /// the tip rounding (ρ > ρ_e) the value at ρ_e, slope and curvature 0. At a relief's start
+    /// the side outside the relief. The value is [`Self::profile_removal`]'s, bit for bit.
+    pub fn relief_jet(&self, rho: f64) -> [f64; 3] {
+        let m = &self.modification;
+        let rho_e = self.involute_end_roll_length;
+        let value = self.profile_removal(rho);
+        if rho > rho_e {
+            return [value, 0.0, 0.0];
+        }
+        // d/d(depth) and d²/d(depth)² of one relief.
+        let jet = |r: &Relief, depth: f64| {
+            if !removes(r) || depth <= 0.0 {
+                return [0.0, 0.0];
+            }
+            let l = r.roll_length;
+            match r.shape {
+                ReliefShape::Linear => [r.amount / l, 0.0],
+                ReliefShape::Parabolic => {
+                    [2.0 * r.amount * depth / (l * l), 2.0 * r.amount / (l * l)]
+                }
+            }
+        };
+        let (tip, root) = (&m.tip_relief, &m.root_relief);
+        let t = jet(tip, rho - (rho_e - tip.roll_length));
+        // The root relief's depth falls as ρ rises: its slope changes sign, its curvature not.
+        let r = jet(root, self.active_start_roll_length + root.roll_length - rho);
+        [value, t[0] - r[0], t[1] + r[1]]
+    }
+
     /// Profile removal at flank coordinate s [m] (involute: ρ = √(2 g s); rounding: its start).
     pub fn removal_at_flank(&self, s: f64) -> f64 {
         self.profile_removal((2.0 * self.base_radius * s.max(0.0)).sqrt())

@@ -40,7 +40,6 @@ use crate::contact::{BearingDeflection, ContactKind};
 use crate::geometry::modification::FlankModifier;
 use crate::geometry::profile::rotate;
 use crate::geometry::{Member, ToothProfile};
-use std::cmp::Ordering::Less;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// Both gears' modifiers and the extremes of their removal.
@@ -235,8 +234,8 @@ pub(super) enum Method {
     Exhaustive,
 }
 
-/// One side of a refinement: the gear's profile, modifier, search constants, ring centre and
-/// its tooth's world angle.
+/// One side of a refinement: the gear's profile, modifier, search constants, ring centre, its
+/// tooth's world angle and flank offset.
 struct Flank<'a> {
     profile: &'a ToothProfile,
     modifier: &'a FlankModifier,
@@ -246,28 +245,31 @@ struct Flank<'a> {
     offset: f64,
 }
 
-/// The search for one candidate pair: flank A's modified points against flank B's modified
-/// involute, over the flank coordinates [lo, hi] of A around the involute contact s0.
-struct Refinement<'a> {
+/// One candidate pair: flank A's modified points against flank B's modified involute, over
+/// the flank coordinates [lo, hi] of A around the involute (or tip) contact s0.
+struct Pair<'a> {
     fa: Flank<'a>,
     fb: Flank<'a>,
-    /// sin and cos of A's tooth angle.
-    sin_a: f64,
-    cos_a: f64,
-    /// B's roll length at the involute contact [m] (picks the branch of its roll angle).
+    /// B's roll length at the unmodified contact [m] (picks the branch of its roll angle).
     rho_b0: f64,
-    /// A's radius of curvature at the involute contact [m].
+    /// A's radius of curvature at the unmodified contact [m].
     curv_a: f64,
     s0: f64,
     lo: f64,
     hi: f64,
-    limits: crate::geometry::profile::FlankLimits,
+}
+
+/// [`Pair`] for the exhaustive search, with the sine and cosine of A's tooth angle.
+struct Refinement<'a> {
+    pair: Pair<'a>,
+    sin_a: f64,
+    cos_a: f64,
 }
 
 impl Refinement<'_> {
     /// A's modified point at flank coordinate s, world frame, and its radius of curvature.
     fn point_a(&self, s: f64) -> ([f64; 2], f64) {
-        let fa = &self.fa;
+        let fa = &self.pair.fa;
         let (sin_a, cos_a) = (self.sin_a, self.cos_a);
         let fp = fa.profile.flank_point_tooth_frame(s);
         let x = [
@@ -285,11 +287,11 @@ impl Refinement<'_> {
     /// Penetration of a point into B's modified involute, with B's roll length there, the
     /// tangent's polar angle and its direction (B's outward normal).
     fn penetration(&self, y: [f64; 2]) -> Option<(f64, f64, f64, [f64; 2])> {
-        let fb = &self.fb;
+        let fb = &self.pair.fb;
         let g_b = fb.side.base;
         let (phi, l, u) = tangent_from(y, fb.centre, g_b)?;
         let mut x = fb.angle + fb.side.eta - phi;
-        x -= TAU * ((x - self.rho_b0 / g_b) / TAU).round();
+        x -= TAU * ((x - self.pair.rho_b0 / g_b) / TAU).round();
         let rho = g_b * x;
         let depth = rho - l - fb.modifier.profile_removal(rho) - fb.offset;
         Some((depth, rho, phi, u))
@@ -299,65 +301,6 @@ impl Refinement<'_> {
     fn depth_at(&self, s: f64) -> f64 {
         self.penetration(self.point_a(s).0)
             .map_or(f64::NEG_INFINITY, |v| v.0)
-    }
-
-    /// [`Self::point_a`] with one sine–cosine: on the involute A's point is
-    /// g e(φ) + ρ e(φ + π/2), φ = η − ρ/g, its outward normal e(φ + π/2). Agrees with
-    /// [`Self::point_a`] to rounding (~1e-17 m).
-    fn point_a_fast(&self, s: f64) -> ([f64; 2], f64) {
-        let fa = &self.fa;
-        let g = fa.side.base;
-        let rho_a = (2.0 * g * s.max(0.0)).sqrt();
-        let (p, n, curv) = if s <= fa.side.s_end {
-            let (sin, cos) = (fa.side.eta - rho_a / g).sin_cos();
-            (
-                [g * cos - rho_a * sin, g * sin + rho_a * cos],
-                [-sin, cos],
-                rho_a,
-            )
-        } else {
-            let fp = fa.profile.flank_point_tooth_frame(s);
-            (fp.position, fp.normal, fp.curvature_radius)
-        };
-        let (sin_a, cos_a) = (self.sin_a, self.cos_a);
-        let d = fa.modifier.profile_removal(rho_a) + fa.offset;
-        let p = [p[0] - d * n[0], p[1] - d * n[1]];
-        let y = [
-            fa.centre[0] + cos_a * p[0] - sin_a * p[1],
-            fa.centre[1] + sin_a * p[0] + cos_a * p[1],
-        ];
-        (y, curv)
-    }
-
-    /// [`Self::penetration`] with one arctangent and no sine or cosine: the tangent from y
-    /// touches B's base circle at e(φ), and y − C_B = g e(φ) + ℓ e(φ + π/2), so
-    /// e(φ) = (g w + ℓ w⊥)/|w|² with w⊥ = (w_y, −w_x). Returns the depth, B's roll length and
-    /// e(φ); agrees with [`Self::penetration`] to rounding.
-    fn penetration_fast(&self, y: [f64; 2]) -> Option<(f64, f64, [f64; 2])> {
-        let fb = &self.fb;
-        let g_b = fb.side.base;
-        let w = [y[0] - fb.centre[0], y[1] - fb.centre[1]];
-        let d2 = w[0] * w[0] + w[1] * w[1];
-        if d2.is_nan() || d2 <= g_b * g_b {
-            return None;
-        }
-        let l = (d2 - g_b * g_b).sqrt();
-        let e = [(g_b * w[0] + l * w[1]) / d2, (g_b * w[1] - l * w[0]) / d2];
-        let phi = e[1].atan2(e[0]);
-        let mut x = fb.angle + fb.side.eta - phi;
-        x -= TAU * ((x - self.rho_b0 / g_b) / TAU).round();
-        let rho = g_b * x;
-        let depth = rho - l - fb.modifier.profile_removal(rho) - fb.offset;
-        Some((depth, rho, e))
-    }
-
-    /// [`Self::depth_at`] and B's roll length there, for the Newton iteration, from
-    /// [`Self::point_a_fast`] and [`Self::penetration_fast`].
-    fn depth_and_roll(&self, s: f64) -> (f64, f64) {
-        self.penetration_fast(self.point_a_fast(s).0)
-            .map_or((f64::NEG_INFINITY, f64::NAN), |(depth, rho, _)| {
-                (depth, rho)
-            })
     }
 }
 
@@ -396,9 +339,7 @@ fn refine(
     };
     fa.angle = angles[0];
     fb.angle = angles[1];
-    let (sin_a, cos_a) = fa.angle.sin_cos();
-    let limits = fa.profile.flank_limits();
-    let (s_lo, s_hi) = (limits.form, limits.tip_rounding_end);
+    let (s_lo, s_hi) = (fa.side.s_form, fa.side.s_rounding_end);
     // The flatter of A's surfaces near s0 (a tip contact may move onto the involute below the
     // rounding, whose radius is the roll length there) bounds how far the contact can move.
     let rho_a = (2.0 * fa.side.base * s0.max(0.0)).sqrt().max(curv_a);
@@ -409,21 +350,17 @@ fn refine(
     if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
         return None;
     }
-    let r = Refinement {
+    let pair = Pair {
         fa,
         fb,
-        sin_a,
-        cos_a,
         rho_b0,
         curv_a,
         s0,
         lo,
         hi,
-        limits,
     };
-    let (s, fast_finish) = match method {
-        Method::Exhaustive => (exhaustive(&r, m.measured), false),
-        Method::Fast => match fast(&r, m.measured) {
+    if method == Method::Fast {
+        match fast(&pair, a, ideal, m.measured) {
             Fast::Flat(removal_a, removal_b) => {
                 let removals = match a {
                     Member::Pinion => [off_p + removal_a, off_g + removal_b],
@@ -431,17 +368,31 @@ fn refine(
                 };
                 return Some(offset_only(ideal, removals));
             }
-            Fast::At(s) => (s, true),
-            Fast::Undecided => (exhaustive(&r, m.measured), false),
-        },
-    };
-    finish(&r, a, s, fast_finish)
+            Fast::Found(geo) => return Some(geo),
+            Fast::Undecided => {}
+        }
+    }
+    let (sin_a, cos_a) = pair.fa.angle.sin_cos();
+    let r = Refinement { pair, sin_a, cos_a };
+    let s = exhaustive(&r, m.measured);
+    finish(&r, a, s)
 }
 
-/// The exhaustive search of [`Refinement`]'s bracket for the maximiser of δ(s).
+/// The exhaustive search of [`Refinement`]'s bracket for the maximiser of δ(s). Where δ' jumps
+/// up inside the bracket (A's rounding start under a tip relief on A, B's involute end under a
+/// tip relief on B, see [`fast`]) δ may have a maximum on each side: the bracket is cut there
+/// and each piece searched, the deeper result kept (one Brent search over both could stop at
+/// the shallower one).
 fn exhaustive(r: &Refinement, measured: bool) -> f64 {
     let depth_at = |s: f64| r.depth_at(s);
-    let (mut lo, mut hi) = (r.lo, r.hi);
+    let (mut lo, mut hi) = (r.pair.lo, r.pair.hi);
+    // Brent brackets the maximiser: to 1e-12 m where it is a kink of a relief (the start of a
+    // linear relief, where the overlap's error is the relief's slope times the error), to what
+    // function values resolve where it is smooth (δ is flat to rounding within ~1e-9 m of it);
+    // the derivative polish then locates a smooth one to ~1e-12 m, so that the
+    // overlap, the contact point and the lever arms are smooth functions of the configuration
+    // to the static Newton's 1e-10 m Jacobian step.
+    let search = |a: f64, b: f64| polish_max(&depth_at, brent_max(depth_at, a, b, 1e-12), a, b);
     if measured {
         // A measured profile need not give a unimodal depth: bracket the best of a scan.
         let n = 32;
@@ -454,22 +405,51 @@ fn exhaustive(r: &Refinement, measured: bool) -> f64 {
                 |b, v| if v.1 > b.1 { v } else { b },
             );
         (lo, hi) = ((best.0 - step).max(lo), (best.0 + step).min(hi));
+        return search(lo, hi);
     }
-    // Brent brackets the maximiser: to 1e-12 m where it is a kink of a relief (the start of a
-    // linear relief, where the overlap's error is the relief's slope times the error), to what
-    // function values resolve where it is smooth (δ is flat to rounding within ~1e-9 m of it);
-    // the derivative polish then locates a smooth one to ~1e-12 m, so that the
-    // overlap, the contact point and the lever arms are smooth functions of the configuration
-    // to the static Newton's 1e-10 m Jacobian step.
-    polish_max(&depth_at, brent_max(depth_at, lo, hi, 1e-12), lo, hi)
+    let (fa, fb) = (&r.pair.fa, &r.pair.fb);
+    let inside = |c: f64| c > lo && c < hi;
+    let cut_a = Some(fa.side.s_end).filter(|&c| !fa.modifier.breaks()[1].is_nan() && inside(c));
+    // B's roll length falls as s rises: bisect for where it passes ρ_e,B (to ~1e-12 of the
+    // bracket; the cut need not be exact, a maximum cannot sit at a jump up of δ').
+    let rho_e_b = fb.modifier.breaks()[1];
+    let rho_b = |s: f64| r.penetration(r.point_a(s).0).map_or(f64::NAN, |v| v.1);
+    let cut_b = if rho_e_b.is_nan() || (rho_b(lo) - rho_e_b) * (rho_b(hi) - rho_e_b) >= 0.0 {
+        None
+    } else {
+        let (mut a, mut b) = (lo, hi);
+        for _ in 0..40 {
+            let mid = 0.5 * (a + b);
+            if rho_b(mid) > rho_e_b {
+                a = mid;
+            } else {
+                b = mid;
+            }
+        }
+        Some(0.5 * (a + b)).filter(|&c| inside(c))
+    };
+    let mut cuts = [lo, cut_a.unwrap_or(hi), cut_b.unwrap_or(hi), hi];
+    cuts.sort_by(f64::total_cmp);
+    let mut best = (f64::NAN, f64::NEG_INFINITY);
+    for w in cuts.windows(2) {
+        if w[1] > w[0] {
+            let s = search(w[0], w[1]);
+            let d = depth_at(s);
+            if d > best.1 || best.0.is_nan() {
+                best = (s, d);
+            }
+        }
+    }
+    best.0
 }
 
 /// What [`fast`] found.
 enum Fast {
     /// Both flanks' removals are constant (A's, B's [m]) wherever the contact can lie.
     Flat(f64, f64),
-    /// The maximiser, a stationary point of δ away from the removals' breaks.
-    At(f64),
+    /// The contact: a stationary point of δ away from the removals' breaks, or the tip
+    /// rounding's contact moved by constant removals.
+    Found(Geometric),
     /// Neither: the exhaustive search decides.
     Undecided,
 }
@@ -479,15 +459,17 @@ enum Fast {
 /// the foot of B's normal through A's point moves along B as that point moves along A, to a
 /// factor 1 + d/ρ_B with d, its distance from B, far below ρ_B), the contact is the
 /// involute contact moved by the removals, exactly what [`offset_only`] gives: no search.
-/// Otherwise Newton's method on δ'(s) from s0 with the central differences of [`polish_max`]
-/// (h = 1e-7 m), to a step below 1e-12 m. Its fixed point is a stationary point of δ; where no
-/// break of either removal lies within the last stencil it is a smooth maximum and, δ being
-/// unimodal on the bracket for reliefs (which Brent's method assumes as well), the maximiser
-/// the exhaustive search polishes to the same ~1e-12 m. A maximum at a break (the start of a
-/// linear relief), a bracket across a break where δ' jumps up (where δ may have two maxima),
-/// a measured profile, a step that leaves the bracket or goes downhill, a non-negative
-/// curvature, or no convergence in 8 steps: [`Fast::Undecided`].
-fn fast(r: &Refinement, measured: bool) -> Fast {
+/// Otherwise Newton's method on δ'(ρ_A) = 0 with the exact derivatives of [`Local`], from a
+/// predicted start ([`predict`]), to a step below 4e-12 m; its fixed point is a stationary
+/// point of δ, and where it lies inside one smooth piece of both removals (no break within
+/// 1e-11 m) and δ'' < 0 there, a smooth maximum: δ being unimodal on the bracket for reliefs
+/// (which Brent's method assumes as well), the maximiser the exhaustive search polishes to
+/// ~1e-12 m. A tip contact under a tip relief on the tip's gear: [`tip_pieces`]. A maximum
+/// at a break (the start of a linear relief: the iterates cross it back and forth), a bracket
+/// across a break where δ' jumps up (where δ may have two maxima), a measured profile, an
+/// iterate that leaves the bracket, a non-negative curvature, or no convergence in 8 steps:
+/// [`Fast::Undecided`].
+fn fast(r: &Pair, a: Member, ideal: &Geometric, measured: bool) -> Fast {
     if measured {
         return Fast::Undecided;
     }
@@ -497,12 +479,19 @@ fn fast(r: &Refinement, measured: bool) -> Fast {
     let s_b0 = r.rho_b0 * r.rho_b0 / (2.0 * g_b);
     let travel = 2.0 * (r.s0 - r.lo).max(r.hi - r.s0);
     let roll_b = |s: f64| (2.0 * g_b * s.max(0.0)).sqrt();
-    if let (Some(da), Some(db)) = (
-        fa.modifier.flat_over(roll_a(r.lo), roll_a(r.hi)),
-        fb.modifier
-            .flat_over(roll_b(s_b0 - travel), roll_b(s_b0 + travel)),
-    ) {
+    let (b_lo, b_hi) = (roll_b(s_b0 - travel), roll_b(s_b0 + travel));
+    let flat_b = fb.modifier.flat_over(b_lo, b_hi);
+    if let (Some(da), Some(db)) = (fa.modifier.flat_over(roll_a(r.lo), roll_a(r.hi)), flat_b) {
         return Fast::Flat(da, db);
+    }
+    // B's outward normal at the unmodified contact, and its base tangent point's direction.
+    let u_b0 = match a {
+        Member::Pinion => [-ideal.n[0], -ideal.n[1]],
+        Member::Gear => ideal.n,
+    };
+    let eb0 = [u_b0[1], -u_b0[0]];
+    if ideal.kind != ContactKind::InvoluteInvolute {
+        return tip_pieces(r, a, ideal, flat_b, eb0);
     }
     // Below A's rounding a tip relief's removal rises, on the rounding it is held: δ' jumps up
     // at the rounding's start s_e (likewise where B's roll length passes its involute's end
@@ -512,118 +501,330 @@ fn fast(r: &Refinement, measured: bool) -> Fast {
     // as ρ_B falls unless B's tip relief reaches below ρ_B0 (mirrored for B's break, which
     // lies below s0: unless A's tip relief reaches below ρ_A(s0)). Otherwise δ may have a
     // maximum on either side, and the exhaustive search decides as before.
-    let (breaks_rho_a, breaks_rho_b) = (fa.modifier.breaks(), fb.modifier.breaks());
-    let convex_a = !breaks_rho_a[1].is_nan()
-        && r.lo < fa.side.s_end
-        && r.hi > fa.side.s_end
-        && (r.s0 > fa.side.s_end || breaks_rho_b[0] < r.rho_b0);
-    let rho_e_b = breaks_rho_b[1];
-    let convex_b = rho_e_b >= roll_b(s_b0 - travel)
-        && rho_e_b <= roll_b(s_b0 + travel)
-        && (r.rho_b0 > rho_e_b || breaks_rho_a[0] < roll_a(r.s0));
+    let (breaks_a, breaks_b) = (fa.modifier.breaks(), fb.modifier.breaks());
+    let s_e = fa.side.s_end;
+    let convex_a =
+        !breaks_a[1].is_nan() && r.lo < s_e && r.hi > s_e && (r.s0 > s_e || breaks_b[0] < r.rho_b0);
+    let rho_e_b = breaks_b[1];
+    let convex_b =
+        rho_e_b >= b_lo && rho_e_b <= b_hi && (r.rho_b0 > rho_e_b || breaks_a[0] < roll_a(r.s0));
     if convex_a || convex_b {
         return Fast::Undecided;
     }
-    const H: f64 = 1e-7;
-    let breaks_a = fa
-        .modifier
-        .breaks()
-        .map(|rho| rho * rho / (2.0 * fa.side.base));
-    let breaks_b = fb.modifier.breaks();
-    // Newton's error after a step d is ~|δ‴/(2δ″)| d², and |δ‴/δ″| is at most the larger
-    // curvature of the two surfaces: a step below √(1e-12 m · R_min) leaves ≲ 1e-12 m.
-    let converged = (1e-12 * r.curv_a.min(r.rho_b0)).sqrt();
-    let mut x = predict(r);
-    let mut f_last = f64::NEG_INFINITY;
+    // The involute contact: A (the pinion) on its involute at ρ_A0 = curv_a, its outward
+    // normal the common normal n, its base tangent point's direction n turned back by π/2.
+    let n0 = ideal.n;
+    let local = Local {
+        fa,
+        fb,
+        rho_a0: r.curv_a,
+        e0: [n0[1], -n0[0]],
+        n0,
+        rho_b0: r.rho_b0,
+        eb0,
+    };
+    // The model is A's involute: the contact must lie below its rounding.
+    let (rho_lo, rho_hi) = (roll_a(r.lo), roll_a(r.hi).min(fa.side.rho_end));
+    let start = predict(&local);
+    match newton(&local, start, None, rho_lo, rho_hi) {
+        Some((x, jet)) => Fast::Found(local.geometric(a, x, &jet)),
+        None => Fast::Undecided,
+    }
+}
+
+/// A tip contact (A's rounding on B's involute) where A's removal changes over the bracket,
+/// as under a tip relief on A: on the rounding the removal is held at Δ_A(ρ_e,A), below it it
+/// falls. Where B's removal is one value Δ_B over all of B's points that can be reached (else
+/// [`Fast::Undecided`]), δ on the rounding is the unmodified tip depth less the constants, so
+/// its maximum there is the unmodified tip contact moved by them ([`offset_only`]); on A's
+/// involute below the rounding (ρ_A ≤ ρ_e,A) δ is smooth and concave, rising to ρ_e,A (then no
+/// deeper there than the rounding's maximum) or with its maximum inside, which Newton's method
+/// on [`Local`] finds from ρ_e,A. The deeper of the two is the contact. δ' jumps up at ρ_e,A,
+/// so both are compared: the exhaustive search, whose Brent bracket holds one of them,
+/// finds the same where only one exists.
+fn tip_pieces(r: &Pair, a: Member, ideal: &Geometric, flat_b: Option<f64>, eb0: [f64; 2]) -> Fast {
+    let (fa, fb) = (&r.fa, &r.fb);
+    let Some(removal_b) = flat_b else {
+        return Fast::Undecided;
+    };
+    let s_e = fa.side.s_end;
+    if !(r.s0 > s_e && r.lo < s_e) {
+        return Fast::Undecided;
+    }
+    let g_a = fa.side.base;
+    let rho_e = fa.side.rho_end;
+    let removal_a = fa.modifier.profile_removal(rho_e);
+    let round = offset_only(
+        ideal,
+        match a {
+            Member::Pinion => [fa.offset + removal_a, fb.offset + removal_b],
+            Member::Gear => [fb.offset + removal_b, fa.offset + removal_a],
+        },
+    );
+    // A's involute anchored at its end: base tangent point at polar angle θ_A + η_A − ρ_e/g_A.
+    let (sin, cos) = (fa.angle + fa.side.eta - rho_e / g_a).sin_cos();
+    let local = Local {
+        fa,
+        fb,
+        rho_a0: rho_e,
+        e0: [cos, sin],
+        n0: [-sin, cos],
+        rho_b0: r.rho_b0,
+        eb0,
+    };
+    let Some(end) = local.eval(rho_e) else {
+        return Fast::Undecided;
+    };
+    if !(end.d2 < 0.0) {
+        return Fast::Undecided;
+    }
+    if end.d1 >= 0.0 {
+        return Fast::Found(round);
+    }
+    let rho_lo = (2.0 * g_a * r.lo.max(0.0)).sqrt();
+    match newton(&local, rho_e, Some(end), rho_lo, rho_e) {
+        Some((x, jet)) if jet.depth > round.overlap => Fast::Found(local.geometric(a, x, &jet)),
+        Some(_) => Fast::Found(round),
+        None => Fast::Undecided,
+    }
+}
+
+/// Newton's method on δ'(ρ_A) = 0 over A's roll lengths (lo, hi) from `x` (with its jet, if
+/// known): steps −δ'/δ'' while δ'' < 0, to a step of at most 4e-12 m (quadratic convergence:
+/// the remaining error is then ~|δ‴/δ''| (4e-12 m)², nothing). Returns the last point and its
+/// jet, or None where an iterate leaves (lo, hi), the curvature is not negative, the iterates
+/// cross one break of a removal back and forth (a maximum at the break), the point found lies
+/// within 1e-11 m of a break (of A's removal in ρ_A, of B's in ρ_B) or 8 steps do not converge.
+fn newton(local: &Local, mut x: f64, known: Option<Jet>, lo: f64, hi: f64) -> Option<(f64, Jet)> {
+    const TOL: f64 = 4e-12;
+    const NEAR: f64 = 1e-11;
+    let (breaks_a, breaks_b) = (local.fa.modifier.breaks(), local.fb.modifier.breaks());
+    let below = |b: &[f64; 3], v: f64| b.iter().filter(|&&b| b < v).count();
+    let mut known = known;
+    let mut piece = None;
+    let mut changes = 0;
     for _ in 0..8 {
-        if !(x - H > r.lo && x + H < r.hi) {
-            return Fast::Undecided;
+        let j = match known.take() {
+            Some(j) => j,
+            None => {
+                if !(x > lo && x < hi) {
+                    return None;
+                }
+                local.eval(x)?
+            }
+        };
+        if !(j.d2 < 0.0) {
+            return None;
         }
-        let (fm, rho_m) = r.depth_and_roll(x - H);
-        let (f0, _) = r.depth_and_roll(x);
-        let (fp, rho_p) = r.depth_and_roll(x + H);
-        let curvature = fp - 2.0 * f0 + fm;
-        if f0 < f_last - 1e-15 || curvature.partial_cmp(&0.0) != Some(Less) {
-            return Fast::Undecided;
-        }
-        let step = -H * (fp - fm) / (2.0 * curvature);
+        let step = -j.d1 / j.d2;
         if !step.is_finite() {
-            return Fast::Undecided;
+            return None;
         }
-        // No break within the stencil widened by the step: A's in s, B's in its roll length,
-        // which moves at (ρ₊ − ρ₋)/(2h) per unit of s.
-        let reach = H + step.abs();
-        let reach_b = (rho_p - rho_m).abs() * reach / (2.0 * H);
-        let mid_b = 0.5 * (rho_m + rho_p);
-        let near_break = breaks_a.iter().any(|&b| (b - x).abs() <= reach)
-            || breaks_b.iter().any(|&b| (b - mid_b).abs() <= reach_b);
-        if near_break {
-            return Fast::Undecided;
+        let here = (below(&breaks_a, x), below(&breaks_b, j.rho_b));
+        if piece.is_some_and(|p| p != here) {
+            changes += 1;
+            if changes >= 2 {
+                return None;
+            }
+        }
+        piece = Some(here);
+        if step.abs() <= TOL {
+            // B's roll length moves at most ~ (g_B/ℓ)|p| ≤ 10 times as fast as A's here.
+            let near_a = breaks_a.iter().any(|&b| (b - x).abs() <= NEAR);
+            let near_b = breaks_b.iter().any(|&b| (b - j.rho_b).abs() <= 10.0 * NEAR);
+            return (!near_a && !near_b && x > lo && x < hi).then_some((x, j));
         }
         x += step;
-        f_last = f0;
-        if step.abs() <= converged {
-            return if x > r.lo && x < r.hi {
-                Fast::At(x)
-            } else {
-                Fast::Undecided
-            };
-        }
     }
-    Fast::Undecided
+    None
 }
 
-/// The start of [`fast`]'s Newton iteration: one Newton step from s0 on a model of δ near the
-/// involute contact, where the unmodified depth has its maximum: δ'(s0) = −dΔ_A/ds − dΔ_B/ds,
-/// with dρ_A/ds = g_A/ρ_A on A's involute (0 on its rounding, where the removal is held) and
-/// dρ_B/ds = −g_B/ρ_B (B's contact moves towards its root as A's moves towards its tip, at
-/// the same speed along the flanks), and δ''(s0) = −(1/R_A + 1/R_B), R the radii of curvature
-/// there. Only a start: Newton's steps on δ itself follow.
-fn predict(r: &Refinement) -> f64 {
-    let (fa, fb) = (&r.fa, &r.fb);
-    let (g_a, g_b) = (fa.side.base, fb.side.base);
-    let rho_a = (2.0 * g_a * r.s0.max(0.0)).sqrt();
-    let slope_a = fa.modifier.relief_slope(rho_a) * g_a / rho_a;
-    let slope_b = -fb.modifier.relief_slope(r.rho_b0) * g_b / r.rho_b0;
-    let curvature = -(1.0 / r.curv_a + 1.0 / r.rho_b0);
-    let x = r.s0 + (slope_a + slope_b) / curvature;
-    if x.is_finite() && x > r.lo && x < r.hi {
+/// The start of [`newton`] for an involute contact: one Newton step from ρ_A0 on δ's
+/// derivatives there for the unmodified flanks (B's roll length moving at dρ_B/dρ_A =
+/// −(g_B/ρ_B0)(ρ_A0/g_A), δ'' = −(ρ_A0/g_A²)(1 + ρ_A0/ρ_B0), [`Local::eval`] with no removal)
+/// and the removals' slopes: δ'(ρ_A0) = −Δ_A' − Δ_B' dρ_B/dρ_A. Only a start: Newton's steps on
+/// δ itself follow.
+fn predict(l: &Local) -> f64 {
+    let (g_a, g_b) = (l.fa.side.base, l.fb.side.base);
+    let (rho_a, rho_b) = (l.rho_a0, l.rho_b0);
+    let slope_a = l.fa.modifier.relief_jet(rho_a)[1];
+    let slope_b = l.fb.modifier.relief_jet(rho_b)[1];
+    let d1 = -slope_a + slope_b * (g_b / rho_b) * (rho_a / g_a);
+    let d2 = -(rho_a / (g_a * g_a)) * (1.0 + rho_a / rho_b);
+    let x = rho_a - d1 / d2;
+    if x.is_finite() {
         x
     } else {
-        r.s0
+        rho_a
     }
 }
 
-/// The contact of [`Refinement`] at A's flank coordinate `s`.
-/// `fast`: from [`Refinement::point_a_fast`] and [`Refinement::penetration_fast`] (the same
-/// to rounding), else as the exhaustive search always did.
-fn finish(r: &Refinement, a: Member, s: f64, fast: bool) -> Option<Geometric> {
-    let fb = &r.fb;
-    let g_b = fb.side.base;
-    let (y, curv, depth, rho_b, e, u) = if fast {
-        let (y, curv) = r.point_a_fast(s);
-        let (depth, rho_b, e) = r.penetration_fast(y)?;
-        (y, curv, depth, rho_b, e, [-e[1], e[0]])
-    } else {
-        let (y, curv) = r.point_a(s);
-        let (depth, rho_b, phi, u) = r.penetration(y)?;
-        (y, curv, depth, rho_b, [phi.cos(), phi.sin()], u)
-    };
-    let removal_b = fb.modifier.profile_removal(rho_b) + fb.offset;
-    let xb = [
-        fb.centre[0] + g_b * e[0] + (rho_b - removal_b) * u[0],
-        fb.centre[1] + g_b * e[1] + (rho_b - removal_b) * u[1],
-    ];
-    let s_b = rho_b * rho_b / (2.0 * g_b);
-    let on_rounding = s > r.limits.involute_end;
-    Some(match a {
+/// δ and its first two derivatives in A's roll length at one point, with what the contact
+/// needs: A's modified point Y, the direction e_B of the point where the tangent from Y touches
+/// B's base circle, B's roll length there and B's removal (flank offset included).
+#[derive(Clone, Copy)]
+struct Jet {
+    depth: f64,
+    d1: f64,
+    d2: f64,
+    y: [f64; 2],
+    e_b: [f64; 2],
+    rho_b: f64,
+    removal_b: f64,
+}
+
+/// A's modified involute and B's modified involute around an anchor, world frame, without
+/// trigonometric functions. A's involute point of roll length ρ is
+///   X(ρ) = C_A + g_A e(ψ) + ρ e(ψ + π/2),  ψ = ψ0 − (ρ − ρ0)/g_A,
+/// so with e0 = e(ψ0), n0 = e(ψ0 + π/2) and x = (ρ − ρ0)/g_A, e(ψ) = cos x e0 − sin x n0 and
+/// e(ψ + π/2) = cos x n0 + sin x e0 ([`small_sin_cos`]); the modified point is
+/// Y = C_A + g_A e(ψ) + h e(ψ + π/2), h = ρ − Δ_A(ρ) − o_A. From Y, w = Y − C_B =
+/// g_B e(φ) + ℓ e(φ + π/2) gives ℓ = √(|w|² − g_B²) and e(φ) = (g_B w + ℓ w⊥)/|w|² with
+/// w⊥ = (w_y, −w_x), and B's roll length is ρ_B = ρ_B0 − g_B (φ − φ0), φ − φ0 =
+/// 2 atan(sin/(1 + cos)) of the angle from e(φ0) to e(φ) ([`small_atan`]): the branch of the
+/// exhaustive search's ρ_B near ρ_B0. δ = ρ_B − ℓ − Δ_B(ρ_B) − o_B.
+struct Local<'a, 'b> {
+    fa: &'b Flank<'a>,
+    fb: &'b Flank<'a>,
+    /// A's anchor: roll length ρ0 [m], e(ψ0) and e(ψ0 + π/2).
+    rho_a0: f64,
+    e0: [f64; 2],
+    n0: [f64; 2],
+    /// B's roll length at the anchor's contact [m] and e(φ0) there.
+    rho_b0: f64,
+    eb0: [f64; 2],
+}
+
+impl Local<'_, '_> {
+    /// δ(ρ) with δ' and δ'' (None where Y lies inside B's base circle). With v = dY/dρ =
+    /// −Δ_A' n + (h/g_A) e and a = dv/dρ = (−Δ_A'' − h/g_A²) n + ((1 − 2Δ_A')/g_A) e, and, for
+    /// B, ∇(ρ_B − ℓ) = −u (u = e(φ + π/2), the level sets being the parallel involutes),
+    /// ∇ρ_B = (g_B/ℓ) e(φ), ∇ℓ = u + (g_B/ℓ) e(φ), ∇φ = −e(φ)/ℓ: with p = e(φ)·v, q = u·v,
+    /// k = g_B/ℓ,
+    ///   δ'  = −q − Δ_B' k p,
+    ///   δ'' = −p²/ℓ − u·a − Δ_B'' (k p)² − Δ_B' k (e(φ)·a − 2qp/ℓ − k p²/ℓ).
+    /// Unmodified, at the contact, this is −(ρ_A/g_A²)(1 + ρ_A/ρ_B): −(1/ρ_A + 1/ρ_B) per unit
+    /// flank coordinate squared (ds = (ρ/g) dρ). A unit test holds both to central differences.
+    fn eval(&self, rho: f64) -> Option<Jet> {
+        let (fa, fb) = (self.fa, self.fb);
+        let (g_a, g_b) = (fa.side.base, fb.side.base);
+        let (e0, n0) = (self.e0, self.n0);
+        let (sx, cx) = small_sin_cos((rho - self.rho_a0) / g_a);
+        let e = [cx * e0[0] - sx * n0[0], cx * e0[1] - sx * n0[1]];
+        let n = [cx * n0[0] + sx * e0[0], cx * n0[1] + sx * e0[1]];
+        let [da, da1, da2] = fa.modifier.relief_jet(rho);
+        let h = rho - da - fa.offset;
+        let y = [
+            fa.centre[0] + g_a * e[0] + h * n[0],
+            fa.centre[1] + g_a * e[1] + h * n[1],
+        ];
+        let (ve, vn) = (h / g_a, -da1);
+        let (ae, an) = ((1.0 - 2.0 * da1) / g_a, -da2 - h / (g_a * g_a));
+        let v = [ve * e[0] + vn * n[0], ve * e[1] + vn * n[1]];
+        let acc = [ae * e[0] + an * n[0], ae * e[1] + an * n[1]];
+        let w = [y[0] - fb.centre[0], y[1] - fb.centre[1]];
+        let d2 = w[0] * w[0] + w[1] * w[1];
+        if !(d2 > g_b * g_b) {
+            return None;
+        }
+        let l = (d2 - g_b * g_b).sqrt();
+        let e_b = [(g_b * w[0] + l * w[1]) / d2, (g_b * w[1] - l * w[0]) / d2];
+        let u_b = [-e_b[1], e_b[0]];
+        let eb0 = self.eb0;
+        let (sin_d, cos_d) = (
+            eb0[0] * e_b[1] - eb0[1] * e_b[0],
+            eb0[0] * e_b[0] + eb0[1] * e_b[1],
+        );
+        let rho_b = self.rho_b0 - g_b * 2.0 * small_atan(sin_d / (1.0 + cos_d));
+        let [db, db1, db2] = fb.modifier.relief_jet(rho_b);
+        let removal_b = db + fb.offset;
+        let depth = rho_b - l - removal_b;
+        let p = e_b[0] * v[0] + e_b[1] * v[1];
+        let q = u_b[0] * v[0] + u_b[1] * v[1];
+        let k = g_b / l;
+        let ua = u_b[0] * acc[0] + u_b[1] * acc[1];
+        let ea = e_b[0] * acc[0] + e_b[1] * acc[1];
+        let d1 = -q - db1 * k * p;
+        let kp = k * p;
+        let d2 = -p * p / l - ua - db2 * kp * kp - db1 * k * (ea - 2.0 * q * p / l - kp * p / l);
+        Some(Jet {
+            depth,
+            d1,
+            d2,
+            y,
+            e_b,
+            rho_b,
+            removal_b,
+        })
+    }
+
+    /// The contact at A's roll length `rho` from its jet (A on its involute).
+    fn geometric(&self, a: Member, rho: f64, j: &Jet) -> Geometric {
+        let fb = self.fb;
+        let g_b = fb.side.base;
+        let u = [-j.e_b[1], j.e_b[0]];
+        let along = j.rho_b - j.removal_b;
+        let xb = [
+            fb.centre[0] + g_b * j.e_b[0] + along * u[0],
+            fb.centre[1] + g_b * j.e_b[1] + along * u[1],
+        ];
+        let s = rho * rho / (2.0 * self.fa.side.base);
+        let s_b = j.rho_b * j.rho_b / (2.0 * g_b);
+        geometric(a, false, j.depth, j.y, xb, u, [s, s_b], [rho, j.rho_b])
+    }
+}
+
+/// sin x and cos x: for |x| ≤ 0.05 (A's contact moves by at most ~1.1 √(2 R ΔΔ) ≈ 1.5 mm
+/// along a base circle of 47 mm for the paper set and ΔΔ = 0.15 mm: |x| ≤ 0.03) their Taylor
+/// polynomials to x⁹ and x¹⁰, whose first omitted terms, x¹¹/11! and x¹²/12!, are below
+/// 1.2e-22 and 5e-25 there (far below the rounding of the results); else the library's.
+#[inline]
+fn small_sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() > 0.05 {
+        return x.sin_cos();
+    }
+    let x2 = x * x;
+    let sin = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0))));
+    let cos = 1.0
+        - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0))));
+    (sin, cos)
+}
+
+/// atan t: for |t| ≤ 0.05 its Taylor polynomial to t¹¹ (the first omitted term, t¹³/13, is
+/// below 1e-18 there, 2e-17 of t); else the library's. [`Local`] takes it of half the turn of
+/// B's tangent point (~0.015 rad at most).
+#[inline]
+fn small_atan(t: f64) -> f64 {
+    if t.abs() > 0.05 {
+        return t.atan();
+    }
+    let t2 = t * t;
+    t * (1.0
+        - t2 * (1.0 / 3.0
+            - t2 * (1.0 / 5.0 - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0 - t2 * (1.0 / 11.0))))))
+}
+
+/// The contact of A (member `a`) at its point `y` on B's point `xb`, B's outward normal `u`;
+/// flank coordinates and radii of curvature are A's then B's.
+#[allow(clippy::too_many_arguments)]
+fn geometric(
+    a: Member,
+    on_rounding: bool,
+    overlap: f64,
+    y: [f64; 2],
+    xb: [f64; 2],
+    u: [f64; 2],
+    [s, s_b]: [f64; 2],
+    [curv, rho_b]: [f64; 2],
+) -> Geometric {
+    match a {
         Member::Pinion => Geometric {
             kind: if on_rounding {
                 ContactKind::PinionTipOnGearFlank
             } else {
                 ContactKind::InvoluteInvolute
             },
-            overlap: depth,
+            overlap,
             xp: y,
             xg: xb,
             n: [-u[0], -u[1]],
@@ -638,7 +839,7 @@ fn finish(r: &Refinement, a: Member, s: f64, fast: bool) -> Option<Geometric> {
             } else {
                 ContactKind::InvoluteInvolute
             },
-            overlap: depth,
+            overlap,
             xp: xb,
             xg: y,
             n: u,
@@ -647,7 +848,33 @@ fn finish(r: &Refinement, a: Member, s: f64, fast: bool) -> Option<Geometric> {
             curv_p: rho_b,
             curv_g: curv,
         },
-    })
+    }
+}
+
+/// The contact of [`Refinement`] at A's flank coordinate `s` (the exhaustive search's).
+fn finish(r: &Refinement, a: Member, s: f64) -> Option<Geometric> {
+    let fb = &r.pair.fb;
+    let g_b = fb.side.base;
+    let (y, curv) = r.point_a(s);
+    let (depth, rho_b, phi, u) = r.penetration(y)?;
+    let e = [phi.cos(), phi.sin()];
+    let removal_b = fb.modifier.profile_removal(rho_b) + fb.offset;
+    let xb = [
+        fb.centre[0] + g_b * e[0] + (rho_b - removal_b) * u[0],
+        fb.centre[1] + g_b * e[1] + (rho_b - removal_b) * u[1],
+    ];
+    let s_b = rho_b * rho_b / (2.0 * g_b);
+    let on_rounding = s > r.pair.fa.side.s_end;
+    Some(geometric(
+        a,
+        on_rounding,
+        depth,
+        y,
+        xb,
+        u,
+        [s, s_b],
+        [curv, rho_b],
+    ))
 }
 
 /// Newton steps on the central-difference derivative of `f` from `x` (a maximiser located
@@ -761,7 +988,138 @@ fn brent_max(f: impl Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::brent_max;
+    use super::*;
+    use crate::geometry::modification::{Relief, ReliefShape};
+    use crate::geometry::GearPair;
+    use crate::params::Params;
+
+    #[test]
+    fn the_local_model_gives_the_exhaustive_depth_and_its_derivatives() {
+        // Parabolic and linear reliefs on both gears (Δ'' ≠ 0 and Δ' ≠ 0 on B as well as A),
+        // flank offsets, A (the pinion) at an arbitrary angle, B turned so that its roll
+        // length at A's anchor point is 20 mm.
+        let relief = |amount: f64, length: f64, shape| Relief {
+            amount,
+            roll_length: length,
+            shape,
+        };
+        let mut params = Params::default();
+        let (p, g) = (
+            &mut params.pinion.modification,
+            &mut params.gear.modification,
+        );
+        p.tip_relief = relief(30e-6, 6e-3, ReliefShape::Parabolic);
+        p.root_relief = relief(10e-6, 4e-3, ReliefShape::Linear);
+        g.tip_relief = relief(50e-6, 8e-3, ReliefShape::Parabolic);
+        g.root_relief = relief(20e-6, 5e-3, ReliefShape::Parabolic);
+        let kin = MeshKinematics::new(&GearPair::new(&params)).unwrap();
+        let m = kin.modified.as_deref().unwrap();
+        let c = super::super::centres(&kin, &BearingDeflection::default()).unwrap();
+        let (g_a, g_b) = (kin.p.base, kin.g.base);
+        let theta_a = 0.3;
+        let rho0 = 17e-3;
+        let psi0 = theta_a + kin.p.eta - rho0 / g_a;
+        let (e0, n0) = (unit(psi0), unit(psi0 + FRAC_PI_2));
+        let h0 = rho0 - m.p.profile_removal(rho0) - 2e-6;
+        let y0 = [
+            c.cp[0] + g_a * e0[0] + h0 * n0[0],
+            c.cp[1] + g_a * e0[1] + h0 * n0[1],
+        ];
+        let (phi0, _, _) = tangent_from(y0, c.cg, g_b).unwrap();
+        let rho_b0 = 20e-3;
+        let theta_b = phi0 - kin.g.eta + rho_b0 / g_b;
+        let flanks = || {
+            let fa = Flank {
+                profile: &kin.pinion,
+                modifier: &m.p,
+                side: &kin.p,
+                centre: c.cp,
+                angle: theta_a,
+                offset: 2e-6,
+            };
+            let fb = Flank {
+                profile: &kin.gear,
+                modifier: &m.g,
+                side: &kin.g,
+                centre: c.cg,
+                angle: theta_b,
+                offset: 3e-6,
+            };
+            (fa, fb)
+        };
+        let (fa, fb) = flanks();
+        let local = Local {
+            fa: &fa,
+            fb: &fb,
+            rho_a0: rho0,
+            e0,
+            n0,
+            rho_b0,
+            eb0: unit(phi0),
+        };
+        let (fa2, fb2) = flanks();
+        let reference = Refinement {
+            pair: Pair {
+                fa: fa2,
+                fb: fb2,
+                rho_b0,
+                curv_a: rho0,
+                s0: 0.0,
+                lo: 0.0,
+                hi: 0.0,
+            },
+            sin_a: theta_a.sin(),
+            cos_a: theta_a.cos(),
+        };
+        let depth = |rho: f64| reference.depth_at(rho * rho / (2.0 * g_a));
+        let (breaks_a, breaks_b) = (m.p.breaks(), m.g.breaks());
+        let h = 1e-5;
+        let mut checked = 0;
+        for i in -12..=12 {
+            let rho = rho0 + 0.25e-3 * f64::from(i);
+            let j = local.eval(rho).unwrap();
+            // The depth: the same formulas to rounding (differences of ~0.1 m lengths).
+            assert!(
+                (j.depth - depth(rho)).abs() < 1e-15,
+                "{rho}: {} {}",
+                j.depth,
+                depth(rho)
+            );
+            // The derivatives against central differences (h = 10 µm) of the exhaustive
+            // search's depth, away from the breaks: truncation |δ'''| h²/6 and |δ''''| h²/12
+            // with |δ'''| ≲ 1e3 m⁻², |δ''''| ≲ 1e5 m⁻³ (δ'' ≈ 10 m⁻¹ changing over the roll
+            // lengths, ~1 cm), plus the rounding, 1e-17 m / h and 4e-17 m / h².
+            let (rb_lo, rb_hi) = (
+                local.eval(rho - h).unwrap().rho_b,
+                local.eval(rho + h).unwrap().rho_b,
+            );
+            let near = breaks_a.iter().any(|b| (b - rho).abs() < 2.0 * h)
+                || breaks_b.iter().any(|b| (b - rb_lo) * (b - rb_hi) <= 0.0);
+            if near {
+                continue;
+            }
+            let (fm, f0, fp) = (depth(rho - h), depth(rho), depth(rho + h));
+            let d1 = (fp - fm) / (2.0 * h);
+            let d2 = (fp - 2.0 * f0 + fm) / (h * h);
+            assert!((j.d1 - d1).abs() < 1e-7, "{rho}: δ' {} against {d1}", j.d1);
+            assert!((j.d2 - d2).abs() < 2e-6, "{rho}: δ'' {} against {d2}", j.d2);
+            checked += 1;
+        }
+        assert!(checked > 15, "{checked}");
+    }
+
+    #[test]
+    fn the_small_angle_series_match_the_library_functions() {
+        for i in -100..=100 {
+            let x = 0.05 * f64::from(i) / 100.0;
+            let (s, c) = small_sin_cos(x);
+            assert!(
+                (s - x.sin()).abs() < 2e-17 && (c - x.cos()).abs() < 2e-16,
+                "{x}"
+            );
+            assert!((small_atan(x) - x.atan()).abs() < 2e-17, "{x}");
+        }
+    }
 
     #[test]
     fn brent_finds_a_smooth_maximum_and_a_kink() {
