@@ -403,6 +403,8 @@ pub struct FlankModifier {
     pub tooth_turns: Vec<f64>,
     /// Flank offset of each tooth [m] (empty: none).
     pub tooth_offsets: Vec<f64>,
+    /// [`Self::breaks`], computed once.
+    break_rolls: [f64; 3],
 }
 
 impl FlankModifier {
@@ -445,7 +447,9 @@ impl FlankModifier {
             profile_range: 0.0,
             tooth_turns,
             tooth_offsets,
+            break_rolls: [f64::NAN; 3],
         };
+        out.break_rolls = out.compute_breaks();
         if modification.has_profile() {
             // The removal over the flank, sampled finely enough for its extremes (reliefs are
             // monotone on their pieces; the measured profile's extremes lie at its samples).
@@ -514,28 +518,38 @@ impl FlankModifier {
     pub fn relief_jet(&self, rho: f64) -> [f64; 3] {
         let m = &self.modification;
         let rho_e = self.involute_end_roll_length;
-        let value = self.profile_removal(rho);
-        if rho > rho_e {
-            return [value, 0.0, 0.0];
-        }
-        // d/d(depth) and d²/d(depth)² of one relief.
+        let held = rho > rho_e;
+        let rho = rho.min(rho_e);
+        // One relief at `depth` into it: its removal ([`Relief::removal`]'s expression) and
+        // derivatives in the depth.
         let jet = |r: &Relief, depth: f64| {
-            if !removes(r) || depth <= 0.0 {
-                return [0.0, 0.0];
+            if depth <= 0.0 || r.amount == 0.0 || r.roll_length <= 0.0 {
+                return [0.0; 3];
             }
             let l = r.roll_length;
+            let t = depth / l;
             match r.shape {
-                ReliefShape::Linear => [r.amount / l, 0.0],
-                ReliefShape::Parabolic => {
-                    [2.0 * r.amount * depth / (l * l), 2.0 * r.amount / (l * l)]
-                }
+                ReliefShape::Linear => [r.amount * t, r.amount / l, 0.0],
+                ReliefShape::Parabolic => [
+                    r.amount * t * t,
+                    2.0 * r.amount * t / l,
+                    2.0 * r.amount / (l * l),
+                ],
             }
         };
         let (tip, root) = (&m.tip_relief, &m.root_relief);
         let t = jet(tip, rho - (rho_e - tip.roll_length));
         // The root relief's depth falls as ρ rises: its slope changes sign, its curvature not.
         let r = jet(root, self.active_start_roll_length + root.roll_length - rho);
-        [value, t[0] - r[0], t[1] + r[1]]
+        let mut value = t[0] + r[0];
+        if !m.measured_profile.is_empty() {
+            value += m.measured_profile.deviation_at(rho);
+        }
+        if held {
+            [value, 0.0, 0.0]
+        } else {
+            [value, t[1] - r[1], t[2] + r[2]]
+        }
     }
 
     /// Profile removal at flank coordinate s [m] (involute: ρ = √(2 g s); rounding: its start).
@@ -548,6 +562,10 @@ impl FlankModifier {
     /// beyond it), the start of a root relief ρ_s + L_f. NaN where there is none. A measured
     /// profile's samples are not listed (see [`Self::flat_over`]).
     pub fn breaks(&self) -> [f64; 3] {
+        self.break_rolls
+    }
+
+    fn compute_breaks(&self) -> [f64; 3] {
         let m = &self.modification;
         let (tip, root) = (&m.tip_relief, &m.root_relief);
         let rho_e = self.involute_end_roll_length;

@@ -590,11 +590,14 @@ fn tip_pieces(r: &Pair, a: Member, ideal: &Geometric, flat_b: Option<f64>, eb0: 
 }
 
 /// Newton's method on δ'(ρ_A) = 0 over A's roll lengths (lo, hi) from `x` (with its jet, if
-/// known): steps −δ'/δ'' while δ'' < 0, to a step of at most 4e-12 m (quadratic convergence:
-/// the remaining error is then ~|δ‴/δ''| (4e-12 m)², nothing). Returns the last point and its
-/// jet, or None where an iterate leaves (lo, hi), the curvature is not negative, the iterates
-/// cross one break of a removal back and forth (a maximum at the break), the point found lies
-/// within 1e-11 m of a break (of A's removal in ρ_A, of B's in ρ_B) or 8 steps do not converge.
+/// known): steps t = −δ'/δ'' while δ'' < 0. Newton's error after a step t is
+/// ~|δ‴/(2δ'')| t², δ‴ estimated from the last two curvatures (at least 1/min(ρ_A, ρ_B) of δ'':
+/// the unmodified δ'' = −(ρ_A/g_A²)(1 + ρ_A/ρ_B) changes on that scale). Once that is below
+/// 1e-13 m with |t| ≤ 1e-7 m, or |t| ≤ 4e-12 m, the last jet is carried over the last step
+/// ([`Jet::step`], its errors below 1e-12 m) and returned with its point. None where an
+/// iterate leaves (lo, hi), the curvature is not negative, the iterates cross one break of a
+/// removal back and forth (a maximum at the break), the point found lies within 1e-11 m of a
+/// break (of A's removal in ρ_A, of B's in ρ_B) or 8 steps do not converge.
 fn newton(local: &Local, mut x: f64, known: Option<Jet>, lo: f64, hi: f64) -> Option<(f64, Jet)> {
     const TOL: f64 = 4e-12;
     const NEAR: f64 = 1e-11;
@@ -603,6 +606,7 @@ fn newton(local: &Local, mut x: f64, known: Option<Jet>, lo: f64, hi: f64) -> Op
     let mut known = known;
     let mut piece = None;
     let mut changes = 0;
+    let mut last: Option<(f64, f64)> = None;
     for _ in 0..8 {
         let j = match known.take() {
             Some(j) => j,
@@ -628,12 +632,21 @@ fn newton(local: &Local, mut x: f64, known: Option<Jet>, lo: f64, hi: f64) -> Op
             }
         }
         piece = Some(here);
-        if step.abs() <= TOL {
+        let settled = step.abs() <= TOL
+            || (step.abs() <= 1e-7
+                && last.is_some_and(|(x0, d2_0)| {
+                    let floor = j.d2.abs() / x.min(j.rho_b);
+                    let third = ((j.d2 - d2_0) / (x - x0)).abs().max(floor);
+                    third / (2.0 * j.d2.abs()) * step * step <= 1e-13
+                }));
+        if settled {
+            let (x, j) = (x + step, j.step(step));
             // B's roll length moves at most ~ (g_B/ℓ)|p| ≤ 10 times as fast as A's here.
             let near_a = breaks_a.iter().any(|&b| (b - x).abs() <= NEAR);
             let near_b = breaks_b.iter().any(|&b| (b - j.rho_b).abs() <= 10.0 * NEAR);
             return (!near_a && !near_b && x > lo && x < hi).then_some((x, j));
         }
+        last = Some((x, j.d2));
         x += step;
     }
     None
@@ -661,7 +674,8 @@ fn predict(l: &Local) -> f64 {
 
 /// δ and its first two derivatives in A's roll length at one point, with what the contact
 /// needs: A's modified point Y, the direction e_B of the point where the tangent from Y touches
-/// B's base circle, B's roll length there and B's removal (flank offset included).
+/// B's base circle, B's roll length there and B's removal (flank offset included); and, to
+/// carry them over a short step ([`Jet::step`]), dY/dρ, d²Y/dρ² and B's rates.
 #[derive(Clone, Copy)]
 struct Jet {
     depth: f64,
@@ -671,6 +685,35 @@ struct Jet {
     e_b: [f64; 2],
     rho_b: f64,
     removal_b: f64,
+    v: [f64; 2],
+    acc: [f64; 2],
+    /// dφ_B/dρ = −p/ℓ (as −turn_rate), dρ_B/dρ = g_B p/ℓ, dΔ_B/dρ_B.
+    turn_rate: f64,
+    rate_b: f64,
+    slope_b: f64,
+}
+
+impl Jet {
+    /// The jet's point moved by `t` along A's roll length, to second order in Y and δ and first
+    /// order in B's quantities (de_B/dρ = −u p/ℓ, dρ_B/dρ = g_B p/ℓ): for |t| ≤ 1e-7 m the
+    /// omitted terms are below |Y‴| t³/6 ≈ 1e-22 m, |δ‴| t³/6 ≲ 1e-18 m, and for B ~(g_B p²/ℓ²)
+    /// t²/2 ≲ 1e-12 m (ℓ ≥ 5 mm) and (p t/ℓ)² ≲ 1e-10 in e_B.
+    fn step(&self, t: f64) -> Jet {
+        let u = [-self.e_b[1], self.e_b[0]];
+        let turn = self.turn_rate * t;
+        Jet {
+            depth: self.depth + t * (self.d1 + 0.5 * t * self.d2),
+            d1: self.d1 + t * self.d2,
+            y: [
+                self.y[0] + t * (self.v[0] + 0.5 * t * self.acc[0]),
+                self.y[1] + t * (self.v[1] + 0.5 * t * self.acc[1]),
+            ],
+            e_b: [self.e_b[0] - turn * u[0], self.e_b[1] - turn * u[1]],
+            rho_b: self.rho_b + self.rate_b * t,
+            removal_b: self.removal_b + self.slope_b * self.rate_b * t,
+            ..*self
+        }
+    }
 }
 
 /// A's modified involute and B's modified involute around an anchor, world frame, without
@@ -755,6 +798,11 @@ impl Local<'_, '_> {
             e_b,
             rho_b,
             removal_b,
+            v,
+            acc,
+            turn_rate: p / l,
+            rate_b: kp,
+            slope_b: db1,
         })
     }
 
