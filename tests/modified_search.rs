@@ -1,25 +1,29 @@
 //! The fast contact search on modified flanks against the exhaustive one (issue 12, speed).
 //!
 //! `find_contacts` skips the search where neither flank's removal changes near the contact and
-//! otherwise runs Newton's method from the involute contact; `find_contacts_exhaustive` runs
-//! Brent's method to 1e-12 m and the derivative polish on every pair, as the search did before.
+//! otherwise runs Newton's method on the exact first and second derivatives of the depth, on a
+//! trig-free model of the same modified flanks; `find_contacts_exhaustive` runs Brent's method
+//! to 1e-12 m and the derivative polish on every pair (its bracket cut where δ' jumps up, at a
+//! tip rounding's start or an involute's end under a tip relief, where δ may have two maxima).
 //! Both must give the same contacts — teeth, kind, overlap, points, normal, flank coordinates —
 //! over a mesh cycle, at several loads (the gear turned back), with and without bearing
 //! deflections, for tip and root reliefs of several amounts, lengths and shapes on either or
 //! both gears, with per-tooth deviations, and with a measured profile read from CSV text.
 //!
-//! Tolerances. At a smooth maximum both searches stop at a stationary point of δ(s) located by
-//! central differences (h = 1e-7 m), whose rounding noise moves it by ~ε|ρ|/(h|δ''|) ≈
-//! 4e-18 m / (1e-7 m · 100 m⁻¹) ≈ 1e-12 m (ρ ≈ 0.02 m the roll lengths whose difference δ is,
-//! |δ''| = 1/R_A + 1/R_B ≥ 100 m⁻¹); δ is flat there, so the overlaps differ by
-//! ~|δ''| (1e-12 m)² / 2, below the rounding of δ itself (a few ulp of ρ, ~1e-17 m), the points
-//! and flank coordinates by the ~1e-12 m of the locations, and the normal, which turns by
-//! 1/R_B per metre along B (R_B ≥ 5 mm on the active flank), by ~1e-12 m / 5 mm = 2e-10. Where
-//! the fast path gives up (a maximum at a relief's start, a measured profile) it runs the
-//! exhaustive search itself, bit for bit. Where it skips the search, the exhaustive one
-//! polishes to the involute contact to the same ~1e-12 m. So: overlaps within 1e-15 m, points
-//! and flank coordinates within 2e-11 m, the normal within 1e-9 (measured worst: 7e-17 m,
-//! 5.5e-12 m, 4.9e-10). The issue's bound is 0.1 µm.
+//! Tolerances. At a smooth maximum the exhaustive search stops at a stationary point of δ(s)
+//! located by central differences (h = 1e-7 m), whose rounding noise moves it by
+//! ~ε|ρ|/(h|δ''|) ≈ 4e-18 m / (1e-7 m · 100 m⁻¹) ≈ 1e-12 m (ρ ≈ 0.02 m the roll lengths whose
+//! difference δ is, |δ''| = 1/R_A + 1/R_B ≥ 100 m⁻¹); the fast search's Newton iteration on
+//! exact derivatives stops within ~1e-13 m of it (and carries its last step by a Taylor
+//! expansion good to ~2e-12 m). δ is flat there, so the overlaps differ by ~|δ''| (1e-12 m)² / 2,
+//! below the rounding of δ itself (a few ulp of ρ, ~1e-17 m), the points and flank coordinates
+//! by the ~1e-12 m of the locations, and the normal, which turns by 1/R_B per metre along B
+//! (R_B ≥ 5 mm on the active flank), by ~1e-12 m / 5 mm = 2e-10. Where the fast path gives up
+//! (a maximum at a relief's start, a measured profile) it runs the exhaustive search itself,
+//! bit for bit. Where it skips the search, the exhaustive one polishes to the involute contact
+//! to the same ~1e-12 m. So: overlaps within 1e-15 m, points and flank coordinates within
+//! 2e-11 m, the normal within 1e-9 (measured worst: 7.3e-17 m, 3.6e-12 m, 4.5e-10). The
+//! issue's bound is 0.1 µm (for the 50 µm relief below as for the others).
 
 use gearscope::contact::kinematics::find_contacts_exhaustive;
 use gearscope::contact::{find_contacts, BearingDeflection, Contact, MeshKinematics};

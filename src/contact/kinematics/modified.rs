@@ -22,10 +22,15 @@
 //!
 //! The search per pair ([`Method::Fast`], see [`fast`]): none where neither flank's removal
 //! changes over the bracket (the contact is then the involute contact moved by the removals);
-//! elsewhere Newton's method on central differences from a predicted start, the bracketed
-//! Brent search ([`Method::Exhaustive`]) only where Newton's answer cannot be trusted (a
-//! measured profile, a maximum at a relief's start, the tip rounding's start under a tip
-//! relief). `tests/modified_search.rs` holds the two to 1e-15 m in the overlap.
+//! elsewhere Newton's method on δ(ρ_A) with its exact first and second derivatives from a
+//! predicted start, on [`Local`]: both modified involutes written about the unmodified contact
+//! so that no trigonometric function is needed (the small turns by Taylor polynomials whose
+//! remainders lie below rounding) — the same geometry as the exhaustive search's, not an
+//! approximation of it. A tip contact under a tip relief on the tip's gear is searched as two
+//! pieces ([`tip_pieces`]). The bracketed Brent search ([`Method::Exhaustive`]) runs only
+//! where Newton's answer cannot be trusted (a measured profile, a maximum at a relief's start,
+//! a bracket across another jump up of δ'); it cuts its bracket at the jumps up of δ', where
+//! δ may have two maxima. `tests/modified_search.rs` holds the two to 1e-15 m in the overlap.
 //!
 //! The back flanks are searched through the mirrored pair (`BackFlankMirror`) like the working
 //! flanks, so they see the same profile modification (reliefs are ground on both flanks); the
@@ -593,8 +598,8 @@ fn tip_pieces(r: &Pair, a: Member, ideal: &Geometric, flat_b: Option<f64>, eb0: 
 /// known): steps t = −δ'/δ'' while δ'' < 0. Newton's error after a step t is
 /// ~|δ‴/(2δ'')| t², δ‴ estimated from the last two curvatures (at least 1/min(ρ_A, ρ_B) of δ'':
 /// the unmodified δ'' = −(ρ_A/g_A²)(1 + ρ_A/ρ_B) changes on that scale). Once that is below
-/// 1e-13 m with |t| ≤ 1e-7 m, or |t| ≤ 4e-12 m, the last jet is carried over the last step
-/// ([`Jet::step`], its errors below 1e-12 m) and returned with its point. None where an
+/// 1e-13 m with |t| ≤ 2e-8 m, or |t| ≤ 4e-12 m, the last jet is carried over the last step
+/// ([`Jet::step`], its errors below 1e-11 m) and returned with its point. None where an
 /// iterate leaves (lo, hi), the curvature is not negative, the iterates cross one break of a
 /// removal back and forth (a maximum at the break), the point found lies within 1e-11 m of a
 /// break (of A's removal in ρ_A, of B's in ρ_B) or 8 steps do not converge.
@@ -633,7 +638,7 @@ fn newton(local: &Local, mut x: f64, known: Option<Jet>, lo: f64, hi: f64) -> Op
         }
         piece = Some(here);
         let settled = step.abs() <= TOL
-            || (step.abs() <= 1e-7
+            || (step.abs() <= 2e-8
                 && last.is_some_and(|(x0, d2_0)| {
                     let floor = j.d2.abs() / x.min(j.rho_b);
                     let third = ((j.d2 - d2_0) / (x - x0)).abs().max(floor);
@@ -695,9 +700,11 @@ struct Jet {
 
 impl Jet {
     /// The jet's point moved by `t` along A's roll length, to second order in Y and δ and first
-    /// order in B's quantities (de_B/dρ = −u p/ℓ, dρ_B/dρ = g_B p/ℓ): for |t| ≤ 1e-7 m the
-    /// omitted terms are below |Y‴| t³/6 ≈ 1e-22 m, |δ‴| t³/6 ≲ 1e-18 m, and for B ~(g_B p²/ℓ²)
-    /// t²/2 ≲ 1e-12 m (ℓ ≥ 5 mm) and (p t/ℓ)² ≲ 1e-10 in e_B.
+    /// order in B's quantities (de_B/dρ = −u p/ℓ, dρ_B/dρ = g_B p/ℓ). For |t| ≤ 2e-8 m the
+    /// omitted terms are: in Y, |Y‴| t³/6 with |Y‴| ~ 1/g_A² ≈ 500 m⁻² (≈ 1e-21 m); in δ,
+    /// |δ‴| t³/6 with |δ‴| ≲ 1e4 m⁻² (≈ 1e-20 m); in ρ_B, |ρ_B''| t²/2 with ρ_B'' ≈
+    /// −g_B/(g_A ℓ) − g_B² ρ_A²/(g_A² ℓ³) ≲ 1e4 m⁻¹ for ℓ ≥ 5 mm, ρ_A ≤ 35 mm (≈ 2e-12 m, and B's
+    /// point and flank coordinate with it); in e_B, (p t/ℓ)² ≲ 1e-11 (p ≤ 0.75).
     fn step(&self, t: f64) -> Jet {
         let u = [-self.e_b[1], self.e_b[0]];
         let turn = self.turn_rate * t;
