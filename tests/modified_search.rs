@@ -35,6 +35,11 @@ use gearscope::Params;
 use std::f64::consts::TAU;
 
 const OVERLAP_TOL: f64 = 1e-15;
+/// At a maximum on a relief's start (a kink of δ) the exhaustive search's Brent bracket ends
+/// within 4·(1e-12 m + 1e-13 s) ≈ 4e-12 m of it, where δ's one-sided slopes are at most the
+/// slope jump (C/L)(g/ρ) ≤ (50 µm / 2 mm)(47/25) ≈ 0.05 of the cases here: 2e-13 m. The fast
+/// search puts such a contact on the break itself.
+const KINK_OVERLAP_TOL: f64 = 5e-13;
 const POINT_TOL: f64 = 2e-11;
 const NORMAL_TOL: f64 = 1e-9;
 
@@ -144,9 +149,31 @@ struct Tally {
     overlap: f64,
     point: f64,
     normal: f64,
+    /// Contacts on a relief's start, and their worst overlap difference.
+    kinks: usize,
+    kink_overlap: f64,
 }
 
-fn assert_same(name: &str, fast: &[Contact], slow: &[Contact], what: &str, tally: &mut Tally) {
+/// Whether a contact lies on a break of either gear's removal (to 1e-10 m in roll length).
+fn on_a_break(kin: &MeshKinematics, c: &Contact) -> bool {
+    let Some((p, g)) = kin.modifiers() else {
+        return false;
+    };
+    let roll = |base: f64, s: f64| (2.0 * base * s).sqrt();
+    let rho_p = roll(kin.pinion_profile().gear().base_radius, c.flank_pinion);
+    let rho_g = roll(kin.gear_profile().gear().base_radius, c.flank_gear);
+    p.breaks().iter().any(|b| (b - rho_p).abs() < 1e-10)
+        || g.breaks().iter().any(|b| (b - rho_g).abs() < 1e-10)
+}
+
+fn assert_same(
+    kin: &MeshKinematics,
+    name: &str,
+    fast: &[Contact],
+    slow: &[Contact],
+    what: &str,
+    tally: &mut Tally,
+) {
     assert_eq!(
         fast.len(),
         slow.len(),
@@ -170,8 +197,10 @@ fn assert_same(name: &str, fast: &[Contact], slow: &[Contact], what: &str, tally
         .into_iter()
         .fold(0.0, f64::max);
         let d_normal = (a.normal[0] - b.normal[0]).hypot(a.normal[1] - b.normal[1]);
+        let kink = on_a_break(kin, a);
+        let overlap_tol = if kink { KINK_OVERLAP_TOL } else { OVERLAP_TOL };
         assert!(
-            d_overlap <= OVERLAP_TOL && d_point <= POINT_TOL && d_normal <= NORMAL_TOL,
+            d_overlap <= overlap_tol && d_point <= POINT_TOL && d_normal <= NORMAL_TOL,
             "{name}, {what}, teeth {:?}: overlap {:e} against {:e} (diff {d_overlap:e}), \
              worst point/flank difference {d_point:e}, normal {d_normal:e}",
             (a.pinion_tooth, a.gear_tooth),
@@ -180,7 +209,12 @@ fn assert_same(name: &str, fast: &[Contact], slow: &[Contact], what: &str, tally
         );
         tally.normal = tally.normal.max(d_normal);
         tally.contacts += 1;
-        tally.overlap = tally.overlap.max(d_overlap);
+        if kink {
+            tally.kinks += 1;
+            tally.kink_overlap = tally.kink_overlap.max(d_overlap);
+        } else {
+            tally.overlap = tally.overlap.max(d_overlap);
+        }
         tally.point = tally.point.max(d_point);
     }
 }
@@ -215,7 +249,7 @@ fn compare(name: &str, pinion: FlankModification, gear: FlankModification) -> Ta
                 let what = format!("Γp = {gamma_p:.6} rad, load {load:e} m, deflection {d:?}");
                 find_contacts(&kin, gamma_p, gamma_g, d, 1e-4, &mut fast);
                 find_contacts_exhaustive(&kin, gamma_p, gamma_g, d, 1e-4, &mut slow);
-                assert_same(name, &fast, &slow, &what, &mut tally);
+                assert_same(&kin, name, &fast, &slow, &what, &mut tally);
                 find_contacts(&ideal, gamma_p, gamma_g, d, 1.0, &mut reference);
                 for c in &fast {
                     let moved = reference

@@ -599,17 +599,18 @@ fn tip_pieces(r: &Pair, a: Member, ideal: &Geometric, flat_b: Option<f64>, eb0: 
 /// ~|δ‴/(2δ'')| t², δ‴ estimated from the last two curvatures (at least 1/min(ρ_A, ρ_B) of δ'':
 /// the unmodified δ'' = −(ρ_A/g_A²)(1 + ρ_A/ρ_B) changes on that scale). Once that is below
 /// 1e-13 m with |t| ≤ 2e-8 m, or |t| ≤ 4e-12 m, the last jet is carried over the last step
-/// ([`Jet::step`], its errors below 1e-11 m) and returned with its point. None where an
-/// iterate leaves (lo, hi), the curvature is not negative, the iterates cross one break of a
-/// removal back and forth (a maximum at the break), the point found lies within 1e-11 m of a
-/// break (of A's removal in ρ_A, of B's in ρ_B) or 8 steps do not converge.
+/// ([`Jet::step`], its errors below 1e-11 m) and returned with its point. Where the iterates
+/// cross one break of a removal back and forth, the maximum may be the break: [`kink`]
+/// decides. None where an iterate leaves (lo, hi), the curvature is not negative, the point
+/// found lies within 1e-11 m of a break (of A's removal in ρ_A, of B's in ρ_B) or 8 steps do
+/// not converge.
 fn newton(local: &Local, mut x: f64, known: Option<Jet>, lo: f64, hi: f64) -> Option<(f64, Jet)> {
     const TOL: f64 = 4e-12;
     const NEAR: f64 = 1e-11;
     let (breaks_a, breaks_b) = (local.fa.modifier.breaks(), local.fb.modifier.breaks());
     let below = |b: &[f64; 3], v: f64| b.iter().filter(|&&b| b < v).count();
     let mut known = known;
-    let mut piece = None;
+    let mut piece: Option<((usize, usize), f64, f64)> = None;
     let mut changes = 0;
     let mut last: Option<(f64, f64)> = None;
     for _ in 0..8 {
@@ -630,13 +631,24 @@ fn newton(local: &Local, mut x: f64, known: Option<Jet>, lo: f64, hi: f64) -> Op
             return None;
         }
         let here = (below(&breaks_a, x), below(&breaks_b, j.rho_b));
-        if piece.is_some_and(|p| p != here) {
-            changes += 1;
-            if changes >= 2 {
-                return None;
+        if let Some((p, x_p, rho_b_p)) = piece {
+            if p != here {
+                changes += 1;
+                if changes >= 2 {
+                    // Back and forth across one break: the maximum may be the break itself.
+                    let between = |b: &[f64; 3], u: f64, v: f64| {
+                        b.iter().copied().find(|&b| (b - u) * (b - v) <= 0.0)
+                    };
+                    let at = if p.0 != here.0 {
+                        Break::A(between(&breaks_a, x_p, x)?)
+                    } else {
+                        Break::B(between(&breaks_b, rho_b_p, j.rho_b)?)
+                    };
+                    return kink(local, x, j, at, lo, hi);
+                }
             }
         }
-        piece = Some(here);
+        piece = Some((here, x, j.rho_b));
         let settled = step.abs() <= TOL
             || (step.abs() <= 2e-8
                 && last.is_some_and(|(x0, d2_0)| {
@@ -655,6 +667,54 @@ fn newton(local: &Local, mut x: f64, known: Option<Jet>, lo: f64, hi: f64) -> Op
         x += step;
     }
     None
+}
+
+/// A break of one removal's slope: A's at a roll length of A, B's at a roll length of B.
+#[derive(Clone, Copy)]
+enum Break {
+    A(f64),
+    B(f64),
+}
+
+/// The maximum of δ at a break of a removal's slope (the start of a linear relief, where δ'
+/// jumps down), from a point `x` (jet `j`) near it. The break's place in ρ_A: A's own, or
+/// where B's roll length reaches B's (Newton's method on ρ_B(ρ_A) with its exact rate, to
+/// 1e-14 m). It is the maximum when δ' > 0 just below it and δ' < 0 just above (at ±1e-12 m:
+/// a smooth maximum that close to the break lies within ~1e-12 m of it); its jet is the one
+/// below carried over the 1e-12 m ([`Jet::step`]). Else None.
+fn kink(local: &Local, x: f64, j: Jet, at: Break, lo: f64, hi: f64) -> Option<(f64, Jet)> {
+    const EPS: f64 = 1e-12;
+    let xk = match at {
+        Break::A(b) => b,
+        Break::B(b) => {
+            let (mut x, mut j) = (x, j);
+            let mut done = false;
+            for _ in 0..6 {
+                let dx = (b - j.rho_b) / j.rate_b;
+                if !dx.is_finite() {
+                    return None;
+                }
+                x += dx;
+                if dx.abs() <= 1e-14 {
+                    done = true;
+                    break;
+                }
+                if !(x > lo && x < hi) {
+                    return None;
+                }
+                j = local.eval(x)?;
+            }
+            if !done {
+                return None;
+            }
+            x
+        }
+    };
+    if !(xk - EPS > lo && xk + EPS < hi) {
+        return None;
+    }
+    let (below, above) = (local.eval(xk - EPS)?, local.eval(xk + EPS)?);
+    (below.d1 > 0.0 && above.d1 < 0.0).then(|| (xk, below.step(EPS)))
 }
 
 /// The start of [`newton`] for an involute contact: one Newton step from ρ_A0 on δ's
