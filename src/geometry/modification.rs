@@ -515,6 +515,7 @@ impl FlankModifier {
     /// C t² (slope 2C t/L, curvature 2C/L²), t the depth into the relief over its length; on
     /// the tip rounding (ρ > ρ_e) the value at ρ_e, slope and curvature 0. At a relief's start
     /// the side outside the relief. The value is [`Self::profile_removal`]'s, bit for bit.
+    #[inline]
     pub fn relief_jet(&self, rho: f64) -> [f64; 3] {
         let m = &self.modification;
         let rho_e = self.involute_end_roll_length;
@@ -561,6 +562,7 @@ impl FlankModifier {
     /// tip relief ρ_e − L_a, the involute's end ρ_e under a tip relief (the removal is held
     /// beyond it), the start of a root relief ρ_s + L_f. NaN where there is none. A measured
     /// profile's samples are not listed (see [`Self::flat_over`]).
+    #[inline]
     pub fn breaks(&self) -> [f64; 3] {
         self.break_rolls
     }
@@ -585,6 +587,7 @@ impl FlankModifier {
     /// The profile removal [m] where it is one and the same over the whole roll-length interval
     /// [lo, hi] [m] (no relief reaches into it, or all of it lies on the tip rounding), else
     /// None; always None with a measured profile.
+    #[inline]
     pub fn flat_over(&self, lo: f64, hi: f64) -> Option<f64> {
         let m = &self.modification;
         if !m.measured_profile.is_empty() || lo.partial_cmp(&hi).is_none_or(|o| o.is_gt()) {

@@ -485,8 +485,13 @@ fn fast(r: &Pair, a: Member, ideal: &Geometric, measured: bool) -> Fast {
     let travel = 2.0 * (r.s0 - r.lo).max(r.hi - r.s0);
     let roll_b = |s: f64| (2.0 * g_b * s.max(0.0)).sqrt();
     let (b_lo, b_hi) = (roll_b(s_b0 - travel), roll_b(s_b0 + travel));
-    let flat_b = fb.modifier.flat_over(b_lo, b_hi);
-    if let (Some(da), Some(db)) = (fa.modifier.flat_over(roll_a(r.lo), roll_a(r.hi)), flat_b) {
+    let flat_a = fa.modifier.flat_over(roll_a(r.lo), roll_a(r.hi));
+    let tip = ideal.kind != ContactKind::InvoluteInvolute;
+    // B's only matters where A's is flat or for a tip contact ([`tip_pieces`]).
+    let flat_b = (flat_a.is_some() || tip)
+        .then(|| fb.modifier.flat_over(b_lo, b_hi))
+        .flatten();
+    if let (Some(da), Some(db)) = (flat_a, flat_b) {
         return Fast::Flat(da, db);
     }
     // B's outward normal at the unmodified contact, and its base tangent point's direction.
@@ -495,7 +500,7 @@ fn fast(r: &Pair, a: Member, ideal: &Geometric, measured: bool) -> Fast {
         Member::Gear => ideal.n,
     };
     let eb0 = [u_b0[1], -u_b0[0]];
-    if ideal.kind != ContactKind::InvoluteInvolute {
+    if tip {
         return tip_pieces(r, a, ideal, flat_b, eb0);
     }
     // Below A's rounding a tip relief's removal rises, on the rounding it is held: δ' jumps up
