@@ -45,6 +45,7 @@ use crate::contact::{BearingDeflection, ContactKind};
 use crate::geometry::modification::FlankModifier;
 use crate::geometry::profile::rotate;
 use crate::geometry::{Member, ToothProfile};
+use std::cmp::Ordering;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// Both gears' modifiers and the extremes of their removal.
@@ -585,7 +586,7 @@ fn tip_pieces(r: &Pair, a: Member, ideal: &Geometric, flat_b: Option<f64>, eb0: 
     let Some(end) = local.eval(rho_e) else {
         return Fast::Undecided;
     };
-    if !(end.d2 < 0.0) {
+    if end.d2.partial_cmp(&0.0) != Some(Ordering::Less) {
         return Fast::Undecided;
     }
     if end.d1 >= 0.0 {
@@ -628,7 +629,7 @@ fn newton(local: &Local, mut x: f64, known: Option<Jet>, lo: f64, hi: f64) -> Op
                 local.eval(x)?
             }
         };
-        if !(j.d2 < 0.0) {
+        if j.d2.partial_cmp(&0.0) != Some(Ordering::Less) {
             return None;
         }
         let step = -j.d1 / j.d2;
@@ -839,7 +840,7 @@ impl Local<'_, '_> {
         let acc = [ae * e[0] + an * n[0], ae * e[1] + an * n[1]];
         let w = [y[0] - fb.centre[0], y[1] - fb.centre[1]];
         let d2 = w[0] * w[0] + w[1] * w[1];
-        if !(d2 > g_b * g_b) {
+        if d2.partial_cmp(&(g_b * g_b)) != Some(Ordering::Greater) {
             return None;
         }
         let l = (d2 - g_b * g_b).sqrt();
