@@ -399,6 +399,9 @@ pub struct FlankModifier {
     /// Largest minus smallest profile removal over the flank [m] (0 without a profile
     /// modification): bounds how far the contact can move from the involute contact.
     pub profile_range: f64,
+    /// Smallest profile removal over the flank [m] (0 without a profile modification): exact
+    /// for reliefs, else the smallest sampled value.
+    pub profile_lowest: f64,
     /// Turn of each tooth from its pitch deviation, F_p,k / r [rad] (empty: none).
     pub tooth_turns: Vec<f64>,
     /// Flank offset of each tooth [m] (empty: none).
@@ -445,31 +448,68 @@ impl FlankModifier {
             involute_end_roll_length: involute_end,
             base_radius,
             profile_range: 0.0,
+            profile_lowest: 0.0,
             tooth_turns,
             tooth_offsets,
             break_rolls: [f64::NAN; 3],
         };
         out.break_rolls = out.compute_breaks();
         if modification.has_profile() {
-            // The removal over the flank, sampled finely enough for its extremes (reliefs are
-            // monotone on their pieces; the measured profile's extremes lie at its samples).
-            let n = 2000;
-            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-            let mut visit = |rho: f64| {
-                let v = out.profile_removal(rho);
-                lo = lo.min(v);
-                hi = hi.max(v);
-            };
-            for i in 0..=n {
-                visit(form + (involute_end - form) * i as f64 / n as f64);
-            }
-            let (x, _) = modification.measured_profile.samples();
-            for &rho in x.iter().filter(|r| (form..=involute_end).contains(*r)) {
-                visit(rho);
-            }
+            let (lo, hi) = out.relief_extremes(form).unwrap_or_else(|| {
+                // The removal over the flank, sampled finely enough for its extremes (reliefs
+                // are monotone on their pieces; the measured profile's extremes lie at its
+                // samples).
+                let n = 2000;
+                let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+                let mut visit = |rho: f64| {
+                    let v = out.profile_removal(rho);
+                    lo = lo.min(v);
+                    hi = hi.max(v);
+                };
+                for i in 0..=n {
+                    visit(form + (involute_end - form) * i as f64 / n as f64);
+                }
+                let (x, _) = modification.measured_profile.samples();
+                for &rho in x.iter().filter(|r| (form..=involute_end).contains(*r)) {
+                    visit(rho);
+                }
+                (lo, hi)
+            });
             out.profile_range = hi - lo;
+            out.profile_lowest = lo;
         }
         out
+    }
+
+    /// The smallest and largest relief removal over [form, ρ_e] without sampling, where they
+    /// lie at known places: with no measured profile, the tip relief's removal does not fall
+    /// and the root relief's does not rise as ρ rises (each zero outside its relief), so where
+    /// the reliefs do not overlap (the root relief ends below the tip relief's start) or both
+    /// are linear (their sum is linear where they overlap) the removal is monotone between
+    /// the form point, the reliefs' starts and ρ_e, and its extremes are among its values
+    /// there (the end point also as the sampling writes it, so that the range is the sampled
+    /// one wherever that is exact). None otherwise (a measured profile, overlapping reliefs
+    /// of which one is parabolic).
+    fn relief_extremes(&self, form: f64) -> Option<(f64, f64)> {
+        let m = &self.modification;
+        let rho_e = self.involute_end_roll_length;
+        let [tip_start, _, root_start] = self.compute_breaks();
+        let overlap = tip_start < root_start;
+        let linear =
+            m.tip_relief.shape == ReliefShape::Linear && m.root_relief.shape == ReliefShape::Linear;
+        if !m.measured_profile.is_empty() || (overlap && !linear) {
+            return None;
+        }
+        let n = 2000;
+        let end_as_sampled = form + (rho_e - form) * n as f64 / n as f64;
+        let candidates = [form, end_as_sampled, rho_e, tip_start, root_start];
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for rho in candidates.into_iter().filter(|r| !r.is_nan()) {
+            let v = self.profile_removal(rho.clamp(form, rho_e));
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+        Some((lo, hi))
     }
 
     /// Profile removal Δ(ρ) [m] at roll length ρ: reliefs plus the measured deviation; on the tip
@@ -702,6 +742,62 @@ mod tests {
         );
         assert!(none.breaks().iter().all(|b| b.is_nan()));
         assert_eq!(none.flat_over(0.0, 1.0), Some(0.0));
+    }
+
+    #[test]
+    fn the_relief_extremes_are_those_of_a_dense_sampling() {
+        // Separate reliefs (parabolic root, linear tip), overlapping linear ones (exact), and
+        // overlapping ones with a parabola (sampled): the range and lowest value against
+        // 200 001 samples of the removal, which can only miss the extremes by the removal's
+        // change over a sample step (slope ≤ 0.02 × 1e-7 m = 2e-9 m; the extremes of these
+        // piecewise monotone removals sit at the pieces' ends, which the dense grid brackets).
+        let sets = [
+            (
+                relief(8e-6, 4e-3, ReliefShape::Parabolic),
+                relief(20e-6, 5e-3, ReliefShape::Linear),
+            ),
+            (
+                relief(8e-6, 15e-3, ReliefShape::Linear),
+                relief(20e-6, 12e-3, ReliefShape::Linear),
+            ),
+            (
+                relief(8e-6, 15e-3, ReliefShape::Parabolic),
+                relief(20e-6, 12e-3, ReliefShape::Linear),
+            ),
+        ];
+        for (k, (root, tip)) in sets.into_iter().enumerate() {
+            let m = FlankModification {
+                tip_relief: tip,
+                root_relief: root,
+                ..Default::default()
+            };
+            let f = FlankModifier::new(&m, 10e-3, 30e-3, 9e-3, 0.05, 0.055);
+            let n = 200_000;
+            let (lo, hi) = (0..=n)
+                .map(|i| f.profile_removal(9e-3 + 21e-3 * f64::from(i) / f64::from(n)))
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                    (a.min(v), b.max(v))
+                });
+            assert!(
+                (f.profile_range - (hi - lo)).abs() < 2e-9,
+                "{root:?} {tip:?}"
+            );
+            assert!((f.profile_lowest - lo).abs() < 2e-9, "{root:?} {tip:?}");
+            // Where the extremes are found exactly (not the third set, which is sampled) they
+            // are no narrower than any sampling's.
+            if k < 2 {
+                assert!(f.profile_range >= hi - lo - 1e-18, "{root:?} {tip:?}");
+                assert!(f.profile_lowest <= lo + 1e-18, "{root:?} {tip:?}");
+            }
+        }
+    }
+
+    fn relief(amount: f64, roll_length: f64, shape: ReliefShape) -> Relief {
+        Relief {
+            amount,
+            roll_length,
+            shape,
+        }
     }
 
     #[test]

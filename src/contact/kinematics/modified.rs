@@ -82,9 +82,14 @@ impl Modified {
         let min_removal = |f: &FlankModifier, profile: &ToothProfile| {
             let (form, end) = profile.involute_roll_range();
             let n = 400;
-            let lowest = (0..=n)
-                .map(|i| f.profile_removal(form + (end - form) * f64::from(i) / f64::from(n)))
-                .fold(f64::INFINITY, f64::min);
+            let lowest = if f.modification.measured_profile.is_empty() {
+                // Reliefs: FlankModifier::new's lowest value (exact, or of 2001 samples).
+                f.profile_lowest
+            } else {
+                (0..=n)
+                    .map(|i| f.profile_removal(form + (end - form) * f64::from(i) / f64::from(n)))
+                    .fold(f64::INFINITY, f64::min)
+            };
             let offset = f.tooth_offsets.iter().copied().fold(0.0_f64, f64::min);
             // The sampled minimum less the range covers what falls between samples.
             lowest - f.profile_range + offset
