@@ -471,15 +471,15 @@ enum Fast {
 /// factor 1 + d/ρ_B with d, its distance from B, far below ρ_B), the contact is the
 /// involute contact moved by the removals, exactly what [`offset_only`] gives: no search.
 /// Otherwise Newton's method on δ'(ρ_A) = 0 with the exact derivatives of [`Local`], from a
-/// predicted start ([`predict`]), to a step below 4e-12 m; its fixed point is a stationary
+/// predicted start ([`predict`]), to ~1e-13 m ([`newton`]); its fixed point is a stationary
 /// point of δ, and where it lies inside one smooth piece of both removals (no break within
 /// 1e-11 m) and δ'' < 0 there, a smooth maximum: δ being unimodal on the bracket for reliefs
 /// (which Brent's method assumes as well), the maximiser the exhaustive search polishes to
-/// ~1e-12 m. A tip contact under a tip relief on the tip's gear: [`tip_pieces`]. A maximum
-/// at a break (the start of a linear relief: the iterates cross it back and forth), a bracket
-/// across a break where δ' jumps up (where δ may have two maxima), a measured profile, an
-/// iterate that leaves the bracket, a non-negative curvature, or no convergence in 8 steps:
-/// [`Fast::Undecided`].
+/// ~1e-12 m. A maximum at a break (the start of a linear relief, where the iterates cross it
+/// back and forth): [`kink`]. A tip contact under a tip relief on the tip's gear:
+/// [`tip_pieces`]. A bracket across another break where δ' jumps up (where δ may have two
+/// maxima), a measured profile, an iterate that leaves the bracket, a non-negative curvature,
+/// a break that is not the maximum, or no convergence in 8 steps: [`Fast::Undecided`].
 fn fast(r: &Pair, a: Member, ideal: &Geometric, measured: bool) -> Fast {
     if measured {
         return Fast::Undecided;
