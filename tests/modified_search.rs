@@ -1,25 +1,29 @@
 //! The fast contact search on modified flanks against the exhaustive one (issue 12, speed).
 //!
 //! `find_contacts` skips the search where neither flank's removal changes near the contact and
-//! otherwise runs Newton's method from the involute contact; `find_contacts_exhaustive` runs
-//! Brent's method to 1e-12 m and the derivative polish on every pair, as the search did before.
+//! otherwise runs Newton's method on the exact first and second derivatives of the depth, on a
+//! trig-free model of the same modified flanks; `find_contacts_exhaustive` runs Brent's method
+//! to 1e-12 m and the derivative polish on every pair (its bracket cut where δ' jumps up, at a
+//! tip rounding's start or an involute's end under a tip relief, where δ may have two maxima).
 //! Both must give the same contacts — teeth, kind, overlap, points, normal, flank coordinates —
 //! over a mesh cycle, at several loads (the gear turned back), with and without bearing
 //! deflections, for tip and root reliefs of several amounts, lengths and shapes on either or
 //! both gears, with per-tooth deviations, and with a measured profile read from CSV text.
 //!
-//! Tolerances. At a smooth maximum both searches stop at a stationary point of δ(s) located by
-//! central differences (h = 1e-7 m), whose rounding noise moves it by ~ε|ρ|/(h|δ''|) ≈
-//! 4e-18 m / (1e-7 m · 100 m⁻¹) ≈ 1e-12 m (ρ ≈ 0.02 m the roll lengths whose difference δ is,
-//! |δ''| = 1/R_A + 1/R_B ≥ 100 m⁻¹); δ is flat there, so the overlaps differ by
-//! ~|δ''| (1e-12 m)² / 2, below the rounding of δ itself (a few ulp of ρ, ~1e-17 m), the points
-//! and flank coordinates by the ~1e-12 m of the locations, and the normal, which turns by
-//! 1/R_B per metre along B (R_B ≥ 5 mm on the active flank), by ~1e-12 m / 5 mm = 2e-10. Where
-//! the fast path gives up (a maximum at a relief's start, a measured profile) it runs the
-//! exhaustive search itself, bit for bit. Where it skips the search, the exhaustive one
-//! polishes to the involute contact to the same ~1e-12 m. So: overlaps within 1e-15 m, points
-//! and flank coordinates within 2e-11 m, the normal within 1e-9 (measured worst: 7e-17 m,
-//! 5.5e-12 m, 4.9e-10). The issue's bound is 0.1 µm.
+//! Tolerances. At a smooth maximum the exhaustive search stops at a stationary point of δ(s)
+//! located by central differences (h = 1e-7 m), whose rounding noise moves it by
+//! ~ε|ρ|/(h|δ''|) ≈ 4e-18 m / (1e-7 m · 100 m⁻¹) ≈ 1e-12 m (ρ ≈ 0.02 m the roll lengths whose
+//! difference δ is, |δ''| = 1/R_A + 1/R_B ≥ 100 m⁻¹); the fast search's Newton iteration on
+//! exact derivatives stops within ~1e-13 m of it (and carries its last step by a Taylor
+//! expansion good to ~2e-12 m). δ is flat there, so the overlaps differ by ~|δ''| (1e-12 m)² / 2,
+//! below the rounding of δ itself (a few ulp of ρ, ~1e-17 m), the points and flank coordinates
+//! by the ~1e-12 m of the locations, and the normal, which turns by 1/R_B per metre along B
+//! (R_B ≥ 5 mm on the active flank), by ~1e-12 m / 5 mm = 2e-10. Where the fast path gives up
+//! (a maximum at a relief's start, a measured profile) it runs the exhaustive search itself,
+//! bit for bit. Where it skips the search, the exhaustive one polishes to the involute contact
+//! to the same ~1e-12 m. So: overlaps within 1e-15 m, points and flank coordinates within
+//! 2e-11 m, the normal within 1e-9 (measured worst: 7.3e-17 m, 3.6e-12 m, 4.5e-10). The
+//! issue's bound is 0.1 µm (for the 50 µm relief below as for the others).
 
 use gearscope::contact::kinematics::find_contacts_exhaustive;
 use gearscope::contact::{find_contacts, BearingDeflection, Contact, MeshKinematics};
@@ -31,6 +35,11 @@ use gearscope::Params;
 use std::f64::consts::TAU;
 
 const OVERLAP_TOL: f64 = 1e-15;
+/// At a maximum on a relief's start (a kink of δ) the exhaustive search's Brent bracket ends
+/// within 4·(1e-12 m + 1e-13 s) ≈ 4e-12 m of it, where δ's one-sided slopes are at most the
+/// slope jump (C/L)(g/ρ) ≤ (50 µm / 2 mm)(47/25) ≈ 0.05 of the cases here: 2e-13 m. The fast
+/// search puts such a contact on the break itself.
+const KINK_OVERLAP_TOL: f64 = 5e-13;
 const POINT_TOL: f64 = 2e-11;
 const NORMAL_TOL: f64 = 1e-9;
 
@@ -140,9 +149,31 @@ struct Tally {
     overlap: f64,
     point: f64,
     normal: f64,
+    /// Contacts on a relief's start, and their worst overlap difference.
+    kinks: usize,
+    kink_overlap: f64,
 }
 
-fn assert_same(name: &str, fast: &[Contact], slow: &[Contact], what: &str, tally: &mut Tally) {
+/// Whether a contact lies on a break of either gear's removal (to 1e-10 m in roll length).
+fn on_a_break(kin: &MeshKinematics, c: &Contact) -> bool {
+    let Some((p, g)) = kin.modifiers() else {
+        return false;
+    };
+    let roll = |base: f64, s: f64| (2.0 * base * s).sqrt();
+    let rho_p = roll(kin.pinion_profile().gear().base_radius, c.flank_pinion);
+    let rho_g = roll(kin.gear_profile().gear().base_radius, c.flank_gear);
+    p.breaks().iter().any(|b| (b - rho_p).abs() < 1e-10)
+        || g.breaks().iter().any(|b| (b - rho_g).abs() < 1e-10)
+}
+
+fn assert_same(
+    kin: &MeshKinematics,
+    name: &str,
+    fast: &[Contact],
+    slow: &[Contact],
+    what: &str,
+    tally: &mut Tally,
+) {
     assert_eq!(
         fast.len(),
         slow.len(),
@@ -166,8 +197,10 @@ fn assert_same(name: &str, fast: &[Contact], slow: &[Contact], what: &str, tally
         .into_iter()
         .fold(0.0, f64::max);
         let d_normal = (a.normal[0] - b.normal[0]).hypot(a.normal[1] - b.normal[1]);
+        let kink = on_a_break(kin, a);
+        let overlap_tol = if kink { KINK_OVERLAP_TOL } else { OVERLAP_TOL };
         assert!(
-            d_overlap <= OVERLAP_TOL && d_point <= POINT_TOL && d_normal <= NORMAL_TOL,
+            d_overlap <= overlap_tol && d_point <= POINT_TOL && d_normal <= NORMAL_TOL,
             "{name}, {what}, teeth {:?}: overlap {:e} against {:e} (diff {d_overlap:e}), \
              worst point/flank difference {d_point:e}, normal {d_normal:e}",
             (a.pinion_tooth, a.gear_tooth),
@@ -176,7 +209,12 @@ fn assert_same(name: &str, fast: &[Contact], slow: &[Contact], what: &str, tally
         );
         tally.normal = tally.normal.max(d_normal);
         tally.contacts += 1;
-        tally.overlap = tally.overlap.max(d_overlap);
+        if kink {
+            tally.kinks += 1;
+            tally.kink_overlap = tally.kink_overlap.max(d_overlap);
+        } else {
+            tally.overlap = tally.overlap.max(d_overlap);
+        }
         tally.point = tally.point.max(d_point);
     }
 }
@@ -211,7 +249,7 @@ fn compare(name: &str, pinion: FlankModification, gear: FlankModification) -> Ta
                 let what = format!("Γp = {gamma_p:.6} rad, load {load:e} m, deflection {d:?}");
                 find_contacts(&kin, gamma_p, gamma_g, d, 1e-4, &mut fast);
                 find_contacts_exhaustive(&kin, gamma_p, gamma_g, d, 1e-4, &mut slow);
-                assert_same(name, &fast, &slow, &what, &mut tally);
+                assert_same(&kin, name, &fast, &slow, &what, &mut tally);
                 find_contacts(&ideal, gamma_p, gamma_g, d, 1.0, &mut reference);
                 for c in &fast {
                     let moved = reference
