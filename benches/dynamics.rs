@@ -3,8 +3,8 @@
 //! involute pair, the linear spring on the real contact kinematics (`find_contacts`), and the
 //! finite-element compliance model (`FeMesh`, tables from the cache or built once); the FE
 //! model again on the tip-relief preset's modified flanks (issue 12: modifications may add
-//! < 10 %); and the contact events of one such cycle located afterwards (issue 12: < 5 %;
-//! a run computes them only when asked, so without `--events` they cost nothing).
+//! < 10 %); and the contact events of one and of ten such cycles located afterwards (issue 12:
+//! < 5 %; a run computes them only when asked, so without `--events` they cost nothing).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearscope::analysis::events::{locate_events, EventSettings};
@@ -37,9 +37,17 @@ fn setup<'a>(
     (train, y0, TAU / (speed * 20.0) / steps as f64, steps)
 }
 
-/// Locating the events of one recorded mesh cycle (the work `run --events` adds).
-fn bench_events(c: &mut Criterion, name: &str, model: &dyn MeshForceModel, params: &Params) {
+/// Locating the events of `cycles` recorded mesh cycles (the work `run --events` adds; each
+/// call also builds its own train and kinematics once, which a run of many cycles amortises).
+fn bench_events(
+    c: &mut Criterion,
+    name: &str,
+    model: &dyn MeshForceModel,
+    params: &Params,
+    cycles: usize,
+) {
     let (mut train, mut y, dt, steps) = setup(model, params);
+    let steps = steps * cycles;
     let options = *train.options();
     let mut rk = Rk4::new();
     let mut history = TimeHistory::default();
@@ -134,6 +142,14 @@ fn one_mesh_cycle(c: &mut Criterion) {
         "events of one mesh cycle at 2000 rpm, FE model, tip relief",
         &fe_relieved,
         &relieved,
+        1,
+    );
+    bench_events(
+        c,
+        "events of ten mesh cycles at 2000 rpm, FE model, tip relief",
+        &fe_relieved,
+        &relieved,
+        10,
     );
 }
 
