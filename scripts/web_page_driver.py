@@ -11,17 +11,27 @@ DevTools protocol over a pipe (--remote-debugging-pipe: no port, no WebSocket li
 2. clicks the *Speed sweep* tab and *Run sweep* (9 speeds), and takes a screenshot (sweep.png)
    with where the sweep's points were drawn; then clicks the highest point of the pinion-normal
    curve and waits for the live run at that speed (click-to-jump);
+2b. the files, through the app's own buttons: opens the *Export* section and clicks *Export
+   traces (CSV)* and *Screenshot (PNG)*, opens *Parameters* and clicks *Download TOML*; each
+   download is awaited through the DevTools download events (Browser.downloadWillBegin and
+   Browser.downloadProgress, saved under OUT/downloads/ by their suggested names). Then
+   *Open TOML…* with the downloaded TOML's brake torque changed, chosen through the app's file
+   input (Page.setInterceptFileChooserDialog: the input the app clicks reports
+   Page.fileChooserOpened, and DOM.setFileInputFiles answers it), *Apply*, and the run that
+   follows; then the pinion's measured-profile *browse* button with a profile CSV, *Apply*;
 3. loads the page again with ?tables=build (the tables built in the browser), times its first
    steady state, runs a 641-speed sweep and clicks *Cancel* once two speeds are done.
 
-Writes OUT/result.json (stats of each step, timings, console messages of the page and its
-Worker); the assertions are in tests/web_page.rs. Exits 2 on a timeout or a browser failure.
+Writes OUT/result.json (stats of each step, timings, the downloads, console messages of the
+page and its Worker); the assertions are in tests/web_page.rs. Exits 2 on a timeout or a browser failure.
 """
 import argparse
 import base64
 import fcntl
 import json
 import os
+import re
+import shutil
 import socket
 import subprocess
 import sys
@@ -128,6 +138,8 @@ class Page:
         ]
         for m in ("Runtime.enable", "Log.enable", "Page.enable"):
             self.send(m)
+        # The app's file input (FilePicker) reports here instead of opening a dialog.
+        self.send("Page.setInterceptFileChooserDialog", {"enabled": True})
         # The solver's Worker: its console too.
         self.send(
             "Target.setAutoAttach",
@@ -139,6 +151,8 @@ class Page:
         )
         self.seen_events = 0
         self.workers = set()
+        self.tries = {}
+        self.widened = None
 
     def send(self, method, params=None, timeout=60):
         return self.cdp.send(method, params, self.session, timeout)
@@ -186,6 +200,154 @@ class Page:
             self.send("Input.dispatchMouseEvent", p)
             time.sleep(0.05)
 
+    def nudge(self):
+        """A pointer move over the scene asks egui for a frame (a paused page draws on input)."""
+        self.send("Input.dispatchMouseEvent", {"type": "mouseMoved", "x": 900, "y": 120})
+
+    def visible(self, name, timeout=30):
+        """Scrolls the left panel (mouse wheel over it) until the widget `name` lies inside its
+        visible part and stays put for two reports; returns where it was drawn."""
+        deadline = time.time() + timeout
+        last = None
+        while time.time() < deadline:
+            self.nudge()
+            time.sleep(0.25)
+            s = self.stats()
+            marks = (s or {}).get("marks", {})
+            r, c = marks.get(name), marks.get("controls")
+            if r is None or c is None:
+                last = None
+                continue
+            if r[0] < c[0]:
+                raise KeyError(f"{name} at {r} lies left of the left panel's visible part {c}")
+            if r[2] > c[2] - 2:
+                # Past the panel's right edge (a wide row): widen the panel as a user would, by
+                # dragging its edge (egui's resize handle), then look again.
+                self.widen(marks, r[2] + 40)
+                last = None
+                continue
+            if r[1] >= c[1] + 2 and r[3] <= c[3] - 2:
+                # Put in two different frames (a report read twice proves nothing).
+                if last is not None and last[0] == r and last[1] != s["frames"]:
+                    return r
+                last = (r, s["frames"])
+                continue
+            last = None
+            dy = (r[1] + r[3]) / 2 - (c[1] + c[3]) / 2
+            # egui scrolls what the pointer is over: the pointer onto the panel first.
+            at = {"x": (c[0] + c[2]) / 2, "y": (c[1] + c[3]) / 2}
+            self.send("Input.dispatchMouseEvent", {"type": "mouseMoved", **at})
+            self.frame_after("a frame with the pointer on the panel")
+            self.send(
+                "Input.dispatchMouseEvent",
+                {
+                    "type": "mouseWheel",
+                    **at,
+                    "deltaX": 0,
+                    "deltaY": max(-300.0, min(300.0, dy)),
+                },
+            )
+        raise TimeoutError(f"{name} not in the left panel's view after {timeout} s; marks: {marks}")
+
+    def frame_after(self, what):
+        """Waits for the page to draw a frame after this call."""
+        n = self.stats()["frames"]
+        self.wait(what, lambda s: s["frames"] > n, 20)
+
+    def widen(self, marks, right):
+        """Drags the left panel's right edge to x = `right` [pt]."""
+        p = marks.get("controls_panel")
+        if p is None:
+            raise KeyError(f"the left panel's rectangle is not reported; marks: {marks}")
+        x, y = p[2], (p[1] + p[3]) / 2
+        left = {"button": "left", "buttons": 1}
+        self.send("Input.dispatchMouseEvent", {"type": "mouseMoved", "x": x, "y": y})
+        self.frame_after("a frame with the pointer on the panel's edge")
+        self.send("Input.dispatchMouseEvent", {"type": "mousePressed", "x": x, "y": y, "clickCount": 1, **left})
+        self.frame_after("a frame with the edge pressed")
+        for k in range(1, 6):
+            xk = x + (right - x) * k / 5
+            self.send("Input.dispatchMouseEvent", {"type": "mouseMoved", "x": xk, "y": y, **left})
+            self.frame_after("a frame of the drag")
+        self.send(
+            "Input.dispatchMouseEvent",
+            {"type": "mouseReleased", "x": right, "y": y, "clickCount": 1, "button": "left", "buttons": 0},
+        )
+        self.frame_after("a frame after the drag")
+        self.widened = self.stats()["marks"].get("controls_panel")
+
+    def press(self, name, effect, what, tries=3, timeout=8):
+        """Clicks the widget `name` (scrolled into view; the pointer over it for a frame first,
+        so that egui's hit test of the press sees it hovered) until `effect()` is true; returns
+        its value. On a loaded machine the page may draw a frame per second or two, and egui
+        can miss a click whose press and release straddle frames; each try is counted in
+        self.tries (the result's "clicks")."""
+        for k in range(tries):
+            r = self.visible(name)
+            x, y = (r[0] + r[2]) / 2, (r[1] + r[3]) / 2
+            n = self.stats()["frames"]
+            self.send("Input.dispatchMouseEvent", {"type": "mouseMoved", "x": x, "y": y})
+            self.wait(f"a frame with the pointer on {name}", lambda s: s["frames"] > n, 20)
+            self.click(r)
+            self.tries[name] = self.tries.get(name, 0) + 1
+            deadline = time.time() + timeout
+            while time.time() < deadline:
+                v = effect()
+                if v:
+                    return v
+                time.sleep(0.2)
+        raise TimeoutError(f"{what}: nothing after {tries} clicks on {name}; last stats: {self.stats()}")
+
+    def find_event(self, since, method, ok):
+        """The first event `method` after index `since` for which `ok(params)` holds, or None."""
+        self.pump_events()
+        with self.cdp._lock:
+            events = self.cdp.events[since:]
+        return next((e for e in events if e.get("method") == method and ok(e.get("params", {}))), None)
+
+    def event_mark(self):
+        with self.cdp._lock:
+            return len(self.cdp.events)
+
+    def next_event(self, since, method, ok, timeout):
+        """The first event `method` after index `since` for which `ok(params)` holds."""
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            self.pump_events()
+            with self.cdp._lock:
+                events = self.cdp.events[since:]
+            for e in events:
+                if e.get("method") == method and ok(e.get("params", {})):
+                    return e
+            time.sleep(0.1)
+        raise TimeoutError(f"no {method} in {timeout} s")
+
+    def download(self, since, name, into, folder, timeout=60):
+        """Waits for the download of `name` begun after event `since` to complete (the events
+        of Browser.setDownloadBehavior with eventsEnabled); moves it to `into`/`name`."""
+        begun = self.next_event(
+            since, "Browser.downloadWillBegin", lambda p: p.get("suggestedFilename") == name, timeout
+        )["params"]
+        guid = begun["guid"]
+        end = self.next_event(
+            since,
+            "Browser.downloadProgress",
+            lambda p: p.get("guid") == guid and p.get("state") in ("completed", "canceled"),
+            timeout,
+        )["params"]
+        if end["state"] != "completed":
+            raise RuntimeError(f"the download of {name} was cancelled: {end}")
+        os.makedirs(into, exist_ok=True)
+        path = os.path.join(into, name)
+        shutil.move(os.path.join(folder, guid), path)
+        return {"name": name, "bytes": end.get("receivedBytes"), "path": path}
+
+    def choose_file(self, since, path, timeout=30):
+        """Answers the file dialog the app opened after event `since` with the file `path`."""
+        opened = self.next_event(since, "Page.fileChooserOpened", lambda p: True, timeout)["params"]
+        self.send("DOM.setFileInputFiles", {"files": [path], "backendNodeId": opened["backendNodeId"]})
+        return opened
+
     def screenshot(self, path):
         data = self.send("Page.captureScreenshot", {"format": "png"})["data"]
         with open(path, "wb") as f:
@@ -210,6 +372,93 @@ def console_messages(cdp):
             en = p.get("entry", {})
             out.append({"level": en.get("level"), "text": en.get("text"), "source": en.get("source")})
     return out
+
+
+# The brake torque the driver writes into the downloaded TOML before opening it again [N m]
+# (the paper's is 1000), and the measured profile it chooses for the pinion.
+BRAKE_TORQUE_N_M = 637.5
+PROFILE_CSV = "roll_length_mm,deviation_um\n5,0\n12,0.8\n20,1.5\n30,3\n"
+
+
+def files(page, result, out, downloads, folder):
+    """Step 2b: CSV, PNG and TOML downloads; a TOML and a profile CSV opened through the app's
+    file input, applied, and the runs that follow."""
+    steps, got = result["steps"], result["downloads"]
+    result["clicks"] = page.tries
+
+    def drawn(name):
+        return lambda: name in (page.stats() or {}).get("marks", {})
+
+    def download(name, button):
+        since = page.event_mark()
+        page.press(
+            button,
+            lambda: page.find_event(since, "Browser.downloadWillBegin", lambda p: p.get("suggestedFilename") == name),
+            f"the download of {name}",
+        )
+        return page.download(since, name, downloads, folder)
+
+    def chooser(button, path):
+        since = page.event_mark()
+        page.press(button, lambda: page.find_event(since, "Page.fileChooserOpened", lambda p: True), "a file dialog")
+        page.choose_file(since, path)
+
+    def applied():
+        page.press("apply_params", lambda: not page.stats()["draft_edited"], "Apply")
+
+    page.press("export", drawn("export_csv"), "the Export section")
+    # The run the CSV holds (tests/web_page.rs checks the file against its speed and frames).
+    steps["before_csv"] = page.stats()
+    got["csv"] = download("gearscope_traces.csv", "export_csv")
+    steps["csv"] = page.wait("the CSV message", lambda s: "downloaded" in (s.get("export_message") or ""), 10)
+    got["png"] = download("gearscope_traces.png", "screenshot_png")
+    steps["png"] = page.stats()
+    page.press("parameters", drawn("download_toml"), "the Parameters section")
+    got["toml"] = download("gearscope.toml", "download_toml")
+    steps["toml"] = page.wait(
+        "the TOML message", lambda s: "downloaded gearscope.toml" in ((s.get("file_message") or [0, ""])[1]), 10
+    )
+    # Open TOML… with the brake torque changed, then Apply.
+    with open(got["toml"]["path"]) as f:
+        text = f.read()
+    changed, n = re.subn(
+        r"^brake_torque_n_m\s*=\s*[^#\n]*?(\s*#|$)", f"brake_torque_n_m = {BRAKE_TORQUE_N_M}\\1", text, flags=re.M
+    )
+    if n != 1:
+        raise KeyError(f"{n} brake_torque_n_m lines in the downloaded TOML")
+    brake = os.path.join(out, "brake.toml")
+    with open(brake, "w") as f:
+        f.write(changed)
+    chooser("open_toml", brake)
+    steps["toml_opened"] = page.wait(
+        "the opened TOML in the editor",
+        lambda s: "loaded brake.toml" in ((s.get("file_message") or [0, ""])[1]) and s["draft_edited"],
+        20,
+    )
+    applied()
+    steps["toml_applied"] = page.wait(
+        "the run with the opened TOML's brake torque",
+        lambda s: s.get("run_brake_torque_n_m") == BRAKE_TORQUE_N_M and s.get("run_mode") == "Dynamic",
+        120,
+    )
+    # The pinion's measured profile through its browse button, then Apply.
+    profile = os.path.join(out, "pinion_profile.csv")
+    with open(profile, "w") as f:
+        f.write(PROFILE_CSV)
+    browse = "browse.pinion.modification.profile_deviation_csv"
+    page.press("section.pinion", drawn(browse), "the Pinion section")
+    chooser(browse, profile)
+    result["widened_panel"] = page.widened
+    steps["profile_chosen"] = page.wait(
+        "the chosen profile in the editor", lambda s: s["draft_edited"] or s["param_errors"], 20
+    )
+    applied()
+    steps["profile_applied"] = page.wait(
+        "the run with the chosen profile",
+        lambda s: (s.get("run_pinion_profile") or {}).get("path") == "pinion_profile.csv"
+        and s.get("run_mode") == "Dynamic",
+        120,
+    )
 
 
 def main():
@@ -250,10 +499,17 @@ def main():
             "about:blank",
         ],
     )
-    result = {"url": base, "steps": {}}
+    result = {"url": base, "steps": {}, "downloads": {}}
     t = time.time()
+    # Downloads land here under their GUIDs (behaviour allowAndName), then move to OUT/downloads.
+    download_folder = tempfile.mkdtemp(prefix="gearscope-downloads-")
+    downloads = os.path.join(a.out, "downloads")
     try:
         result["browser"] = cdp.send("Browser.getVersion")
+        cdp.send(
+            "Browser.setDownloadBehavior",
+            {"behavior": "allowAndName", "downloadPath": download_folder, "eventsEnabled": True},
+        )
         page = Page(cdp)
         # 1. The page with the shipped tables.
         t0 = time.time()
@@ -314,6 +570,8 @@ def main():
             120,
         )
         result["steps"]["jumped"] = s
+        # 2b. Downloads and file dialogs, through the app's buttons.
+        files(page, result, a.out, downloads, download_folder)
         # 3. The tables built in the browser; a long sweep (641 speeds) cancelled after two.
         t2 = time.time()
         page.send("Page.navigate", {"url": f"{base}?tables=build&sweep_range=600,7000,10"})
@@ -349,6 +607,7 @@ def main():
         cdp.close()
         server.terminate()
         server.wait()
+        shutil.rmtree(download_folder, ignore_errors=True)
     with open(os.path.join(a.out, "result.json"), "w") as f:
         json.dump(result, f, indent=1)
     if code:

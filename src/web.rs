@@ -10,7 +10,9 @@
 //!
 //! Each frame the page publishes `window.gearscopeStats` (JSON): the times to the first frame
 //! and to the first steady state, frame times, and where the scene, the contacts and the sweep
-//! widgets were drawn, which the headless-browser test reads (tests/web_page.rs).
+//! widgets were drawn, the parameters in use (as the TOML a download would hold) and what the
+//! parameter editor and the export section last said, which the headless-browser test reads
+//! (tests/web_page.rs).
 
 use crate::app::worker::{ModelChoice, RunMode};
 use crate::app::{marks, ExploreOptions, ExplorerApp};
@@ -155,6 +157,9 @@ struct WebApp {
     cpu_ms: Window,
     interval_ms: Window,
     last_start: Option<f64>,
+    /// The parameters in use and their TOML ([`crate::config::to_toml`]), written again only
+    /// when they change.
+    params_toml: Option<(Params, String)>,
 }
 
 impl WebApp {
@@ -168,6 +173,7 @@ impl WebApp {
             cpu_ms: Window::default(),
             interval_ms: Window::default(),
             last_start: None,
+            params_toml: None,
         }
     }
 }
@@ -179,6 +185,13 @@ struct ContactMark {
     x: f32,
     y: f32,
     force_n: f64,
+}
+
+/// A measured profile deviation: the file's name as given and its number of samples.
+#[derive(Serialize)]
+struct ProfileMark {
+    path: String,
+    samples: usize,
 }
 
 /// What the page publishes each frame as `window.gearscopeStats`.
@@ -197,7 +210,7 @@ struct Stats<'a> {
     frame_interval_ms_mean: Option<f64>,
     pixels_per_point: f32,
     /// Rectangles [x0, y0, x1, y1] in points of the marked widgets drawn this frame.
-    marks: BTreeMap<&'static str, [f32; 4]>,
+    marks: BTreeMap<String, [f32; 4]>,
     contacts: Vec<ContactMark>,
     /// Points inside the pinion's and the gear's bodies (halfway between the shaft and the
     /// root circle, on the side away from the mesh) [pt].
@@ -210,6 +223,52 @@ struct Stats<'a> {
     sweep_message: Option<&'a str>,
     /// Where the pinion-normal curve's points were drawn [pt].
     sweep_points: Vec<[f32; 2]>,
+    /// The frames of the run shown, and the brake torque [N m] and pinion's measured profile
+    /// that run was computed with.
+    run_frames: usize,
+    run_brake_torque_n_m: Option<f64>,
+    run_pinion_profile: Option<ProfileMark>,
+    /// The parameters in use as TOML ([`crate::config::to_toml`], what *Download TOML* offers).
+    params_toml: Option<&'a str>,
+    /// Whether the editor's draft differs from the parameters in use, the draft's problems,
+    /// and the editor's file message (ok, text).
+    draft_edited: bool,
+    param_errors: Vec<&'a str>,
+    file_message: Option<(bool, &'a str)>,
+    /// The export section's last message.
+    export_message: Option<&'a str>,
+}
+
+/// The marked widgets the page reports (`crate::app::marks`).
+fn mark_names() -> Vec<String> {
+    let fixed = [
+        marks::SCENE,
+        marks::SWEEP_TAB,
+        marks::RUN_SWEEP,
+        marks::CANCEL_SWEEP,
+        marks::PLAY_PAUSE,
+        marks::CONTROLS,
+        marks::CONTROLS_PANEL,
+        marks::PARAMETERS,
+        marks::EXPORT,
+        marks::APPLY_PARAMS,
+        marks::OPEN_TOML,
+        marks::DOWNLOAD_TOML,
+        marks::EXPORT_CSV,
+        marks::SCREENSHOT_PNG,
+    ];
+    let mut names: Vec<String> = fixed.iter().map(|n| n.to_string()).collect();
+    names.extend(
+        crate::params::table::Section::ALL
+            .iter()
+            .map(|s| marks::section(s.name())),
+    );
+    for who in ["pinion", "gear"] {
+        names.push(marks::browse(&format!(
+            "{who}.modification.profile_deviation_csv"
+        )));
+    }
+    names
 }
 
 impl WebApp {
@@ -217,14 +276,8 @@ impl WebApp {
         let app = &self.app;
         let run = app.shown_run();
         let mut marks_drawn = BTreeMap::new();
-        for name in [
-            marks::SCENE,
-            marks::SWEEP_TAB,
-            marks::RUN_SWEEP,
-            marks::CANCEL_SWEEP,
-            marks::PLAY_PAUSE,
-        ] {
-            if let Some(r) = marks::get(ctx, name) {
+        for name in mark_names() {
+            if let Some(r) = marks::get(ctx, &name) {
                 marks_drawn.insert(name, [r.min.x, r.min.y, r.max.x, r.max.y]);
             }
         }
@@ -270,6 +323,8 @@ impl WebApp {
             _ => (None, None),
         };
         let sweep = app.sweep_panel();
+        let editor = app.params_panel();
+        let run_params = run.map(|r| &r.request.params);
         let stats = Stats {
             frames: self.frames,
             first_frame_ms: self.first_frame_ms,
@@ -297,6 +352,23 @@ impl WebApp {
                 .filter_map(|r| sweep.screen_position(r.rpm, r.pinion_normal_pp_n))
                 .map(|p| [p.x, p.y])
                 .collect(),
+            run_frames: run.map_or(0, |r| r.frames.len()),
+            run_brake_torque_n_m: run_params.map(|p| p.drive.brake_torque),
+            run_pinion_profile: run_params.map(|p| {
+                let m = &p.pinion.modification.measured_profile;
+                ProfileMark {
+                    path: m.path().to_string(),
+                    samples: m.samples().0.len(),
+                }
+            }),
+            params_toml: self.params_toml.as_ref().map(|(_, t)| t.as_str()),
+            draft_edited: editor.draft != *app.params(),
+            param_errors: editor.errors.iter().map(|(_, m)| m.as_str()).collect(),
+            file_message: editor
+                .file_message
+                .as_ref()
+                .map(|(ok, m)| (*ok, m.as_str())),
+            export_message: app.export_message(),
         };
         if let (Some(w), Ok(json)) = (web_sys::window(), serde_json::to_string(&stats)) {
             let _ = js_sys::Reflect::set(&w, &"gearscopeStats".into(), &json.into());
@@ -332,6 +404,10 @@ impl eframe::App for WebApp {
                     ));
                 }
             }
+        }
+        let params = *self.app.params();
+        if self.params_toml.as_ref().is_none_or(|(p, _)| *p != params) {
+            self.params_toml = crate::config::to_toml(&params).ok().map(|t| (params, t));
         }
         self.publish(ui.ctx());
     }

@@ -10,6 +10,14 @@
 //!   Worker with progress; *Cancel* stops it early and says so; a whole sweep returns every
 //!   speed and its curve is drawn where the plot puts its points; a click on the curve's highest
 //!   point (click-to-jump) starts the live run at that point's speed;
+//! - the files, through the app's own buttons and the browser's downloads and file input:
+//!   *Export traces (CSV)* arrives with the explorer's header and one finite row per frame of
+//!   the run shown, its pinion turning at that run's speed; *Screenshot (PNG)* arrives at the
+//!   page's size and shows both gears' fill colours; *Download TOML* arrives and reads back
+//!   through gearscope's own parser to the paper preset the page runs; *Open TOML…* with that
+//!   file's brake torque changed, then *Apply*, gives a run with the new brake torque (and the
+//!   page's parameters differ from the paper's in that key alone); the pinion's profile-CSV
+//!   *browse* button with a CSV, then *Apply*, gives a run with that measured profile;
 //! - neither the page nor its Worker logged an error;
 //! - the times (first frame, first steady state at 2000 rpm with the tables shipped and built
 //!   in the browser, frame time) are printed for the README.
@@ -99,6 +107,76 @@ fn close(c: [i32; 3], tol: i32) -> impl Fn([i32; 3]) -> bool {
 
 fn xy(v: &Value) -> (f64, f64) {
     (v[0].as_f64().expect("x"), v[1].as_f64().expect("y"))
+}
+
+/// The pixels within `tol` per channel of `c`.
+fn count_close(img: &Image, c: [i32; 3], tol: i32) -> usize {
+    let ok = close(c, tol);
+    img.2
+        .chunks(4)
+        .filter(|p| ok([p[0].into(), p[1].into(), p[2].into()]))
+        .count()
+}
+
+/// The explorer's trace CSV columns (src/app/plots.rs `csv_bytes`), written out here.
+fn trace_csv_header() -> String {
+    let mut h = vec![
+        "time_s",
+        "pinion_angle_deg",
+        "transmission_error_m",
+        "mesh_stiffness_n_per_m",
+        "pinion_bearing_normal_n",
+        "pinion_bearing_frictional_n",
+        "gear_bearing_normal_n",
+        "gear_bearing_frictional_n",
+    ]
+    .into_iter()
+    .map(String::from)
+    .collect::<Vec<_>>();
+    for i in 0..3 {
+        for c in ["pinion_tooth", "kind", "force_n", "overlap_m", "off_line_m"] {
+            h.push(format!("pair{i}_{c}"));
+        }
+    }
+    h.join(",")
+}
+
+/// The downloaded trace CSV against the run the page showed when *Export* was clicked.
+fn check_trace_csv(path: &Path, before: &Value) {
+    let text = std::fs::read_to_string(path).expect("the downloaded CSV");
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some(trace_csv_header().as_str()),
+        "CSV header"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            assert_eq!(cells.len(), 23, "CSV row {l:?}");
+            cells[..8]
+                .iter()
+                .map(|c| c.parse::<f64>().expect("a number"))
+                .collect()
+        })
+        .collect();
+    let frames = before["run_frames"].as_u64().expect("run_frames") as usize;
+    assert!(frames > 10, "{frames} frames shown");
+    assert_eq!(rows.len(), frames, "CSV rows = frames of the run shown");
+    assert!(
+        rows.iter().flatten().all(|v| v.is_finite()),
+        "non-finite values in the CSV"
+    );
+    // The pinion turns at the run's speed n: dΓ_p/dt = 6 n deg/s. The dynamic angle adds the
+    // vibration (transmission error over the base radius, micro-radians against the radians
+    // of a mesh cycle), so the end-to-end slope is within 1 % of 6 n.
+    let rpm = before["run_rpm"].as_f64().expect("run_rpm");
+    let (first, last) = (&rows[0], &rows[rows.len() - 1]);
+    let slope = (last[1] - first[1]) / (last[0] - first[0]);
+    assert!(
+        (slope / (6.0 * rpm) - 1.0).abs() < 0.01,
+        "pinion angle rate {slope} deg/s at {rpm} rpm"
+    );
 }
 
 fn ms(v: &Value) -> String {
@@ -259,6 +337,78 @@ fn the_web_page_draws_the_gears_and_contacts_and_runs_a_cancellable_sweep_in_hea
     );
     assert_eq!(steps["jumped"]["run_mode"].as_str(), Some("Dynamic"));
 
+    // The downloads and the file input (step 2b of the driver).
+    let downloads = &r["downloads"];
+    let file = |k: &str| PathBuf::from(downloads[k]["path"].as_str().expect("a download"));
+    check_trace_csv(&file("csv"), &steps["before_csv"]);
+    assert!(
+        steps["csv"]["export_message"]
+            .as_str()
+            .is_some_and(|m| m == "downloaded gearscope_traces.csv"),
+        "export message {}",
+        steps["csv"]["export_message"]
+    );
+    // The PNG: the page's size in pixels (1280 × 800 points at the page's scale), both gear
+    // fills in it (as in page.png above: within 12 per channel), thousands of pixels each.
+    let png = read_png(&file("png"));
+    let ppp = steps["png"]["pixels_per_point"]
+        .as_f64()
+        .expect("pixels_per_point");
+    assert_eq!(
+        (png.0, png.1),
+        ((1280.0 * ppp).round() as u32, (800.0 * ppp).round() as u32),
+        "the downloaded screenshot's size"
+    );
+    for colour in [[74, 118, 168], [176, 124, 64]] {
+        let n = count_close(&png, colour, 12);
+        assert!(n > 2000, "{n} pixels of {colour:?} in the downloaded PNG");
+    }
+    // The TOML: read back through gearscope's parser, the paper preset the page runs, and the
+    // same as the page's own report of its parameters.
+    let toml = std::fs::read_to_string(file("toml")).expect("the downloaded TOML");
+    let saved = gearscope::config::parse(&toml).expect("the downloaded TOML parses");
+    assert_eq!(saved, gearscope::Params::default(), "the downloaded TOML");
+    let page_params = |step: &str| {
+        let text = steps[step]["params_toml"].as_str().expect("params_toml");
+        gearscope::config::parse(text).expect("the page's parameters parse")
+    };
+    assert_eq!(page_params("toml"), saved);
+    // Open TOML… with the brake torque changed: the editor says so, Apply runs with it, and the
+    // parameters in use differ from the paper's by that key alone.
+    let opened = &steps["toml_opened"];
+    assert_eq!(
+        opened["file_message"],
+        serde_json::json!([true, "loaded brake.toml (press Apply)"])
+    );
+    let applied = &steps["toml_applied"];
+    assert_eq!(applied["run_brake_torque_n_m"].as_f64(), Some(637.5));
+    let mut in_use = page_params("toml_applied");
+    assert_eq!(in_use.drive.brake_torque, 637.5);
+    in_use.drive.brake_torque = gearscope::Params::default().drive.brake_torque;
+    assert_eq!(
+        in_use,
+        gearscope::Params::default(),
+        "besides the brake torque"
+    );
+    // The pinion's profile CSV through its browse button: read without a problem, applied,
+    // and the run after it has the file's four samples.
+    let chosen = &steps["profile_chosen"];
+    assert_eq!(
+        chosen["param_errors"].as_array().map(Vec::len),
+        Some(0),
+        "problems after choosing the profile: {}",
+        chosen["param_errors"]
+    );
+    let profile = &steps["profile_applied"]["run_pinion_profile"];
+    assert_eq!(profile["path"].as_str(), Some("pinion_profile.csv"));
+    assert_eq!(profile["samples"].as_u64(), Some(4));
+    // Every file dialog and download came with the click's user activation.
+    let blocked: Vec<&&str> = console_text
+        .iter()
+        .filter(|t| t.contains("user activation"))
+        .collect();
+    assert!(blocked.is_empty(), "blocked by the browser: {blocked:?}");
+
     // The figures for the README.
     let played = &steps["played"];
     let built = &steps["built_tables"];
@@ -276,6 +426,14 @@ fn the_web_page_draws_the_gears_and_contacts_and_runs_a_cancellable_sweep_in_hea
         ms(&played["cpu_ms_mean"]),
         r["sweep_wall_s"].as_f64().unwrap_or(f64::NAN),
         r["total_wall_s"].as_f64().unwrap_or(f64::NAN),
+    );
+    eprintln!(
+        "  downloads: CSV {} B, PNG {} B, TOML {} B; clicks per button (egui may miss a click \
+         on a loaded machine; the driver retries): {}",
+        downloads["csv"]["bytes"],
+        downloads["png"]["bytes"],
+        downloads["toml"]["bytes"],
+        r["clicks"]
     );
     for t in console_text.iter().filter(|t| t.starts_with("gearscope:")) {
         eprintln!("  {t}");

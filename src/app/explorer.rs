@@ -170,6 +170,10 @@ impl Playback {
 struct ExportPanel {
     path: String,
     message: Option<String>,
+    /// The screenshot asked for and not yet arrived: frames are asked for until it does (in a
+    /// browser the picture comes back asynchronously, and a paused page draws no frame that
+    /// would hand it over).
+    shot: Option<ShotOutcome>,
 }
 
 impl ExportPanel {
@@ -286,6 +290,7 @@ impl ExplorerApp {
             export: ExportPanel {
                 path: "gearscope_traces.csv".into(),
                 message: None,
+                shot: None,
             },
             screenshot: match &opts.screenshot {
                 Some(path) => ScreenshotMode::Counting {
@@ -333,12 +338,27 @@ impl ExplorerApp {
         &self.analysis
     }
 
-    /// The run shown, if one has arrived.
     /// The parameter editor (for tests: what a file dialog's answer does).
     pub fn params_panel_mut(&mut self) -> &mut ParamsPanel {
         &mut self.params_panel
     }
 
+    /// The parameter editor (its draft, problems and file message).
+    pub fn params_panel(&self) -> &ParamsPanel {
+        &self.params_panel
+    }
+
+    /// The parameters in use (the last applied).
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The export section's last message (what was written or downloaded, or why not).
+    pub fn export_message(&self) -> Option<&str> {
+        self.export.message.as_deref()
+    }
+
+    /// The run shown, if one has arrived.
     pub fn shown_run(&self) -> Option<&RunResult> {
         self.solver.run.as_ref()
     }
@@ -382,14 +402,16 @@ impl ExplorerApp {
         egui::Panel::top("top").show(ui, |ui| {
             top_bar(ui, &mut self.view.options, &self.solver, &mut commands);
         });
-        egui::Panel::left("controls")
+        let panel = egui::Panel::left("controls")
             .resizable(true)
             .default_size(330.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
+                    super::marks::mark(ui.ctx(), super::marks::CONTROLS, ui.clip_rect());
                     self.side_panels(ui, &mut commands);
                 });
             });
+        super::marks::mark(&ctx, super::marks::CONTROLS_PANEL, panel.response.rect);
         let n = self.solver.frames().len();
         let index = self.playback.index(n);
         let cursor_angle = self
@@ -420,6 +442,13 @@ impl ExplorerApp {
             self.apply(c, &ctx);
         }
         self.screenshot_mode(&ctx);
+        if let Some(shot) = &self.export.shot {
+            if shot.get().is_some() {
+                self.export.shot = None;
+            } else {
+                ctx.request_repaint_after(std::time::Duration::from_millis(50));
+            }
+        }
     }
 
     /// The plot tabs the plot panel leaves to the app: the sweep panel and the analysis tabs.
@@ -477,7 +506,7 @@ impl ExplorerApp {
                     flank_controls(ui, &mut self.view.flank);
                 }
             });
-        egui::CollapsingHeader::new("Parameters")
+        let header = egui::CollapsingHeader::new("Parameters")
             .default_open(false)
             .show(ui, |ui| {
                 if let Some(p) = self.params_panel.ui(ui, &self.params) {
@@ -485,10 +514,14 @@ impl ExplorerApp {
                 }
                 #[cfg(target_arch = "wasm32")]
                 self.browser_toml(ui);
-            });
-        egui::CollapsingHeader::new("Export")
+            })
+            .header_response;
+        super::marks::mark(ui.ctx(), super::marks::PARAMETERS, header.rect);
+        let header = egui::CollapsingHeader::new("Export")
             .default_open(false)
-            .show(ui, |ui| export_controls(ui, &mut self.export, commands));
+            .show(ui, |ui| export_controls(ui, &mut self.export, commands))
+            .header_response;
+        super::marks::mark(ui.ctx(), super::marks::EXPORT, header.rect);
     }
 
     /// Carries out one command (the one place where panels' requests change the app).
@@ -551,7 +584,7 @@ impl ExplorerApp {
                 }));
             }
             Command::Screenshot(path) => {
-                request_screenshot(ctx, path.clone());
+                self.export.shot = Some(request_screenshot(ctx, path.clone()));
                 #[cfg(not(target_arch = "wasm32"))]
                 let message = format!("screenshot saved to {}", path.display());
                 #[cfg(target_arch = "wasm32")]
@@ -588,11 +621,11 @@ impl ExplorerApp {
             });
         }
         ui.horizontal(|ui| {
-            if ui
+            let open = ui
                 .button("Open TOML…")
-                .on_hover_text("a configuration file, as `gearscope --config FILE`")
-                .clicked()
-            {
+                .on_hover_text("a configuration file, as `gearscope --config FILE`");
+            super::marks::mark(ui.ctx(), super::marks::OPEN_TOML, open.rect);
+            if open.clicked() {
                 let ctx = ui.ctx().clone();
                 if let Err(e) = self
                     .toml_picker
@@ -601,11 +634,11 @@ impl ExplorerApp {
                     self.params_panel.file_message = Some((false, e));
                 }
             }
-            if ui
+            let download = ui
                 .button("Download TOML")
-                .on_hover_text("the parameters in use")
-                .clicked()
-            {
+                .on_hover_text("the parameters in use");
+            super::marks::mark(ui.ctx(), super::marks::DOWNLOAD_TOML, download.rect);
+            if download.clicked() {
                 let saved = crate::config::to_toml(&self.params)
                     .map_err(|e| e.report())
                     .and_then(|t| {
@@ -1078,14 +1111,18 @@ fn export_controls(ui: &mut egui::Ui, export: &mut ExportPanel, commands: &mut V
             .labelled_by(label.id);
     });
     ui.horizontal(|ui| {
-        if ui.button("Export traces (CSV)").clicked() {
+        let csv = ui.button("Export traces (CSV)");
+        super::marks::mark(ui.ctx(), super::marks::EXPORT_CSV, csv.rect);
+        if csv.clicked() {
             commands.push(Command::ExportCsv);
         }
         #[cfg(feature = "rerun")]
         if ui.button("Export run (Rerun .rrd)").clicked() {
             commands.push(Command::ExportRecording);
         }
-        if ui.button("Screenshot (PNG)").clicked() {
+        let png = ui.button("Screenshot (PNG)");
+        super::marks::mark(ui.ctx(), super::marks::SCREENSHOT_PNG, png.rect);
+        if png.clicked() {
             commands.push(Command::Screenshot(export.sibling(".png")));
         }
     });

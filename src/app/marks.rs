@@ -11,6 +11,31 @@ pub const CANCEL_SWEEP: &str = "cancel_sweep";
 pub const PLAY_PAUSE: &str = "play_pause";
 /// The scene view (drawn once a run has arrived).
 pub const SCENE: &str = "scene";
+/// The left panel's visible part (its scroll area's clip rectangle): a widget is clickable
+/// where it lies inside it (else the driver scrolls).
+pub const CONTROLS: &str = "controls";
+/// The left panel itself (its right edge is the resize handle).
+pub const CONTROLS_PANEL: &str = "controls_panel";
+/// The headers of the left panel's *Parameters* and *Export* sections.
+pub const PARAMETERS: &str = "parameters";
+pub const EXPORT: &str = "export";
+/// The parameter editor's *Apply*, and the browser's *Open TOML…* and *Download TOML*.
+pub const APPLY_PARAMS: &str = "apply_params";
+pub const OPEN_TOML: &str = "open_toml";
+pub const DOWNLOAD_TOML: &str = "download_toml";
+/// The export section's *Export traces (CSV)* and *Screenshot (PNG)*.
+pub const EXPORT_CSV: &str = "export_csv";
+pub const SCREENSHOT_PNG: &str = "screenshot_png";
+
+/// The header of the parameter editor's section `name` (e.g. "section.pinion").
+pub fn section(name: &str) -> String {
+    format!("section.{name}")
+}
+
+/// The *browse* button of the path field `key` (e.g. "browse.pinion.modification.profile_deviation_csv").
+pub fn browse(key: &str) -> String {
+    format!("browse.{key}")
+}
 
 fn id(name: &str) -> egui::Id {
     egui::Id::unique(("gearscope-mark", name))

@@ -120,7 +120,7 @@ impl ParamsPanel {
             }
         });
         for section in Section::ALL {
-            egui::CollapsingHeader::new(section.title())
+            let header = egui::CollapsingHeader::new(section.title())
                 .default_open(section == Section::Geometry)
                 .show(ui, |ui| {
                     egui::Grid::new(("params", section.name()))
@@ -131,7 +131,13 @@ impl ParamsPanel {
                                 changed |= self.field_row(ui, spec);
                             }
                         });
-                });
+                })
+                .header_response;
+            super::marks::mark(
+                ui.ctx(),
+                &super::marks::section(section.name()),
+                header.rect,
+            );
         }
         changed |= self.tooth_table(ui.ctx());
         changed |= self.take_picked_file();
@@ -151,15 +157,15 @@ impl ParamsPanel {
         let dirty = self.draft != *applied;
         ui.horizontal(|ui| {
             let ok = self.errors.is_empty() && dirty;
-            if ui
+            let button = ui
                 .add_enabled(ok, egui::Button::new("Apply"))
                 .on_disabled_hover_text(if dirty {
                     "invalid values are never applied"
                 } else {
                     "nothing changed"
-                })
-                .clicked()
-            {
+                });
+            super::marks::mark(ui.ctx(), super::marks::APPLY_PARAMS, button.rect);
+            if button.clicked() {
                 apply = Some(self.draft);
             }
             if dirty {
@@ -310,12 +316,13 @@ impl ParamsPanel {
                             .clicked(),
                         false,
                     ),
-                    _ => (
-                        false,
-                        ui.small_button("browse")
-                            .on_hover_text("choose the CSV file in a file dialog")
-                            .clicked(),
-                    ),
+                    _ => {
+                        let browse = ui
+                            .small_button("browse")
+                            .on_hover_text("choose the CSV file in a file dialog");
+                        super::marks::mark(ui.ctx(), &super::marks::browse(spec.key), browse.rect);
+                        (false, browse.clicked())
+                    }
                 };
                 (resp, table, browse)
             })
