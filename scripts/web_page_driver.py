@@ -18,12 +18,15 @@ DevTools protocol over a pipe (--remote-debugging-pipe: no port, no WebSocket li
    *Open TOML…* with the downloaded TOML's brake torque changed, chosen through the app's file
    input (Page.setInterceptFileChooserDialog: the input the app clicks reports
    Page.fileChooserOpened, and DOM.setFileInputFiles answers it), *Apply*, and the run that
-   follows; then the pinion's measured-profile *browse* button with a profile CSV, *Apply*;
+   follows; then the pinion's measured-profile *browse* button with a profile CSV, *Apply*.
+   Widgets are brought into view as a user would: the mouse wheel over the left panel, and its
+   edge dragged wider where a row is wider than the panel;
 3. loads the page again with ?tables=build (the tables built in the browser), times its first
    steady state, runs a 641-speed sweep and clicks *Cancel* once two speeds are done.
 
 Writes OUT/result.json (stats of each step, timings, the downloads, console messages of the
-page and its Worker); the assertions are in tests/web_page.rs. Exits 2 on a timeout or a browser failure.
+page and its Worker, the clicks each button took); the assertions are in tests/web_page.rs.
+Exits 2 on a timeout or a browser failure.
 """
 import argparse
 import base64
@@ -206,7 +209,8 @@ class Page:
 
     def visible(self, name, timeout=30):
         """Scrolls the left panel (mouse wheel over it) until the widget `name` lies inside its
-        visible part and stays put for two reports; returns where it was drawn."""
+        visible part at the same place in two frames; returns where it was drawn. A widget
+        past the panel's right edge is brought in by widening the panel."""
         deadline = time.time() + timeout
         last = None
         while time.time() < deadline:
@@ -279,10 +283,11 @@ class Page:
     def press(self, name, effect, what, tries=3, timeout=8):
         """Clicks the widget `name` (scrolled into view; the pointer over it for a frame first,
         so that egui's hit test of the press sees it hovered) until `effect()` is true; returns
-        its value. On a loaded machine the page may draw a frame per second or two, and egui
-        can miss a click whose press and release straddle frames; each try is counted in
+        its value. On this loaded 2-core machine the page draws a frame every 0.4-2 s, and a
+        click without that first frame was missed now and then (the file dialog did not open
+        in 2 of 3 runs); a missed click is tried again, and every click is counted in
         self.tries (the result's "clicks")."""
-        for k in range(tries):
+        for _ in range(tries):
             r = self.visible(name)
             x, y = (r[0] + r[2]) / 2, (r[1] + r[3]) / 2
             n = self.stats()["frames"]
@@ -313,12 +318,9 @@ class Page:
         """The first event `method` after index `since` for which `ok(params)` holds."""
         deadline = time.time() + timeout
         while time.time() < deadline:
-            self.pump_events()
-            with self.cdp._lock:
-                events = self.cdp.events[since:]
-            for e in events:
-                if e.get("method") == method and ok(e.get("params", {})):
-                    return e
+            e = self.find_event(since, method, ok)
+            if e is not None:
+                return e
             time.sleep(0.1)
         raise TimeoutError(f"no {method} in {timeout} s")
 

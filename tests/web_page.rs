@@ -428,8 +428,8 @@ fn the_web_page_draws_the_gears_and_contacts_and_runs_a_cancellable_sweep_in_hea
         r["total_wall_s"].as_f64().unwrap_or(f64::NAN),
     );
     eprintln!(
-        "  downloads: CSV {} B, PNG {} B, TOML {} B; clicks per button (egui may miss a click \
-         on a loaded machine; the driver retries): {}",
+        "  downloads: CSV {} B, PNG {} B, TOML {} B; clicks per button (Apply is used twice; \
+         a missed click is retried): {}",
         downloads["csv"]["bytes"],
         downloads["png"]["bytes"],
         downloads["toml"]["bytes"],
