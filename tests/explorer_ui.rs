@@ -835,6 +835,22 @@ mod ui {
             h.get_all_by_role_and_label(Role::Button, "browse").count() == 1,
             "the open gear section's profile CSV row has a browse button"
         );
+        // ... inside the panel, and the row does not widen the panel: the panel grows to its
+        // widest row (330 px asked), and the CSV row's default-width field once made it 588 px
+        // wide with the button past the browser's visible panel; now the widest rows give 394.
+        let panel = gearscope::app::marks::get(&h.ctx, gearscope::app::marks::CONTROLS_PANEL)
+            .expect("the controls panel");
+        let browse = gearscope::app::marks::get(&h.ctx, &gearscope::app::marks::browse(KEY))
+            .expect("the browse button");
+        assert!(
+            browse.max.x <= panel.max.x && browse.min.x >= panel.min.x,
+            "browse button {browse:?} outside the controls panel {panel:?}"
+        );
+        assert!(
+            panel.width() < 420.0,
+            "the controls panel grew to {} px",
+            panel.width()
+        );
         // The dialog's answer (the desktop's dialog cannot be driven from a test): a file that
         // does not read is marked on its key and never applied ...
         h.state_mut().params_panel_mut().file_chosen(KEY, &bad);

@@ -308,7 +308,13 @@ impl ParamsPanel {
         let buf = self.texts.entry(spec.key).or_insert(shown);
         let (resp, table, browse) = ui
             .horizontal(|ui| {
-                let resp = ui.text_edit_singleline(buf).labelled_by(label);
+                // Room for the button after the field within the panel's width (the default
+                // width of a text field pushed it past the panel's edge).
+                let button = 64.0;
+                let width = (ui.available_width() - button).max(80.0);
+                let resp = ui
+                    .add(egui::TextEdit::singleline(buf).desired_width(width))
+                    .labelled_by(label);
                 let (table, browse) = match spec.kind {
                     Kind::ToothList(_) => (
                         ui.small_button("table")
