@@ -851,6 +851,16 @@ mod ui {
             "the controls panel grew to {} px",
             panel.width()
         );
+        // ... and stays as it is (a row as wide as the room it is given grows the panel by a
+        // few px in every frame).
+        h.run_steps(30);
+        let later = gearscope::app::marks::get(&h.ctx, gearscope::app::marks::CONTROLS_PANEL)
+            .expect("the controls panel");
+        assert_eq!(
+            panel.width(),
+            later.width(),
+            "the controls panel keeps growing"
+        );
         // The dialog's answer (the desktop's dialog cannot be driven from a test): a file that
         // does not read is marked on its key and never applied ...
         h.state_mut().params_panel_mut().file_chosen(KEY, &bad);

@@ -309,8 +309,13 @@ impl ParamsPanel {
         let (resp, table, browse) = ui
             .horizontal(|ui| {
                 // Room for the button after the field within the panel's width (the default
-                // width of a text field pushed it past the panel's edge).
-                let button = 64.0;
+                // width of a text field pushed it past the panel's edge). The row must stay
+                // narrower than the room it has, or the panel grows to it frame after frame: the
+                // button's text, its padding and the spacing before it, with a margin.
+                let style = ui.style();
+                let button = 2.0 * style.spacing.button_padding.x
+                    + style.spacing.item_spacing.x
+                    + 8.0 * egui::TextStyle::Button.resolve(style).size;
                 let width = (ui.available_width() - button).max(80.0);
                 let resp = ui
                     .add(egui::TextEdit::singleline(buf).desired_width(width))
