@@ -46,6 +46,7 @@ use super::sweep::SweepRow;
 use crate::compliance::stiffness::iso6336_stiffness;
 use crate::compliance::MeshForceModel;
 use crate::geometry::basic::GearPair;
+use crate::params::table::Section;
 use crate::{Error, Params, Result};
 
 /// Settings of the ISO 6336-1 method B dynamic factor beyond the configuration (whose
@@ -208,18 +209,16 @@ pub fn c_v_factors(eps: f64) -> [f64; 7] {
 
 /// The speed-independent part of method B for the pair of `params` (module docs).
 pub fn iso_method_b(params: &Params, settings: &IsoSettings) -> Result<IsoMethodB> {
+    // The rating's ranges are those of the parameter table, their one home.
+    let errors: Vec<_> = Section::Rating
+        .parameters()
+        .filter_map(|spec| spec.check(params))
+        .collect();
+    if !errors.is_empty() {
+        return Err(Error::InvalidFields { errors });
+    }
     let grade = params.rating.accuracy_grade;
-    if !(1..=12).contains(&grade) {
-        return Err(Error::out_of_range(
-            "rating.accuracy_grade",
-            grade,
-            "1 ..= 12 (ISO 1328-1)",
-        ));
-    }
     let ka = params.rating.application_factor;
-    if !(ka.is_finite() && ka >= 1.0) {
-        return Err(Error::out_of_range("rating.application_factor", ka, ">= 1"));
-    }
     for (field, v) in [
         ("pitch_deviation_um", settings.pitch_deviation_um),
         (
