@@ -70,4 +70,19 @@ pub trait MeshForceModel: Send + Sync {
         deflection: &BearingDeflection,
         out: &mut Vec<LoadedContact>,
     ) -> crate::Result<()>;
+
+    /// [`Self::loaded_contacts`] where a nearby earlier evaluation found `previous` (the
+    /// previous stage of a time step, say): a model that iterates may start there. The result
+    /// is the same to the model's tolerance; by default `previous` is not used.
+    fn loaded_contacts_near(
+        &self,
+        gamma_pinion: f64,
+        gamma_gear: f64,
+        deflection: &BearingDeflection,
+        previous: &[LoadedContact],
+        out: &mut Vec<LoadedContact>,
+    ) -> crate::Result<()> {
+        let _ = previous;
+        self.loaded_contacts(gamma_pinion, gamma_gear, deflection, out)
+    }
 }

@@ -11,7 +11,7 @@
 use super::cache;
 use super::hertz::{effective_radius, HertzMaterial};
 use super::settings::ComplianceSettings;
-use super::solve::{solve_contact_forces, NearContactLaw, MAX_CONTACTS};
+use super::solve::{solve_contact_forces_from, NearContactLaw, MAX_CONTACTS};
 use super::table::{FlexibilityTable, Stencil};
 use super::{LoadedContact, MeshForceModel};
 use crate::contact::{find_contacts, BearingDeflection, Contact, MeshKinematics};
@@ -207,6 +207,17 @@ impl FeMesh {
 
     /// Forces of given contacts (eqs 30–31), appended to `out` in the same order.
     pub fn solve_forces(&self, contacts: &[Contact], out: &mut Vec<LoadedContact>) -> Result<()> {
+        self.solve_forces_near(contacts, &[], out)
+    }
+
+    /// [`Self::solve_forces`] with the force solve started from the forces that `previous` gives for the
+    /// same tooth pairs (a nearby earlier solve; [`solve_contact_forces_from`]).
+    pub fn solve_forces_near(
+        &self,
+        contacts: &[Contact],
+        previous: &[LoadedContact],
+        out: &mut Vec<LoadedContact>,
+    ) -> Result<()> {
         let k = contacts.len();
         if k > MAX_CONTACTS {
             return Err(Error::out_of_range(
@@ -253,12 +264,20 @@ impl FeMesh {
                 flex[i][j] = self.flexibility_at(ci, cj, &stencils[i], &stencils[j]);
             }
         }
+        let mut start = [0.0; MAX_CONTACTS];
+        for (s, c) in start.iter_mut().zip(contacts) {
+            let same_pair = |p: &&LoadedContact| {
+                p.contact.pinion_tooth == c.pinion_tooth && p.contact.gear_tooth == c.gear_tooth
+            };
+            *s = previous.iter().find(same_pair).map_or(0.0, |p| p.force);
+        }
         let mut forces = [0.0; MAX_CONTACTS];
-        solve_contact_forces(
+        solve_contact_forces_from(
             &overlap[..k],
             &flex,
             &laws[..k],
             &self.settings.force_solve,
+            &start[..k],
             &mut forces[..k],
         )?;
         out.extend(
@@ -279,6 +298,17 @@ impl MeshForceModel for FeMesh {
         deflection: &BearingDeflection,
         out: &mut Vec<LoadedContact>,
     ) -> Result<()> {
+        self.loaded_contacts_near(gamma_pinion, gamma_gear, deflection, &[], out)
+    }
+
+    fn loaded_contacts_near(
+        &self,
+        gamma_pinion: f64,
+        gamma_gear: f64,
+        deflection: &BearingDeflection,
+        previous: &[LoadedContact],
+        out: &mut Vec<LoadedContact>,
+    ) -> Result<()> {
         out.clear();
         SCRATCH
             .with(|cell| {
@@ -291,7 +321,7 @@ impl MeshForceModel for FeMesh {
                     self.settings.contact_margin,
                     &mut contacts,
                 );
-                self.solve_forces(&contacts, out)
+                self.solve_forces_near(&contacts, previous, out)
             })
             .map_err(|e| match e {
                 Error::NonFinite { quantity, .. } => Error::NonFinite {

@@ -59,7 +59,10 @@ impl NearContactLaw {
 /// Tolerances of the force solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ForceSolveSettings {
-    /// Relative tolerance on the forces and on the residual of eq 30 (default 1e-9).
+    /// Tolerance ε on the residual G of eq 30 relative to the largest overlap (default 1e-9):
+    /// Newton stops at max|G_i| ≤ ε max δ_i. The force error is J⁻¹G with J = α + diag(u_c′),
+    /// and ‖J⁻¹‖₂ ≤ 1/λ_min(α) (α symmetric positive definite, u_c′ ≥ 0), so the relative
+    /// force error is at most about ε √k cond(α).
     pub relative_tolerance: f64,
     /// Newton iterations per active set (default 60).
     pub max_newton_iterations: usize,
@@ -84,8 +87,25 @@ pub fn solve_contact_forces(
     settings: &ForceSolveSettings,
     forces: &mut [f64],
 ) -> Result<()> {
+    let none = [0.0; MAX_CONTACTS];
+    let start = &none[..overlap.len().min(MAX_CONTACTS)];
+    solve_contact_forces_from(overlap, flexibility, laws, settings, start, forces)
+}
+
+/// [`solve_contact_forces`] with Newton started at `start[i]` [N] when every penetrating
+/// contact has a start > 0 (the forces of a nearby earlier solve, e.g. the previous stage of
+/// a time step), else from the secant start. The solution is unique, so the start only
+/// changes how many iterations reach the tolerance.
+pub fn solve_contact_forces_from(
+    overlap: &[f64],
+    flexibility: &[[f64; MAX_CONTACTS]; MAX_CONTACTS],
+    laws: &[NearContactLaw],
+    settings: &ForceSolveSettings,
+    start: &[f64],
+    forces: &mut [f64],
+) -> Result<()> {
     let k = overlap.len();
-    if k > MAX_CONTACTS || laws.len() < k || forces.len() < k {
+    if k > MAX_CONTACTS || laws.len() < k || forces.len() < k || start.len() < k {
         return Err(Error::out_of_range(
             "number of simultaneous contacts",
             k,
@@ -112,6 +132,11 @@ pub fn solve_contact_forces(
     let mut active = [false; MAX_CONTACTS];
     for i in 0..k {
         active[i] = overlap[i] > 0.0;
+    }
+    if (0..k).all(|i| !active[i] || (start[i] > 0.0 && start[i].is_finite())) {
+        for i in 0..k {
+            f[i] = if active[i] { start[i] } else { 0.0 };
+        }
     }
     let delta_scale = overlap[..k].iter().fold(0.0f64, |m, d| m.max(d.abs()));
     if delta_scale == 0.0 {
@@ -224,6 +249,9 @@ fn newton_on_active_set(
     let mut g = [0.0; MAX_CONTACTS];
     let mut du = [0.0; MAX_CONTACTS];
     let mut norm = residual(f, &mut g, &mut du);
+    if norm <= settings.relative_tolerance * delta_scale {
+        return Ok(());
+    }
     for _ in 0..settings.max_newton_iterations {
         let mut m = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
         let mut step = [0.0; MAX_CONTACTS];
@@ -251,8 +279,6 @@ fn newton_on_active_set(
             }
             lambda *= 0.5;
         }
-        let f_scale = (0..n).fold(0.0f64, |m, a| m.max(trial[idx[a]].abs()));
-        let step_max = (0..n).fold(0.0f64, |m, a| m.max((lambda * step[a]).abs()));
         *f = trial;
         g = gt;
         du = dt;
@@ -260,12 +286,7 @@ fn newton_on_active_set(
         if !norm.is_finite() {
             break;
         }
-        if step_max <= settings.relative_tolerance * f_scale.max(f64::MIN_POSITIVE)
-            && norm <= settings.relative_tolerance * delta_scale
-        {
-            return Ok(());
-        }
-        if norm <= 1e-3 * settings.relative_tolerance * delta_scale {
+        if norm <= settings.relative_tolerance * delta_scale {
             return Ok(());
         }
     }

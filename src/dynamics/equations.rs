@@ -141,6 +141,9 @@ pub struct GearTrain<'a> {
     options: DynamicsOptions,
     kinematics: MeshKinematics,
     loaded: Vec<LoadedContact>,
+    /// The working-flank contacts of the evaluation before, where the mesh model may start its
+    /// force solve ([`MeshForceModel::loaded_contacts_near`]).
+    previous_loaded: Vec<LoadedContact>,
     back_loaded: Vec<LoadedContact>,
     forces: Forces,
 }
@@ -223,6 +226,7 @@ impl<'a> GearTrain<'a> {
             options,
             kinematics: MeshKinematics::new(&GearPair::new(params))?,
             loaded: Vec::with_capacity(8),
+            previous_loaded: Vec::with_capacity(8),
             back_loaded: Vec::with_capacity(8),
             forces: Forces {
                 contacts: Vec::with_capacity(8),
@@ -276,8 +280,17 @@ impl<'a> GearTrain<'a> {
             },
             other => other,
         };
+        // The previous evaluation (a stage of the same or the last step) is close by: the force
+        // solve starts from its forces.
+        std::mem::swap(&mut self.loaded, &mut self.previous_loaded);
         self.model
-            .loaded_contacts(gamma_p, gamma_g, &d, &mut self.loaded)
+            .loaded_contacts_near(
+                gamma_p,
+                gamma_g,
+                &d,
+                &self.previous_loaded,
+                &mut self.loaded,
+            )
             .map_err(when)?;
         // Back flanks: only while no working flank is loaded (with a positive backlash both
         // cannot touch at once). The mesh model sees them as the working flanks of the mirrored
