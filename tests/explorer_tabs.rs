@@ -333,16 +333,27 @@ mod ui {
             .clone();
         assert_eq!(grid.columns, 5, "1000 … 3000 rpm in steps of 500");
         assert_eq!(grid.step_rpm, 500.0);
-        // The sweep's column at 1000 rpm is the spectrum of the live run at 1000 rpm, computed
-        // by a separate run of the same settings: equal to round-off at the mesh order.
+        // The sweep's column at 1000 rpm is the spectrum of its first speed's run, which starts
+        // as the live run at 1000 rpm does (from the static equilibrium) and is settled by the
+        // same criterion over 5 windows instead of 3 (`SWEEP_SETTLE_WINDOWS`): equal to what
+        // that criterion leaves, its 0.5 % (measured: 0.07 % at the mesh order; the mesh-order
+        // line of the next speed, 1500 rpm, differs by far more).
         let live = tabs.spectrum.shown_spectrum().expect("live spectrum");
         let live_amplitude = live.at_order(z_p).expect("mesh order line").amplitude;
         let cell = grid.cell(1000.0, z_p).expect("cell");
         assert_eq!((cell.rpm, cell.order), (1000.0, z_p));
         let a = cell.amplitude.expect("data");
         assert!(
-            (a - live_amplitude).abs() <= 1e-9 * live_amplitude,
+            (a - live_amplitude).abs() <= 5e-3 * live_amplitude,
             "waterfall {a} m vs live run {live_amplitude} m"
+        );
+        let next = grid
+            .cell(1500.0, z_p)
+            .and_then(|c| c.amplitude)
+            .expect("data");
+        assert!(
+            (next - live_amplitude).abs() > 5e-3 * live_amplitude,
+            "the 1500 rpm column ({next} m) would pass for 1000 rpm ({live_amplitude} m)"
         );
         // Hovering over (2000 rpm, order z_p) reads out f = z_p · 2000/60 Hz.
         let at = tabs

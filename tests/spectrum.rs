@@ -261,7 +261,9 @@ fn over_two_mesh_cycles_the_lines_between_the_harmonics_hold_what_is_not_mesh_pe
 
 mod waterfall {
     use gearscope::analysis::spectrum::{run_spectra, Signal, SpectrumSettings};
-    use gearscope::analysis::steady_state::{steady_state, RunSettings};
+    use gearscope::analysis::steady_state::{
+        steady_state, steady_state_from, RunControl, RunSettings, StartFrom,
+    };
     use gearscope::analysis::sweep::{curve_peaks, find_peaks, sweep, SweepCurve, SweepSettings};
     use gearscope::analysis::waterfall::{sweep_with_spectra, WaterfallSettings};
     use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
@@ -300,15 +302,27 @@ mod waterfall {
             w.columns.iter().map(|c| c.rpm).collect::<Vec<_>>(),
             vec![1000.0, 2000.0, 3000.0]
         );
-        // Each column is what `gearscope spectrum` computes from a separate run at that speed
-        // (runs are deterministic), cut at the largest order kept.
-        let run = steady_state(
+        // Each column is what `gearscope spectrum` computes from that speed's run, done
+        // separately (runs are deterministic), cut at the largest order kept. 2000 rpm is the
+        // second speed of the sweep's block, so its run continues from the 1000 rpm one.
+        let first = steady_state(
+            &model,
+            &params,
+            &RunSettings {
+                rpm: 1000.0,
+                ..settings.run
+            },
+        )
+        .unwrap();
+        let run = steady_state_from(
             &model,
             &params,
             &RunSettings {
                 rpm: 2000.0,
                 ..settings.run
             },
+            &RunControl::none(),
+            StartFrom::Continue(&first),
         )
         .unwrap();
         let direct = run_spectra(&run, &params, &ws.signals, &SpectrumSettings::default()).unwrap();

@@ -160,30 +160,59 @@ fn csv_line_has_one_field_per_header_column() {
 }
 
 #[test]
-fn sweep_rows_equal_single_steady_state_runs_at_the_same_speeds() {
-    // The library sweep is a parallel map of `steady_state`: each row must carry exactly the
-    // peak-to-peak values of a separate run at that speed (runs are deterministic), and the
-    // mean speed must hold the 0.1 % of the issue. Linear stand-in mesh: fast in the dev profile.
-    use gearscope::analysis::steady_state::{steady_state, RunSettings};
-    use gearscope::analysis::sweep::{sweep, SweepSettings};
+fn sweep_rows_equal_the_runs_of_their_continuation_blocks_for_any_number_of_threads() {
+    // The library sweep runs blocks of CONTINUATION_SPEEDS consecutive speeds, each speed after
+    // a block's first started from its predecessor's run: each row must carry exactly the
+    // peak-to-peak values of that chain of runs done one by one (runs are deterministic), on 1
+    // and on 2 threads alike, and the mean speed must hold the 0.1 % of the issue. 17 speeds:
+    // a whole block and the first speed of the next, which starts from the static equilibrium.
+    // Linear stand-in mesh: fast in the dev profile.
+    use gearscope::analysis::steady_state::{
+        steady_state_from, RunControl, RunSettings, StartFrom,
+    };
+    use gearscope::analysis::sweep::{sweep, SweepSettings, CONTINUATION_SPEEDS};
     use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
     let params = gearscope::Params::default();
     let model = InvoluteLinearMesh::new(&params, 1.9e8, ContactLimits::SharpTips);
+    assert_eq!(
+        CONTINUATION_SPEEDS, 16,
+        "the speed grid below spans one block and one speed"
+    );
     let settings = SweepSettings {
-        from_rpm: 1000.0,
-        to_rpm: 3000.0,
-        step_rpm: 1000.0,
+        from_rpm: 3000.0,
+        to_rpm: 4600.0,
+        step_rpm: 100.0,
         threads: 2,
         ..SweepSettings::default()
     };
     let rows = sweep(&model, &params, &settings, &|_| {}, &AtomicBool::new(false)).unwrap();
-    assert_eq!(rows.len(), 3);
-    for row in &rows {
+    let one_thread = SweepSettings {
+        threads: 1,
+        ..settings.clone()
+    };
+    let rows_1 = sweep(
+        &model,
+        &params,
+        &one_thread,
+        &|_| {},
+        &AtomicBool::new(false),
+    )
+    .unwrap();
+    assert_eq!(rows, rows_1, "rows on 2 threads and on 1");
+    assert_eq!(rows.len(), 17);
+    let mut previous = None;
+    let mut continued_cycles = Vec::new();
+    for (i, row) in rows.iter().enumerate() {
         let run = RunSettings {
             rpm: row.rpm,
             ..settings.run
         };
-        let s = steady_state(&model, &params, &run).unwrap();
+        let start = match &previous {
+            Some(p) if i % CONTINUATION_SPEEDS != 0 => StartFrom::Continue(p),
+            _ => StartFrom::Static,
+        };
+        let continued = matches!(start, StartFrom::Continue(_));
+        let s = steady_state_from(&model, &params, &run, &RunControl::none(), start).unwrap();
         let p = s.peak_to_peak;
         assert_eq!(row.pinion_normal_pp_n, p.pinion_normal);
         assert_eq!(row.pinion_frictional_pp_n, p.pinion_frictional);
@@ -192,7 +221,16 @@ fn sweep_rows_equal_single_steady_state_runs_at_the_same_speeds() {
         assert_eq!(row.max_tooth_force_n, p.max_tooth_force);
         assert_eq!((row.converged, row.cycles), (s.converged, s.cycles));
         assert!(((row.mean_rpm - row.rpm) / row.rpm).abs() < 1e-3, "{row:?}");
+        if continued {
+            continued_cycles.push(s.cycles);
+        }
+        previous = Some(s);
     }
+    assert_eq!(
+        continued_cycles.len(),
+        15,
+        "speeds 2–16 of the block continue"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -275,6 +313,71 @@ mod paper {
                 false
             }
         }
+    }
+
+    /// A sweep's continued start ([`gearscope::analysis::steady_state::continued_state`]) near
+    /// the critical speed of the pair turning against both shafts (≈ 2001 rad/s, ζ ≈ 5e-3, at
+    /// n = 956 rpm): 970 rpm continued from 960 rpm, under the sweep's criterion, against a
+    /// fresh run to a tenfold stricter one (0.1 %, 21 windows). Carrying the previous speed's
+    /// low-mode response over instead would beat against the new forcing (30 rad/s, 0.1 s per
+    /// e-fold) slowly enough to pass the default criterion 25 % off (2057 N against 1645 N for
+    /// the pinion's normal peak-to-peak, found while writing this). Tolerance 2 %: what the
+    /// sweep's criterion leaves against this reference anywhere in the paper sweep is up to
+    /// 1.6 % (measured over all 641 speeds; here 1.0 %, gear frictional).
+    #[test]
+    #[ignore = "long: run in release by .ci/run"]
+    fn a_speed_continued_from_its_neighbour_near_a_critical_speed_settles_where_a_strict_fresh_run_does(
+    ) {
+        use gearscope::analysis::steady_state::{
+            steady_state, steady_state_from, RunControl, RunSettings, StartFrom,
+        };
+        let params = Params::default();
+        let fe = FeMesh::new(&params, &ComplianceSettings::default()).unwrap();
+        let default = gearscope::analysis::sweep::SweepSettings::default().run;
+        let previous = steady_state(
+            &fe,
+            &params,
+            &RunSettings {
+                rpm: 960.0,
+                ..default
+            },
+        )
+        .unwrap();
+        let at = RunSettings {
+            rpm: 970.0,
+            ..default
+        };
+        let continued = steady_state_from(
+            &fe,
+            &params,
+            &at,
+            &RunControl::none(),
+            StartFrom::Continue(&previous),
+        )
+        .unwrap();
+        let strict = RunSettings {
+            tolerance: 1e-3,
+            settle_windows: 20,
+            max_cycles: 3000,
+            ..at
+        };
+        let reference = steady_state(&fe, &params, &strict).unwrap();
+        assert!(continued.converged && reference.converged);
+        let floor = 0.01 * params.drive.brake_torque.abs()
+            / gearscope::geometry::GearPair::new(&params).gear.base_radius;
+        let change = continued
+            .peak_to_peak
+            .relative_change(&reference.peak_to_peak, floor);
+        eprintln!(
+            "970 rpm continued from 960: {:?} in {} cycles; strict fresh run {:?} in {} cycles; \
+             largest difference {:.3} %",
+            continued.peak_to_peak,
+            continued.cycles,
+            reference.peak_to_peak,
+            reference.cycles,
+            100.0 * change
+        );
+        assert!(change < 2e-2, "{:.3} %", 100.0 * change);
     }
 
     #[test]

@@ -181,6 +181,85 @@ pub struct SteadyState {
     pub min_back_flank_clearance: f64,
     /// The first back-flank contact, if the backlash closed at any time of the run.
     pub back_flank_contact: Option<BackFlankContact>,
+    /// The state at the end of the run (after the output window): where a run at a
+    /// neighbouring speed may start ([`StartFrom::Continue`]).
+    #[serde(default)]
+    pub end_state: State,
+    /// The static start of this speed ([`start_state`]), which a continued run started from
+    /// too, with the previous run's departure added ([`continued_state`]).
+    #[serde(default)]
+    pub static_start: State,
+}
+
+/// Where a run starts.
+#[derive(Debug, Clone, Copy, Default)]
+pub enum StartFrom<'a> {
+    /// The static equilibrium at the start angle with the low external modes on their forced
+    /// orbit ([`start_state`]).
+    #[default]
+    Static,
+    /// The end of a run at another speed of the same gear set ([`continued_state`]): a sweep's
+    /// next speed starts on (nearly) its steady state instead of on a fresh transient.
+    Continue(&'a SteadyState),
+}
+
+/// The start of a run at the pinion speed `speed` [rad/s] from the end of `previous` (a run of
+/// the same parameters and settings at another speed), given this run's own static start
+/// `fresh` ([`start_state`] at `speed`): the fresh start plus the previous run's mesh and
+/// bearing vibration, without its low external modes.
+///
+/// - A run covers whole mesh cycles of the constant-speed input, so it ends at the mesh phase
+///   it started at. Its *departure* y_end − y_fresh(Ω′) is then its steady vibration at the
+///   start's phase, plus a rigid rotation of whole pitches (R on Γ_1 and Γ_p, R g_p/g_g on Γ_g
+///   and Γ_2), which leaves the mesh as it was.
+/// - The departure is split into the transmission error e = g_p Γ_p − g_g Γ_g (its part of
+///   the pinion and gear angles chosen without angular momentum, J_p a + J_g b g_p/g_g = 0,
+///   g_p a − g_g b = 1, so that it does not set the pair turning), the bearing deflections,
+///   and the rest: the pair turning together and Γ_2, the coordinates of the two low external
+///   modes. Only e and the bearings are carried over, their rates scaled by Ω/Ω′ (a steady state
+///   is, to first order in the change of speed, a function of the pinion angle Ω t alone).
+/// - The low external modes keep the fresh start's forced orbit at the new speed
+///   ([`add_forced_orbit`]). They are lightly damped (ζ ≈ 5e-3 and 4e-4), and near their
+///   critical speeds their response changes fast with speed: carried over, the old one beats
+///   against the new forcing so slowly (at 970 rpm, 30 rad/s against a decay of 0.1 s per
+///   e-fold) that a few settle windows cannot tell the beat from a steady state.
+///
+/// Whatever difference remains is an ordinary transient, which the settle stage waits out as it
+/// waits out the static start's.
+pub fn continued_state(
+    previous: &SteadyState,
+    fresh: &State,
+    speed: f64,
+    params: &Params,
+) -> State {
+    let pair = GearPair::new(params);
+    let (g_p, g_g) = (pair.pinion.base_radius, pair.gear.base_radius);
+    let (j_p, j_g) = (params.pinion.inertia, params.gear.inertia);
+    let r = g_p / g_g;
+    // Γ_p = m + a e, Γ_g = r m + b e, with g_p a − g_g b = 1 and J_p a + J_g r b = 0.
+    let a = j_g * r / (j_p * g_g + g_p * j_g * r);
+    let b = -j_p * a / (j_g * r);
+    let scale = speed / previous.requested_pinion_speed;
+    let (end, old) = (&previous.end_state, &previous.static_start);
+    let departure = |i: usize| (end.q(i) - old.q(i), end.v(i) - old.v(i));
+    let rotation = departure(idx::GAMMA_1).0;
+    let (dp, dvp) = departure(idx::GAMMA_P);
+    let (dg, dvg) = departure(idx::GAMMA_G);
+    let (e, de) = (g_p * dp - g_g * dg, g_p * dvp - g_g * dvg);
+    let mut y = *fresh;
+    let mut add = |i: usize, dq: f64, dv: f64| {
+        y.set_q(i, y.q(i) + dq);
+        y.set_v(i, y.v(i) + dv);
+    };
+    add(idx::GAMMA_1, rotation, 0.0);
+    add(idx::GAMMA_P, rotation + a * e, a * de * scale);
+    add(idx::GAMMA_G, r * rotation + b * e, b * de * scale);
+    add(idx::GAMMA_2, r * rotation, 0.0);
+    for i in [idx::PINION_X, idx::PINION_Y, idx::GEAR_X, idx::GEAR_Y] {
+        let (dq, dv) = departure(i);
+        add(i, dq, dv * scale);
+    }
+    y
 }
 
 /// Running extremes of the window quantities.
@@ -349,10 +428,28 @@ pub fn steady_state_with(
     settings: &RunSettings,
     control: &RunControl<'_>,
 ) -> Result<SteadyState> {
+    steady_state_from(model, params, settings, control, StartFrom::Static)
+}
+
+/// [`steady_state_with`] started from `start` ([`StartFrom`]); the stages after the start are
+/// the same, so a continued run is converged by the same criterion as a fresh one.
+pub fn steady_state_from(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    settings: &RunSettings,
+    control: &RunControl<'_>,
+    start: StartFrom<'_>,
+) -> Result<SteadyState> {
     settings.validate()?;
     let pair = GearPair::new(params);
     let grid = TimeGrid::new(params, settings)?;
-    let y = start_state(model, params, settings, grid.speed)?;
+    let static_start = start_state(model, params, settings, grid.speed)?;
+    let y = match start {
+        StartFrom::Static => static_start,
+        StartFrom::Continue(previous) => {
+            continued_state(previous, &static_start, grid.speed, params)
+        }
+    };
     let train = GearTrain::new(model, params, settings.dynamics_options(grid.speed))?;
     let cycles_bound =
         (settings.max_cycles.max(settings.window_cycles)).saturating_add(settings.output_cycles);
@@ -389,6 +486,8 @@ pub fn steady_state_with(
         contact_loss_fraction: recorded.contact_loss_fraction,
         min_back_flank_clearance: stepper.back.min_clearance,
         back_flank_contact: stepper.back.first,
+        end_state: stepper.y,
+        static_start,
     })
 }
 

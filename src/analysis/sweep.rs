@@ -5,13 +5,16 @@
 //! bearing frames: pinion x_b = +y_world, y_b = −x_world; gear x_b = −y_world, y_b = +x_world;
 //! δ_n = δ_x cos α_0 − δ_y sin α_0, δ_f = δ_x sin α_0 + δ_y cos α_0).
 //!
-//! Each speed is an independent steady-state run; the speeds run in parallel on a rayon pool. A
+//! Each speed is a steady-state run of its own, settled by the full criterion of
+//! [`super::steady_state`]; consecutive speeds in blocks of [`CONTINUATION_SPEEDS`] start each
+//! from its predecessor's steady state ([`super::steady_state::continued_state`]), which needs
+//! fewer settle cycles than a static start, and the blocks run in parallel on a rayon pool. A
 //! progress callback is called after every finished speed and a cancel flag stops the sweep,
 //! also inside the running speeds ([`super::steady_state::RunControl`]): the rows already
 //! finished are returned (sorted by speed). The first speed that
 //! fails stops the sweep with [`Error::AtSpeed`].
 
-use super::steady_state::{steady_state_with, RunControl, RunSettings, SteadyState};
+use super::steady_state::{steady_state_from, RunControl, RunSettings, StartFrom, SteadyState};
 use crate::compliance::MeshForceModel;
 use crate::{Error, Params, Result};
 use rayon::prelude::*;
@@ -214,15 +217,7 @@ where
             })
             .collect()
     };
-    let mut rows = if threads == 0 {
-        work()
-    } else {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|e| Error::out_of_range("threads", threads, format!("a rayon pool: {e}")))?
-            .install(work)
-    };
+    let mut rows = in_pool(threads, work)?;
     let error = match first_error.into_inner() {
         Ok(e) => e,
         Err(poisoned) => poisoned.into_inner(),
@@ -248,8 +243,19 @@ pub struct SweepSettings {
     /// Worker threads; 0 = rayon's global pool (one per core).
     pub threads: usize,
     /// Settings of each steady-state run; its `rpm` is replaced by each speed of the sweep.
+    /// Default: [`RunSettings::default`] with [`SWEEP_SETTLE_WINDOWS`].
     pub run: RunSettings,
 }
+
+/// The windows a sweep's speed must agree over beyond the first
+/// ([`RunSettings::settle_windows`]): 5, where a single run's default is 3. The settle criterion
+/// compares peak-to-peak values between windows, so a slowly decaying transient passes it once it
+/// changes less than the tolerance over the span, and a longer span leaves less of it. Against a
+/// strict reference sweep of fresh runs (tolerance 0.1 %, 21 windows) the paper sweep's values
+/// lie within 0.5 % at all but 15 of its 3205 values (largest 1.6 %) with 5 windows and
+/// continued starts, in 9 635 settle cycles; fresh starts with 3 windows missed 52 (largest
+/// 4.8 %) in 15 830 cycles, continued starts with 3 windows 41 (largest 4.3 %) in 6 905.
+pub const SWEEP_SETTLE_WINDOWS: usize = 5;
 
 impl Default for SweepSettings {
     fn default() -> Self {
@@ -259,7 +265,10 @@ impl Default for SweepSettings {
             step_rpm: 10.0,
             stiff_bearings: false,
             threads: 0,
-            run: RunSettings::default(),
+            run: RunSettings {
+                settle_windows: SWEEP_SETTLE_WINDOWS,
+                ..RunSettings::default()
+            },
         }
     }
 }
@@ -305,9 +314,53 @@ pub fn sweep(
     Ok(rows.into_iter().map(|(row, ())| row).collect())
 }
 
+/// Consecutive speeds of a sweep run as one continuation: the speeds are cut into blocks of
+/// this many, in order; a block's first speed starts from the static equilibrium, every other
+/// one from the end of its predecessor's run ([`StartFrom::Continue`]), which starts it close
+/// to its own steady state (each speed is still settled by the full criterion of
+/// [`super::steady_state`]). The blocks are fixed by the speed list alone, so a sweep's rows do
+/// not depend on the number of threads, and blocks are what the threads share out.
+pub const CONTINUATION_SPEEDS: usize = 16;
+
+/// Where the speed with index `index` in a sweep's speed list starts: from the static
+/// equilibrium at the start of each block of [`CONTINUATION_SPEEDS`], else from its
+/// predecessor's run (`previous`, which must be the run of speed `index − 1`).
+pub fn sweep_start<'a>(index: usize, previous: Option<&'a SteadyState>) -> StartFrom<'a> {
+    match previous {
+        Some(p) if !index.is_multiple_of(CONTINUATION_SPEEDS) => StartFrom::Continue(p),
+        _ => StartFrom::Static,
+    }
+}
+
+/// The steady-state run of one speed of a sweep (the run a row is taken from), started as
+/// [`sweep_start`] says.
+pub fn sweep_speed(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    settings: &SweepSettings,
+    rpm: f64,
+    start: StartFrom<'_>,
+    cancel: &AtomicBool,
+) -> Result<SteadyState> {
+    let run = RunSettings {
+        rpm,
+        stiff_bearings: settings.stiff_bearings,
+        ..settings.run
+    };
+    let control = RunControl {
+        cancel,
+        ..RunControl::none()
+    };
+    steady_state_from(model, params, &run, &control, start)
+}
+
 /// [`sweep`] with a hook: `per_run` sees each speed's steady-state run (the one its row is
 /// taken from, no second run) and returns what it derives from it, kept beside the row. The
 /// rows are those of [`sweep`] bit for bit (the same run per speed).
+///
+/// The blocks of [`CONTINUATION_SPEEDS`] speeds run in parallel, each block's speeds in order.
+/// When `cancel` becomes true no new speed starts; the first error stops the sweep, wrapped in
+/// [`Error::AtSpeed`]; `progress` is called after each finished speed.
 pub fn sweep_runs<T: Send>(
     model: &dyn MeshForceModel,
     params: &Params,
@@ -317,27 +370,85 @@ pub fn sweep_runs<T: Send>(
     cancel: &AtomicBool,
 ) -> Result<Vec<(SweepRow, T)>> {
     let speeds = settings.speeds()?;
-    let pairs = sweep_map(
-        &speeds,
-        settings.threads,
-        |rpm| {
-            let run = RunSettings {
+    let total = speeds.len();
+    let done = AtomicUsize::new(0);
+    let failed = AtomicBool::new(false);
+    let first_error: Mutex<Option<Error>> = Mutex::new(None);
+    let fail = |rpm: f64, e: Error| {
+        failed.store(true, Ordering::Relaxed);
+        if let Ok(mut slot) = first_error.lock() {
+            if slot.is_none() {
+                *slot = Some(Error::AtSpeed {
+                    rpm,
+                    source: Box::new(e),
+                });
+            }
+        }
+    };
+    let block = |(b, block): (usize, &[f64])| -> Vec<(SweepRow, T)> {
+        let mut out = Vec::with_capacity(block.len());
+        let mut previous: Option<SteadyState> = None;
+        for (k, &rpm) in block.iter().enumerate() {
+            if cancel.load(Ordering::Relaxed) || failed.load(Ordering::Relaxed) {
+                break;
+            }
+            let index = b * CONTINUATION_SPEEDS + k;
+            let start = sweep_start(index, previous.as_ref());
+            let run = match sweep_speed(model, params, settings, rpm, start, cancel) {
+                Ok(run) => run,
+                // A speed stopped by the sweep's own cancel flag is not a failure.
+                Err(Error::Cancelled { .. }) if cancel.load(Ordering::Relaxed) => break,
+                Err(e) => {
+                    fail(rpm, e);
+                    break;
+                }
+            };
+            match per_run(rpm, &run) {
+                Ok(extra) => out.push((SweepRow::from_steady_state(rpm, &run), extra)),
+                Err(e) => {
+                    fail(rpm, e);
+                    break;
+                }
+            }
+            let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+            progress(SweepProgress {
+                done: n,
+                total,
                 rpm,
-                stiff_bearings: settings.stiff_bearings,
-                ..settings.run
-            };
-            let control = RunControl {
-                cancel,
-                ..RunControl::none()
-            };
-            let s = steady_state_with(model, params, &run, &control)?;
-            let extra = per_run(rpm, &s)?;
-            Ok((SweepRow::from_steady_state(rpm, &s), extra))
-        },
-        progress,
-        cancel,
-    )?;
-    Ok(pairs.into_iter().map(|(_, pair)| pair).collect())
+            });
+            previous = Some(run);
+        }
+        out
+    };
+    let work = || -> Vec<(SweepRow, T)> {
+        speeds
+            .par_chunks(CONTINUATION_SPEEDS)
+            .enumerate()
+            .flat_map_iter(block)
+            .collect()
+    };
+    let mut rows = in_pool(settings.threads, work)?;
+    let error = match first_error.into_inner() {
+        Ok(e) => e,
+        Err(poisoned) => poisoned.into_inner(),
+    };
+    if let Some(e) = error {
+        return Err(e);
+    }
+    rows.sort_by(|a, b| a.0.rpm.total_cmp(&b.0.rpm));
+    Ok(rows)
+}
+
+/// Runs `work` on rayon's global pool (`threads` = 0) or on a pool of `threads` threads.
+fn in_pool<R: Send>(threads: usize, work: impl FnOnce() -> R + Send) -> Result<R> {
+    if threads == 0 {
+        return Ok(work());
+    }
+    Ok(rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Error::out_of_range("threads", threads, format!("a rayon pool: {e}")))?
+        .install(work))
 }
 
 /// A local maximum of a sampled curve.

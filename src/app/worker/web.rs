@@ -23,9 +23,9 @@ use super::{
 };
 use crate::analysis::dynamic_factor::{iso_method_b, static_max_tooth_force, IsoSettings};
 use crate::analysis::modes::modes;
-use crate::analysis::steady_state::{RunControl, RunProgress, RunStage};
-use crate::analysis::sweep::{SweepProgress, SweepRow, SweepSettings};
-use crate::analysis::waterfall::{sweep_with_spectra, SpeedSpectra, Waterfall, WaterfallSettings};
+use crate::analysis::steady_state::{RunControl, RunProgress, RunStage, SteadyState};
+use crate::analysis::sweep::{sweep_speed, sweep_start, SweepProgress, SweepRow, SweepSettings};
+use crate::analysis::waterfall::{speed_spectra, SpeedSpectra, Waterfall, WaterfallSettings};
 use crate::compliance::{cache, ComplianceSettings, FeMesh, MeshForceModel};
 use crate::contact::MeshKinematics;
 use crate::geometry::{GearPair, Member};
@@ -399,37 +399,42 @@ fn serve_run(state: &mut WorkerState, generation: u64, req: &RunRequest) {
     }
 }
 
-/// The sweep one speed at a time (the library's sweep of a single speed, so each row is the
-/// one `gearscope sweep` computes, with the spectra of its run), each row posted as it
-/// finishes: a sweep cancelled by ending the Worker keeps its rows and spectra.
+/// The sweep one speed at a time, each speed the run `gearscope sweep` computes for it (the
+/// library's [`sweep_speed`], continued from its predecessor as [`sweep_start`] says), with the
+/// spectra of its run; each row is posted as it finishes: a sweep cancelled by ending the
+/// Worker keeps its rows and spectra.
 fn serve_sweep(state: &mut WorkerState, req: &RunRequest, settings: &SweepSettings) {
     let model = match model_for(state, req, &|_| {}) {
         Ok(m) => m,
         Err(e) => return post(&FromWorker::SweepFailed(e.to_string())),
     };
-    let speeds = match settings.speeds() {
+    let spectra = WaterfallSettings::for_params(&req.params);
+    let speeds = match spectra.validate().and_then(|()| settings.speeds()) {
         Ok(s) => s,
         Err(e) => return post(&FromWorker::SweepFailed(e.to_string())),
     };
     let never = AtomicBool::new(false);
+    let mut previous: Option<SteadyState> = None;
     for (i, &rpm) in speeds.iter().enumerate() {
-        let one = SweepSettings {
-            from_rpm: rpm,
-            to_rpm: rpm,
-            step_rpm: 1.0,
-            ..settings.clone()
-        };
-        let spectra = WaterfallSettings::for_params(&req.params);
-        match sweep_with_spectra(model.as_ref(), &req.params, &one, &spectra, &|_| {}, &never) {
-            Ok((rows, waterfall)) => {
-                for (row, spectra) in rows.into_iter().zip(waterfall.columns) {
-                    post(&FromWorker::SweepRow {
-                        done: i + 1,
-                        total: speeds.len(),
-                        row,
-                        spectra,
-                    });
-                }
+        let start = sweep_start(i, previous.as_ref());
+        let finished = sweep_speed(model.as_ref(), &req.params, settings, rpm, start, &never)
+            .and_then(|run| {
+                let column = speed_spectra(rpm, &run, &req.params, &spectra)?;
+                Ok((run, column))
+            })
+            .map_err(|e| crate::Error::AtSpeed {
+                rpm,
+                source: Box::new(e),
+            });
+        match finished {
+            Ok((run, column)) => {
+                post(&FromWorker::SweepRow {
+                    done: i + 1,
+                    total: speeds.len(),
+                    row: SweepRow::from_steady_state(rpm, &run),
+                    spectra: column,
+                });
+                previous = Some(run);
             }
             Err(e) => return post(&FromWorker::SweepFailed(e.to_string())),
         }
