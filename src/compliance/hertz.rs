@@ -57,7 +57,10 @@ fn bracket(t: f64, nu: f64) -> (f64, f64) {
     let r = (1.0 + t * t).sqrt();
     // √(1+t²) − t = 1/(√(1+t²) + t) avoids cancellation for large t.
     let g = 1.0 / (r + t);
-    let f = t.asinh() - k * t * g;
+    // asinh t = ln(t + √(1+t²)), exact for t ≥ 0 (no cancellation; t = h/b > 0 always here),
+    // with the root already at hand: std's asinh recomputes it through hypot and log1p.
+    let asinh = if t >= 0.0 { (t + r).ln() } else { t.asinh() };
+    let f = asinh - k * t * g;
     // d/dt [t(√(1+t²) − t)] = √(1+t²) + t²/√(1+t²) − 2t = (√(1+t²) − t)² / √(1+t²)
     let df = 1.0 / r - k * g * g / r;
     (f, df)
