@@ -1,10 +1,12 @@
-//! One simulated mesh cycle at 2000 rpm (300 RK4 steps of 5 µs, 1200 right-hand-side
-//! evaluations), with the two stand-in meshes of `dynamics::reference_models`: the eqs 1–6
-//! involute pair, the linear spring on the real contact kinematics (`find_contacts`), and the
+//! One simulated mesh cycle at 2000 rpm (300 plain RK4 steps of 5 µs, 1200 right-hand-side
+//! evaluations: the cost of the right-hand side), with the two stand-in meshes of
+//! `dynamics::reference_models`: the eqs 1–6 involute pair, the linear spring on the real contact kinematics (`find_contacts`), and the
 //! finite-element compliance model (`FeMesh`, tables from the cache or built once); the FE
 //! model again on the tip-relief preset's modified flanks (issue 12: modifications may add
 //! < 10 %); and the contact events of one and of ten such cycles located afterwards (issue 12:
-//! < 5 %; a run computes them only when asked, so without `--events` they cost nothing).
+//! < 5 %; a run computes them only when asked, so without `--events` they cost nothing); and
+//! ten mesh cycles stepped as a run steps them (its default step and per-step checks): what a
+//! cycle of a run costs (issue 13).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearscope::analysis::events::{locate_events, EventSettings};
@@ -153,5 +155,24 @@ fn one_mesh_cycle(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, one_mesh_cycle);
+/// Ten mesh cycles at 2000 rpm as a run steps them (`integrate_cycles`: the run's default time
+/// step and its per-step checks), FE model, from the run's start state;
+/// one cycle is a tenth of the figure.
+fn run_stepping(c: &mut Criterion) {
+    use gearscope::analysis::steady_state::{integrate_cycles, start_state, RunSettings};
+    let params = Params::default();
+    let fe = gearscope::compliance::FeMesh::new(
+        &params,
+        &gearscope::compliance::ComplianceSettings::default(),
+    )
+    .expect("FE model");
+    let settings = RunSettings::default();
+    let y0 = start_state(&fe, &params, &settings, settings.rpm * TAU / 60.0).expect("start");
+    c.bench_function(
+        "ten mesh cycles at 2000 rpm, FE model, the run's stepping",
+        |b| b.iter(|| integrate_cycles(&fe, &params, &settings, y0, 10).expect("cycles")),
+    );
+}
+
+criterion_group!(benches, one_mesh_cycle, run_stepping);
 criterion_main!(benches);

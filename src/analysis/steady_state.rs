@@ -450,22 +450,7 @@ pub fn steady_state_from(
             continued_state(previous, &static_start, grid.speed, params)
         }
     };
-    let train = GearTrain::new(model, params, settings.dynamics_options(grid.speed))?;
-    let cycles_bound =
-        (settings.max_cycles.max(settings.window_cycles)).saturating_add(settings.output_cycles);
-    let mut stepper = Stepper {
-        train,
-        rk: Rk4::new(),
-        y,
-        t: 0.0,
-        step_index: 0,
-        dt: grid.dt,
-        steps_per_cycle: grid.steps as u64,
-        max_steps: (cycles_bound as u64).saturating_mul(grid.steps as u64),
-        alpha0: pair.working_pressure_angle,
-        back: BackFlankWatch::default(),
-        control,
-    };
+    let mut stepper = Stepper::new(model, params, settings, &grid, y, control)?;
     // The convergence floor: 1 % of the nominal tooth force M_brake/g_g.
     let floor = 0.01 * params.drive.brake_torque.abs() / pair.gear.base_radius;
     let settled = settle(&mut stepper, settings, grid.steps, floor, grid.speed)?;
@@ -609,6 +594,55 @@ struct Stepper<'a> {
     alpha0: f64,
     back: BackFlankWatch,
     control: &'a RunControl<'a>,
+}
+
+impl<'a> Stepper<'a> {
+    /// The stepper of a run on `grid` from the state `y` at t = 0.
+    fn new(
+        model: &'a dyn MeshForceModel,
+        params: &Params,
+        settings: &RunSettings,
+        grid: &TimeGrid,
+        y: State,
+        control: &'a RunControl<'a>,
+    ) -> Result<Self> {
+        let train = GearTrain::new(model, params, settings.dynamics_options(grid.speed))?;
+        let cycles_bound = (settings.max_cycles.max(settings.window_cycles))
+            .saturating_add(settings.output_cycles);
+        Ok(Self {
+            train,
+            rk: Rk4::new(),
+            y,
+            t: 0.0,
+            step_index: 0,
+            dt: grid.dt,
+            steps_per_cycle: grid.steps as u64,
+            max_steps: (cycles_bound as u64).saturating_mul(grid.steps as u64),
+            alpha0: GearPair::new(params).working_pressure_angle,
+            back: BackFlankWatch::default(),
+            control,
+        })
+    }
+}
+
+/// Integrates `cycles` mesh cycles from `y` with a run's own stepping (its time grid, the
+/// back-flank watch), without settling or recording: what one cycle of a run costs (the
+/// benchmark's measure), and the state after.
+pub fn integrate_cycles(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    settings: &RunSettings,
+    y: State,
+    cycles: usize,
+) -> Result<State> {
+    settings.validate()?;
+    let grid = TimeGrid::new(params, settings)?;
+    let control = RunControl::none();
+    let mut stepper = Stepper::new(model, params, settings, &grid, y, &control)?;
+    for _ in 0..cycles.saturating_mul(grid.steps) {
+        stepper.step(RunStage::Settle, |_, _, _| {})?;
+    }
+    Ok(stepper.y)
 }
 
 impl Stepper<'_> {
@@ -828,6 +862,27 @@ impl BackFlankWatch {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn integrate_cycles_turns_the_pinion_one_pitch_per_cycle_and_composes() {
+        use crate::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh};
+        let params = Params::default();
+        let model = InvoluteLinearMesh::new(&params, 1.9e8, ContactLimits::SharpTips);
+        let settings = RunSettings::default();
+        let speed = settings.rpm * TAU / 60.0;
+        let y0 = start_state(&model, &params, &settings, speed).unwrap();
+        let two = integrate_cycles(&model, &params, &settings, y0, 2).unwrap();
+        let one = integrate_cycles(&model, &params, &settings, y0, 1).unwrap();
+        let one_one = integrate_cycles(&model, &params, &settings, one, 1).unwrap();
+        // The stand-in mesh keeps no state and the input is autonomous: bit for bit.
+        assert_eq!(two, one_one);
+        // Γ_1 = Γ_1(0) + Ω t exactly; Γ_p follows it within the shaft twist's swing.
+        let pitch = TAU / f64::from(params.pinion.teeth);
+        let input = two.q(idx::GAMMA_1) - y0.q(idx::GAMMA_1);
+        assert!((input - 2.0 * pitch).abs() < 1e-12, "{input}");
+        let pinion = two.q(idx::GAMMA_P) - y0.q(idx::GAMMA_P);
+        assert!((pinion - 2.0 * pitch).abs() < 1e-3 * pitch, "{pinion}");
+    }
 
     #[test]
     fn a_gear_turned_ahead_by_more_than_the_backlash_is_reported_as_back_flank_contact() {

@@ -97,9 +97,10 @@ pub struct ContactLoad {
     pub force: [f64; 2],
 }
 
-/// The summands of eqs 23–29 for one contact.
+/// The summands of eqs 23–29 for one contact. (sin(α+τ), cos(α+τ)) is the contact's unit
+/// normal [`Contact::normal`] (world frame), which every contact carries.
 pub fn contact_load(contact: &Contact, normal: f64, friction: f64) -> ContactLoad {
-    let (s, c) = (contact.normal_angle + contact.tau).sin_cos();
+    let [s, c] = contact.normal;
     contact_load_along(contact, normal, friction, s, c)
 }
 
@@ -344,7 +345,8 @@ impl<'a> GearTrain<'a> {
                     pinion_angle_deg: gamma_p.to_degrees(),
                 });
             }
-            let (s, co) = (c.normal_angle + c.tau).sin_cos();
+            // (sin(α+τ), cos(α+τ)): the unit normal the contact carries.
+            let [s, co] = c.normal;
             // Eq 20.
             let dvn = wp * c.lever_arm_normal_pinion + sum_vx * co
                 - sum_vy * s
