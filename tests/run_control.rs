@@ -4,8 +4,12 @@
 //!   record over one stepping routine) reproduces the numbers of the single 220-line function it
 //!   replaced. The reference values below were printed by the code before the change (commit
 //!   02e43bc, `steady_state` with the linear stand-in mesh, k = 2e8 N/m, Table 1 parameters) and
-//!   are compared to 1e-12 relative (the refactor keeps every floating-point operation in its
-//!   order, so the results are in fact bit-for-bit equal; 1e-12 leaves room only for round-off).
+//!   are compared to 1e-10 relative. The refactor kept every floating-point operation in its
+//!   order, so its results were bit-for-bit equal, and the check was 1e-12; since then the
+//!   contact's load direction (sin(α+τ), cos(α+τ)) is read from its unit normal instead of
+//!   being computed again from the angle (issue 13), which moves these sums by 1e-12 to 3e-12
+//!   of themselves: round-off, far below anything a changed operation order of the stages
+//!   would leave.
 //! - Cancel: a flag set at a known step stops the run at the next check, CANCEL_CHECK_STEPS
 //!   steps later, with `Error::Cancelled`; progress reports come at every check and a run with
 //!   a control returns exactly what the plain run returns.
@@ -189,12 +193,16 @@ fn the_staged_run_reproduces_the_numbers_of_the_code_before_the_refactor() {
     let model = LinearMesh::new(&params, K).unwrap();
     for ((name, settings), reference) in cases().into_iter().zip(REFERENCE) {
         let got = fingerprint(&steady_state(&model, &params, &settings).unwrap());
-        assert_close(name, &got, &reference);
+        // last_change (index 7) is a relative difference of two windows' values, ≈ 5e-3:
+        // round-off of 1e-12 in them moves it by ≈ 2e-12.
+        assert_close(name, &got, &reference, &[(7, 1e-9)]);
     }
 }
 
-/// Asserts `got` equals `reference` to 1e-12 relative (and says whether bit-for-bit).
-fn assert_close(name: &str, got: &[f64], reference: &[f64]) {
+/// Asserts `got` equals `reference` to 1e-10 relative (and says whether bit-for-bit), except
+/// the entries of `absolute` (index, bound), which are round-off-sized themselves or a
+/// difference of nearly equal values, and are held to |Δ| ≤ bound instead.
+fn assert_close(name: &str, got: &[f64], reference: &[f64], absolute: &[(usize, f64)]) {
     assert_eq!(got.len(), reference.len());
     let bitwise = got
         .iter()
@@ -203,8 +211,12 @@ fn assert_close(name: &str, got: &[f64], reference: &[f64]) {
     eprintln!("{name}: bit-for-bit equal: {bitwise}");
     for (i, (a, b)) in got.iter().zip(reference).enumerate() {
         let scale = a.abs().max(b.abs()).max(f64::MIN_POSITIVE);
+        let bound = absolute
+            .iter()
+            .find(|(k, _)| *k == i)
+            .map_or(1e-10 * scale, |(_, bound)| *bound);
         assert!(
-            (a - b).abs() <= 1e-12 * scale,
+            (a - b).abs() <= bound,
             "{name}[{i}]: {a:e} now, {b:e} before the refactor"
         );
     }
@@ -253,7 +265,8 @@ fn the_static_mesh_reproduces_the_numbers_of_the_code_before_the_refactor() {
                 .sum::<f64>(),
             rows.iter().map(|r| r.residual).fold(0.0, f64::max),
         ];
-        assert_close("static_mesh", &got, &reference);
+        // The largest residual (index 5, ≈ 5e-11 m) is round-off of the solve itself.
+        assert_close("static_mesh", &got, &reference, &[(5, 1e-11)]);
     }
 }
 
