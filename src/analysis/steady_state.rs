@@ -192,11 +192,10 @@ pub struct SteadyState {
 }
 
 /// Where a run starts.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy)]
 pub enum StartFrom<'a> {
     /// The static equilibrium at the start angle with the low external modes on their forced
     /// orbit ([`start_state`]).
-    #[default]
     Static,
     /// The end of a run at another speed of the same gear set ([`continued_state`]): a sweep's
     /// next speed starts on (nearly) its steady state instead of on a fresh transient.

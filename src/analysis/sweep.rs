@@ -178,43 +178,74 @@ where
     T: Send,
     F: Fn(f64) -> Result<T> + Sync,
 {
+    let solve = |_: usize, rpm: f64, _: Option<&()>| solve(rpm).map(|t| (t, ()));
+    sweep_chains(speeds, 1, threads, solve, progress, cancel)
+}
+
+/// The engine of [`sweep_map`] and [`sweep_runs`]: the speeds cut into chains of `chain`
+/// consecutive ones, the chains in parallel, each chain's speeds in order. `solve(index, rpm,
+/// previous)` gets the speed's index in `speeds` and what it returned beside its result for
+/// the speed before in the same chain (None for a chain's first speed). Threads, progress,
+/// cancel and errors as [`sweep_with`] says; the pairs (speed, result) come back sorted by
+/// speed.
+fn sweep_chains<T, C, F>(
+    speeds: &[f64],
+    chain: usize,
+    threads: usize,
+    solve: F,
+    progress: &(dyn Fn(SweepProgress) + Sync),
+    cancel: &AtomicBool,
+) -> Result<Vec<(f64, T)>>
+where
+    T: Send,
+    F: Fn(usize, f64, Option<&C>) -> Result<(T, C)> + Sync,
+{
+    let chain = chain.max(1);
     let total = speeds.len();
     let done = AtomicUsize::new(0);
     let failed = AtomicBool::new(false);
     let first_error: Mutex<Option<Error>> = Mutex::new(None);
+    let run_chain = |(c, speeds): (usize, &[f64])| -> Vec<(f64, T)> {
+        let mut out = Vec::with_capacity(speeds.len());
+        let mut previous: Option<C> = None;
+        for (k, &rpm) in speeds.iter().enumerate() {
+            if cancel.load(Ordering::Relaxed) || failed.load(Ordering::Relaxed) {
+                break;
+            }
+            match solve(c * chain + k, rpm, previous.as_ref()) {
+                Ok((result, carried)) => {
+                    let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+                    progress(SweepProgress {
+                        done: n,
+                        total,
+                        rpm,
+                    });
+                    out.push((rpm, result));
+                    previous = Some(carried);
+                }
+                // A speed stopped by the sweep's own cancel flag is not a failure.
+                Err(Error::Cancelled { .. }) if cancel.load(Ordering::Relaxed) => break,
+                Err(e) => {
+                    failed.store(true, Ordering::Relaxed);
+                    if let Ok(mut slot) = first_error.lock() {
+                        if slot.is_none() {
+                            *slot = Some(Error::AtSpeed {
+                                rpm,
+                                source: Box::new(e),
+                            });
+                        }
+                    }
+                    break;
+                }
+            }
+        }
+        out
+    };
     let work = || -> Vec<(f64, T)> {
         speeds
-            .par_iter()
-            .filter_map(|&rpm| {
-                if cancel.load(Ordering::Relaxed) || failed.load(Ordering::Relaxed) {
-                    return None;
-                }
-                match solve(rpm) {
-                    Ok(row) => {
-                        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-                        progress(SweepProgress {
-                            done: n,
-                            total,
-                            rpm,
-                        });
-                        Some((rpm, row))
-                    }
-                    // A speed stopped by the sweep's own cancel flag is not a failure.
-                    Err(Error::Cancelled { .. }) if cancel.load(Ordering::Relaxed) => None,
-                    Err(e) => {
-                        failed.store(true, Ordering::Relaxed);
-                        if let Ok(mut slot) = first_error.lock() {
-                            if slot.is_none() {
-                                *slot = Some(Error::AtSpeed {
-                                    rpm,
-                                    source: Box::new(e),
-                                });
-                            }
-                        }
-                        None
-                    }
-                }
-            })
+            .par_chunks(chain)
+            .enumerate()
+            .flat_map_iter(run_chain)
             .collect()
     };
     let mut rows = in_pool(threads, work)?;
@@ -370,73 +401,21 @@ pub fn sweep_runs<T: Send>(
     cancel: &AtomicBool,
 ) -> Result<Vec<(SweepRow, T)>> {
     let speeds = settings.speeds()?;
-    let total = speeds.len();
-    let done = AtomicUsize::new(0);
-    let failed = AtomicBool::new(false);
-    let first_error: Mutex<Option<Error>> = Mutex::new(None);
-    let fail = |rpm: f64, e: Error| {
-        failed.store(true, Ordering::Relaxed);
-        if let Ok(mut slot) = first_error.lock() {
-            if slot.is_none() {
-                *slot = Some(Error::AtSpeed {
-                    rpm,
-                    source: Box::new(e),
-                });
-            }
-        }
+    let solve = |index: usize, rpm: f64, previous: Option<&SteadyState>| {
+        let start = sweep_start(index, previous);
+        let run = sweep_speed(model, params, settings, rpm, start, cancel)?;
+        let extra = per_run(rpm, &run)?;
+        Ok(((SweepRow::from_steady_state(rpm, &run), extra), run))
     };
-    let block = |(b, block): (usize, &[f64])| -> Vec<(SweepRow, T)> {
-        let mut out = Vec::with_capacity(block.len());
-        let mut previous: Option<SteadyState> = None;
-        for (k, &rpm) in block.iter().enumerate() {
-            if cancel.load(Ordering::Relaxed) || failed.load(Ordering::Relaxed) {
-                break;
-            }
-            let index = b * CONTINUATION_SPEEDS + k;
-            let start = sweep_start(index, previous.as_ref());
-            let run = match sweep_speed(model, params, settings, rpm, start, cancel) {
-                Ok(run) => run,
-                // A speed stopped by the sweep's own cancel flag is not a failure.
-                Err(Error::Cancelled { .. }) if cancel.load(Ordering::Relaxed) => break,
-                Err(e) => {
-                    fail(rpm, e);
-                    break;
-                }
-            };
-            match per_run(rpm, &run) {
-                Ok(extra) => out.push((SweepRow::from_steady_state(rpm, &run), extra)),
-                Err(e) => {
-                    fail(rpm, e);
-                    break;
-                }
-            }
-            let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-            progress(SweepProgress {
-                done: n,
-                total,
-                rpm,
-            });
-            previous = Some(run);
-        }
-        out
-    };
-    let work = || -> Vec<(SweepRow, T)> {
-        speeds
-            .par_chunks(CONTINUATION_SPEEDS)
-            .enumerate()
-            .flat_map_iter(block)
-            .collect()
-    };
-    let mut rows = in_pool(settings.threads, work)?;
-    let error = match first_error.into_inner() {
-        Ok(e) => e,
-        Err(poisoned) => poisoned.into_inner(),
-    };
-    if let Some(e) = error {
-        return Err(e);
-    }
-    rows.sort_by(|a, b| a.0.rpm.total_cmp(&b.0.rpm));
-    Ok(rows)
+    let rows = sweep_chains(
+        &speeds,
+        CONTINUATION_SPEEDS,
+        settings.threads,
+        solve,
+        progress,
+        cancel,
+    )?;
+    Ok(rows.into_iter().map(|(_, pair)| pair).collect())
 }
 
 /// Runs `work` on rayon's global pool (`threads` = 0) or on a pool of `threads` threads.

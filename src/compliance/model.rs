@@ -210,8 +210,8 @@ impl FeMesh {
         self.solve_forces_near(contacts, &[], out)
     }
 
-    /// [`Self::solve_forces`] with the force solve started from the forces that `previous` gives for the
-    /// same tooth pairs (a nearby earlier solve; [`solve_contact_forces_from`]).
+    /// [`Self::solve_forces`] with the force solve started from the forces that `previous`
+    /// gives for the same tooth pairs (a nearby earlier solve; [`solve_contact_forces_from`]).
     pub fn solve_forces_near(
         &self,
         contacts: &[Contact],
