@@ -5,6 +5,7 @@
 pub mod campbell;
 pub mod dynamic_factor;
 pub mod events;
+mod extremes;
 pub mod friction_estimate;
 pub mod iso_deviations;
 pub mod mesh_model;

@@ -10,9 +10,12 @@
 //!    and transmission-error fluctuation ([`super::torsional_chain`],
 //!    [`RunSettings::start_on_forced_orbit`]): both only shorten the transient (a test shows
 //!    the settled values unchanged).
-//! 2. Every step integrates eqs 18–29 with fixed-step RK4 ([`crate::dynamics::Rk4`]); the input is driven
-//!    at the constant speed Ω = rpm·2π/60 (see [`crate::dynamics`] for why and for its effect on
-//!    the external modes), so the mean pinion speed is Ω.
+//! 2. Every step of the fixed grid t_k = k Δt integrates eqs 18–29 with RK4, stopping inside the
+//!    step where a contact enters, leaves or crosses its friction band
+//!    ([`crate::dynamics::SwitchedRk4`]); the input is driven at the constant speed
+//!    Ω = rpm·2π/60 (see [`crate::dynamics`] for why and for its effect on the external modes),
+//!    so the mean pinion speed is Ω. The window extremes are read at the grid times, with the
+//!    parabolic vertex of three samples where one is a local extreme (`extremes`).
 //! 3. `settle`: after every window of [`RunSettings::window_cycles`] mesh cycles compare the peak-to-peak
 //!    values ([`PeakToPeak`]) with the previous windows'; the run has converged when the last
 //!    [`RunSettings::settle_windows`] + 1 windows all agree pairwise within
@@ -34,6 +37,7 @@
 //! The stepping routine checks [`RunControl::cancel`] every [`CANCEL_CHECK_STEPS`] steps and then
 //! reports [`RunProgress`]; a set flag stops the run with [`crate::Error::Cancelled`].
 
+use super::extremes::Extremes;
 use super::static_mesh::{static_equilibrium, StaticSettings};
 use super::torsional_chain::{forced_response, static_excitation, ChainExcitation};
 use crate::compliance::MeshForceModel;
@@ -41,7 +45,8 @@ use crate::contact::{back_flank_clearance, MeshKinematics};
 use crate::dynamics::stability::check_integrable;
 use crate::dynamics::state::idx;
 use crate::dynamics::{
-    BearingForces, ContactForce, DynamicsOptions, Forces, GearTrain, InputDrive, Rk4, State,
+    external_mode_frequencies, BearingForces, ContactForce, DynamicsOptions, Forces, GearTrain,
+    InputDrive, State, SwitchedRk4,
 };
 use crate::error::{Error, Result};
 use crate::geometry::GearPair;
@@ -60,7 +65,10 @@ pub struct RunSettings {
     /// Least number of RK4 steps per mesh cycle. Default 64.
     pub steps_per_mesh_cycle: usize,
     /// Largest time step [s]; the step count per mesh cycle is raised to respect it. Default
-    /// 5 µs (≈ 1/37 of the period of the highest mode, ω_n,3 z_p ≈ 3.4e4 rad/s, for the paper set).
+    /// 10 µs (≈ 1/18 of the period of the highest mode, ω_n,3 z_p ≈ 3.4e4 rad/s, for the paper
+    /// set): with the steps stopping at the force switches ([`SwitchedRk4`]) and the extremes
+    /// taken through parabolic vertices, its peak-to-peak forces lie closer to a 1.25 µs run than
+    /// plain RK4's at 5 µs did (median 4.9e-4 against 5.3e-4 over the paper sweep).
     pub max_time_step: f64,
     /// Mesh cycles allowed before the run gives up (not counting the output cycles). Default 600.
     pub max_cycles: usize,
@@ -96,7 +104,7 @@ impl Default for RunSettings {
             rpm: 2000.0,
             stiff_bearings: false,
             steps_per_mesh_cycle: 64,
-            max_time_step: 5e-6,
+            max_time_step: 1e-5,
             max_cycles: 600,
             tolerance: 0.005,
             output_cycles: 2,
@@ -261,37 +269,17 @@ pub fn continued_state(
     y
 }
 
-/// Running extremes of the window quantities.
-#[derive(Debug, Clone, Copy)]
-struct Extremes {
-    min: [f64; 4],
-    max: [f64; 4],
-    max_force: f64,
-}
-
-impl Extremes {
-    fn new() -> Self {
+impl PeakToPeak {
+    /// From the peak-to-peak of the four bearing components and the largest tooth force
+    /// ([`Extremes::peak_to_peak_and_max`]).
+    fn of(extremes: &Extremes) -> Self {
+        let (pp, max_tooth_force) = extremes.peak_to_peak_and_max();
         Self {
-            min: [f64::INFINITY; 4],
-            max: [f64::NEG_INFINITY; 4],
-            max_force: 0.0,
-        }
-    }
-    fn add(&mut self, values: [f64; 4], max_force: f64) {
-        for ((lo, hi), v) in self.min.iter_mut().zip(self.max.iter_mut()).zip(values) {
-            *lo = lo.min(v);
-            *hi = hi.max(v);
-        }
-        self.max_force = self.max_force.max(max_force);
-    }
-    fn peak_to_peak(&self) -> PeakToPeak {
-        let pp = |i: usize| self.max[i] - self.min[i];
-        PeakToPeak {
-            pinion_normal: pp(0),
-            pinion_frictional: pp(1),
-            gear_normal: pp(2),
-            gear_frictional: pp(3),
-            max_tooth_force: self.max_force,
+            pinion_normal: pp[0],
+            pinion_frictional: pp[1],
+            gear_normal: pp[2],
+            gear_frictional: pp[3],
+            max_tooth_force,
         }
     }
 }
@@ -318,8 +306,8 @@ impl PeakToPeak {
 }
 
 /// How often a run checks its cancel flag and reports progress: every this many RK4 steps
-/// (counted from the start of the run, step 0 included). 64 steps are a fifth of a mesh cycle
-/// at 2000 rpm with the default 5 µs step, so a cancelled run stops within that much work.
+/// (counted from the start of the run, step 0 included). 64 steps are under half a mesh cycle
+/// at 2000 rpm with the default 10 µs step, so a cancelled run stops within that much work.
 pub const CANCEL_CHECK_STEPS: u64 = 64;
 
 /// The stage a run is in ([`steady_state_with`]).
@@ -452,8 +440,9 @@ pub fn steady_state_from(
     let mut stepper = Stepper::new(model, params, settings, &grid, y, control)?;
     // The convergence floor: 1 % of the nominal tooth force M_brake/g_g.
     let floor = 0.01 * params.drive.brake_torque.abs() / pair.gear.base_radius;
-    let settled = settle(&mut stepper, settings, grid.steps, floor, grid.speed)?;
-    let recorded = record(&mut stepper, settings, grid.steps, &pair)?;
+    let span = settle_span(params, settings, grid.speed)?;
+    let settled = settle(&mut stepper, settings, grid.steps, floor, grid.speed, span)?;
+    let recorded = record(&mut stepper, settings, grid.steps, &pair, &settled)?;
     let (peak_to_peak, mean_pinion_speed) = recorded
         .peak_to_peak
         .unwrap_or((settled.last_pp, settled.window_speed));
@@ -575,12 +564,11 @@ fn add_forced_orbit(y: &mut State, params: &Params, excitation: &ChainExcitation
     Ok(())
 }
 
-/// The one stepping routine of a run: fixed RK4 steps on the grid t_k = k Δt, the back-flank
-/// watch before every step, and the cancel check and progress report every
-/// [`CANCEL_CHECK_STEPS`] steps.
+/// The one stepping routine of a run: RK4 steps on the grid t_k = k Δt, each stopping at the
+/// switches of the contact forces inside it ([`SwitchedRk4`]), the back-flank watch before every
+/// step, and the cancel check and progress report every [`CANCEL_CHECK_STEPS`] steps.
 struct Stepper<'a> {
-    train: GearTrain<'a>,
-    rk: Rk4,
+    integrator: SwitchedRk4<'a>,
     y: State,
     /// Time of `y` [s] (= `step_index`·Δt).
     t: f64,
@@ -609,8 +597,7 @@ impl<'a> Stepper<'a> {
         let cycles_bound = (settings.max_cycles.max(settings.window_cycles))
             .saturating_add(settings.output_cycles);
         Ok(Self {
-            train,
-            rk: Rk4::new(),
+            integrator: SwitchedRk4::new(train),
             y,
             t: 0.0,
             step_index: 0,
@@ -655,19 +642,20 @@ impl Stepper<'_> {
         if self.step_index.is_multiple_of(CANCEL_CHECK_STEPS) {
             self.check_in(stage)?;
         }
-        self.back.check(self.train.kinematics(), self.t, &self.y);
+        self.back
+            .check(self.integrator.train().kinematics(), self.t, &self.y);
         let alpha0 = self.alpha0;
-        self.rk
-            .step_observed(&mut self.train, self.t, self.dt, &mut self.y, |f| {
-                let max_force = f
-                    .contacts
-                    .iter()
-                    .map(|c| c.elastic_force)
-                    .fold(0.0, f64::max);
-                observe(f, BearingForces::of(f, alpha0), max_force);
-            })?;
+        let t_end = (self.step_index + 1) as f64 * self.dt;
+        self.integrator.step(self.t, t_end, &mut self.y, |f| {
+            let max_force = f
+                .contacts
+                .iter()
+                .map(|c| c.elastic_force)
+                .fold(0.0, f64::max);
+            observe(f, BearingForces::of(f, alpha0), max_force);
+        })?;
         self.step_index += 1;
-        self.t = self.step_index as f64 * self.dt;
+        self.t = t_end;
         Ok(())
     }
 
@@ -688,6 +676,35 @@ impl Stepper<'_> {
     }
 }
 
+/// The most windows [`settle_span`] stretches the compared span to (near a critical speed of an
+/// external mode): 32 mesh cycles at the mode's critical speed of 956 rpm are 0.1 s, one e-fold
+/// of its decay (ζ ≈ 5e-3 at 2001 rad/s, [`crate::dynamics`]).
+pub const MAX_SETTLE_SPAN: usize = 32;
+
+/// How many windows `settle` compares at pinion speed `speed` [rad/s]: `settle_windows + 1`, or
+/// more where a low external mode ω_e ([`external_mode_frequencies`]) lies near a mesh harmonic
+/// k ω_m (k ≥ 1, ω_m = z_p Ω). A transient of that mode then shows in the window values as a
+/// beat of period 2π/|ω_e − k ω_m| that changes little from window to window near its extremes
+/// (at 940 rpm 60 mesh cycles, and a 5-window span accepted a beat 3.6 % off the steady value).
+/// Over half its period any oscillation sweeps its whole peak-to-peak, so a span of half the
+/// beat catches every residual beat larger than half the tolerance; it is capped at
+/// [`MAX_SETTLE_SPAN`].
+fn settle_span(params: &Params, settings: &RunSettings, speed: f64) -> Result<usize> {
+    let base = settings.settle_windows.max(1) + 1;
+    let mesh = speed * f64::from(params.pinion.teeth);
+    let window = settings.window_cycles as f64 * TAU / mesh;
+    let modes = external_mode_frequencies(params, &settings.dynamics_options(speed).input)?;
+    let beat_windows = modes
+        .iter()
+        .map(|&w| {
+            let k = (w / mesh).round().max(1.0);
+            let half_beat = std::f64::consts::PI / (w - k * mesh).abs();
+            (half_beat / window).ceil()
+        })
+        .fold(0.0, f64::max);
+    Ok((beat_windows.min(MAX_SETTLE_SPAN as f64) as usize).max(base))
+}
+
 /// What `settle` found.
 struct Settled {
     converged: bool,
@@ -698,6 +715,8 @@ struct Settled {
     /// Peak-to-peak values of the last window and its mean pinion speed [rad/s].
     last_pp: PeakToPeak,
     window_speed: f64,
+    /// The extremes of the last window, whose last samples the output window continues from.
+    extremes: Extremes,
 }
 
 /// Stage 2, settle: windows of `window_cycles` mesh cycles (`steps` steps each) until the last
@@ -710,18 +729,20 @@ fn settle(
     steps: usize,
     floor: f64,
     speed: f64,
+    span: usize,
 ) -> Result<Settled> {
-    let span = settings.settle_windows.max(1) + 1;
     let mut recent: VecDeque<PeakToPeak> = VecDeque::with_capacity(span + 1);
+    let mut ext = Extremes::new();
     let mut out = Settled {
         converged: false,
         cycles: 0,
         last_change: f64::INFINITY,
         last_pp: PeakToPeak::default(),
         window_speed: speed,
+        extremes: Extremes::new(),
     };
     while out.cycles + settings.window_cycles <= settings.max_cycles.max(settings.window_cycles) {
-        let mut ext = Extremes::new();
+        ext = ext.next_window();
         let (gamma_p0, t0) = (stepper.y.q(idx::GAMMA_P), stepper.t);
         for _ in 0..settings.window_cycles * steps {
             stepper.step(RunStage::Settle, |_, bearing_forces, max_force| {
@@ -730,7 +751,7 @@ fn settle(
         }
         out.cycles += settings.window_cycles;
         out.window_speed = (stepper.y.q(idx::GAMMA_P) - gamma_p0) / (stepper.t - t0);
-        let pp = ext.peak_to_peak();
+        let pp = PeakToPeak::of(&ext);
         recent.push_back(pp);
         if recent.len() > span {
             recent.pop_front();
@@ -747,6 +768,7 @@ fn settle(
             break;
         }
     }
+    out.extremes = ext;
     Ok(out)
 }
 
@@ -780,9 +802,10 @@ fn record(
     settings: &RunSettings,
     steps: usize,
     pair: &GearPair,
+    settled: &Settled,
 ) -> Result<Recorded> {
     let mut history = TimeHistory::default();
-    let mut ext = Extremes::new();
+    let mut ext = settled.extremes.next_window();
     let output_steps = settings.output_cycles * steps;
     let (gamma_p_start, t_start) = (stepper.y.q(idx::GAMMA_P), stepper.t);
     let (g_p, g_g) = (pair.pinion.base_radius, pair.gear.base_radius);
@@ -815,7 +838,7 @@ fn record(
     Ok(Recorded {
         peak_to_peak: (output_steps > 0).then(|| {
             (
-                ext.peak_to_peak(),
+                PeakToPeak::of(&ext),
                 (stepper.y.q(idx::GAMMA_P) - gamma_p_start) / (stepper.t - t_start),
             )
         }),

@@ -28,7 +28,7 @@ pub struct Args {
     #[arg(long, default_value_t = 600, value_parser = super::bounds::max_cycles)]
     pub max_cycles: usize,
     /// Largest time step [s].
-    #[arg(long, default_value_t = 5e-6, value_parser = super::bounds::max_time_step)]
+    #[arg(long, default_value_t = RunSettings::default().max_time_step, value_parser = super::bounds::max_time_step)]
     pub max_time_step: f64,
     /// Write the history as CSV to FILE.
     #[arg(long, value_name = "FILE")]

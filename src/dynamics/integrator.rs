@@ -42,10 +42,24 @@ impl Rk4 {
         y: &mut State,
         mut observe: impl FnMut(&Forces),
     ) -> Result<()> {
-        let pinion_angle = y.q(super::state::idx::GAMMA_P);
         train.derivative(t, y, &mut self.k1)?;
         observe(train.forces());
-        axpy(&mut self.tmp, y, 0.5 * dt, &self.k1);
+        let k1 = self.k1;
+        self.step_from(train, t, dt, y, &k1)
+    }
+
+    /// As [`Self::step`], with the first stage k1 = f(t, y) already evaluated (by the caller,
+    /// e.g. as the end of the previous step): evaluates stages 2–4 only.
+    pub fn step_from(
+        &mut self,
+        train: &mut GearTrain<'_>,
+        t: f64,
+        dt: f64,
+        y: &mut State,
+        k1: &State,
+    ) -> Result<()> {
+        let pinion_angle = y.q(super::state::idx::GAMMA_P);
+        axpy(&mut self.tmp, y, 0.5 * dt, k1);
         train.derivative(t + 0.5 * dt, &self.tmp, &mut self.k2)?;
         axpy(&mut self.tmp, y, 0.5 * dt, &self.k2);
         train.derivative(t + 0.5 * dt, &self.tmp, &mut self.k3)?;
@@ -53,7 +67,7 @@ impl Rk4 {
         train.derivative(t + dt, &self.tmp, &mut self.k4)?;
         let h6 = dt / 6.0;
         for i in 0..STATE_LEN {
-            y.y[i] += h6 * (self.k1.y[i] + 2.0 * self.k2.y[i] + 2.0 * self.k3.y[i] + self.k4.y[i]);
+            y.y[i] += h6 * (k1.y[i] + 2.0 * self.k2.y[i] + 2.0 * self.k3.y[i] + self.k4.y[i]);
         }
         if let Some((name, is_velocity)) = y.first_non_finite() {
             return Err(Error::NonFinite {

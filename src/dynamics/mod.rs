@@ -1,5 +1,6 @@
 //! Equations of motion of the gear pair on elastic bearings (paper eqs 18–29) and their
-//! fixed-step Runge–Kutta integration.
+//! fixed-step Runge–Kutta integration, stopping at the switches of the contact forces
+//! ([`switching`]).
 //!
 //! # Degrees of freedom and frames
 //! The state holds the eight coordinates of the paper's Fig. 3 and their velocities:
@@ -51,6 +52,7 @@ pub mod integrator;
 pub mod reference_models;
 pub mod stability;
 pub mod state;
+pub mod switching;
 
 pub use bearing_forces::{BearingForce, BearingForces};
 pub use equations::{
@@ -58,3 +60,4 @@ pub use equations::{
 };
 pub use integrator::Rk4;
 pub use state::State;
+pub use switching::SwitchedRk4;

@@ -1,0 +1,257 @@
+//! RK4 steps that stop where the contact forces switch.
+//!
+//! The right-hand side of eqs 18–29 is smooth except where a contact changes regime:
+//! - at a pair's **entry** its normal force N = max(0, F + d Δv_n) jumps from 0 to d Δv_n, the
+//!   mesh damping of the approach ([`super`]'s modelling decisions);
+//! - at its **exit** N meets 0 with a kink;
+//! - the regularised **friction** μ N clamp(Δv_f/v_ε, −1, 1) bends at Δv_f = ±v_ε, and at speed
+//!   the sliding velocity sweeps through that band within a fraction of a step, so that to the
+//!   step it is a jump of 2 μ N.
+//!
+//! A Runge–Kutta step across a jump is only first-order accurate, and because the grid is fixed
+//! to the mesh cycle, where inside its step the jump falls repeats every cycle: the error varies
+//! erratically with the step (0.26 % and 0.47 % of the gear's normal bearing force at 5600 rpm
+//! for 10 and 5 µs, against a 1.25 µs run).
+//!
+//! [`SwitchedRk4`] reads the [`Regime`] (which pairs carry load, and on which side of the
+//! friction band each slides) at both ends of every step. Where the two differ, the first switch
+//! is located on the step's cubic Hermite interpolant (error O(h⁴), the step's own order) by
+//! bisection to 2^−[`LOCATE_BISECTIONS`] of the step, the step is redone up to the switch and
+//! continued from there, until the rest of the step holds no switch. The evaluation at the end of
+//! every step is the first stage of the next (first same as last), so a step without a switch
+//! costs the four evaluations of a plain RK4 step.
+
+use super::equations::{Forces, GearTrain};
+use super::integrator::Rk4;
+use super::state::{State, STATE_LEN};
+use crate::error::Result;
+
+/// Bisections that locate a switch inside a step: to 2^−12 ≈ 2.4e-4 of the step (2.4 ns at
+/// 10 µs). The switch time then moves continuously enough with the state that the located steps
+/// add no cycle-to-cycle jitter a steady-state criterion of 1e-3 would see (with 8 bisections the
+/// paper sweep's strict reference run needed twice the cycles).
+pub const LOCATE_BISECTIONS: usize = 12;
+
+/// The most switches located in one step; a step with more takes the rest in one piece.
+pub const MAX_SWITCHES_PER_STEP: usize = 4;
+
+/// Which side of the friction band |Δv_f| ≤ v_ε a sliding velocity lies on: −1, 0 (inside) or
+/// +1. With v_ε = 0 (the discontinuous sign) the band is the point 0.
+fn friction_side(sliding_velocity: f64, scale: f64) -> i8 {
+    if sliding_velocity > scale {
+        1
+    } else if sliding_velocity < -scale {
+        -1
+    } else {
+        0
+    }
+}
+
+/// The regime of the contact forces: the loaded pairs (N > 0), each with its tooth numbers, its
+/// flank and its [`friction_side`], in a fixed order. Within one regime the right-hand side is
+/// smooth.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Regime {
+    loaded: Vec<(i32, i32, bool, i8)>,
+}
+
+impl Regime {
+    /// Reads the regime of `forces` with the friction velocity scale v_ε = `scale` [m/s]
+    /// (reuses its buffer: no allocation once it has grown).
+    pub fn read(&mut self, forces: &Forces, scale: f64) {
+        self.loaded.clear();
+        self.loaded.extend(
+            forces
+                .contacts
+                .iter()
+                .filter(|c| c.normal_force > 0.0)
+                .map(|c| {
+                    (
+                        c.contact.pinion_tooth,
+                        c.contact.gear_tooth,
+                        c.back_flank,
+                        friction_side(c.sliding_velocity, scale),
+                    )
+                }),
+        );
+        self.loaded.sort_unstable();
+    }
+}
+
+/// The cubic Hermite interpolant of a step of length `h` from (y0, y0′ = k0) to (y1, y1′ = k1),
+/// at the fraction `s` ∈ [0, 1] of the step.
+pub fn hermite(y0: &State, k0: &State, y1: &State, k1: &State, h: f64, s: f64) -> State {
+    let (s2, s3) = (s * s, s * s * s);
+    let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+    let h10 = (s3 - 2.0 * s2 + s) * h;
+    let h01 = -2.0 * s3 + 3.0 * s2;
+    let h11 = (s3 - s2) * h;
+    let mut y = State::default();
+    for i in 0..STATE_LEN {
+        y.y[i] = h00 * y0.y[i] + h10 * k0.y[i] + h01 * y1.y[i] + h11 * k1.y[i];
+    }
+    y
+}
+
+/// RK4 on a gear train that stops at every switch of its regime (module docs). It owns the
+/// train, so the forces it keeps for the start of the next step stay those of that state.
+pub struct SwitchedRk4<'a> {
+    train: GearTrain<'a>,
+    rk: Rk4,
+    /// f(t, y) at `start` = (t, y), evaluated at the end of the last step.
+    k1: State,
+    start: Option<(f64, State)>,
+    regime_start: Regime,
+    regime_end: Regime,
+    switches: u64,
+    evaluations: u64,
+}
+
+impl<'a> SwitchedRk4<'a> {
+    pub fn new(train: GearTrain<'a>) -> Self {
+        Self {
+            train,
+            rk: Rk4::new(),
+            k1: State::default(),
+            start: None,
+            regime_start: Regime::default(),
+            regime_end: Regime::default(),
+            switches: 0,
+            evaluations: 0,
+        }
+    }
+
+    pub fn train(&self) -> &GearTrain<'a> {
+        &self.train
+    }
+
+    /// Switches located so far.
+    pub fn switches(&self) -> u64 {
+        self.switches
+    }
+
+    /// Right-hand-side evaluations so far.
+    pub fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+
+    /// Advances `y` from `t` to `t_end`, stopping at every switch inside (module docs).
+    /// `observe` sees the forces at (t, y) before the step. A non-finite state is an
+    /// [`crate::error::Error::NonFinite`], as for [`Rk4::step`]. The forces at the end are kept
+    /// for a next step that starts at exactly (t_end, y).
+    pub fn step(
+        &mut self,
+        t: f64,
+        t_end: f64,
+        y: &mut State,
+        observe: impl FnOnce(&Forces),
+    ) -> Result<()> {
+        if self.start != Some((t, *y)) {
+            self.evaluate_start(t, y)?;
+        }
+        observe(self.train.forces());
+        let scale = self.train.options().friction_velocity_scale;
+        self.regime_start.read(self.train.forces(), scale);
+        let mut t_a = t;
+        for switch in 0..=MAX_SWITCHES_PER_STEP {
+            let (y0, k0) = (*y, self.k1);
+            let h = t_end - t_a;
+            self.rk.step_from(&mut self.train, t_a, h, y, &k0)?;
+            self.evaluate_start(t_end, y)?;
+            self.evaluations += 3;
+            self.regime_end.read(self.train.forces(), scale);
+            if self.regime_end == self.regime_start || switch == MAX_SWITCHES_PER_STEP {
+                break;
+            }
+            let (y1, k1) = (*y, self.k1);
+            let s = self.locate(t_a, h, [&y0, &k0, &y1, &k1], scale)?;
+            if s >= 1.0 {
+                // The switch lies within the last 2^−LOCATE_BISECTIONS of the step.
+                self.evaluate_start(t_end, y)?;
+                break;
+            }
+            let t_s = t_a + s * h;
+            *y = y0;
+            self.rk.step_from(&mut self.train, t_a, t_s - t_a, y, &k0)?;
+            self.evaluate_start(t_s, y)?;
+            self.evaluations += 3;
+            self.regime_start.read(self.train.forces(), scale);
+            self.switches += 1;
+            t_a = t_s;
+        }
+        Ok(())
+    }
+
+    /// Evaluates f(t, y) into `k1` (the first stage of the step from there).
+    fn evaluate_start(&mut self, t: f64, y: &State) -> Result<()> {
+        self.train.derivative(t, y, &mut self.k1)?;
+        self.evaluations += 1;
+        self.start = Some((t, *y));
+        Ok(())
+    }
+
+    /// The fraction of the step [t_a, t_a + h] just taken at which its regime first differs from
+    /// `regime_start`: the upper end of the bisection bracket on the step's Hermite interpolant
+    /// `[y0, k0, y1, k1]`.
+    fn locate(
+        &mut self,
+        t_a: f64,
+        h: f64,
+        [y0, k0, y1, k1]: [&State; 4],
+        scale: f64,
+    ) -> Result<f64> {
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        for _ in 0..LOCATE_BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            let y_mid = hermite(y0, k0, y1, k1, h, mid);
+            self.train.evaluate(t_a + mid * h, &y_mid)?;
+            self.evaluations += 1;
+            self.regime_end.read(self.train.forces(), scale);
+            if self.regime_end == self.regime_start {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Ok(hi)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_hermite_interpolant_of_a_cubic_is_the_cubic() {
+        // y = t³ − 2t² + 0.5 t + 1 on [0.3, 0.3 + h]: a cubic is reproduced exactly.
+        let f = |t: f64| t * t * t - 2.0 * t * t + 0.5 * t + 1.0;
+        let df = |t: f64| 3.0 * t * t - 4.0 * t + 0.5;
+        let (t0, h) = (0.3, 0.7);
+        let one = |v: f64| {
+            let mut s = State::default();
+            s.y[3] = v;
+            s
+        };
+        for s in [0.0, 0.25, 0.5, 0.9, 1.0] {
+            let y = hermite(
+                &one(f(t0)),
+                &one(df(t0)),
+                &one(f(t0 + h)),
+                &one(df(t0 + h)),
+                h,
+                s,
+            );
+            assert!((y.y[3] - f(t0 + s * h)).abs() < 1e-14, "s {s}: {}", y.y[3]);
+        }
+    }
+
+    #[test]
+    fn friction_sides_are_the_bands_edges_and_the_sign_without_a_band() {
+        assert_eq!(friction_side(0.02, 0.01), 1);
+        assert_eq!(friction_side(0.01, 0.01), 0);
+        assert_eq!(friction_side(-0.005, 0.01), 0);
+        assert_eq!(friction_side(-0.0100001, 0.01), -1);
+        assert_eq!(friction_side(1e-12, 0.0), 1);
+        assert_eq!(friction_side(0.0, 0.0), 0);
+    }
+}
