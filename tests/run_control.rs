@@ -1,15 +1,10 @@
 //! The run's stages, its cancel flag and progress callback (issue 10, "Runs").
 //!
-//! - Refactor regression: the staged run (`RunSettings::validate` → `start_state` → settle →
-//!   record over one stepping routine) reproduces the numbers of the single 220-line function it
-//!   replaced. The reference values below were printed by the code before the change (commit
-//!   02e43bc, `steady_state` with the linear stand-in mesh, k = 2e8 N/m, Table 1 parameters) and
-//!   are compared to 1e-10 relative. The refactor kept every floating-point operation in its
-//!   order, so its results were bit-for-bit equal, and the check was 1e-12; since then the
-//!   contact's load direction (sin(α+τ), cos(α+τ)) is read from its unit normal instead of
-//!   being computed again from the angle (issue 13), which moves these sums by 1e-12 to 3e-12
-//!   of themselves: round-off, far below anything a changed operation order of the stages
-//!   would leave.
+//! - Stage branches: a converged run, a capped one, one without output windows and one with a
+//!   plain start each end as their settings say (grid, settle, record). Until issue 13 changed
+//!   the stepping (steps that stop at the force switches), the staged run was also held to the
+//!   numbers of the single function it replaced (commit 02e43bc) to 1e-10; the static mesh,
+//!   whose method did not change, still is.
 //! - Cancel: a flag set at a known step stops the run at the next check, CANCEL_CHECK_STEPS
 //!   steps later, with `Error::Cancelled`; progress reports come at every check and a run with
 //!   a control returns exactly what the plain run returns.
@@ -17,13 +12,13 @@
 
 use gearscope::analysis::static_mesh::{static_mesh, StaticSettings};
 use gearscope::analysis::steady_state::{
-    steady_state, steady_state_with, RunControl, RunProgress, RunSettings, RunStage, SteadyState,
+    steady_state, steady_state_with, RunControl, RunProgress, RunSettings, RunStage,
     CANCEL_CHECK_STEPS,
 };
 use gearscope::analysis::sweep::{sweep, SweepSettings};
 use gearscope::dynamics::reference_models::LinearMesh;
-use gearscope::dynamics::state::idx;
 use gearscope::{Error, Params};
+use std::f64::consts::TAU;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
@@ -75,127 +70,57 @@ fn cases() -> Vec<(&'static str, RunSettings)> {
     ]
 }
 
-/// The run's numbers: peak-to-peak values (pinion n, f, gear n, f, max tooth force), converged,
-/// cycles, last change, mean pinion speed, Δt, steps per cycle, contact-loss fraction, minimum
-/// back-flank clearance, history length, Σ transmission error over the history, the last
-/// sample's Γ_p and pinion normal bearing force.
-fn fingerprint(s: &SteadyState) -> Vec<f64> {
-    let p = &s.peak_to_peak;
-    let last = s.history.samples.last();
-    vec![
-        p.pinion_normal,
-        p.pinion_frictional,
-        p.gear_normal,
-        p.gear_frictional,
-        p.max_tooth_force,
-        f64::from(u8::from(s.converged)),
-        s.cycles as f64,
-        s.last_change,
-        s.mean_pinion_speed,
-        s.time_step,
-        s.steps_per_mesh_cycle as f64,
-        s.contact_loss_fraction,
-        s.min_back_flank_clearance,
-        s.history.samples.len() as f64,
-        s.history
-            .samples
-            .iter()
-            .map(|h| h.transmission_error)
-            .sum::<f64>(),
-        last.map_or(0.0, |h| h.state.q(idx::GAMMA_P)),
-        last.map_or(0.0, |h| h.bearing_forces.pinion.normal),
-    ]
-}
-
-/// Printed by the code before the refactor (see the module docs), in the order of [`cases`].
-const REFERENCE: [[f64; 17]; 4] = [
-    [
-        5439.673767139135,
-        6134.103198185184,
-        6376.814823475146,
-        5934.121778745773,
-        25483.673038137476,
-        1.0,
-        15.0,
-        0.004998465598359755,
-        209.44075949681675,
-        5e-6,
-        300.0,
-        0.0,
-        0.00043716480225941545,
-        600.0,
-        0.15031248916428433,
-        5.182661940349767,
-        23142.273730847428,
-    ],
-    [
-        6522.831382987832,
-        2372.0320036426865,
-        6522.831382987832,
-        2372.0320036426865,
-        24492.138936386964,
-        0.0,
-        5.0,
-        0.015395769914573715,
-        104.67962279495177,
-        5e-6,
-        600.0,
-        0.0,
-        0.00040929822871584726,
-        200.0,
-        0.013946696706277004,
-        1.7306307960679967,
-        21480.160373315484,
-    ],
-    [
-        8942.483184142664,
-        4752.405357023443,
-        12099.089563151549,
-        5032.765050714348,
-        27138.09118824323,
-        0.0,
-        8.0,
-        0.2712685789961552,
-        314.02211698122386,
-        5e-6,
-        200.0,
-        0.0,
-        0.0004199134570764332,
-        0.0,
-        -0.0,
-        0.0,
-        0.0,
-    ],
-    [
-        18937.64257735945,
-        3191.047706069651,
-        10000.890145090492,
-        1639.3786477410476,
-        27146.92281823583,
-        0.0,
-        40.0,
-        0.01786219008885636,
-        524.2319746093128,
-        5e-6,
-        120.0,
-        0.0,
-        0.00043218409396277024,
-        240.0,
-        0.06014665949615561,
-        13.200866004709141,
-        12137.409598056794,
-    ],
-];
-
 #[test]
-fn the_staged_run_reproduces_the_numbers_of_the_code_before_the_refactor() {
+fn every_stage_branch_ends_as_its_settings_say() {
     let params = Params::default();
     let model = LinearMesh::new(&params, K).unwrap();
-    for ((name, settings), reference) in cases().into_iter().zip(REFERENCE) {
-        let got = fingerprint(&steady_state(&model, &params, &settings).unwrap());
-        // last_change (index 7) is a relative difference of two windows' values, ≈ 5e-3:
-        // round-off of 1e-12 in them moves it by ≈ 2e-12.
-        assert_close(name, &got, &reference, &[(7, 1e-9)]);
+    for (name, settings) in cases() {
+        let r = steady_state(&model, &params, &settings).unwrap();
+        let steps = r.steps_per_mesh_cycle;
+        let period = TAU / (settings.rpm * TAU / 60.0 * f64::from(params.pinion.teeth));
+        // The grid: at least the asked steps per cycle, Δt within the largest step, whole cycles.
+        assert!(steps >= settings.steps_per_mesh_cycle, "{name}: {steps}");
+        assert!(
+            r.time_step <= settings.max_time_step * (1.0 + 1e-12),
+            "{name}"
+        );
+        assert!(
+            (r.time_step * steps as f64 - period).abs() < 1e-12 * period,
+            "{name}"
+        );
+        // Settle: converged exactly when the last span agreed within the tolerance, else capped.
+        assert_eq!(r.converged, r.last_change < settings.tolerance, "{name}");
+        assert!(r.cycles <= settings.max_cycles, "{name}: {}", r.cycles);
+        assert_eq!(r.cycles % settings.window_cycles, 0, "{name}: {}", r.cycles);
+        if !r.converged {
+            assert_eq!(r.cycles, settings.max_cycles, "{name}");
+        }
+        // The default run settles; the capped one stops at its cap.
+        match name {
+            "default_2000" => assert!(r.converged),
+            "stiff_1000_capped" => assert!(!r.converged),
+            _ => {}
+        }
+        // Record: every output_every-th step of output_cycles cycles, on the grid after settle.
+        let kept = (settings.output_cycles * steps).div_ceil(settings.output_every);
+        assert_eq!(r.history.samples.len(), kept, "{name}");
+        for (k, h) in r.history.samples.iter().enumerate() {
+            let step = r.cycles * steps + k * settings.output_every;
+            assert!(
+                (h.time - step as f64 * r.time_step).abs() < 1e-9 * r.time_step,
+                "{name}"
+            );
+        }
+        let pp = &r.peak_to_peak;
+        for v in [pp.pinion_normal, pp.gear_normal, pp.max_tooth_force] {
+            assert!(v.is_finite() && v > 0.0, "{name}: {pp:?}");
+        }
+        // The pinion turns at the input's constant speed but for the shaft twist's change over
+        // the output window: under 1e-4 of it once settled; the plain start's shaft is still
+        // winding up after its 40 cycles (0.12 %).
+        let rpm = r.mean_pinion_speed * 60.0 / TAU;
+        let allowed = if r.converged { 1e-4 } else { 2e-3 };
+        assert!((rpm / settings.rpm - 1.0).abs() < allowed, "{name}: {rpm}");
     }
 }
 

@@ -318,12 +318,13 @@ mod paper {
     /// A sweep's continued start ([`gearscope::analysis::steady_state::continued_state`]) near
     /// the critical speed of the pair turning against both shafts (≈ 2001 rad/s, ζ ≈ 5e-3, at
     /// n = 956 rpm): 970 rpm continued from 960 rpm, under the sweep's criterion, against a
-    /// fresh run to a tenfold stricter one (0.1 %, 21 windows). Carrying the previous speed's
-    /// low-mode response over instead would beat against the new forcing (30 rad/s, 0.1 s per
-    /// e-fold) slowly enough to pass the default criterion 25 % off (2057 N against 1645 N for
-    /// the pinion's normal peak-to-peak, found while writing this). Tolerance 2 %: what the
-    /// sweep's criterion leaves against this reference anywhere in the paper sweep is up to
-    /// 1.6 % (measured over all 641 speeds; here 1.0 %, gear frictional).
+    /// fresh run to a stricter one (0.2 %, 21 windows, stretched to 32 by the beat there). At
+    /// 0.1 % the fresh run does not settle in 3000 cycles: its windows keep swinging by 0.13 %
+    /// (0.38 % at 950 rpm). Carrying the previous speed's low-mode response over instead would
+    /// beat against the new forcing (30 rad/s, 0.1 s per e-fold) slowly enough to pass a 5-window
+    /// criterion 25 % off (2057 N against 1645 N for the pinion's normal peak-to-peak, found
+    /// while writing this). Tolerance 1 %: what the sweep's criterion leaves against strict
+    /// references anywhere in the paper sweep is up to 0.52 % (measured over all 641 speeds).
     #[test]
     #[ignore = "long: run in release by .ci/run"]
     fn a_speed_continued_from_its_neighbour_near_a_critical_speed_settles_where_a_strict_fresh_run_does(
@@ -356,13 +357,20 @@ mod paper {
         )
         .unwrap();
         let strict = RunSettings {
-            tolerance: 1e-3,
+            tolerance: 2e-3,
             settle_windows: 20,
             max_cycles: 3000,
             ..at
         };
         let reference = steady_state(&fe, &params, &strict).unwrap();
-        assert!(continued.converged && reference.converged);
+        assert!(
+            continued.converged && reference.converged,
+            "continued {} after {} cycles, reference {} after {}",
+            continued.converged,
+            continued.cycles,
+            reference.converged,
+            reference.cycles
+        );
         let floor = 0.01 * params.drive.brake_torque.abs()
             / gearscope::geometry::GearPair::new(&params).gear.base_radius;
         let change = continued
@@ -377,7 +385,7 @@ mod paper {
             reference.cycles,
             100.0 * change
         );
-        assert!(change < 2e-2, "{:.3} %", 100.0 * change);
+        assert!(change < 1e-2, "{:.3} %", 100.0 * change);
     }
 
     #[test]

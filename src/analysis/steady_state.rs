@@ -645,8 +645,7 @@ impl Stepper<'_> {
         self.back
             .check(self.integrator.train().kinematics(), self.t, &self.y);
         let alpha0 = self.alpha0;
-        let t_end = (self.step_index + 1) as f64 * self.dt;
-        self.integrator.step(self.t, t_end, &mut self.y, |f| {
+        self.integrator.step(self.t, self.dt, &mut self.y, |f| {
             let max_force = f
                 .contacts
                 .iter()
@@ -655,7 +654,7 @@ impl Stepper<'_> {
             observe(f, BearingForces::of(f, alpha0), max_force);
         })?;
         self.step_index += 1;
-        self.t = t_end;
+        self.t = self.step_index as f64 * self.dt;
         Ok(())
     }
 

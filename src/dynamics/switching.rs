@@ -98,9 +98,10 @@ pub fn hermite(y0: &State, k0: &State, y1: &State, k1: &State, h: f64, s: f64) -
 pub struct SwitchedRk4<'a> {
     train: GearTrain<'a>,
     rk: Rk4,
-    /// f(t, y) at `start` = (t, y), evaluated at the end of the last step.
+    /// f(y) at the state `start`, evaluated at the end of the last step; the train's forces
+    /// are that evaluation's.
     k1: State,
-    start: Option<(f64, State)>,
+    start: Option<State>,
     regime_start: Regime,
     regime_end: Regime,
     switches: u64,
@@ -135,49 +136,52 @@ impl<'a> SwitchedRk4<'a> {
         self.evaluations
     }
 
-    /// Advances `y` from `t` to `t_end`, stopping at every switch inside (module docs).
-    /// `observe` sees the forces at (t, y) before the step. A non-finite state is an
+    /// Advances `y` from `t` by `dt`, stopping at every switch inside (module docs). `observe`
+    /// sees the forces at (t, y) before the step. A non-finite state is an
     /// [`crate::error::Error::NonFinite`], as for [`Rk4::step`]. The forces at the end are kept
-    /// for a next step that starts at exactly (t_end, y).
+    /// for a next step that starts from the state this one ends in (the train is autonomous:
+    /// time enters only its error messages).
     pub fn step(
         &mut self,
         t: f64,
-        t_end: f64,
+        dt: f64,
         y: &mut State,
         observe: impl FnOnce(&Forces),
     ) -> Result<()> {
-        if self.start != Some((t, *y)) {
+        if self.start != Some(*y) {
             self.evaluate_start(t, y)?;
         }
         observe(self.train.forces());
         let scale = self.train.options().friction_velocity_scale;
         self.regime_start.read(self.train.forces(), scale);
-        let mut t_a = t;
+        // Time of `y` from t, and what is left of the step.
+        let (mut done, mut left) = (0.0, dt);
         for switch in 0..=MAX_SWITCHES_PER_STEP {
             let (y0, k0) = (*y, self.k1);
-            let h = t_end - t_a;
-            self.rk.step_from(&mut self.train, t_a, h, y, &k0)?;
-            self.evaluate_start(t_end, y)?;
+            self.rk.step_from(&mut self.train, t + done, left, y, &k0)?;
+            self.evaluate_start(t + dt, y)?;
             self.evaluations += 3;
             self.regime_end.read(self.train.forces(), scale);
             if self.regime_end == self.regime_start || switch == MAX_SWITCHES_PER_STEP {
                 break;
             }
             let (y1, k1) = (*y, self.k1);
-            let s = self.locate(t_a, h, [&y0, &k0, &y1, &k1], scale)?;
+            let s = self.locate(t + done, left, [&y0, &k0, &y1, &k1], scale)?;
             if s >= 1.0 {
                 // The switch lies within the last 2^−LOCATE_BISECTIONS of the step.
-                self.evaluate_start(t_end, y)?;
+                self.evaluate_start(t + dt, y)?;
                 break;
             }
-            let t_s = t_a + s * h;
+            let piece = s * left;
             *y = y0;
-            self.rk.step_from(&mut self.train, t_a, t_s - t_a, y, &k0)?;
-            self.evaluate_start(t_s, y)?;
+            self.rk
+                .step_from(&mut self.train, t + done, piece, y, &k0)?;
+            self.evaluate_start(t + done + piece, y)?;
             self.evaluations += 3;
             self.regime_start.read(self.train.forces(), scale);
             self.switches += 1;
-            t_a = t_s;
+            done += piece;
+            left -= piece;
         }
         Ok(())
     }
@@ -186,7 +190,7 @@ impl<'a> SwitchedRk4<'a> {
     fn evaluate_start(&mut self, t: f64, y: &State) -> Result<()> {
         self.train.derivative(t, y, &mut self.k1)?;
         self.evaluations += 1;
-        self.start = Some((t, *y));
+        self.start = Some(*y);
         Ok(())
     }
 
