@@ -57,13 +57,13 @@ impl Extremes {
     /// `max_force` [N].
     pub(crate) fn add(&mut self, bearing: [f64; 4], max_force: f64) {
         let v = [bearing[0], bearing[1], bearing[2], bearing[3], max_force];
-        for i in 0..QUANTITIES {
-            self.min[i] = self.min[i].min(v[i]);
-            self.max[i] = self.max[i].max(v[i]);
+        for ((lo, hi), x) in self.min.iter_mut().zip(self.max.iter_mut()).zip(v) {
+            *lo = lo.min(x);
+            *hi = hi.max(x);
         }
         if self.filled == 2 {
-            for i in 0..QUANTITIES {
-                let (a, b, c) = (self.recent[0][i], self.recent[1][i], v[i]);
+            for (i, &c) in v.iter().enumerate() {
+                let (a, b) = (self.recent[0][i], self.recent[1][i]);
                 if b >= a && b >= c {
                     self.max[i] = self.max[i].max(vertex(a, b, c));
                 } else if b <= a && b <= c {
