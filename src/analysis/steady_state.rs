@@ -22,7 +22,11 @@
 //!    [`RunSettings::tolerance`] (relative to the larger value and at least 1 % of the nominal
 //!    tooth force M_brake/g_g). Comparing a span of windows, not only neighbours, keeps a slow
 //!    beat of the nearly undamped low external modes (which changes little from one window to
-//!    the next near its extremes) from passing as steady. A run that reaches
+//!    the next near its extremes) from passing as steady; near an external mode's critical
+//!    speed the span is stretched to half the beat (`settle_span`). The drift the span's two
+//!    halves extrapolate beyond its last window must be within the tolerance too
+//!    (`extrapolated_drift`), so that a transient that drifts slowly enough to pass the pairwise
+//!    check is not taken for steady. A run that reaches
 //!    [`RunSettings::max_cycles`] first is returned with `converged = false`, never as a steady
 //!    state.
 //! 4. `record`: record [`RunSettings::output_cycles`] further mesh cycles as the [`TimeHistory`]; its
@@ -174,7 +178,8 @@ pub struct SteadyState {
     /// Peak-to-peak values over the output window (the last window if `output_cycles` = 0).
     pub peak_to_peak: PeakToPeak,
     pub history: TimeHistory,
-    /// Largest relative change among the last `settle_windows + 1` windows.
+    /// Largest relative change among the last windows compared (`settle_windows + 1`, or more
+    /// near an external mode's critical speed), or the drift they extrapolate, if larger.
     pub last_change: f64,
     /// Mean pinion speed over the output window [rad/s] and the requested one.
     pub mean_pinion_speed: f64,
@@ -709,7 +714,8 @@ struct Settled {
     converged: bool,
     /// Mesh cycles run.
     cycles: usize,
-    /// Largest pairwise relative change among the last `settle_windows + 1` windows.
+    /// Largest pairwise relative change among the windows compared, or their extrapolated
+    /// drift if larger.
     last_change: f64,
     /// Peak-to-peak values of the last window and its mean pinion speed [rad/s].
     last_pp: PeakToPeak,
@@ -757,7 +763,8 @@ fn settle(
         }
         out.last_pp = pp;
         if recent.len() == span {
-            out.last_change = largest_pairwise_change(&recent, floor);
+            out.last_change =
+                largest_pairwise_change(&recent, floor).max(extrapolated_drift(&recent, floor));
             if out.last_change < settings.tolerance {
                 out.converged = true;
                 break;
@@ -769,6 +776,53 @@ fn settle(
     }
     out.extremes = ext;
     Ok(out)
+}
+
+/// The most half-spans of drift [`extrapolated_drift`] extrapolates beyond the last window.
+pub const DRIFT_EXTRAPOLATION_HALF_SPANS: f64 = 4.0;
+
+/// The drift still to come after the last of `windows`, relative to each quantity's largest
+/// value and at least `floor`, extrapolated from the windows' two halves: with m = ⌊n/2⌋, the
+/// change a over the first m windows and b over the last m. Where a and b have opposite signs
+/// (an oscillation, or noise) nothing is extrapolated. Where |b| < |a| the values decay as
+/// r^i, b/a = r^(n−1−m), and the rest of the decay is |b| r^m/(1 − r^m); where |b| ≥ |a| they
+/// do not decay at all. Either extrapolation is capped at
+/// [`DRIFT_EXTRAPOLATION_HALF_SPANS`] times |b|. Spans under 4 windows give 0.
+///
+/// A slow transient can pass the pairwise check while it drifts: at 4640 rpm a continued start
+/// drifted 0.1 % per window for 20 windows (1.5 % in all), and its first six windows, nearly
+/// flat before the drift set in, agreed within 0.47 %.
+fn extrapolated_drift(windows: &VecDeque<PeakToPeak>, floor: f64) -> f64 {
+    let n = windows.len();
+    let m = n / 2;
+    if m < 2 {
+        return 0.0;
+    }
+    let offset = (n - 1 - m) as f64;
+    let first = windows[0].values();
+    let (middle, last_start, last) = (
+        windows[m].values(),
+        windows[n - 1 - m].values(),
+        windows[n - 1].values(),
+    );
+    let mut worst = 0.0f64;
+    for q in 0..first.len() {
+        let (a, b) = (middle[q] - first[q], last[q] - last_start[q]);
+        if a * b <= 0.0 {
+            continue;
+        }
+        let half_spans = if b.abs() < a.abs() {
+            let decay = (b / a).powf(m as f64 / offset);
+            (decay / (1.0 - decay)).min(DRIFT_EXTRAPOLATION_HALF_SPANS)
+        } else {
+            DRIFT_EXTRAPOLATION_HALF_SPANS
+        };
+        let scale = windows
+            .iter()
+            .fold(floor, |s, w| s.max(w.values()[q].abs()));
+        worst = worst.max(half_spans * b.abs() / scale);
+    }
+    worst
 }
 
 /// The largest relative change between any two of `windows` ([`PeakToPeak::relative_change`]).
@@ -883,6 +937,51 @@ impl BackFlankWatch {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn windows(values: &[f64]) -> VecDeque<PeakToPeak> {
+        values
+            .iter()
+            .map(|&v| PeakToPeak {
+                pinion_normal: v,
+                ..PeakToPeak::default()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_geometric_decay_extrapolates_to_the_rest_of_its_drift() {
+        // v_i = 1000 + 100·0.5^i over 6 windows: after the last (i = 5) the rest is
+        // 100·0.5^5 = 3.125, relative to the largest value 1100.
+        let w = windows(
+            &(0..6)
+                .map(|i| 1000.0 + 100.0 * 0.5f64.powi(i))
+                .collect::<Vec<_>>(),
+        );
+        let expected = 3.125 / 1100.0;
+        assert!((extrapolated_drift(&w, 1.0) - expected).abs() < 1e-12 * expected);
+        // A slow decay is capped at four half-spans of the last half's change.
+        let w = windows(
+            &(0..6)
+                .map(|i| 1000.0 + 100.0 * 0.99f64.powi(i))
+                .collect::<Vec<_>>(),
+        );
+        let b = 100.0 * (0.99f64.powi(5) - 0.99f64.powi(2));
+        let capped = DRIFT_EXTRAPOLATION_HALF_SPANS * b.abs() / 1100.0;
+        assert!((extrapolated_drift(&w, 1.0) - capped).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_steady_drift_counts_four_half_spans_and_an_oscillation_nothing() {
+        // +1 per window: the last half moved 3, as the first did.
+        let w = windows(&[100.0, 101.0, 102.0, 103.0, 104.0, 105.0]);
+        assert!((extrapolated_drift(&w, 1.0) - 4.0 * 3.0 / 105.0).abs() < 1e-12);
+        // Alternating values (noise, or a beat near an extreme) extrapolate nothing; nor do
+        // constant ones, or spans under four windows.
+        let w = windows(&[100.0, 101.0, 100.0, 101.0, 100.0, 101.0, 100.0]);
+        assert_eq!(extrapolated_drift(&w, 1.0), 0.0);
+        assert_eq!(extrapolated_drift(&windows(&[5.0; 6]), 1.0), 0.0);
+        assert_eq!(extrapolated_drift(&windows(&[1.0, 2.0, 3.0]), 1.0), 0.0);
+    }
 
     #[test]
     fn integrate_cycles_turns_the_pinion_one_pitch_per_cycle_and_composes() {

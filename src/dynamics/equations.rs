@@ -146,6 +146,9 @@ pub struct GearTrain<'a> {
     /// force solve ([`MeshForceModel::loaded_contacts_near`]).
     previous_loaded: Vec<LoadedContact>,
     back_loaded: Vec<LoadedContact>,
+    /// Pairs (pinion tooth, gear tooth, back flank) evaluated as before their entry
+    /// ([`Self::continue_before_entry`]).
+    before_entry: Vec<(i32, i32, bool)>,
     forces: Forces,
 }
 
@@ -229,6 +232,7 @@ impl<'a> GearTrain<'a> {
             loaded: Vec::with_capacity(8),
             previous_loaded: Vec::with_capacity(8),
             back_loaded: Vec::with_capacity(8),
+            before_entry: Vec::new(),
             forces: Forces {
                 contacts: Vec::with_capacity(8),
                 ..Forces::default()
@@ -252,6 +256,16 @@ impl<'a> GearTrain<'a> {
     /// The forces of the last [`Self::evaluate`].
     pub fn forces(&self) -> &Forces {
         &self.forces
+    }
+
+    /// Evaluates the given pairs (pinion tooth, gear tooth, back flank) as they were before
+    /// their entry, until called again (an empty list ends it): without the damping term, so
+    /// that their normal force N = F rises from 0 continuously instead of jumping to d Δv_n.
+    /// This is the smooth continuation of the regime before an entry, which a Runge–Kutta
+    /// step that ends at the entry must see in all its stages ([`super::switching`]).
+    pub fn continue_before_entry(&mut self, pairs: &[(i32, i32, bool)]) {
+        self.before_entry.clear();
+        self.before_entry.extend_from_slice(pairs);
     }
 
     /// Evaluates every force at state `y` (time `t` only for error messages) into
@@ -356,10 +370,16 @@ impl<'a> GearTrain<'a> {
                 - wp * c.lever_arm_friction_pinion
                 - sum_vx * s
                 - sum_vy * co;
-            let normal = if lc.force > 0.0 {
-                (lc.force + damping * dvn).max(0.0)
-            } else {
+            let normal = if lc.force <= 0.0 {
                 0.0
+            } else if !self.before_entry.is_empty()
+                && self
+                    .before_entry
+                    .contains(&(c.pinion_tooth, c.gear_tooth, back_flank))
+            {
+                lc.force
+            } else {
+                (lc.force + damping * dvn).max(0.0)
             };
             let friction =
                 mu * normal * regularised_sign(dvf, self.options.friction_velocity_scale);

@@ -15,9 +15,14 @@
 //!
 //! [`SwitchedRk4`] reads the [`Regime`] (which pairs carry load, and on which side of the
 //! friction band each slides) at both ends of every step. Where the two differ, the first switch
-//! is located on the step's cubic Hermite interpolant (error O(h⁴), the step's own order) by
-//! bisection to 2^−[`LOCATE_BISECTIONS`] of the step, the step is redone up to the switch and
-//! continued from there, until the rest of the step holds no switch. The evaluation at the end of
+//! is located on the step's cubic Hermite interpolant by bisection to 2^−[`LOCATE_BISECTIONS`]
+//! of the step, the step is redone up to the switch and continued from there, until the rest of
+//! the step holds no switch. The piece up to an entry ends just past it, so its last stage would
+//! see the damping jump (an error of a sixth of the piece times the jump, as large as the
+//! unsplit step's): the entering pairs are held before their entry for that piece
+//! ([`GearTrain::continue_before_entry`]), the smooth continuation of the regime before. An exit
+//! and the band's edges are kinks, continuous, and need no continuation. (With v_ε = 0 the
+//! friction sign itself jumps at Δv_f = 0; that jump is located but not continued.) The evaluation at the end of
 //! every step is the first stage of the next (first same as last), so a step without a switch
 //! costs the four evaluations of a plain RK4 step.
 
@@ -76,6 +81,20 @@ impl Regime {
         );
         self.loaded.sort_unstable();
     }
+
+    /// The pairs loaded in `after` that this regime has not loaded (their entries), into
+    /// `out`.
+    fn entering(&self, after: &Regime, out: &mut Vec<(i32, i32, bool)>) {
+        let key = |&(p, g, back, _): &(i32, i32, bool, i8)| (p, g, back);
+        out.clear();
+        out.extend(
+            after
+                .loaded
+                .iter()
+                .map(key)
+                .filter(|k| !self.loaded.iter().map(key).any(|k0| k0 == *k)),
+        );
+    }
 }
 
 /// The cubic Hermite interpolant of a step of length `h` from (y0, y0′ = k0) to (y1, y1′ = k1),
@@ -104,6 +123,8 @@ pub struct SwitchedRk4<'a> {
     start: Option<State>,
     regime_start: Regime,
     regime_end: Regime,
+    /// Pairs that enter at the switch being stepped to.
+    entering: Vec<(i32, i32, bool)>,
     switches: u64,
     evaluations: u64,
 }
@@ -117,6 +138,7 @@ impl<'a> SwitchedRk4<'a> {
             start: None,
             regime_start: Regime::default(),
             regime_end: Regime::default(),
+            entering: Vec::new(),
             switches: 0,
             evaluations: 0,
         }
@@ -166,24 +188,41 @@ impl<'a> SwitchedRk4<'a> {
                 break;
             }
             let (y1, k1) = (*y, self.k1);
-            let s = self.locate(t + done, left, [&y0, &k0, &y1, &k1], scale)?;
+            let s = self.locate(
+                t + done,
+                left,
+                [&y0, &k0, &y1, &k1],
+                LOCATE_BISECTIONS,
+                scale,
+            )?;
             if s >= 1.0 {
                 // The switch lies within the last 2^−LOCATE_BISECTIONS of the step.
                 self.evaluate_start(t + dt, y)?;
                 break;
             }
             let piece = s * left;
+            self.regime_start
+                .entering(&self.regime_end, &mut self.entering);
             *y = y0;
-            self.rk
-                .step_from(&mut self.train, t + done, piece, y, &k0)?;
+            self.continued_piece(t + done, piece, y, &k0)?;
             self.evaluate_start(t + done + piece, y)?;
-            self.evaluations += 3;
             self.regime_start.read(self.train.forces(), scale);
             self.switches += 1;
             done += piece;
             left -= piece;
         }
         Ok(())
+    }
+
+    /// The RK4 step of `piece` from (t_a, y) with first stage `k0`, up to a located switch: the
+    /// pairs of `entering` are held before their entry ([`GearTrain::continue_before_entry`]),
+    /// since the piece ends just past it and its last stage would otherwise see the jump.
+    fn continued_piece(&mut self, t_a: f64, piece: f64, y: &mut State, k0: &State) -> Result<()> {
+        self.train.continue_before_entry(&self.entering);
+        let stepped = self.rk.step_from(&mut self.train, t_a, piece, y, k0);
+        self.train.continue_before_entry(&[]);
+        self.evaluations += 3;
+        stepped
     }
 
     /// Evaluates f(t, y) into `k1` (the first stage of the step from there).
@@ -202,10 +241,11 @@ impl<'a> SwitchedRk4<'a> {
         t_a: f64,
         h: f64,
         [y0, k0, y1, k1]: [&State; 4],
+        bisections: usize,
         scale: f64,
     ) -> Result<f64> {
         let (mut lo, mut hi) = (0.0f64, 1.0f64);
-        for _ in 0..LOCATE_BISECTIONS {
+        for _ in 0..bisections {
             let mid = 0.5 * (lo + hi);
             let y_mid = hermite(y0, k0, y1, k1, h, mid);
             self.train.evaluate(t_a + mid * h, &y_mid)?;
