@@ -668,7 +668,11 @@ fn starting_on_the_forced_orbit_reaches_the_same_steady_state_in_fewer_cycles() 
             "{rpm} rpm: {} cycles on the forced orbit, {} from rest; pp differ by {change:.2e}",
             on.cycles, off.cycles
         );
-        assert!(on.converged && off.converged);
+        // From rest the run may not settle at all: the 78 rad/s mode (ζ ≈ 4e-4, 32 s per
+        // e-fold) still drifts, and the settle criterion's extrapolated drift sees it (600 rpm:
+        // 1500 cycles, its last window 0.15 % from the forced-orbit start's steady state).
+        assert!(on.converged);
+        assert!(off.converged || off.cycles == tight(rpm).max_cycles);
         assert!(change < 5e-3);
         assert!(on.cycles <= off.cycles);
     }
