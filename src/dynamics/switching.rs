@@ -15,8 +15,8 @@
 //!
 //! [`SwitchedRk4`] reads the [`Regime`] (which pairs carry load, and on which side of the
 //! friction band each slides) at both ends of every step. Where the two differ, the first switch
-//! is located on the step's cubic Hermite interpolant by bisection to 2^−[`LOCATE_BISECTIONS`]
-//! of the step, the step is redone up to the switch and continued from there, until the rest of
+//! is located on the step's cubic Hermite interpolant by bisection (to 2^−[`ENTRY_BISECTIONS`]
+//! of the step for an entry, 2^−[`KINK_BISECTIONS`] for a kink), the step is redone up to the switch and continued from there, until the rest of
 //! the step holds no switch. The piece up to an entry ends just past it, so its last stage would
 //! see the damping jump (an error of a sixth of the piece times the jump, as large as the
 //! unsplit step's): the entering pairs are held before their entry for that piece
@@ -31,11 +31,18 @@ use super::integrator::Rk4;
 use super::state::{State, STATE_LEN};
 use crate::error::Result;
 
-/// Bisections that locate a switch inside a step: to 2^−12 ≈ 2.4e-4 of the step (2.4 ns at
-/// 10 µs). The switch time then moves continuously enough with the state that the located steps
-/// add no cycle-to-cycle jitter a steady-state criterion of 1e-3 would see (with 8 bisections the
-/// paper sweep's strict reference run needed twice the cycles).
-pub const LOCATE_BISECTIONS: usize = 12;
+/// Bisections that locate an entry inside a step: to 2^−12 ≈ 2.4e-4 of the step (2.4 ns at
+/// 10 µs). Between the entry and the located point the entering pair is held before its entry,
+/// so the error is the damping jump times that distance; and the switch time moves continuously
+/// enough with the state that the located steps add no cycle-to-cycle jitter a steady-state
+/// criterion of 1e-3 would see (with 8 bisections the paper sweep's strict reference run
+/// needed twice the cycles).
+pub const ENTRY_BISECTIONS: usize = 12;
+
+/// Bisections that locate a kink (an exit, an edge of the friction band): to 2^−6 of the step.
+/// The force is continuous there, so a step that ends a distance w past the kink errs by the
+/// kink's change of slope times w², not w.
+pub const KINK_BISECTIONS: usize = 6;
 
 /// The most switches located in one step; a step with more takes the rest in one piece.
 pub const MAX_SWITCHES_PER_STEP: usize = 4;
@@ -82,6 +89,16 @@ impl Regime {
         self.loaded.sort_unstable();
     }
 
+    /// Whether `after` loads a pair this regime does not (an entry).
+    fn has_entry_in(&self, after: &Regime) -> bool {
+        let key = |&(p, g, back, _): &(i32, i32, bool, i8)| (p, g, back);
+        after
+            .loaded
+            .iter()
+            .map(key)
+            .any(|k| !self.loaded.iter().map(key).any(|k0| k0 == k))
+    }
+
     /// The pairs loaded in `after` that this regime has not loaded (their entries), into
     /// `out`.
     fn entering(&self, after: &Regime, out: &mut Vec<(i32, i32, bool)>) {
@@ -123,6 +140,8 @@ pub struct SwitchedRk4<'a> {
     start: Option<State>,
     regime_start: Regime,
     regime_end: Regime,
+    /// The regime just after the switch being located ([`Self::locate`]).
+    regime_after: Regime,
     /// Pairs that enter at the switch being stepped to.
     entering: Vec<(i32, i32, bool)>,
     switches: u64,
@@ -138,6 +157,7 @@ impl<'a> SwitchedRk4<'a> {
             start: None,
             regime_start: Regime::default(),
             regime_end: Regime::default(),
+            regime_after: Regime::default(),
             entering: Vec::new(),
             switches: 0,
             evaluations: 0,
@@ -188,15 +208,9 @@ impl<'a> SwitchedRk4<'a> {
                 break;
             }
             let (y1, k1) = (*y, self.k1);
-            let s = self.locate(
-                t + done,
-                left,
-                [&y0, &k0, &y1, &k1],
-                LOCATE_BISECTIONS,
-                scale,
-            )?;
+            let s = self.locate(t + done, left, [&y0, &k0, &y1, &k1], scale)?;
             if s >= 1.0 {
-                // The switch lies within the last 2^−LOCATE_BISECTIONS of the step.
+                // The switch lies within the last bisection bracket of the step.
                 self.evaluate_start(t + dt, y)?;
                 break;
             }
@@ -235,17 +249,21 @@ impl<'a> SwitchedRk4<'a> {
 
     /// The fraction of the step [t_a, t_a + h] just taken at which its regime first differs from
     /// `regime_start`: the upper end of the bisection bracket on the step's Hermite interpolant
-    /// `[y0, k0, y1, k1]`.
+    /// `[y0, k0, y1, k1]`, to 2^−[`KINK_BISECTIONS`] of the step, or 2^−[`ENTRY_BISECTIONS`]
+    /// while the regime there has an entry. That regime is left in `regime_after`.
     fn locate(
         &mut self,
         t_a: f64,
         h: f64,
         [y0, k0, y1, k1]: [&State; 4],
-        bisections: usize,
         scale: f64,
     ) -> Result<f64> {
+        self.regime_after.clone_from(&self.regime_end);
         let (mut lo, mut hi) = (0.0f64, 1.0f64);
-        for _ in 0..bisections {
+        for bisection in 0..ENTRY_BISECTIONS {
+            if bisection >= KINK_BISECTIONS && !self.regime_start.has_entry_in(&self.regime_after) {
+                break;
+            }
             let mid = 0.5 * (lo + hi);
             let y_mid = hermite(y0, k0, y1, k1, h, mid);
             self.train.evaluate(t_a + mid * h, &y_mid)?;
@@ -255,6 +273,7 @@ impl<'a> SwitchedRk4<'a> {
                 lo = mid;
             } else {
                 hi = mid;
+                self.regime_after.clone_from(&self.regime_end);
             }
         }
         Ok(hi)
