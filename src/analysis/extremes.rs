@@ -2,7 +2,7 @@
 //! and the largest tooth force), from the samples at the grid times t_k = k Δt.
 //!
 //! A sampled maximum misses the true one by up to ≈ (ω Δt)²/8 of the amplitude of a component at
-//! ω: 0.3 % of the amplitude at the stiffest mode (≈ 3.4e4 rad/s) for a 10 µs step. Where a
+//! ω: 1.4 % of the amplitude at the stiffest mode (≈ 3.4e4 rad/s) for a 10 µs step. Where a
 //! sample is a local extreme of its two neighbours, the vertex of the parabola through the three
 //! (for a sinusoid the error falls as Δt⁴: 4.5e-4 of the amplitude at 20 samples per
 //! period, against 2.5 % sampled) counts as a candidate as well, so the extreme reported is
@@ -104,7 +104,7 @@ mod tests {
     #[test]
     fn a_sampled_sine_s_peak_to_peak_is_found_to_fourth_order() {
         // sin(ωt) sampled at 20 points per period, over phases of the grid: the samples alone
-        // miss the peak-to-peak 2 by up to 2(1 − cos(π/20)) = 2.5 %, the vertices by 4.5e-4.
+        // miss the peak-to-peak 2 by up to 2(1 − cos(π/20)) = 0.025, the vertices by 4.5e-4.
         let (mut worst, mut worst_sampled) = (0.0f64, 0.0f64);
         for j in 0..20 {
             let phase = f64::from(j) / 20.0;

@@ -16,15 +16,16 @@
 //! [`SwitchedRk4`] reads the [`Regime`] (which pairs carry load, and on which side of the
 //! friction band each slides) at both ends of every step. Where the two differ, the first switch
 //! is located on the step's cubic Hermite interpolant by bisection (to 2^−[`ENTRY_BISECTIONS`]
-//! of the step for an entry, 2^−[`KINK_BISECTIONS`] for a kink), the step is redone up to the switch and continued from there, until the rest of
-//! the step holds no switch. The piece up to an entry ends just past it, so its last stage would
-//! see the damping jump (an error of a sixth of the piece times the jump, as large as the
-//! unsplit step's): the entering pairs are held before their entry for that piece
-//! ([`GearTrain::continue_before_entry`]), the smooth continuation of the regime before. An exit
-//! and the band's edges are kinks, continuous, and need no continuation. (With v_ε = 0 the
-//! friction sign itself jumps at Δv_f = 0; that jump is located but not continued.) The evaluation at the end of
-//! every step is the first stage of the next (first same as last), so a step without a switch
-//! costs the four evaluations of a plain RK4 step.
+//! of the step for an entry, 2^−[`KINK_BISECTIONS`] for a kink), the step is redone up to the
+//! switch and continued from there, until the rest of the step holds no switch. The piece up to
+//! an entry ends just past it, so its last stage would see the damping jump (an error of a sixth
+//! of the piece times the jump, as large as the unsplit step's): the entering pairs are held
+//! before their entry for that piece ([`GearTrain::continue_before_entry`]), the smooth
+//! continuation of the regime before. An exit and the band's edges are kinks, continuous, and
+//! need no continuation. (With v_ε = 0 the friction sign itself jumps at Δv_f = 0; that jump is
+//! located but not continued.) The evaluation at the end of every step is the first stage of the
+//! next (first same as last), so a step without a switch costs the four evaluations of a plain
+//! RK4 step.
 
 use super::equations::{Forces, GearTrain};
 use super::integrator::Rk4;
@@ -33,10 +34,10 @@ use crate::error::Result;
 
 /// Bisections that locate an entry inside a step: to 2^−12 ≈ 2.4e-4 of the step (2.4 ns at
 /// 10 µs). Between the entry and the located point the entering pair is held before its entry,
-/// so the error is the damping jump times that distance; and the switch time moves continuously
-/// enough with the state that the located steps add no cycle-to-cycle jitter a steady-state
-/// criterion of 1e-3 would see (with 8 bisections the paper sweep's strict reference run
-/// needed twice the cycles).
+/// so the error is the damping jump times that distance, and the located time moves with the
+/// state in steps fine enough to leave no cycle-to-cycle jitter a steady-state criterion of 1e-3
+/// would see (with 8 bisections for every switch and no continuation, the paper sweep's strict
+/// reference run needed twice the cycles).
 pub const ENTRY_BISECTIONS: usize = 12;
 
 /// Bisections that locate a kink (an exit, an edge of the friction band): to 2^−6 of the step.
