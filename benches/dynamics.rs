@@ -156,8 +156,9 @@ fn one_mesh_cycle(c: &mut Criterion) {
 }
 
 /// Ten mesh cycles at 2000 rpm as a run steps them (`integrate_cycles`: the run's default time
-/// step and its per-step checks), FE model, from the run's start state;
-/// one cycle is a tenth of the figure.
+/// step, its steps stopping at the force switches, and its per-step checks), FE model, from the
+/// run's start state, for the ideal pair and the tip-relief preset; one cycle is a tenth of the
+/// figure.
 fn run_stepping(c: &mut Criterion) {
     use gearscope::analysis::steady_state::{integrate_cycles, start_state, RunSettings};
     let params = Params::default();
@@ -171,6 +172,25 @@ fn run_stepping(c: &mut Criterion) {
     c.bench_function(
         "ten mesh cycles at 2000 rpm, FE model, the run's stepping",
         |b| b.iter(|| integrate_cycles(&fe, &params, &settings, y0, 10).expect("cycles")),
+    );
+    let relieved = tip_relieved();
+    let fe_relieved = gearscope::compliance::FeMesh::new(
+        &relieved,
+        &gearscope::compliance::ComplianceSettings::default(),
+    )
+    .expect("FE model");
+    let y0 = start_state(
+        &fe_relieved,
+        &relieved,
+        &settings,
+        settings.rpm * TAU / 60.0,
+    )
+    .expect("start");
+    c.bench_function(
+        "ten mesh cycles at 2000 rpm, FE model, tip relief, the run's stepping",
+        |b| {
+            b.iter(|| integrate_cycles(&fe_relieved, &relieved, &settings, y0, 10).expect("cycles"))
+        },
     );
 }
 

@@ -399,6 +399,9 @@ struct CandidateWindow {
     margin: f64,
     /// How a modified pair's contact is located.
     method: modified::Method,
+    /// Only the deepest contact is wanted: a modified search may skip the pairs that cannot be
+    /// deeper than one it has found ([`back_flank_clearance`]).
+    deepest_only: bool,
 }
 
 impl CandidateWindow {
@@ -408,15 +411,17 @@ impl CandidateWindow {
             padding_pitches: FIND_PADDING_PITCHES,
             margin,
             method: modified::Method::Fast,
+            deepest_only: false,
         }
     }
-    /// Every pair with a point on both flanks, up to a whole pitch past the tips
-    /// ([`back_flank_clearance`]).
-    fn every_pair() -> Self {
+    /// The deepest of every pair with a point on both flanks, up to a whole pitch past the
+    /// tips ([`back_flank_clearance`]).
+    fn deepest_of_every_pair() -> Self {
         Self {
             padding_pitches: 1.0,
             margin: 1.0,
             method: modified::Method::Fast,
+            deepest_only: true,
         }
     }
 }
@@ -537,6 +542,7 @@ enum TipOf {
     Gear,
 }
 
+#[derive(Clone, Copy)]
 struct Geometric {
     kind: ContactKind,
     overlap: f64,
@@ -631,8 +637,8 @@ pub fn back_flank_clearance(
 ) -> f64 {
     let m = kin.back_flank_mirror(gamma_pinion, gamma_gear, deflection);
     let mut worst = f64::NEG_INFINITY;
-    // Every candidate pair on the flanks (the margin of 1 m admits all).
-    let window = CandidateWindow::every_pair();
+    // Every candidate pair on the flanks (the margin of 1 m admits all); only the deepest counts.
+    let window = CandidateWindow::deepest_of_every_pair();
     search(
         kin,
         m.gamma_pinion,
@@ -740,6 +746,7 @@ mod tests {
             padding_pitches,
             margin,
             method: modified::Method::Fast,
+            deepest_only: false,
         };
         search(
             kin,
@@ -750,6 +757,95 @@ mod tests {
             |c, teeth, geo| out.push(contact(c, teeth, &geo)),
         );
         out
+    }
+
+    #[test]
+    fn the_deepest_only_search_of_modified_flanks_finds_the_deepest_of_every_pair_bit_for_bit() {
+        // back_flank_clearance skips the modified pairs whose bound cannot beat the deepest
+        // found. Against every pair searched, over a mesh cycle in fine steps, gear lags from
+        // separated teeth to deep overlap and three deflections, on parabolic tip and root
+        // reliefs with pitch deviations, flank offsets and an eccentricity: the same deepest
+        // overlap, bit for bit, and the skip does skip.
+        use crate::geometry::modification::{Relief, ReliefShape, ToothValues};
+        let mut params = Params::default();
+        let teeth = [params.pinion.teeth, params.gear.teeth];
+        for (k, m) in [
+            &mut params.pinion.modification,
+            &mut params.gear.modification,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            m.tip_relief = Relief {
+                amount: 20e-6,
+                roll_length: 6e-3,
+                shape: ReliefShape::Parabolic,
+            };
+            m.root_relief = Relief {
+                amount: 8e-6,
+                roll_length: 3e-3,
+                shape: ReliefShape::Linear,
+            };
+            let n = teeth[k] as usize;
+            let pitch: Vec<f64> = (0..n).map(|i| 3e-6 * ((i * 7 % 5) as f64 - 2.0)).collect();
+            let offsets: Vec<f64> = (0..n).map(|i| if i == 3 { 10e-6 } else { 0.0 }).collect();
+            m.pitch_deviations = ToothValues::new(&pitch).unwrap();
+            m.flank_offsets = ToothValues::new(&offsets).unwrap();
+            m.eccentricity = 15e-6;
+            m.eccentricity_phase = 0.7;
+        }
+        let kin = MeshKinematics::new(&GearPair::new(&params)).unwrap();
+        let pitch = kin.p.pitch_angle;
+        let g_g = kin.g.base;
+        let deflections = [
+            BearingDeflection::default(),
+            BearingDeflection {
+                pinion_x: 3e-5,
+                pinion_y: -2e-5,
+                gear_x: -1e-5,
+                gear_y: 4e-5,
+            },
+            BearingDeflection {
+                pinion_x: -2e-4,
+                pinion_y: 2e-4,
+                gear_x: 2e-4,
+                gear_y: -2e-4,
+            },
+        ];
+        let deepest = |window: CandidateWindow, gamma: (f64, f64), d: &BearingDeflection| {
+            let (mut worst, mut located) = (f64::NEG_INFINITY, 0usize);
+            search(&kin, gamma.0, gamma.1, d, window, |_, _, geo| {
+                worst = worst.max(geo.overlap);
+                located += 1;
+            });
+            (worst, located)
+        };
+        let every = CandidateWindow {
+            deepest_only: false,
+            ..CandidateWindow::deepest_of_every_pair()
+        };
+        let (mut located_all, mut located_deepest) = (0usize, 0usize);
+        for i in 0..600 {
+            let gamma_p = -pitch + 2.0 * pitch * f64::from(i) / 600.0;
+            for lag in [-4e-4, -2e-5, 0.0, 3e-5, 2e-4] {
+                let gamma = (gamma_p, kin.rigid_gear_angle(gamma_p) + lag / g_g);
+                for d in &deflections {
+                    let (a, na) = deepest(every, gamma, d);
+                    let (b, nb) = deepest(CandidateWindow::deepest_of_every_pair(), gamma, d);
+                    assert_eq!(
+                        a.to_bits(),
+                        b.to_bits(),
+                        "Γ_p = {gamma_p}, lag {lag} m, {d:?}"
+                    );
+                    located_all += na;
+                    located_deepest += nb;
+                }
+            }
+        }
+        assert!(
+            2 * located_deepest < located_all,
+            "{located_deepest} of {located_all} pairs located"
+        );
     }
 
     #[test]

@@ -154,7 +154,9 @@ pub(super) fn search(
     let tangent_p = [c.cp[0] + p.base * cos_phi, c.cp[1] + p.base * sin_phi];
     let tangent_g = [c.cg[0] - g.base * cos_phi, c.cg[1] - g.base * sin_phi];
     let profiled = m.p.profile_range + m.g.profile_range > 0.0;
-    for kl in k_lo..=k_hi {
+    // The candidate pair kl: its teeth, flank angles and offsets, its ideal contact and the
+    // bound on its modified overlap (none where it has no point on both flanks).
+    let candidate = |kl: i64| -> Option<Candidate> {
         let rho_p0 = base_p + kl as f64 * p.base_pitch;
         let jl = ((rho_p0 + base_g - c.length) / g.base_pitch).round() as i64;
         let rho_g0 = base_g - jl as f64 * g.base_pitch;
@@ -202,31 +204,94 @@ pub(super) fn search(
         } else {
             (None, None)
         };
-        let Some(ideal) = ideal else { continue };
+        let ideal = ideal?;
         // No modified overlap can exceed the ideal one less the smallest removals.
         let bound = ideal.overlap - m.min_removal[0] - m.min_removal[1];
-        if bound.is_nan() || bound <= -margin {
-            continue;
-        }
+        (!bound.is_nan() && bound > -margin).then_some(Candidate {
+            teeth: (pinion_tooth, gear_tooth),
+            angles: [angle_p, angle_g],
+            offsets,
+            ideal,
+            tip,
+            bound,
+        })
+    };
+    // Its modified contact, if within the margin.
+    let modified = |k: &Candidate| -> Option<Geometric> {
         let geo = if profiled {
-            let a = match tip {
+            let a = match k.tip {
                 Some(TipOf::Gear) => Member::Gear,
                 _ => Member::Pinion,
             };
             let angles = match a {
-                Member::Pinion => [angle_p, angle_g],
-                Member::Gear => [angle_g, angle_p],
+                Member::Pinion => k.angles,
+                Member::Gear => [k.angles[1], k.angles[0]],
             };
-            refine(kin, m, &c, a, angles, offsets, &ideal, window.method)
+            refine(kin, m, &c, a, angles, k.offsets, &k.ideal, window.method)
         } else {
-            Some(offset_only(&ideal, offsets))
-        };
-        let Some(geo) = geo else { continue };
-        if geo.overlap.is_nan() || geo.overlap <= -margin {
-            continue;
+            Some(offset_only(&k.ideal, k.offsets))
+        }?;
+        (!geo.overlap.is_nan() && geo.overlap > -margin).then_some(geo)
+    };
+    if window.deepest_only {
+        // Only the deepest contact matters: the candidates in the order of their bounds, and
+        // none whose bound does not exceed the deepest overlap found (it cannot be deeper).
+        let mut found = [None; MAX_DEEPEST_CANDIDATES];
+        let mut count = 0;
+        for kl in k_lo..=k_hi {
+            if let Some(k) = candidate(kl) {
+                if count == MAX_DEEPEST_CANDIDATES {
+                    // More candidates than the array holds: take this one now, unsorted.
+                    if let Some(geo) = modified(&k) {
+                        emit(&c, k.teeth, geo);
+                    }
+                    continue;
+                }
+                found[count] = Some(k);
+                count += 1;
+            }
         }
-        emit(&c, (pinion_tooth, gear_tooth), geo);
+        let found = &mut found[..count];
+        found.sort_by(|a, b| {
+            let bound = |k: &Option<Candidate>| k.as_ref().map_or(f64::NEG_INFINITY, |k| k.bound);
+            bound(b).total_cmp(&bound(a))
+        });
+        let mut deepest = f64::NEG_INFINITY;
+        for k in found.iter().flatten() {
+            if k.bound <= deepest {
+                break;
+            }
+            if let Some(geo) = modified(k) {
+                deepest = deepest.max(geo.overlap);
+                emit(&c, k.teeth, geo);
+            }
+        }
+        return;
     }
+    for kl in k_lo..=k_hi {
+        let Some(k) = candidate(kl) else { continue };
+        if let Some(geo) = modified(&k) {
+            emit(&c, k.teeth, geo);
+        }
+    }
+}
+
+/// The most candidate pairs [`search`] sorts by their bound when only the deepest contact is
+/// asked for (a whole pitch past each tip holds about four for the paper's pair).
+const MAX_DEEPEST_CANDIDATES: usize = 16;
+
+/// A candidate pair of [`search`] before its modified contact is located.
+#[derive(Clone, Copy)]
+struct Candidate {
+    teeth: Teeth,
+    /// World angles of the pinion's and the gear's tooth, pitch deviations included [rad].
+    angles: [f64; 2],
+    /// Flank offsets of the two teeth [m].
+    offsets: [f64; 2],
+    ideal: Geometric,
+    tip: Option<TipOf>,
+    /// No modified overlap of the pair exceeds this [m].
+    bound: f64,
 }
 
 /// The ideal contact with each flank moved back by its tooth's offset along the normal.
