@@ -733,6 +733,26 @@ mod tests {
     use super::*;
     use crate::params::Params;
 
+    /// Bearing deflections for the search tests: none, a few tens of µm, and `large` [m] on
+    /// every component in alternating directions.
+    fn test_deflections(large: f64) -> [BearingDeflection; 3] {
+        [
+            BearingDeflection::default(),
+            BearingDeflection {
+                pinion_x: 3e-5,
+                pinion_y: -2e-5,
+                gear_x: -1e-5,
+                gear_y: 4e-5,
+            },
+            BearingDeflection {
+                pinion_x: -large,
+                pinion_y: large,
+                gear_x: large,
+                gear_y: -large,
+            },
+        ]
+    }
+
     /// The contacts of a search visiting candidates up to `padding_pitches` past the tips.
     fn contacts_with_padding(
         kin: &MeshKinematics,
@@ -797,21 +817,7 @@ mod tests {
         let kin = MeshKinematics::new(&GearPair::new(&params)).unwrap();
         let pitch = kin.p.pitch_angle;
         let g_g = kin.g.base;
-        let deflections = [
-            BearingDeflection::default(),
-            BearingDeflection {
-                pinion_x: 3e-5,
-                pinion_y: -2e-5,
-                gear_x: -1e-5,
-                gear_y: 4e-5,
-            },
-            BearingDeflection {
-                pinion_x: -2e-4,
-                pinion_y: 2e-4,
-                gear_x: 2e-4,
-                gear_y: -2e-4,
-            },
-        ];
+        let deflections = test_deflections(2e-4);
         let deepest = |window: CandidateWindow, gamma: (f64, f64), d: &BearingDeflection| {
             let (mut worst, mut located) = (f64::NEG_INFINITY, 0usize);
             search(&kin, gamma.0, gamma.1, d, window, |_, _, geo| {
@@ -859,21 +865,7 @@ mod tests {
         let kin = MeshKinematics::new(&GearPair::new(&params)).unwrap();
         let pitch = kin.p.pitch_angle;
         let g_g = kin.g.base;
-        let deflections = [
-            BearingDeflection::default(),
-            BearingDeflection {
-                pinion_x: 3e-5,
-                pinion_y: -2e-5,
-                gear_x: -1e-5,
-                gear_y: 4e-5,
-            },
-            BearingDeflection {
-                pinion_x: -5e-4,
-                pinion_y: 5e-4,
-                gear_x: 5e-4,
-                gear_y: -5e-4,
-            },
-        ];
+        let deflections = test_deflections(5e-4);
         let (mut compared, mut tips, mut missed_by_too_narrow) = (0usize, 0usize, 0usize);
         for i in 0..4000 {
             let gamma_p = -pitch + 2.0 * pitch * f64::from(i) / 4000.0;

@@ -90,28 +90,26 @@ impl Regime {
         self.loaded.sort_unstable();
     }
 
-    /// Whether `after` loads a pair this regime does not (an entry).
-    fn has_entry_in(&self, after: &Regime) -> bool {
+    /// The pairs (pinion tooth, gear tooth, back flank) loaded in `after` that this regime has
+    /// not loaded: their entries.
+    fn entries<'r>(&'r self, after: &'r Regime) -> impl Iterator<Item = (i32, i32, bool)> + 'r {
         let key = |&(p, g, back, _): &(i32, i32, bool, i8)| (p, g, back);
         after
             .loaded
             .iter()
             .map(key)
-            .any(|k| !self.loaded.iter().map(key).any(|k0| k0 == k))
+            .filter(move |k| !self.loaded.iter().map(key).any(|k0| k0 == *k))
     }
 
-    /// The pairs loaded in `after` that this regime has not loaded (their entries), into
-    /// `out`.
+    /// Whether `after` loads a pair this regime does not (an entry).
+    fn has_entry_in(&self, after: &Regime) -> bool {
+        self.entries(after).next().is_some()
+    }
+
+    /// The entries of `after` ([`Self::entries`]) into `out`.
     fn entering(&self, after: &Regime, out: &mut Vec<(i32, i32, bool)>) {
-        let key = |&(p, g, back, _): &(i32, i32, bool, i8)| (p, g, back);
         out.clear();
-        out.extend(
-            after
-                .loaded
-                .iter()
-                .map(key)
-                .filter(|k| !self.loaded.iter().map(key).any(|k0| k0 == *k)),
-        );
+        out.extend(self.entries(after));
     }
 }
 

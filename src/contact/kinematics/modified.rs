@@ -252,10 +252,9 @@ pub(super) fn search(
             }
         }
         let found = &mut found[..count];
-        found.sort_by(|a, b| {
-            let bound = |k: &Option<Candidate>| k.as_ref().map_or(f64::NEG_INFINITY, |k| k.bound);
-            bound(b).total_cmp(&bound(a))
-        });
+        // Only the first `count` are filled.
+        let bound = |k: &Option<Candidate>| k.map_or(f64::NEG_INFINITY, |k| k.bound);
+        found.sort_by(|a, b| bound(b).total_cmp(&bound(a)));
         let mut deepest = f64::NEG_INFINITY;
         for k in found.iter().flatten() {
             if k.bound <= deepest {
