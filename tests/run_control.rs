@@ -190,8 +190,13 @@ fn the_static_mesh_reproduces_the_numbers_of_the_code_before_the_refactor() {
                 .sum::<f64>(),
             rows.iter().map(|r| r.residual).fold(0.0, f64::max),
         ];
-        // The largest residual (index 5, ≈ 5e-11 m) is round-off of the solve itself.
-        assert_close("static_mesh", &got, &reference, &[(5, 1e-11)]);
+        // The largest residual (index 5, ≈ 5e-11) is round-off of the solve itself, which a
+        // change of rounding in the contact search moves (4.9e-11 → 6.1e-11 with the search's
+        // tangent directions formed without trigonometry): it must stay below the solve's
+        // tolerance, 1e-10, as both do.
+        let tolerance = StaticSettings::default().tolerance;
+        assert!(got[5] < tolerance, "largest residual {:e}", got[5]);
+        assert_close("static_mesh", &got, &reference, &[(5, tolerance)]);
     }
 }
 

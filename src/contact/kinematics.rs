@@ -28,7 +28,7 @@
 
 use super::frames::{gear_deflection_world, pinion_deflection_world};
 use super::{BearingDeflection, Contact, ContactKind};
-use crate::geometry::profile::{rotate, unit};
+use crate::geometry::profile::rotate;
 use crate::geometry::{GearPair, ToothProfile};
 use crate::Result;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -234,6 +234,12 @@ struct Centres {
     /// Pinion base tangent angle φ_p of the involute normal, and its length a sin α.
     phi: f64,
     length: f64,
+    /// Pressure angle α at the deflected centres (eq 5): cos α = (g_p + g_g)/a.
+    alpha: f64,
+    /// (cos φ_p, sin φ_p), formed from D and α without trigonometry.
+    e_phi: [f64; 2],
+    /// The involute normal n = e(φ_p + π/2) = (sin(α+τ), cos(α+τ)).
+    n_inv: [f64; 2],
 }
 
 fn centres(kin: &MeshKinematics, deflection: &BearingDeflection) -> Option<Centres> {
@@ -258,13 +264,22 @@ fn line_of_centres(
     axis_g: [f64; 2],
 ) -> Option<Centres> {
     let d = [cg[0] - cp[0], cg[1] - cp[1]];
-    let a = d[0].hypot(d[1]);
+    // |D| is a centre distance, far from the range where the squares could overflow.
+    let a = (d[0] * d[0] + d[1] * d[1]).sqrt();
     let sum = kin.p.base + kin.g.base;
     if !(a.is_finite() && a > sum) {
         return None;
     }
     let tau = -d[1].atan2(d[0]);
     let alpha = (sum / a).acos();
+    let length = (a * a - sum * sum).sqrt();
+    // e(φ_p) = e(arg D) e(−α) as complex numbers, with e(arg D) = D/a and
+    // e(−α) = (g_p + g_g, −a sin α)/a.
+    let a2 = a * a;
+    let e_phi = [
+        (d[0] * sum + d[1] * length) / a2,
+        (d[1] * sum - d[0] * length) / a2,
+    ];
     Some(Centres {
         cp,
         cg,
@@ -273,7 +288,10 @@ fn line_of_centres(
         a,
         tau,
         phi: -tau - alpha,
-        length: (a * a - sum * sum).sqrt(),
+        length,
+        alpha,
+        e_phi,
+        n_inv: [-e_phi[1], e_phi[0]],
     })
 }
 
@@ -298,6 +316,9 @@ fn wrap(x: f64) -> f64 {
 /// Tangent from a point `q` to the base circle (centre `c`, radius `g`) along which the circle's
 /// working involutes have their normal: returns the tangent point's polar angle φ, the tangent
 /// length ℓ and the unit direction u = e(φ + π/2) from the tangent point towards `q`.
+///
+/// The tangent point's direction e(φ) is arg w turned back by β, cos β = g/|w|, sin β = ℓ/|w|
+/// (w = q − c), formed without trigonometry; φ ∈ (−π, π] is its angle, and u = (−sin φ, cos φ).
 fn tangent_from(q: [f64; 2], c: [f64; 2], g: f64) -> Option<(f64, f64, [f64; 2])> {
     let w = sub(q, c);
     let d2 = dot(w, w);
@@ -305,8 +326,8 @@ fn tangent_from(q: [f64; 2], c: [f64; 2], g: f64) -> Option<(f64, f64, [f64; 2])
         return None;
     }
     let l = (d2 - g * g).sqrt();
-    let phi = w[1].atan2(w[0]) - l.atan2(g);
-    Some((phi, l, unit(phi + FRAC_PI_2)))
+    let e = [(w[0] * g + w[1] * l) / d2, (w[1] * g - w[0] * l) / d2];
+    Some((e[1].atan2(e[0]), l, [-e[1], e[0]]))
 }
 
 /// Every tooth pair in contact or within `margin` [m] of it (overlap > −margin), for any Γ_p, Γ_g
@@ -439,7 +460,7 @@ fn contact(c: &Centres, (pinion_tooth, gear_tooth): Teeth, geo: &Geometric) -> C
         gear_tooth,
         kind: geo.kind,
         overlap: geo.overlap,
-        normal_angle: geo.n[0].atan2(geo.n[1]) - c.tau,
+        normal_angle: geo.slope - c.tau,
         tau: c.tau,
         center_distance: c.a,
         lever_arm_normal_pinion: cross(dp, geo.n),
@@ -489,50 +510,70 @@ fn search(
     let rho_hi = p.rho_tip + padding;
     let k_lo = ((rho_lo - base_p) / p.base_pitch).ceil() as i64;
     let k_hi = ((rho_hi - base_p) / p.base_pitch).floor() as i64;
-    let n_inv = unit(c.phi + FRAC_PI_2);
+    let n_inv = c.n_inv;
     // The base tangent points T_p = C_p + g_p e(φ_p), T_g = C_g − g_g e(φ_p) of the involute
     // normal: the same for every candidate pair.
-    let (sin_phi, cos_phi) = c.phi.sin_cos();
+    let [cos_phi, sin_phi] = c.e_phi;
     let tangent_p = [c.cp[0] + p.base * cos_phi, c.cp[1] + p.base * sin_phi];
     let tangent_g = [c.cg[0] - g.base * cos_phi, c.cg[1] - g.base * sin_phi];
-    for kl in k_lo..=k_hi {
-        let rho_p = base_p + kl as f64 * p.base_pitch;
-        let jl = ((rho_p + base_g - c.length) / g.base_pitch).round() as i64;
-        let rho_g = base_g - jl as f64 * g.base_pitch;
-        let pinion_tooth = p.physical(kl, np);
-        let gear_tooth = g.physical(jl, ng);
-        let contact = if rho_p > p.rho_end {
-            tip_contact(kin, &c, TipOf::Pinion, ang_p(kl), ang_g(jl), rho_g)
-        } else if rho_g > g.rho_end {
-            tip_contact(kin, &c, TipOf::Gear, ang_g(jl), ang_p(kl), rho_p)
-        } else if rho_p >= p.rho_form && rho_g >= g.rho_form {
-            let xp = [
-                tangent_p[0] + rho_p * n_inv[0],
-                tangent_p[1] + rho_p * n_inv[1],
-            ];
-            let xg = [
-                tangent_g[0] - rho_g * n_inv[0],
-                tangent_g[1] - rho_g * n_inv[1],
-            ];
-            Some(Geometric {
-                kind: ContactKind::InvoluteInvolute,
-                overlap: rho_p + rho_g - c.length,
-                xp,
-                xg,
-                n: n_inv,
-                flank_p: rho_p * rho_p / (2.0 * p.base),
-                flank_g: rho_g * rho_g / (2.0 * g.base),
-                curv_p: rho_p,
-                curv_g: rho_g,
-            })
-        } else {
-            None
-        };
-        let Some(geo) = contact else { continue };
-        if geo.overlap.is_nan() || geo.overlap <= -margin {
-            continue;
+    // The deepest-only search visits the pairs in involute contact first, then only the tip
+    // pairs whose involute overlap could beat the deepest of those: a tip rounding lies inside
+    // the sharp tooth, whose deepest point behind the other flank (involutes of one base circle
+    // are parallel curves) is its involute's point on the common normal, so a tip contact's
+    // overlap is at most its pair's involute overlap ρ_p + ρ_g − a sin α. (A unit test holds
+    // this search to the one that visits every pair, bit for bit.)
+    let passes: &[Option<bool>] = if window.deepest_only {
+        &[Some(false), Some(true)]
+    } else {
+        &[None]
+    };
+    let mut deepest = f64::NEG_INFINITY;
+    for &tips_only in passes {
+        for kl in k_lo..=k_hi {
+            let rho_p = base_p + kl as f64 * p.base_pitch;
+            let jl = ((rho_p + base_g - c.length) / g.base_pitch).round() as i64;
+            let rho_g = base_g - jl as f64 * g.base_pitch;
+            let tip = rho_p > p.rho_end || rho_g > g.rho_end;
+            match tips_only {
+                Some(false) if tip => continue,
+                Some(true) if !tip || rho_p + rho_g - c.length <= deepest => continue,
+                _ => {}
+            }
+            let contact = if rho_p > p.rho_end {
+                tip_contact(kin, &c, TipOf::Pinion, ang_p(kl), ang_g(jl), rho_g)
+            } else if rho_g > g.rho_end {
+                tip_contact(kin, &c, TipOf::Gear, ang_g(jl), ang_p(kl), rho_p)
+            } else if rho_p >= p.rho_form && rho_g >= g.rho_form {
+                let xp = [
+                    tangent_p[0] + rho_p * n_inv[0],
+                    tangent_p[1] + rho_p * n_inv[1],
+                ];
+                let xg = [
+                    tangent_g[0] - rho_g * n_inv[0],
+                    tangent_g[1] - rho_g * n_inv[1],
+                ];
+                Some(Geometric {
+                    kind: ContactKind::InvoluteInvolute,
+                    overlap: rho_p + rho_g - c.length,
+                    xp,
+                    xg,
+                    n: n_inv,
+                    slope: c.alpha + c.tau,
+                    flank_p: rho_p * rho_p / (2.0 * p.base),
+                    flank_g: rho_g * rho_g / (2.0 * g.base),
+                    curv_p: rho_p,
+                    curv_g: rho_g,
+                })
+            } else {
+                None
+            };
+            let Some(geo) = contact else { continue };
+            if geo.overlap.is_nan() || geo.overlap <= -margin {
+                continue;
+            }
+            deepest = deepest.max(geo.overlap);
+            emit(&c, (p.physical(kl, np), g.physical(jl, ng)), geo);
         }
-        emit(&c, (pinion_tooth, gear_tooth), geo);
     }
 }
 
@@ -549,6 +590,9 @@ struct Geometric {
     xp: [f64; 2],
     xg: [f64; 2],
     n: [f64; 2],
+    /// The normal's slope α + τ, n = (sin(α+τ), cos(α+τ)) [rad] (the contact's normal angle
+    /// plus τ), kept where it is known without an arc tangent.
+    slope: f64,
     flank_p: f64,
     flank_g: f64,
     curv_p: f64,
@@ -573,6 +617,8 @@ fn tip_contact(
     let qc = rotate(ts.centre, tip_angle);
     let q = [tip_centre[0] + qc[0], tip_centre[1] + qc[1]];
     let (phi, l, u) = tangent_from(q, flank_centre, fs.base)?;
+    // e(φ) = (u_y, −u_x).
+    let e_phi = [u[1], -u[0]];
     let mut x = flank_angle + fs.eta - phi;
     x -= TAU * ((x - rho_guess / fs.base) / TAU).round();
     let rho = fs.base * x;
@@ -581,12 +627,14 @@ fn tip_contact(
     }
     let overlap = rho + ts.r - l;
     let x_flank = [
-        flank_centre[0] + fs.base * phi.cos() + rho * u[0],
-        flank_centre[1] + fs.base * phi.sin() + rho * u[1],
+        flank_centre[0] + fs.base * e_phi[0] + rho * u[0],
+        flank_centre[1] + fs.base * e_phi[1] + rho * u[1],
     ];
     let x_tip = [q[0] - ts.r * u[0], q[1] - ts.r * u[1]];
-    // The tip's outward normal is −u; its turn from the rounding's start, clockwise positive.
-    let psi = wrap(tip_angle + ts.start_normal - (-u[1]).atan2(-u[0]));
+    // The tip's outward normal is −u, at the world angle θ; its turn from the rounding's
+    // start, clockwise positive.
+    let theta = (-u[1]).atan2(-u[0]);
+    let psi = wrap(tip_angle + ts.start_normal - theta);
     if psi > ts.psi_max {
         return None;
     }
@@ -599,6 +647,8 @@ fn tip_contact(
             xp: x_tip,
             xg: x_flank,
             n: [-u[0], -u[1]],
+            // n = e(θ) = (sin(π/2 − θ), cos(π/2 − θ)).
+            slope: wrap(FRAC_PI_2 - theta),
             flank_p: s_tip,
             flank_g: s_flank,
             curv_p: ts.r,
@@ -610,6 +660,8 @@ fn tip_contact(
             xp: x_flank,
             xg: x_tip,
             n: u,
+            // n = e(θ + π).
+            slope: wrap(-FRAC_PI_2 - theta),
             flank_p: s_flank,
             flank_g: s_tip,
             curv_p: rho,
@@ -779,13 +831,59 @@ mod tests {
         out
     }
 
+    /// The deepest overlap of the deepest-only search against that of the search visiting every
+    /// pair, bit for bit, over two pitches in fine steps, gear lags from separated teeth to deep
+    /// overlap and three deflections; returns the pairs each located and the configurations
+    /// whose deepest contact is a tip rounding's.
+    fn deepest_only_against_every_pair(
+        params: &Params,
+        deflections: &[BearingDeflection],
+    ) -> (usize, usize, usize) {
+        let kin = MeshKinematics::new(&GearPair::new(params)).unwrap();
+        let pitch = kin.p.pitch_angle;
+        let g_g = kin.g.base;
+        let deepest = |window: CandidateWindow, gamma: (f64, f64), d: &BearingDeflection| {
+            let (mut worst, mut located) = (f64::NEG_INFINITY, 0usize);
+            let mut kind = ContactKind::InvoluteInvolute;
+            search(&kin, gamma.0, gamma.1, d, window, |_, _, geo| {
+                if geo.overlap > worst {
+                    (worst, kind) = (geo.overlap, geo.kind);
+                }
+                located += 1;
+            });
+            (worst, located, kind != ContactKind::InvoluteInvolute)
+        };
+        let every = CandidateWindow {
+            deepest_only: false,
+            ..CandidateWindow::deepest_of_every_pair()
+        };
+        let (mut located_all, mut located_deepest, mut tips) = (0usize, 0usize, 0usize);
+        for i in 0..600 {
+            let gamma_p = -pitch + 2.0 * pitch * f64::from(i) / 600.0;
+            for lag in [-4e-4, -2e-5, 0.0, 3e-5, 2e-4, 1e-3] {
+                let gamma = (gamma_p, kin.rigid_gear_angle(gamma_p) + lag / g_g);
+                for d in deflections {
+                    let (a, na, tip) = deepest(every, gamma, d);
+                    let (b, nb, _) = deepest(CandidateWindow::deepest_of_every_pair(), gamma, d);
+                    tips += usize::from(tip);
+                    assert_eq!(
+                        a.to_bits(),
+                        b.to_bits(),
+                        "Γ_p = {gamma_p}, lag {lag} m, {d:?}: {a} against {b}"
+                    );
+                    located_all += na;
+                    located_deepest += nb;
+                }
+            }
+        }
+        (located_all, located_deepest, tips)
+    }
+
     #[test]
     fn the_deepest_only_search_of_modified_flanks_finds_the_deepest_of_every_pair_bit_for_bit() {
         // back_flank_clearance skips the modified pairs whose bound cannot beat the deepest
-        // found. Against every pair searched, over a mesh cycle in fine steps, gear lags from
-        // separated teeth to deep overlap and three deflections, on parabolic tip and root
-        // reliefs with pitch deviations, flank offsets and an eccentricity: the same deepest
-        // overlap, bit for bit, and the skip does skip.
+        // found: parabolic tip and linear root reliefs with pitch deviations, flank offsets and
+        // an eccentricity give the same deepest overlap, and the skip does skip.
         use crate::geometry::modification::{Relief, ReliefShape, ToothValues};
         let mut params = Params::default();
         let teeth = [params.pinion.teeth, params.gear.teeth];
@@ -814,44 +912,35 @@ mod tests {
             m.eccentricity = 15e-6;
             m.eccentricity_phase = 0.7;
         }
-        let kin = MeshKinematics::new(&GearPair::new(&params)).unwrap();
-        let pitch = kin.p.pitch_angle;
-        let g_g = kin.g.base;
-        let deflections = test_deflections(2e-4);
-        let deepest = |window: CandidateWindow, gamma: (f64, f64), d: &BearingDeflection| {
-            let (mut worst, mut located) = (f64::NEG_INFINITY, 0usize);
-            search(&kin, gamma.0, gamma.1, d, window, |_, _, geo| {
-                worst = worst.max(geo.overlap);
-                located += 1;
-            });
-            (worst, located)
-        };
-        let every = CandidateWindow {
-            deepest_only: false,
-            ..CandidateWindow::deepest_of_every_pair()
-        };
-        let (mut located_all, mut located_deepest) = (0usize, 0usize);
-        for i in 0..600 {
-            let gamma_p = -pitch + 2.0 * pitch * f64::from(i) / 600.0;
-            for lag in [-4e-4, -2e-5, 0.0, 3e-5, 2e-4] {
-                let gamma = (gamma_p, kin.rigid_gear_angle(gamma_p) + lag / g_g);
-                for d in &deflections {
-                    let (a, na) = deepest(every, gamma, d);
-                    let (b, nb) = deepest(CandidateWindow::deepest_of_every_pair(), gamma, d);
-                    assert_eq!(
-                        a.to_bits(),
-                        b.to_bits(),
-                        "Γ_p = {gamma_p}, lag {lag} m, {d:?}"
-                    );
-                    located_all += na;
-                    located_deepest += nb;
-                }
-            }
-        }
-        assert!(
-            2 * located_deepest < located_all,
-            "{located_deepest} of {located_all} pairs located"
-        );
+        let (all, deepest, _) = deepest_only_against_every_pair(&params, &test_deflections(2e-4));
+        assert!(2 * deepest < all, "{deepest} of {all} pairs located");
+    }
+
+    #[test]
+    fn the_deepest_only_search_of_ideal_flanks_finds_the_deepest_of_every_pair_bit_for_bit() {
+        // On ideal flanks a tip contact is visited only if its pair's involute overlap could
+        // beat the deepest involute contact. The paper set, and 14/15 shifted teeth with
+        // roundings of 0.3 m pulled 1.6 and 2.4 mm apart (a contact ratio below 1: at some
+        // positions no pair is in involute contact and a tip pair is the deepest), give the
+        // deepest overlap of visiting every pair.
+        let (all, deepest, _) =
+            deepest_only_against_every_pair(&Params::default(), &test_deflections(2e-4));
+        assert!(2 * deepest < all, "{deepest} of {all} pairs located");
+        let mut short = Params::default();
+        short.pinion.teeth = 14;
+        short.gear.teeth = 15;
+        short.pinion.profile_shift = 0.3;
+        short.gear.profile_shift = 0.3;
+        short.geometry.tip_rounding_radius = 0.3 * short.geometry.module;
+        // The centres 1.6 mm and 2.4 mm apart.
+        let apart = [0.8e-3, 1.2e-3].map(|e| BearingDeflection {
+            pinion_y: e,
+            gear_y: e,
+            ..BearingDeflection::default()
+        });
+        let (all, deepest, tips) = deepest_only_against_every_pair(&short, &apart);
+        assert!(deepest < all, "{deepest} of {all} pairs located");
+        assert!(tips > 0, "no position whose deepest contact is a tip's");
     }
 
     #[test]

@@ -38,7 +38,7 @@
 //! approximation that only matters when the backlash closes.
 
 use super::{
-    axes, line_of_centres, tangent_from, tip_contact, unit, CandidateWindow, Centres, Geometric,
+    axes, line_of_centres, tangent_from, tip_contact, CandidateWindow, Centres, Geometric,
     MeshKinematics, Side, Teeth, TipOf,
 };
 use crate::contact::{BearingDeflection, ContactKind};
@@ -46,7 +46,7 @@ use crate::geometry::modification::FlankModifier;
 use crate::geometry::profile::rotate;
 use crate::geometry::{Member, ToothProfile};
 use std::cmp::Ordering;
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::f64::consts::{PI, TAU};
 
 mod exhaustive;
 mod newton;
@@ -149,8 +149,8 @@ pub(super) fn search(
     let rho_hi = p.rho_tip + padding;
     let k_lo = ((rho_lo - base_p) / p.base_pitch).ceil() as i64;
     let k_hi = ((rho_hi - base_p) / p.base_pitch).floor() as i64;
-    let n_inv = unit(c.phi + FRAC_PI_2);
-    let (sin_phi, cos_phi) = c.phi.sin_cos();
+    let n_inv = c.n_inv;
+    let [cos_phi, sin_phi] = c.e_phi;
     let tangent_p = [c.cp[0] + p.base * cos_phi, c.cp[1] + p.base * sin_phi];
     let tangent_g = [c.cg[0] - g.base * cos_phi, c.cg[1] - g.base * sin_phi];
     let profiled = m.p.profile_range + m.g.profile_range > 0.0;
@@ -194,6 +194,7 @@ pub(super) fn search(
                     xp,
                     xg,
                     n: n_inv,
+                    slope: c.alpha + c.tau,
                     flank_p: rho_p * rho_p / (2.0 * p.base),
                     flank_g: rho_g * rho_g / (2.0 * g.base),
                     curv_p: rho_p,
@@ -367,7 +368,7 @@ impl Refinement<'_> {
 
     /// Penetration of a point into B's modified involute, with B's roll length there, the
     /// tangent's polar angle and its direction (B's outward normal).
-    fn penetration(&self, y: [f64; 2]) -> Option<(f64, f64, f64, [f64; 2])> {
+    fn penetration(&self, y: [f64; 2]) -> Option<(f64, f64, [f64; 2])> {
         let fb = &self.pair.fb;
         let g_b = fb.side.base;
         let (phi, l, u) = tangent_from(y, fb.centre, g_b)?;
@@ -375,7 +376,7 @@ impl Refinement<'_> {
         x -= TAU * ((x - self.pair.rho_b0 / g_b) / TAU).round();
         let rho = g_b * x;
         let depth = rho - l - fb.modifier.profile_removal(rho) - fb.offset;
-        Some((depth, rho, phi, u))
+        Some((depth, rho, u))
     }
 
     /// The depth δ(s) of the module docs (−∞ where A's point lies inside B's base circle).
@@ -634,6 +635,7 @@ fn geometric(
             xp: y,
             xg: xb,
             n: [-u[0], -u[1]],
+            slope: (-u[0]).atan2(-u[1]),
             flank_p: s,
             flank_g: s_b,
             curv_p: curv,
@@ -649,6 +651,7 @@ fn geometric(
             xp: xb,
             xg: y,
             n: u,
+            slope: u[0].atan2(u[1]),
             flank_p: s_b,
             flank_g: s,
             curv_p: rho_b,
@@ -662,8 +665,8 @@ fn finish(r: &Refinement, a: Member, s: f64) -> Option<Geometric> {
     let fb = &r.pair.fb;
     let g_b = fb.side.base;
     let (y, curv) = r.point_a(s);
-    let (depth, rho_b, phi, u) = r.penetration(y)?;
-    let e = [phi.cos(), phi.sin()];
+    let (depth, rho_b, u) = r.penetration(y)?;
+    let e = [u[1], -u[0]];
     let removal_b = fb.modifier.profile_removal(rho_b) + fb.offset;
     let xb = [
         fb.centre[0] + g_b * e[0] + (rho_b - removal_b) * u[0],
@@ -689,8 +692,10 @@ mod tests {
     use super::newton::{small_atan, small_sin_cos};
     use super::*;
     use crate::geometry::modification::{Relief, ReliefShape};
+    use crate::geometry::profile::unit;
     use crate::geometry::GearPair;
     use crate::params::Params;
+    use std::f64::consts::FRAC_PI_2;
 
     #[test]
     fn the_local_model_gives_the_exhaustive_depth_and_its_derivatives() {
