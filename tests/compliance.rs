@@ -3,10 +3,13 @@
 //! stresses, the force solve against its own residual and complementarity conditions.
 
 use gearscope::compliance::fe::{FeModel, Mesh};
-use gearscope::compliance::hertz::{compression, half_width, HertzMaterial};
+use gearscope::compliance::hertz::{
+    compression, compression_with_curvature, half_width, HertzMaterial,
+};
 use gearscope::compliance::mesh::{mesh_polygon, PolygonMesh};
 use gearscope::compliance::solve::{
-    solve_contact_forces, ForceSolveSettings, NearContactLaw, MAX_CONTACTS,
+    solve_contact_forces, solve_contact_forces_from, ForceSolveSettings, NearContactLaw,
+    MAX_CONTACTS,
 };
 use gearscope::params::{MaterialParams, PlaneModel};
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -291,6 +294,18 @@ fn hertz_compression_equals_quadrature_of_the_hertz_axis_strains() {
             (du - fd).abs() < 1e-6 * fd,
             "du/d_force {du:e} vs difference {fd:e}"
         );
+        // The second derivative (the force solve's residual estimate) against a central
+        // difference of the first: step 1e-3 F, truncation ~ (1e-3)² relative, rounding
+        // ~ 1e-16 du/(1e-3 F |u″|) ≈ 1e-12.
+        let d2u = compression_with_curvature(force, depth, radius, &hm, face).d2u;
+        let d_force = 1e-3 * force;
+        let fd2 = (compression(force + d_force, depth, radius, &hm, face).1
+            - compression(force - d_force, depth, radius, &hm, face).1)
+            / (2.0 * d_force);
+        assert!(
+            d2u < 0.0 && (d2u - fd2).abs() < 1e-5 * fd2.abs(),
+            "d2u/d_force2 {d2u:e} vs difference {fd2:e}"
+        );
     }
 }
 
@@ -376,6 +391,51 @@ fn three_contacts_share_the_load_and_an_overlapped_but_shielded_one_carries_none
     solve_contact_forces(&delta, &flex, &laws, &ForceSolveSettings::default(), &mut f).unwrap();
     residual_check(&delta, &flex, &f);
     assert_eq!(f[0], 0.0);
+}
+
+#[test]
+fn a_warm_started_solve_meets_eq_30_to_1e_9_and_the_strict_solution() {
+    // Started near its solution (a nearby stage's forces), the solve may end on a Newton step
+    // whose residual it estimates (½ u_c″ ΔF²) instead of evaluating: the residual must still be
+    // within 1e-9 of the overlap, and the forces those of a solve to 1e-13.
+    let mut flex = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
+    let a = [[3.0e-9, 0.8e-9], [0.8e-9, 2.5e-9]];
+    for i in 0..2 {
+        for j in 0..2 {
+            flex[i][j] = a[i][j];
+        }
+    }
+    let laws = [law(); 2];
+    let strict = ForceSolveSettings {
+        relative_tolerance: 1e-13,
+        ..ForceSolveSettings::default()
+    };
+    for delta in [[60e-6, 70e-6], [2e-6, 40e-6], [30e-6, 0.05e-6]] {
+        let mut reference = [0.0; 2];
+        solve_contact_forces(&delta, &flex, &laws, &strict, &mut reference).unwrap();
+        for off in [3e-2, 1e-3, 1e-5, 0.0] {
+            let start = [reference[0] * (1.0 + off), reference[1] * (1.0 - off)];
+            let mut f = [0.0; 2];
+            solve_contact_forces_from(
+                &delta,
+                &flex,
+                &laws,
+                &ForceSolveSettings::default(),
+                &start,
+                &mut f,
+            )
+            .unwrap();
+            residual_check(&delta, &flex, &f);
+            for i in 0..2 {
+                assert!(
+                    (f[i] - reference[i]).abs() <= 1e-8 * reference[i],
+                    "δ {delta:?}, start off by {off}: F_{i} {} against {}",
+                    f[i],
+                    reference[i]
+                );
+            }
+        }
+    }
 }
 
 #[allow(dead_code)]

@@ -50,9 +50,10 @@ pub fn half_width(force: f64, radius: f64, material: &HertzMaterial, face_width:
     (8.0 * force * (1.0 - nu * nu) * radius / (std::f64::consts::PI * e * face_width)).sqrt()
 }
 
-/// The bracket f(t) = asinh t − ν/(1−ν) · t · (√(1+t²) − t), t = h/b, and its derivative.
+/// The bracket f(t) = asinh t − ν/(1−ν) · t · (√(1+t²) − t), t = h/b, and its first two
+/// derivatives.
 #[inline]
-fn bracket(t: f64, nu: f64) -> (f64, f64) {
+fn bracket(t: f64, nu: f64) -> (f64, f64, f64) {
     let k = nu / (1.0 - nu);
     let r = (1.0 + t * t).sqrt();
     // √(1+t²) − t = 1/(√(1+t²) + t) avoids cancellation for large t.
@@ -63,7 +64,10 @@ fn bracket(t: f64, nu: f64) -> (f64, f64) {
     let f = asinh - k * t * g;
     // d/dt [t(√(1+t²) − t)] = √(1+t²) + t²/√(1+t²) − 2t = (√(1+t²) − t)² / √(1+t²)
     let df = 1.0 / r - k * g * g / r;
-    (f, df)
+    // With g′ = −g/r: d/dt (g²/r) = −g² (2r + t)/r³, and d/dt (1/r) = −t/r³.
+    let r3 = r * r * r;
+    let d2f = (-t + k * g * g * (2.0 * r + t)) / r3;
+    (f, df, d2f)
 }
 
 /// u_c(F) [m] of one body at depth h [m] (issue 3 formula), and du_c/dF [m/N].
@@ -77,6 +81,31 @@ pub fn compression(
     material: &HertzMaterial,
     face_width: f64,
 ) -> (f64, f64) {
+    let c = compression_with_curvature(force, depth, radius, material, face_width);
+    (c.u, c.du)
+}
+
+/// u_c, du_c/dF and d²u_c/dF² of [`compression`] at one force.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Compression {
+    /// u_c(F) [m].
+    pub u: f64,
+    /// du_c/dF [m/N].
+    pub du: f64,
+    /// d²u_c/dF² [m/N²]: with t = h/b ∝ F^(−1/2), u_c = c F f(t) gives
+    /// u_c″ = −c t (f′ − t f″)/(4F). Odd extension: u_c″(−F) = −u_c″(F).
+    pub d2u: f64,
+}
+
+/// [`compression`] with its second derivative (the force solve's estimate of the residual a
+/// Newton step leaves, [`super::solve`]).
+pub fn compression_with_curvature(
+    force: f64,
+    depth: f64,
+    radius: f64,
+    material: &HertzMaterial,
+    face_width: f64,
+) -> Compression {
     let f_abs = force.abs();
     let (e, nu) = (material.youngs_modulus, material.poisson_ratio);
     let c = 2.0 * (1.0 - nu * nu) / (std::f64::consts::PI * e * face_width);
@@ -85,9 +114,15 @@ pub fn compression(
     let f_eff = f_abs.max(1e-12);
     let b = half_width(f_eff, radius, material, face_width);
     let t = depth / b;
-    let (f, df) = bracket(t, nu);
+    let (f, df, d2f) = bracket(t, nu);
     let u = c * f_abs * f;
     // dt/dF = −t/(2F) ⇒ du/dF = c [f − (t/2) f'(t)]
     let du = c * (f - 0.5 * t * df);
-    (u.copysign(force), du)
+    // d/dF [f − (t/2) f′] = (dt/dF) (f′/2 − (t/2) f″).
+    let d2u = -c * t * (df - t * d2f) / (4.0 * f_eff);
+    Compression {
+        u: u.copysign(force),
+        du,
+        d2u: if force < 0.0 { -d2u } else { d2u },
+    }
 }

@@ -10,7 +10,7 @@
 //! happens. Everything lives on the stack: no allocation.
 
 use super::error::FeError;
-use super::hertz::{compression, HertzMaterial};
+use super::hertz::{compression, compression_with_curvature, HertzMaterial};
 use crate::{Error, Result};
 
 /// The most contacts one solve handles.
@@ -53,6 +53,31 @@ impl NearContactLaw {
             self.face_width,
         );
         (up + ug, dp + dg)
+    }
+}
+
+impl NearContactLaw {
+    /// u_p,c(F) + u_g,c(F) [m], its derivative [m/N] and its second derivative [m/N²].
+    #[inline]
+    pub fn eval_with_curvature(&self, force: f64) -> (f64, f64, f64) {
+        let p = compression_with_curvature(
+            force,
+            self.depth_pinion,
+            self.radius,
+            &self.material,
+            self.face_width,
+        );
+        if self.depth_gear == self.depth_pinion {
+            return (p.u + p.u, p.du + p.du, p.d2u + p.d2u);
+        }
+        let g = compression_with_curvature(
+            force,
+            self.depth_gear,
+            self.radius,
+            &self.material,
+            self.face_width,
+        );
+        (p.u + g.u, p.du + g.du, p.d2u + g.d2u)
     }
 }
 
@@ -188,7 +213,18 @@ pub fn solve_contact_forces_from(
     })
 }
 
+/// Largest relative size |ΔF_a|/F_a of a Newton step that may end the iteration unchecked
+/// ([`newton_on_active_set`]): below it the third-order term of the residual's Taylor series is
+/// under 1 % of the second-order one that the estimate keeps (u_c‴ ≈ 1.5 u_c″/F).
+const UNCHECKED_STEP_LIMIT: f64 = 1e-2;
+
 /// Newton on G(F_A) = u_c(F_A) + α_AA F_A − δ_A = 0 with F = 0 off the active set.
+///
+/// The flexibility term is linear, so a Newton step ΔF leaves the residual
+/// G_a = u_c,a(F_a + ΔF_a) − u_c,a(F_a) − u_c,a′ ΔF_a = ½ u_c,a″ ΔF_a² + O(ΔF_a³) exactly, up to
+/// rounding. Where that estimate is within half the tolerance (and every step small,
+/// [`UNCHECKED_STEP_LIMIT`]), the step ends the iteration without evaluating the residual once
+/// more: this saves the confirming evaluation that otherwise ends every solve.
 fn newton_on_active_set(
     overlap: &[f64],
     flexibility: &[[f64; MAX_CONTACTS]; MAX_CONTACTS],
@@ -211,10 +247,10 @@ fn newton_on_active_set(
     if n == 0 {
         return Ok(());
     }
+    let mut m = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
     // Start from the linear solve with the Hertz term replaced by its secant at the force the
     // contact would carry alone, unless a previous round left positive forces.
     if (0..n).all(|a| f[idx[a]] <= 0.0) {
-        let mut m = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
         let mut rhs = [0.0; MAX_CONTACTS];
         for a in 0..n {
             let i = idx[a];
@@ -227,33 +263,38 @@ fn newton_on_active_set(
             m[a][a] += secant;
             rhs[a] = overlap[i];
         }
-        dense_solve(&mut m, &mut rhs, n)?;
+        solve_linear(&mut m, &mut rhs, n)?;
         for a in 0..n {
             f[idx[a]] = rhs[a];
         }
     }
-    let residual =
-        |f: &[f64; MAX_CONTACTS], g: &mut [f64; MAX_CONTACTS], d: &mut [f64; MAX_CONTACTS]| {
-            let mut norm = 0.0f64;
-            for a in 0..n {
-                let i = idx[a];
-                let (u, du) = laws[i].eval(f[i]);
-                let s: f64 = (0..n).map(|b| flexibility[i][idx[b]] * f[idx[b]]).sum();
-                g[a] = u + s - overlap[i];
-                d[a] = du;
-                norm = norm.max(g[a].abs());
-            }
-            norm
-        };
-    let delta_scale = (0..n).fold(0.0f64, |m, a| m.max(overlap[idx[a]].abs()));
+    // The residual G, u_c′ and u_c″ at f; returns max |G|.
+    let residual = |f: &[f64; MAX_CONTACTS],
+                    g: &mut [f64; MAX_CONTACTS],
+                    d: &mut [f64; MAX_CONTACTS],
+                    d2: &mut [f64; MAX_CONTACTS]| {
+        let mut norm = 0.0f64;
+        for a in 0..n {
+            let i = idx[a];
+            let (u, du, d2u) = laws[i].eval_with_curvature(f[i]);
+            let s: f64 = (0..n).map(|b| flexibility[i][idx[b]] * f[idx[b]]).sum();
+            g[a] = u + s - overlap[i];
+            d[a] = du;
+            d2[a] = d2u;
+            norm = norm.max(g[a].abs());
+        }
+        norm
+    };
+    let tolerance =
+        settings.relative_tolerance * (0..n).fold(0.0f64, |m, a| m.max(overlap[idx[a]].abs()));
     let mut g = [0.0; MAX_CONTACTS];
     let mut du = [0.0; MAX_CONTACTS];
-    let mut norm = residual(f, &mut g, &mut du);
-    if norm <= settings.relative_tolerance * delta_scale {
+    let mut d2u = [0.0; MAX_CONTACTS];
+    let mut norm = residual(f, &mut g, &mut du, &mut d2u);
+    if norm <= tolerance {
         return Ok(());
     }
     for _ in 0..settings.max_newton_iterations {
-        let mut m = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
         let mut step = [0.0; MAX_CONTACTS];
         for a in 0..n {
             for b in 0..n {
@@ -262,18 +303,31 @@ fn newton_on_active_set(
             m[a][a] += du[a];
             step[a] = -g[a];
         }
-        dense_solve(&mut m, &mut step, n)?;
+        solve_linear(&mut m, &mut step, n)?;
+        // The residual the step leaves (doc above), where every step is small.
+        let left = (0..n).try_fold(0.0f64, |worst, a| {
+            let (fa, da) = (f[idx[a]], step[a]);
+            (fa > 0.0 && da.abs() <= UNCHECKED_STEP_LIMIT * fa)
+                .then(|| worst.max(0.5 * d2u[a].abs() * da * da))
+        });
+        if left.is_some_and(|r| r <= 0.5 * tolerance) {
+            for a in 0..n {
+                f[idx[a]] += step[a];
+            }
+            return Ok(());
+        }
         // Backtracking on the max-norm of the residual.
         let mut lambda = 1.0;
         let mut trial = *f;
         let mut gt = [0.0; MAX_CONTACTS];
         let mut dt = [0.0; MAX_CONTACTS];
+        let mut d2t = [0.0; MAX_CONTACTS];
         let mut nt;
         loop {
             for a in 0..n {
                 trial[idx[a]] = f[idx[a]] + lambda * step[a];
             }
-            nt = residual(&trial, &mut gt, &mut dt);
+            nt = residual(&trial, &mut gt, &mut dt, &mut d2t);
             if nt < norm || lambda < 1e-4 {
                 break;
             }
@@ -282,11 +336,12 @@ fn newton_on_active_set(
         *f = trial;
         g = gt;
         du = dt;
+        d2u = d2t;
         norm = nt;
         if !norm.is_finite() {
             break;
         }
-        if norm <= settings.relative_tolerance * delta_scale {
+        if norm <= tolerance {
             return Ok(());
         }
     }
@@ -295,6 +350,38 @@ fn newton_on_active_set(
         iterations: settings.max_newton_iterations,
         residual: norm,
     })
+}
+
+/// Solves the leading n × n block of `m` for `rhs` (the solution replaces it): one and two
+/// unknowns, the force solve's usual sizes, in closed form, more by [`dense_solve`]. The
+/// matrices here are symmetric positive definite up to the tables' interpolation (α plus a
+/// non-negative diagonal), so Cramer's rule for two is as accurate as elimination.
+fn solve_linear(
+    m: &mut [[f64; MAX_CONTACTS]; MAX_CONTACTS],
+    rhs: &mut [f64; MAX_CONTACTS],
+    n: usize,
+) -> Result<()> {
+    let invertible = |d: f64| d != 0.0 && d.is_finite();
+    match n {
+        1 => {
+            if !invertible(m[0][0]) {
+                return Err(FeError::SingularFlexibility { column: 0 }.into());
+            }
+            rhs[0] /= m[0][0];
+            Ok(())
+        }
+        2 => {
+            let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+            if !invertible(det) {
+                return dense_solve(m, rhs, n);
+            }
+            let (r0, r1) = (rhs[0], rhs[1]);
+            rhs[0] = (r0 * m[1][1] - m[0][1] * r1) / det;
+            rhs[1] = (m[0][0] * r1 - m[1][0] * r0) / det;
+            Ok(())
+        }
+        _ => dense_solve(m, rhs, n),
+    }
 }
 
 /// Gaussian elimination with partial pivoting on the leading n × n block; the solution replaces
