@@ -90,6 +90,19 @@ impl ComplianceSettings {
                 "0 < angle ≤ 30° (Delaunay refinement terminates)",
             ));
         }
+        // A cubic stencil needs four points on the involute and two on the rounding.
+        for (field, points, least) in [
+            ("involute_points", self.involute_points, 4),
+            ("rounding_points", self.rounding_points, 2),
+        ] {
+            if points < least {
+                return Err(Error::out_of_range(
+                    format!("compliance.{field}"),
+                    points,
+                    format!("≥ {least}"),
+                ));
+            }
+        }
         if !(self.contact_margin.is_finite() && self.contact_margin >= 0.0) {
             return Err(Error::out_of_range(
                 "compliance.contact_margin",

@@ -74,11 +74,13 @@ impl FlankGrid {
         }
     }
 
-    /// Cubic stencil at s: grid indices and weights. The involute and the rounding are separate
-    /// pieces (the flexibility has a kink where the normal starts to turn), each with its own
-    /// Catmull–Rom cubic.
+    /// Cubic stencil at s: Catmull–Rom weights on four consecutive grid positions. The
+    /// involute and the rounding are separate pieces (the flexibility has a kink where the
+    /// normal starts to turn), each with its own cubic; at a piece's ends the ghost points fold
+    /// into at most three positions of the piece, and the window holds them with a zero weight
+    /// beside (on a neighbouring position of the grid, which then counts nothing).
     #[inline]
-    pub fn stencil(&self, s: f64) -> ([usize; 4], [f64; 4]) {
+    pub fn stencil(&self, s: f64) -> Stencil {
         let u = self.coordinate(s);
         let ni = self.involute_points - 1;
         let (offset, len, local) = if u <= ni as f64 {
@@ -86,9 +88,22 @@ impl FlankGrid {
         } else {
             (ni, self.rounding_points, u - ni as f64)
         };
-        let (mut idx, w) = cubic_stencil(local, len);
-        idx.iter_mut().for_each(|i| *i += offset);
-        (idx, w)
+        match cubic_stencil(local, len) {
+            Ok((first, weight)) => Stencil {
+                first: offset + first,
+                weight,
+            },
+            Err((idx, w)) => {
+                // The folded points lie within four consecutive positions of the piece.
+                let low = offset + idx.iter().copied().min().unwrap_or(0);
+                let first = low.min(self.len().saturating_sub(4));
+                let mut weight = [0.0; 4];
+                for (i, w) in idx.iter().zip(w) {
+                    weight[offset + i - first] += w;
+                }
+                Stencil { first, weight }
+            }
+        }
     }
 
     /// Continuous grid coordinate u(s) (piecewise linear, u = i at position i), clamped to the grid.
@@ -105,12 +120,15 @@ impl FlankGrid {
     }
 }
 
-/// Catmull–Rom weights of the 4 points around u ∈ [i, i+1] (index of the first = i − 1),
-/// with linearly extrapolated ghost points at the ends. Returns (first index, weights over
-/// indices first..first+4 after folding ghosts in).
+/// Catmull–Rom weights of the 4 points around u ∈ [i, i+1] of a piece of n points, with
+/// linearly extrapolated ghost points at the ends: Ok(first index i − 1, weights) inside the
+/// piece, Err(indices, weights) with the ghosts folded in ([`fold_ghosts`]) at its ends.
 #[inline]
-fn cubic_stencil(u: f64, n: usize) -> ([usize; 4], [f64; 4]) {
-    let i = (u.floor() as usize).min(n - 2);
+#[allow(clippy::type_complexity)]
+fn cubic_stencil(u: f64, n: usize) -> Result<(usize, [f64; 4]), ([usize; 4], [f64; 4])> {
+    // u ≥ 0 ([`FlankGrid::coordinate`] clamps it; NaN gives 0 either way): truncation is the
+    // floor, without its library call.
+    let i = (u as usize).min(n - 2);
     let t = u - i as f64;
     let (t2, t3) = (t * t, t * t * t);
     let w = [
@@ -122,9 +140,9 @@ fn cubic_stencil(u: f64, n: usize) -> ([usize; 4], [f64; 4]) {
     if i >= 1 && i + 2 < n {
         // Interior: the four points i − 1 ..= i + 2 exist, no ghost to fold in (the general
         // path below gives the same indices and weights).
-        return ([i - 1, i, i + 1, i + 2], w);
+        return Ok((i - 1, w));
     }
-    fold_ghosts(i, w, n)
+    Err(fold_ghosts(i, w, n))
 }
 
 /// The end intervals of [`cubic_stencil`]: ghosts p_{-1} = 2 p_0 − p_1, p_n = 2 p_{n−1} − p_{n−2}
@@ -162,12 +180,13 @@ fn fold_ghosts(i: usize, w: [f64; 4], n: usize) -> ([usize; 4], [f64; 4]) {
     (idx, wt)
 }
 
-/// The interpolation stencil of one flank position s: the grid indices and the Catmull–Rom
-/// weights of [`FlankGrid::stencil`]. A contact's stencil is computed once per force solve and
-/// serves every table entry of that contact (as load and as evaluation point).
+/// The interpolation stencil of one flank position s: the Catmull–Rom weights of
+/// [`FlankGrid::stencil`] on the grid positions `first .. first + 4`. A contact's stencil is
+/// computed once per force solve and serves every table entry of that contact (as load and as
+/// evaluation point).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Stencil {
-    pub index: [usize; 4],
+    pub first: usize,
     pub weight: [f64; 4],
 }
 
@@ -204,8 +223,7 @@ impl FlexibilityTable {
     /// The interpolation stencil at the flank position s [m] ([`FlankGrid::stencil`]).
     #[inline]
     pub fn stencil(&self, s: f64) -> Stencil {
-        let (index, weight) = self.grid.stencil(s);
-        Stencil { index, weight }
+        self.grid.stencil(s)
     }
 
     /// [`Self::flexibility`] from the stencils of s_load and s_eval [m/N].
@@ -220,13 +238,13 @@ impl FlexibilityTable {
             _ => return 0.0,
         };
         let n = self.grid.len();
-        let (il, wl) = (&load.index, &load.weight);
-        let (ie, we) = (&eval.index, &eval.weight);
+        let (wl, we) = (&load.weight, &eval.weight);
         let mut v = 0.0;
-        for a in 0..4 {
-            for b in 0..4 {
-                v += wl[a] * we[b] * data[il[a] * n + ie[b]];
-            }
+        for (a, wa) in wl.iter().enumerate() {
+            // Row `first + a` of the loads, its four evaluation columns (one bounds check).
+            let start = (load.first + a) * n + eval.first;
+            let row = &data[start..start + 4];
+            v += wa * (we[0] * row[0] + we[1] * row[1] + we[2] * row[2] + we[3] * row[3]);
         }
         v
     }
@@ -235,9 +253,9 @@ impl FlexibilityTable {
     #[inline]
     pub fn self_flexibility_at(&self, at: &Stencil) -> f64 {
         let n = self.grid.len();
-        let (i, w) = (&at.index, &at.weight);
+        let w = &at.weight;
         (0..4)
-            .map(|a| w[a] * self.loaded_tooth[i[a] * n + i[a]])
+            .map(|a| w[a] * self.loaded_tooth[(at.first + a) * (n + 1)])
             .sum()
     }
 }
