@@ -8,8 +8,8 @@ use gearscope::compliance::hertz::{
 };
 use gearscope::compliance::mesh::{mesh_polygon, PolygonMesh};
 use gearscope::compliance::solve::{
-    solve_contact_forces, solve_contact_forces_from, ForceSolveSettings, NearContactLaw,
-    MAX_CONTACTS,
+    solve_contact_forces, solve_contact_forces_from, solve_contact_forces_predicted,
+    ContactLawPoint, ForceSolveSettings, NearContactLaw, MAX_CONTACTS,
 };
 use gearscope::params::{MaterialParams, PlaneModel};
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -395,9 +395,10 @@ fn three_contacts_share_the_load_and_an_overlapped_but_shielded_one_carries_none
 
 #[test]
 fn a_warm_started_solve_meets_eq_30_to_1e_9_and_the_strict_solution() {
-    // Started near its solution (a nearby stage's forces), the solve may end on a Newton step
-    // whose residual it estimates (½ u_c″ ΔF²) instead of evaluating: the residual must still be
-    // within 1e-9 of the overlap, and the forces those of a solve to 1e-13.
+    // Started near its solution (a nearby stage's forces, or predicted from its law points),
+    // the solve may end on a Newton step whose residual it estimates (½ u_c″ ΔF²) instead of
+    // evaluating: the residual must still be within 1e-9 of the overlap, and the forces those
+    // of a solve to 1e-13.
     let mut flex = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
     let a = [[3.0e-9, 0.8e-9], [0.8e-9, 2.5e-9]];
     for i in 0..2 {
@@ -432,6 +433,39 @@ fn a_warm_started_solve_meets_eq_30_to_1e_9_and_the_strict_solution() {
                     "δ {delta:?}, start off by {off}: F_{i} {} against {}",
                     f[i],
                     reference[i]
+                );
+            }
+            // Predicted from the law points of a solve at overlaps `off` apart (a nearby
+            // stage: the same radii here, so the prediction is one exact Newton step).
+            let nearby = [delta[0] * (1.0 + off), delta[1] * (1.0 - off)];
+            let mut points = [ContactLawPoint::default(); 2];
+            let none = [ContactLawPoint::default(); 2];
+            let settings = ForceSolveSettings::default();
+            solve_contact_forces_predicted(&nearby, &flex, &laws, &settings, &none, &mut points)
+                .unwrap();
+            let mut solved = [ContactLawPoint::default(); 2];
+            solve_contact_forces_predicted(&delta, &flex, &laws, &settings, &points, &mut solved)
+                .unwrap();
+            let f = solved.map(|p| p.force);
+            residual_check(&delta, &flex, &f);
+            for i in 0..2 {
+                assert!(
+                    (f[i] - reference[i]).abs() <= 1e-8 * reference[i],
+                    "δ {delta:?}, predicted from {off} off: F_{i} {} against {}",
+                    f[i],
+                    reference[i]
+                );
+                // The law point handed on is the law at the solved force (none without one).
+                if f[i] == 0.0 {
+                    assert_eq!(solved[i], ContactLawPoint::default());
+                    continue;
+                }
+                let (u, du) = laws[i].eval(f[i]);
+                assert!(
+                    (solved[i].compression - u).abs() <= 1e-9 * u
+                        && (solved[i].slope - du).abs() <= 1e-6 * du,
+                    "law point {:?} against u_c {u:e}, u_c′ {du:e}",
+                    solved[i]
                 );
             }
         }

@@ -464,10 +464,7 @@ fn at_10_rpm_the_tooth_force_is_the_static_one_and_the_shaft_torque_follows_the_
             let dynamics: Vec<LoadedContact> = s
                 .contacts
                 .iter()
-                .map(|c| LoadedContact {
-                    contact: c.contact,
-                    force: c.elastic_force,
-                })
+                .map(|c| LoadedContact::new(c.contact, c.elastic_force))
                 .collect();
             for c in &statics {
                 let k = c.contact.pinion_tooth;

@@ -53,6 +53,26 @@ pub struct LoadedContact {
     pub contact: Contact,
     /// Normal tooth force F_i [N]; 0 for a contact whose overlap is taken up by its neighbours.
     pub force: f64,
+    /// The near-contact compression u_c(F_i) [m] and its slope u_c′(F_i) [m/N] where the force
+    /// solve found F_i > 0 (0 otherwise, and for models without a near-contact term): where a
+    /// nearby solve of the same pair predicts its start ([`solve::ContactLawPoint`]). Not a
+    /// result: not serialised.
+    #[serde(skip)]
+    pub compression: f64,
+    #[serde(skip)]
+    pub compression_slope: f64,
+}
+
+impl LoadedContact {
+    /// A contact with its force and no near-contact law point.
+    pub fn new(contact: Contact, force: f64) -> Self {
+        Self {
+            contact,
+            force,
+            compression: 0.0,
+            compression_slope: 0.0,
+        }
+    }
 }
 
 /// Maps a configuration of the gear pair to its contacts and their normal forces: the contact

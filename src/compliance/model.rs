@@ -11,7 +11,7 @@
 use super::cache;
 use super::hertz::{effective_radius, HertzMaterial};
 use super::settings::ComplianceSettings;
-use super::solve::{solve_contact_forces_from, NearContactLaw, MAX_CONTACTS};
+use super::solve::{solve_contact_forces_predicted, ContactLawPoint, NearContactLaw, MAX_CONTACTS};
 use super::table::{FlexibilityTable, Stencil};
 use super::{LoadedContact, MeshForceModel};
 use crate::contact::{find_contacts, BearingDeflection, Contact, MeshKinematics};
@@ -264,27 +264,38 @@ impl FeMesh {
                 flex[i][j] = self.flexibility_at(ci, cj, &stencils[i], &stencils[j]);
             }
         }
-        let mut start = [0.0; MAX_CONTACTS];
+        let mut start = [ContactLawPoint::default(); MAX_CONTACTS];
         for (s, c) in start.iter_mut().zip(contacts) {
             let same_pair = |p: &&LoadedContact| {
                 p.contact.pinion_tooth == c.pinion_tooth && p.contact.gear_tooth == c.gear_tooth
             };
-            *s = previous.iter().find(same_pair).map_or(0.0, |p| p.force);
+            if let Some(p) = previous.iter().find(same_pair) {
+                *s = ContactLawPoint {
+                    force: p.force,
+                    compression: p.compression,
+                    slope: p.compression_slope,
+                };
+            }
         }
-        let mut forces = [0.0; MAX_CONTACTS];
-        solve_contact_forces_from(
+        let mut solved = [ContactLawPoint::default(); MAX_CONTACTS];
+        solve_contact_forces_predicted(
             &overlap[..k],
             &flex,
             &laws[..k],
             &self.settings.force_solve,
             &start[..k],
-            &mut forces[..k],
+            &mut solved[..k],
         )?;
         out.extend(
             contacts
                 .iter()
-                .zip(forces.iter())
-                .map(|(c, &force)| LoadedContact { contact: *c, force }),
+                .zip(solved.iter())
+                .map(|(c, s)| LoadedContact {
+                    contact: *c,
+                    force: s.force,
+                    compression: s.compression,
+                    compression_slope: s.slope,
+                }),
         );
         Ok(())
     }

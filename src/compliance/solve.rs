@@ -129,8 +129,58 @@ pub fn solve_contact_forces_from(
     start: &[f64],
     forces: &mut [f64],
 ) -> Result<()> {
+    let mut starts = [ContactLawPoint::default(); MAX_CONTACTS];
+    for (s, &f) in starts.iter_mut().zip(start) {
+        s.force = f;
+    }
+    let mut solved = [ContactLawPoint::default(); MAX_CONTACTS];
+    let (ns, nf) = (
+        start.len().min(MAX_CONTACTS),
+        forces.len().min(MAX_CONTACTS),
+    );
+    solve_contact_forces_predicted(
+        overlap,
+        flexibility,
+        laws,
+        settings,
+        &starts[..ns],
+        &mut solved[..nf],
+    )?;
+    for (f, s) in forces.iter_mut().zip(&solved[..nf]) {
+        *f = s.force;
+    }
+    Ok(())
+}
+
+/// A force with the near-contact law's value u_c(F) [m] and slope u_c′(F) [m/N] there (both 0
+/// where unknown or F = 0).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactLawPoint {
+    pub force: f64,
+    pub compression: f64,
+    pub slope: f64,
+}
+
+/// [`solve_contact_forces_from`] from the law points of a nearby earlier solve of the same
+/// contacts, writing each solved force with its law point into `solved[..k]`.
+///
+/// Where every penetrating contact has a start with its law point, Newton starts from the
+/// predicted forces F′ = F − J⁻¹ G(F), with G(F) = u_c(F) + α F − δ formed from the stored
+/// u_c(F) and the new α, δ (only u_c's change with the contact's radius of curvature is
+/// missed) and J = α + diag(u_c′(F)): the Newton step from the old forces without the residual
+/// evaluation it needs. The solve then usually ends on its first step
+/// ([`newton_on_active_set`]). Where the prediction has a non-positive force, Newton starts
+/// from the old forces. The solution is unique: the start changes the iterations only.
+pub fn solve_contact_forces_predicted(
+    overlap: &[f64],
+    flexibility: &[[f64; MAX_CONTACTS]; MAX_CONTACTS],
+    laws: &[NearContactLaw],
+    settings: &ForceSolveSettings,
+    start: &[ContactLawPoint],
+    solved: &mut [ContactLawPoint],
+) -> Result<()> {
     let k = overlap.len();
-    if k > MAX_CONTACTS || laws.len() < k || forces.len() < k || start.len() < k {
+    if k > MAX_CONTACTS || laws.len() < k || solved.len() < k || start.len() < k {
         return Err(Error::out_of_range(
             "number of simultaneous contacts",
             k,
@@ -158,20 +208,29 @@ pub fn solve_contact_forces_from(
     for i in 0..k {
         active[i] = overlap[i] > 0.0;
     }
-    if (0..k).all(|i| !active[i] || (start[i] > 0.0 && start[i].is_finite())) {
+    let started = |s: &ContactLawPoint| s.force > 0.0 && s.force.is_finite();
+    if (0..k).all(|i| !active[i] || started(&start[i])) {
         for i in 0..k {
-            f[i] = if active[i] { start[i] } else { 0.0 };
+            f[i] = if active[i] { start[i].force } else { 0.0 };
         }
+        predict(overlap, flexibility, start, &active, k, &mut f)?;
     }
     let delta_scale = overlap[..k].iter().fold(0.0f64, |m, d| m.max(d.abs()));
     if delta_scale == 0.0 {
-        forces[..k].fill(0.0);
+        solved[..k].fill(ContactLawPoint::default());
         return Ok(());
     }
+    let mut law = [(0.0, 0.0); MAX_CONTACTS];
+    let problem = Problem {
+        overlap,
+        flexibility,
+        laws,
+        settings,
+    };
     // Each active-set change either removes a contact with negative force or adds the most
     // penetrating one; for a monotone problem this terminates in a few rounds.
     for _round in 0..(4 * MAX_CONTACTS) {
-        newton_on_active_set(overlap, flexibility, laws, settings, &active, k, &mut f)?;
+        newton_on_active_set(&problem, &active, k, &mut f, &mut law)?;
         // Most negative loaded force.
         let mut worst: Option<(usize, f64)> = None;
         for i in 0..k {
@@ -200,7 +259,15 @@ pub fn solve_contact_forces_from(
             Some((i, _)) => active[i] = true,
             None => {
                 for i in 0..k {
-                    forces[i] = if active[i] { f[i].max(0.0) } else { 0.0 };
+                    solved[i] = if active[i] && f[i] > 0.0 {
+                        ContactLawPoint {
+                            force: f[i],
+                            compression: law[i].0,
+                            slope: law[i].1,
+                        }
+                    } else {
+                        ContactLawPoint::default()
+                    };
                 }
                 return Ok(());
             }
@@ -211,6 +278,51 @@ pub fn solve_contact_forces_from(
         iterations: 4 * MAX_CONTACTS,
         residual: f64::NAN,
     })
+}
+
+/// The predicted start of [`solve_contact_forces_predicted`]: `f` (the old forces on the active
+/// set) moves to F − J⁻¹ G(F) where every active contact has a law point and the prediction
+/// keeps every force positive; otherwise it stays.
+fn predict(
+    overlap: &[f64],
+    flexibility: &[[f64; MAX_CONTACTS]; MAX_CONTACTS],
+    start: &[ContactLawPoint],
+    active: &[bool; MAX_CONTACTS],
+    k: usize,
+    f: &mut [f64; MAX_CONTACTS],
+) -> Result<()> {
+    let mut idx = [0usize; MAX_CONTACTS];
+    let mut n = 0;
+    for i in 0..k {
+        if active[i] {
+            if !(start[i].compression > 0.0 && start[i].slope > 0.0) {
+                return Ok(());
+            }
+            idx[n] = i;
+            n += 1;
+        }
+    }
+    if n == 0 {
+        return Ok(());
+    }
+    let mut m = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
+    let mut step = [0.0; MAX_CONTACTS];
+    for a in 0..n {
+        let i = idx[a];
+        let s: f64 = (0..n).map(|b| flexibility[i][idx[b]] * f[idx[b]]).sum();
+        step[a] = -(start[i].compression + s - overlap[i]);
+        for b in 0..n {
+            m[a][b] = flexibility[i][idx[b]];
+        }
+        m[a][a] += start[i].slope;
+    }
+    solve_linear(&mut m, &mut step, n)?;
+    if (0..n).all(|a| f[idx[a]] + step[a] > 0.0) {
+        for a in 0..n {
+            f[idx[a]] += step[a];
+        }
+    }
+    Ok(())
 }
 
 /// Largest relative size |ΔF_a|/F_a of a Newton step that may end the iteration unchecked
@@ -226,17 +338,22 @@ const UNCHECKED_STEP_LIMIT: f64 = 1e-2;
 /// [`UNCHECKED_STEP_LIMIT`]), the step ends the iteration without evaluating the residual once
 /// more: this saves the confirming evaluation that otherwise ends every solve.
 fn newton_on_active_set(
-    overlap: &[f64],
-    flexibility: &[[f64; MAX_CONTACTS]; MAX_CONTACTS],
-    laws: &[NearContactLaw],
-    settings: &ForceSolveSettings,
+    problem: &Problem,
     active: &[bool; MAX_CONTACTS],
     k: usize,
     f: &mut [f64; MAX_CONTACTS],
+    law: &mut [(f64, f64); MAX_CONTACTS],
 ) -> Result<()> {
+    let Problem {
+        overlap,
+        flexibility,
+        laws,
+        settings,
+    } = *problem;
     let mut idx = [0usize; MAX_CONTACTS];
     let mut n = 0;
     for i in 0..k {
+        law[i] = (0.0, 0.0);
         if active[i] {
             idx[n] = i;
             n += 1;
@@ -268,30 +385,37 @@ fn newton_on_active_set(
             f[idx[a]] = rhs[a];
         }
     }
-    // The residual G, u_c′ and u_c″ at f; returns max |G|.
-    let residual = |f: &[f64; MAX_CONTACTS],
-                    g: &mut [f64; MAX_CONTACTS],
-                    d: &mut [f64; MAX_CONTACTS],
-                    d2: &mut [f64; MAX_CONTACTS]| {
+    // The residual G and u_c, u_c′, u_c″ at f; returns max |G|.
+    let residual = |f: &[f64; MAX_CONTACTS], r: &mut Residual| {
         let mut norm = 0.0f64;
         for a in 0..n {
             let i = idx[a];
             let (u, du, d2u) = laws[i].eval_with_curvature(f[i]);
             let s: f64 = (0..n).map(|b| flexibility[i][idx[b]] * f[idx[b]]).sum();
-            g[a] = u + s - overlap[i];
-            d[a] = du;
-            d2[a] = d2u;
-            norm = norm.max(g[a].abs());
+            r.g[a] = u + s - overlap[i];
+            (r.u[a], r.du[a], r.d2u[a]) = (u, du, d2u);
+            norm = norm.max(r.g[a].abs());
         }
         norm
     };
+    // The law points at the end: at the last residual's forces, or a step past them (to second
+    // order, the step's own residual estimate).
+    let finish =
+        |r: &Residual, step: Option<&[f64; MAX_CONTACTS]>, law: &mut [(f64, f64); MAX_CONTACTS]| {
+            for a in 0..n {
+                let d = step.map_or(0.0, |s| s[a]);
+                law[idx[a]] = (
+                    r.u[a] + r.du[a] * d + 0.5 * r.d2u[a] * d * d,
+                    r.du[a] + r.d2u[a] * d,
+                );
+            }
+        };
     let tolerance =
         settings.relative_tolerance * (0..n).fold(0.0f64, |m, a| m.max(overlap[idx[a]].abs()));
-    let mut g = [0.0; MAX_CONTACTS];
-    let mut du = [0.0; MAX_CONTACTS];
-    let mut d2u = [0.0; MAX_CONTACTS];
-    let mut norm = residual(f, &mut g, &mut du, &mut d2u);
+    let mut r = Residual::default();
+    let mut norm = residual(f, &mut r);
     if norm <= tolerance {
+        finish(&r, None, law);
         return Ok(());
     }
     for _ in 0..settings.max_newton_iterations {
@@ -300,48 +424,46 @@ fn newton_on_active_set(
             for b in 0..n {
                 m[a][b] = flexibility[idx[a]][idx[b]];
             }
-            m[a][a] += du[a];
-            step[a] = -g[a];
+            m[a][a] += r.du[a];
+            step[a] = -r.g[a];
         }
         solve_linear(&mut m, &mut step, n)?;
         // The residual the step leaves (doc above), where every step is small.
         let left = (0..n).try_fold(0.0f64, |worst, a| {
             let (fa, da) = (f[idx[a]], step[a]);
             (fa > 0.0 && da.abs() <= UNCHECKED_STEP_LIMIT * fa)
-                .then(|| worst.max(0.5 * d2u[a].abs() * da * da))
+                .then(|| worst.max(0.5 * r.d2u[a].abs() * da * da))
         });
-        if left.is_some_and(|r| r <= 0.5 * tolerance) {
+        if left.is_some_and(|left| left <= 0.5 * tolerance) {
             for a in 0..n {
                 f[idx[a]] += step[a];
             }
+            finish(&r, Some(&step), law);
             return Ok(());
         }
         // Backtracking on the max-norm of the residual.
         let mut lambda = 1.0;
         let mut trial = *f;
-        let mut gt = [0.0; MAX_CONTACTS];
-        let mut dt = [0.0; MAX_CONTACTS];
-        let mut d2t = [0.0; MAX_CONTACTS];
+        let mut rt = Residual::default();
         let mut nt;
         loop {
             for a in 0..n {
                 trial[idx[a]] = f[idx[a]] + lambda * step[a];
             }
-            nt = residual(&trial, &mut gt, &mut dt, &mut d2t);
+            nt = residual(&trial, &mut rt);
             if nt < norm || lambda < 1e-4 {
                 break;
             }
             lambda *= 0.5;
         }
         *f = trial;
-        g = gt;
-        du = dt;
-        d2u = d2t;
+        r = rt;
         norm = nt;
         if !norm.is_finite() {
             break;
         }
         if norm <= tolerance {
+            finish(&r, None, law);
             return Ok(());
         }
     }
@@ -350,6 +472,25 @@ fn newton_on_active_set(
         iterations: settings.max_newton_iterations,
         residual: norm,
     })
+}
+
+/// The data of one solve of eqs 30–31 (see [`solve_contact_forces`]).
+#[derive(Clone, Copy)]
+struct Problem<'a> {
+    overlap: &'a [f64],
+    flexibility: &'a [[f64; MAX_CONTACTS]; MAX_CONTACTS],
+    laws: &'a [NearContactLaw],
+    settings: &'a ForceSolveSettings,
+}
+
+/// The residual G of eq 30 on the active set, with u_c and its first two derivatives, at one
+/// set of forces (indexed like the active set).
+#[derive(Debug, Clone, Copy, Default)]
+struct Residual {
+    g: [f64; MAX_CONTACTS],
+    u: [f64; MAX_CONTACTS],
+    du: [f64; MAX_CONTACTS],
+    d2u: [f64; MAX_CONTACTS],
 }
 
 /// Solves the leading n × n block of `m` for `rhs` (the solution replaces it): one and two

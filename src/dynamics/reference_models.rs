@@ -126,10 +126,7 @@ impl MeshForceModel for InvoluteLinearMesh {
         match self.limits {
             ContactLimits::Perpetual => {
                 let c = self.contact(0, gamma_pinion, gamma_gear, deflection);
-                out.push(LoadedContact {
-                    force: force(&c),
-                    contact: c,
-                });
+                out.push(LoadedContact::new(c, force(&c)));
             }
             ContactLimits::SharpTips => {
                 let p = &self.pair.pinion;
@@ -161,10 +158,7 @@ impl MeshForceModel for InvoluteLinearMesh {
                             let w = (margin / self.tip_ramp).clamp(0.0, 1.0);
                             f *= w * w * (3.0 - 2.0 * w);
                         }
-                        out.push(LoadedContact {
-                            force: f,
-                            contact: c,
-                        });
+                        out.push(LoadedContact::new(c, f));
                     }
                 }
             }
@@ -236,10 +230,11 @@ impl MeshForceModel for LinearMesh {
                 self.margin,
                 &mut contacts,
             );
-            out.extend(contacts.iter().map(|c| LoadedContact {
-                contact: *c,
-                force: (self.stiffness * c.overlap).max(0.0),
-            }));
+            out.extend(
+                contacts
+                    .iter()
+                    .map(|c| LoadedContact::new(*c, (self.stiffness * c.overlap).max(0.0))),
+            );
         });
         Ok(())
     }
