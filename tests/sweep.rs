@@ -164,7 +164,8 @@ fn sweep_rows_equal_the_runs_of_their_continuation_blocks_for_any_number_of_thre
     // The library sweep runs blocks of CONTINUATION_SPEEDS consecutive speeds, each speed after
     // a block's first started from its predecessor's run: each row must carry exactly the
     // peak-to-peak values of that chain of runs done one by one (runs are deterministic), on 1
-    // and on 2 threads alike, and the mean speed must hold the 0.1 % of the issue. 17 speeds:
+    // and on 2 threads alike, and the mean speed must hold the 0.1 % of the issue (the sweep
+    // solves the static part of every start once, the runs here each their own). 17 speeds:
     // a whole block and the first speed of the next, which starts from the static equilibrium.
     // Linear stand-in mesh: fast in the dev profile.
     use gearscope::analysis::steady_state::{

@@ -42,7 +42,7 @@
 //! reports [`RunProgress`]; a set flag stops the run with [`crate::Error::Cancelled`].
 
 use super::extremes::Extremes;
-use super::static_mesh::{static_equilibrium, StaticSettings};
+use super::static_mesh::{static_equilibrium, StaticSettings, StaticSolution};
 use super::torsional_chain::{forced_response, static_excitation, ChainExcitation};
 use crate::compliance::MeshForceModel;
 use crate::contact::{back_flank_clearance, MeshKinematics};
@@ -433,9 +433,24 @@ pub fn steady_state_from(
     start: StartFrom<'_>,
 ) -> Result<SteadyState> {
     settings.validate()?;
+    let statics = StaticStart::new(model, params, settings)?;
+    steady_state_started(model, params, settings, control, start, &statics)
+}
+
+/// [`steady_state_from`] with the speed-independent part of its start already solved
+/// (`statics`, [`StaticStart::new`] of the same model, parameters and settings).
+pub fn steady_state_started(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    settings: &RunSettings,
+    control: &RunControl<'_>,
+    start: StartFrom<'_>,
+    statics: &StaticStart,
+) -> Result<SteadyState> {
+    settings.validate()?;
     let pair = GearPair::new(params);
     let grid = TimeGrid::new(params, settings)?;
-    let static_start = start_state(model, params, settings, grid.speed)?;
+    let static_start = statics.state(params, settings, grid.speed)?;
     let y = match start {
         StartFrom::Static => static_start,
         StartFrom::Continue(previous) => {
@@ -512,39 +527,76 @@ pub fn start_state(
     settings: &RunSettings,
     speed: f64,
 ) -> Result<State> {
-    let zp = f64::from(params.pinion.teeth);
-    let start = settings
-        .start_pinion_angle
-        .unwrap_or(-std::f64::consts::PI / zp);
-    let static_settings = StaticSettings {
-        stiff_bearings: settings.stiff_bearings,
-        ..StaticSettings::default()
-    };
-    // The start state is the static equilibrium there: its failure says where.
-    let initial =
-        static_equilibrium(model, params, start, &static_settings, None).map_err(|e| {
-            Error::AtPosition {
-                pinion_angle_deg: start.to_degrees(),
-                source: Box::new(e),
-            }
-        })?;
-    let mut y = initial.to_state(params, speed);
-    // The input shaft is twisted by the cycle-mean static drive torque rather than the one at
-    // the start position: a mismatch ΔM would set the nearly undamped low external mode
-    // (≈ 78 rad/s, ζ ≈ 4e-4) ringing with amplitude ΔM, which never settles.
-    if params.drive.input_stiffness > 0.0 && settings.mean_torque_positions > 0 {
+    StaticStart::new(model, params, settings)?.state(params, settings, speed)
+}
+
+/// The part of a run's start state ([`start_state`]) that does not depend on the speed: the
+/// static equilibrium at the start angle and the static excitation over a mesh cycle from
+/// there (`mean_torque_positions` static solutions, none without an input shaft). A sweep
+/// computes it once for all its speeds.
+#[derive(Debug, Clone)]
+pub struct StaticStart {
+    initial: StaticSolution,
+    excitation: Option<ChainExcitation>,
+}
+
+impl StaticStart {
+    /// The static solutions of `settings` (its start angle, its bearings and its
+    /// `mean_torque_positions`; its speed plays no part).
+    pub fn new(
+        model: &dyn MeshForceModel,
+        params: &Params,
+        settings: &RunSettings,
+    ) -> Result<Self> {
+        let zp = f64::from(params.pinion.teeth);
+        let start = settings
+            .start_pinion_angle
+            .unwrap_or(-std::f64::consts::PI / zp);
+        let static_settings = StaticSettings {
+            stiff_bearings: settings.stiff_bearings,
+            ..StaticSettings::default()
+        };
+        // The start state is the static equilibrium there: its failure says where.
+        let initial =
+            static_equilibrium(model, params, start, &static_settings, None).map_err(|e| {
+                Error::AtPosition {
+                    pinion_angle_deg: start.to_degrees(),
+                    source: Box::new(e),
+                }
+            })?;
         let n = settings.mean_torque_positions;
-        let excitation = static_excitation(model, params, &static_settings, speed, &initial, n)?;
-        let mean_torque = excitation.mean_pinion_torque();
-        y.set_q(
-            idx::GAMMA_1,
-            initial.pinion_angle + mean_torque / params.drive.input_stiffness,
-        );
-        if settings.start_on_forced_orbit && n >= 3 {
-            add_forced_orbit(&mut y, params, &excitation)?;
-        }
+        let excitation = (params.drive.input_stiffness > 0.0 && n > 0)
+            .then(|| static_excitation(model, params, &static_settings, 0.0, &initial, n))
+            .transpose()?;
+        Ok(Self {
+            initial,
+            excitation,
+        })
     }
-    Ok(y)
+
+    /// The start state at the pinion speed `speed` [rad/s] ([`start_state`]); `settings` as
+    /// given to [`Self::new`].
+    pub fn state(&self, params: &Params, settings: &RunSettings, speed: f64) -> Result<State> {
+        let mut y = self.initial.to_state(params, speed);
+        // The input shaft is twisted by the cycle-mean static drive torque rather than the one
+        // at the start position: a mismatch ΔM would set the nearly undamped low external mode
+        // (≈ 78 rad/s, ζ ≈ 4e-4) ringing with amplitude ΔM, which never settles.
+        if let Some(excitation) = &self.excitation {
+            let mean_torque = excitation.mean_pinion_torque();
+            y.set_q(
+                idx::GAMMA_1,
+                self.initial.pinion_angle + mean_torque / params.drive.input_stiffness,
+            );
+            if settings.start_on_forced_orbit && excitation.pinion_torque.len() >= 3 {
+                let at_speed = ChainExcitation {
+                    mesh_frequency: speed * f64::from(params.pinion.teeth),
+                    ..excitation.clone()
+                };
+                add_forced_orbit(&mut y, params, &at_speed)?;
+            }
+        }
+        Ok(y)
+    }
 }
 
 /// Starts both low external modes (the gears turning together against the shafts, ≈ 2001

@@ -14,7 +14,9 @@
 //! finished are returned (sorted by speed). The first speed that
 //! fails stops the sweep with [`Error::AtSpeed`].
 
-use super::steady_state::{steady_state_from, RunControl, RunSettings, StartFrom, SteadyState};
+use super::steady_state::{
+    steady_state_started, RunControl, RunSettings, StartFrom, StaticStart, SteadyState,
+};
 use crate::compliance::MeshForceModel;
 use crate::{Error, Params, Result};
 use rayon::prelude::*;
@@ -309,6 +311,15 @@ impl SweepSettings {
     pub fn speeds(&self) -> Result<Vec<f64>> {
         speed_grid(self.from_rpm, self.to_rpm, self.step_rpm)
     }
+
+    /// The settings of the run at `rpm`: [`Self::run`] at that speed, with this sweep's bearings.
+    pub fn run_at(&self, rpm: f64) -> RunSettings {
+        RunSettings {
+            rpm,
+            stiff_bearings: self.stiff_bearings,
+            ..self.run
+        }
+    }
 }
 
 impl SweepRow {
@@ -371,18 +382,39 @@ pub fn sweep_speed(
     settings: &SweepSettings,
     rpm: f64,
     start: StartFrom<'_>,
+    statics: &StaticStart,
     cancel: &AtomicBool,
 ) -> Result<SteadyState> {
-    let run = RunSettings {
-        rpm,
-        stiff_bearings: settings.stiff_bearings,
-        ..settings.run
-    };
     let control = RunControl {
         cancel,
         ..RunControl::none()
     };
-    steady_state_from(model, params, &run, &control, start)
+    steady_state_started(
+        model,
+        params,
+        &settings.run_at(rpm),
+        &control,
+        start,
+        statics,
+    )
+}
+
+/// The speed-independent part of every start of a sweep ([`StaticStart`]: the static
+/// equilibrium at the start angle and the static excitation from there), solved once for all
+/// its speeds ([`sweep_speed`]). A failure is that of the sweep's first speed, which is where a
+/// speed-by-speed start would have met it.
+pub fn sweep_statics(
+    model: &dyn MeshForceModel,
+    params: &Params,
+    settings: &SweepSettings,
+) -> Result<StaticStart> {
+    let run = settings.run_at(settings.from_rpm);
+    run.validate()
+        .and_then(|()| StaticStart::new(model, params, &run))
+        .map_err(|e| Error::AtSpeed {
+            rpm: settings.from_rpm,
+            source: Box::new(e),
+        })
 }
 
 /// [`sweep`] with a hook: `per_run` sees each speed's steady-state run (the one its row is
@@ -401,9 +433,10 @@ pub fn sweep_runs<T: Send>(
     cancel: &AtomicBool,
 ) -> Result<Vec<(SweepRow, T)>> {
     let speeds = settings.speeds()?;
+    let statics = sweep_statics(model, params, settings)?;
     let solve = |index: usize, rpm: f64, previous: Option<&SteadyState>| {
         let start = sweep_start(index, previous);
-        let run = sweep_speed(model, params, settings, rpm, start, cancel)?;
+        let run = sweep_speed(model, params, settings, rpm, start, &statics, cancel)?;
         let extra = per_run(rpm, &run)?;
         Ok(((SweepRow::from_steady_state(rpm, &run), extra), run))
     };

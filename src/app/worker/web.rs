@@ -24,7 +24,9 @@ use super::{
 use crate::analysis::dynamic_factor::{iso_method_b, static_max_tooth_force, IsoSettings};
 use crate::analysis::modes::modes;
 use crate::analysis::steady_state::{RunControl, RunProgress, RunStage, SteadyState};
-use crate::analysis::sweep::{sweep_speed, sweep_start, SweepProgress, SweepRow, SweepSettings};
+use crate::analysis::sweep::{
+    sweep_speed, sweep_start, sweep_statics, SweepProgress, SweepRow, SweepSettings,
+};
 use crate::analysis::waterfall::{speed_spectra, SpeedSpectra, Waterfall, WaterfallSettings};
 use crate::compliance::{cache, ComplianceSettings, FeMesh, MeshForceModel};
 use crate::contact::MeshKinematics;
@@ -413,19 +415,31 @@ fn serve_sweep(state: &mut WorkerState, req: &RunRequest, settings: &SweepSettin
         Ok(s) => s,
         Err(e) => return post(&FromWorker::SweepFailed(e.to_string())),
     };
+    let statics = match sweep_statics(model.as_ref(), &req.params, settings) {
+        Ok(s) => s,
+        Err(e) => return post(&FromWorker::SweepFailed(e.to_string())),
+    };
     let never = AtomicBool::new(false);
     let mut previous: Option<SteadyState> = None;
     for (i, &rpm) in speeds.iter().enumerate() {
         let start = sweep_start(i, previous.as_ref());
-        let finished = sweep_speed(model.as_ref(), &req.params, settings, rpm, start, &never)
-            .and_then(|run| {
-                let column = speed_spectra(rpm, &run, &req.params, &spectra)?;
-                Ok((run, column))
-            })
-            .map_err(|e| crate::Error::AtSpeed {
-                rpm,
-                source: Box::new(e),
-            });
+        let finished = sweep_speed(
+            model.as_ref(),
+            &req.params,
+            settings,
+            rpm,
+            start,
+            &statics,
+            &never,
+        )
+        .and_then(|run| {
+            let column = speed_spectra(rpm, &run, &req.params, &spectra)?;
+            Ok((run, column))
+        })
+        .map_err(|e| crate::Error::AtSpeed {
+            rpm,
+            source: Box::new(e),
+        });
         match finished {
             Ok((run, column)) => {
                 post(&FromWorker::SweepRow {
