@@ -11,7 +11,7 @@
 use super::cache;
 use super::hertz::{effective_radius, HertzMaterial};
 use super::settings::ComplianceSettings;
-use super::solve::{solve_contact_forces_predicted, ContactLawPoint, NearContactLaw, MAX_CONTACTS};
+use super::solve::{solve_predicted, ContactLawPoint, NearContactLaw, MAX_CONTACTS};
 use super::table::{FlexibilityTable, Stencil};
 use super::{LoadedContact, MeshForceModel};
 use crate::contact::{find_contacts, BearingDeflection, Contact, MeshKinematics};
@@ -20,6 +20,9 @@ use crate::params::Params;
 use crate::{Error, Result};
 use std::cell::RefCell;
 use std::time::Duration;
+
+/// The working-array size of the common force solve ([`FeMesh::solve_forces_near`]).
+const FEW_CONTACTS: usize = 4;
 
 /// Wraps a tooth-index difference into (−z/2, z/2].
 #[inline]
@@ -226,16 +229,33 @@ impl FeMesh {
                 format!("≤ {MAX_CONTACTS}"),
             ));
         }
-        let mut flex = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
-        let mut overlap = [0.0; MAX_CONTACTS];
+        // Working arrays of the size needed: one or two contacts are the rule (clearing arrays
+        // of MAX_CONTACTS on every solve cost 5 % of a run).
+        if k <= FEW_CONTACTS {
+            self.solve_few::<FEW_CONTACTS>(contacts, previous, out)
+        } else {
+            self.solve_few::<MAX_CONTACTS>(contacts, previous, out)
+        }
+    }
+
+    /// [`Self::solve_forces_near`] on at most `N` contacts ([`solve_predicted`]).
+    fn solve_few<const N: usize>(
+        &self,
+        contacts: &[Contact],
+        previous: &[LoadedContact],
+        out: &mut Vec<LoadedContact>,
+    ) -> Result<()> {
+        let k = contacts.len();
+        let mut flex = [[0.0; N]; N];
+        let mut overlap = [0.0; N];
         let mut laws = [NearContactLaw {
             radius: 1.0,
             depth_pinion: 1.0,
             depth_gear: 1.0,
             face_width: 1.0,
             material: self.hertz,
-        }; MAX_CONTACTS];
-        let mut stencils = [ContactStencils::default(); MAX_CONTACTS];
+        }; N];
+        let mut stencils = [ContactStencils::default(); N];
         for (i, ci) in contacts.iter().enumerate() {
             let finite = [
                 ci.overlap,
@@ -264,7 +284,7 @@ impl FeMesh {
                 flex[i][j] = self.flexibility_at(ci, cj, &stencils[i], &stencils[j]);
             }
         }
-        let mut start = [ContactLawPoint::default(); MAX_CONTACTS];
+        let mut start = [ContactLawPoint::default(); N];
         for (s, c) in start.iter_mut().zip(contacts) {
             let same_pair = |p: &&LoadedContact| {
                 p.contact.pinion_tooth == c.pinion_tooth && p.contact.gear_tooth == c.gear_tooth
@@ -277,8 +297,8 @@ impl FeMesh {
                 };
             }
         }
-        let mut solved = [ContactLawPoint::default(); MAX_CONTACTS];
-        solve_contact_forces_predicted(
+        let mut solved = [ContactLawPoint::default(); N];
+        solve_predicted(
             &overlap[..k],
             &flex,
             &laws[..k],
@@ -342,5 +362,56 @@ impl MeshForceModel for FeMesh {
                 },
                 other => other,
             })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_solve_on_few_contacts_is_the_solve_on_max_contacts_bit_for_bit() {
+        // solve_forces_near sizes its working arrays to the contacts it has: the same solve
+        // with arrays of MAX_CONTACTS must give the same forces and law points, bit for bit,
+        // over a mesh cycle of loaded positions (one and two loaded pairs, and pairs within the
+        // margin or shielded that carry nothing).
+        let params = Params::default();
+        let fe = FeMesh::new(&params, &ComplianceSettings::default()).unwrap();
+        let kin = fe.kinematics();
+        let pitch = std::f64::consts::TAU / f64::from(params.pinion.teeth);
+        let (mut few, mut max) = (Vec::new(), Vec::new());
+        let mut contacts = Vec::new();
+        let mut sizes = [0usize; 3];
+        for i in 0..200 {
+            let gamma_p = pitch * f64::from(i) / 200.0;
+            // The gear lagging by 40 µm along the base circle: every pair in contact loaded.
+            let gamma_g = kin.rigid_gear_angle(gamma_p) - 40e-6 / kin.pair().gear.base_radius;
+            find_contacts(
+                kin,
+                gamma_p,
+                gamma_g,
+                &BearingDeflection::default(),
+                fe.settings.contact_margin,
+                &mut contacts,
+            );
+            let previous = few.clone();
+            few.clear();
+            max.clear();
+            fe.solve_few::<FEW_CONTACTS>(&contacts, &previous, &mut few)
+                .unwrap();
+            fe.solve_few::<MAX_CONTACTS>(&contacts, &previous, &mut max)
+                .unwrap();
+            sizes[few.iter().filter(|c| c.force > 0.0).count().min(2)] += 1;
+            for (a, b) in few.iter().zip(&max) {
+                assert_eq!(a.force.to_bits(), b.force.to_bits(), "Γ_p = {gamma_p}");
+                assert_eq!(a.compression.to_bits(), b.compression.to_bits());
+                assert_eq!(a.compression_slope.to_bits(), b.compression_slope.to_bits());
+            }
+            assert_eq!(few.len(), max.len());
+        }
+        assert!(
+            sizes[1] > 0 && sizes[2] > 0,
+            "contacts per position {sizes:?}"
+        );
     }
 }

@@ -179,12 +179,26 @@ pub fn solve_contact_forces_predicted(
     start: &[ContactLawPoint],
     solved: &mut [ContactLawPoint],
 ) -> Result<()> {
+    solve_predicted(overlap, flexibility, laws, settings, start, solved)
+}
+
+/// [`solve_contact_forces_predicted`] on up to `N` contacts, with its working arrays of that
+/// size: a caller that knows it has few contacts (the usual one or two) saves clearing arrays
+/// of [`MAX_CONTACTS`] on every solve.
+pub fn solve_predicted<const N: usize>(
+    overlap: &[f64],
+    flexibility: &[[f64; N]; N],
+    laws: &[NearContactLaw],
+    settings: &ForceSolveSettings,
+    start: &[ContactLawPoint],
+    solved: &mut [ContactLawPoint],
+) -> Result<()> {
     let k = overlap.len();
-    if k > MAX_CONTACTS || laws.len() < k || solved.len() < k || start.len() < k {
+    if k > N || laws.len() < k || solved.len() < k || start.len() < k {
         return Err(Error::out_of_range(
             "number of simultaneous contacts",
             k,
-            format!("at most {MAX_CONTACTS}, with a law and a force slot for each"),
+            format!("at most {N}, with a law and a force slot for each"),
         ));
     }
     for i in 0..k {
@@ -203,8 +217,8 @@ pub fn solve_contact_forces_predicted(
             ));
         }
     }
-    let mut f = [0.0f64; MAX_CONTACTS];
-    let mut active = [false; MAX_CONTACTS];
+    let mut f = [0.0f64; N];
+    let mut active = [false; N];
     for i in 0..k {
         active[i] = overlap[i] > 0.0;
     }
@@ -220,7 +234,7 @@ pub fn solve_contact_forces_predicted(
         solved[..k].fill(ContactLawPoint::default());
         return Ok(());
     }
-    let mut law = [(0.0, 0.0); MAX_CONTACTS];
+    let mut law = [(0.0, 0.0); N];
     let problem = Problem {
         overlap,
         flexibility,
@@ -229,7 +243,7 @@ pub fn solve_contact_forces_predicted(
     };
     // Each active-set change either removes a contact with negative force or adds the most
     // penetrating one; for a monotone problem this terminates in a few rounds.
-    for _round in 0..(4 * MAX_CONTACTS) {
+    for _round in 0..(4 * N) {
         newton_on_active_set(&problem, &active, k, &mut f, &mut law)?;
         // Most negative loaded force.
         let mut worst: Option<(usize, f64)> = None;
@@ -275,7 +289,7 @@ pub fn solve_contact_forces_predicted(
     }
     Err(Error::NoConvergence {
         what: "active set of the contact-force solve (eqs 30–31)",
-        iterations: 4 * MAX_CONTACTS,
+        iterations: 4 * N,
         residual: f64::NAN,
     })
 }
@@ -283,15 +297,15 @@ pub fn solve_contact_forces_predicted(
 /// The predicted start of [`solve_contact_forces_predicted`]: `f` (the old forces on the active
 /// set) moves to F − J⁻¹ G(F) where every active contact has a law point and the prediction
 /// keeps every force positive; otherwise it stays.
-fn predict(
+fn predict<const N: usize>(
     overlap: &[f64],
-    flexibility: &[[f64; MAX_CONTACTS]; MAX_CONTACTS],
+    flexibility: &[[f64; N]; N],
     start: &[ContactLawPoint],
-    active: &[bool; MAX_CONTACTS],
+    active: &[bool; N],
     k: usize,
-    f: &mut [f64; MAX_CONTACTS],
+    f: &mut [f64; N],
 ) -> Result<()> {
-    let mut idx = [0usize; MAX_CONTACTS];
+    let mut idx = [0usize; N];
     let mut n = 0;
     for i in 0..k {
         if active[i] {
@@ -305,8 +319,8 @@ fn predict(
     if n == 0 {
         return Ok(());
     }
-    let mut m = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
-    let mut step = [0.0; MAX_CONTACTS];
+    let mut m = [[0.0; N]; N];
+    let mut step = [0.0; N];
     for a in 0..n {
         let i = idx[a];
         let s: f64 = (0..n).map(|b| flexibility[i][idx[b]] * f[idx[b]]).sum();
@@ -337,12 +351,12 @@ const UNCHECKED_STEP_LIMIT: f64 = 1e-2;
 /// rounding. Where that estimate is within half the tolerance (and every step small,
 /// [`UNCHECKED_STEP_LIMIT`]), the step ends the iteration without evaluating the residual once
 /// more: this saves the confirming evaluation that otherwise ends every solve.
-fn newton_on_active_set(
-    problem: &Problem,
-    active: &[bool; MAX_CONTACTS],
+fn newton_on_active_set<const N: usize>(
+    problem: &Problem<N>,
+    active: &[bool; N],
     k: usize,
-    f: &mut [f64; MAX_CONTACTS],
-    law: &mut [(f64, f64); MAX_CONTACTS],
+    f: &mut [f64; N],
+    law: &mut [(f64, f64); N],
 ) -> Result<()> {
     let Problem {
         overlap,
@@ -350,7 +364,7 @@ fn newton_on_active_set(
         laws,
         settings,
     } = *problem;
-    let mut idx = [0usize; MAX_CONTACTS];
+    let mut idx = [0usize; N];
     let mut n = 0;
     for i in 0..k {
         law[i] = (0.0, 0.0);
@@ -364,11 +378,11 @@ fn newton_on_active_set(
     if n == 0 {
         return Ok(());
     }
-    let mut m = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
+    let mut m = [[0.0; N]; N];
     // Start from the linear solve with the Hertz term replaced by its secant at the force the
     // contact would carry alone, unless a previous round left positive forces.
     if (0..n).all(|a| f[idx[a]] <= 0.0) {
-        let mut rhs = [0.0; MAX_CONTACTS];
+        let mut rhs = [0.0; N];
         for a in 0..n {
             let i = idx[a];
             let f_alone = overlap[i].max(0.0) / flexibility[i][i];
@@ -386,7 +400,7 @@ fn newton_on_active_set(
         }
     }
     // The residual G and u_c, u_c′, u_c″ at f; returns max |G|.
-    let residual = |f: &[f64; MAX_CONTACTS], r: &mut Residual| {
+    let residual = |f: &[f64; N], r: &mut Residual<N>| {
         let mut norm = 0.0f64;
         for a in 0..n {
             let i = idx[a];
@@ -400,26 +414,25 @@ fn newton_on_active_set(
     };
     // The law points at the end: at the last residual's forces, or a step past them (to second
     // order, the step's own residual estimate).
-    let finish =
-        |r: &Residual, step: Option<&[f64; MAX_CONTACTS]>, law: &mut [(f64, f64); MAX_CONTACTS]| {
-            for a in 0..n {
-                let d = step.map_or(0.0, |s| s[a]);
-                law[idx[a]] = (
-                    r.u[a] + r.du[a] * d + 0.5 * r.d2u[a] * d * d,
-                    r.du[a] + r.d2u[a] * d,
-                );
-            }
-        };
+    let finish = |r: &Residual<N>, step: Option<&[f64; N]>, law: &mut [(f64, f64); N]| {
+        for a in 0..n {
+            let d = step.map_or(0.0, |s| s[a]);
+            law[idx[a]] = (
+                r.u[a] + r.du[a] * d + 0.5 * r.d2u[a] * d * d,
+                r.du[a] + r.d2u[a] * d,
+            );
+        }
+    };
     let tolerance =
         settings.relative_tolerance * (0..n).fold(0.0f64, |m, a| m.max(overlap[idx[a]].abs()));
-    let mut r = Residual::default();
+    let mut r = Residual::zero();
     let mut norm = residual(f, &mut r);
     if norm <= tolerance {
         finish(&r, None, law);
         return Ok(());
     }
     for _ in 0..settings.max_newton_iterations {
-        let mut step = [0.0; MAX_CONTACTS];
+        let mut step = [0.0; N];
         for a in 0..n {
             for b in 0..n {
                 m[a][b] = flexibility[idx[a]][idx[b]];
@@ -444,7 +457,7 @@ fn newton_on_active_set(
         // Backtracking on the max-norm of the residual.
         let mut lambda = 1.0;
         let mut trial = *f;
-        let mut rt = Residual::default();
+        let mut rt = Residual::zero();
         let mut nt;
         loop {
             for a in 0..n {
@@ -476,32 +489,39 @@ fn newton_on_active_set(
 
 /// The data of one solve of eqs 30–31 (see [`solve_contact_forces`]).
 #[derive(Clone, Copy)]
-struct Problem<'a> {
+struct Problem<'a, const N: usize> {
     overlap: &'a [f64],
-    flexibility: &'a [[f64; MAX_CONTACTS]; MAX_CONTACTS],
+    flexibility: &'a [[f64; N]; N],
     laws: &'a [NearContactLaw],
     settings: &'a ForceSolveSettings,
 }
 
 /// The residual G of eq 30 on the active set, with u_c and its first two derivatives, at one
 /// set of forces (indexed like the active set).
-#[derive(Debug, Clone, Copy, Default)]
-struct Residual {
-    g: [f64; MAX_CONTACTS],
-    u: [f64; MAX_CONTACTS],
-    du: [f64; MAX_CONTACTS],
-    d2u: [f64; MAX_CONTACTS],
+#[derive(Debug, Clone, Copy)]
+struct Residual<const N: usize> {
+    g: [f64; N],
+    u: [f64; N],
+    du: [f64; N],
+    d2u: [f64; N],
+}
+
+impl<const N: usize> Residual<N> {
+    fn zero() -> Self {
+        Self {
+            g: [0.0; N],
+            u: [0.0; N],
+            du: [0.0; N],
+            d2u: [0.0; N],
+        }
+    }
 }
 
 /// Solves the leading n × n block of `m` for `rhs` (the solution replaces it): one and two
 /// unknowns, the force solve's usual sizes, in closed form, more by [`dense_solve`]. The
 /// matrices here are symmetric positive definite up to the tables' interpolation (α plus a
 /// non-negative diagonal), so Cramer's rule for two is as accurate as elimination.
-fn solve_linear(
-    m: &mut [[f64; MAX_CONTACTS]; MAX_CONTACTS],
-    rhs: &mut [f64; MAX_CONTACTS],
-    n: usize,
-) -> Result<()> {
+fn solve_linear<const N: usize>(m: &mut [[f64; N]; N], rhs: &mut [f64; N], n: usize) -> Result<()> {
     let invertible = |d: f64| d != 0.0 && d.is_finite();
     match n {
         1 => {
@@ -527,11 +547,7 @@ fn solve_linear(
 
 /// Gaussian elimination with partial pivoting on the leading n × n block; the solution replaces
 /// `rhs`.
-fn dense_solve(
-    m: &mut [[f64; MAX_CONTACTS]; MAX_CONTACTS],
-    rhs: &mut [f64; MAX_CONTACTS],
-    n: usize,
-) -> Result<()> {
+fn dense_solve<const N: usize>(m: &mut [[f64; N]; N], rhs: &mut [f64; N], n: usize) -> Result<()> {
     for c in 0..n {
         let p = (c..n)
             .max_by(|&a, &b| m[a][c].abs().total_cmp(&m[b][c].abs()))
