@@ -27,7 +27,14 @@ const FEW_CONTACTS: usize = 4;
 /// Wraps a tooth-index difference into (−z/2, z/2].
 #[inline]
 fn wrap(d: i32, z: i32) -> i32 {
-    let r = d.rem_euclid(z);
+    // Two physical indices in [0, z) differ by less than z: no division.
+    let r = if (0..z).contains(&d) {
+        d
+    } else if (-z..0).contains(&d) {
+        d + z
+    } else {
+        d.rem_euclid(z)
+    };
     if 2 * r > z {
         r - z
     } else {

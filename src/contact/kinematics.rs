@@ -270,7 +270,12 @@ fn line_of_centres(
     if !(a.is_finite() && a > sum) {
         return None;
     }
-    let tau = -d[1].atan2(d[0]);
+    // arg D = atan(D_y/D_x) for D_x > 0 (D_y is a deflection, D_x near the centre distance).
+    let tau = if d[0] > 0.0 {
+        -small_atan(d[1] / d[0])
+    } else {
+        -d[1].atan2(d[0])
+    };
     let alpha = (sum / a).acos();
     let length = (a * a - sum * sum).sqrt();
     // e(φ_p) = e(arg D) e(−α) as complex numbers, with e(arg D) = D/a and
@@ -311,6 +316,21 @@ fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
 #[inline]
 fn wrap(x: f64) -> f64 {
     x - TAU * ((x + PI) / TAU).ceil() + TAU
+}
+
+/// atan t: for |t| ≤ 0.05 its Taylor polynomial to t¹¹ (the first omitted term, t¹³/13, is
+/// below 1e-18 there, 2e-17 of t); else the library's. The modified search's local model takes
+/// it of half the turn of B's tangent point (~0.015 rad at most), the line of centres of its
+/// slope (deflections over the centre distance, ~1e-4).
+#[inline]
+fn small_atan(t: f64) -> f64 {
+    if t.abs() > 0.05 {
+        return t.atan();
+    }
+    let t2 = t * t;
+    t * (1.0
+        - t2 * (1.0 / 3.0
+            - t2 * (1.0 / 5.0 - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0 - t2 * (1.0 / 11.0))))))
 }
 
 /// Tangent from a point `q` to the base circle (centre `c`, radius `g`) along which the circle's

@@ -38,8 +38,8 @@
 //! approximation that only matters when the backlash closes.
 
 use super::{
-    axes, line_of_centres, tangent_from, tip_contact, CandidateWindow, Centres, Geometric,
-    MeshKinematics, Side, Teeth, TipOf,
+    axes, line_of_centres, small_atan, tangent_from, tip_contact, CandidateWindow, Centres,
+    Geometric, MeshKinematics, Side, Teeth, TipOf,
 };
 use crate::contact::{BearingDeflection, ContactKind};
 use crate::geometry::modification::FlankModifier;
@@ -689,7 +689,7 @@ fn finish(r: &Refinement, a: Member, s: f64) -> Option<Geometric> {
 #[cfg(test)]
 mod tests {
     use super::exhaustive::brent_max;
-    use super::newton::{small_atan, small_sin_cos};
+    use super::newton::small_sin_cos;
     use super::*;
     use crate::geometry::modification::{Relief, ReliefShape};
     use crate::geometry::profile::unit;

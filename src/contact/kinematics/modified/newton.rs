@@ -327,17 +327,3 @@ pub(super) fn small_sin_cos(x: f64) -> (f64, f64) {
         - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0))));
     (sin, cos)
 }
-
-/// atan t: for |t| ≤ 0.05 its Taylor polynomial to t¹¹ (the first omitted term, t¹³/13, is
-/// below 1e-18 there, 2e-17 of t); else the library's. [`Local`] takes it of half the turn of
-/// B's tangent point (~0.015 rad at most).
-#[inline]
-pub(super) fn small_atan(t: f64) -> f64 {
-    if t.abs() > 0.05 {
-        return t.atan();
-    }
-    let t2 = t * t;
-    t * (1.0
-        - t2 * (1.0 / 3.0
-            - t2 * (1.0 / 5.0 - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0 - t2 * (1.0 / 11.0))))))
-}
