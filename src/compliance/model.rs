@@ -220,8 +220,8 @@ impl FeMesh {
         self.solve_forces_near(contacts, &[], out)
     }
 
-    /// [`Self::solve_forces`] with the force solve started from the forces that `previous`
-    /// gives for the same tooth pairs (a nearby earlier solve; [`solve_contact_forces_from`]).
+    /// [`Self::solve_forces`] with the force solve started from the forces and law points that
+    /// `previous` gives for the same tooth pairs (a nearby earlier solve; [`solve_predicted`]).
     pub fn solve_forces_near(
         &self,
         contacts: &[Contact],

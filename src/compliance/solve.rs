@@ -10,7 +10,7 @@
 //! happens. Everything lives on the stack: no allocation.
 
 use super::error::FeError;
-use super::hertz::{compression, compression_with_curvature, HertzMaterial};
+use super::hertz::{compression_with_curvature, HertzMaterial};
 use crate::{Error, Result};
 
 /// The most contacts one solve handles.
@@ -33,26 +33,8 @@ impl NearContactLaw {
     /// u_p,c(F) + u_g,c(F) [m] and its derivative [m/N].
     #[inline]
     pub fn eval(&self, force: f64) -> (f64, f64) {
-        let (up, dp) = compression(
-            force,
-            self.depth_pinion,
-            self.radius,
-            &self.material,
-            self.face_width,
-        );
-        // Both bodies are read at the same depth by default: the second term is the first
-        // (the same arithmetic, so the same bits), and its cost is saved (≈ 11 % of a step).
-        if self.depth_gear == self.depth_pinion {
-            return (up + up, dp + dp);
-        }
-        let (ug, dg) = compression(
-            force,
-            self.depth_gear,
-            self.radius,
-            &self.material,
-            self.face_width,
-        );
-        (up + ug, dp + dg)
+        let (u, du, _) = self.eval_with_curvature(force);
+        (u, du)
     }
 }
 
@@ -67,6 +49,8 @@ impl NearContactLaw {
             &self.material,
             self.face_width,
         );
+        // Both bodies are read at the same depth by default: the second term is the first (the
+        // same arithmetic, so the same bits), and its cost is saved (≈ 11 % of a step).
         if self.depth_gear == self.depth_pinion {
             return (p.u + p.u, p.du + p.du, p.d2u + p.d2u);
         }

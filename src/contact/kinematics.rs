@@ -300,6 +300,29 @@ fn line_of_centres(
     })
 }
 
+impl Centres {
+    /// The contact of the two involutes at the roll lengths ρ_p, ρ_g on the line of action
+    /// (eqs 3–6): the points at those distances from the base tangent points
+    /// T_p = C_p + g_p e(φ_p), T_g = C_g − g_g e(φ_p) along the involute normal.
+    fn involute_contact(&self, p: &Side, g: &Side, rho_p: f64, rho_g: f64) -> Geometric {
+        let (e, n) = (self.e_phi, self.n_inv);
+        let tangent_p = [self.cp[0] + p.base * e[0], self.cp[1] + p.base * e[1]];
+        let tangent_g = [self.cg[0] - g.base * e[0], self.cg[1] - g.base * e[1]];
+        Geometric {
+            kind: ContactKind::InvoluteInvolute,
+            overlap: rho_p + rho_g - self.length,
+            xp: [tangent_p[0] + rho_p * n[0], tangent_p[1] + rho_p * n[1]],
+            xg: [tangent_g[0] - rho_g * n[0], tangent_g[1] - rho_g * n[1]],
+            n,
+            slope: self.alpha + self.tau,
+            flank_p: rho_p * rho_p / (2.0 * p.base),
+            flank_g: rho_g * rho_g / (2.0 * g.base),
+            curv_p: rho_p,
+            curv_g: rho_g,
+        }
+    }
+}
+
 #[inline]
 fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
     [a[0] - b[0], a[1] - b[1]]
@@ -530,12 +553,6 @@ fn search(
     let rho_hi = p.rho_tip + padding;
     let k_lo = ((rho_lo - base_p) / p.base_pitch).ceil() as i64;
     let k_hi = ((rho_hi - base_p) / p.base_pitch).floor() as i64;
-    let n_inv = c.n_inv;
-    // The base tangent points T_p = C_p + g_p e(φ_p), T_g = C_g − g_g e(φ_p) of the involute
-    // normal: the same for every candidate pair.
-    let [cos_phi, sin_phi] = c.e_phi;
-    let tangent_p = [c.cp[0] + p.base * cos_phi, c.cp[1] + p.base * sin_phi];
-    let tangent_g = [c.cg[0] - g.base * cos_phi, c.cg[1] - g.base * sin_phi];
     // The deepest-only search visits the pairs in involute contact first, then only the tip
     // pairs whose involute overlap could beat the deepest of those: a tip rounding lies inside
     // the sharp tooth, whose deepest point behind the other flank (involutes of one base circle
@@ -564,26 +581,7 @@ fn search(
             } else if rho_g > g.rho_end {
                 tip_contact(kin, &c, TipOf::Gear, ang_g(jl), ang_p(kl), rho_p)
             } else if rho_p >= p.rho_form && rho_g >= g.rho_form {
-                let xp = [
-                    tangent_p[0] + rho_p * n_inv[0],
-                    tangent_p[1] + rho_p * n_inv[1],
-                ];
-                let xg = [
-                    tangent_g[0] - rho_g * n_inv[0],
-                    tangent_g[1] - rho_g * n_inv[1],
-                ];
-                Some(Geometric {
-                    kind: ContactKind::InvoluteInvolute,
-                    overlap: rho_p + rho_g - c.length,
-                    xp,
-                    xg,
-                    n: n_inv,
-                    slope: c.alpha + c.tau,
-                    flank_p: rho_p * rho_p / (2.0 * p.base),
-                    flank_g: rho_g * rho_g / (2.0 * g.base),
-                    curv_p: rho_p,
-                    curv_g: rho_g,
-                })
+                Some(c.involute_contact(p, g, rho_p, rho_g))
             } else {
                 None
             };

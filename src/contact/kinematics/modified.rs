@@ -149,10 +149,6 @@ pub(super) fn search(
     let rho_hi = p.rho_tip + padding;
     let k_lo = ((rho_lo - base_p) / p.base_pitch).ceil() as i64;
     let k_hi = ((rho_hi - base_p) / p.base_pitch).floor() as i64;
-    let n_inv = c.n_inv;
-    let [cos_phi, sin_phi] = c.e_phi;
-    let tangent_p = [c.cp[0] + p.base * cos_phi, c.cp[1] + p.base * sin_phi];
-    let tangent_g = [c.cg[0] - g.base * cos_phi, c.cg[1] - g.base * sin_phi];
     let profiled = m.p.profile_range + m.g.profile_range > 0.0;
     // The candidate pair kl: its teeth, flank angles and offsets, its ideal contact and the
     // bound on its modified overlap (none where it has no point on both flanks).
@@ -179,29 +175,7 @@ pub(super) fn search(
                 Some(TipOf::Gear),
             )
         } else if rho_p >= p.rho_form && rho_g >= g.rho_form {
-            let xp = [
-                tangent_p[0] + rho_p * n_inv[0],
-                tangent_p[1] + rho_p * n_inv[1],
-            ];
-            let xg = [
-                tangent_g[0] - rho_g * n_inv[0],
-                tangent_g[1] - rho_g * n_inv[1],
-            ];
-            (
-                Some(Geometric {
-                    kind: ContactKind::InvoluteInvolute,
-                    overlap: rho_p + rho_g - c.length,
-                    xp,
-                    xg,
-                    n: n_inv,
-                    slope: c.alpha + c.tau,
-                    flank_p: rho_p * rho_p / (2.0 * p.base),
-                    flank_g: rho_g * rho_g / (2.0 * g.base),
-                    curv_p: rho_p,
-                    curv_g: rho_g,
-                }),
-                None,
-            )
+            (Some(c.involute_contact(p, g, rho_p, rho_g)), None)
         } else {
             (None, None)
         };
