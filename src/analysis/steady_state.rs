@@ -450,7 +450,7 @@ pub fn steady_state_started(
     settings.validate()?;
     let pair = GearPair::new(params);
     let grid = TimeGrid::new(params, settings)?;
-    let static_start = statics.state(params, settings, grid.speed)?;
+    let static_start = statics.state(params, grid.speed)?;
     let y = match start {
         StartFrom::Static => static_start,
         StartFrom::Continue(previous) => {
@@ -527,7 +527,7 @@ pub fn start_state(
     settings: &RunSettings,
     speed: f64,
 ) -> Result<State> {
-    StaticStart::new(model, params, settings)?.state(params, settings, speed)
+    StaticStart::new(model, params, settings)?.state(params, speed)
 }
 
 /// The part of a run's start state ([`start_state`]) that does not depend on the speed: the
@@ -538,6 +538,8 @@ pub fn start_state(
 pub struct StaticStart {
     initial: StaticSolution,
     excitation: Option<ChainExcitation>,
+    /// [`RunSettings::start_on_forced_orbit`] of the settings it was solved for.
+    forced_orbit: bool,
 }
 
 impl StaticStart {
@@ -571,12 +573,13 @@ impl StaticStart {
         Ok(Self {
             initial,
             excitation,
+            forced_orbit: settings.start_on_forced_orbit,
         })
     }
 
-    /// The start state at the pinion speed `speed` [rad/s] ([`start_state`]); `settings` as
+    /// The start state at the pinion speed `speed` [rad/s] ([`start_state`]); `params` as
     /// given to [`Self::new`].
-    pub fn state(&self, params: &Params, settings: &RunSettings, speed: f64) -> Result<State> {
+    pub fn state(&self, params: &Params, speed: f64) -> Result<State> {
         let mut y = self.initial.to_state(params, speed);
         // The input shaft is twisted by the cycle-mean static drive torque rather than the one
         // at the start position: a mismatch ΔM would set the nearly undamped low external mode
@@ -587,7 +590,7 @@ impl StaticStart {
                 idx::GAMMA_1,
                 self.initial.pinion_angle + mean_torque / params.drive.input_stiffness,
             );
-            if settings.start_on_forced_orbit && excitation.pinion_torque.len() >= 3 {
+            if self.forced_orbit && excitation.pinion_torque.len() >= 3 {
                 let at_speed = ChainExcitation {
                     mesh_frequency: speed * f64::from(params.pinion.teeth),
                     ..excitation.clone()

@@ -11,7 +11,7 @@
 use super::cache;
 use super::hertz::{effective_radius, HertzMaterial};
 use super::settings::ComplianceSettings;
-use super::solve::{solve_predicted, ContactLawPoint, NearContactLaw, MAX_CONTACTS};
+use super::solve::{solve_contact_forces_predicted, ContactLawPoint, NearContactLaw, MAX_CONTACTS};
 use super::table::{FlexibilityTable, Stencil};
 use super::{LoadedContact, MeshForceModel};
 use crate::contact::{find_contacts, BearingDeflection, Contact, MeshKinematics};
@@ -221,7 +221,7 @@ impl FeMesh {
     }
 
     /// [`Self::solve_forces`] with the force solve started from the forces and law points that
-    /// `previous` gives for the same tooth pairs (a nearby earlier solve; [`solve_predicted`]).
+    /// `previous` gives for the same tooth pairs (a nearby earlier solve; [`solve_contact_forces_predicted`]).
     pub fn solve_forces_near(
         &self,
         contacts: &[Contact],
@@ -245,7 +245,7 @@ impl FeMesh {
         }
     }
 
-    /// [`Self::solve_forces_near`] on at most `N` contacts ([`solve_predicted`]).
+    /// [`Self::solve_forces_near`] on at most `N` contacts ([`solve_contact_forces_predicted`]).
     fn solve_few<const N: usize>(
         &self,
         contacts: &[Contact],
@@ -305,7 +305,7 @@ impl FeMesh {
             }
         }
         let mut solved = [ContactLawPoint::default(); N];
-        solve_predicted(
+        solve_contact_forces_predicted(
             &overlap[..k],
             &flex,
             &laws[..k],

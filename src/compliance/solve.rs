@@ -36,9 +36,7 @@ impl NearContactLaw {
         let (u, du, _) = self.eval_with_curvature(force);
         (u, du)
     }
-}
 
-impl NearContactLaw {
     /// u_p,c(F) + u_g,c(F) [m], its derivative [m/N] and its second derivative [m/N²].
     #[inline]
     pub fn eval_with_curvature(&self, force: f64) -> (f64, f64, f64) {
@@ -146,7 +144,9 @@ pub struct ContactLawPoint {
 }
 
 /// [`solve_contact_forces_from`] from the law points of a nearby earlier solve of the same
-/// contacts, writing each solved force with its law point into `solved[..k]`.
+/// contacts, writing each solved force with its law point into `solved[..k]`, on up to `N`
+/// contacts with working arrays of that size (a caller that knows it has few contacts, the
+/// usual one or two, saves clearing arrays of [`MAX_CONTACTS`] on every solve).
 ///
 /// Where every penetrating contact has a start with its law point, Newton starts from the
 /// predicted forces F′ = F − J⁻¹ G(F), with G(F) = u_c(F) + α F − δ formed from the stored
@@ -155,21 +155,7 @@ pub struct ContactLawPoint {
 /// evaluation it needs. The solve then usually ends on its first step
 /// ([`newton_on_active_set`]). Where the prediction has a non-positive force, Newton starts
 /// from the old forces. The solution is unique: the start changes the iterations only.
-pub fn solve_contact_forces_predicted(
-    overlap: &[f64],
-    flexibility: &[[f64; MAX_CONTACTS]; MAX_CONTACTS],
-    laws: &[NearContactLaw],
-    settings: &ForceSolveSettings,
-    start: &[ContactLawPoint],
-    solved: &mut [ContactLawPoint],
-) -> Result<()> {
-    solve_predicted(overlap, flexibility, laws, settings, start, solved)
-}
-
-/// [`solve_contact_forces_predicted`] on up to `N` contacts, with its working arrays of that
-/// size: a caller that knows it has few contacts (the usual one or two) saves clearing arrays
-/// of [`MAX_CONTACTS`] on every solve.
-pub fn solve_predicted<const N: usize>(
+pub fn solve_contact_forces_predicted<const N: usize>(
     overlap: &[f64],
     flexibility: &[[f64; N]; N],
     laws: &[NearContactLaw],

@@ -89,11 +89,14 @@ impl FlankGrid {
             (ni, self.rounding_points, u - ni as f64)
         };
         match cubic_stencil(local, len) {
-            Ok((first, weight)) => Stencil {
+            PieceStencil::Interior { first, weight } => Stencil {
                 first: offset + first,
                 weight,
             },
-            Err((idx, w)) => {
+            PieceStencil::Folded {
+                index: idx,
+                weight: w,
+            } => {
                 // The folded points lie within four consecutive positions of the piece.
                 let low = offset + idx.iter().copied().min().unwrap_or(0);
                 let first = low.min(self.len().saturating_sub(4));
@@ -120,12 +123,18 @@ impl FlankGrid {
     }
 }
 
+/// A cubic stencil within one piece of the grid ([`cubic_stencil`]).
+enum PieceStencil {
+    /// Inside the piece: the weights of the points first ..= first + 3.
+    Interior { first: usize, weight: [f64; 4] },
+    /// At its ends: the points and weights with the ghosts folded in ([`fold_ghosts`]).
+    Folded { index: [usize; 4], weight: [f64; 4] },
+}
+
 /// Catmull–Rom weights of the 4 points around u ∈ [i, i+1] of a piece of n points, with
-/// linearly extrapolated ghost points at the ends: Ok(first index i − 1, weights) inside the
-/// piece, Err(indices, weights) with the ghosts folded in ([`fold_ghosts`]) at its ends.
+/// linearly extrapolated ghost points at the ends.
 #[inline]
-#[allow(clippy::type_complexity)]
-fn cubic_stencil(u: f64, n: usize) -> Result<(usize, [f64; 4]), ([usize; 4], [f64; 4])> {
+fn cubic_stencil(u: f64, n: usize) -> PieceStencil {
     // u ≥ 0 ([`FlankGrid::coordinate`] clamps it; NaN gives 0 either way): truncation is the
     // floor, without its library call.
     let i = (u as usize).min(n - 2);
@@ -140,9 +149,13 @@ fn cubic_stencil(u: f64, n: usize) -> Result<(usize, [f64; 4]), ([usize; 4], [f6
     if i >= 1 && i + 2 < n {
         // Interior: the four points i − 1 ..= i + 2 exist, no ghost to fold in (the general
         // path below gives the same indices and weights).
-        return Ok((i - 1, w));
+        return PieceStencil::Interior {
+            first: i - 1,
+            weight: w,
+        };
     }
-    Err(fold_ghosts(i, w, n))
+    let (index, weight) = fold_ghosts(i, w, n);
+    PieceStencil::Folded { index, weight }
 }
 
 /// The end intervals of [`cubic_stencil`]: ghosts p_{-1} = 2 p_0 − p_1, p_n = 2 p_{n−1} − p_{n−2}

@@ -238,8 +238,6 @@ struct Centres {
     alpha: f64,
     /// (cos φ_p, sin φ_p), formed from D and α without trigonometry.
     e_phi: [f64; 2],
-    /// The involute normal n = e(φ_p + π/2) = (sin(α+τ), cos(α+τ)).
-    n_inv: [f64; 2],
 }
 
 fn centres(kin: &MeshKinematics, deflection: &BearingDeflection) -> Option<Centres> {
@@ -296,16 +294,20 @@ fn line_of_centres(
         length,
         alpha,
         e_phi,
-        n_inv: [-e_phi[1], e_phi[0]],
     })
 }
 
 impl Centres {
+    /// The involute normal n = e(φ_p + π/2) = (sin(α+τ), cos(α+τ)).
+    fn n_inv(&self) -> [f64; 2] {
+        [-self.e_phi[1], self.e_phi[0]]
+    }
+
     /// The contact of the two involutes at the roll lengths ρ_p, ρ_g on the line of action
     /// (eqs 3–6): the points at those distances from the base tangent points
     /// T_p = C_p + g_p e(φ_p), T_g = C_g − g_g e(φ_p) along the involute normal.
     fn involute_contact(&self, p: &Side, g: &Side, rho_p: f64, rho_g: f64) -> Geometric {
-        let (e, n) = (self.e_phi, self.n_inv);
+        let (e, n) = (self.e_phi, self.n_inv());
         let tangent_p = [self.cp[0] + p.base * e[0], self.cp[1] + p.base * e[1]];
         let tangent_g = [self.cg[0] - g.base * e[0], self.cg[1] - g.base * e[1]];
         Geometric {
@@ -559,21 +561,29 @@ fn search(
     // are parallel curves) is its involute's point on the common normal, so a tip contact's
     // overlap is at most its pair's involute overlap ρ_p + ρ_g − a sin α. (A unit test holds
     // this search to the one that visits every pair, bit for bit.)
-    let passes: &[Option<bool>] = if window.deepest_only {
-        &[Some(false), Some(true)]
+    #[derive(Clone, Copy)]
+    enum Pass {
+        Every,
+        InvoluteContacts,
+        TipsThatCouldBeDeeper,
+    }
+    let passes: &[Pass] = if window.deepest_only {
+        &[Pass::InvoluteContacts, Pass::TipsThatCouldBeDeeper]
     } else {
-        &[None]
+        &[Pass::Every]
     };
     let mut deepest = f64::NEG_INFINITY;
-    for &tips_only in passes {
+    for &pass in passes {
         for kl in k_lo..=k_hi {
             let rho_p = base_p + kl as f64 * p.base_pitch;
             let jl = ((rho_p + base_g - c.length) / g.base_pitch).round() as i64;
             let rho_g = base_g - jl as f64 * g.base_pitch;
             let tip = rho_p > p.rho_end || rho_g > g.rho_end;
-            match tips_only {
-                Some(false) if tip => continue,
-                Some(true) if !tip || rho_p + rho_g - c.length <= deepest => continue,
+            match pass {
+                Pass::InvoluteContacts if tip => continue,
+                Pass::TipsThatCouldBeDeeper if !tip || rho_p + rho_g - c.length <= deepest => {
+                    continue
+                }
                 _ => {}
             }
             let contact = if rho_p > p.rho_end {
