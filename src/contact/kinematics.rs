@@ -27,6 +27,7 @@
 //! h_g,f = −(X_g − C_g)·n. For an involute point these are g and the roll length ρ.
 
 use super::frames::{gear_deflection_world, pinion_deflection_world};
+use super::rounding::{ceil, floor, round};
 use super::{BearingDeflection, Contact, ContactKind};
 use crate::geometry::profile::rotate;
 use crate::geometry::{GearPair, ToothProfile};
@@ -90,7 +91,7 @@ impl Side {
 
     /// Γ = n·(2π/z) + rem with rem ∈ [0, 2π/z): keeps angles small for any Γ.
     fn reduce(&self, gamma: f64) -> (i64, f64) {
-        let n = (gamma / self.pitch_angle).floor();
+        let n = floor(gamma / self.pitch_angle);
         let rem = gamma - n * self.pitch_angle;
         // `as` saturates; |Γ| beyond 1e18 rad is no physical state.
         (n as i64, rem)
@@ -114,6 +115,43 @@ pub struct MeshKinematics {
     /// Both gears' modifications evaluated on their flanks; None for ideal gears, whose search
     /// is then exactly that of eqs 1–17.
     modified: Option<Box<modified::Modified>>,
+    /// The pressure angle at the rigid centre distance, which the deflected one's is formed
+    /// from ([`PressureAnchor`]).
+    anchor: PressureAnchor,
+}
+
+/// The operating pressure angle α₀ of the rigid centres, cos α₀ = (g_p + g_g)/a₀, with its cosine
+/// and sine. The deflected centres' α differs from it by deflections over the centre distance,
+/// so [`line_of_centres`] forms α = α₀ + 2 atan(sin(α − α₀)/(1 + cos(α − α₀))) by
+/// [`small_atan`], from cos α and sin α, instead of an arc cosine. Where a₀ admits no line of
+/// action (a pair that is never built), α₀ is NaN and the arc cosine is taken.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PressureAnchor {
+    alpha: f64,
+    cos: f64,
+    sin: f64,
+}
+
+impl PressureAnchor {
+    fn new(base_sum: f64, centre_distance: f64) -> Self {
+        let alpha = (base_sum / centre_distance).acos();
+        Self {
+            alpha,
+            cos: alpha.cos(),
+            sin: alpha.sin(),
+        }
+    }
+
+    /// α from cos α and sin α (see the type's docs).
+    #[inline]
+    fn alpha(&self, cos: f64, sin: f64) -> f64 {
+        if !self.alpha.is_finite() {
+            return cos.acos();
+        }
+        let sin_d = sin * self.cos - cos * self.sin;
+        let cos_d = cos * self.cos + sin * self.sin;
+        self.alpha + 2.0 * small_atan(sin_d / (1.0 + cos_d))
+    }
 }
 
 /// Rigid start and end of the active profile, as pinion roll lengths on the line of action [m].
@@ -141,13 +179,16 @@ impl MeshKinematics {
     pub fn new(pair: &GearPair) -> Result<Self> {
         let pinion = ToothProfile::new(&pair.pinion)?;
         let gear = ToothProfile::new(&pair.gear)?;
+        let (p, g) = (Side::new(&pinion), Side::new(&gear));
+        let anchor = PressureAnchor::new(p.base + g.base, pair.center_distance);
         let mut kin = Self {
             pair: *pair,
-            p: Side::new(&pinion),
-            g: Side::new(&gear),
+            p,
+            g,
             pinion,
             gear,
             modified: None,
+            anchor,
         };
         if !(pair.pinion_modification.is_none() && pair.gear_modification.is_none()) {
             kin.modified = Some(Box::new(modified::Modified::new(&kin)));
@@ -274,8 +315,8 @@ fn line_of_centres(
     } else {
         -d[1].atan2(d[0])
     };
-    let alpha = (sum / a).acos();
     let length = (a * a - sum * sum).sqrt();
+    let alpha = kin.anchor.alpha(sum / a, length / a);
     // e(φ_p) = e(arg D) e(−α) as complex numbers, with e(arg D) = D/a and
     // e(−α) = (g_p + g_g, −a sin α)/a.
     let a2 = a * a;
@@ -340,7 +381,7 @@ fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
 /// Wraps an angle into (−π, π].
 #[inline]
 fn wrap(x: f64) -> f64 {
-    x - TAU * ((x + PI) / TAU).ceil() + TAU
+    x - TAU * ceil((x + PI) / TAU) + TAU
 }
 
 /// atan t: for |t| ≤ 0.05 its Taylor polynomial to t¹¹ (the first omitted term, t¹³/13, is
@@ -553,8 +594,8 @@ fn search(
     let padding = window.padding_pitches * p.base_pitch;
     let rho_lo = c.length - g.rho_tip - padding;
     let rho_hi = p.rho_tip + padding;
-    let k_lo = ((rho_lo - base_p) / p.base_pitch).ceil() as i64;
-    let k_hi = ((rho_hi - base_p) / p.base_pitch).floor() as i64;
+    let k_lo = ceil((rho_lo - base_p) / p.base_pitch) as i64;
+    let k_hi = floor((rho_hi - base_p) / p.base_pitch) as i64;
     // The deepest-only search visits the pairs in involute contact first, then only the tip
     // pairs whose involute overlap could beat the deepest of those: a tip rounding lies inside
     // the sharp tooth, whose deepest point behind the other flank (involutes of one base circle
@@ -576,7 +617,7 @@ fn search(
     for &pass in passes {
         for kl in k_lo..=k_hi {
             let rho_p = base_p + kl as f64 * p.base_pitch;
-            let jl = ((rho_p + base_g - c.length) / g.base_pitch).round() as i64;
+            let jl = round((rho_p + base_g - c.length) / g.base_pitch) as i64;
             let rho_g = base_g - jl as f64 * g.base_pitch;
             let tip = rho_p > p.rho_end || rho_g > g.rho_end;
             match pass {
@@ -648,7 +689,7 @@ fn tip_contact(
     // e(φ) = (u_y, −u_x).
     let e_phi = [u[1], -u[0]];
     let mut x = flank_angle + fs.eta - phi;
-    x -= TAU * ((x - rho_guess / fs.base) / TAU).round();
+    x -= TAU * round((x - rho_guess / fs.base) / TAU);
     let rho = fs.base * x;
     if !(rho >= fs.rho_form && rho <= fs.rho_end) {
         return None;
@@ -661,7 +702,8 @@ fn tip_contact(
     let x_tip = [q[0] - ts.r * u[0], q[1] - ts.r * u[1]];
     // The tip's outward normal is −u, at the world angle θ; its turn from the rounding's
     // start, clockwise positive.
-    let theta = (-u[1]).atan2(-u[0]);
+    // −u = e(φ − π/2): θ = φ − π/2, wrapped.
+    let theta = wrap(phi - FRAC_PI_2);
     let psi = wrap(tip_angle + ts.start_normal - theta);
     if psi > ts.psi_max {
         return None;

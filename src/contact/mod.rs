@@ -28,6 +28,7 @@
 pub mod flank_view;
 pub mod frames;
 pub mod kinematics;
+mod rounding;
 
 pub use frames::{
     back_flank_contact_frame, bearing_to_world, contact_frame, distance_from_line_of_action,

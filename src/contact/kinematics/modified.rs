@@ -41,6 +41,7 @@ use super::{
     axes, line_of_centres, small_atan, tangent_from, tip_contact, CandidateWindow, Centres,
     Geometric, MeshKinematics, Side, Teeth, TipOf,
 };
+use crate::contact::rounding::{ceil, floor, round};
 use crate::contact::{BearingDeflection, ContactKind};
 use crate::geometry::modification::FlankModifier;
 use crate::geometry::profile::rotate;
@@ -147,14 +148,14 @@ pub(super) fn search(
     let padding = window.padding_pitches * p.base_pitch;
     let rho_lo = c.length - g.rho_tip - padding;
     let rho_hi = p.rho_tip + padding;
-    let k_lo = ((rho_lo - base_p) / p.base_pitch).ceil() as i64;
-    let k_hi = ((rho_hi - base_p) / p.base_pitch).floor() as i64;
+    let k_lo = ceil((rho_lo - base_p) / p.base_pitch) as i64;
+    let k_hi = floor((rho_hi - base_p) / p.base_pitch) as i64;
     let profiled = m.p.profile_range + m.g.profile_range > 0.0;
     // The candidate pair kl: its teeth, flank angles and offsets, its ideal contact and the
     // bound on its modified overlap (none where it has no point on both flanks).
     let candidate = |kl: i64| -> Option<Candidate> {
         let rho_p0 = base_p + kl as f64 * p.base_pitch;
-        let jl = ((rho_p0 + base_g - c.length) / g.base_pitch).round() as i64;
+        let jl = round((rho_p0 + base_g - c.length) / g.base_pitch) as i64;
         let rho_g0 = base_g - jl as f64 * g.base_pitch;
         let pinion_tooth = p.physical(kl, np);
         let gear_tooth = g.physical(jl, ng);
@@ -347,7 +348,7 @@ impl Refinement<'_> {
         let g_b = fb.side.base;
         let (phi, l, u) = tangent_from(y, fb.centre, g_b)?;
         let mut x = fb.angle + fb.side.eta - phi;
-        x -= TAU * ((x - self.pair.rho_b0 / g_b) / TAU).round();
+        x -= TAU * round((x - self.pair.rho_b0 / g_b) / TAU);
         let rho = g_b * x;
         let depth = rho - l - fb.modifier.profile_removal(rho) - fb.offset;
         Some((depth, rho, u))
