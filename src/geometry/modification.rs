@@ -641,6 +641,25 @@ impl FlankModifier {
         (tip_flat && root_flat).then(|| self.profile_removal(lo))
     }
 
+    /// A lower bound of the profile removal [m] over the roll lengths [lo, hi] [m]: the tip
+    /// relief's removal does not fall as ρ rises (held on the rounding), the root relief's does
+    /// not rise, so their sum is at least the tip relief's at lo plus the root relief's at hi.
+    /// None with a measured profile or a negative relief amount (not monotone).
+    #[inline]
+    pub fn lowest_over(&self, lo: f64, hi: f64) -> Option<f64> {
+        let m = &self.modification;
+        let (tip, root) = (&m.tip_relief, &m.root_relief);
+        if !m.measured_profile.is_empty() || tip.amount < 0.0 || root.amount < 0.0 {
+            return None;
+        }
+        let rho_e = self.involute_end_roll_length;
+        let (lo, hi) = (lo.min(rho_e), hi.min(rho_e));
+        Some(
+            tip.removal(lo - (rho_e - tip.roll_length))
+                + root.removal(self.active_start_roll_length + root.roll_length - hi),
+        )
+    }
+
     /// Turn of physical tooth `k` from the accumulated pitch deviation [rad].
     pub fn tooth_turn(&self, k: i32) -> f64 {
         self.tooth_turns.get(k as usize).copied().unwrap_or(0.0)
@@ -742,6 +761,67 @@ mod tests {
         );
         assert!(none.breaks().iter().all(|b| b.is_nan()));
         assert_eq!(none.flat_over(0.0, 1.0), Some(0.0));
+    }
+
+    #[test]
+    fn the_lowest_removal_over_an_interval_bounds_a_dense_sampling_and_meets_it_apart() {
+        // Separate reliefs (tip 20 µm linear from 25 mm, root 8 µm parabolic to 14 mm) and
+        // overlapping ones (tip parabolic from 12 mm, root linear to 20 mm), on [9, 31] mm.
+        let relief = |amount, roll_length, shape| Relief {
+            amount,
+            roll_length,
+            shape,
+        };
+        let cases = [
+            (
+                relief(20e-6, 5e-3, ReliefShape::Linear),
+                relief(8e-6, 4e-3, ReliefShape::Parabolic),
+                true,
+            ),
+            (
+                relief(20e-6, 18e-3, ReliefShape::Parabolic),
+                relief(8e-6, 10e-3, ReliefShape::Linear),
+                false,
+            ),
+        ];
+        for (tip, root, apart) in cases {
+            let m = FlankModification {
+                tip_relief: tip,
+                root_relief: root,
+                ..Default::default()
+            };
+            let f = FlankModifier::new(&m, 10e-3, 30e-3, 9e-3, 0.05, 0.055);
+            for (lo, hi) in [
+                (9e-3, 31e-3),
+                (11e-3, 13e-3),
+                (15e-3, 24e-3),
+                (24e-3, 26e-3),
+            ] {
+                let sampled = (0..=4000)
+                    .map(|i| f.profile_removal(lo + (hi - lo) * f64::from(i) / 4000.0))
+                    .fold(f64::INFINITY, f64::min);
+                let bound = f.lowest_over(lo, hi).unwrap();
+                assert!(
+                    bound <= sampled + 1e-18,
+                    "[{lo}, {hi}]: {bound} > {sampled}"
+                );
+                // Apart, one relief at most reaches into a piece, and the bound is its least
+                // value (sampled at the interval's ends, exactly).
+                if apart {
+                    assert!(
+                        (bound - sampled).abs() < 1e-18,
+                        "[{lo}, {hi}]: {bound} {sampled}"
+                    );
+                }
+            }
+        }
+        let measured = FlankModification {
+            measured_profile: MeasuredProfile::new("p.csv", &[(10e-3, 1e-6), (30e-3, 2e-6)])
+                .unwrap(),
+            ..Default::default()
+        };
+        let f = FlankModifier::new(&measured, 10e-3, 30e-3, 9e-3, 0.05, 0.055);
+        assert_eq!(f.lowest_over(10e-3, 30e-3), None);
     }
 
     #[test]

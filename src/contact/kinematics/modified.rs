@@ -38,7 +38,7 @@
 //! approximation that only matters when the backlash closes.
 
 use super::{
-    axes, line_of_centres, small_atan, tangent_from, tip_contact, CandidateWindow, Centres,
+    axes, line_of_centres, small_atan, tangent_from, tip_contact, wrap, CandidateWindow, Centres,
     Geometric, MeshKinematics, Side, Teeth, TipOf,
 };
 use crate::contact::rounding::{ceil, floor, round};
@@ -89,17 +89,16 @@ impl Modified {
         let min_removal = |f: &FlankModifier, profile: &ToothProfile| {
             let (form, end) = profile.involute_roll_range();
             let n = 400;
-            let lowest = if f.modification.measured_profile.is_empty() {
-                // Reliefs: FlankModifier::new's lowest value (exact, or of 2001 samples).
-                f.profile_lowest
-            } else {
+            let offset = f.tooth_offsets.iter().copied().fold(0.0_f64, f64::min);
+            // Reliefs: their monotone pieces' bound. A measured profile: the sampled minimum
+            // less the range covers what falls between samples.
+            let lowest = f.lowest_over(form, end).unwrap_or_else(|| {
                 (0..=n)
                     .map(|i| f.profile_removal(form + (end - form) * f64::from(i) / f64::from(n)))
                     .fold(f64::INFINITY, f64::min)
-            };
-            let offset = f.tooth_offsets.iter().copied().fold(0.0_f64, f64::min);
-            // The sampled minimum less the range covers what falls between samples.
-            lowest - f.profile_range + offset
+                    - f.profile_range
+            });
+            lowest + offset
         };
         Self {
             min_removal: [min_removal(&p, &kin.pinion), min_removal(&g, &kin.gear)],
@@ -432,7 +431,7 @@ fn refine(
     let (sin_a, cos_a) = pair.fa.angle.sin_cos();
     let r = Refinement { pair, sin_a, cos_a };
     let s = exhaustive(&r, m.measured);
-    finish(&r, a, s)
+    finish(&r, a, s, ideal)
 }
 
 /// What [`fast`] found.
@@ -524,7 +523,7 @@ fn fast(r: &Pair, a: Member, ideal: &Geometric, measured: bool) -> Fast {
     let (rho_lo, rho_hi) = (roll_a(r.lo), roll_a(r.hi).min(fa.side.rho_end));
     let start = predict(&local);
     match newton(&local, start, None, rho_lo, rho_hi) {
-        Some((x, jet)) => Fast::Found(local.geometric(a, x, &jet)),
+        Some((x, jet)) => Fast::Found(local.geometric(a, x, &jet, ideal)),
         None => Fast::Undecided,
     }
 }
@@ -580,14 +579,17 @@ fn tip_pieces(r: &Pair, a: Member, ideal: &Geometric, flat_b: Option<f64>, eb0: 
     }
     let rho_lo = (2.0 * g_a * r.lo.max(0.0)).sqrt();
     match newton(&local, rho_e, Some(end), rho_lo, rho_e) {
-        Some((x, jet)) if jet.depth > round.overlap => Fast::Found(local.geometric(a, x, &jet)),
+        Some((x, jet)) if jet.depth > round.overlap => {
+            Fast::Found(local.geometric(a, x, &jet, ideal))
+        }
         Some(_) => Fast::Found(round),
         None => Fast::Undecided,
     }
 }
 
 /// The contact of A (member `a`) at its point `y` on B's point `xb`, B's outward normal `u`;
-/// flank coordinates and radii of curvature are A's then B's.
+/// flank coordinates and radii of curvature are A's then B's. The normal's slope is taken
+/// from that of the unmodified contact `ideal` ([`slope_from`]).
 #[allow(clippy::too_many_arguments)]
 fn geometric(
     a: Member,
@@ -598,6 +600,7 @@ fn geometric(
     u: [f64; 2],
     [s, s_b]: [f64; 2],
     [curv, rho_b]: [f64; 2],
+    ideal: &Geometric,
 ) -> Geometric {
     match a {
         Member::Pinion => Geometric {
@@ -610,7 +613,7 @@ fn geometric(
             xp: y,
             xg: xb,
             n: [-u[0], -u[1]],
-            slope: (-u[0]).atan2(-u[1]),
+            slope: slope_from(ideal, [-u[0], -u[1]]),
             flank_p: s,
             flank_g: s_b,
             curv_p: curv,
@@ -626,7 +629,7 @@ fn geometric(
             xp: xb,
             xg: y,
             n: u,
-            slope: u[0].atan2(u[1]),
+            slope: slope_from(ideal, u),
             flank_p: s_b,
             flank_g: s,
             curv_p: rho_b,
@@ -635,8 +638,18 @@ fn geometric(
     }
 }
 
+/// The slope σ of a unit normal n = (sin σ, cos σ) in (−π, π], formed from a contact's
+/// (`reference`, whose n and σ agree) by the turn between the two, 2 atan(sin/(1 + cos))
+/// ([`small_atan`]: the modified contact's normal is turned from the unmodified one's by the
+/// relief's slope and the contact's travel, ~0.01 rad), instead of an arc tangent of n.
+fn slope_from(reference: &Geometric, n: [f64; 2]) -> f64 {
+    let r = reference.n;
+    let (sin_d, cos_d) = (n[0] * r[1] - n[1] * r[0], n[0] * r[0] + n[1] * r[1]);
+    wrap(reference.slope + 2.0 * small_atan(sin_d / (1.0 + cos_d)))
+}
+
 /// The contact of [`Refinement`] at A's flank coordinate `s` (the exhaustive search's).
-fn finish(r: &Refinement, a: Member, s: f64) -> Option<Geometric> {
+fn finish(r: &Refinement, a: Member, s: f64, ideal: &Geometric) -> Option<Geometric> {
     let fb = &r.pair.fb;
     let g_b = fb.side.base;
     let (y, curv) = r.point_a(s);
@@ -658,6 +671,7 @@ fn finish(r: &Refinement, a: Member, s: f64) -> Option<Geometric> {
         u,
         [s, s_b],
         [curv, rho_b],
+        ideal,
     ))
 }
 
