@@ -22,7 +22,7 @@ use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh, L
 use gearscope::dynamics::state::idx;
 use gearscope::dynamics::BearingForce;
 use gearscope::dynamics::{
-    external_mode_frequencies, DynamicsOptions, GearTrain, InputDrive, Rk4, State,
+    external_mode_frequencies, DynamicsOptions, GearTrain, InputDrive, Rk4, State, SwitchedRk4,
 };
 use gearscope::geometry::GearPair;
 use gearscope::{Error, Params};
@@ -228,6 +228,41 @@ fn with_the_real_contact_kinematics_a_linear_mesh_conserves_energy_through_entry
         "the mesh carried load (max strain energy {max_mesh} J)"
     );
     assert!(worst < 1e-4, "energy drift {worst:e}");
+}
+
+#[test]
+fn every_pair_entering_the_mesh_is_held_before_its_entry_on_the_piece_up_to_it() {
+    // One pair enters per mesh cycle. With mesh damping its normal force jumps at the entry,
+    // so each entry is a located switch, and the piece up to it must be stepped with the
+    // entering pair held before its entry (GearTrain::continue_before_entry): the pairs that
+    // enter are those of the regime just past the switch (the bisection's upper end), not of
+    // its last midpoint, which half the time still has the regime before.
+    let params = Params::default();
+    let model = LinearMesh::new(&params, K).unwrap();
+    let w = 2000.0 * TAU / 60.0;
+    let st = static_equilibrium(&model, &params, 0.0, &StaticSettings::default(), None).unwrap();
+    let mut y = st.to_state(&params, w);
+    let options = DynamicsOptions {
+        input: InputDrive::ConstantSpeed { speed_rad_s: w },
+        ..DynamicsOptions::default()
+    };
+    let mut stepper = SwitchedRk4::new(GearTrain::new(&model, &params, options).unwrap());
+    let cycles = 6;
+    let mesh_period = TAU / (w * f64::from(params.pinion.teeth));
+    let dt = mesh_period / 150.0;
+    for i in 0..cycles * 150 {
+        stepper.step(f64::from(i) * dt, dt, &mut y, |_| {}).unwrap();
+    }
+    eprintln!(
+        "{} switches, {} entries over {cycles} mesh cycles",
+        stepper.switches(),
+        stepper.entries()
+    );
+    assert!(
+        stepper.entries().abs_diff(cycles as u64) <= 1,
+        "{} entries held over {cycles} mesh cycles",
+        stepper.entries()
+    );
 }
 
 fn quick(rpm: f64) -> RunSettings {

@@ -144,6 +144,8 @@ pub struct SwitchedRk4<'a> {
     /// Pairs that enter at the switch being stepped to.
     entering: Vec<(i32, i32, bool)>,
     switches: u64,
+    /// Located switches at which pairs entered and were held before their entry.
+    entries: u64,
     evaluations: u64,
 }
 
@@ -159,6 +161,7 @@ impl<'a> SwitchedRk4<'a> {
             regime_after: Regime::default(),
             entering: Vec::new(),
             switches: 0,
+            entries: 0,
             evaluations: 0,
         }
     }
@@ -170,6 +173,12 @@ impl<'a> SwitchedRk4<'a> {
     /// Switches located so far.
     pub fn switches(&self) -> u64 {
         self.switches
+    }
+
+    /// Located switches so far at which a pair entered: the piece up to each was stepped with
+    /// the entering pairs held before their entry ([`GearTrain::continue_before_entry`]).
+    pub fn entries(&self) -> u64 {
+        self.entries
     }
 
     /// Right-hand-side evaluations so far.
@@ -214,8 +223,11 @@ impl<'a> SwitchedRk4<'a> {
                 break;
             }
             let piece = s * left;
+            // The regime just past the switch is the bisection's upper end's, not the last
+            // midpoint's.
             self.regime_start
-                .entering(&self.regime_end, &mut self.entering);
+                .entering(&self.regime_after, &mut self.entering);
+            self.entries += u64::from(!self.entering.is_empty());
             *y = y0;
             self.continued_piece(t + done, piece, y, &k0)?;
             self.evaluate_start(t + done + piece, y)?;
