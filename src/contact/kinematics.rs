@@ -406,14 +406,20 @@ fn small_atan(t: f64) -> f64 {
 /// The tangent point's direction e(φ) is arg w turned back by β, cos β = g/|w|, sin β = ℓ/|w|
 /// (w = q − c), formed without trigonometry; φ ∈ (−π, π] is its angle, and u = (−sin φ, cos φ).
 fn tangent_from(q: [f64; 2], c: [f64; 2], g: f64) -> Option<(f64, f64, [f64; 2])> {
+    let (l, e) = tangent_point(q, c, g)?;
+    Some((e[1].atan2(e[0]), l, [-e[1], e[0]]))
+}
+
+/// [`tangent_from`]'s tangent length ℓ and tangent point direction e(φ), without its angle.
+#[inline]
+fn tangent_point(q: [f64; 2], c: [f64; 2], g: f64) -> Option<(f64, [f64; 2])> {
     let w = sub(q, c);
     let d2 = dot(w, w);
     if d2.is_nan() || d2 <= g * g {
         return None;
     }
     let l = (d2 - g * g).sqrt();
-    let e = [(w[0] * g + w[1] * l) / d2, (w[1] * g - w[0] * l) / d2];
-    Some((e[1].atan2(e[0]), l, [-e[1], e[0]]))
+    Some((l, [(w[0] * g + w[1] * l) / d2, (w[1] * g - w[0] * l) / d2]))
 }
 
 /// Every tooth pair in contact or within `margin` [m] of it (overlap > −margin), for any Γ_p, Γ_g
@@ -628,9 +634,9 @@ fn search(
                 _ => {}
             }
             let contact = if rho_p > p.rho_end {
-                tip_contact(kin, &c, TipOf::Pinion, ang_p(kl), ang_g(jl), rho_g)
+                tip_contact(kin, &c, TipOf::Pinion, ang_p(kl), rho_g)
             } else if rho_g > g.rho_end {
-                tip_contact(kin, &c, TipOf::Gear, ang_g(jl), ang_p(kl), rho_p)
+                tip_contact(kin, &c, TipOf::Gear, ang_g(jl), rho_p)
             } else if rho_p >= p.rho_form && rho_g >= g.rho_form {
                 Some(c.involute_contact(p, g, rho_p, rho_g))
             } else {
@@ -669,14 +675,14 @@ struct Geometric {
 }
 
 /// A rounded tip corner of `tip` (tooth at world angle `tip_angle`) on the other gear's working
-/// involute (tooth at world angle `flank_angle`); `rho_guess` is the flank's roll length of the
-/// involute contact, which picks the branch of the flank's roll angle (eqs 7–17 and mirror).
+/// involute, whose roll length on the line of centres' involute normal is `rho_guess` (the
+/// pair's involute contact; it places the flank and picks the branch of its roll angle) (eqs
+/// 7–17 and mirror).
 fn tip_contact(
     kin: &MeshKinematics,
     c: &Centres,
     tip: TipOf,
     tip_angle: f64,
-    flank_angle: f64,
     rho_guess: f64,
 ) -> Option<Geometric> {
     let (ts, fs, tip_centre, flank_centre) = match tip {
@@ -685,12 +691,21 @@ fn tip_contact(
     };
     let qc = rotate(ts.centre, tip_angle);
     let q = [tip_centre[0] + qc[0], tip_centre[1] + qc[1]];
-    let (phi, l, u) = tangent_from(q, flank_centre, fs.base)?;
-    // e(φ) = (u_y, −u_x).
-    let e_phi = [u[1], -u[0]];
-    let mut x = flank_angle + fs.eta - phi;
-    x -= TAU * round((x - rho_guess / fs.base) / TAU);
-    let rho = fs.base * x;
+    let (l, e_phi) = tangent_point(q, flank_centre, fs.base)?;
+    let u = [-e_phi[1], e_phi[0]];
+    // The tangent point's turn d from the involute contact's on the line of centres' normal
+    // (the flank's base tangent point there: e(φ_p) for the pinion, e(φ_p + π) for the gear),
+    // a small angle (the tip contact lies within ~1 mm of the line of action) by
+    // [`small_atan`]: φ = φ_ref + d and the roll angle falls by d, ρ = ρ_guess − g d (the
+    // branch of the involute contact's roll angle).
+    let (phi_ref, e_ref) = match tip {
+        TipOf::Pinion => (c.phi + PI, [-c.e_phi[0], -c.e_phi[1]]),
+        TipOf::Gear => (c.phi, c.e_phi),
+    };
+    let (sin_d, cos_d) = (cross(e_ref, e_phi), dot(e_ref, e_phi));
+    let d = 2.0 * small_atan(sin_d / (1.0 + cos_d));
+    let phi = phi_ref + d;
+    let rho = rho_guess - fs.base * d;
     if !(rho >= fs.rho_form && rho <= fs.rho_end) {
         return None;
     }
@@ -708,6 +723,9 @@ fn tip_contact(
     if psi > ts.psi_max {
         return None;
     }
+    // The normal n (−u for the pinion's tip, u for the gear's) is the line of centres' involute
+    // normal (sin(α+τ), cos(α+τ)) turned by −d: its slope is α + τ − d.
+    let slope = wrap(c.alpha + c.tau - d);
     let s_tip = ts.s_end + ts.r * psi.max(0.0);
     let s_flank = rho * rho / (2.0 * fs.base);
     Some(match tip {
@@ -717,8 +735,7 @@ fn tip_contact(
             xp: x_tip,
             xg: x_flank,
             n: [-u[0], -u[1]],
-            // n = e(θ) = (sin(π/2 − θ), cos(π/2 − θ)).
-            slope: wrap(FRAC_PI_2 - theta),
+            slope,
             flank_p: s_tip,
             flank_g: s_flank,
             curv_p: ts.r,
@@ -730,8 +747,7 @@ fn tip_contact(
             xp: x_flank,
             xg: x_tip,
             n: u,
-            // n = e(θ + π).
-            slope: wrap(-FRAC_PI_2 - theta),
+            slope,
             flank_p: s_flank,
             flank_g: s_tip,
             curv_p: rho,

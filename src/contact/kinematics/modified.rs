@@ -166,12 +166,12 @@ pub(super) fn search(
         let offsets = [m.p.tooth_offset(pinion_tooth), m.g.tooth_offset(gear_tooth)];
         let (ideal, tip) = if rho_p > p.rho_end {
             (
-                tip_contact(kin, &c, TipOf::Pinion, angle_p, angle_g, rho_g),
+                tip_contact(kin, &c, TipOf::Pinion, angle_p, rho_g),
                 Some(TipOf::Pinion),
             )
         } else if rho_g > g.rho_end {
             (
-                tip_contact(kin, &c, TipOf::Gear, angle_g, angle_p, rho_p),
+                tip_contact(kin, &c, TipOf::Gear, angle_g, rho_p),
                 Some(TipOf::Gear),
             )
         } else if rho_p >= p.rho_form && rho_g >= g.rho_form {
