@@ -115,43 +115,6 @@ pub struct MeshKinematics {
     /// Both gears' modifications evaluated on their flanks; None for ideal gears, whose search
     /// is then exactly that of eqs 1–17.
     modified: Option<Box<modified::Modified>>,
-    /// The pressure angle at the rigid centre distance, which the deflected one's is formed
-    /// from ([`PressureAnchor`]).
-    anchor: PressureAnchor,
-}
-
-/// The operating pressure angle α₀ of the rigid centres, cos α₀ = (g_p + g_g)/a₀, with its cosine
-/// and sine. The deflected centres' α differs from it by deflections over the centre distance,
-/// so [`line_of_centres`] forms α = α₀ + 2 atan(sin(α − α₀)/(1 + cos(α − α₀))) by
-/// [`small_atan`], from cos α and sin α, instead of an arc cosine. Where a₀ admits no line of
-/// action (a pair that is never built), α₀ is NaN and the arc cosine is taken.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct PressureAnchor {
-    alpha: f64,
-    cos: f64,
-    sin: f64,
-}
-
-impl PressureAnchor {
-    fn new(base_sum: f64, centre_distance: f64) -> Self {
-        let alpha = (base_sum / centre_distance).acos();
-        Self {
-            alpha,
-            cos: alpha.cos(),
-            sin: alpha.sin(),
-        }
-    }
-
-    /// α from cos α and sin α (see the type's docs).
-    #[inline]
-    fn alpha(&self, cos: f64, sin: f64) -> f64 {
-        if !self.alpha.is_finite() {
-            return cos.acos();
-        }
-        let sin_d = sin * self.cos - cos * self.sin;
-        let cos_d = cos * self.cos + sin * self.sin;
-        self.alpha + 2.0 * small_atan(sin_d / (1.0 + cos_d))
-    }
 }
 
 /// Rigid start and end of the active profile, as pinion roll lengths on the line of action [m].
@@ -179,16 +142,13 @@ impl MeshKinematics {
     pub fn new(pair: &GearPair) -> Result<Self> {
         let pinion = ToothProfile::new(&pair.pinion)?;
         let gear = ToothProfile::new(&pair.gear)?;
-        let (p, g) = (Side::new(&pinion), Side::new(&gear));
-        let anchor = PressureAnchor::new(p.base + g.base, pair.center_distance);
         let mut kin = Self {
             pair: *pair,
-            p,
-            g,
+            p: Side::new(&pinion),
+            g: Side::new(&gear),
             pinion,
             gear,
             modified: None,
-            anchor,
         };
         if !(pair.pinion_modification.is_none() && pair.gear_modification.is_none()) {
             kin.modified = Some(Box::new(modified::Modified::new(&kin)));
@@ -315,8 +275,8 @@ fn line_of_centres(
     } else {
         -d[1].atan2(d[0])
     };
+    let alpha = (sum / a).acos();
     let length = (a * a - sum * sum).sqrt();
-    let alpha = kin.anchor.alpha(sum / a, length / a);
     // e(φ_p) = e(arg D) e(−α) as complex numbers, with e(arg D) = D/a and
     // e(−α) = (g_p + g_g, −a sin α)/a.
     let a2 = a * a;

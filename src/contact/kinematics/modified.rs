@@ -38,7 +38,7 @@
 //! approximation that only matters when the backlash closes.
 
 use super::{
-    axes, line_of_centres, small_atan, tangent_from, tip_contact, wrap, CandidateWindow, Centres,
+    axes, line_of_centres, small_atan, tangent_from, tip_contact, CandidateWindow, Centres,
     Geometric, MeshKinematics, Side, Teeth, TipOf,
 };
 use crate::contact::rounding::{ceil, floor, round};
@@ -431,7 +431,7 @@ fn refine(
     let (sin_a, cos_a) = pair.fa.angle.sin_cos();
     let r = Refinement { pair, sin_a, cos_a };
     let s = exhaustive(&r, m.measured);
-    finish(&r, a, s, ideal)
+    finish(&r, a, s)
 }
 
 /// What [`fast`] found.
@@ -523,7 +523,7 @@ fn fast(r: &Pair, a: Member, ideal: &Geometric, measured: bool) -> Fast {
     let (rho_lo, rho_hi) = (roll_a(r.lo), roll_a(r.hi).min(fa.side.rho_end));
     let start = predict(&local);
     match newton(&local, start, None, rho_lo, rho_hi) {
-        Some((x, jet)) => Fast::Found(local.geometric(a, x, &jet, ideal)),
+        Some((x, jet)) => Fast::Found(local.geometric(a, x, &jet)),
         None => Fast::Undecided,
     }
 }
@@ -579,17 +579,14 @@ fn tip_pieces(r: &Pair, a: Member, ideal: &Geometric, flat_b: Option<f64>, eb0: 
     }
     let rho_lo = (2.0 * g_a * r.lo.max(0.0)).sqrt();
     match newton(&local, rho_e, Some(end), rho_lo, rho_e) {
-        Some((x, jet)) if jet.depth > round.overlap => {
-            Fast::Found(local.geometric(a, x, &jet, ideal))
-        }
+        Some((x, jet)) if jet.depth > round.overlap => Fast::Found(local.geometric(a, x, &jet)),
         Some(_) => Fast::Found(round),
         None => Fast::Undecided,
     }
 }
 
 /// The contact of A (member `a`) at its point `y` on B's point `xb`, B's outward normal `u`;
-/// flank coordinates and radii of curvature are A's then B's. The normal's slope is taken
-/// from that of the unmodified contact `ideal` ([`slope_from`]).
+/// flank coordinates and radii of curvature are A's then B's.
 #[allow(clippy::too_many_arguments)]
 fn geometric(
     a: Member,
@@ -600,7 +597,6 @@ fn geometric(
     u: [f64; 2],
     [s, s_b]: [f64; 2],
     [curv, rho_b]: [f64; 2],
-    ideal: &Geometric,
 ) -> Geometric {
     match a {
         Member::Pinion => Geometric {
@@ -613,7 +609,7 @@ fn geometric(
             xp: y,
             xg: xb,
             n: [-u[0], -u[1]],
-            slope: slope_from(ideal, [-u[0], -u[1]]),
+            slope: (-u[0]).atan2(-u[1]),
             flank_p: s,
             flank_g: s_b,
             curv_p: curv,
@@ -629,7 +625,7 @@ fn geometric(
             xp: xb,
             xg: y,
             n: u,
-            slope: slope_from(ideal, u),
+            slope: u[0].atan2(u[1]),
             flank_p: s_b,
             flank_g: s,
             curv_p: rho_b,
@@ -638,18 +634,8 @@ fn geometric(
     }
 }
 
-/// The slope σ of a unit normal n = (sin σ, cos σ) in (−π, π], formed from a contact's
-/// (`reference`, whose n and σ agree) by the turn between the two, 2 atan(sin/(1 + cos))
-/// ([`small_atan`]: the modified contact's normal is turned from the unmodified one's by the
-/// relief's slope and the contact's travel, ~0.01 rad), instead of an arc tangent of n.
-fn slope_from(reference: &Geometric, n: [f64; 2]) -> f64 {
-    let r = reference.n;
-    let (sin_d, cos_d) = (n[0] * r[1] - n[1] * r[0], n[0] * r[0] + n[1] * r[1]);
-    wrap(reference.slope + 2.0 * small_atan(sin_d / (1.0 + cos_d)))
-}
-
 /// The contact of [`Refinement`] at A's flank coordinate `s` (the exhaustive search's).
-fn finish(r: &Refinement, a: Member, s: f64, ideal: &Geometric) -> Option<Geometric> {
+fn finish(r: &Refinement, a: Member, s: f64) -> Option<Geometric> {
     let fb = &r.pair.fb;
     let g_b = fb.side.base;
     let (y, curv) = r.point_a(s);
@@ -671,7 +657,6 @@ fn finish(r: &Refinement, a: Member, s: f64, ideal: &Geometric) -> Option<Geomet
         u,
         [s, s_b],
         [curv, rho_b],
-        ideal,
     ))
 }
 

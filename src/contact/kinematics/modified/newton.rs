@@ -296,9 +296,8 @@ impl Local<'_, '_> {
         })
     }
 
-    /// The contact at A's roll length `rho` from its jet (A on its involute); `ideal` is the
-    /// unmodified contact it was searched from.
-    pub(super) fn geometric(&self, a: Member, rho: f64, j: &Jet, ideal: &Geometric) -> Geometric {
+    /// The contact at A's roll length `rho` from its jet (A on its involute).
+    pub(super) fn geometric(&self, a: Member, rho: f64, j: &Jet) -> Geometric {
         let fb = self.fb;
         let g_b = fb.side.base;
         let u = [-j.e_b[1], j.e_b[0]];
@@ -309,17 +308,7 @@ impl Local<'_, '_> {
         ];
         let s = rho * rho / (2.0 * self.fa.side.base);
         let s_b = j.rho_b * j.rho_b / (2.0 * g_b);
-        geometric(
-            a,
-            false,
-            j.depth,
-            j.y,
-            xb,
-            u,
-            [s, s_b],
-            [rho, j.rho_b],
-            ideal,
-        )
+        geometric(a, false, j.depth, j.y, xb, u, [s, s_b], [rho, j.rho_b])
     }
 }
 
