@@ -43,6 +43,9 @@ struct Side {
     base: f64,
     base_pitch: f64,
     pitch_angle: f64,
+    /// 1/p_b [1/m]: the candidate window and the matching tooth multiply by it (a division's
+    /// latency per use; they only pick integers, whose rounding edges no contact lies on).
+    inv_base_pitch: f64,
     teeth: i64,
     /// Local-frame angle of tooth 0's centre line, and its working involute origin in the tooth
     /// frame η [rad].
@@ -73,6 +76,7 @@ impl Side {
             base: g.base_radius,
             base_pitch: g.base_pitch,
             pitch_angle: g.angular_pitch(),
+            inv_base_pitch: 1.0 / g.base_pitch,
             teeth: i64::from(g.teeth),
             orientation: p.tooth_angle(0),
             eta: p.involute_origin_angle(),
@@ -560,8 +564,8 @@ fn search(
     let padding = window.padding_pitches * p.base_pitch;
     let rho_lo = c.length - g.rho_tip - padding;
     let rho_hi = p.rho_tip + padding;
-    let k_lo = ceil((rho_lo - base_p) / p.base_pitch) as i64;
-    let k_hi = floor((rho_hi - base_p) / p.base_pitch) as i64;
+    let k_lo = ceil((rho_lo - base_p) * p.inv_base_pitch) as i64;
+    let k_hi = floor((rho_hi - base_p) * p.inv_base_pitch) as i64;
     // The deepest-only search visits the pairs in involute contact first, then only the tip
     // pairs whose involute overlap could beat the deepest of those: a tip rounding lies inside
     // the sharp tooth, whose deepest point behind the other flank (involutes of one base circle
@@ -583,7 +587,7 @@ fn search(
     for &pass in passes {
         for kl in k_lo..=k_hi {
             let rho_p = base_p + kl as f64 * p.base_pitch;
-            let jl = round((rho_p + base_g - c.length) / g.base_pitch) as i64;
+            let jl = round((rho_p + base_g - c.length) * g.inv_base_pitch) as i64;
             let rho_g = base_g - jl as f64 * g.base_pitch;
             let tip = rho_p > p.rho_end || rho_g > g.rho_end;
             match pass {

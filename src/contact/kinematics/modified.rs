@@ -147,14 +147,14 @@ pub(super) fn search(
     let padding = window.padding_pitches * p.base_pitch;
     let rho_lo = c.length - g.rho_tip - padding;
     let rho_hi = p.rho_tip + padding;
-    let k_lo = ceil((rho_lo - base_p) / p.base_pitch) as i64;
-    let k_hi = floor((rho_hi - base_p) / p.base_pitch) as i64;
+    let k_lo = ceil((rho_lo - base_p) * p.inv_base_pitch) as i64;
+    let k_hi = floor((rho_hi - base_p) * p.inv_base_pitch) as i64;
     let profiled = m.p.profile_range + m.g.profile_range > 0.0;
     // The candidate pair kl: its teeth, flank angles and offsets, its ideal contact and the
     // bound on its modified overlap (none where it has no point on both flanks).
     let candidate = |kl: i64| -> Option<Candidate> {
         let rho_p0 = base_p + kl as f64 * p.base_pitch;
-        let jl = round((rho_p0 + base_g - c.length) / g.base_pitch) as i64;
+        let jl = round((rho_p0 + base_g - c.length) * g.inv_base_pitch) as i64;
         let rho_g0 = base_g - jl as f64 * g.base_pitch;
         let pinion_tooth = p.physical(kl, np);
         let gear_tooth = g.physical(jl, ng);
