@@ -194,9 +194,14 @@ fn the_static_mesh_reproduces_the_numbers_of_the_code_before_the_refactor() {
         // change of rounding in the contact search moves (4.9e-11 → 6.1e-11 with the search's
         // tangent directions formed without trigonometry): it must stay below the solve's
         // tolerance, 1e-10, as both do.
+        // The Newton iterations (index 1) are held to ±2 of 38: where a position's first step
+        // leaves a residual of round-off size near the tolerance, round-off decides whether it
+        // takes one more (position 1 of the stiff-bearing case took one, to 2.8e-11, before the
+        // tip contact's roll length came from its tangent point's turn, and takes two, to
+        // 3.1e-14, since); every number the solve gives is still held to 1e-10.
         let tolerance = StaticSettings::default().tolerance;
         assert!(got[5] < tolerance, "largest residual {:e}", got[5]);
-        assert_close("static_mesh", &got, &reference, &[(5, tolerance)]);
+        assert_close("static_mesh", &got, &reference, &[(1, 2.0), (5, tolerance)]);
     }
 }
 
