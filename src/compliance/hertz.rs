@@ -56,6 +56,7 @@ pub fn half_width(force: f64, radius: f64, material: &HertzMaterial, face_width:
 fn bracket(t: f64, nu: f64) -> (f64, f64, f64) {
     let k = nu / (1.0 - nu);
     let r = (1.0 + t * t).sqrt();
+    let inv_r = 1.0 / r;
     // √(1+t²) − t = 1/(√(1+t²) + t) avoids cancellation for large t.
     let g = 1.0 / (r + t);
     // asinh t = ln(t + √(1+t²)), exact for t ≥ 0 (no cancellation; t = h/b > 0 always here),
@@ -63,10 +64,9 @@ fn bracket(t: f64, nu: f64) -> (f64, f64, f64) {
     let asinh = if t >= 0.0 { (t + r).ln() } else { t.asinh() };
     let f = asinh - k * t * g;
     // d/dt [t(√(1+t²) − t)] = √(1+t²) + t²/√(1+t²) − 2t = (√(1+t²) − t)² / √(1+t²)
-    let df = 1.0 / r - k * g * g / r;
+    let df = (1.0 - k * g * g) * inv_r;
     // With g′ = −g/r: d/dt (g²/r) = −g² (2r + t)/r³, and d/dt (1/r) = −t/r³.
-    let r3 = r * r * r;
-    let d2f = (-t + k * g * g * (2.0 * r + t)) / r3;
+    let d2f = (-t + k * g * g * (2.0 * r + t)) * (inv_r * inv_r * inv_r);
     (f, df, d2f)
 }
 
@@ -108,11 +108,13 @@ pub fn compression_with_curvature(
 ) -> Compression {
     let f_abs = force.abs();
     let (e, nu) = (material.youngs_modulus, material.poisson_ratio);
+    // The factors that do not depend on F first: of the chain F → b → t → the bracket, only
+    // the square root and the division by b remain (b = √(4 c F R), `half_width`'s value).
     let c = 2.0 * (1.0 - nu * nu) / (std::f64::consts::PI * e * face_width);
     // Below this force b ≫ … would exceed h by far; the bracket's slope at F → 0 grows like
     // ln(1/F); F = 1e-12 N keeps it finite.
     let f_eff = f_abs.max(1e-12);
-    let b = half_width(f_eff, radius, material, face_width);
+    let b = (4.0 * c * f_eff * radius).sqrt();
     let t = depth / b;
     let (f, df, d2f) = bracket(t, nu);
     let u = c * f_abs * f;
