@@ -3,10 +3,11 @@
 //! On the baseline x86-64 target (no SSE4.1 `roundsd`) `f64::floor`, `ceil` and `round` are
 //! calls into the compiler's soft-float library, and the contact search takes several of them
 //! per candidate pair (the tooth reduction, the candidate window, the matching tooth, the roll
-//! angle's branch): 4 % of a run's instructions. Below 2⁵² in magnitude every `f64` with a
-//! fraction converts exactly to `i64` by truncation (one instruction), and x − trunc(x) is
-//! exact, so each function here is the library's, bit for bit (the sign of a zero aside, which
-//! no caller uses); outside that range, and for NaN and ±∞, it is the library call itself.
+//! angle's branch): about 2 % of a run's instructions and time. Below 2⁵² in magnitude every
+//! `f64` with a fraction converts exactly to `i64` by truncation (one instruction), and
+//! x − trunc(x) is exact, so each function here is the library's, bit for bit (the sign of a
+//! zero aside, which no caller uses); outside that range, and for NaN and ±∞, it is the
+//! library call itself.
 
 /// Magnitudes below which [`trunc_fast`] converts through `i64` (2⁵²: every larger `f64` is
 /// an integer already).

@@ -88,16 +88,12 @@ impl Modified {
         let (p, g) = (build(Member::Pinion), build(Member::Gear));
         let min_removal = |f: &FlankModifier, profile: &ToothProfile| {
             let (form, end) = profile.involute_roll_range();
-            let n = 400;
             let offset = f.tooth_offsets.iter().copied().fold(0.0_f64, f64::min);
-            // Reliefs: their monotone pieces' bound. A measured profile: the sampled minimum
-            // less the range covers what falls between samples.
-            let lowest = f.lowest_over(form, end).unwrap_or_else(|| {
-                (0..=n)
-                    .map(|i| f.profile_removal(form + (end - form) * f64::from(i) / f64::from(n)))
-                    .fold(f64::INFINITY, f64::min)
-                    - f.profile_range
-            });
+            // Reliefs: their monotone pieces' bound. A measured profile: FlankModifier::new's
+            // sampled minimum less the range covers what falls between samples.
+            let lowest = f
+                .lowest_over(form, end)
+                .unwrap_or(f.profile_lowest - f.profile_range);
             lowest + offset
         };
         Self {
