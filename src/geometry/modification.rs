@@ -408,6 +408,49 @@ pub struct FlankModifier {
     pub tooth_offsets: Vec<f64>,
     /// [`Self::breaks`], computed once.
     break_rolls: [f64; 3],
+    /// The tip and root reliefs with their starts: the roll lengths where their depths are
+    /// zero (ρ_e − L_a, rising into the tip relief; ρ_s + L_f, falling into the root relief).
+    tip: (ReliefPolynomial, f64),
+    root: (ReliefPolynomial, f64),
+}
+
+/// A relief's removal as a polynomial in the depth d into it [m]: c d (linear, c = C/L) or
+/// c d² (parabolic, c = C/L²); none without amount or length. Its jet needs no division.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ReliefPolynomial {
+    c: f64,
+    parabolic: bool,
+    removes: bool,
+}
+
+impl ReliefPolynomial {
+    fn new(r: &Relief) -> Self {
+        let l = r.roll_length;
+        let parabolic = r.shape == ReliefShape::Parabolic;
+        ReliefPolynomial {
+            c: if parabolic {
+                r.amount / (l * l)
+            } else {
+                r.amount / l
+            },
+            parabolic,
+            removes: removes(r),
+        }
+    }
+
+    /// The removal and its first two derivatives in the depth.
+    #[inline]
+    fn jet(&self, depth: f64) -> [f64; 3] {
+        if !self.removes || depth <= 0.0 {
+            return [0.0; 3];
+        }
+        let c = self.c;
+        if self.parabolic {
+            [c * depth * depth, 2.0 * c * depth, 2.0 * c]
+        } else {
+            [c * depth, c, 0.0]
+        }
+    }
 }
 
 impl FlankModifier {
@@ -452,6 +495,14 @@ impl FlankModifier {
             tooth_turns,
             tooth_offsets,
             break_rolls: [f64::NAN; 3],
+            tip: (
+                ReliefPolynomial::new(&modification.tip_relief),
+                involute_end - modification.tip_relief.roll_length,
+            ),
+            root: (
+                ReliefPolynomial::new(&modification.root_relief),
+                active_start + modification.root_relief.roll_length,
+            ),
         };
         out.break_rolls = out.compute_breaks();
         if modification.has_profile() {
@@ -517,10 +568,7 @@ impl FlankModifier {
     pub fn profile_removal(&self, rho: f64) -> f64 {
         let m = &self.modification;
         let rho = rho.min(self.involute_end_roll_length);
-        let tip = &m.tip_relief;
-        let root = &m.root_relief;
-        let mut v = tip.removal(rho - (self.involute_end_roll_length - tip.roll_length));
-        v += root.removal(self.active_start_roll_length + root.roll_length - rho);
+        let mut v = self.tip.0.jet(rho - self.tip.1)[0] + self.root.0.jet(self.root.1 - rho)[0];
         if !m.measured_profile.is_empty() {
             v += m.measured_profile.deviation_at(rho);
         }
@@ -561,27 +609,9 @@ impl FlankModifier {
         let rho_e = self.involute_end_roll_length;
         let held = rho > rho_e;
         let rho = rho.min(rho_e);
-        // One relief at `depth` into it: its removal ([`Relief::removal`]'s expression) and
-        // derivatives in the depth.
-        let jet = |r: &Relief, depth: f64| {
-            if depth <= 0.0 || r.amount == 0.0 || r.roll_length <= 0.0 {
-                return [0.0; 3];
-            }
-            let l = r.roll_length;
-            let t = depth / l;
-            match r.shape {
-                ReliefShape::Linear => [r.amount * t, r.amount / l, 0.0],
-                ReliefShape::Parabolic => [
-                    r.amount * t * t,
-                    2.0 * r.amount * t / l,
-                    2.0 * r.amount / (l * l),
-                ],
-            }
-        };
-        let (tip, root) = (&m.tip_relief, &m.root_relief);
-        let t = jet(tip, rho - (rho_e - tip.roll_length));
+        let t = self.tip.0.jet(rho - self.tip.1);
         // The root relief's depth falls as ρ rises: its slope changes sign, its curvature not.
-        let r = jet(root, self.active_start_roll_length + root.roll_length - rho);
+        let r = self.root.0.jet(self.root.1 - rho);
         let mut value = t[0] + r[0];
         if !m.measured_profile.is_empty() {
             value += m.measured_profile.deviation_at(rho);
