@@ -1,29 +1,33 @@
 //! The fast contact search on modified flanks against the exhaustive one (issue 12, speed).
 //!
-//! `find_contacts` skips the search where neither flank's removal changes near the contact and
-//! otherwise runs Newton's method on the exact first and second derivatives of the depth, on a
-//! trig-free model of the same modified flanks; `find_contacts_exhaustive` runs Brent's method
-//! to 1e-12 m and the derivative polish on every pair (its bracket cut where δ' jumps up, at a
-//! tip rounding's start or an involute's end under a tip relief, where δ may have two maxima).
-//! Both must give the same contacts — teeth, kind, overlap, points, normal, flank coordinates —
-//! over a mesh cycle, at several loads (the gear turned back), with and without bearing
-//! deflections, for tip and root reliefs of several amounts, lengths and shapes on either or
-//! both gears, with per-tooth deviations, and with a measured profile read from CSV text.
+//! `find_contacts` takes an involute contact's modified contact from an expansion of the depth
+//! about the unmodified contact (third order in the geometry, exact in the removals) where the
+//! bound on its omitted terms allows, otherwise skips the search where neither flank's removal
+//! changes near the contact, and otherwise runs Newton's method on the exact first and second
+//! derivatives of the depth, on a trig-free model of the same modified flanks;
+//! `find_contacts_exhaustive` runs Brent's method to 1e-12 m and the derivative polish on every
+//! pair (its bracket cut where δ' jumps up, at a tip rounding's start or an involute's end
+//! under a tip relief, where δ may have two maxima). Both must give the same contacts — teeth,
+//! kind, overlap, points, normal, flank coordinates — over a mesh cycle, at several loads (the
+//! gear turned back), with and without bearing deflections, for tip and root reliefs of several
+//! amounts, lengths and shapes on either or both gears, with per-tooth deviations, and with a
+//! measured profile read from CSV text.
 //!
-//! Tolerances. At a smooth maximum the exhaustive search stops at a stationary point of δ(s)
-//! located by central differences (h = 1e-7 m), whose rounding noise moves it by
-//! ~ε|ρ|/(h|δ''|) ≈ 4e-18 m / (1e-7 m · 100 m⁻¹) ≈ 1e-12 m (ρ ≈ 0.02 m the roll lengths whose
-//! difference δ is, |δ''| = 1/R_A + 1/R_B ≥ 100 m⁻¹); the fast search's Newton iteration on
-//! exact derivatives stops within ~1e-13 m of it (and carries its last step by a Taylor
-//! expansion good to ~2e-12 m). δ is flat there, so the overlaps differ by ~|δ''| (1e-12 m)² / 2,
-//! below the rounding of δ itself (a few ulp of ρ, ~1e-17 m), the points and flank coordinates
-//! by the ~1e-12 m of the locations, and the normal, which turns by 1/R_B per metre along B
-//! (R_B ≥ 5 mm on the active flank), by ~1e-12 m / 5 mm = 2e-10. Where the fast path gives up
-//! (a maximum at a relief's start, a measured profile) it runs the exhaustive search itself,
-//! bit for bit. Where it skips the search, the exhaustive one polishes to the involute contact
-//! to the same ~1e-12 m. So: overlaps within 1e-15 m, points and flank coordinates within
-//! 2e-11 m, the normal within 1e-9 (measured worst: 7.3e-17 m, 3.6e-12 m, 4.5e-10). The
-//! issue's bound is 0.1 µm (for the 50 µm relief below as for the others).
+//! Tolerances. The expansion decides only where its omitted terms are bounded by 1e-10 m in the
+//! overlap (a thousandth of the issue's 0.1 µm) and 1e-8 m in the other flank's roll length
+//! (its unit test holds the bounds against the exact model): overlaps within 1e-10 m, at a
+//! smooth maximum as on a relief's start. The location of a smooth maximum moves by the
+//! omitted terms' slope over the curvature, |δ⁗| |x|³/(6κ) ≈ 1e6 m⁻³ (1.2e-4 m)³/(6 · 17 m⁻¹)
+//! ≈ 2e-8 m at the preset's largest shifts x, the other flank's point with it and by its roll
+//! length's 1e-8 m, and the normal turns by (ρ_A/g_A)/ℓ ≈ 40 m⁻¹ times that: points and flank
+//! coordinates within 5e-8 m, the normal within 5e-6 (measured worst: 4.7e-11 m, 1.8e-8 m,
+//! 1.8e-6). Where Newton's method decides, as before: at a smooth maximum the exhaustive
+//! search stops at a stationary point of δ(s) located by central differences (h = 1e-7 m),
+//! whose rounding noise moves it by ~ε|ρ|/(h|δ''|) ≈ 1e-12 m; Newton's iteration on exact
+//! derivatives stops within ~1e-13 m of it; δ is flat there, so the overlaps differ by ~1e-17 m
+//! (below the expansion's tolerance by far). Where the fast path gives up (a measured profile)
+//! it runs the exhaustive search itself, bit for bit. The issue's bound is 0.1 µm (for the
+//! 50 µm relief below as for the others).
 
 use gearscope::contact::kinematics::find_contacts_exhaustive;
 use gearscope::contact::{find_contacts, BearingDeflection, Contact, MeshKinematics};
@@ -34,14 +38,14 @@ use gearscope::geometry::GearPair;
 use gearscope::Params;
 use std::f64::consts::TAU;
 
-const OVERLAP_TOL: f64 = 1e-15;
+const OVERLAP_TOL: f64 = 1e-10;
 /// At a maximum on a relief's start (a kink of δ) the exhaustive search's Brent bracket ends
-/// within 4·(1e-12 m + 1e-13 s) ≈ 4e-12 m of it, where δ's one-sided slopes are at most the
-/// slope jump (C/L)(g/ρ) ≤ (50 µm / 2 mm)(47/25) ≈ 0.05 of the cases here: 2e-13 m. The fast
-/// search puts such a contact on the break itself.
-const KINK_OVERLAP_TOL: f64 = 5e-13;
-const POINT_TOL: f64 = 2e-11;
-const NORMAL_TOL: f64 = 1e-9;
+/// within ~4e-12 m of it, where δ's one-sided slopes are at most (C/L)(g/ρ) ≤ 0.05 of the cases
+/// here (2e-13 m); the fast search puts such a contact on the break itself, with the
+/// expansion's 1e-10 m where that decides.
+const KINK_OVERLAP_TOL: f64 = 1e-10;
+const POINT_TOL: f64 = 5e-8;
+const NORMAL_TOL: f64 = 5e-6;
 
 fn relief(amount_um: f64, length_mm: f64, shape: ReliefShape) -> Relief {
     Relief {

@@ -39,8 +39,9 @@ mod modified;
 /// Per-gear constants of the search.
 #[derive(Debug, Clone, PartialEq)]
 struct Side {
-    /// Base radius g [m], base pitch p_b [m], angular pitch 2π/z [rad], z.
+    /// Base radius g [m], its inverse [1/m], base pitch p_b [m], angular pitch 2π/z [rad], z.
     base: f64,
+    inv_base: f64,
     base_pitch: f64,
     pitch_angle: f64,
     /// 1/p_b [1/m]: the candidate window and the matching tooth multiply by it (a division's
@@ -74,6 +75,7 @@ impl Side {
         let limits = p.flank_limits();
         Side {
             base: g.base_radius,
+            inv_base: 1.0 / g.base_radius,
             base_pitch: g.base_pitch,
             pitch_angle: g.angular_pitch(),
             inv_base_pitch: 1.0 / g.base_pitch,

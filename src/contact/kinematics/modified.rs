@@ -20,17 +20,23 @@
 //! on both flanks); Brent's method finds it there (the reliefs make δ(s) concave; a measured
 //! profile may not, so it is scanned first). Flank offsets shift δ by their amount.
 //!
-//! The search per pair ([`Method::Fast`], see [`fast`]): none where neither flank's removal
-//! changes over the bracket (the contact is then the involute contact moved by the removals);
-//! elsewhere Newton's method on δ(ρ_A) with its exact first and second derivatives from a
-//! predicted start, on [`Local`]: both modified involutes written about the unmodified contact
-//! so that no trigonometric function is needed (the small turns by Taylor polynomials whose
-//! remainders lie below rounding) — the same geometry as the exhaustive search's, not an
-//! approximation of it. A tip contact under a tip relief on the tip's gear is searched as two
-//! pieces ([`tip_pieces`]). The bracketed Brent search ([`Method::Exhaustive`]) runs only
-//! where Newton's answer cannot be trusted (a measured profile, a maximum at a relief's start,
-//! a bracket across another jump up of δ'); it cuts its bracket at the jumps up of δ', where
-//! δ may have two maxima. `tests/modified_search.rs` holds the two to 1e-15 m in the overlap.
+//! The search per pair ([`Method::Fast`], see [`fast`]). An involute contact first: the
+//! maximum of δ's expansion about the unmodified contact, third order in its geometry and
+//! exact in the removals ([`expansion`]), where it decides — its omitted terms bounded by
+//! 1e-10 m in the overlap (a thousandth of the 0.1 µm; 0.04 N at the mesh's
+//! ~4e8 N/m) and 1e-8 m in B's roll length — and δ has a single maximum below A's rounding.
+//! Otherwise: none where neither flank's removal changes over the bracket (the contact is then
+//! the involute contact moved by the removals); elsewhere Newton's method on δ(ρ_A) with its
+//! exact first and second derivatives from a predicted start, on [`Local`]: both modified
+//! involutes written about the unmodified contact so that no trigonometric function is needed
+//! (the small turns by Taylor polynomials whose remainders lie below rounding) — the same
+//! geometry as the exhaustive search's, not an approximation of it. A tip contact under a tip
+//! relief on the tip's gear is searched as two pieces ([`tip_pieces`]). The bracketed Brent
+//! search ([`Method::Exhaustive`]) runs only where Newton's answer cannot be trusted (a
+//! measured profile, a maximum at a relief's start, a bracket across another jump up of δ');
+//! it cuts its bracket at the jumps up of δ', where δ may have two maxima.
+//! `tests/modified_search.rs` holds the fast search to the exhaustive one: within the
+//! expansion's bound in the overlap, ~1e-15 m where Newton's method decides.
 //!
 //! The back flanks are searched through the mirrored pair (`BackFlankMirror`) like the working
 //! flanks, so they see the same profile modification (reliefs are ground on both flanks); the
@@ -50,9 +56,11 @@ use std::cmp::Ordering;
 use std::f64::consts::{PI, TAU};
 
 mod exhaustive;
+mod expansion;
 mod newton;
 
 use exhaustive::exhaustive;
+use expansion::expanded;
 use newton::{newton, predict, Local};
 
 /// Both gears' modifiers and the extremes of their removal.
@@ -148,16 +156,20 @@ pub(super) fn search(
     let profiled = m.p.profile_range + m.g.profile_range > 0.0;
     // The candidate pair kl: its teeth, flank angles and offsets, its ideal contact and the
     // bound on its modified overlap (none where it has no point on both flanks).
-    let candidate = |kl: i64| -> Option<Candidate> {
+    // The pair kl as placed: its gear tooth's local index, physical teeth, both teeth's turns
+    // by their pitch deviations and their roll lengths on the line of centres' normal.
+    let placed = |kl: i64| {
         let rho_p0 = base_p + kl as f64 * p.base_pitch;
         let jl = round((rho_p0 + base_g - c.length) * g.inv_base_pitch) as i64;
         let rho_g0 = base_g - jl as f64 * g.base_pitch;
-        let pinion_tooth = p.physical(kl, np);
-        let gear_tooth = g.physical(jl, ng);
+        let teeth = (p.physical(kl, np), g.physical(jl, ng));
         // Pitch deviations: a pinion tooth ahead gains roll length, a gear tooth ahead loses it.
-        let (turn_p, turn_g) = (m.p.tooth_turn(pinion_tooth), m.g.tooth_turn(gear_tooth));
-        let rho_p = rho_p0 + p.base * turn_p;
-        let rho_g = rho_g0 - g.base * turn_g;
+        let turns = (m.p.tooth_turn(teeth.0), m.g.tooth_turn(teeth.1));
+        let rho = (rho_p0 + p.base * turns.0, rho_g0 - g.base * turns.1);
+        (jl, teeth, turns, rho)
+    };
+    let candidate = |kl: i64| -> Option<Candidate> {
+        let (jl, (pinion_tooth, gear_tooth), (turn_p, turn_g), (rho_p, rho_g)) = placed(kl);
         let (angle_p, angle_g) = (ang_p(kl) + turn_p, ang_g(jl) - turn_g);
         let offsets = [m.p.tooth_offset(pinion_tooth), m.g.tooth_offset(gear_tooth)];
         let (ideal, tip) = if rho_p > p.rho_end {
@@ -205,35 +217,44 @@ pub(super) fn search(
         (!geo.overlap.is_nan() && geo.overlap > -margin).then_some(geo)
     };
     if window.deepest_only {
-        // Only the deepest contact matters: the candidates in the order of their bounds, and
-        // none whose bound does not exceed the deepest overlap found (it cannot be deeper).
-        let mut found = [None; MAX_DEEPEST_CANDIDATES];
+        // Only the deepest contact matters. As in the ideal search, the pairs in involute
+        // contact first, in the order of their bounds, then the tip pairs whose involute
+        // overlap ρ_p + ρ_g − a sin α could beat the deepest overlap found (a tip rounding lies
+        // inside the sharp tooth, so a pair's contact is at most that, less the removals),
+        // each taken only while its bound, then its contact's, exceeds the deepest found.
+        let minimum = m.min_removal[0] + m.min_removal[1];
+        let mut order = [(false, f64::NEG_INFINITY, 0_i64); MAX_DEEPEST_CANDIDATES];
         let mut count = 0;
-        for kl in k_lo..=k_hi {
-            if let Some(k) = candidate(kl) {
-                if count == MAX_DEEPEST_CANDIDATES {
-                    // More candidates than the array holds: take this one now, unsorted.
-                    if let Some(geo) = modified(&k) {
-                        emit(&c, k.teeth, geo);
-                    }
-                    continue;
-                }
-                found[count] = Some(k);
-                count += 1;
-            }
-        }
-        let found = &mut found[..count];
-        // Only the first `count` are filled.
-        let bound = |k: &Option<Candidate>| k.map_or(f64::NEG_INFINITY, |k| k.bound);
-        found.sort_by(|a, b| bound(b).total_cmp(&bound(a)));
         let mut deepest = f64::NEG_INFINITY;
-        for k in found.iter().flatten() {
-            if k.bound <= deepest {
-                break;
+        let mut visit = |kl: i64, deepest: &mut f64| {
+            let Some(k) = candidate(kl) else { return };
+            if k.bound > *deepest {
+                if let Some(geo) = modified(&k) {
+                    *deepest = deepest.max(geo.overlap);
+                    emit(&c, k.teeth, geo);
+                }
             }
-            if let Some(geo) = modified(k) {
-                deepest = deepest.max(geo.overlap);
-                emit(&c, k.teeth, geo);
+        };
+        for kl in k_lo..=k_hi {
+            let (_, _, _, (rho_p, rho_g)) = placed(kl);
+            let bound = rho_p + rho_g - c.length - minimum;
+            if bound.is_nan() || bound <= -margin {
+                continue;
+            }
+            if count == MAX_DEEPEST_CANDIDATES {
+                // More pairs than the array holds: take this one now, unsorted.
+                visit(kl, &mut deepest);
+                continue;
+            }
+            order[count] = (rho_p > p.rho_end || rho_g > g.rho_end, bound, kl);
+            count += 1;
+        }
+        let order = &mut order[..count];
+        // Involute contacts (false) first, each group by falling bound.
+        order.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(b.1.total_cmp(&a.1)));
+        for &(_, bound, kl) in order.iter() {
+            if bound > deepest {
+                visit(kl, &mut deepest);
             }
         }
         return;
@@ -394,8 +415,14 @@ fn refine(
     let (s_lo, s_hi) = (fa.side.s_form, fa.side.s_rounding_end);
     // The flatter of A's surfaces near s0 (a tip contact may move onto the involute below the
     // rounding, whose radius is the roll length there) bounds how far the contact can move.
-    let rho_a = (2.0 * fa.side.base * s0.max(0.0)).sqrt().max(curv_a);
-    let rel_radius = 1.0 / (1.0 / rho_a.max(1e-9) + 1.0 / rho_b0.max(1e-9));
+    // (An involute contact's is its roll length: no square root.)
+    let rho_a = if ideal.kind == ContactKind::InvoluteInvolute {
+        curv_a
+    } else {
+        (2.0 * fa.side.base * s0.max(0.0)).sqrt().max(curv_a)
+    };
+    let (ra, rb) = (rho_a.max(1e-9), rho_b0.max(1e-9));
+    let rel_radius = ra * rb / (ra + rb);
     let range = m.p.profile_range + m.g.profile_range;
     let reach = 1.1 * (2.0 * rel_radius * range).sqrt() + 1e-6;
     let (lo, hi) = ((s0 - reach).max(s_lo), (s0 + reach).min(s_hi));
@@ -460,6 +487,11 @@ fn fast(r: &Pair, a: Member, ideal: &Geometric, measured: bool) -> Fast {
     if measured {
         return Fast::Undecided;
     }
+    if ideal.kind == ContactKind::InvoluteInvolute {
+        if let Some(geo) = expanded_where_single(r, ideal) {
+            return Fast::Found(geo);
+        }
+    }
     let (fa, fb) = (&r.fa, &r.fb);
     let roll_a = |s: f64| (2.0 * fa.side.base * s.max(0.0)).sqrt();
     let g_b = fb.side.base;
@@ -522,6 +554,28 @@ fn fast(r: &Pair, a: Member, ideal: &Geometric, measured: bool) -> Fast {
         Some((x, jet)) => Fast::Found(local.geometric(a, x, &jet)),
         None => Fast::Undecided,
     }
+}
+
+/// [`expanded`] on an involute contact where δ has a single maximum on A's involute below its
+/// rounding: not where the bracket reaches across an involute's end under a tip relief with
+/// the other flank inside its tip relief (the conditions of [`fast`]'s exact path, on flank
+/// coordinates, without square roots). None there, and where the expansion does not decide.
+fn expanded_where_single(r: &Pair, ideal: &Geometric) -> Option<Geometric> {
+    let (fa, fb) = (&r.fa, &r.fb);
+    let (breaks_a, breaks_b) = (fa.modifier.breaks(), fb.modifier.breaks());
+    let s_e = fa.side.s_end;
+    let convex_a =
+        !breaks_a[1].is_nan() && r.lo < s_e && r.hi > s_e && (r.s0 > s_e || breaks_b[0] < r.rho_b0);
+    // B's flank coordinates reached: s_B0 ± 2 max(s0 − lo, hi − s0) (see [`fast`]).
+    let s_b0 = 0.5 * r.rho_b0 * r.rho_b0 * fb.side.inv_base;
+    let travel = 2.0 * (r.s0 - r.lo).max(r.hi - r.s0);
+    let convex_b = !breaks_b[1].is_nan()
+        && (fb.side.s_end - s_b0).abs() <= travel
+        && (r.rho_b0 > breaks_b[1] || breaks_a[0] < r.curv_a);
+    if convex_a || convex_b {
+        return None;
+    }
+    expanded(fa, fb, ideal, [r.curv_a, r.rho_b0], [r.lo, r.hi.min(s_e)])
 }
 
 /// A tip contact (A's rounding on B's involute) where A's removal changes over the bracket,
