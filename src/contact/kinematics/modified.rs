@@ -412,6 +412,12 @@ fn refine(
     };
     fa.angle = angles[0];
     fb.angle = angles[1];
+    let range = m.p.profile_range + m.g.profile_range;
+    if method == Method::Fast && !m.measured && ideal.kind == ContactKind::InvoluteInvolute {
+        if let Some(geo) = involute_expanded(&fa, &fb, ideal, range) {
+            return Some(geo);
+        }
+    }
     let (s_lo, s_hi) = (fa.side.s_form, fa.side.s_rounding_end);
     // The flatter of A's surfaces near s0 (a tip contact may move onto the involute below the
     // rounding, whose radius is the roll length there) bounds how far the contact can move.
@@ -423,7 +429,6 @@ fn refine(
     };
     let (ra, rb) = (rho_a.max(1e-9), rho_b0.max(1e-9));
     let rel_radius = ra * rb / (ra + rb);
-    let range = m.p.profile_range + m.g.profile_range;
     let reach = 1.1 * (2.0 * rel_radius * range).sqrt() + 1e-6;
     let (lo, hi) = ((s0 - reach).max(s_lo), (s0 + reach).min(s_hi));
     if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
@@ -554,6 +559,32 @@ fn fast(r: &Pair, a: Member, ideal: &Geometric, measured: bool) -> Fast {
         Some((x, jet)) => Fast::Found(local.geometric(a, x, &jet)),
         None => Fast::Undecided,
     }
+}
+
+/// [`expanded`] on an involute contact (A the pinion) before [`refine`]'s bracket is formed:
+/// [`expanded_where_single`]'s conditions on a bracket at least as wide, without its square
+/// roots. The bracket's half-width w = 1.1 √(2 R ΔΔ) + 1e-6 m (R the relative radius of
+/// curvature, ΔΔ the removals' `range`) enters squared, bounded by w² ≤ 2 (1.21 · 2 R ΔΔ) +
+/// 2e-12 m²; B's flank coordinates reached, by 2w. None where those conditions or the
+/// expansion do not decide (the bracketed path then decides as before).
+fn involute_expanded(fa: &Flank, fb: &Flank, ideal: &Geometric, range: f64) -> Option<Geometric> {
+    let (s0, rho_a0, rho_b0) = (ideal.flank_p, ideal.curv_p, ideal.curv_g);
+    let (ra, rb) = (rho_a0.max(1e-9), rho_b0.max(1e-9));
+    let w2 = 2.0 * (1.21 * 2.0 * (ra * rb / (ra + rb)) * range) + 2e-12;
+    let (breaks_a, breaks_b) = (fa.modifier.breaks(), fb.modifier.breaks());
+    let s_e = fa.side.s_end;
+    let near = |d: f64, w2: f64| d * d <= w2;
+    let convex_a =
+        !breaks_a[1].is_nan() && (s_e <= s0 || near(s_e - s0, w2)) && breaks_b[0] < rho_b0;
+    let s_b0 = 0.5 * rho_b0 * rho_b0 * fb.side.inv_base;
+    let convex_b = !breaks_b[1].is_nan()
+        && near(fb.side.s_end - s_b0, 4.0 * w2)
+        && (rho_b0 > breaks_b[1] || breaks_a[0] < rho_a0);
+    if convex_a || convex_b || !(s0 < s_e) {
+        return None;
+    }
+    let geo = expanded(fa, fb, ideal, [rho_a0, rho_b0], [fa.side.s_form, s_e])?;
+    near(geo.flank_p - s0, w2).then_some(geo)
 }
 
 /// [`expanded`] on an involute contact where δ has a single maximum on A's involute below its

@@ -169,41 +169,57 @@ impl<'a, 'b> Expansion<'a, 'b> {
         }
     }
 
-    /// Both removals' breaks in x (A's at ρ_A0 + x, B's where ρ_B(x) reaches them), each with
-    /// whether it is an involute's end under a tip relief (index 1 of the breaks); NaN where
-    /// there is none or it lies beyond `reach` of the anchor (in A's roll length).
-    fn breaks(&self, reach: f64) -> [(f64, bool); 6] {
-        let mut out = [(f64::NAN, false); 6];
-        for (i, &b) in self.fa.modifier.breaks().iter().enumerate() {
-            out[i] = (b - self.rho_a0, i == 1);
+    /// What lies strictly between x = `from` and `to` (see [`Crossing`]): A's breaks at
+    /// ρ_A0 + x, B's where ρ_B(x) reaches them — located (Newton's method on ρ_B(x) = b from
+    /// the chord's root) only for a break that ρ_B passes between the two, ρ_B being monotone
+    /// there where its rate keeps its sign at both ends (its rate is r₁ + r₂ x + ½ r₃ x², and
+    /// |r₂ x|, |r₃ x²| ≪ |r₁| over the steps the bounds accept).
+    fn crossing(&self, from: f64, to: f64) -> Crossing {
+        if self.rate_b(from) * self.rate_b(to) <= 0.0 {
+            return Crossing::Undecided;
         }
-        let inv_r1 = 1.0 / self.r1;
+        let (lo, hi) = (from.min(to), from.max(to));
+        let mut best: Option<(f64, bool)> = None;
+        let mut consider = |x: f64, end: bool| {
+            if x > lo && x < hi && best.is_none_or(|(b, _)| (x - from).abs() < (b - from).abs()) {
+                best = Some((x, end));
+            }
+        };
+        for (i, &b) in self.fa.modifier.breaks().iter().enumerate() {
+            consider(b - self.rho_a0, i == 1);
+        }
+        let (rb_from, rb_to) = (self.rho_b(from), self.rho_b(to));
+        let (rb_lo, rb_hi) = (rb_from.min(rb_to), rb_from.max(rb_to));
         for (i, &b) in self.fb.modifier.breaks().iter().enumerate() {
-            // ρ_B(x) = b: the linear root, then Newton's steps (the first error ~|r₂/r₁| x²
-            // falls to its square relative to x at each; three reach ~1e-16 of x).
-            let mut x = (b - self.rho_b0) * inv_r1;
-            if x.is_nan() || x.abs() > reach {
+            if !(b > rb_lo && b < rb_hi) {
                 continue;
             }
+            // The chord's root, then Newton's steps: the first error, ~|r₂/r₁| (to − from)²,
+            // falls to its square relative to the step at each; three reach ~1e-16 of it.
+            let mut x = from + (b - rb_from) * (to - from) / (rb_to - rb_from);
             for _ in 0..3 {
                 x -= (self.rho_b(x) - b) / self.rate_b(x);
             }
-            out[3 + i] = (x, i == 1);
+            consider(x, i == 1);
         }
-        out
+        match best {
+            None => Crossing::None,
+            // The held removal past an involute's end makes δ' jump up: not concave.
+            Some((_, true)) => Crossing::Undecided,
+            Some((x, false)) => Crossing::Break(x),
+        }
     }
 }
 
-/// The nearest of `breaks` strictly between x = `from` and `to`.
-fn first_break(breaks: &[(f64, bool); 6], from: f64, to: f64) -> Option<(f64, bool)> {
-    let (lo, hi) = (from.min(to), from.max(to));
-    let mut best: Option<(f64, bool)> = None;
-    for &(x, end) in breaks {
-        if x > lo && x < hi && best.is_none_or(|(b, _)| (x - from).abs() < (b - from).abs()) {
-            best = Some((x, end));
-        }
-    }
-    best
+/// What a step of the expansion's Newton iteration crosses.
+enum Crossing {
+    /// No break of either removal.
+    None,
+    /// First a break of a removal's slope (a relief's start), at this x.
+    Break(f64),
+    /// An involute's end under a tip relief, or a reversal of ρ_B: the expansion does not
+    /// decide.
+    Undecided,
 }
 
 /// The modified contact of an involute contact `ideal` (A the pinion, on its involute at
@@ -231,8 +247,7 @@ pub(super) fn expanded(
     let e = Expansion::new(fa, fb, [rho_a0, rho_b0], h, l0, da1);
     // A break within 1e-12 m of the start leaves the side of its jets in doubt.
     let reach = e.reach();
-    let breaks = e.breaks(reach);
-    if first_break(&breaks, -1e-12, 1e-12).is_some() {
+    if !matches!(e.crossing(-1e-12, 1e-12), Crossing::None) {
         return None;
     }
     let mut x = 0.0;
@@ -246,8 +261,8 @@ pub(super) fn expanded(
         if target.is_nan() || target.abs() > reach {
             return None;
         }
-        match first_break(&breaks, x, target) {
-            None => {
+        match e.crossing(x, target) {
+            Crossing::None => {
                 let t = target - x;
                 if t.abs() <= SETTLED {
                     best = Some((target, p.advanced(&e, x, t)));
@@ -255,8 +270,8 @@ pub(super) fn expanded(
                 }
                 (x, p) = (target, e.at(target));
             }
-            Some((_, true)) => return None,
-            Some((b, false)) => {
+            Crossing::Undecided => return None,
+            Crossing::Break(b) => {
                 let side = (target - b).signum() * PAST;
                 let past = e.at(b + side);
                 if past.d1.signum() == p.d1.signum() {
