@@ -324,8 +324,8 @@ impl Centres {
             xg: [tangent_g[0] - rho_g * n[0], tangent_g[1] - rho_g * n[1]],
             n,
             slope: self.alpha + self.tau,
-            flank_p: rho_p * rho_p / (2.0 * p.base),
-            flank_g: rho_g * rho_g / (2.0 * g.base),
+            flank_p: 0.5 * rho_p * rho_p * p.inv_base,
+            flank_g: 0.5 * rho_g * rho_g * g.inv_base,
             curv_p: rho_p,
             curv_g: rho_g,
         }

@@ -72,6 +72,8 @@ pub(super) struct Modified {
     min_removal: [f64; 2],
     /// Whether a measured profile (possibly not unimodal) is present.
     measured: bool,
+    /// Whether either gear has per-tooth pitch deviations or flank offsets.
+    per_tooth: bool,
 }
 
 impl Modified {
@@ -108,6 +110,9 @@ impl Modified {
             min_removal: [min_removal(&p, &kin.pinion), min_removal(&g, &kin.gear)],
             measured: !(p.modification.measured_profile.is_empty()
                 && g.modification.measured_profile.is_empty()),
+            per_tooth: [&p, &g]
+                .iter()
+                .any(|f| !(f.tooth_turns.is_empty() && f.tooth_offsets.is_empty())),
             p,
             g,
         }
@@ -158,20 +163,31 @@ pub(super) fn search(
     // bound on its modified overlap (none where it has no point on both flanks).
     // The pair kl as placed: its gear tooth's local index, physical teeth, both teeth's turns
     // by their pitch deviations and their roll lengths on the line of centres' normal.
+    // The physical teeth of the local pair (kl, jl) (an integer division each: taken only
+    // where a per-tooth value is looked up, and for the contacts handed on).
+    let physical = |kl: i64, jl: i64| (p.physical(kl, np), g.physical(jl, ng));
+    // The pair kl as placed: its gear tooth's local index, both teeth's turns by their pitch
+    // deviations and flank offsets, and their roll lengths on the line of centres' normal.
     let placed = |kl: i64| {
         let rho_p0 = base_p + kl as f64 * p.base_pitch;
         let jl = round((rho_p0 + base_g - c.length) * g.inv_base_pitch) as i64;
         let rho_g0 = base_g - jl as f64 * g.base_pitch;
-        let teeth = (p.physical(kl, np), g.physical(jl, ng));
+        let (turns, offsets) = if m.per_tooth {
+            let (kp, kg) = physical(kl, jl);
+            (
+                (m.p.tooth_turn(kp), m.g.tooth_turn(kg)),
+                [m.p.tooth_offset(kp), m.g.tooth_offset(kg)],
+            )
+        } else {
+            ((0.0, 0.0), [0.0, 0.0])
+        };
         // Pitch deviations: a pinion tooth ahead gains roll length, a gear tooth ahead loses it.
-        let turns = (m.p.tooth_turn(teeth.0), m.g.tooth_turn(teeth.1));
         let rho = (rho_p0 + p.base * turns.0, rho_g0 - g.base * turns.1);
-        (jl, teeth, turns, rho)
+        (jl, turns, offsets, rho)
     };
     let candidate = |kl: i64| -> Option<Candidate> {
-        let (jl, (pinion_tooth, gear_tooth), (turn_p, turn_g), (rho_p, rho_g)) = placed(kl);
+        let (jl, (turn_p, turn_g), offsets, (rho_p, rho_g)) = placed(kl);
         let (angle_p, angle_g) = (ang_p(kl) + turn_p, ang_g(jl) - turn_g);
-        let offsets = [m.p.tooth_offset(pinion_tooth), m.g.tooth_offset(gear_tooth)];
         let (ideal, tip) = if rho_p > p.rho_end {
             (
                 tip_contact(kin, &c, TipOf::Pinion, angle_p, rho_g),
@@ -191,7 +207,7 @@ pub(super) fn search(
         // No modified overlap can exceed the ideal one less the smallest removals.
         let bound = ideal.overlap - m.min_removal[0] - m.min_removal[1];
         (!bound.is_nan() && bound > -margin).then_some(Candidate {
-            teeth: (pinion_tooth, gear_tooth),
+            local: (kl, jl),
             angles: [angle_p, angle_g],
             offsets,
             ideal,
@@ -231,7 +247,7 @@ pub(super) fn search(
             if k.bound > *deepest {
                 if let Some(geo) = modified(&k) {
                     *deepest = deepest.max(geo.overlap);
-                    emit(&c, k.teeth, geo);
+                    emit(&c, physical(k.local.0, k.local.1), geo);
                 }
             }
         };
@@ -262,7 +278,7 @@ pub(super) fn search(
     for kl in k_lo..=k_hi {
         let Some(k) = candidate(kl) else { continue };
         if let Some(geo) = modified(&k) {
-            emit(&c, k.teeth, geo);
+            emit(&c, physical(k.local.0, k.local.1), geo);
         }
     }
 }
@@ -274,7 +290,8 @@ const MAX_DEEPEST_CANDIDATES: usize = 16;
 /// A candidate pair of [`search`] before its modified contact is located.
 #[derive(Clone, Copy)]
 struct Candidate {
-    teeth: Teeth,
+    /// Local indices (kl, jl) of the pinion's and the gear's tooth.
+    local: (i64, i64),
     /// World angles of the pinion's and the gear's tooth, pitch deviations included [rad].
     angles: [f64; 2],
     /// Flank offsets of the two teeth [m].
@@ -580,7 +597,7 @@ fn involute_expanded(fa: &Flank, fb: &Flank, ideal: &Geometric, range: f64) -> O
     let convex_b = !breaks_b[1].is_nan()
         && near(fb.side.s_end - s_b0, 4.0 * w2)
         && (rho_b0 > breaks_b[1] || breaks_a[0] < rho_a0);
-    if convex_a || convex_b || !(s0 < s_e) {
+    if convex_a || convex_b || s0 >= s_e || s0.is_nan() {
         return None;
     }
     let geo = expanded(fa, fb, ideal, [rho_a0, rho_b0], [fa.side.s_form, s_e])?;
