@@ -245,11 +245,11 @@ pub(super) fn expanded(
         return None;
     }
     let e = Expansion::new(fa, fb, [rho_a0, rho_b0], h, l0, da1);
-    // A break within 1e-12 m of the start leaves the side of its jets in doubt.
+    // A break at the anchor itself needs no care: the jets there are those of the piece that
+    // holds it (a relief's start belongs to the side outside the relief), a step into the
+    // other piece is followed by one back across the break if δ' changes sign there, and the
+    // crossing then finds the kink.
     let reach = e.reach();
-    if !matches!(e.crossing(-1e-12, 1e-12), Crossing::None) {
-        return None;
-    }
     let mut x = 0.0;
     let mut p = e.at(0.0);
     let mut best = None;
