@@ -286,6 +286,16 @@ pub fn locate_events(
         let loaded = |cs: &[ContactForce], key_: PairKey| {
             cs.iter().any(|c| key(c) == key_ && c.elastic_force > 0.0)
         };
+        // Most windows change nothing: the loaded pairs of each side loaded on the other too
+        // (no allocation, a handful of contacts on each side).
+        let unchanged = |from: &[ContactForce], to: &[ContactForce]| {
+            from.iter()
+                .filter(|c| c.elastic_force > 0.0)
+                .all(|c| loaded(to, key(c)))
+        };
+        if unchanged(&a.contacts, &b.contacts) && unchanged(&b.contacts, &a.contacts) {
+            continue;
+        }
         let mut keys: Vec<PairKey> = a.contacts.iter().chain(&b.contacts).map(key).collect();
         keys.sort_unstable();
         keys.dedup();
