@@ -79,9 +79,11 @@ pub struct RunSettings {
     /// Relative change of the peak-to-peak values between windows that counts as steady.
     /// Default 0.005.
     pub tolerance: f64,
-    /// Mesh cycles recorded into the history after convergence. Default 2.
+    /// Mesh cycles recorded into the history after convergence. Default 2. Rounded up to
+    /// whole periods of the pair's per-tooth errors ([`error_period_cycles`]).
     pub output_cycles: usize,
-    /// Mesh cycles per comparison window. Default 1.
+    /// Mesh cycles per comparison window. Default 1. Rounded up to whole periods of the
+    /// pair's per-tooth errors ([`error_period_cycles`]).
     pub window_cycles: usize,
     /// The last `settle_windows + 1` windows must agree pairwise within the tolerance.
     /// Default 3.
@@ -401,6 +403,69 @@ impl RunSettings {
     }
 }
 
+/// The longest period of per-tooth errors a run resolves [mesh cycles]: the longest output
+/// window a run may be asked for (`--cycles`).
+pub const MAX_ERROR_PERIOD_CYCLES: usize = crate::params::limits::OUTPUT_CYCLES.max as usize;
+
+/// Mesh cycles after which the pair's per-tooth errors repeat: 1 without any (every mesh cycle
+/// then alike, profile modifications being the same on every tooth); the teeth z of the one
+/// gear that carries pitch deviations, flank offsets or an eccentricity (its revolution);
+/// lcm(z_p, z_g) where both do (the hunting period, after which the same teeth mesh again).
+pub fn error_period_cycles(params: &Params) -> usize {
+    let carries = |m: &crate::geometry::modification::FlankModification| {
+        m.pitch_deviations.as_slice().iter().any(|&v| v != 0.0)
+            || m.flank_offsets.as_slice().iter().any(|&v| v != 0.0)
+            || m.eccentricity != 0.0
+    };
+    let (zp, zg) = (params.pinion.teeth as usize, params.gear.teeth as usize);
+    match (
+        carries(&params.pinion.modification),
+        carries(&params.gear.modification),
+    ) {
+        (false, false) => 1,
+        (true, false) => zp,
+        (false, true) => zg,
+        (true, true) => zp / gcd(zp, zg) * zg,
+    }
+}
+
+fn gcd(a: usize, b: usize) -> usize {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
+}
+
+impl RunSettings {
+    /// These settings with the comparison window and the output window rounded up to whole
+    /// periods P of the pair's per-tooth errors ([`error_period_cycles`]): a window over part
+    /// of P holds only some of the teeth, so its peak-to-peak values would depend on which (the
+    /// paper pair with one pitch error and an eccentricity: 9 % more bearing-force p-p over
+    /// 20 mesh cycles than over the old default 2). Refused where P exceeds
+    /// [`MAX_ERROR_PERIOD_CYCLES`].
+    pub fn in_whole_error_periods(&self, params: &Params) -> Result<RunSettings> {
+        let period = error_period_cycles(params);
+        if period > MAX_ERROR_PERIOD_CYCLES {
+            return Err(Error::out_of_range(
+                "pitch_deviations_um, flank_offsets_um, eccentricity_um of both gears",
+                format!("a period of {period} mesh cycles"),
+                format!(
+                    "a period of at most {MAX_ERROR_PERIOD_CYCLES} mesh cycles (with per-tooth \
+                     errors on both gears they repeat every lcm(z_p, z_g) mesh cycles: give \
+                     them to one gear)"
+                ),
+            ));
+        }
+        let whole = |cycles: usize| cycles.div_ceil(period) * period;
+        Ok(RunSettings {
+            window_cycles: whole(self.window_cycles),
+            output_cycles: whole(self.output_cycles),
+            ..*self
+        })
+    }
+}
+
 /// Runs the gear train at `settings.rpm` to steady state (see the module docs); not
 /// cancellable. [`steady_state_with`] takes a cancel flag and a progress callback.
 pub fn steady_state(
@@ -448,6 +513,7 @@ pub fn steady_state_started(
     statics: &StaticStart,
 ) -> Result<SteadyState> {
     settings.validate()?;
+    let settings = &settings.in_whole_error_periods(params)?;
     let pair = GearPair::new(params);
     let grid = TimeGrid::new(params, settings)?;
     let static_start = statics.state(params, grid.speed)?;

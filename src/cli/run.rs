@@ -21,7 +21,9 @@ pub struct Args {
     /// Rigid bearings (removes the four bearing freedoms).
     #[arg(long)]
     pub stiff_bearings: bool,
-    /// Mesh cycles of steady-state history to output.
+    /// Mesh cycles of steady-state history to output (rounded up to whole periods of the
+    /// per-tooth errors, one revolution of the gear that carries them, as the settle windows
+    /// are).
     #[arg(long, default_value_t = 2, value_parser = super::bounds::output_cycles)]
     pub cycles: usize,
     /// Largest number of mesh cycles to reach steady state.
