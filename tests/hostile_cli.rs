@@ -429,3 +429,37 @@ fn extreme_but_valid_inputs_give_a_result_or_say_what_to_change() {
         assert!(e.contains("see the warning above"), "{e}");
     }
 }
+
+#[test]
+fn per_tooth_errors_on_both_gears_that_repeat_too_seldom_are_refused_before_any_work() {
+    // 23 and 29 teeth, each gear eccentric: the errors repeat every lcm = 667 mesh cycles,
+    // beyond the 200 a run resolves; every command that runs the dynamics refuses at once
+    // (before the model is built: fast even in a debug build with no table cached).
+    let set = [
+        "--set",
+        "pinion.teeth=23",
+        "--set",
+        "gear.teeth=29",
+        "--set",
+        "pinion.modification.eccentricity_um=5",
+        "--set",
+        "gear.modification.eccentricity_um=5",
+    ];
+    for command in [
+        &["run"][..],
+        &["sweep", "--from", "1000", "--to", "1100"],
+        &["spectrum"],
+    ] {
+        let args: Vec<&str> = command.iter().chain(set.iter()).copied().collect();
+        let t = Instant::now();
+        refused(
+            &args,
+            &["eccentricity_um", "667 mesh cycles", "at most 200"],
+        );
+        assert!(
+            t.elapsed() < Duration::from_secs(20),
+            "{command:?}: {:?}",
+            t.elapsed()
+        );
+    }
+}

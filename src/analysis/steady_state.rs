@@ -437,6 +437,25 @@ fn gcd(a: usize, b: usize) -> usize {
     }
 }
 
+/// [`error_period_cycles`] where a run resolves it, else an error naming the keys that make
+/// it (refused where it exceeds [`MAX_ERROR_PERIOD_CYCLES`]); commands that run the dynamics
+/// check it before any work.
+pub fn resolvable_error_period(params: &Params) -> Result<usize> {
+    let period = error_period_cycles(params);
+    if period > MAX_ERROR_PERIOD_CYCLES {
+        return Err(Error::out_of_range(
+            "pitch_deviations_um, flank_offsets_um, eccentricity_um of both gears",
+            format!("a period of {period} mesh cycles"),
+            format!(
+                "a period of at most {MAX_ERROR_PERIOD_CYCLES} mesh cycles (with per-tooth \
+                 errors on both gears they repeat every lcm(z_p, z_g) mesh cycles: give them \
+                 to one gear)"
+            ),
+        ));
+    }
+    Ok(period)
+}
+
 impl RunSettings {
     /// These settings with the comparison window and the output window rounded up to whole
     /// periods P of the pair's per-tooth errors ([`error_period_cycles`]): a window over part
@@ -445,18 +464,7 @@ impl RunSettings {
     /// 20 mesh cycles than over the old default 2). Refused where P exceeds
     /// [`MAX_ERROR_PERIOD_CYCLES`].
     pub fn in_whole_error_periods(&self, params: &Params) -> Result<RunSettings> {
-        let period = error_period_cycles(params);
-        if period > MAX_ERROR_PERIOD_CYCLES {
-            return Err(Error::out_of_range(
-                "pitch_deviations_um, flank_offsets_um, eccentricity_um of both gears",
-                format!("a period of {period} mesh cycles"),
-                format!(
-                    "a period of at most {MAX_ERROR_PERIOD_CYCLES} mesh cycles (with per-tooth \
-                     errors on both gears they repeat every lcm(z_p, z_g) mesh cycles: give \
-                     them to one gear)"
-                ),
-            ));
-        }
+        let period = resolvable_error_period(params)?;
         let whole = |cycles: usize| cycles.div_ceil(period) * period;
         Ok(RunSettings {
             window_cycles: whole(self.window_cycles),
@@ -498,6 +506,8 @@ pub fn steady_state_from(
     start: StartFrom<'_>,
 ) -> Result<SteadyState> {
     settings.validate()?;
+    // Refused before the static start's work, as by [`steady_state_started`].
+    resolvable_error_period(params)?;
     let statics = StaticStart::new(model, params, settings)?;
     steady_state_started(model, params, settings, control, start, &statics)
 }

@@ -126,6 +126,8 @@ fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
+    // A period of per-tooth errors the run cannot resolve is refused before any work.
+    gearscope::analysis::steady_state::resolvable_error_period(params)?;
     let params = super::with_friction(params, args.mu)?;
     let mut settings = RecordSettings {
         frames_per_mesh_cycle: args.frames_per_cycle,

@@ -163,6 +163,8 @@ fn prepare(args: &Args) -> anyhow::Result<SweepSettings> {
 }
 
 pub fn run(args: &Args, params: &Params) -> anyhow::Result<()> {
+    // A period of per-tooth errors the run cannot resolve is refused before any work.
+    gearscope::analysis::steady_state::resolvable_error_period(params)?;
     if !cfg!(feature = "plot") {
         return Err(gearscope::Error::out_of_range(
             "report",

@@ -310,7 +310,6 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     if let Some(path) = &args.plot {
         super::prepare_output("--plot", path)?;
     }
-    let (model, model_name) = build_model(&args.model, &params)?;
     let settings = RunSettings {
         rpm: args.rpm,
         stiff_bearings: args.stiff_bearings,
@@ -319,6 +318,9 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         max_time_step: args.max_time_step,
         ..RunSettings::default()
     };
+    // A period of per-tooth errors the run cannot resolve is refused before any work.
+    gearscope::analysis::steady_state::resolvable_error_period(&params)?;
+    let (model, model_name) = build_model(&args.model, &params)?;
     let early = super::nominal_load_warnings(&params);
     let r = super::explain_failure(
         steady_state(model.as_ref(), &params, &settings).map_err(Into::into),

@@ -108,6 +108,8 @@ fn validate(args: &Args) -> anyhow::Result<()> {
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
+    // A period of per-tooth errors the run cannot resolve is refused before any work.
+    gearscope::analysis::steady_state::resolvable_error_period(params)?;
     validate(args)?;
     let params = super::with_friction(params, args.mu)?;
     let (model, model_name) = super::run::build_model(&args.model, &params)?;

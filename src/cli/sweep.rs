@@ -121,6 +121,8 @@ const CURVES: [(SweepCurve, &str); 5] = [
 const REPORTED_PROMINENCE: f64 = 0.05;
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
+    // A period of per-tooth errors the run cannot resolve is refused before any work.
+    gearscope::analysis::steady_state::resolvable_error_period(params)?;
     let params = super::with_friction(params, args.mu)?;
     let (settings, total) = checked_settings(args)?;
     let early = super::nominal_load_warnings(&params);
