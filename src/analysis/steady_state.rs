@@ -412,15 +412,10 @@ pub const MAX_ERROR_PERIOD_CYCLES: usize = crate::params::limits::OUTPUT_CYCLES.
 /// gear that carries pitch deviations, flank offsets or an eccentricity (its revolution);
 /// lcm(z_p, z_g) where both do (the hunting period, after which the same teeth mesh again).
 pub fn error_period_cycles(params: &Params) -> usize {
-    let carries = |m: &crate::geometry::modification::FlankModification| {
-        m.pitch_deviations.as_slice().iter().any(|&v| v != 0.0)
-            || m.flank_offsets.as_slice().iter().any(|&v| v != 0.0)
-            || m.eccentricity != 0.0
-    };
     let (zp, zg) = (params.pinion.teeth as usize, params.gear.teeth as usize);
     match (
-        carries(&params.pinion.modification),
-        carries(&params.gear.modification),
+        params.pinion.modification.has_tooth_errors(),
+        params.gear.modification.has_tooth_errors(),
     ) {
         (false, false) => 1,
         (true, false) => zp,

@@ -370,12 +370,15 @@ pub struct FlankModification {
 impl FlankModification {
     /// Whether the flank is the ideal involute at its ideal place.
     pub fn is_none(&self) -> bool {
-        self.tip_relief.is_none()
-            && self.root_relief.is_none()
-            && self.measured_profile.is_empty()
-            && self.pitch_deviations.as_slice().iter().all(|v| *v == 0.0)
-            && self.flank_offsets.as_slice().iter().all(|v| *v == 0.0)
-            && self.eccentricity == 0.0
+        !self.has_profile() && !self.has_tooth_errors()
+    }
+
+    /// Whether the teeth differ from one another or sit off their ideal places: a pitch
+    /// deviation, a flank offset or an eccentricity (the response then repeats per revolution).
+    pub fn has_tooth_errors(&self) -> bool {
+        self.pitch_deviations.as_slice().iter().any(|v| *v != 0.0)
+            || self.flank_offsets.as_slice().iter().any(|v| *v != 0.0)
+            || self.eccentricity != 0.0
     }
 
     /// Whether the flank's shape (not only its place) differs from the involute.

@@ -446,7 +446,7 @@ fn refine(
     };
     let (ra, rb) = (rho_a.max(1e-9), rho_b0.max(1e-9));
     let rel_radius = ra * rb / (ra + rb);
-    let reach = 1.1 * (2.0 * rel_radius * range).sqrt() + 1e-6;
+    let reach = BRACKET_FACTOR * (2.0 * rel_radius * range).sqrt() + BRACKET_PAD;
     let (lo, hi) = ((s0 - reach).max(s_lo), (s0 + reach).min(s_hi));
     if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
         return None;
@@ -479,6 +479,11 @@ fn refine(
     finish(&r, a, s)
 }
 
+/// [`refine`]'s bracket about the unmodified contact reaches w = F √(2 R ΔΔ) + pad (R the
+/// relative radius of curvature, ΔΔ the removals' range, flank coordinates): F and the pad.
+const BRACKET_FACTOR: f64 = 1.1;
+const BRACKET_PAD: f64 = 1e-6;
+
 /// What [`fast`] found.
 enum Fast {
     /// Both flanks' removals are constant (A's, B's [m]) wherever the contact can lie.
@@ -508,11 +513,6 @@ enum Fast {
 fn fast(r: &Pair, a: Member, ideal: &Geometric, measured: bool) -> Fast {
     if measured {
         return Fast::Undecided;
-    }
-    if ideal.kind == ContactKind::InvoluteInvolute {
-        if let Some(geo) = expanded_where_single(r, ideal) {
-            return Fast::Found(geo);
-        }
     }
     let (fa, fb) = (&r.fa, &r.fb);
     let roll_a = |s: f64| (2.0 * fa.side.base * s.max(0.0)).sqrt();
@@ -578,16 +578,19 @@ fn fast(r: &Pair, a: Member, ideal: &Geometric, measured: bool) -> Fast {
     }
 }
 
-/// [`expanded`] on an involute contact (A the pinion) before [`refine`]'s bracket is formed:
-/// [`expanded_where_single`]'s conditions on a bracket at least as wide, without its square
-/// roots. The bracket's half-width w = 1.1 √(2 R ΔΔ) + 1e-6 m (R the relative radius of
-/// curvature, ΔΔ the removals' `range`) enters squared, bounded by w² ≤ 2 (1.21 · 2 R ΔΔ) +
-/// 2e-12 m²; B's flank coordinates reached, by 2w. None where those conditions or the
+/// [`expanded`] on an involute contact (A the pinion) before [`refine`]'s bracket is formed,
+/// where δ has a single maximum on A's involute below its rounding: not where the bracket
+/// reaches across an involute's end under a tip relief with the other flank inside its tip
+/// relief (the conditions of [`fast`]'s exact path), here on a bracket at least as wide and
+/// without its square roots. The bracket's half-width w ([`BRACKET_FACTOR`], [`BRACKET_PAD`])
+/// enters squared, bounded by w² ≤ 2 (F² · 2 R ΔΔ) + 2 pad²; B's flank coordinates reached,
+/// by 2w. None where those conditions or the
 /// expansion do not decide (the bracketed path then decides as before).
 fn involute_expanded(fa: &Flank, fb: &Flank, ideal: &Geometric, range: f64) -> Option<Geometric> {
     let (s0, rho_a0, rho_b0) = (ideal.flank_p, ideal.curv_p, ideal.curv_g);
     let (ra, rb) = (rho_a0.max(1e-9), rho_b0.max(1e-9));
-    let w2 = 2.0 * (1.21 * 2.0 * (ra * rb / (ra + rb)) * range) + 2e-12;
+    let w2 = 2.0 * (BRACKET_FACTOR * BRACKET_FACTOR * 2.0 * (ra * rb / (ra + rb)) * range)
+        + 2.0 * BRACKET_PAD * BRACKET_PAD;
     let (breaks_a, breaks_b) = (fa.modifier.breaks(), fb.modifier.breaks());
     let s_e = fa.side.s_end;
     let near = |d: f64, w2: f64| d * d <= w2;
@@ -602,28 +605,6 @@ fn involute_expanded(fa: &Flank, fb: &Flank, ideal: &Geometric, range: f64) -> O
     }
     let geo = expanded(fa, fb, ideal, [rho_a0, rho_b0], [fa.side.s_form, s_e])?;
     near(geo.flank_p - s0, w2).then_some(geo)
-}
-
-/// [`expanded`] on an involute contact where δ has a single maximum on A's involute below its
-/// rounding: not where the bracket reaches across an involute's end under a tip relief with
-/// the other flank inside its tip relief (the conditions of [`fast`]'s exact path, on flank
-/// coordinates, without square roots). None there, and where the expansion does not decide.
-fn expanded_where_single(r: &Pair, ideal: &Geometric) -> Option<Geometric> {
-    let (fa, fb) = (&r.fa, &r.fb);
-    let (breaks_a, breaks_b) = (fa.modifier.breaks(), fb.modifier.breaks());
-    let s_e = fa.side.s_end;
-    let convex_a =
-        !breaks_a[1].is_nan() && r.lo < s_e && r.hi > s_e && (r.s0 > s_e || breaks_b[0] < r.rho_b0);
-    // B's flank coordinates reached: s_B0 ± 2 max(s0 − lo, hi − s0) (see [`fast`]).
-    let s_b0 = 0.5 * r.rho_b0 * r.rho_b0 * fb.side.inv_base;
-    let travel = 2.0 * (r.s0 - r.lo).max(r.hi - r.s0);
-    let convex_b = !breaks_b[1].is_nan()
-        && (fb.side.s_end - s_b0).abs() <= travel
-        && (r.rho_b0 > breaks_b[1] || breaks_a[0] < r.curv_a);
-    if convex_a || convex_b {
-        return None;
-    }
-    expanded(fa, fb, ideal, [r.curv_a, r.rho_b0], [r.lo, r.hi.min(s_e)])
 }
 
 /// A tip contact (A's rounding on B's involute) where A's removal changes over the bracket,
