@@ -436,7 +436,8 @@ fn at_10_rpm_the_tooth_force_is_the_static_one_and_the_shaft_torque_follows_the_
         let st = StaticSettings::default();
         let at_start = static_equilibrium(&model, &params, start, &st, None).unwrap();
         let speed = 10.0 * TAU / 60.0;
-        let excitation = static_excitation(&model, &params, &st, speed, &at_start, 96).unwrap();
+        let excitation =
+            static_excitation(&model, &params, &st, speed, &at_start, (96, 1)).unwrap();
         let chain = forced_response(&params, &excitation).unwrap();
         let predicted_swing = chain.max_output_torque_deviation() / m_brake;
         let r = steady_state(

@@ -11,6 +11,8 @@ use gearscope::dynamics::reference_models::LinearMesh;
 use gearscope::geometry::modification::ToothValues;
 use gearscope::Params;
 
+mod common;
+
 /// The paper pair with one pinion tooth ground back by `offset` [m].
 fn one_tooth_ground_back(offset: f64) -> Params {
     let mut p = Params::default();
@@ -118,5 +120,66 @@ fn with_one_tooth_ground_back_the_reported_peak_to_peak_covers_a_revolution() {
         "one tooth 20 µm back, 1500 rpm: {} cycles to settle; gear normal p-p {:.1} N over one \
          revolution, {:.1} N over two",
         short.cycles, a.gear_normal, b.gear_normal
+    );
+}
+
+#[test]
+fn the_low_modes_start_on_their_orbit_over_the_period_so_a_strict_run_settles_in_a_few() {
+    // The shipped preset (a pinion pitch deviation and an eccentric gear: period 20 mesh
+    // cycles), FE model, 2000 rpm. Its errors excite the shaft chain once per revolution
+    // (209 rad/s), near the 78 rad/s mode (ζ ≈ 4e-4, 32 s per e-fold). Started on the orbit of
+    // the mesh harmonics only, that mode rang freely: a default run "settled" after 3880 mesh
+    // cycles with the pinion's normal bearing-force p-p 1 % off, and a strict one (below)
+    // did not settle in 30 000. Started on the orbit of the period's harmonics
+    // (`torsional_chain`, P = 20), the strict criterion — six further 20-cycle windows agreeing
+    // within 2e-4, over which a free 78 rad/s oscillation beating against the 209 rad/s
+    // forcing (period 32 mesh cycles) would change the peak-to-peak values — is met within ten
+    // periods, and the default run's values lie within its tolerance of the strict run's.
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("assets/presets/paper_pitch_error_eccentricity.toml");
+    let p = gearscope::config::load(&path).unwrap();
+    assert_eq!(error_period_cycles(&p), 20);
+    let model = common::fe_model(&p);
+    let run = |tolerance: f64, settle_windows: usize| {
+        let settings = RunSettings {
+            rpm: 2000.0,
+            tolerance,
+            settle_windows,
+            max_cycles: 200,
+            ..RunSettings::default()
+        };
+        let r = steady_state(&model, &p, &settings).unwrap();
+        assert!(
+            r.converged,
+            "tolerance {tolerance}: {} cycles, last change {}",
+            r.cycles, r.last_change
+        );
+        r
+    };
+    let default = run(RunSettings::default().tolerance, 3);
+    let strict = run(2e-4, 6);
+    let (a, b) = (default.peak_to_peak, strict.peak_to_peak);
+    for (name, x, y) in [
+        ("pinion normal", a.pinion_normal, b.pinion_normal),
+        (
+            "pinion frictional",
+            a.pinion_frictional,
+            b.pinion_frictional,
+        ),
+        ("gear normal", a.gear_normal, b.gear_normal),
+        ("gear frictional", a.gear_frictional, b.gear_frictional),
+        ("max tooth force", a.max_tooth_force, b.max_tooth_force),
+    ] {
+        assert!((x - y).abs() <= 0.005 * x.max(y), "{name}: {x} against {y}");
+    }
+    eprintln!(
+        "pitch-error preset, 2000 rpm: {} cycles to settle (strict: {}); pinion normal p-p \
+         {:.1} N (strict {:.1} N), gear normal {:.1} N (strict {:.1} N)",
+        default.cycles,
+        strict.cycles,
+        a.pinion_normal,
+        b.pinion_normal,
+        a.gear_normal,
+        b.gear_normal
     );
 }

@@ -179,6 +179,10 @@ pub struct SteadyState {
     pub cycles: usize,
     /// Peak-to-peak values over the output window (the last window if `output_cycles` = 0).
     pub peak_to_peak: PeakToPeak,
+    /// Mesh cycles of the output window: [`RunSettings::output_cycles`] rounded up to whole
+    /// periods of the pair's per-tooth errors ([`RunSettings::in_whole_error_periods`]).
+    #[serde(default)]
+    pub output_cycles: usize,
     pub history: TimeHistory,
     /// Largest relative change among the last windows compared (`settle_windows + 1`, or more
     /// near an external mode's critical speed), or the drift they extrapolate, if larger.
@@ -541,6 +545,7 @@ pub fn steady_state_started(
         converged: settled.converged,
         cycles: settled.cycles,
         peak_to_peak,
+        output_cycles: settings.output_cycles,
         history: recorded.history,
         last_change: settled.last_change,
         mean_pinion_speed,
@@ -639,7 +644,10 @@ impl StaticStart {
             })?;
         let n = settings.mean_torque_positions;
         let excitation = (params.drive.input_stiffness > 0.0 && n > 0)
-            .then(|| static_excitation(model, params, &static_settings, 0.0, &initial, n))
+            .then(|| {
+                let positions = (n, error_period_cycles(params));
+                static_excitation(model, params, &static_settings, 0.0, &initial, positions)
+            })
             .transpose()?;
         Ok(Self {
             initial,
@@ -812,23 +820,26 @@ impl Stepper<'_> {
 pub const MAX_SETTLE_SPAN: usize = 32;
 
 /// How many windows `settle` compares at pinion speed `speed` [rad/s]: `settle_windows + 1`, or
-/// more where a low external mode ω_e ([`external_mode_frequencies`]) lies near a mesh harmonic
-/// k ω_m (k ≥ 1, ω_m = z_p Ω). A transient of that mode then shows in the window values as a
-/// beat of period 2π/|ω_e − k ω_m| that changes little from window to window near its extremes
-/// (at 940 rpm 60 mesh cycles, and a 5-window span accepted a beat 3.6 % off the steady value).
-/// Over half its period any oscillation sweeps its whole peak-to-peak, so a span of half the
-/// beat catches every residual beat larger than half the tolerance; it is capped at
-/// [`MAX_SETTLE_SPAN`].
+/// more where a low external mode ω_e ([`external_mode_frequencies`]) lies near a harmonic
+/// k ω_f of the excitation (k ≥ 1; ω_f = ω_m / P, ω_m = z_p Ω the mesh frequency and P the
+/// [`error_period_cycles`], 1 for teeth that are alike). A transient of that mode then shows in
+/// the window values as a beat of period 2π/|ω_e − k ω_f| that changes little from window to
+/// window near its extremes (at 940 rpm 60 mesh cycles, and a 5-window span accepted a beat
+/// 3.6 % off the steady value; with a pitch error the once-per-revolution ω_f = Ω meets the
+/// 78 rad/s mode near 750 rpm). Over half its period any oscillation sweeps its whole
+/// peak-to-peak, so a span of half the beat catches every residual beat larger than half the
+/// tolerance; it is capped at [`MAX_SETTLE_SPAN`].
 fn settle_span(params: &Params, settings: &RunSettings, speed: f64) -> Result<usize> {
     let base = settings.settle_windows.max(1) + 1;
     let mesh = speed * f64::from(params.pinion.teeth);
+    let fundamental = mesh / error_period_cycles(params) as f64;
     let window = settings.window_cycles as f64 * TAU / mesh;
     let modes = external_mode_frequencies(params, &settings.dynamics_options(speed).input)?;
     let beat_windows = modes
         .iter()
         .map(|&w| {
-            let k = (w / mesh).round().max(1.0);
-            let half_beat = std::f64::consts::PI / (w - k * mesh).abs();
+            let k = (w / fundamental).round().max(1.0);
+            let half_beat = std::f64::consts::PI / (w - k * fundamental).abs();
             (half_beat / window).ceil()
         })
         .fold(0.0, f64::max);

@@ -12,10 +12,15 @@
 //! (J_p + r² J_g) q̈ + d_1 q̇ + c_1 q + r M̃_g = −(M_p(θ) − M̄_p) + r J_g g̈,
 //! J_2 ẍ = M̃_g, with M̃_g = c_2 (r q − g − x) + d_2 (r q̇ − ġ − ẋ) = M_g − M_brake.
 //!
-//! Each mesh harmonic h ω_m is solved on its own (a 2 × 2 complex system). The steady-state run
-//! starts the chain on this orbit ([`super::steady_state`]); the response also tells how far
-//! the output shaft torque M_g, and with it every tooth force, departs from M_brake at a given
-//! speed: at 10 rpm the 4th mesh harmonic (83.8 rad/s) sits next to the 78 rad/s mode.
+//! Each harmonic is solved on its own (a 2 × 2 complex system). For gears whose teeth are alike
+//! the excitation repeats every mesh cycle and its harmonics are the mesh harmonics h ω_m; where
+//! teeth differ (pitch deviations, flank offsets, an eccentricity) it repeats only after P mesh
+//! cycles ([`super::steady_state::error_period_cycles`]: a revolution, or the hunting period)
+//! and its harmonics are h ω_m / P — the once-per-revolution ones among them, far below the
+//! mesh frequency and so often near the 78 rad/s mode. The steady-state run starts the chain
+//! on this orbit ([`super::steady_state`]); the response also tells how far the output shaft
+//! torque M_g, and with it every tooth force, departs from M_brake at a given speed: at 10 rpm
+//! the 4th mesh harmonic (83.8 rad/s) sits next to the 78 rad/s mode.
 
 use super::static_mesh::{static_equilibrium, StaticSettings, StaticSolution};
 use crate::compliance::MeshForceModel;
@@ -23,11 +28,14 @@ use crate::error::{Error, Result};
 use crate::params::Params;
 use nalgebra::Complex;
 
-/// The static mesh over one mesh cycle, sampled at `n` equal steps of time from the start.
+/// The static mesh over one period of its excitation (`cycles` mesh cycles), sampled at equal
+/// steps of time from the start.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChainExcitation {
     /// Mesh frequency ω_m = Ω z_p [rad/s].
     pub mesh_frequency: f64,
+    /// Mesh cycles the samples span, P ≥ 1: the excitation's period is P · 2π/ω_m.
+    pub cycles: usize,
     /// Static drive torque M_p(θ_j) [N m].
     pub pinion_torque: Vec<f64>,
     /// Static gear lag r Γ_p,j − Γ_g,j [rad] (the transmission error as a gear angle).
@@ -35,32 +43,41 @@ pub struct ChainExcitation {
 }
 
 impl ChainExcitation {
-    /// Cycle mean of the static drive torque M̄_p [N m].
+    /// Period mean of the static drive torque M̄_p [N m].
     pub fn mean_pinion_torque(&self) -> f64 {
         self.pinion_torque.iter().sum::<f64>() / self.pinion_torque.len() as f64
     }
+
+    /// The fundamental frequency of the excitation, ω_m / P [rad/s].
+    pub fn fundamental_frequency(&self) -> f64 {
+        self.mesh_frequency / self.cycles.max(1) as f64
+    }
 }
 
-/// The excitation at pinion speed `speed` [rad/s]: `n` static solutions over one mesh cycle
-/// from the solved start position `start` (each warm-started from the previous one).
+/// The excitation at pinion speed `speed` [rad/s]: `n` static solutions per mesh cycle over
+/// `cycles` mesh cycles (its period, [`super::steady_state::error_period_cycles`]) from the
+/// solved start position `start` (each warm-started from the previous one).
 pub fn static_excitation(
     model: &dyn MeshForceModel,
     params: &Params,
     settings: &StaticSettings,
     speed: f64,
     start: &StaticSolution,
-    n: usize,
+    (n, cycles): (usize, usize),
 ) -> Result<ChainExcitation> {
     let zp = f64::from(params.pinion.teeth);
     let ratio = zp / f64::from(params.gear.teeth);
     let pitch = std::f64::consts::TAU / zp;
+    let cycles = cycles.max(1);
+    let samples = n.saturating_mul(cycles);
     let mut excitation = ChainExcitation {
         mesh_frequency: speed * zp,
-        pinion_torque: Vec::with_capacity(n),
-        gear_lag: Vec::with_capacity(n),
+        cycles,
+        pinion_torque: Vec::with_capacity(samples),
+        gear_lag: Vec::with_capacity(samples),
     };
     let mut previous = start.clone();
-    for i in 0..n {
+    for i in 0..samples {
         let angle = start.pinion_angle + pitch * i as f64 / n as f64;
         let sol = static_equilibrium(model, params, angle, settings, Some(&previous))?;
         excitation.pinion_torque.push(sol.pinion_torque);
@@ -120,7 +137,8 @@ impl ChainResponse {
     pub fn output_torque_deviation(&self, t: f64) -> f64 {
         evaluate(&self.harmonics, t, |h| h.output_torque).0
     }
-    /// Largest |M_g − M_brake| over the cycle [N m] (sampled 64 times per highest harmonic).
+    /// Largest |M_g − M_brake| over the excitation's period [N m] (sampled 64 times per
+    /// highest harmonic).
     pub fn max_output_torque_deviation(&self) -> f64 {
         let Some(w_m) = self.harmonics.first().map(|h| h.omega) else {
             return 0.0;
@@ -151,7 +169,8 @@ fn harmonic_of(samples: &[f64], h: usize) -> Complex<f64> {
     sum * (2.0 / n as f64)
 }
 
-/// Solves the chain's periodic response, harmonics 1 … (n − 1)/2 of the samples.
+/// Solves the chain's periodic response, harmonics 1 … (n − 1)/2 of the samples (of the
+/// fundamental ω_m / P, [`ChainExcitation::fundamental_frequency`]).
 pub fn forced_response(params: &Params, excitation: &ChainExcitation) -> Result<ChainResponse> {
     let n = excitation.pinion_torque.len();
     if n < 3 || excitation.gear_lag.len() != n {
@@ -165,6 +184,7 @@ pub fn forced_response(params: &Params, excitation: &ChainExcitation) -> Result<
     if !(w_m.is_finite() && w_m > 0.0) {
         return Err(Error::out_of_range("mesh_frequency", w_m, "finite and > 0"));
     }
+    let w_f = excitation.fundamental_frequency();
     if let Some(bad) = excitation
         .pinion_torque
         .iter()
@@ -182,7 +202,7 @@ pub fn forced_response(params: &Params, excitation: &ChainExcitation) -> Result<
     let j_m = params.pinion.inertia + r * r * params.gear.inertia;
     let harmonics = (1..=(n - 1) / 2)
         .map(|h| {
-            let w = h as f64 * w_m;
+            let w = h as f64 * w_f;
             let torque = harmonic_of(&excitation.pinion_torque, h);
             let lag = harmonic_of(&excitation.gear_lag, h);
             let k1 = Complex::new(d.input_stiffness, w * d.input_damping);
@@ -239,6 +259,7 @@ mod tests {
         let (h, w_m, lag) = (4, 20.94, 5e-5);
         let excitation = ChainExcitation {
             mesh_frequency: w_m,
+            cycles: 1,
             pinion_torque: vec![700.0; 32],
             gear_lag: wave(32, h, lag, 0.0).iter().map(|g| g + 1e-3).collect(),
         };
@@ -277,6 +298,7 @@ mod tests {
         let (dm, w_m) = (30.0, 1e-3);
         let excitation = ChainExcitation {
             mesh_frequency: w_m,
+            cycles: 1,
             pinion_torque: wave(16, 1, dm, 0.0).iter().map(|m| m + 1000.0).collect(),
             gear_lag: vec![0.0; 16],
         };
@@ -292,6 +314,7 @@ mod tests {
         let params = Params::default();
         let mut excitation = ChainExcitation {
             mesh_frequency: 20.0,
+            cycles: 1,
             pinion_torque: vec![1.0; 8],
             gear_lag: vec![0.0; 7],
         };

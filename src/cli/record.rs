@@ -100,7 +100,7 @@ fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
         "Steady state at {} rpm, {} mesh cycles recorded after {} cycles (converged: {}), \
          μ = {}, {} bearings, model: {model_name}.",
         args.rpm,
-        args.cycles,
+        result.output_cycles,
         result.cycles,
         result.converged,
         params.mesh.friction_coefficient,
@@ -127,7 +127,7 @@ fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     // A period of per-tooth errors the run cannot resolve is refused before any work.
-    gearscope::analysis::steady_state::resolvable_error_period(params)?;
+    let period = gearscope::analysis::steady_state::resolvable_error_period(params)?;
     let params = super::with_friction(params, args.mu)?;
     let mut settings = RecordSettings {
         frames_per_mesh_cycle: args.frames_per_cycle,
@@ -141,8 +141,10 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     }
     // Before minutes of solving: say when the file would be very large (logged frames are at
     // most --frames-per-cycle per mesh cycle).
+    // --cycles is rounded up to whole periods of per-tooth errors, as the run will.
+    let cycles = args.cycles.div_ceil(period) * period;
     if let Some(w) =
-        record::size::large_recording_warning(args.cycles.saturating_mul(args.frames_per_cycle))
+        record::size::large_recording_warning(cycles.saturating_mul(args.frames_per_cycle))
     {
         eprintln!("warning: {w}");
     }

@@ -27,7 +27,7 @@ pub struct Args {
     #[arg(long, default_value_t = 2, value_parser = super::bounds::output_cycles)]
     pub cycles: usize,
     /// Largest number of mesh cycles to reach steady state.
-    #[arg(long, default_value_t = 600, value_parser = super::bounds::max_cycles)]
+    #[arg(long, default_value_t = RunSettings::default().max_cycles, value_parser = super::bounds::max_cycles)]
     pub max_cycles: usize,
     /// Largest time step [s].
     #[arg(long, default_value_t = RunSettings::default().max_time_step, value_parser = super::bounds::max_time_step)]
@@ -400,7 +400,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         "  time step {:.3e} s ({} per mesh cycle); mean pinion speed {:.4} rad/s (requested {:.4})",
         r.time_step, r.steps_per_mesh_cycle, r.mean_pinion_speed, r.requested_pinion_speed
     );
-    println!("  peak-to-peak over {} output cycles:", args.cycles);
+    println!("  peak-to-peak over {} output cycles:", r.output_cycles);
     println!("    pinion bearing, normal     {:10.1} N", pp.pinion_normal);
     println!(
         "    pinion bearing, frictional {:10.1} N",
