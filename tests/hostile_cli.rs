@@ -64,6 +64,7 @@ fn every_bound_is_refused_naming_the_flag_and_its_range() {
         (&["sweep", "--from", "0"], &["--from", "rpm"]),
         (&["sweep", "--to", "1e9"], &["--to"]),
         (&["sweep", "--step", "0"], &["--step"]),
+        (&["sweep", "--max-cycles", "0"], &["--max-cycles", "5000"]),
         (
             &["sweep", "--from", "1", "--to", "20000", "--step", "0.001"],
             &["number of speeds", "20000"],
@@ -139,6 +140,41 @@ fn an_unwritable_output_path_is_refused_before_any_work() {
     refused(&["sweep", "--csv", "/nonexistent-folder/s.csv"], &["--csv"]);
     // Refused before the FE tables or any run: well under the seconds a solve takes.
     eprintln!("four refusals in {:?}", started.elapsed());
+}
+
+#[test]
+fn a_sweeps_max_cycles_bounds_every_speed_and_marks_it_unconverged() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("sweep.csv");
+    let args = [
+        "sweep",
+        "--model",
+        "linear",
+        "--from",
+        "1000",
+        "--to",
+        "1100",
+        "--step",
+        "100",
+        "--max-cycles",
+        "2",
+        "--csv",
+        csv.to_str().unwrap(),
+    ];
+    let o = gearscope(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (converged, cycles) = (col("converged"), col("cycles"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 2, "{text}");
+    for row in rows {
+        // Four windows must agree before a speed settles: two cycles are never enough.
+        assert_eq!(row[converged], "false", "{text}");
+        assert!(row[cycles].parse::<usize>().unwrap() <= 2, "{text}");
+    }
 }
 
 #[test]

@@ -4,6 +4,7 @@
 use anyhow::Context;
 use gearscope::analysis::modes::{modes, rad_s_to_rpm};
 use gearscope::analysis::spectrum::Signal;
+use gearscope::analysis::steady_state::RunSettings;
 use gearscope::analysis::sweep::{curve_peaks, sweep, SweepCurve, SweepRow, SweepSettings};
 use gearscope::analysis::waterfall::{sweep_with_spectra, Waterfall, WaterfallSettings};
 use std::path::PathBuf;
@@ -27,6 +28,11 @@ pub struct Args {
     /// Rigid bearings (the four bearing freedoms removed; paper Fig 12).
     #[arg(long)]
     pub stiff_bearings: bool,
+    /// Largest number of mesh cycles each speed may take to reach steady state (a speed that
+    /// needs more is marked `converged = false`). Gears whose teeth differ settle over whole
+    /// revolutions and may need more than the default near a once-per-revolution resonance.
+    #[arg(long, default_value_t = RunSettings::default().max_cycles, value_parser = super::bounds::max_cycles)]
+    pub max_cycles: usize,
     /// Write the rows as CSV to FILE.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -232,6 +238,10 @@ fn checked_settings(args: &Args) -> anyhow::Result<(SweepSettings, usize)> {
         step_rpm: args.step,
         stiff_bearings: args.stiff_bearings,
         threads: args.threads,
+        run: RunSettings {
+            max_cycles: args.max_cycles,
+            ..SweepSettings::default().run
+        },
         ..SweepSettings::default()
     };
     if args.to < args.from {
