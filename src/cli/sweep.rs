@@ -242,7 +242,6 @@ fn checked_settings(args: &Args) -> anyhow::Result<(SweepSettings, usize)> {
             max_cycles: args.max_cycles,
             ..SweepSettings::default().run
         },
-        ..SweepSettings::default()
     };
     if args.to < args.from {
         return Err(gearscope::Error::out_of_range(

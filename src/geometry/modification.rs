@@ -674,6 +674,22 @@ impl FlankModifier {
         (tip_flat && root_flat).then(|| self.profile_removal(lo))
     }
 
+    /// Whether roll length ρ [m] lies strictly between the reliefs (past the root relief's start,
+    /// before the tip relief's), no relief amount is negative and no measured profile is present:
+    /// then the profile removal is zero there and nowhere below zero, its smallest value.
+    #[inline]
+    pub fn unrelieved_at(&self, rho: f64) -> bool {
+        let m = &self.modification;
+        let (tip, root) = (&m.tip_relief, &m.root_relief);
+        let below_tip = !removes(tip) || rho < self.involute_end_roll_length - tip.roll_length;
+        let above_root = !removes(root) || rho > self.active_start_roll_length + root.roll_length;
+        m.measured_profile.is_empty()
+            && tip.amount >= 0.0
+            && root.amount >= 0.0
+            && below_tip
+            && above_root
+    }
+
     /// A lower bound of the profile removal [m] over the roll lengths [lo, hi] [m]: the tip
     /// relief's removal does not fall as ρ rises (held on the rounding), the root relief's does
     /// not rise, so their sum is at least the tip relief's at lo plus the root relief's at hi.

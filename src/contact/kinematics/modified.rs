@@ -431,6 +431,12 @@ fn refine(
     fb.angle = angles[1];
     let range = m.p.profile_range + m.g.profile_range;
     if method == Method::Fast && !m.measured && ideal.kind == ContactKind::InvoluteInvolute {
+        // Both points of the involute contact between the reliefs: there each removal is at its
+        // smallest, zero, so no other point of A can lie deeper in B than the unmodified
+        // contact's (δ_ideal(s) ≤ δ_ideal(s0) and both removals ≥ 0): it is the contact.
+        if fa.modifier.unrelieved_at(curv_a) && fb.modifier.unrelieved_at(rho_b0) {
+            return Some(offset_only(ideal, [off_p, off_g]));
+        }
         if let Some(geo) = involute_expanded(&fa, &fb, ideal, range) {
             return Some(geo);
         }
