@@ -499,3 +499,40 @@ fn per_tooth_errors_on_both_gears_that_repeat_too_seldom_are_refused_before_any_
         );
     }
 }
+
+#[test]
+fn a_max_cycles_too_few_for_whole_error_periods_is_said_before_the_run() {
+    // 25 and 40 teeth, each gear eccentric: the errors repeat every lcm = 200 mesh cycles, so
+    // four settle windows need 800 cycles, more than the default 600 (the linear stand-in mesh
+    // keeps the run short); a run that cannot converge says so before it starts, and still
+    // ends unconverged (exit 1). With room for the windows no warning is given.
+    let set = [
+        "--model",
+        "linear",
+        "--set",
+        "pinion.teeth=25",
+        "--set",
+        "gear.teeth=40",
+        "--set",
+        "pinion.modification.eccentricity_um=5",
+        "--set",
+        "gear.modification.eccentricity_um=5",
+    ];
+    let args: Vec<&str> = ["run"].iter().chain(set.iter()).copied().collect();
+    let o = gearscope(&args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    let warning = err.find("--max-cycles 600 is fewer than the 800 mesh cycles");
+    let verdict = err.find("no steady state within 600 mesh cycles");
+    assert!(
+        warning.is_some() && verdict.is_some() && warning < verdict,
+        "{err}"
+    );
+    let enough: Vec<&str> = args
+        .iter()
+        .copied()
+        .chain(["--max-cycles", "800"])
+        .collect();
+    let o = gearscope(&enough);
+    assert!(!stderr(&o).contains("is fewer than"), "{}", stderr(&o));
+}

@@ -456,6 +456,16 @@ pub fn resolvable_error_period(params: &Params) -> Result<usize> {
 }
 
 impl RunSettings {
+    /// The fewest mesh cycles in which a run of these settings can settle: `settle_windows + 1`
+    /// windows, each rounded up to whole periods of the pair's per-tooth errors (more near an
+    /// external mode's critical speed). A `max_cycles` below it can only end unconverged.
+    pub fn least_settle_cycles(&self, params: &Params) -> Result<usize> {
+        let whole = self.in_whole_error_periods(params)?;
+        Ok(whole
+            .window_cycles
+            .saturating_mul(whole.settle_windows.max(1) + 1))
+    }
+
     /// These settings with the comparison window and the output window rounded up to whole
     /// periods P of the pair's per-tooth errors ([`error_period_cycles`]): a window over part
     /// of P holds only some of the teeth, so its peak-to-peak values would depend on which (the

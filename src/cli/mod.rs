@@ -87,6 +87,30 @@ pub fn build_model(
     Ok((model, choice.describe()))
 }
 
+/// The warning for a `--max-cycles` below the fewest mesh cycles in which a run of `settings`
+/// can settle ([`RunSettings::least_settle_cycles`]), said before any work: such a run can only
+/// end unconverged.
+pub fn max_cycles_warning(
+    settings: &gearscope::analysis::steady_state::RunSettings,
+    params: &gearscope::Params,
+) -> anyhow::Result<Option<String>> {
+    let least = settings.least_settle_cycles(params)?;
+    let windows = settings.settle_windows.max(1) + 1;
+    let window = least / windows;
+    let why = if window > settings.window_cycles {
+        format!("{windows} windows of {window} mesh cycles, whole periods of the teeth's errors")
+    } else {
+        format!("{windows} windows that agree")
+    };
+    Ok((settings.max_cycles < least).then(|| {
+        format!(
+            "--max-cycles {} is fewer than the {least} mesh cycles a steady state needs here \
+             ({why}): the run cannot converge; give --max-cycles {least} or more",
+            settings.max_cycles,
+        )
+    }))
+}
+
 /// The parameters with a `--mu` override applied, checked against the range of the parameter
 /// the flag overrides in the parameter table (`mesh.friction_coefficient`); an error names the
 /// flag (exit code 2).

@@ -320,6 +320,9 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     };
     // A period of per-tooth errors the run cannot resolve is refused before any work.
     gearscope::analysis::steady_state::resolvable_error_period(&params)?;
+    if let Some(w) = super::max_cycles_warning(&settings, &params)? {
+        eprintln!("warning: {w}");
+    }
     let (model, model_name) = build_model(&args.model, &params)?;
     let early = super::nominal_load_warnings(&params);
     let r = super::explain_failure(

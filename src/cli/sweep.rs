@@ -131,6 +131,9 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     gearscope::analysis::steady_state::resolvable_error_period(params)?;
     let params = super::with_friction(params, args.mu)?;
     let (settings, total) = checked_settings(args)?;
+    if let Some(w) = super::max_cycles_warning(&settings.run, &params)? {
+        eprintln!("warning: {w}");
+    }
     let early = super::nominal_load_warnings(&params);
     gearscope::dynamics::stability::check_integrable(&params, args.stiff_bearings)?;
     let (model, model_name, mean_stiffness, _) = super::explain_failure(
