@@ -45,7 +45,7 @@ use super::extremes::Extremes;
 use super::static_mesh::{static_equilibrium, StaticSettings, StaticSolution};
 use super::torsional_chain::{forced_response, static_excitation, ChainExcitation};
 use crate::compliance::MeshForceModel;
-use crate::contact::{back_flank_clearance, MeshKinematics};
+use crate::contact::{back_flank_clearance, back_flank_clearance_bound, MeshKinematics};
 use crate::dynamics::stability::check_integrable;
 use crate::dynamics::state::idx;
 use crate::dynamics::{
@@ -1067,9 +1067,18 @@ impl Default for BackFlankWatch {
 }
 
 impl BackFlankWatch {
+    /// Takes the clearance at (t, y) into the smallest and the first contact. Where its cheap
+    /// lower bound ([`back_flank_clearance_bound`]) already lies above the smallest clearance so
+    /// far, the clearance can neither be a new smallest one nor a contact (the smallest is then
+    /// below the bound, so a contact, negative, came before), and it is not located: the watch
+    /// keeps exactly what it would with every clearance.
     fn check(&mut self, kin: &MeshKinematics, t: f64, y: &State) {
         let gamma_p = y.q(idx::GAMMA_P);
-        let clearance = back_flank_clearance(kin, gamma_p, y.q(idx::GAMMA_G), &y.deflection());
+        let (gamma_g, deflection) = (y.q(idx::GAMMA_G), y.deflection());
+        if back_flank_clearance_bound(kin, gamma_p, gamma_g, &deflection) > self.min_clearance {
+            return;
+        }
+        let clearance = back_flank_clearance(kin, gamma_p, gamma_g, &deflection);
         self.min_clearance = self.min_clearance.min(clearance);
         if clearance < 0.0 && self.first.is_none() {
             self.first = Some(BackFlankContact {

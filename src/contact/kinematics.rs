@@ -481,6 +481,10 @@ struct CandidateWindow {
     /// Only the deepest contact is wanted: a modified search may skip the pairs that cannot be
     /// deeper than one it has found ([`back_flank_clearance`]).
     deepest_only: bool,
+    /// Instead of each pair's contact, its involute contact on the line of centres' normal
+    /// (ρ_p + ρ_g − a sin α, less a modified pair's smallest removals): a bound on any of its
+    /// contacts, without locating one ([`back_flank_clearance_bound`]).
+    involute_bound: bool,
 }
 
 impl CandidateWindow {
@@ -491,6 +495,7 @@ impl CandidateWindow {
             margin,
             method: modified::Method::Fast,
             deepest_only: false,
+            involute_bound: false,
         }
     }
     /// The deepest of every pair with a point on both flanks, up to a whole pitch past the
@@ -501,6 +506,15 @@ impl CandidateWindow {
             margin: 1.0,
             method: modified::Method::Fast,
             deepest_only: true,
+            involute_bound: false,
+        }
+    }
+    /// The involute bound of every pair [`Self::deepest_of_every_pair`] visits
+    /// ([`back_flank_clearance_bound`]).
+    fn involute_bound_of_every_pair() -> Self {
+        Self {
+            involute_bound: true,
+            ..Self::deepest_of_every_pair()
         }
     }
 }
@@ -585,6 +599,16 @@ fn search(
     } else {
         &[Pass::Every]
     };
+    if window.involute_bound {
+        for kl in k_lo..=k_hi {
+            let rho_p = base_p + kl as f64 * p.base_pitch;
+            let jl = round((rho_p + base_g - c.length) * g.inv_base_pitch) as i64;
+            let rho_g = base_g - jl as f64 * g.base_pitch;
+            let geo = c.involute_contact(p, g, rho_p, rho_g);
+            emit(&c, (p.physical(kl, np), g.physical(jl, ng)), geo);
+        }
+        return;
+    }
     let mut deepest = f64::NEG_INFINITY;
     for &pass in passes {
         for kl in k_lo..=k_hi {
@@ -754,6 +778,37 @@ pub fn back_flank_clearance(
     -worst
 }
 
+/// A lower bound of [`back_flank_clearance`] that locates no contact [m]: minus the largest
+/// involute overlap ρ_p + ρ_g − a sin α of the same candidate pairs (a tip rounding lies inside
+/// the sharp tooth, so no contact of a pair is deeper than its involute contact on the line of
+/// centres' normal, the bound the deepest-only search already takes), less a modified pair's
+/// smallest removals, and less [`BACK_FLANK_BOUND_MARGIN`] for the rounding of both searches.
+/// For ideal gears all pairs' involute overlaps are one value (their roll lengths differ by
+/// base pitches), and at least one pair is in involute contact, so the bound is the clearance
+/// less the margin; a relief adds its amount at the deepest pair's contact at most.
+pub fn back_flank_clearance_bound(
+    kin: &MeshKinematics,
+    gamma_pinion: f64,
+    gamma_gear: f64,
+    deflection: &BearingDeflection,
+) -> f64 {
+    let m = kin.back_flank_mirror(gamma_pinion, gamma_gear, deflection);
+    let mut worst = f64::NEG_INFINITY;
+    search(
+        kin,
+        m.gamma_pinion,
+        m.gamma_gear,
+        &m.deflection,
+        CandidateWindow::involute_bound_of_every_pair(),
+        |_, _, geo| worst = worst.max(geo.overlap),
+    );
+    -worst - BACK_FLANK_BOUND_MARGIN
+}
+
+/// What [`back_flank_clearance_bound`] takes off for rounding [m]: a nanometre, above both the
+/// searches' rounding (~1e-19 m) and the modified search's expansion bound (1e-10 m).
+pub const BACK_FLANK_BOUND_MARGIN: f64 = 1e-9;
+
 /// The back flanks of a configuration seen as the working flanks of the mirrored pair (see
 /// [`back_flank_clearance`]): a mesh force model evaluated at the mirrored rotations and
 /// deflections gives the back-flank contacts and forces, and [`BackFlankMirror::to_world`]
@@ -871,6 +926,7 @@ mod tests {
             margin,
             method: modified::Method::Fast,
             deepest_only: false,
+            involute_bound: false,
         };
         search(
             kin,
@@ -885,8 +941,9 @@ mod tests {
 
     /// The deepest overlap of the deepest-only search against that of the search visiting every
     /// pair, bit for bit, over two pitches in fine steps, gear lags from separated teeth to deep
-    /// overlap and three deflections; returns the pairs each located and the configurations
-    /// whose deepest contact is a tip rounding's.
+    /// overlap and three deflections, and the involute bound ([`back_flank_clearance_bound`]'s)
+    /// against both: never below them by its margin; returns the pairs each located and the
+    /// configurations whose deepest contact is a tip rounding's.
     fn deepest_only_against_every_pair(
         params: &Params,
         deflections: &[BearingDeflection],
@@ -917,6 +974,12 @@ mod tests {
                 for d in deflections {
                     let (a, na, tip) = deepest(every, gamma, d);
                     let (b, nb, _) = deepest(CandidateWindow::deepest_of_every_pair(), gamma, d);
+                    let (bound, _, _) =
+                        deepest(CandidateWindow::involute_bound_of_every_pair(), gamma, d);
+                    assert!(
+                        bound + BACK_FLANK_BOUND_MARGIN >= a,
+                        "Γ_p = {gamma_p}, lag {lag} m, {d:?}: bound {bound} below {a}"
+                    );
                     tips += usize::from(tip);
                     assert_eq!(
                         a.to_bits(),

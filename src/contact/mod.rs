@@ -36,7 +36,8 @@ pub use frames::{
     scene_static, world_to_bearing,
 };
 pub use kinematics::{
-    back_flank_clearance, find_contacts, ActivePath, BackFlankMirror, MeshKinematics,
+    back_flank_clearance, back_flank_clearance_bound, find_contacts, ActivePath, BackFlankMirror,
+    MeshKinematics,
 };
 
 use serde::{Deserialize, Serialize};

@@ -232,6 +232,17 @@ pub(super) fn search(
         }?;
         (!geo.overlap.is_nan() && geo.overlap > -margin).then_some(geo)
     };
+    if window.involute_bound {
+        // No modified overlap of a pair exceeds its involute one less the smallest removals.
+        let minimum = m.min_removal[0] + m.min_removal[1];
+        for kl in k_lo..=k_hi {
+            let (jl, _, _, (rho_p, rho_g)) = placed(kl);
+            let mut geo = c.involute_contact(p, g, rho_p, rho_g);
+            geo.overlap -= minimum;
+            emit(&c, physical(kl, jl), geo);
+        }
+        return;
+    }
     if window.deepest_only {
         // Only the deepest contact matters. As in the ideal search, the pairs in involute
         // contact first, in the order of their bounds, then the tip pairs whose involute
