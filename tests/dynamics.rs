@@ -265,6 +265,70 @@ fn every_pair_entering_the_mesh_is_held_before_its_entry_on_the_piece_up_to_it()
     );
 }
 
+#[test]
+fn every_loaded_pair_passing_between_a_rounding_and_its_involute_is_stepped_across() {
+    // Each pair's contact starts on the gear's tip rounding and hands over to the involutes,
+    // and ends handing over from the involutes to the pinion's tip rounding: two changes of
+    // surfaces per pair, one pair per mesh cycle, each a located switch stepped across.
+    let params = Params::default();
+    let model = LinearMesh::new(&params, K).unwrap();
+    let w = 2000.0 * TAU / 60.0;
+    let st = static_equilibrium(&model, &params, 0.0, &StaticSettings::default(), None).unwrap();
+    let mut y = st.to_state(&params, w);
+    let options = DynamicsOptions {
+        input: InputDrive::ConstantSpeed { speed_rad_s: w },
+        ..DynamicsOptions::default()
+    };
+    let mut stepper = SwitchedRk4::new(GearTrain::new(&model, &params, options).unwrap());
+    let cycles = 6;
+    let mesh_period = TAU / (w * f64::from(params.pinion.teeth));
+    let dt = mesh_period / 100.0;
+    for i in 0..cycles * 100 {
+        stepper.step(f64::from(i) * dt, dt, &mut y, |_| {}).unwrap();
+    }
+    eprintln!(
+        "{} switches, {} changes of surfaces over {cycles} mesh cycles",
+        stepper.switches(),
+        stepper.surface_changes()
+    );
+    assert!(
+        stepper.surface_changes().abs_diff(2 * cycles as u64) <= 1,
+        "{} changes of surfaces over {cycles} mesh cycles",
+        stepper.surface_changes()
+    );
+}
+
+#[test]
+fn with_the_changes_of_surfaces_located_the_fe_run_at_the_default_step_is_that_of_a_sixth_of_it() {
+    // At 2570 rpm the unlocated jump of the Hertz term's radius of curvature (involute ρ to
+    // rounding r) left the gear's normal bearing-force p-p 0.95 % off at 15 µs (2587.6 N
+    // against 2612.5 N at 2.5 µs) and varying erratically with the step. Located, every p-p at
+    // the default step lies within the 0.5 % of the run at a sixth of it, both
+    // settled to 0.1 %.
+    let params = Params::default();
+    let model = common::fe_model(&params);
+    let floor = 0.01 * params.drive.brake_torque / GearPair::new(&params).gear.base_radius;
+    let coarse = steady_state(&model, &params, &tight(2570.0)).unwrap();
+    let fine = steady_state(
+        &model,
+        &params,
+        &RunSettings {
+            max_time_step: coarse.time_step / 6.0,
+            ..tight(2570.0)
+        },
+    )
+    .unwrap();
+    assert!(coarse.converged && fine.converged);
+    let change = coarse
+        .peak_to_peak
+        .relative_change(&fine.peak_to_peak, floor);
+    eprintln!(
+        "FE 2570 rpm: dt {:.2e} against {:.2e} s: pp {:?} against {:?}, change {change:.2e}",
+        coarse.time_step, fine.time_step, coarse.peak_to_peak, fine.peak_to_peak
+    );
+    assert!(change < 5e-3, "{change}");
+}
+
 fn quick(rpm: f64) -> RunSettings {
     RunSettings {
         rpm,
@@ -643,8 +707,8 @@ fn with_stiff_bearings_the_bearing_force_is_the_tooth_force_sum() {
 #[test]
 fn with_the_fe_model_halving_the_step_or_the_friction_scale_changes_the_peak_to_peak_below_half_a_percent(
 ) {
-    // The method's own mesh model at 2000 rpm (paper Fig. 7): 5 µs → 2.5 µs, and at 2.5 µs
-    // v_ε = 0.01 → 0.005 m/s; both comparisons settled to 0.1 %.
+    // The method's own mesh model at 2000 rpm (paper Fig. 7): the default step (15 µs) and
+    // half of it, and at the half v_ε = 0.01 → 0.005 m/s; both comparisons settled to 0.1 %.
     let params = Params::default();
     let model = common::fe_model(&params);
     let floor = 0.01 * params.drive.brake_torque / GearPair::new(&params).gear.base_radius;

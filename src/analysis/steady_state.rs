@@ -69,10 +69,12 @@ pub struct RunSettings {
     /// Least number of RK4 steps per mesh cycle. Default 64.
     pub steps_per_mesh_cycle: usize,
     /// Largest time step [s]; the step count per mesh cycle is raised to respect it. Default
-    /// 10 µs (≈ 1/18 of the period of the highest mode, ω_n,3 z_p ≈ 3.4e4 rad/s, for the paper
-    /// set): with the steps stopping at the force switches ([`SwitchedRk4`]) and the extremes
-    /// taken through parabolic vertices, its peak-to-peak forces lie closer to a 1.25 µs run than
-    /// plain RK4's at 5 µs did (median 4.9e-4 against 5.3e-4 over the paper sweep).
+    /// 15 µs (≈ 1/12 of the period of the highest mode, ω_n,3 z_p ≈ 3.4e4 rad/s, for the paper
+    /// set; below 3125 rpm, where 64 steps per mesh cycle would be longer): with the steps
+    /// stopping at the force switches ([`SwitchedRk4`]), the changes of surfaces included, and
+    /// the extremes taken through parabolic vertices, the paper sweep's peak-to-peak forces lie
+    /// within a median 3.6e-4 and at most 0.41 % of a strict sweep at 2.5 µs, where the 10 µs
+    /// step without the surfaces located gave 3.9e-4 and 0.49 %.
     pub max_time_step: f64,
     /// Mesh cycles allowed before the run gives up (not counting the output cycles). Default 600.
     pub max_cycles: usize,
@@ -110,7 +112,7 @@ impl Default for RunSettings {
             rpm: 2000.0,
             stiff_bearings: false,
             steps_per_mesh_cycle: 64,
-            max_time_step: 1e-5,
+            max_time_step: 1.5e-5,
             max_cycles: 600,
             tolerance: 0.005,
             output_cycles: 2,
@@ -317,8 +319,9 @@ impl PeakToPeak {
 }
 
 /// How often a run checks its cancel flag and reports progress: every this many RK4 steps
-/// (counted from the start of the run, step 0 included). 64 steps are under half a mesh cycle
-/// at 2000 rpm with the default 10 µs step, so a cancelled run stops within that much work.
+/// (counted from the start of the run, step 0 included). 64 steps are under two thirds of a
+/// mesh cycle at 2000 rpm with the default 15 µs step, so a cancelled run stops within that
+/// much work.
 pub const CANCEL_CHECK_STEPS: u64 = 64;
 
 /// The stage a run is in ([`steady_state_with`]).

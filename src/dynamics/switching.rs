@@ -6,24 +6,37 @@
 //! - at its **exit** N meets 0 with a kink;
 //! - the regularised **friction** μ N clamp(Δv_f/v_ε, −1, 1) bends at Δv_f = ±v_ε, and at speed
 //!   the sliding velocity sweeps through that band within a fraction of a step, so that to the
-//!   step it is a jump of 2 μ N.
+//!   step it is a jump of 2 μ N;
+//! - where a loaded pair's contact passes between an involute and a **tip rounding** (at the
+//!   start of the path the gear's rounding hands over to its involute, at the end the pinion's
+//!   involute to its rounding), the radius of curvature of the Hertz term u_c(F) jumps from the
+//!   involute's ρ (≈ 10–30 mm) to the rounding's r (0.25 mm for the paper set), and with it the
+//!   force.
 //!
 //! A Runge–Kutta step across a jump is only first-order accurate, and because the grid is fixed
 //! to the mesh cycle, where inside its step the jump falls repeats every cycle: the error varies
 //! erratically with the step (0.26 % and 0.47 % of the gear's normal bearing force at 5600 rpm
 //! for 10 and 5 µs, against a 1.25 µs run).
 //!
-//! [`SwitchedRk4`] reads the [`Regime`] (which pairs carry load, and on which side of the
-//! friction band each slides) at both ends of every step. Where the two differ, the first switch
-//! is located on the step's cubic Hermite interpolant by bisection (to 2^−[`ENTRY_BISECTIONS`]
-//! of the step for an entry, 2^−[`KINK_BISECTIONS`] for a kink), the step is redone up to the
+//! [`SwitchedRk4`] reads the [`Regime`] (which pairs carry load, with which surfaces they touch
+//! and on which side of the friction band each slides) at both ends of every step. Where the two
+//! differ, the first switch is located on the step's cubic Hermite interpolant by bisection (to
+//! 2^−[`ENTRY_BISECTIONS`] of the step for a jump, 2^−[`KINK_BISECTIONS`] for a kink), the step
+//! is redone up to the
 //! switch and continued from there, until the rest of the step holds no switch. The piece up to
 //! an entry ends just past it, so its last stage would see the damping jump (an error of a sixth
 //! of the piece times the jump, as large as the unsplit step's): the entering pairs are held
 //! before their entry for that piece ([`GearTrain::continue_before_entry`]), the smooth
 //! continuation of the regime before. An exit and the band's edges are kinks, continuous, and
-//! need no continuation. (With v_ε = 0 the friction sign itself jumps at Δv_f = 0; that jump is
-//! located but not continued.) The evaluation at the end of every step is the first stage of the
+//! need no continuation. A change of surfaces has no smooth continuation (the contact on the
+//! involute past its end is another geometry), so it is stepped across instead: a piece up to
+//! the bisection bracket's lower end, every stage of it on the near side, and one across the
+//! bracket, 2^−[`ENTRY_BISECTIONS`] of the step wide ([`SwitchedRk4::across_surface_change`]).
+//! Unlocated, that jump made the FE model's results vary erratically with the step (the gear's
+//! normal bearing-force p-p at 2570 rpm: 2612.5, 2606.2, 2613.3, 2587.6 N at 2.5, 5, 10 and
+//! 15 µs; located: 2610.0, 2610.2, 2609.1, 2601.8 N), and held the step at 10 µs. (With
+//! v_ε = 0 the friction sign itself jumps at Δv_f = 0; that jump is located but not continued.)
+//! The evaluation at the end of every step is the first stage of the
 //! next (first same as last), so a step without a switch costs the four evaluations of a plain
 //! RK4 step.
 
@@ -61,11 +74,16 @@ fn friction_side(sliding_velocity: f64, scale: f64) -> i8 {
 }
 
 /// The regime of the contact forces: the loaded pairs (N > 0), each with its tooth numbers, its
-/// flank and its [`friction_side`], in a fixed order. Within one regime the right-hand side is
-/// smooth.
+/// flank, the surfaces that touch ([`crate::contact::ContactKind`]) and its [`friction_side`],
+/// in a fixed order. Within one regime the right-hand side is smooth.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct Regime {
-    loaded: Vec<(i32, i32, bool, i8)>,
+    loaded: Vec<(i32, i32, bool, u8, i8)>,
+}
+
+/// A loaded pair's key in a [`Regime`]: its teeth and flank.
+fn pair_key(&(p, g, back, _, _): &(i32, i32, bool, u8, i8)) -> (i32, i32, bool) {
+    (p, g, back)
 }
 
 impl Regime {
@@ -83,6 +101,7 @@ impl Regime {
                         c.contact.pinion_tooth,
                         c.contact.gear_tooth,
                         c.back_flank,
+                        c.contact.kind as u8,
                         friction_side(c.sliding_velocity, scale),
                     )
                 }),
@@ -93,17 +112,33 @@ impl Regime {
     /// The pairs (pinion tooth, gear tooth, back flank) loaded in `after` that this regime has
     /// not loaded: their entries.
     fn entries<'r>(&'r self, after: &'r Regime) -> impl Iterator<Item = (i32, i32, bool)> + 'r {
-        let key = |&(p, g, back, _): &(i32, i32, bool, i8)| (p, g, back);
         after
             .loaded
             .iter()
-            .map(key)
-            .filter(move |k| !self.loaded.iter().map(key).any(|k0| k0 == *k))
+            .map(pair_key)
+            .filter(move |k| !self.loaded.iter().map(pair_key).any(|k0| k0 == *k))
     }
 
     /// Whether `after` loads a pair this regime does not (an entry).
     fn has_entry_in(&self, after: &Regime) -> bool {
         self.entries(after).next().is_some()
+    }
+
+    /// Whether a pair loaded in both this regime and `after` touches with other surfaces there
+    /// (its contact passed from an involute onto a tip rounding or back).
+    fn has_surface_change_in(&self, after: &Regime) -> bool {
+        after.loaded.iter().any(|a| {
+            self.loaded
+                .iter()
+                .any(|b| pair_key(a) == pair_key(b) && a.3 != b.3)
+        })
+    }
+
+    /// Whether the forces jump between this regime and `after`: an entry (the damping force
+    /// d Δv_n) or a change of surfaces (the Hertz term's radius of curvature, from the
+    /// involute's ρ to the rounding's r).
+    fn has_jump_in(&self, after: &Regime) -> bool {
+        self.has_entry_in(after) || self.has_surface_change_in(after)
     }
 
     /// The entries of `after` ([`Self::entries`]) into `out`.
@@ -146,6 +181,8 @@ pub struct SwitchedRk4<'a> {
     switches: u64,
     /// Located switches at which pairs entered and were held before their entry.
     entries: u64,
+    /// Located changes of surfaces stepped across ([`Self::across_surface_change`]).
+    surface_changes: u64,
     evaluations: u64,
 }
 
@@ -162,6 +199,7 @@ impl<'a> SwitchedRk4<'a> {
             entering: Vec::new(),
             switches: 0,
             entries: 0,
+            surface_changes: 0,
             evaluations: 0,
         }
     }
@@ -179,6 +217,12 @@ impl<'a> SwitchedRk4<'a> {
     /// the entering pairs held before their entry ([`GearTrain::continue_before_entry`]).
     pub fn entries(&self) -> u64 {
         self.entries
+    }
+
+    /// Located switches so far at which a loaded pair's contact passed between an involute and
+    /// a tip rounding, stepped across ([`Self::across_surface_change`]).
+    pub fn surface_changes(&self) -> u64 {
+        self.surface_changes
     }
 
     /// Right-hand-side evaluations so far.
@@ -216,7 +260,7 @@ impl<'a> SwitchedRk4<'a> {
                 break;
             }
             let (y1, k1) = (*y, self.k1);
-            let s = self.locate(t + done, left, [&y0, &k0, &y1, &k1], scale)?;
+            let (s_lo, s) = self.locate(t + done, left, [&y0, &k0, &y1, &k1], scale)?;
             if s >= 1.0 {
                 // The switch lies within the last bisection bracket of the step.
                 self.evaluate_start(t + dt, y)?;
@@ -229,7 +273,13 @@ impl<'a> SwitchedRk4<'a> {
                 .entering(&self.regime_after, &mut self.entering);
             self.entries += u64::from(!self.entering.is_empty());
             *y = y0;
-            self.continued_piece(t + done, piece, y, &k0)?;
+            if self.entering.is_empty()
+                && self.regime_start.has_surface_change_in(&self.regime_after)
+            {
+                self.across_surface_change(t + done, s_lo * left, piece, y, &k0)?;
+            } else {
+                self.continued_piece(t + done, piece, y, &k0)?;
+            }
             self.evaluate_start(t + done + piece, y)?;
             self.regime_start.read(self.train.forces(), scale);
             self.switches += 1;
@@ -250,6 +300,35 @@ impl<'a> SwitchedRk4<'a> {
         stepped
     }
 
+    /// The steps from (t_a, y) with first stage `k0` over a located change of surfaces, which
+    /// lies between `before` and `past` from t_a: a step up to `before`, every stage of it on
+    /// the near side, and one across the bisection bracket (2^−[`ENTRY_BISECTIONS`] of the
+    /// step), whose error is at most that width times the jump. The force has no smooth
+    /// continuation across (the contact's radius of curvature itself jumps), so the piece
+    /// cannot end just past the change as at an entry.
+    fn across_surface_change(
+        &mut self,
+        t_a: f64,
+        before: f64,
+        past: f64,
+        y: &mut State,
+        k0: &State,
+    ) -> Result<()> {
+        let k = if before > 0.0 {
+            self.rk.step_from(&mut self.train, t_a, before, y, k0)?;
+            self.evaluate_start(t_a + before, y)?;
+            self.evaluations += 3;
+            self.k1
+        } else {
+            *k0
+        };
+        self.rk
+            .step_from(&mut self.train, t_a + before, past - before, y, &k)?;
+        self.evaluations += 3;
+        self.surface_changes += 1;
+        Ok(())
+    }
+
     /// Evaluates f(t, y) into `k1` (the first stage of the step from there).
     fn evaluate_start(&mut self, t: f64, y: &State) -> Result<()> {
         self.train.derivative(t, y, &mut self.k1)?;
@@ -258,21 +337,22 @@ impl<'a> SwitchedRk4<'a> {
         Ok(())
     }
 
-    /// The fraction of the step [t_a, t_a + h] just taken at which its regime first differs from
-    /// `regime_start`: the upper end of the bisection bracket on the step's Hermite interpolant
+    /// The fractions of the step [t_a, t_a + h] just taken between which its regime first
+    /// differs from `regime_start`: the bisection bracket on the step's Hermite interpolant
     /// `[y0, k0, y1, k1]`, to 2^−[`KINK_BISECTIONS`] of the step, or 2^−[`ENTRY_BISECTIONS`]
-    /// while the regime there has an entry. That regime is left in `regime_after`.
+    /// while the regime at its upper end differs by a jump ([`Regime::has_jump_in`]). That
+    /// regime is left in `regime_after`.
     fn locate(
         &mut self,
         t_a: f64,
         h: f64,
         [y0, k0, y1, k1]: [&State; 4],
         scale: f64,
-    ) -> Result<f64> {
+    ) -> Result<(f64, f64)> {
         self.regime_after.clone_from(&self.regime_end);
         let (mut lo, mut hi) = (0.0f64, 1.0f64);
         for bisection in 0..ENTRY_BISECTIONS {
-            if bisection >= KINK_BISECTIONS && !self.regime_start.has_entry_in(&self.regime_after) {
+            if bisection >= KINK_BISECTIONS && !self.regime_start.has_jump_in(&self.regime_after) {
                 break;
             }
             let mid = 0.5 * (lo + hi);
@@ -287,7 +367,7 @@ impl<'a> SwitchedRk4<'a> {
                 self.regime_after.clone_from(&self.regime_end);
             }
         }
-        Ok(hi)
+        Ok((lo, hi))
     }
 }
 

@@ -67,8 +67,8 @@ pub const PINION_SPEED_RPM: RealRange = RealRange {
     unit: "rpm",
 };
 
-/// Largest integration time step. 10 µs (the default) resolves the stiffest mode (≈ 3.4e4
-/// rad/s) with ≈ 18 steps per period; 100 µs is past the explicit RK4 stability limit of that
+/// Largest integration time step. 15 µs (the default) resolves the stiffest mode (≈ 3.4e4
+/// rad/s) with ≈ 12 steps per period; 100 µs is past the explicit RK4 stability limit of that
 /// mode; below 10 ns a run at low speed would take billions of steps.
 pub const MAX_TIME_STEP_S: RealRange = RealRange {
     min: 1e-8,
