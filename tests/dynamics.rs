@@ -237,6 +237,19 @@ fn every_pair_entering_the_mesh_is_held_before_its_entry_on_the_piece_up_to_it()
     // entering pair held before its entry (GearTrain::continue_before_entry): the pairs that
     // enter are those of the regime just past the switch (the bisection's upper end), not of
     // its last midpoint, which half the time still has the regime before.
+    let cycles = 6;
+    let (switches, entries, _) = switched_linear_run(cycles, 150);
+    eprintln!("{switches} switches, {entries} entries over {cycles} mesh cycles");
+    assert!(
+        entries.abs_diff(cycles as u64) <= 1,
+        "{entries} entries held over {cycles} mesh cycles"
+    );
+}
+
+/// Steps the linear stand-in mesh at 2000 rpm through `cycles` mesh cycles of `steps` switched
+/// RK4 steps each from its static equilibrium; returns the stepper's switches, entries and
+/// changes of surfaces.
+fn switched_linear_run(cycles: u32, steps: u32) -> (u64, u64, u64) {
     let params = Params::default();
     let model = LinearMesh::new(&params, K).unwrap();
     let w = 2000.0 * TAU / 60.0;
@@ -247,22 +260,16 @@ fn every_pair_entering_the_mesh_is_held_before_its_entry_on_the_piece_up_to_it()
         ..DynamicsOptions::default()
     };
     let mut stepper = SwitchedRk4::new(GearTrain::new(&model, &params, options).unwrap());
-    let cycles = 6;
     let mesh_period = TAU / (w * f64::from(params.pinion.teeth));
-    let dt = mesh_period / 150.0;
-    for i in 0..cycles * 150 {
+    let dt = mesh_period / f64::from(steps);
+    for i in 0..cycles * steps {
         stepper.step(f64::from(i) * dt, dt, &mut y, |_| {}).unwrap();
     }
-    eprintln!(
-        "{} switches, {} entries over {cycles} mesh cycles",
+    (
         stepper.switches(),
-        stepper.entries()
-    );
-    assert!(
-        stepper.entries().abs_diff(cycles as u64) <= 1,
-        "{} entries held over {cycles} mesh cycles",
-        stepper.entries()
-    );
+        stepper.entries(),
+        stepper.surface_changes(),
+    )
 }
 
 #[test]
@@ -270,31 +277,12 @@ fn every_loaded_pair_passing_between_a_rounding_and_its_involute_is_stepped_acro
     // Each pair's contact starts on the gear's tip rounding and hands over to the involutes,
     // and ends handing over from the involutes to the pinion's tip rounding: two changes of
     // surfaces per pair, one pair per mesh cycle, each a located switch stepped across.
-    let params = Params::default();
-    let model = LinearMesh::new(&params, K).unwrap();
-    let w = 2000.0 * TAU / 60.0;
-    let st = static_equilibrium(&model, &params, 0.0, &StaticSettings::default(), None).unwrap();
-    let mut y = st.to_state(&params, w);
-    let options = DynamicsOptions {
-        input: InputDrive::ConstantSpeed { speed_rad_s: w },
-        ..DynamicsOptions::default()
-    };
-    let mut stepper = SwitchedRk4::new(GearTrain::new(&model, &params, options).unwrap());
     let cycles = 6;
-    let mesh_period = TAU / (w * f64::from(params.pinion.teeth));
-    let dt = mesh_period / 100.0;
-    for i in 0..cycles * 100 {
-        stepper.step(f64::from(i) * dt, dt, &mut y, |_| {}).unwrap();
-    }
-    eprintln!(
-        "{} switches, {} changes of surfaces over {cycles} mesh cycles",
-        stepper.switches(),
-        stepper.surface_changes()
-    );
+    let (switches, _, changes) = switched_linear_run(cycles, 100);
+    eprintln!("{switches} switches, {changes} changes of surfaces over {cycles} mesh cycles");
     assert!(
-        stepper.surface_changes().abs_diff(2 * cycles as u64) <= 1,
-        "{} changes of surfaces over {cycles} mesh cycles",
-        stepper.surface_changes()
+        changes.abs_diff(2 * cycles as u64) <= 1,
+        "{changes} changes of surfaces over {cycles} mesh cycles"
     );
 }
 

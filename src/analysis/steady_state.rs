@@ -464,9 +464,13 @@ impl RunSettings {
     /// external mode's critical speed). A `max_cycles` below it can only end unconverged.
     pub fn least_settle_cycles(&self, params: &Params) -> Result<usize> {
         let whole = self.in_whole_error_periods(params)?;
-        Ok(whole
-            .window_cycles
-            .saturating_mul(whole.settle_windows.max(1) + 1))
+        Ok(whole.window_cycles.saturating_mul(self.windows_compared()))
+    }
+
+    /// The windows that must agree before a run settles, away from an external mode's critical
+    /// speed: `settle_windows + 1` (at least 2).
+    pub fn windows_compared(&self) -> usize {
+        self.settle_windows.max(1) + 1
     }
 
     /// These settings with the comparison window and the output window rounded up to whole
@@ -843,7 +847,7 @@ pub const MAX_SETTLE_SPAN: usize = 32;
 /// peak-to-peak, so a span of half the beat catches every residual beat larger than half the
 /// tolerance; it is capped at [`MAX_SETTLE_SPAN`].
 fn settle_span(params: &Params, settings: &RunSettings, speed: f64) -> Result<usize> {
-    let base = settings.settle_windows.max(1) + 1;
+    let base = settings.windows_compared();
     let mesh = speed * f64::from(params.pinion.teeth);
     let fundamental = mesh / error_period_cycles(params) as f64;
     let window = settings.window_cycles as f64 * TAU / mesh;

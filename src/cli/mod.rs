@@ -95,7 +95,7 @@ pub fn max_cycles_warning(
     params: &gearscope::Params,
 ) -> anyhow::Result<Option<String>> {
     let least = settings.least_settle_cycles(params)?;
-    let windows = settings.settle_windows.max(1) + 1;
+    let windows = settings.windows_compared();
     let window = least / windows;
     let why = if window > settings.window_cycles {
         format!("{windows} windows of {window} mesh cycles, whole periods of the teeth's errors")

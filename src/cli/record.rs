@@ -127,7 +127,7 @@ fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     // A period of per-tooth errors the run cannot resolve is refused before any work.
-    let period = gearscope::analysis::steady_state::resolvable_error_period(params)?;
+    gearscope::analysis::steady_state::resolvable_error_period(params)?;
     let params = super::with_friction(params, args.mu)?;
     let mut settings = RecordSettings {
         frames_per_mesh_cycle: args.frames_per_cycle,
@@ -142,7 +142,12 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     // Before minutes of solving: say when the file would be very large (logged frames are at
     // most --frames-per-cycle per mesh cycle).
     // --cycles is rounded up to whole periods of per-tooth errors, as the run will.
-    let cycles = args.cycles.div_ceil(period) * period;
+    let cycles = RunSettings {
+        output_cycles: args.cycles,
+        ..RunSettings::default()
+    }
+    .in_whole_error_periods(&params)?
+    .output_cycles;
     if let Some(w) =
         record::size::large_recording_warning(cycles.saturating_mul(args.frames_per_cycle))
     {

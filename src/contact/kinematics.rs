@@ -582,6 +582,12 @@ fn search(
     let rho_hi = p.rho_tip + padding;
     let k_lo = ceil((rho_lo - base_p) * p.inv_base_pitch) as i64;
     let k_hi = floor((rho_hi - base_p) * p.inv_base_pitch) as i64;
+    // Candidate kl's roll lengths on the line of centres' normal and its gear tooth.
+    let rolls = |kl: i64| {
+        let rho_p = base_p + kl as f64 * p.base_pitch;
+        let jl = round((rho_p + base_g - c.length) * g.inv_base_pitch) as i64;
+        (rho_p, jl, base_g - jl as f64 * g.base_pitch)
+    };
     // The deepest-only search visits the pairs in involute contact first, then only the tip
     // pairs whose involute overlap could beat the deepest of those: a tip rounding lies inside
     // the sharp tooth, whose deepest point behind the other flank (involutes of one base circle
@@ -601,9 +607,7 @@ fn search(
     };
     if window.involute_bound {
         for kl in k_lo..=k_hi {
-            let rho_p = base_p + kl as f64 * p.base_pitch;
-            let jl = round((rho_p + base_g - c.length) * g.inv_base_pitch) as i64;
-            let rho_g = base_g - jl as f64 * g.base_pitch;
+            let (rho_p, jl, rho_g) = rolls(kl);
             let geo = c.involute_contact(p, g, rho_p, rho_g);
             emit(&c, (p.physical(kl, np), g.physical(jl, ng)), geo);
         }
@@ -612,9 +616,7 @@ fn search(
     let mut deepest = f64::NEG_INFINITY;
     for &pass in passes {
         for kl in k_lo..=k_hi {
-            let rho_p = base_p + kl as f64 * p.base_pitch;
-            let jl = round((rho_p + base_g - c.length) * g.inv_base_pitch) as i64;
-            let rho_g = base_g - jl as f64 * g.base_pitch;
+            let (rho_p, jl, rho_g) = rolls(kl);
             let tip = rho_p > p.rho_end || rho_g > g.rho_end;
             match pass {
                 Pass::InvoluteContacts if tip => continue,
@@ -763,10 +765,22 @@ pub fn back_flank_clearance(
     gamma_gear: f64,
     deflection: &BearingDeflection,
 ) -> f64 {
-    let m = kin.back_flank_mirror(gamma_pinion, gamma_gear, deflection);
-    let mut worst = f64::NEG_INFINITY;
     // Every candidate pair on the flanks (the margin of 1 m admits all); only the deepest counts.
     let window = CandidateWindow::deepest_of_every_pair();
+    -deepest_back_overlap(kin, gamma_pinion, gamma_gear, deflection, window)
+}
+
+/// The largest overlap `window`'s search finds on the back flanks (the mirrored pair's working
+/// flanks, [`back_flank_clearance`]); −∞ where it finds none.
+fn deepest_back_overlap(
+    kin: &MeshKinematics,
+    gamma_pinion: f64,
+    gamma_gear: f64,
+    deflection: &BearingDeflection,
+    window: CandidateWindow,
+) -> f64 {
+    let m = kin.back_flank_mirror(gamma_pinion, gamma_gear, deflection);
+    let mut worst = f64::NEG_INFINITY;
     search(
         kin,
         m.gamma_pinion,
@@ -775,7 +789,7 @@ pub fn back_flank_clearance(
         window,
         |_, _, geo| worst = worst.max(geo.overlap),
     );
-    -worst
+    worst
 }
 
 /// A lower bound of [`back_flank_clearance`] that locates no contact [m]: minus the largest
@@ -792,17 +806,9 @@ pub fn back_flank_clearance_bound(
     gamma_gear: f64,
     deflection: &BearingDeflection,
 ) -> f64 {
-    let m = kin.back_flank_mirror(gamma_pinion, gamma_gear, deflection);
-    let mut worst = f64::NEG_INFINITY;
-    search(
-        kin,
-        m.gamma_pinion,
-        m.gamma_gear,
-        &m.deflection,
-        CandidateWindow::involute_bound_of_every_pair(),
-        |_, _, geo| worst = worst.max(geo.overlap),
-    );
-    -worst - BACK_FLANK_BOUND_MARGIN
+    let window = CandidateWindow::involute_bound_of_every_pair();
+    -deepest_back_overlap(kin, gamma_pinion, gamma_gear, deflection, window)
+        - BACK_FLANK_BOUND_MARGIN
 }
 
 /// What [`back_flank_clearance_bound`] takes off for rounding [m]: a nanometre, above both the

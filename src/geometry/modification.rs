@@ -681,8 +681,10 @@ impl FlankModifier {
     pub fn unrelieved_at(&self, rho: f64) -> bool {
         let m = &self.modification;
         let (tip, root) = (&m.tip_relief, &m.root_relief);
-        let below_tip = !removes(tip) || rho < self.involute_end_roll_length - tip.roll_length;
-        let above_root = !removes(root) || rho > self.active_start_roll_length + root.roll_length;
+        // The breaks are NaN where a relief removes nothing.
+        let [tip_start, _, root_start] = self.break_rolls;
+        let below_tip = tip_start.is_nan() || rho < tip_start;
+        let above_root = root_start.is_nan() || rho > root_start;
         m.measured_profile.is_empty()
             && tip.amount >= 0.0
             && root.amount >= 0.0
