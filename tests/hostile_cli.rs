@@ -250,14 +250,15 @@ fn an_interrupted_sweep_writes_its_finished_rows_to_a_marked_partial_file() {
     let csv = dir.path().join("sweep.csv");
     let mut child = Command::new(env!("CARGO_BIN_EXE_gearscope"))
         .args([
-            "sweep", "--model", "linear", "--from", "600", "--to", "7000", "--step", "10",
+            "sweep", "--model", "linear", "--from", "600", "--to", "7000", "--step", "1",
         ])
         .args(["--threads", "1", "--csv", csv.to_str().unwrap()])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
         .expect("spawn sweep");
-    // Let it finish a few speeds (641 take far longer than this in any build).
+    // Let it finish a few speeds (the 6401 take about 40 s on one thread of this machine's
+    // release build; the 641 of a 10 rpm step took 3.7 s, too close to this wait).
     std::thread::sleep(Duration::from_secs(4));
     send("-INT", child.id());
     let status = wait_with_timeout(&mut child, Duration::from_secs(120));
@@ -275,17 +276,17 @@ fn an_interrupted_sweep_writes_its_finished_rows_to_a_marked_partial_file() {
     let mut lines = text.lines();
     let mark = lines.next().unwrap();
     assert!(
-        mark.starts_with("# interrupted:") && mark.contains("of 641 speeds"),
+        mark.starts_with("# interrupted:") && mark.contains("of 6401 speeds"),
         "{mark}"
     );
     assert!(lines.next().unwrap().starts_with("rpm,"));
     let rpms: Vec<f64> = lines
         .map(|l| l.split(',').next().unwrap().parse().unwrap())
         .collect();
-    assert!(rpms.len() < 641);
+    assert!(rpms.len() < 6401);
     assert!(rpms.windows(2).all(|w| w[0] < w[1]), "rows sorted by speed");
     assert!(
-        rpms.iter().all(|r| ((r - 600.0) / 10.0).fract() == 0.0),
+        rpms.iter().all(|r| (r - 600.0).fract() == 0.0),
         "rows on the grid"
     );
     // No temporary is left behind.

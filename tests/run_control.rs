@@ -324,8 +324,12 @@ fn with_the_fe_model_at_2000_rpm_a_cancel_is_seen_within_one_check() {
         cancel: &cancel,
         progress: &progress,
     };
+    // A criterion no run meets, so that the run still steps when the cancel comes however
+    // late this thread is woken (a default run at 2000 rpm ends in 1700 steps, a few ms).
     let settings = RunSettings {
         rpm: 2000.0,
+        tolerance: 1e-15,
+        max_cycles: 5000,
         ..RunSettings::default()
     };
     std::thread::scope(|s| {
