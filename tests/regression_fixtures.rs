@@ -7,7 +7,9 @@
 //! steady-state criterion itself uses ([`gearscope::analysis::steady_state`]): a run only
 //! settles to 0.5 % of max(value, floor), so a value far below the floor (a nearly vanishing
 //! peak-to-peak) is not determined more closely than 0.5 % of the floor, ≈ 1 N, by any run.
-//! The critical-speed peaks (prominence as in tests/sweep.rs) must lie at the same speeds.
+//! The critical-speed peaks (prominence as in tests/sweep.rs) must lie at the same speeds, but
+//! for a tie: a peak may lie at the next speed of the grid where the fixture's own values at
+//! the two speeds differ by less than [`TIE`].
 
 use gearscope::analysis::sweep::{curve_peaks, SweepCurve, SweepRow};
 use gearscope::geometry::GearPair;
@@ -17,6 +19,17 @@ use std::process::Command;
 
 /// The tolerance on every peak-to-peak value and the peak tooth force.
 const TOLERANCE: f64 = 5e-3;
+
+/// Two values of the fixture closer than this (relative) are a tie: which of the two speeds
+/// carries the peak is not determined by the runs. It is 50 times below the runs' settle
+/// tolerance (0.5 %), and of the order of the changes any change of the stepping leaves in
+/// every value (the guided location of the switches: median 4.5e-5). The fixture has eight
+/// such flat tops (pinion normal p-p at 5560 and 6100 rpm: 3.8e-5 and 2.9e-5 between the top
+/// and its neighbour; peak tooth force at 1140, 1800, 2540, 3090, 3420 and 5980 rpm, 2e-5 to
+/// 5e-5). A strict reference (a tenth of the step, tolerance 1e-5) at 6090 and 6100 rpm has
+/// the pinion's peak at 6100 rpm by 1.3 N of 6147 N; the sweep puts it at 6090 or 6100 rpm by
+/// 0.02 to 0.2 N, depending on the stepping.
+const TIE: f64 = 1e-4;
 
 /// Peak prominence thresholds of tests/sweep.rs (fraction of the curve's median).
 const MIN_PROMINENCE: f64 = 0.1;
@@ -145,16 +158,27 @@ fn peak_changes(new: &[SweepRow], old: &[SweepRow]) -> Vec<String> {
             SweepCurve::MaxToothForce => MIN_PROMINENCE_TOOTH_FORCE,
             _ => MIN_PROMINENCE,
         };
-        let speeds = |rows: &[SweepRow]| -> Vec<f64> {
+        let speeds = |rows: &[SweepRow]| -> Vec<usize> {
             curve_peaks(rows, curve, threshold)
                 .iter()
-                .map(|p| rows[p.index].rpm)
+                .map(|p| p.index)
                 .collect()
         };
         let (now, then) = (speeds(new), speeds(old));
-        if now != then {
+        let tie = |i: usize, j: usize| {
+            let (a, b) = (old[i].value(curve), old[j].value(curve));
+            i.abs_diff(j) == 1 && (a - b).abs() < TIE * a.abs().max(b.abs())
+        };
+        let same =
+            now.len() == then.len() && now.iter().zip(&then).all(|(&i, &j)| i == j || tie(i, j));
+        if !same {
+            let rpm = |idx: &[usize], rows: &[SweepRow]| -> Vec<f64> {
+                idx.iter().map(|&i| rows[i].rpm).collect()
+            };
             failures.push(format!(
-                "{name}: peaks at {now:?} rpm, fixture {then:?} rpm"
+                "{name}: peaks at {:?} rpm, fixture {:?} rpm",
+                rpm(&now, new),
+                rpm(&then, old)
             ));
         }
     }
@@ -242,7 +266,7 @@ fn the_paper_sweep_keeps_every_value_and_its_critical_speed_peaks() {
 fn the_comparison_catches_a_moved_value_and_a_moved_peak() {
     // The checker itself: the fixture against itself passes; one value moved by 1 % is caught;
     // a peak of the gear normal curve moved by one speed step (its value swapped with the
-    // neighbour's) is caught by the peak comparison.
+    // neighbour's) is caught by the peak comparison, unless the two values are a tie.
     let old = sweep_rows(&std::fs::read_to_string(fixture("paper_sweep.csv")).unwrap());
     assert_eq!(old.len(), 641);
     assert!(value_changes(&old, &old).0.is_empty());
@@ -259,4 +283,16 @@ fn the_comparison_catches_a_moved_value_and_a_moved_peak() {
     shifted[i].gear_normal_pp_n = old[i + 1].gear_normal_pp_n;
     shifted[i + 1].gear_normal_pp_n = old[i].gear_normal_pp_n;
     assert_eq!(peak_changes(&shifted, &old).len(), 1);
+    // A tie is not a move: the pinion's flat top at 6100 rpm (its neighbour at 6090 rpm within
+    // 2.9e-5) swapped with that neighbour passes; the same swap of a top that stands out by
+    // more than the tie (at 650 rpm, 4 %) does not.
+    let swap = |rpm: f64| {
+        let i = old.iter().position(|r| r.rpm == rpm).expect("on the grid");
+        let mut swapped = old.clone();
+        swapped[i].pinion_normal_pp_n = old[i - 1].pinion_normal_pp_n;
+        swapped[i - 1].pinion_normal_pp_n = old[i].pinion_normal_pp_n;
+        peak_changes(&swapped, &old).len()
+    };
+    assert_eq!(swap(6100.0), 0);
+    assert_eq!(swap(650.0), 1);
 }
