@@ -20,10 +20,10 @@
 //!
 //! [`SwitchedRk4`] reads the [`Regime`] (which pairs carry load, with which surfaces they touch
 //! and on which side of the friction band each slides) at both ends of every step. Where the two
-//! differ, the first switch is located on the step's cubic Hermite interpolant by bisection (to
-//! 2^−[`ENTRY_BISECTIONS`] of the step for a jump, 2^−[`KINK_BISECTIONS`] for a kink), the step
-//! is redone up to the
-//! switch and continued from there, until the rest of the step holds no switch. The piece up to
+//! differ, the first switch is located on the step's cubic Hermite interpolant (to a bracket of
+//! 2^−[`ENTRY_BISECTIONS`] of the step for a jump, 2^−[`KINK_BISECTIONS`] for a kink: where one
+//! pair switches, in a few evaluations guided by a quantity that crosses zero there, [`guide`];
+//! else by bisection), the step is redone up to the switch and continued from there, until the rest of the step holds no switch. The piece up to
 //! an entry ends just past it, so its last stage would see the damping jump (an error of a sixth
 //! of the piece times the jump, as large as the unsplit step's): the entering pairs are held
 //! before their entry for that piece ([`GearTrain::continue_before_entry`]), the smooth
@@ -40,13 +40,16 @@
 //! next (first same as last), so a step without a switch costs the four evaluations of a plain
 //! RK4 step.
 
-use super::equations::{Forces, GearTrain};
+mod guide;
+
+use super::equations::{ContactForce, Forces, GearTrain};
 use super::integrator::Rk4;
 use super::state::{State, STATE_LEN};
 use crate::error::Result;
+use guide::{next_trial, Guide, GuideConstants, Samples};
 
-/// Bisections that locate an entry inside a step: to 2^−12 ≈ 2.4e-4 of the step (2.4 ns at
-/// 10 µs). Between the entry and the located point the entering pair is held before its entry,
+/// Bisections that locate an entry inside a step: to 2^−12 ≈ 2.4e-4 of the step (3.7 ns at
+/// 15 µs; the guided search of [`guide`] ends in a bracket as narrow). Between the entry and the located point the entering pair is held before its entry,
 /// so the error is the damping jump times that distance, and the located time moves with the
 /// state in steps fine enough to leave no cycle-to-cycle jitter a steady-state criterion of 1e-3
 /// would see (with 8 bisections for every switch and no continuation, the paper sweep's strict
@@ -178,6 +181,9 @@ pub struct SwitchedRk4<'a> {
     regime_after: Regime,
     /// Pairs that enter at the switch being stepped to.
     entering: Vec<(i32, i32, bool)>,
+    /// The contacts at `start` (the guide's values there, [`Self::locate`]).
+    start_contacts: Vec<ContactForce>,
+    guide_constants: GuideConstants,
     switches: u64,
     /// Located switches at which pairs entered and were held before their entry.
     entries: u64,
@@ -188,6 +194,21 @@ pub struct SwitchedRk4<'a> {
 
 impl<'a> SwitchedRk4<'a> {
     pub fn new(train: GearTrain<'a>) -> Self {
+        let kin = train.kinematics();
+        let profiled = kin.modifiers().map_or([false; 2], |(p, g)| {
+            [p.profile_range > 0.0, g.profile_range > 0.0]
+        });
+        let end = |profile: &crate::geometry::ToothProfile, profiled: bool| {
+            (!profiled).then(|| profile.flank_limits().involute_end)
+        };
+        let guide_constants = GuideConstants {
+            involute_ends: [
+                end(kin.pinion_profile(), profiled[0]),
+                end(kin.gear_profile(), profiled[1]),
+            ],
+            damping: train.params().mesh.damping,
+            band: train.options().friction_velocity_scale,
+        };
         Self {
             train,
             rk: Rk4::new(),
@@ -197,6 +218,8 @@ impl<'a> SwitchedRk4<'a> {
             regime_end: Regime::default(),
             regime_after: Regime::default(),
             entering: Vec::new(),
+            start_contacts: Vec::new(),
+            guide_constants,
             switches: 0,
             entries: 0,
             surface_changes: 0,
@@ -247,7 +270,7 @@ impl<'a> SwitchedRk4<'a> {
         }
         observe(self.train.forces());
         let scale = self.train.options().friction_velocity_scale;
-        self.regime_start.read(self.train.forces(), scale);
+        self.read_start(scale);
         // Time of `y` from t, and what is left of the step.
         let (mut done, mut left) = (0.0, dt);
         for switch in 0..=MAX_SWITCHES_PER_STEP {
@@ -281,7 +304,7 @@ impl<'a> SwitchedRk4<'a> {
                 self.continued_piece(t + done, piece, y, &k0)?;
             }
             self.evaluate_start(t + done + piece, y)?;
-            self.regime_start.read(self.train.forces(), scale);
+            self.read_start(scale);
             self.switches += 1;
             done += piece;
             left -= piece;
@@ -329,6 +352,14 @@ impl<'a> SwitchedRk4<'a> {
         Ok(())
     }
 
+    /// Reads the regime of the train's forces, and keeps their contacts, as those of the start
+    /// of the (rest of the) step.
+    fn read_start(&mut self, scale: f64) {
+        self.regime_start.read(self.train.forces(), scale);
+        self.start_contacts
+            .clone_from(&self.train.forces().contacts);
+    }
+
     /// Evaluates f(t, y) into `k1` (the first stage of the step from there).
     fn evaluate_start(&mut self, t: f64, y: &State) -> Result<()> {
         self.train.derivative(t, y, &mut self.k1)?;
@@ -338,10 +369,12 @@ impl<'a> SwitchedRk4<'a> {
     }
 
     /// The fractions of the step [t_a, t_a + h] just taken between which its regime first
-    /// differs from `regime_start`: the bisection bracket on the step's Hermite interpolant
-    /// `[y0, k0, y1, k1]`, to 2^−[`KINK_BISECTIONS`] of the step, or 2^−[`ENTRY_BISECTIONS`]
-    /// while the regime at its upper end differs by a jump ([`Regime::has_jump_in`]). That
-    /// regime is left in `regime_after`.
+    /// differs from `regime_start`: a bracket on the step's Hermite interpolant
+    /// `[y0, k0, y1, k1]`, at most 2^−[`KINK_BISECTIONS`] of the step wide, or
+    /// 2^−[`ENTRY_BISECTIONS`] while the regime at its upper end differs by a jump
+    /// ([`Regime::has_jump_in`]). That regime is left in `regime_after`. The points are those
+    /// of a bisection, or where one pair's switch is ahead ([`guide`]), a little past the zero
+    /// of its indicator; each narrows the bracket by the regime it finds there.
     fn locate(
         &mut self,
         t_a: f64,
@@ -351,21 +384,55 @@ impl<'a> SwitchedRk4<'a> {
     ) -> Result<(f64, f64)> {
         self.regime_after.clone_from(&self.regime_end);
         let (mut lo, mut hi) = (0.0f64, 1.0f64);
-        for bisection in 0..ENTRY_BISECTIONS {
-            if bisection >= KINK_BISECTIONS && !self.regime_start.has_jump_in(&self.regime_after) {
+        let mut guide =
+            Guide::between(&self.regime_start, &self.regime_after, self.guide_constants);
+        let mut samples = Samples::default();
+        if let Some(g) = guide {
+            samples.push(0.0, g.value(&self.start_contacts), false);
+            samples.push(1.0, g.value(&self.train.forces().contacts), true);
+        }
+        // Three points in a row that do not halve the bracket are followed by a midpoint, so
+        // the search ends within four times the bisection's evaluations.
+        let mut misses = 0;
+        for _ in 0..4 * ENTRY_BISECTIONS {
+            let bisections = if self.regime_start.has_jump_in(&self.regime_after) {
+                ENTRY_BISECTIONS
+            } else {
+                KINK_BISECTIONS
+            };
+            let tol = 0.5f64.powi(bisections as i32);
+            let width = hi - lo;
+            if width <= tol {
                 break;
             }
-            let mid = 0.5 * (lo + hi);
-            let y_mid = hermite(y0, k0, y1, k1, h, mid);
-            self.train.evaluate(t_a + mid * h, &y_mid)?;
+            let trial = next_trial(lo, hi, tol, &samples, misses >= 3);
+            let y_trial = hermite(y0, k0, y1, k1, h, trial);
+            self.train.evaluate(t_a + trial * h, &y_trial)?;
             self.evaluations += 1;
             self.regime_end.read(self.train.forces(), scale);
-            if self.regime_end == self.regime_start {
-                lo = mid;
+            let past = self.regime_end != self.regime_start;
+            if past {
+                hi = trial;
+                if self.regime_end != self.regime_after {
+                    // Another switch lies ahead of the one guided to: guide to it afresh.
+                    self.regime_after.clone_from(&self.regime_end);
+                    guide = Guide::between(
+                        &self.regime_start,
+                        &self.regime_after,
+                        self.guide_constants,
+                    );
+                    samples = Samples::default();
+                    if let Some(g) = guide {
+                        samples.push(0.0, g.value(&self.start_contacts), false);
+                    }
+                }
             } else {
-                hi = mid;
-                self.regime_after.clone_from(&self.regime_end);
+                lo = trial;
             }
+            if let Some(g) = guide {
+                samples.push(trial, g.value(&self.train.forces().contacts), past);
+            }
+            misses = if hi - lo > 0.5 * width { misses + 1 } else { 0 };
         }
         Ok((lo, hi))
     }
