@@ -5,11 +5,14 @@
 //! continuous across it and smooth on either side ([`Indicator`]): the elastic force F at an
 //! entry, N = F + d Δv_n at an exit, the flank coordinate minus the involute's end at a change
 //! of surfaces, the sliding velocity minus the band's edge at a friction switch. Secants through
-//! its values at the evaluated points find that zero to a fraction of the bisection's bracket in
-//! two or three evaluations. The indicator only proposes where to evaluate; which side of the
-//! switch a point lies on is still decided by its regime, so the bracket is the bisection's, only
-//! narrowed faster ([`next_trial`] falls back to the midpoint wherever a guess is missing or does
-//! not halve the bracket).
+//! its values at the evaluated points find that zero, and a point a little past it and one a
+//! little before close the bracket: an FE run at 2000 rpm takes 3–6 evaluations per switch
+//! where the bisection took 12 (6 at a kink), 503.8 instead of 545.5 evaluations per mesh
+//! cycle. The indicator only proposes where to evaluate; which side of the switch a point lies
+//! on is still decided by its regime, so the bracket is the bisection's, only narrowed faster
+//! ([`next_trial`] falls back to the midpoint wherever a guess is missing or the guesses do not
+//! halve the bracket). A relieved flank's change of surfaces has no such quantity among the
+//! forces (its contact jumps from the relieved involute onto the rounding) and is bisected.
 
 use super::Regime;
 use crate::contact::ContactKind;
