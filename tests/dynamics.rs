@@ -481,6 +481,7 @@ fn at_10_rpm_the_tooth_force_is_the_static_one_and_the_shaft_torque_follows_the_
     let pair = GearPair::new(&params0);
     let zp = f64::from(params0.pinion.teeth);
     let start = -std::f64::consts::PI / zp;
+    let never = std::sync::atomic::AtomicBool::new(false);
     for mu in [0.0, 0.05] {
         let mut params = params0;
         params.mesh.friction_coefficient = mu;
@@ -489,7 +490,7 @@ fn at_10_rpm_the_tooth_force_is_the_static_one_and_the_shaft_torque_follows_the_
         let at_start = static_equilibrium(&model, &params, start, &st, None).unwrap();
         let speed = 10.0 * TAU / 60.0;
         let excitation =
-            static_excitation(&model, &params, &st, speed, &at_start, (96, 1)).unwrap();
+            static_excitation(&model, &params, &st, speed, &at_start, (96, 1), &never).unwrap();
         let chain = forced_response(&params, &excitation).unwrap();
         let predicted_swing = chain.max_output_torque_deviation() / m_brake;
         let r = steady_state(

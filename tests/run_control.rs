@@ -12,7 +12,7 @@
 
 use gearscope::analysis::static_mesh::{static_mesh, StaticSettings};
 use gearscope::analysis::steady_state::{
-    steady_state, steady_state_with, RunControl, RunProgress, RunSettings, RunStage,
+    steady_state, steady_state_with, RunControl, RunProgress, RunSettings, RunStage, StaticStart,
     CANCEL_CHECK_STEPS,
 };
 use gearscope::analysis::sweep::{sweep, SweepSettings};
@@ -362,4 +362,31 @@ fn with_the_fe_model_at_2000_rpm_a_cancel_is_seen_within_one_check() {
             ),
         }
     });
+}
+
+#[test]
+fn a_cancel_stops_the_static_start_between_its_solutions() {
+    // The start of a run solves the static mesh at 16 positions per mesh cycle over the whole
+    // period of the per-tooth errors (3200 solutions, about 0.2 s, for the longest period
+    // allowed): a cancel set before it is seen there, before the first of them, not only at the
+    // first time step. Without the check the start returns its solutions.
+    let params = Params::default();
+    let model = LinearMesh::new(&params, K).unwrap();
+    let settings = RunSettings::default();
+    let cancel = AtomicBool::new(false);
+    assert!(StaticStart::new(&model, &params, &settings, &cancel).is_ok());
+    cancel.store(true, Ordering::SeqCst);
+    match StaticStart::new(&model, &params, &settings, &cancel) {
+        Err(Error::Cancelled { steps: 0 }) => {}
+        other => panic!("expected Error::Cancelled, got {:?}", other.map(|_| ())),
+    }
+    // A sweep cancelled there is not a failure: it ends without rows, as one cancelled at a
+    // speed does.
+    let sweep_settings = SweepSettings {
+        from_rpm: 1000.0,
+        to_rpm: 1100.0,
+        ..SweepSettings::default()
+    };
+    let rows = sweep(&model, &params, &sweep_settings, &|_| {}, &cancel).unwrap();
+    assert!(rows.is_empty());
 }

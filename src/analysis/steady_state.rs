@@ -524,7 +524,7 @@ pub fn steady_state_from(
     settings.validate()?;
     // Refused before the static start's work, as by [`steady_state_started`].
     resolvable_error_period(params)?;
-    let statics = StaticStart::new(model, params, settings)?;
+    let statics = StaticStart::new(model, params, settings, control.cancel)?;
     steady_state_started(model, params, settings, control, start, &statics)
 }
 
@@ -620,7 +620,7 @@ pub fn start_state(
     settings: &RunSettings,
     speed: f64,
 ) -> Result<State> {
-    StaticStart::new(model, params, settings)?.state(params, speed)
+    StaticStart::new(model, params, settings, &NEVER_CANCELLED)?.state(params, speed)
 }
 
 /// The part of a run's start state ([`start_state`]) that does not depend on the speed: the
@@ -637,11 +637,13 @@ pub struct StaticStart {
 
 impl StaticStart {
     /// The static solutions of `settings` (its start angle, its bearings and its
-    /// `mean_torque_positions`; its speed plays no part).
+    /// `mean_torque_positions`; its speed plays no part). A set `cancel` stops them with
+    /// [`Error::Cancelled`] ([`static_excitation`]).
     pub fn new(
         model: &dyn MeshForceModel,
         params: &Params,
         settings: &RunSettings,
+        cancel: &AtomicBool,
     ) -> Result<Self> {
         let zp = f64::from(params.pinion.teeth);
         let start = settings
@@ -663,7 +665,15 @@ impl StaticStart {
         let excitation = (params.drive.input_stiffness > 0.0 && n > 0)
             .then(|| {
                 let positions = (n, error_period_cycles(params));
-                static_excitation(model, params, &static_settings, 0.0, &initial, positions)
+                static_excitation(
+                    model,
+                    params,
+                    &static_settings,
+                    0.0,
+                    &initial,
+                    positions,
+                    cancel,
+                )
             })
             .transpose()?;
         Ok(Self {

@@ -402,18 +402,23 @@ pub fn sweep_speed(
 /// The speed-independent part of every start of a sweep ([`StaticStart`]: the static
 /// equilibrium at the start angle and the static excitation from there), solved once for all
 /// its speeds ([`sweep_speed`]). A failure is that of the sweep's first speed, which is where a
-/// speed-by-speed start would have met it.
+/// speed-by-speed start would have met it; a set `cancel` stops it with [`Error::Cancelled`].
 pub fn sweep_statics(
     model: &dyn MeshForceModel,
     params: &Params,
     settings: &SweepSettings,
+    cancel: &AtomicBool,
 ) -> Result<StaticStart> {
     let run = settings.run_at(settings.from_rpm);
     run.validate()
-        .and_then(|()| StaticStart::new(model, params, &run))
-        .map_err(|e| Error::AtSpeed {
-            rpm: settings.from_rpm,
-            source: Box::new(e),
+        .and_then(|()| StaticStart::new(model, params, &run, cancel))
+        .map_err(|e| match e {
+            // Stopped by the caller, not failed at a speed.
+            Error::Cancelled { .. } => e,
+            e => Error::AtSpeed {
+                rpm: settings.from_rpm,
+                source: Box::new(e),
+            },
         })
 }
 
@@ -433,7 +438,11 @@ pub fn sweep_runs<T: Send>(
     cancel: &AtomicBool,
 ) -> Result<Vec<(SweepRow, T)>> {
     let speeds = settings.speeds()?;
-    let statics = sweep_statics(model, params, settings)?;
+    let statics = match sweep_statics(model, params, settings, cancel) {
+        // Cancelled before any speed started: a sweep without rows, as when no speed finished.
+        Err(Error::Cancelled { .. }) if cancel.load(Ordering::Relaxed) => return Ok(Vec::new()),
+        statics => statics?,
+    };
     let solve = |index: usize, rpm: f64, previous: Option<&SteadyState>| {
         let start = sweep_start(index, previous);
         let run = sweep_speed(model, params, settings, rpm, start, &statics, cancel)?;

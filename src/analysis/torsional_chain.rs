@@ -27,6 +27,7 @@ use crate::compliance::MeshForceModel;
 use crate::error::{Error, Result};
 use crate::params::Params;
 use nalgebra::Complex;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The static mesh over one period of its excitation (`cycles` mesh cycles), sampled at equal
 /// steps of time from the start.
@@ -56,7 +57,9 @@ impl ChainExcitation {
 
 /// The excitation at pinion speed `speed` [rad/s]: `n` static solutions per mesh cycle over
 /// `cycles` mesh cycles (its period, [`super::steady_state::error_period_cycles`]) from the
-/// solved start position `start` (each warm-started from the previous one).
+/// solved start position `start` (each warm-started from the previous one). A set `cancel`
+/// stops it between two solutions with [`Error::Cancelled`] (a period of 200 mesh cycles takes
+/// 3200 solutions, about 0.2 s).
 pub fn static_excitation(
     model: &dyn MeshForceModel,
     params: &Params,
@@ -64,6 +67,7 @@ pub fn static_excitation(
     speed: f64,
     start: &StaticSolution,
     (n, cycles): (usize, usize),
+    cancel: &AtomicBool,
 ) -> Result<ChainExcitation> {
     let zp = f64::from(params.pinion.teeth);
     let ratio = zp / f64::from(params.gear.teeth);
@@ -78,6 +82,9 @@ pub fn static_excitation(
     };
     let mut previous = start.clone();
     for i in 0..samples {
+        if cancel.load(Ordering::Relaxed) {
+            return Err(Error::Cancelled { steps: 0 });
+        }
         let angle = start.pinion_angle + pitch * i as f64 / n as f64;
         let sol = static_equilibrium(model, params, angle, settings, Some(&previous))?;
         excitation.pinion_torque.push(sol.pinion_torque);

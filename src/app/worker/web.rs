@@ -415,11 +415,11 @@ fn serve_sweep(state: &mut WorkerState, req: &RunRequest, settings: &SweepSettin
         Ok(s) => s,
         Err(e) => return post(&FromWorker::SweepFailed(e.to_string())),
     };
-    let statics = match sweep_statics(model.as_ref(), &req.params, settings) {
+    let never = AtomicBool::new(false);
+    let statics = match sweep_statics(model.as_ref(), &req.params, settings, &never) {
         Ok(s) => s,
         Err(e) => return post(&FromWorker::SweepFailed(e.to_string())),
     };
-    let never = AtomicBool::new(false);
     let mut previous: Option<SteadyState> = None;
     for (i, &rpm) in speeds.iter().enumerate() {
         let start = sweep_start(i, previous.as_ref());
