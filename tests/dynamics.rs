@@ -251,13 +251,24 @@ fn every_pair_entering_the_mesh_is_held_before_its_entry_on_the_piece_up_to_it()
 /// changes of surfaces.
 fn switched_linear_run(cycles: u32, steps: u32) -> (u64, u64, u64) {
     let params = Params::default();
+    switched_linear_run_with(&params, DynamicsOptions::default(), cycles, steps)
+}
+
+/// [`switched_linear_run`] of `params`, with `options` but for the drive.
+fn switched_linear_run_with(
+    params: &Params,
+    options: DynamicsOptions,
+    cycles: u32,
+    steps: u32,
+) -> (u64, u64, u64) {
+    let params = *params;
     let model = LinearMesh::new(&params, K).unwrap();
     let w = 2000.0 * TAU / 60.0;
     let st = static_equilibrium(&model, &params, 0.0, &StaticSettings::default(), None).unwrap();
     let mut y = st.to_state(&params, w);
     let options = DynamicsOptions {
         input: InputDrive::ConstantSpeed { speed_rad_s: w },
-        ..DynamicsOptions::default()
+        ..options
     };
     let mut stepper = SwitchedRk4::new(GearTrain::new(&model, &params, options).unwrap());
     let mesh_period = TAU / (w * f64::from(params.pinion.teeth));
@@ -283,6 +294,34 @@ fn every_loaded_pair_passing_between_a_rounding_and_its_involute_is_stepped_acro
     assert!(
         changes.abs_diff(2 * cycles as u64) <= 1,
         "{changes} changes of surfaces over {cycles} mesh cycles"
+    );
+}
+
+#[test]
+fn without_friction_no_step_stops_at_the_friction_bands_edges() {
+    // With μ = 0 a sliding velocity crossing the band |Δv_f| ≤ v_ε changes no force: the
+    // switches are those of a band so wide (1 km/s) that no sliding leaves it. With μ = 0.05
+    // the band's edges are switches, located (one pair passes the pitch point per cycle).
+    let cycles = 6;
+    let switches = |mu: f64, band: f64| {
+        let mut params = Params::default();
+        params.mesh.friction_coefficient = mu;
+        let options = DynamicsOptions {
+            friction_velocity_scale: band,
+            ..DynamicsOptions::default()
+        };
+        switched_linear_run_with(&params, options, cycles, 100).0
+    };
+    let (narrow, wide) = (switches(0.0, 0.01), switches(0.0, 1e3));
+    assert_eq!(
+        narrow, wide,
+        "μ = 0: {narrow} switches, {wide} without band edges"
+    );
+    let (narrow, wide) = (switches(0.05, 0.01), switches(0.05, 1e3));
+    eprintln!("μ = 0.05: {narrow} switches, {wide} without band edges over {cycles} cycles");
+    assert!(
+        narrow >= wide + 2 * cycles as u64,
+        "μ = 0.05: {narrow} against {wide}"
     );
 }
 

@@ -4,7 +4,8 @@
 //! - at a pair's **entry** its normal force N = max(0, F + d Δv_n) jumps from 0 to d Δv_n, the
 //!   mesh damping of the approach ([`super`]'s modelling decisions);
 //! - at its **exit** N meets 0 with a kink;
-//! - the regularised **friction** μ N clamp(Δv_f/v_ε, −1, 1) bends at Δv_f = ±v_ε, and at speed
+//! - the regularised **friction** μ N clamp(Δv_f/v_ε, −1, 1) bends at Δv_f = ±v_ε (with μ > 0;
+//!   without friction the band switches nothing and is not read), and at speed
 //!   the sliding velocity sweeps through that band within a fraction of a step, so that to the
 //!   step it is a jump of 2 μ N;
 //! - where a loaded pair's contact passes between an involute and a **tip rounding** (at the
@@ -90,9 +91,10 @@ fn pair_key(&(p, g, back, _, _): &(i32, i32, bool, u8, i8)) -> (i32, i32, bool) 
 }
 
 impl Regime {
-    /// Reads the regime of `forces` with the friction velocity scale v_ε = `scale` [m/s]
-    /// (reuses its buffer: no allocation once it has grown).
-    pub fn read(&mut self, forces: &Forces, scale: f64) {
+    /// Reads the regime of `forces` with the friction band's half-width v_ε = `band` [m/s], or
+    /// `None` without friction (μ = 0: then a sliding velocity switches nothing, and every
+    /// friction side reads 0). Reuses its buffer: no allocation once it has grown.
+    pub fn read(&mut self, forces: &Forces, band: Option<f64>) {
         self.loaded.clear();
         self.loaded.extend(
             forces
@@ -105,7 +107,7 @@ impl Regime {
                         c.contact.gear_tooth,
                         c.back_flank,
                         c.contact.kind as u8,
-                        friction_side(c.sliding_velocity, scale),
+                        band.map_or(0, |v| friction_side(c.sliding_velocity, v)),
                     )
                 }),
         );
@@ -184,6 +186,8 @@ pub struct SwitchedRk4<'a> {
     /// The contacts at `start` (the guide's values there, [`Self::locate`]).
     start_contacts: Vec<ContactForce>,
     guide_constants: GuideConstants,
+    /// The friction band's half-width v_ε [m/s], or `None` where μ = 0 ([`Regime::read`]).
+    band: Option<f64>,
     switches: u64,
     /// Located switches at which pairs entered and were held before their entry.
     entries: u64,
@@ -201,6 +205,8 @@ impl<'a> SwitchedRk4<'a> {
         let end = |profile: &crate::geometry::ToothProfile, profiled: bool| {
             (!profiled).then(|| profile.flank_limits().involute_end)
         };
+        let band = (train.params().mesh.friction_coefficient != 0.0)
+            .then_some(train.options().friction_velocity_scale);
         let guide_constants = GuideConstants {
             involute_ends: [
                 end(kin.pinion_profile(), profiled[0]),
@@ -220,6 +226,7 @@ impl<'a> SwitchedRk4<'a> {
             entering: Vec::new(),
             start_contacts: Vec::new(),
             guide_constants,
+            band,
             switches: 0,
             entries: 0,
             surface_changes: 0,
@@ -269,8 +276,8 @@ impl<'a> SwitchedRk4<'a> {
             self.evaluate_start(t, y)?;
         }
         observe(self.train.forces());
-        let scale = self.train.options().friction_velocity_scale;
-        self.read_start(scale);
+        let band = self.band;
+        self.read_start(band);
         // Time of `y` from t, and what is left of the step.
         let (mut done, mut left) = (0.0, dt);
         for switch in 0..=MAX_SWITCHES_PER_STEP {
@@ -278,12 +285,12 @@ impl<'a> SwitchedRk4<'a> {
             self.rk.step_from(&mut self.train, t + done, left, y, &k0)?;
             self.evaluate_start(t + dt, y)?;
             self.evaluations += 3;
-            self.regime_end.read(self.train.forces(), scale);
+            self.regime_end.read(self.train.forces(), band);
             if self.regime_end == self.regime_start || switch == MAX_SWITCHES_PER_STEP {
                 break;
             }
             let (y1, k1) = (*y, self.k1);
-            let (s_lo, s) = self.locate(t + done, left, [&y0, &k0, &y1, &k1], scale)?;
+            let (s_lo, s) = self.locate(t + done, left, [&y0, &k0, &y1, &k1], band)?;
             if s >= 1.0 {
                 // The switch lies within the last bisection bracket of the step.
                 self.evaluate_start(t + dt, y)?;
@@ -304,7 +311,7 @@ impl<'a> SwitchedRk4<'a> {
                 self.continued_piece(t + done, piece, y, &k0)?;
             }
             self.evaluate_start(t + done + piece, y)?;
-            self.read_start(scale);
+            self.read_start(band);
             self.switches += 1;
             done += piece;
             left -= piece;
@@ -354,8 +361,8 @@ impl<'a> SwitchedRk4<'a> {
 
     /// Reads the regime of the train's forces, and keeps their contacts, as those of the start
     /// of the (rest of the) step.
-    fn read_start(&mut self, scale: f64) {
-        self.regime_start.read(self.train.forces(), scale);
+    fn read_start(&mut self, band: Option<f64>) {
+        self.regime_start.read(self.train.forces(), band);
         self.start_contacts
             .clone_from(&self.train.forces().contacts);
     }
@@ -380,7 +387,7 @@ impl<'a> SwitchedRk4<'a> {
         t_a: f64,
         h: f64,
         [y0, k0, y1, k1]: [&State; 4],
-        scale: f64,
+        band: Option<f64>,
     ) -> Result<(f64, f64)> {
         self.regime_after.clone_from(&self.regime_end);
         let (mut lo, mut hi) = (0.0f64, 1.0f64);
@@ -409,7 +416,7 @@ impl<'a> SwitchedRk4<'a> {
             let y_trial = hermite(y0, k0, y1, k1, h, trial);
             self.train.evaluate(t_a + trial * h, &y_trial)?;
             self.evaluations += 1;
-            self.regime_end.read(self.train.forces(), scale);
+            self.regime_end.read(self.train.forces(), band);
             let past = self.regime_end != self.regime_start;
             if past {
                 hi = trial;
