@@ -24,7 +24,8 @@
 //! differ, the first switch is located on the step's cubic Hermite interpolant (to a bracket of
 //! 2^−[`ENTRY_BISECTIONS`] of the step for a jump, 2^−[`KINK_BISECTIONS`] for a kink: where one
 //! pair switches, in a few evaluations guided by a quantity that crosses zero there, [`guide`];
-//! else by bisection), the step is redone up to the switch and continued from there, until the rest of the step holds no switch. The piece up to
+//! else by bisection), the step is redone up to the switch and continued from there, until the
+//! rest of the step holds no switch. The piece up to
 //! an entry ends just past it, so its last stage would see the damping jump (an error of a sixth
 //! of the piece times the jump, as large as the unsplit step's): the entering pairs are held
 //! before their entry for that piece ([`GearTrain::continue_before_entry`]), the smooth
@@ -50,10 +51,11 @@ use crate::error::Result;
 use guide::{next_trial, Guide, GuideConstants, Samples};
 
 /// Bisections that locate an entry inside a step: to 2^−12 ≈ 2.4e-4 of the step (3.7 ns at
-/// 15 µs; the guided search of [`guide`] ends in a bracket as narrow). Between the entry and the located point the entering pair is held before its entry,
-/// so the error is the damping jump times that distance, and the located time moves with the
-/// state in steps fine enough to leave no cycle-to-cycle jitter a steady-state criterion of 1e-3
-/// would see (with 8 bisections for every switch and no continuation, the paper sweep's strict
+/// 15 µs; the guided search of [`guide`] ends in a bracket as narrow). Between the entry and
+/// the located point the entering pair is held before its entry, so the error is the damping
+/// jump times that distance, and the located time moves with the state in steps fine enough
+/// to leave no cycle-to-cycle jitter a steady-state criterion of 1e-3 would see (with 8
+/// bisections for every switch and no continuation, the paper sweep's strict
 /// reference run needed twice the cycles).
 pub const ENTRY_BISECTIONS: usize = 12;
 
@@ -82,11 +84,15 @@ fn friction_side(sliding_velocity: f64, scale: f64) -> i8 {
 /// in a fixed order. Within one regime the right-hand side is smooth.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct Regime {
-    loaded: Vec<(i32, i32, bool, u8, i8)>,
+    loaded: Vec<Loaded>,
 }
 
+/// A loaded pair in a [`Regime`]: pinion tooth, gear tooth, back flank, contact kind, friction
+/// side.
+type Loaded = (i32, i32, bool, u8, i8);
+
 /// A loaded pair's key in a [`Regime`]: its teeth and flank.
-fn pair_key(&(p, g, back, _, _): &(i32, i32, bool, u8, i8)) -> (i32, i32, bool) {
+fn pair_key(&(p, g, back, _, _): &Loaded) -> (i32, i32, bool) {
     (p, g, back)
 }
 
@@ -186,8 +192,6 @@ pub struct SwitchedRk4<'a> {
     /// The contacts at `start` (the guide's values there, [`Self::locate`]).
     start_contacts: Vec<ContactForce>,
     guide_constants: GuideConstants,
-    /// The friction band's half-width v_ε [m/s], or `None` where μ = 0 ([`Regime::read`]).
-    band: Option<f64>,
     switches: u64,
     /// Located switches at which pairs entered and were held before their entry.
     entries: u64,
@@ -213,7 +217,7 @@ impl<'a> SwitchedRk4<'a> {
                 end(kin.gear_profile(), profiled[1]),
             ],
             damping: train.params().mesh.damping,
-            band: train.options().friction_velocity_scale,
+            band,
         };
         Self {
             train,
@@ -226,7 +230,6 @@ impl<'a> SwitchedRk4<'a> {
             entering: Vec::new(),
             start_contacts: Vec::new(),
             guide_constants,
-            band,
             switches: 0,
             entries: 0,
             surface_changes: 0,
@@ -276,8 +279,8 @@ impl<'a> SwitchedRk4<'a> {
             self.evaluate_start(t, y)?;
         }
         observe(self.train.forces());
-        let band = self.band;
-        self.read_start(band);
+        let band = self.guide_constants.band;
+        self.read_start();
         // Time of `y` from t, and what is left of the step.
         let (mut done, mut left) = (0.0, dt);
         for switch in 0..=MAX_SWITCHES_PER_STEP {
@@ -290,7 +293,7 @@ impl<'a> SwitchedRk4<'a> {
                 break;
             }
             let (y1, k1) = (*y, self.k1);
-            let (s_lo, s) = self.locate(t + done, left, [&y0, &k0, &y1, &k1], band)?;
+            let (s_lo, s) = self.locate(t + done, left, [&y0, &k0, &y1, &k1])?;
             if s >= 1.0 {
                 // The switch lies within the last bisection bracket of the step.
                 self.evaluate_start(t + dt, y)?;
@@ -311,7 +314,7 @@ impl<'a> SwitchedRk4<'a> {
                 self.continued_piece(t + done, piece, y, &k0)?;
             }
             self.evaluate_start(t + done + piece, y)?;
-            self.read_start(band);
+            self.read_start();
             self.switches += 1;
             done += piece;
             left -= piece;
@@ -361,8 +364,9 @@ impl<'a> SwitchedRk4<'a> {
 
     /// Reads the regime of the train's forces, and keeps their contacts, as those of the start
     /// of the (rest of the) step.
-    fn read_start(&mut self, band: Option<f64>) {
-        self.regime_start.read(self.train.forces(), band);
+    fn read_start(&mut self) {
+        self.regime_start
+            .read(self.train.forces(), self.guide_constants.band);
         self.start_contacts
             .clone_from(&self.train.forces().contacts);
     }
@@ -382,13 +386,8 @@ impl<'a> SwitchedRk4<'a> {
     /// ([`Regime::has_jump_in`]). That regime is left in `regime_after`. The points are those
     /// of a bisection, or where one pair's switch is ahead ([`guide`]), a little past the zero
     /// of its indicator; each narrows the bracket by the regime it finds there.
-    fn locate(
-        &mut self,
-        t_a: f64,
-        h: f64,
-        [y0, k0, y1, k1]: [&State; 4],
-        band: Option<f64>,
-    ) -> Result<(f64, f64)> {
+    fn locate(&mut self, t_a: f64, h: f64, [y0, k0, y1, k1]: [&State; 4]) -> Result<(f64, f64)> {
+        let band = self.guide_constants.band;
         self.regime_after.clone_from(&self.regime_end);
         let (mut lo, mut hi) = (0.0f64, 1.0f64);
         let mut guide =

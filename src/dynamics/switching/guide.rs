@@ -14,7 +14,7 @@
 //! halve the bracket). A relieved flank's change of surfaces has no such quantity among the
 //! forces (its contact jumps from the relieved involute onto the rounding) and is bisected.
 
-use super::Regime;
+use super::{pair_key, Loaded, Regime};
 use crate::contact::ContactKind;
 use crate::dynamics::equations::ContactForce;
 
@@ -47,32 +47,31 @@ pub(super) struct Guide {
 /// What a guide needs of the train: the flank coordinates where the pinion's and the gear's
 /// involutes end [m] (none for a flank with a profile modification: there the contact jumps
 /// from the relieved involute onto the rounding, so its flank coordinate does not pass through
-/// the end), the mesh damping d [N s/m] and the friction band's half-width v_ε [m/s].
+/// the end), the mesh damping d [N s/m] and the friction band's half-width v_ε [m/s] (none
+/// without friction: then no friction side is read, [`Regime::read`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct GuideConstants {
     pub involute_ends: [Option<f64>; 2],
     pub damping: f64,
-    pub band: f64,
+    pub band: Option<f64>,
 }
-
-type Loaded = (i32, i32, bool, u8, i8);
 
 impl Guide {
     /// The guide between `before` and `after` where exactly one pair differs (it enters, it
     /// exits, its surfaces or its friction side change); `None` otherwise.
     pub(super) fn between(before: &Regime, after: &Regime, k: GuideConstants) -> Option<Self> {
         let find = |r: &Regime, key: (i32, i32, bool)| {
-            r.loaded.iter().find(|l| (l.0, l.1, l.2) == key).copied()
+            r.loaded.iter().find(|l| pair_key(l) == key).copied()
         };
         let mut changed = before
             .loaded
             .iter()
-            .map(|b| (Some(*b), find(after, (b.0, b.1, b.2))))
+            .map(|b| (Some(*b), find(after, pair_key(b))))
             .chain(
                 after
                     .loaded
                     .iter()
-                    .filter(|a| find(before, (a.0, a.1, a.2)).is_none())
+                    .filter(|a| find(before, pair_key(a)).is_none())
                     .map(|a| (None, Some(*a))),
             )
             .filter(|(b, a)| b != a);
@@ -84,7 +83,7 @@ impl Guide {
             (None, Some(_)) => Indicator::Entry,
             (Some(_), None) => Indicator::Exit { damping: k.damping },
             (Some(b), Some(a)) if b.3 != a.3 => surface_change(b, a, k.involute_ends)?,
-            (Some(b), Some(a)) => band_edge(b.4, a.4, k.band),
+            (Some(b), Some(a)) => band_edge(b.4, a.4, k.band?),
             (None, None) => return None,
         };
         let key = one.0.or(one.1)?;
@@ -256,7 +255,7 @@ mod tests {
     const K: GuideConstants = GuideConstants {
         involute_ends: [Some(0.02), Some(0.03)],
         damping: 100.0,
-        band: 0.01,
+        band: Some(0.01),
     };
 
     #[test]
