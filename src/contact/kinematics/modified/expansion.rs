@@ -86,6 +86,31 @@ impl Point {
     }
 }
 
+impl Point {
+    /// [`Expansion::at`] at x + t from this point at x, with the removals' jets carried along
+    /// their piece instead of evaluated afresh: exact where no break lies between (each piece
+    /// of a relief is a polynomial of degree two in the roll length, [`super::FlankModifier`]).
+    fn moved(self, e: &Expansion, x: f64, t: f64) -> Point {
+        let to = x + t;
+        let rho_b = e.rho_b(to);
+        let db = rho_b - self.rho_b;
+        let [sa, sb] = self.slopes;
+        let [ca, cb] = self.curvatures;
+        let (a0, a1) = (self.removals[0] + t * (sa + 0.5 * t * ca), sa + t * ca);
+        let (b0, b1) = (self.removals[1] + db * (sb + 0.5 * db * cb), sb + db * cb);
+        let rate = e.rate_b(to);
+        Point {
+            value: to * to * (e.d3 * to * (1.0 / 6.0) - 0.5 * e.kappa) - a0 - b0,
+            d1: to * (0.5 * e.d3 * to - e.kappa) - a1 - b1 * rate,
+            d2: e.d3 * to - e.kappa - ca - cb * rate * rate - b1 * (e.r2 + e.r3 * to),
+            rho_b,
+            removals: [a0, b0],
+            slopes: [a1, b1],
+            curvatures: [ca, cb],
+        }
+    }
+}
+
 impl<'a, 'b> Expansion<'a, 'b> {
     /// The coefficients at the anchor: A's modified point at distance `h` along its normal from
     /// its base tangent point, `l0` from B's, A's removal slope `da1` there.
@@ -268,7 +293,7 @@ pub(super) fn expanded(
                     best = Some((target, p.advanced(&e, x, t)));
                     break;
                 }
-                (x, p) = (target, e.at(target));
+                (x, p) = (target, p.moved(&e, x, t));
             }
             Crossing::Undecided => return None,
             Crossing::Break(b) => {
@@ -345,7 +370,7 @@ mod tests {
     use crate::params::Params;
 
     #[test]
-    fn the_expansion_follows_the_exact_local_depth_to_fourth_order() {
+    fn the_expansion_follows_the_exact_local_depth_to_fourth_order_and_its_steps_the_fresh_jets() {
         let relief = |amount: f64, length: f64| Relief {
             amount,
             roll_length: length,
@@ -357,7 +382,7 @@ mod tests {
         let kin = MeshKinematics::new(&GearPair::new(&params)).unwrap();
         let m = kin.modified.as_deref().unwrap();
         let c = centres(&kin, &BearingDeflection::default()).unwrap();
-        let mut checked = 0;
+        let (mut checked, mut moved_checked) = (0, 0);
         for rho_p in [7e-3, 9e-3, 15e-3, 22e-3, 26e-3, 29e-3] {
             let rho_g = c.length - rho_p + 5e-6;
             let ideal = c.involute_contact(&kin.p, &kin.g, rho_p, rho_g);
@@ -393,6 +418,21 @@ mod tests {
             let l0 = rho_g - ideal.overlap + da0 + fa.offset;
             let e = Expansion::new(&fa, &fb, [rho_p, rho_g], h, l0, da1);
             let base = ideal.overlap - fa.offset - fb.offset;
+            // The Newton steps carry the removals' jets along their piece: the same point
+            // as evaluated afresh, to rounding, where no break lies between.
+            for (x, t) in [(0.0, 1.2e-4), (0.0, -8e-5), (5e-5, -2e-6), (-1e-4, 3e-5)] {
+                if !matches!(e.crossing(x, x + t), Crossing::None) {
+                    continue;
+                }
+                let (moved, fresh) = (e.at(x).moved(&e, x, t), e.at(x + t));
+                let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-12 * scale;
+                assert!(close(moved.value, fresh.value, 1e-5), "{x} {t}");
+                assert!(close(moved.d1, fresh.d1, 1.0) && close(moved.d2, fresh.d2, 1e3));
+                assert!(close(moved.removals[0], fresh.removals[0], 1e-5));
+                assert!(close(moved.removals[1], fresh.removals[1], 1e-5));
+                assert_eq!(moved.rho_b, fresh.rho_b);
+                moved_checked += 1;
+            }
             for x in [-3e-4, -1e-4, -3e-5, 0.0, 3e-5, 1e-4, 3e-4] {
                 let exact = local.eval(rho_p + x).unwrap();
                 let model = e.at(x);
@@ -415,5 +455,6 @@ mod tests {
             }
         }
         assert!(checked >= 30, "{checked}");
+        assert!(moved_checked >= 12, "{moved_checked}");
     }
 }
