@@ -557,15 +557,58 @@ fn search(
     gamma_gear: f64,
     deflection: &BearingDeflection,
     window: CandidateWindow,
-    mut emit: impl FnMut(&Centres, Teeth, Geometric),
+    emit: impl FnMut(&Centres, Teeth, Geometric),
 ) {
     let margin = window.margin;
     if !(gamma_pinion.is_finite() && gamma_gear.is_finite() && margin.is_finite()) {
         return;
     }
-    if let Some(m) = kin.modified.as_deref() {
+    let Some(m) = kin.modified.as_deref() else {
+        let unmodified = |_: &Centres, _: [f64; 2], _: Option<TipOf>, geo: Geometric| Some(geo);
+        return search_placed(
+            kin,
+            gamma_pinion,
+            gamma_gear,
+            deflection,
+            window,
+            unmodified,
+            emit,
+        );
+    };
+    if window.deepest_only || window.involute_bound || !m.placed_as_unmodified() {
         return modified::search(kin, m, gamma_pinion, gamma_gear, deflection, window, emit);
     }
+    // Teeth where the unmodified search places them, no removal below zero
+    // ([`modified::Modified::placed_as_unmodified`]): its candidates within the margin, each
+    // pair's modified contact.
+    let refined = |c: &Centres, angles: [f64; 2], tip: Option<TipOf>, geo: Geometric| {
+        modified::modified_contact(kin, m, c, angles, [0.0; 2], tip, &geo, window)
+    };
+    search_placed(
+        kin,
+        gamma_pinion,
+        gamma_gear,
+        deflection,
+        window,
+        refined,
+        emit,
+    );
+}
+
+/// [`search`] over the teeth placed by the gears' angles alone: `contact` turns each
+/// candidate's unmodified contact (within the margin) into the one handed on, given the line of
+/// centres, the teeth's world angles (pinion, gear) and the rounding in contact, if any.
+#[inline(always)]
+fn search_placed(
+    kin: &MeshKinematics,
+    gamma_pinion: f64,
+    gamma_gear: f64,
+    deflection: &BearingDeflection,
+    window: CandidateWindow,
+    contact: impl Fn(&Centres, [f64; 2], Option<TipOf>, Geometric) -> Option<Geometric>,
+    mut emit: impl FnMut(&Centres, Teeth, Geometric),
+) {
+    let margin = window.margin;
     let Some(c) = centres(kin, deflection) else {
         return;
     };
@@ -625,19 +668,26 @@ fn search(
                 }
                 _ => {}
             }
-            let contact = if rho_p > p.rho_end {
-                tip_contact(kin, &c, TipOf::Pinion, ang_p(kl), rho_g)
+            let (unmodified, tip) = if rho_p > p.rho_end {
+                let geo = tip_contact(kin, &c, TipOf::Pinion, ang_p(kl), rho_g);
+                (geo, Some(TipOf::Pinion))
             } else if rho_g > g.rho_end {
-                tip_contact(kin, &c, TipOf::Gear, ang_g(jl), rho_p)
+                (
+                    tip_contact(kin, &c, TipOf::Gear, ang_g(jl), rho_p),
+                    Some(TipOf::Gear),
+                )
             } else if rho_p >= p.rho_form && rho_g >= g.rho_form {
-                Some(c.involute_contact(p, g, rho_p, rho_g))
+                (Some(c.involute_contact(p, g, rho_p, rho_g)), None)
             } else {
-                None
+                (None, None)
             };
-            let Some(geo) = contact else { continue };
+            let Some(geo) = unmodified else { continue };
             if geo.overlap.is_nan() || geo.overlap <= -margin {
                 continue;
             }
+            let Some(geo) = contact(&c, [ang_p(kl), ang_g(jl)], tip, geo) else {
+                continue;
+            };
             deepest = deepest.max(geo.overlap);
             emit(&c, (p.physical(kl, np), g.physical(jl, ng)), geo);
         }
@@ -1103,5 +1153,80 @@ mod tests {
             "{compared} contacts, {tips} tips"
         );
         assert!(missed_by_too_narrow > 100, "{missed_by_too_narrow}");
+    }
+    #[test]
+    fn reliefs_on_teeth_placed_as_unmodified_give_the_general_modified_search_s_contacts() {
+        // Without pitch deviations, flank offsets or an eccentricity, find_contacts takes the
+        // unmodified search's candidates and refines each pair; the modified search places
+        // every tooth itself. Tip and root reliefs (linear on one gear, parabolic on the
+        // other) over two mesh cycles, gear lags from separated teeth to deep overlap and
+        // three deflections give the same contacts, bit for bit, many of them moved by the
+        // reliefs.
+        use crate::geometry::modification::{Relief, ReliefShape};
+        let mut params = Params::default();
+        for (m, shape) in [
+            (&mut params.pinion.modification, ReliefShape::Linear),
+            (&mut params.gear.modification, ReliefShape::Parabolic),
+        ] {
+            m.tip_relief = Relief {
+                amount: 25e-6,
+                roll_length: 7e-3,
+                shape,
+            };
+            m.root_relief = Relief {
+                amount: 6e-6,
+                roll_length: 2e-3,
+                shape,
+            };
+        }
+        let kin = MeshKinematics::new(&GearPair::new(&params)).unwrap();
+        let m = kin.modified.as_deref().unwrap();
+        assert!(m.placed_as_unmodified());
+        let pitch = kin.p.pitch_angle;
+        let g_g = kin.g.base;
+        let window = CandidateWindow::near_the_flanks(1e-6);
+        let (mut compared, mut moved, mut tips) = (0usize, 0usize, 0usize);
+        for i in 0..1500 {
+            let gamma_p = -pitch + 2.0 * pitch * f64::from(i) / 1500.0;
+            for lag in [-2e-4, -2e-5, 0.0, 1e-5, 5e-5, 2e-4] {
+                let gamma_g = kin.rigid_gear_angle(gamma_p) + lag / g_g;
+                for d in &test_deflections(5e-4) {
+                    let mut general = Vec::new();
+                    modified::search(&kin, m, gamma_p, gamma_g, d, window, |c, teeth, geo| {
+                        general.push(contact(c, teeth, &geo))
+                    });
+                    let mut found = Vec::new();
+                    find_contacts(&kin, gamma_p, gamma_g, d, 1e-6, &mut found);
+                    assert_eq!(found, general, "Γ_p = {gamma_p}, lag {lag} m, {d:?}");
+                    let mut ideal = Vec::new();
+                    let unmodified = |_: &Centres, _: [f64; 2], _: Option<TipOf>, g| Some(g);
+                    search_placed(&kin, gamma_p, gamma_g, d, window, unmodified, |c, t, g| {
+                        ideal.push(contact(c, t, &g))
+                    });
+                    moved += found
+                        .iter()
+                        .filter(|f| {
+                            let same = |c: &&Contact| {
+                                (c.pinion_tooth, c.gear_tooth) == (f.pinion_tooth, f.gear_tooth)
+                            };
+                            ideal
+                                .iter()
+                                .find(same)
+                                .is_some_and(|c| c.overlap - f.overlap > 1e-7)
+                        })
+                        .count();
+                    compared += found.len();
+                    tips += found
+                        .iter()
+                        .filter(|c| c.kind != ContactKind::InvoluteInvolute)
+                        .count();
+                }
+            }
+        }
+        eprintln!("{compared} contacts, {moved} moved by the reliefs, {tips} tips");
+        assert!(
+            compared > 5_000 && moved > 1_000 && tips > 300,
+            "{compared} contacts, {moved} moved by the reliefs, {tips} tips"
+        );
     }
 }

@@ -77,6 +77,18 @@ pub(super) struct Modified {
 }
 
 impl Modified {
+    /// Whether every tooth sits where the unmodified search places it (no pitch deviation,
+    /// flank offset or eccentricity) and no removal is negative: then every pair's modified
+    /// overlap is at most its unmodified one, and the unmodified search's candidates within
+    /// a margin hold every modified contact within it.
+    pub fn placed_as_unmodified(&self) -> bool {
+        !self.per_tooth
+            && self.p.modification.eccentricity == 0.0
+            && self.g.modification.eccentricity == 0.0
+            && self.min_removal[0] >= 0.0
+            && self.min_removal[1] >= 0.0
+    }
+
     pub fn new(kin: &MeshKinematics) -> Self {
         let pair = kin.pair;
         let build = |member: Member| {
@@ -119,7 +131,10 @@ impl Modified {
     }
 }
 
-/// [`super::search`] on the modified flanks (see the module docs).
+/// [`super::search`] on the modified flanks (see the module docs), placing every tooth by its
+/// pitch deviation and its ring's eccentricity. Where no tooth is moved
+/// ([`Modified::placed_as_unmodified`]) the unmodified search's candidates are refined instead
+/// ([`modified_contact`]), the same contacts without this enumeration's per-tooth work.
 pub(super) fn search(
     kin: &MeshKinematics,
     m: &Modified,
@@ -158,7 +173,6 @@ pub(super) fn search(
     let rho_hi = p.rho_tip + padding;
     let k_lo = ceil((rho_lo - base_p) * p.inv_base_pitch) as i64;
     let k_hi = floor((rho_hi - base_p) * p.inv_base_pitch) as i64;
-    let profiled = m.p.profile_range + m.g.profile_range > 0.0;
     // The candidate pair kl: its teeth, flank angles and offsets, its ideal contact and the
     // bound on its modified overlap (none where it has no point on both flanks).
     // The pair kl as placed: its gear tooth's local index, physical teeth, both teeth's turns
@@ -216,22 +230,8 @@ pub(super) fn search(
         })
     };
     // Its modified contact, if within the margin.
-    let modified = |k: &Candidate| -> Option<Geometric> {
-        let geo = if profiled {
-            let a = match k.tip {
-                Some(TipOf::Gear) => Member::Gear,
-                _ => Member::Pinion,
-            };
-            let angles = match a {
-                Member::Pinion => k.angles,
-                Member::Gear => [k.angles[1], k.angles[0]],
-            };
-            refine(kin, m, &c, a, angles, k.offsets, &k.ideal, window.method)
-        } else {
-            Some(offset_only(&k.ideal, k.offsets))
-        }?;
-        (!geo.overlap.is_nan() && geo.overlap > -margin).then_some(geo)
-    };
+    let modified =
+        |k: &Candidate| modified_contact(kin, m, &c, k.angles, k.offsets, k.tip, &k.ideal, window);
     if window.involute_bound {
         // No modified overlap of a pair exceeds its involute one less the smallest removals.
         let minimum = m.min_removal[0] + m.min_removal[1];
@@ -292,6 +292,38 @@ pub(super) fn search(
             emit(&c, physical(k.local.0, k.local.1), geo);
         }
     }
+}
+
+/// The modified contact of a candidate pair whose teeth lie at the world angles `angles`
+/// (pinion, gear; pitch deviations included) with flank offsets `offsets`, from its
+/// unmodified contact `ideal` (on the tip rounding of `tip`, if any), if within `window`'s
+/// margin.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub(super) fn modified_contact(
+    kin: &MeshKinematics,
+    m: &Modified,
+    c: &Centres,
+    angles: [f64; 2],
+    offsets: [f64; 2],
+    tip: Option<TipOf>,
+    ideal: &Geometric,
+    window: CandidateWindow,
+) -> Option<Geometric> {
+    let geo = if m.p.profile_range + m.g.profile_range > 0.0 {
+        let a = match tip {
+            Some(TipOf::Gear) => Member::Gear,
+            _ => Member::Pinion,
+        };
+        let angles = match a {
+            Member::Pinion => angles,
+            Member::Gear => [angles[1], angles[0]],
+        };
+        refine(kin, m, c, a, angles, offsets, ideal, window.method)
+    } else {
+        Some(offset_only(ideal, offsets))
+    }?;
+    (!geo.overlap.is_nan() && geo.overlap > -window.margin).then_some(geo)
 }
 
 /// The most candidate pairs [`search`] sorts by their bound when only the deepest contact is
