@@ -48,7 +48,7 @@ use super::equations::{ContactForce, Forces, GearTrain};
 use super::integrator::Rk4;
 use super::state::{State, STATE_LEN};
 use crate::error::Result;
-use guide::{next_trial, Guide, GuideConstants, Samples};
+use guide::{next_trial, Guide, GuideConstants, JumpWatch, Samples};
 
 /// Bisections that locate an entry inside a step: to 2^−12 ≈ 2.4e-4 of the step (3.7 ns at
 /// 15 µs; the guided search of [`guide`] ends in a bracket as narrow). Between the entry and
@@ -206,16 +206,18 @@ impl<'a> SwitchedRk4<'a> {
         let profiled = kin.modifiers().map_or([false; 2], |(p, g)| {
             [p.profile_range > 0.0, g.profile_range > 0.0]
         });
-        let end = |profile: &crate::geometry::ToothProfile, profiled: bool| {
-            (!profiled).then(|| profile.flank_limits().involute_end)
+        // Onto the rounding and off it, the involute's end; learned on a profiled flank.
+        let ends = |profile: &crate::geometry::ToothProfile, profiled: bool| {
+            [(!profiled).then(|| profile.flank_limits().involute_end); 2]
         };
         let band = (train.params().mesh.friction_coefficient != 0.0)
             .then_some(train.options().friction_velocity_scale);
         let guide_constants = GuideConstants {
-            involute_ends: [
-                end(kin.pinion_profile(), profiled[0]),
-                end(kin.gear_profile(), profiled[1]),
+            surface_ends: [
+                ends(kin.pinion_profile(), profiled[0]),
+                ends(kin.gear_profile(), profiled[1]),
             ],
+            profiled,
             damping: train.params().mesh.damping,
             band,
         };
@@ -394,8 +396,16 @@ impl<'a> SwitchedRk4<'a> {
             Guide::between(&self.regime_start, &self.regime_after, self.guide_constants);
         let mut samples = Samples::default();
         if let Some(g) = guide {
-            samples.push(0.0, g.value(&self.start_contacts), false);
-            samples.push(1.0, g.value(&self.train.forces().contacts), true);
+            samples.push(0.0, g.sample(&self.start_contacts, false), false);
+            samples.push(1.0, g.sample(&self.train.forces().contacts, true), true);
+        }
+        // A jump between a relieved involute and a rounding: where it lies, learned from the
+        // points on the involute's side to guide the next such jump.
+        let mut watch =
+            JumpWatch::between(&self.regime_start, &self.regime_after, self.guide_constants);
+        if let Some(w) = &mut watch {
+            w.record(0.0, &self.start_contacts, false);
+            w.record(1.0, &self.train.forces().contacts, true);
         }
         // Three points in a row that do not halve the bracket are followed by a midpoint, so
         // the search ends within four times the bisection's evaluations.
@@ -429,16 +439,33 @@ impl<'a> SwitchedRk4<'a> {
                     );
                     samples = Samples::default();
                     if let Some(g) = guide {
-                        samples.push(0.0, g.value(&self.start_contacts), false);
+                        samples.push(0.0, g.sample(&self.start_contacts, false), false);
+                    }
+                    watch = JumpWatch::between(
+                        &self.regime_start,
+                        &self.regime_after,
+                        self.guide_constants,
+                    );
+                    if let Some(w) = &mut watch {
+                        w.record(0.0, &self.start_contacts, false);
                     }
                 }
             } else {
                 lo = trial;
             }
             if let Some(g) = guide {
-                samples.push(trial, g.value(&self.train.forces().contacts), past);
+                samples.push(trial, g.sample(&self.train.forces().contacts, past), past);
+            }
+            if let Some(w) = &mut watch {
+                w.record(trial, &self.train.forces().contacts, past);
             }
             misses = if hi - lo > 0.5 * width { misses + 1 } else { 0 };
+        }
+        if let Some(w) = watch {
+            if let Some(flank) = w.learned(lo, hi) {
+                let [f, d] = w.at;
+                self.guide_constants.surface_ends[f][d] = Some(flank);
+            }
         }
         Ok((lo, hi))
     }

@@ -11,8 +11,12 @@
 //! cycle. The indicator only proposes where to evaluate; which side of the switch a point lies
 //! on is still decided by its regime, so the bracket is the bisection's, only narrowed faster
 //! ([`next_trial`] falls back to the midpoint wherever a guess is missing or the guesses do not
-//! halve the bracket). A relieved flank's change of surfaces has no such quantity among the
-//! forces (its contact jumps from the relieved involute onto the rounding) and is bisected.
+//! halve the bracket). On a relieved flank the contact jumps between the relieved involute and
+//! the rounding, short of the involute's end (~3.6 µm of flank coordinate for the tip-relief
+//! preset), where no quantity among the forces crosses zero; but it jumps at nearly the same
+//! flank coordinate in every mesh cycle, so the coordinate on the involute's side at the last
+//! located jump ([`Guide::learned_end`]) stands in for the end: the first jump of each kind is
+//! bisected, the later ones guided.
 
 use super::{pair_key, Loaded, Regime};
 use crate::contact::ContactKind;
@@ -42,16 +46,23 @@ pub(super) struct Guide {
     /// Pinion tooth, gear tooth, back flank.
     pair: (i32, i32, bool),
     indicator: Indicator,
+    /// For a jump on a profiled flank, the side of the change (true: past it) whose values
+    /// count: the involute's. The flank coordinate jumps there, so the other side's values lie
+    /// off the line that meets the learned end.
+    one_side: Option<bool>,
 }
 
-/// What a guide needs of the train: the flank coordinates where the pinion's and the gear's
-/// involutes end [m] (none for a flank with a profile modification: there the contact jumps
-/// from the relieved involute onto the rounding, so its flank coordinate does not pass through
-/// the end), the mesh damping d [N s/m] and the friction band's half-width v_ε [m/s] (none
-/// without friction: then no friction side is read, [`Regime::read`]).
+/// What a guide needs of the train: for the pinion's and the gear's flank [0, 1], onto their
+/// tip rounding and off it [0, 1], the flank coordinate where the contact leaves or reaches the
+/// involute [m] (its end; on a flank with a profile modification the coordinate on the
+/// involute's side at the last located jump, none before the first: [`Guide::learned_end`]),
+/// whether the flank carries a profile modification, the mesh damping d [N s/m] and the
+/// friction band's half-width v_ε [m/s] (none without friction: then no friction side is read,
+/// [`Regime::read`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct GuideConstants {
-    pub involute_ends: [Option<f64>; 2],
+    pub surface_ends: [[Option<f64>; 2]; 2],
+    pub profiled: [bool; 2],
     pub damping: f64,
     pub band: Option<f64>,
 }
@@ -82,15 +93,31 @@ impl Guide {
         let indicator = match one {
             (None, Some(_)) => Indicator::Entry,
             (Some(_), None) => Indicator::Exit { damping: k.damping },
-            (Some(b), Some(a)) if b.3 != a.3 => surface_change(b, a, k.involute_ends)?,
+            (Some(b), Some(a)) if b.3 != a.3 => surface_change(b, a, k.surface_ends)?,
             (Some(b), Some(a)) => band_edge(b.4, a.4, k.band?),
             (None, None) => return None,
         };
         let key = one.0.or(one.1)?;
+        let one_side = match indicator {
+            Indicator::FlankEnd { pinion, sign, .. } if k.profiled[usize::from(!pinion)] => {
+                Some(sign < 0.0)
+            }
+            _ => None,
+        };
         Some(Self {
             pair: (key.0, key.1, key.2),
             indicator,
+            one_side,
         })
+    }
+
+    /// The indicator's value in `contacts`, a state on the side `past` of the switch, where
+    /// that state has one and its side counts.
+    pub(super) fn sample(&self, contacts: &[ContactForce], past: bool) -> Option<f64> {
+        if self.one_side.is_some_and(|side| side != past) {
+            return None;
+        }
+        self.value(contacts)
     }
 
     /// The indicator's value in `contacts` (the forces at one state), if that state has one.
@@ -126,8 +153,9 @@ impl Indicator {
     }
 }
 
-/// A change between the involutes and a tip rounding: where the rounding's own involute ends.
-fn surface_change(before: Loaded, after: Loaded, ends: [Option<f64>; 2]) -> Option<Indicator> {
+/// A change between the involutes and a tip rounding: where the rounding's own involute ends
+/// (or where the contact last jumped, [`GuideConstants::surface_ends`]).
+fn surface_change(before: Loaded, after: Loaded, ends: [[Option<f64>; 2]; 2]) -> Option<Indicator> {
     const INVOLUTES: u8 = ContactKind::InvoluteInvolute as u8;
     const PINION_TIP: u8 = ContactKind::PinionTipOnGearFlank as u8;
     const GEAR_TIP: u8 = ContactKind::GearTipOnPinionFlank as u8;
@@ -140,9 +168,75 @@ fn surface_change(before: Loaded, after: Loaded, ends: [Option<f64>; 2]) -> Opti
     };
     Some(Indicator::FlankEnd {
         pinion,
-        end: ends[usize::from(!pinion)]?,
+        end: ends[usize::from(!pinion)][usize::from(sign < 0.0)]?,
         sign,
     })
+}
+
+/// A change of surfaces on a flank with a profile modification, watched for where its contact
+/// jumps ([`GuideConstants::surface_ends`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct JumpWatch {
+    /// The index into [`GuideConstants::surface_ends`]: flank, direction.
+    pub at: [usize; 2],
+    /// Whether the involute lies past the change (off the rounding) rather than before it.
+    involute_past: bool,
+    /// The change's guide with its end at 0: sign × the raw flank coordinate.
+    raw: Guide,
+    /// The latest two points on the involute's side: fraction of the step, flank coordinate.
+    points: [Option<Sample>; 2],
+}
+
+impl JumpWatch {
+    /// The watch of the change between `before` and `after` where it is one pair's change of
+    /// surfaces on a profiled flank; None otherwise.
+    pub(super) fn between(before: &Regime, after: &Regime, k: GuideConstants) -> Option<Self> {
+        let free = GuideConstants {
+            surface_ends: [[Some(0.0); 2]; 2],
+            ..k
+        };
+        let raw = Guide::between(before, after, free)?;
+        match raw.indicator {
+            Indicator::FlankEnd { pinion, sign, .. } if k.profiled[usize::from(!pinion)] => {
+                Some(Self {
+                    at: [usize::from(!pinion), usize::from(sign < 0.0)],
+                    involute_past: sign < 0.0,
+                    raw,
+                    points: [None; 2],
+                })
+            }
+            _ => None,
+        }
+    }
+
+    /// Records the pair's flank coordinate in `contacts`, the state at the fraction `s` of the
+    /// step on the side `past` of the change, where that is the involute's side.
+    pub(super) fn record(&mut self, s: f64, contacts: &[ContactForce], past: bool) {
+        let Indicator::FlankEnd { sign, .. } = self.raw.indicator else {
+            return;
+        };
+        if past != self.involute_past {
+            return;
+        }
+        if let Some(v) = self.raw.value(contacts) {
+            self.points = [Some((s, sign * v)), self.points[0]];
+        }
+    }
+
+    /// The flank coordinate [m] of the jump inside the located bracket [`lo`, `hi`]: the line
+    /// through the latest two points on the involute's side at the bracket's middle (the
+    /// latest point alone where there is one), so that the next search's guess, a little past
+    /// the zero of the flank coordinate less this, lies as often on either side of the jump.
+    pub(super) fn learned(&self, lo: f64, hi: f64) -> Option<f64> {
+        let mid = 0.5 * (lo + hi);
+        match self.points {
+            [Some((s1, f1)), Some((s0, f0))] if s1 != s0 => {
+                Some(f1 + (f1 - f0) / (s1 - s0) * (mid - s1))
+            }
+            [Some((_, f1)), _] => Some(f1),
+            _ => None,
+        }
+    }
 }
 
 /// A change of friction side from `before` to `after` (−1, 0, +1; the band |Δv_f| ≤ `band`):
@@ -253,10 +347,162 @@ mod tests {
     }
 
     const K: GuideConstants = GuideConstants {
-        involute_ends: [Some(0.02), Some(0.03)],
+        surface_ends: [[Some(0.02); 2], [Some(0.03); 2]],
+        profiled: [false; 2],
         damping: 100.0,
         band: Some(0.01),
     };
+
+    /// The forces of one pair (pinion tooth 0, gear tooth 0, working flanks) at flank
+    /// coordinates `flanks` [m].
+    fn at_flanks(flanks: [f64; 2]) -> Vec<ContactForce> {
+        let contact = crate::contact::Contact {
+            pinion_tooth: 0,
+            gear_tooth: 0,
+            kind: ContactKind::InvoluteInvolute,
+            overlap: 1e-6,
+            normal_angle: 0.35,
+            tau: 0.0,
+            center_distance: 0.15,
+            lever_arm_normal_pinion: 0.04,
+            lever_arm_normal_gear: 0.06,
+            lever_arm_friction_pinion: 0.01,
+            lever_arm_friction_gear: 0.01,
+            point_pinion: [0.0; 2],
+            point_gear: [0.0; 2],
+            normal: [0.0, 1.0],
+            flank_pinion: flanks[0],
+            flank_gear: flanks[1],
+            curvature_radius_pinion: 0.01,
+            curvature_radius_gear: 0.02,
+        };
+        vec![ContactForce {
+            contact,
+            elastic_force: 1e3,
+            normal_force: 1e3,
+            friction_force: 50.0,
+            normal_velocity: 0.0,
+            sliding_velocity: 1.0,
+            back_flank: false,
+        }]
+    }
+
+    #[test]
+    fn a_jump_on_a_profiled_flank_is_watched_on_its_involute_side() {
+        let inv = ContactKind::InvoluteInvolute as u8;
+        let pinion_tip = (0, 0, false, ContactKind::PinionTipOnGearFlank as u8, 1);
+        let gear_tip = (0, 0, false, ContactKind::GearTipOnPinionFlank as u8, 1);
+        let involutes = regime(&[(0, 0, false, inv, 1)]);
+        let profiled = GuideConstants {
+            profiled: [true, true],
+            surface_ends: [[None; 2]; 2],
+            ..K
+        };
+        // Onto the pinion's rounding: the involute before the change, the flank coordinate
+        // moving 1 mm per step; the line through the latest two points, at the bracket's middle.
+        let mut onto = JumpWatch::between(&involutes, &regime(&[pinion_tip]), profiled).unwrap();
+        assert_eq!(onto.at, [0, 0]);
+        onto.record(0.0, &at_flanks([0.020, 0.028]), false);
+        onto.record(0.5, &at_flanks([0.0205, 0.028]), false);
+        onto.record(0.75, &at_flanks([0.03, 0.028]), true);
+        assert_eq!(onto.learned(0.5, 0.75), Some(0.020625));
+        // Off the gear's rounding: the involute past it; one point only.
+        let mut off = JumpWatch::between(&regime(&[gear_tip]), &involutes, profiled).unwrap();
+        assert_eq!(off.at, [1, 1]);
+        off.record(0.2, &at_flanks([0.02, 0.031]), false);
+        assert_eq!(off.learned(0.0, 1.0), None);
+        off.record(0.6, &at_flanks([0.02, 0.028]), true);
+        assert_eq!(off.learned(0.2, 0.6), Some(0.028));
+        // No watch on an unmodified flank, nor for another change; no guide before a jump
+        // has been located, one to the learned place after.
+        let unprofiled = GuideConstants {
+            profiled: [false, true],
+            ..profiled
+        };
+        assert_eq!(
+            JumpWatch::between(&involutes, &regime(&[pinion_tip]), unprofiled),
+            None
+        );
+        let entry = regime(&[(0, 0, false, inv, 1), (1, 1, false, inv, 1)]);
+        assert_eq!(JumpWatch::between(&involutes, &entry, profiled), None);
+        assert_eq!(
+            Guide::between(&involutes, &regime(&[pinion_tip]), profiled),
+            None
+        );
+        let learned = GuideConstants {
+            surface_ends: [[Some(0.0205), None], [None; 2]],
+            ..profiled
+        };
+        let guide = Guide::between(&involutes, &regime(&[pinion_tip]), learned).unwrap();
+        assert_eq!(
+            guide.indicator,
+            Indicator::FlankEnd {
+                pinion: true,
+                end: 0.0205,
+                sign: 1.0
+            }
+        );
+    }
+
+    #[test]
+    fn a_jump_guided_to_where_the_last_one_was_is_found_in_fewer_trials_than_the_bisection() {
+        // The contact on the relieved involute moves at a flank rate of 100 µm per step towards
+        // the jump at s_j, then sits on the rounding past the involute's end (3.6 µm beyond s_j)
+        // moving ten times slower. The learned end lies 2 nm off s_j (consecutive jumps of a
+        // tip-relief run at 2000 rpm: under 1 nm apart, where the bracket is 24 nm of flank
+        // coordinate wide). Over 100 positions of the jump in the step the search takes a mean
+        // of at most 6 trials, where the bisection takes 12 (2^-12 of the step), and never more
+        // than 16; with the learned end 10 nm off it could not (a mean above 10).
+        let (s_j, rate) = (8.5e-3, 1e-4);
+        let mean_trials = |learned: f64| {
+            let k = GuideConstants {
+                surface_ends: [[Some(learned), None], [None; 2]],
+                profiled: [true, false],
+                ..K
+            };
+            let involutes = regime(&[(0, 0, false, ContactKind::InvoluteInvolute as u8, 1)]);
+            let tip = regime(&[(0, 0, false, ContactKind::PinionTipOnGearFlank as u8, 1)]);
+            let guide = Guide::between(&involutes, &tip, k).unwrap();
+            let tol = 2f64.powi(-12);
+            let mut total = 0;
+            for i in 0..100 {
+                let root = 0.005 + 0.99 * f64::from(i) / 100.0;
+                let flank = |s: f64| {
+                    if s < root {
+                        s_j - rate * (root - s)
+                    } else {
+                        s_j + 3.6e-6 + 0.1 * rate * (s - root)
+                    }
+                };
+                let value = |s: f64, past: bool| guide.sample(&at_flanks([flank(s), 0.03]), past);
+                let (mut lo, mut hi) = (0.0, 1.0);
+                let mut samples = Samples::default();
+                samples.push(0.0, value(0.0, false), false);
+                samples.push(1.0, value(1.0, true), true);
+                let (mut trials, mut misses) = (0, 0);
+                while hi - lo > tol {
+                    let width = hi - lo;
+                    let s = next_trial(lo, hi, tol, &samples, misses >= 3);
+                    let past = s >= root;
+                    samples.push(s, value(s, past), past);
+                    if past {
+                        hi = s
+                    } else {
+                        lo = s
+                    }
+                    misses = if hi - lo > 0.5 * width { misses + 1 } else { 0 };
+                    trials += 1;
+                }
+                assert!(lo < root && root <= hi);
+                assert!(trials <= 16, "root {root}: {trials} trials");
+                total += trials;
+            }
+            f64::from(total) / 100.0
+        };
+        let (near, far) = (mean_trials(s_j + 2e-9), mean_trials(s_j + 1e-8));
+        eprintln!("mean trials: {near} with the end 2 nm off, {far} with 10 nm");
+        assert!(near <= 6.0 && far > 10.0, "{near}, {far}");
+    }
 
     #[test]
     fn one_change_gives_its_indicator_and_two_give_none() {
@@ -289,7 +535,8 @@ mod tests {
         );
         assert_eq!(Guide::between(&regime(&[a]), &regime(&[b]), K), None);
         let relieved = GuideConstants {
-            involute_ends: [None, Some(0.03)],
+            surface_ends: [[None; 2], [Some(0.03); 2]],
+            profiled: [true, false],
             ..K
         };
         let tip_change = regime(&[(0, 0, false, tip, 1)]);
