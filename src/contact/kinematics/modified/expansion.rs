@@ -57,6 +57,8 @@ struct Point {
     d1: f64,
     d2: f64,
     rho_b: f64,
+    /// dρ_B/dx.
+    rate: f64,
     /// The removals Δ_A(ρ_A0 + x), Δ_B(ρ_B(x)) [m] and their jets' slopes and curvatures
     /// (A's in ρ_A, B's in ρ_B).
     removals: [f64; 2],
@@ -69,14 +71,15 @@ impl Point {
     /// between): the depth by its second-order Taylor polynomial (the omitted |δ₃| t³/6 is
     /// below 2e-16 m for t ≤ 1 µm), ρ_B by the expansion, the removals by theirs, exact on a
     /// piece (polynomials of degree two). Its δ' and δ'' are left as they were.
-    fn advanced(self, e: &Expansion, x: f64, t: f64) -> Point {
-        let rho_b = e.rho_b(x + t);
+    fn advanced(self, t: f64, end: End) -> Point {
+        let rho_b = end.rho_b;
         let db = rho_b - self.rho_b;
         let [sa, sb] = self.slopes;
         let [ca, cb] = self.curvatures;
         Point {
             value: self.value + t * (self.d1 + 0.5 * t * self.d2),
             rho_b,
+            rate: end.rate,
             removals: [
                 self.removals[0] + t * (sa + 0.5 * t * ca),
                 self.removals[1] + db * (sb + 0.5 * db * cb),
@@ -90,20 +93,20 @@ impl Point {
     /// [`Expansion::at`] at x + t from this point at x, with the removals' jets carried along
     /// their piece instead of evaluated afresh: exact where no break lies between (each piece
     /// of a relief is a polynomial of degree two in the roll length, [`super::FlankModifier`]).
-    fn moved(self, e: &Expansion, x: f64, t: f64) -> Point {
+    fn moved(self, e: &Expansion, x: f64, t: f64, end: End) -> Point {
         let to = x + t;
-        let rho_b = e.rho_b(to);
+        let End { rho_b, rate } = end;
         let db = rho_b - self.rho_b;
         let [sa, sb] = self.slopes;
         let [ca, cb] = self.curvatures;
         let (a0, a1) = (self.removals[0] + t * (sa + 0.5 * t * ca), sa + t * ca);
         let (b0, b1) = (self.removals[1] + db * (sb + 0.5 * db * cb), sb + db * cb);
-        let rate = e.rate_b(to);
         Point {
             value: to * to * (e.d3 * to * (1.0 / 6.0) - 0.5 * e.kappa) - a0 - b0,
             d1: to * (0.5 * e.d3 * to - e.kappa) - a1 - b1 * rate,
             d2: e.d3 * to - e.kappa - ca - cb * rate * rate - b1 * (e.r2 + e.r3 * to),
             rho_b,
+            rate,
             removals: [a0, b0],
             slopes: [a1, b1],
             curvatures: [ca, cb],
@@ -179,7 +182,11 @@ impl<'a, 'b> Expansion<'a, 'b> {
     }
 
     fn at(&self, x: f64) -> Point {
-        let [a0, a1, a2] = self.fa.modifier.relief_jet(self.rho_a0 + x);
+        self.at_with(x, self.fa.modifier.relief_jet(self.rho_a0 + x))
+    }
+
+    /// [`Self::at`] with A's removal jet there at hand.
+    fn at_with(&self, x: f64, [a0, a1, a2]: [f64; 3]) -> Point {
         let rho_b = self.rho_b(x);
         let rate = self.rate_b(x);
         let [b0, b1, b2] = self.fb.modifier.relief_jet(rho_b);
@@ -188,9 +195,18 @@ impl<'a, 'b> Expansion<'a, 'b> {
             d1: x * (0.5 * self.d3 * x - self.kappa) - a1 - b1 * rate,
             d2: self.d3 * x - self.kappa - a2 - b2 * rate * rate - b1 * (self.r2 + self.r3 * x),
             rho_b,
+            rate,
             removals: [a0, b0],
             slopes: [a1, b1],
             curvatures: [a2, b2],
+        }
+    }
+
+    /// ρ_B and its rate at x.
+    fn end(&self, x: f64) -> End {
+        End {
+            rho_b: self.rho_b(x),
+            rate: self.rate_b(x),
         }
     }
 
@@ -198,9 +214,10 @@ impl<'a, 'b> Expansion<'a, 'b> {
     /// ρ_A0 + x, B's where ρ_B(x) reaches them — located (Newton's method on ρ_B(x) = b from
     /// the chord's root) only for a break that ρ_B passes between the two, ρ_B being monotone
     /// there where its rate keeps its sign at both ends (its rate is r₁ + r₂ x + ½ r₃ x², and
-    /// |r₂ x|, |r₃ x²| ≪ |r₁| over the steps the bounds accept).
-    fn crossing(&self, from: f64, to: f64) -> Crossing {
-        if self.rate_b(from) * self.rate_b(to) <= 0.0 {
+    /// |r₂ x|, |r₃ x²| ≪ |r₁| over the steps the bounds accept). ρ_B and its rate at both
+    /// ends (`start`, `end`) are the caller's.
+    fn crossing(&self, from: f64, start: End, to: f64, end: End) -> Crossing {
+        if start.rate * end.rate <= 0.0 {
             return Crossing::Undecided;
         }
         let (lo, hi) = (from.min(to), from.max(to));
@@ -213,7 +230,7 @@ impl<'a, 'b> Expansion<'a, 'b> {
         for (i, &b) in self.fa.modifier.breaks().iter().enumerate() {
             consider(b - self.rho_a0, i == 1);
         }
-        let (rb_from, rb_to) = (self.rho_b(from), self.rho_b(to));
+        let (rb_from, rb_to) = (start.rho_b, end.rho_b);
         let (rb_lo, rb_hi) = (rb_from.min(rb_to), rb_from.max(rb_to));
         for (i, &b) in self.fb.modifier.breaks().iter().enumerate() {
             if !(b > rb_lo && b < rb_hi) {
@@ -228,7 +245,7 @@ impl<'a, 'b> Expansion<'a, 'b> {
             consider(x, i == 1);
         }
         match best {
-            None => Crossing::None,
+            None => Crossing::None(end),
             // The held removal past an involute's end makes δ' jump up: not concave.
             Some((_, true)) => Crossing::Undecided,
             Some((x, false)) => Crossing::Break(x),
@@ -236,10 +253,17 @@ impl<'a, 'b> Expansion<'a, 'b> {
     }
 }
 
+/// ρ_B and dρ_B/dx at one x.
+#[derive(Clone, Copy)]
+struct End {
+    rho_b: f64,
+    rate: f64,
+}
+
 /// What a step of the expansion's Newton iteration crosses.
 enum Crossing {
-    /// No break of either removal.
-    None,
+    /// No break of either removal; ρ_B and its rate at the step's end.
+    None(End),
     /// First a break of a removal's slope (a relief's start), at this x.
     Break(f64),
     /// An involute's end under a tip relief, or a reversal of ρ_B: the expansion does not
@@ -263,7 +287,8 @@ pub(super) fn expanded(
     if ideal.kind != ContactKind::InvoluteInvolute {
         return None;
     }
-    let [da0, da1, _] = fa.modifier.relief_jet(rho_a0);
+    let jet_a = fa.modifier.relief_jet(rho_a0);
+    let [da0, da1, _] = jet_a;
     let h = rho_a0 - da0 - fa.offset;
     let l0 = rho_b0 - ideal.overlap + da0 + fa.offset;
     if !(l0 > 0.0 && h > 0.0) {
@@ -276,7 +301,7 @@ pub(super) fn expanded(
     // crossing then finds the kink.
     let reach = e.reach();
     let mut x = 0.0;
-    let mut p = e.at(0.0);
+    let mut p = e.at_with(0.0, jet_a);
     let mut best = None;
     for _ in 0..8 {
         if p.d2.partial_cmp(&0.0) != Some(std::cmp::Ordering::Less) {
@@ -286,14 +311,18 @@ pub(super) fn expanded(
         if target.is_nan() || target.abs() > reach {
             return None;
         }
-        match e.crossing(x, target) {
-            Crossing::None => {
+        let here = End {
+            rho_b: p.rho_b,
+            rate: p.rate,
+        };
+        match e.crossing(x, here, target, e.end(target)) {
+            Crossing::None(end) => {
                 let t = target - x;
                 if t.abs() <= SETTLED {
-                    best = Some((target, p.advanced(&e, x, t)));
+                    best = Some((target, p.advanced(t, end)));
                     break;
                 }
-                (x, p) = (target, p.moved(&e, x, t));
+                (x, p) = (target, p.moved(&e, x, t, end));
             }
             Crossing::Undecided => return None,
             Crossing::Break(b) => {
@@ -421,10 +450,10 @@ mod tests {
             // The Newton steps carry the removals' jets along their piece: the same point
             // as evaluated afresh, to rounding, where no break lies between.
             for (x, t) in [(0.0, 1.2e-4), (0.0, -8e-5), (5e-5, -2e-6), (-1e-4, 3e-5)] {
-                if !matches!(e.crossing(x, x + t), Crossing::None) {
+                let Crossing::None(end) = e.crossing(x, e.end(x), x + t, e.end(x + t)) else {
                     continue;
-                }
-                let (moved, fresh) = (e.at(x).moved(&e, x, t), e.at(x + t));
+                };
+                let (moved, fresh) = (e.at(x).moved(&e, x, t, end), e.at(x + t));
                 let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-12 * scale;
                 assert!(close(moved.value, fresh.value, 1e-5), "{x} {t}");
                 assert!(close(moved.d1, fresh.d1, 1.0) && close(moved.d2, fresh.d2, 1e3));
