@@ -15,7 +15,7 @@
 //! the rounding, short of the involute's end (~3.6 µm of flank coordinate for the tip-relief
 //! preset), where no quantity among the forces crosses zero; but it jumps at nearly the same
 //! flank coordinate in every mesh cycle, so the coordinate on the involute's side at the last
-//! located jump ([`Guide::learned_end`]) stands in for the end: the first jump of each kind is
+//! located jump ([`JumpWatch::learned`]) stands in for the end: the first jump of each kind is
 //! bisected, the later ones guided.
 
 use super::{pair_key, Loaded, Regime};
@@ -55,7 +55,7 @@ pub(super) struct Guide {
 /// What a guide needs of the train: for the pinion's and the gear's flank [0, 1], onto their
 /// tip rounding and off it [0, 1], the flank coordinate where the contact leaves or reaches the
 /// involute [m] (its end; on a flank with a profile modification the coordinate on the
-/// involute's side at the last located jump, none before the first: [`Guide::learned_end`]),
+/// involute's side at the last located jump, none before the first: [`JumpWatch::learned`]),
 /// whether the flank carries a profile modification, the mesh damping d [N s/m] and the
 /// friction band's half-width v_ε [m/s] (none without friction: then no friction side is read,
 /// [`Regime::read`]).
@@ -179,9 +179,8 @@ fn surface_change(before: Loaded, after: Loaded, ends: [[Option<f64>; 2]; 2]) ->
 pub(super) struct JumpWatch {
     /// The index into [`GuideConstants::surface_ends`]: flank, direction.
     pub at: [usize; 2],
-    /// Whether the involute lies past the change (off the rounding) rather than before it.
-    involute_past: bool,
-    /// The change's guide with its end at 0: sign × the raw flank coordinate.
+    /// The change's guide with its end at 0: sign × the raw flank coordinate, on the
+    /// involute's side only ([`Guide::sample`]).
     raw: Guide,
     /// The latest two points on the involute's side: fraction of the step, flank coordinate.
     points: [Option<Sample>; 2],
@@ -200,7 +199,6 @@ impl JumpWatch {
             Indicator::FlankEnd { pinion, sign, .. } if k.profiled[usize::from(!pinion)] => {
                 Some(Self {
                     at: [usize::from(!pinion), usize::from(sign < 0.0)],
-                    involute_past: sign < 0.0,
                     raw,
                     points: [None; 2],
                 })
@@ -215,10 +213,7 @@ impl JumpWatch {
         let Indicator::FlankEnd { sign, .. } = self.raw.indicator else {
             return;
         };
-        if past != self.involute_past {
-            return;
-        }
-        if let Some(v) = self.raw.value(contacts) {
+        if let Some(v) = self.raw.sample(contacts, past) {
             self.points = [Some((s, sign * v)), self.points[0]];
         }
     }
