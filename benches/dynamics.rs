@@ -157,8 +157,9 @@ fn one_mesh_cycle(c: &mut Criterion) {
 
 /// Ten mesh cycles at 2000 rpm as a run steps them (`integrate_cycles`: the run's default time
 /// step, its steps stopping at the force switches, and its per-step checks), FE model, from the
-/// run's start state, for the ideal pair and the tip-relief preset; one cycle is a tenth of the
-/// figure.
+/// run's start state, for the ideal pair and the tip-relief preset, and the tip-relief preset
+/// alternating with the ideal pair (it prints the ratio of their times); one cycle is a tenth
+/// of the figure.
 fn run_stepping(c: &mut Criterion) {
     use gearscope::analysis::steady_state::{integrate_cycles, start_state, RunSettings};
     let params = Params::default();
@@ -168,10 +169,10 @@ fn run_stepping(c: &mut Criterion) {
     )
     .expect("FE model");
     let settings = RunSettings::default();
-    let y0 = start_state(&fe, &params, &settings, settings.rpm * TAU / 60.0).expect("start");
+    let y0_ideal = start_state(&fe, &params, &settings, settings.rpm * TAU / 60.0).expect("start");
     c.bench_function(
         "ten mesh cycles at 2000 rpm, FE model, the run's stepping",
-        |b| b.iter(|| integrate_cycles(&fe, &params, &settings, y0, 10).expect("cycles")),
+        |b| b.iter(|| integrate_cycles(&fe, &params, &settings, y0_ideal, 10).expect("cycles")),
     );
     let relieved = tip_relieved();
     let fe_relieved = gearscope::compliance::FeMesh::new(
@@ -192,6 +193,42 @@ fn run_stepping(c: &mut Criterion) {
             b.iter(|| integrate_cycles(&fe_relieved, &relieved, &settings, y0, 10).expect("cycles"))
         },
     );
+    // The relieved run's cost relative to the ideal one's, each iteration running both in
+    // turn: on a machine whose speed drifts by tens of percent between benches (this
+    // project's 2-core machine), the ratio of the two benches above is not the ratio of the
+    // costs. The figure is the relieved run's time; the ratio is printed after it.
+    let totals = std::cell::Cell::new((0.0f64, 0.0f64));
+    c.bench_function(
+        "ten mesh cycles, tip relief, alternating with the ideal pair, the run's stepping",
+        |b| {
+            b.iter_custom(|iters| {
+                let (mut ideal, mut relief) = (0.0, 0.0);
+                for _ in 0..iters {
+                    let t = std::time::Instant::now();
+                    std::hint::black_box(
+                        integrate_cycles(&fe, &params, &settings, y0_ideal, 10).expect("cycles"),
+                    );
+                    ideal += t.elapsed().as_secs_f64();
+                    let t = std::time::Instant::now();
+                    std::hint::black_box(
+                        integrate_cycles(&fe_relieved, &relieved, &settings, y0, 10)
+                            .expect("cycles"),
+                    );
+                    relief += t.elapsed().as_secs_f64();
+                }
+                let (a, b) = totals.get();
+                totals.set((a + ideal, b + relief));
+                std::time::Duration::from_secs_f64(relief)
+            })
+        },
+    );
+    let (ideal, relief) = totals.get();
+    if ideal > 0.0 {
+        eprintln!(
+            "tip relief / ideal pair, the run's stepping, alternating: {:.3}",
+            relief / ideal
+        );
+    }
 }
 
 criterion_group!(benches, one_mesh_cycle, run_stepping);
