@@ -575,6 +575,9 @@ fn search(
             emit,
         );
     };
+    // The deepest-only search keeps the modified search's own order by bound: through the
+    // unmodified candidates it refined more pairs (37.7 M instructions against 36.6 M for ten
+    // relieved cycles).
     if window.deepest_only || window.involute_bound || !m.placed_as_unmodified() {
         return modified::search(kin, m, gamma_pinion, gamma_gear, deflection, window, emit);
     }
@@ -1154,6 +1157,7 @@ mod tests {
         );
         assert!(missed_by_too_narrow > 100, "{missed_by_too_narrow}");
     }
+
     #[test]
     fn reliefs_on_teeth_placed_as_unmodified_give_the_general_modified_search_s_contacts() {
         // Without pitch deviations, flank offsets or an eccentricity, find_contacts takes the
