@@ -87,30 +87,22 @@ impl Point {
             ..self
         }
     }
-}
 
-impl Point {
     /// [`Expansion::at`] at x + t from this point at x, with the removals' jets carried along
     /// their piece instead of evaluated afresh: exact where no break lies between (each piece
     /// of a relief is a polynomial of degree two in the roll length, [`super::FlankModifier`]).
     fn moved(self, e: &Expansion, x: f64, t: f64, end: End) -> Point {
         let to = x + t;
-        let End { rho_b, rate } = end;
-        let db = rho_b - self.rho_b;
+        let db = end.rho_b - self.rho_b;
         let [sa, sb] = self.slopes;
         let [ca, cb] = self.curvatures;
-        let (a0, a1) = (self.removals[0] + t * (sa + 0.5 * t * ca), sa + t * ca);
-        let (b0, b1) = (self.removals[1] + db * (sb + 0.5 * db * cb), sb + db * cb);
-        Point {
-            value: to * to * (e.d3 * to * (1.0 / 6.0) - 0.5 * e.kappa) - a0 - b0,
-            d1: to * (0.5 * e.d3 * to - e.kappa) - a1 - b1 * rate,
-            d2: e.d3 * to - e.kappa - ca - cb * rate * rate - b1 * (e.r2 + e.r3 * to),
-            rho_b,
-            rate,
-            removals: [a0, b0],
-            slopes: [a1, b1],
-            curvatures: [ca, cb],
-        }
+        let jet_a = [self.removals[0] + t * (sa + 0.5 * t * ca), sa + t * ca, ca];
+        let jet_b = [
+            self.removals[1] + db * (sb + 0.5 * db * cb),
+            sb + db * cb,
+            cb,
+        ];
+        e.point(to, end, jet_a, jet_b)
     }
 }
 
@@ -186,10 +178,15 @@ impl<'a, 'b> Expansion<'a, 'b> {
     }
 
     /// [`Self::at`] with A's removal jet there at hand.
-    fn at_with(&self, x: f64, [a0, a1, a2]: [f64; 3]) -> Point {
-        let rho_b = self.rho_b(x);
-        let rate = self.rate_b(x);
-        let [b0, b1, b2] = self.fb.modifier.relief_jet(rho_b);
+    fn at_with(&self, x: f64, jet_a: [f64; 3]) -> Point {
+        let end = self.end(x);
+        self.point(x, end, jet_a, self.fb.modifier.relief_jet(end.rho_b))
+    }
+
+    /// The point at x from ρ_B and its rate there and both removals' jets (A's in ρ_A, B's in
+    /// ρ_B: value, slope, curvature).
+    fn point(&self, x: f64, end: End, [a0, a1, a2]: [f64; 3], [b0, b1, b2]: [f64; 3]) -> Point {
+        let End { rho_b, rate } = end;
         Point {
             value: x * x * (self.d3 * x * (1.0 / 6.0) - 0.5 * self.kappa) - a0 - b0,
             d1: x * (0.5 * self.d3 * x - self.kappa) - a1 - b1 * rate,
