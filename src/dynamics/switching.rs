@@ -48,7 +48,7 @@ use super::equations::{ContactForce, Forces, GearTrain};
 use super::integrator::Rk4;
 use super::state::{State, STATE_LEN};
 use crate::error::Result;
-use guide::{next_trial, Guide, GuideConstants, JumpWatch, Samples};
+use guide::{next_trial, GuideConstants, Track};
 
 /// Bisections that locate an entry inside a step: to 2^−12 ≈ 2.4e-4 of the step (3.7 ns at
 /// 15 µs; the guided search of [`guide`] ends in a bracket as narrow). Between the entry and
@@ -392,21 +392,12 @@ impl<'a> SwitchedRk4<'a> {
         let band = self.guide_constants.band;
         self.regime_after.clone_from(&self.regime_end);
         let (mut lo, mut hi) = (0.0f64, 1.0f64);
-        let mut guide =
-            Guide::between(&self.regime_start, &self.regime_after, self.guide_constants);
-        let mut samples = Samples::default();
-        if let Some(g) = guide {
-            samples.push(0.0, g.sample(&self.start_contacts, false), false);
-            samples.push(1.0, g.sample(&self.train.forces().contacts, true), true);
-        }
-        // A jump between a relieved involute and a rounding: where it lies, learned from the
-        // points on the involute's side to guide the next such jump.
-        let mut watch =
-            JumpWatch::between(&self.regime_start, &self.regime_after, self.guide_constants);
-        if let Some(w) = &mut watch {
-            w.record(0.0, &self.start_contacts, false);
-            w.record(1.0, &self.train.forces().contacts, true);
-        }
+        // The guide's samples and, at a relieved flank's jump, where it lies (learned from the
+        // points on the involute's side to guide the next such jump).
+        let mut track =
+            Track::between(&self.regime_start, &self.regime_after, self.guide_constants);
+        track.record(0.0, &self.start_contacts, false);
+        track.record(1.0, &self.train.forces().contacts, true);
         // Three points in a row that do not halve the bracket are followed by a midpoint, so
         // the search ends within four times the bisection's evaluations.
         let mut misses = 0;
@@ -421,7 +412,7 @@ impl<'a> SwitchedRk4<'a> {
             if width <= tol {
                 break;
             }
-            let trial = next_trial(lo, hi, tol, &samples, misses >= 3);
+            let trial = next_trial(lo, hi, tol, track.samples(), misses >= 3);
             let y_trial = hermite(y0, k0, y1, k1, h, trial);
             self.train.evaluate(t_a + trial * h, &y_trial)?;
             self.evaluations += 1;
@@ -432,40 +423,21 @@ impl<'a> SwitchedRk4<'a> {
                 if self.regime_end != self.regime_after {
                     // Another switch lies ahead of the one guided to: guide to it afresh.
                     self.regime_after.clone_from(&self.regime_end);
-                    guide = Guide::between(
+                    track = Track::between(
                         &self.regime_start,
                         &self.regime_after,
                         self.guide_constants,
                     );
-                    samples = Samples::default();
-                    if let Some(g) = guide {
-                        samples.push(0.0, g.sample(&self.start_contacts, false), false);
-                    }
-                    watch = JumpWatch::between(
-                        &self.regime_start,
-                        &self.regime_after,
-                        self.guide_constants,
-                    );
-                    if let Some(w) = &mut watch {
-                        w.record(0.0, &self.start_contacts, false);
-                    }
+                    track.record(0.0, &self.start_contacts, false);
                 }
             } else {
                 lo = trial;
             }
-            if let Some(g) = guide {
-                samples.push(trial, g.sample(&self.train.forces().contacts, past), past);
-            }
-            if let Some(w) = &mut watch {
-                w.record(trial, &self.train.forces().contacts, past);
-            }
+            track.record(trial, &self.train.forces().contacts, past);
             misses = if hi - lo > 0.5 * width { misses + 1 } else { 0 };
         }
-        if let Some(w) = watch {
-            if let Some(flank) = w.learned(lo, hi) {
-                let [f, d] = w.at;
-                self.guide_constants.surface_ends[f][d] = Some(flank);
-            }
+        if let Some(([f, d], flank)) = track.learned(lo, hi) {
+            self.guide_constants.surface_ends[f][d] = Some(flank);
         }
         Ok((lo, hi))
     }

@@ -178,7 +178,7 @@ fn surface_change(before: Loaded, after: Loaded, ends: [[Option<f64>; 2]; 2]) ->
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct JumpWatch {
     /// The index into [`GuideConstants::surface_ends`]: flank, direction.
-    pub at: [usize; 2],
+    at: [usize; 2],
     /// The change's guide with its end at 0: sign × the raw flank coordinate, on the
     /// involute's side only ([`Guide::sample`]).
     raw: Guide,
@@ -231,6 +231,48 @@ impl JumpWatch {
             [Some((_, f1)), _] => Some(f1),
             _ => None,
         }
+    }
+}
+
+/// What a search for one switch keeps: the guide to it with its samples so far, and the watch
+/// of a relieved flank's jump ([`JumpWatch`]), where the switch has them.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(super) struct Track {
+    guide: Option<Guide>,
+    samples: Samples,
+    watch: Option<JumpWatch>,
+}
+
+impl Track {
+    /// The track of the switch between `before` and `after`, without samples yet.
+    pub(super) fn between(before: &Regime, after: &Regime, k: GuideConstants) -> Self {
+        Self {
+            guide: Guide::between(before, after, k),
+            samples: Samples::default(),
+            watch: JumpWatch::between(before, after, k),
+        }
+    }
+
+    /// Records the forces' `contacts` at the fraction `s` of the step, on the side `past` of
+    /// the switch.
+    pub(super) fn record(&mut self, s: f64, contacts: &[ContactForce], past: bool) {
+        if let Some(g) = self.guide {
+            self.samples.push(s, g.sample(contacts, past), past);
+        }
+        if let Some(w) = &mut self.watch {
+            w.record(s, contacts, past);
+        }
+    }
+
+    pub(super) fn samples(&self) -> &Samples {
+        &self.samples
+    }
+
+    /// For a located jump inside [`lo`, `hi`]: where [`GuideConstants::surface_ends`] keeps it,
+    /// and its flank coordinate ([`JumpWatch::learned`]).
+    pub(super) fn learned(&self, lo: f64, hi: f64) -> Option<([usize; 2], f64)> {
+        let w = self.watch?;
+        Some((w.at, w.learned(lo, hi)?))
     }
 }
 
@@ -458,7 +500,6 @@ mod tests {
             let involutes = regime(&[(0, 0, false, ContactKind::InvoluteInvolute as u8, 1)]);
             let tip = regime(&[(0, 0, false, ContactKind::PinionTipOnGearFlank as u8, 1)]);
             let guide = Guide::between(&involutes, &tip, k).unwrap();
-            let tol = 2f64.powi(-12);
             let mut total = 0;
             for i in 0..100 {
                 let root = 0.005 + 0.99 * f64::from(i) / 100.0;
@@ -470,24 +511,7 @@ mod tests {
                     }
                 };
                 let value = |s: f64, past: bool| guide.sample(&at_flanks([flank(s), 0.03]), past);
-                let (mut lo, mut hi) = (0.0, 1.0);
-                let mut samples = Samples::default();
-                samples.push(0.0, value(0.0, false), false);
-                samples.push(1.0, value(1.0, true), true);
-                let (mut trials, mut misses) = (0, 0);
-                while hi - lo > tol {
-                    let width = hi - lo;
-                    let s = next_trial(lo, hi, tol, &samples, misses >= 3);
-                    let past = s >= root;
-                    samples.push(s, value(s, past), past);
-                    if past {
-                        hi = s
-                    } else {
-                        lo = s
-                    }
-                    misses = if hi - lo > 0.5 * width { misses + 1 } else { 0 };
-                    trials += 1;
-                }
+                let (trials, lo, hi) = search(|s| s >= root, value);
                 assert!(lo < root && root <= hi);
                 assert!(trials <= 16, "root {root}: {trials} trials");
                 total += trials;
@@ -593,20 +617,25 @@ mod tests {
         assert!(lo < root && root < hi);
     }
 
-    /// Trials of a search for the switch at `root` of an indicator `value` that has values only
-    /// past the switch (an entry's force), from its value at the step's end.
-    fn trials_one_sided(root: f64, value: impl Fn(f64) -> f64) -> usize {
+    /// A search, as [`super::super::SwitchedRk4`]'s, to 2^−12 of the step for a switch where
+    /// `past` says a point lies past it, with the indicator's `value` at a point on a side (from
+    /// the step's two ends): its trials and its bracket.
+    fn search(
+        past: impl Fn(f64) -> bool,
+        value: impl Fn(f64, bool) -> Option<f64>,
+    ) -> (u32, f64, f64) {
         let tol = 2f64.powi(-12);
         let (mut lo, mut hi) = (0.0, 1.0);
         let mut samples = Samples::default();
-        samples.push(1.0, Some(value(1.0)), true);
+        samples.push(0.0, value(0.0, false), false);
+        samples.push(1.0, value(1.0, true), true);
         let (mut trials, mut misses) = (0, 0);
         while hi - lo > tol {
             let width = hi - lo;
             let s = next_trial(lo, hi, tol, &samples, misses >= 3);
-            let past = s > root;
-            samples.push(s, past.then(|| value(s)), past);
-            if past {
+            let side = past(s);
+            samples.push(s, value(s, side), side);
+            if side {
                 hi = s
             } else {
                 lo = s
@@ -615,6 +644,13 @@ mod tests {
             trials += 1;
             assert!(trials <= 48, "no end");
         }
+        (trials, lo, hi)
+    }
+
+    /// Trials of a search for the switch at `root` of an indicator `value` that has values only
+    /// past the switch (an entry's force), from its value at the step's end.
+    fn trials_one_sided(root: f64, value: impl Fn(f64) -> f64) -> u32 {
+        let (trials, lo, hi) = search(|s| s > root, |s, past| past.then(|| value(s)));
         assert!(lo <= root && root < hi);
         trials
     }
@@ -626,7 +662,7 @@ mod tests {
         // step past the entry, fits the FE run at 2000 rpm (c = 760 N, ε = 5e-4: 1.1 N at
         // x = 0.0018 and 0.018 N at x = 1.2e-4, where the run has 1.19 N and 0.019 N).
         // Bisection takes 12 trials for 2^−12.
-        let trials: Vec<usize> = (0..100)
+        let trials: Vec<u32> = (0..100)
             .map(|i| {
                 let root = 0.005 + 0.0099 * f64::from(i);
                 trials_one_sided(root, |s| {
@@ -635,7 +671,7 @@ mod tests {
                 })
             })
             .collect();
-        let mean = trials.iter().sum::<usize>() as f64 / trials.len() as f64;
+        let mean = trials.iter().sum::<u32>() as f64 / trials.len() as f64;
         let most = *trials.iter().max().unwrap();
         assert!(mean <= 6.0 && most <= 12, "mean {mean}, most {most} trials");
     }
