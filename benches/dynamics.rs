@@ -3,19 +3,17 @@
 //! `dynamics::reference_models`: the eqs 1–6 involute pair, the linear spring on the real contact kinematics (`find_contacts`), and the
 //! finite-element compliance model (`FeMesh`, tables from the cache or built once); the FE
 //! model again on the tip-relief preset's modified flanks (issue 12: modifications may add
-//! < 10 %); and the contact events of one and of ten such cycles located afterwards (issue 12:
-//! < 5 %; a run computes them only when asked, so without `--events` they cost nothing); and
+//! < 10 %); the contact events of one and of ten mesh cycles of a steady run's history, at the
+//! run's own step, located afterwards (issue 12: < 5 % of such a cycle; a run computes them
+//! only when asked, so without `--events` they cost nothing); and
 //! ten mesh cycles stepped as a run steps them (its default step and per-step checks): what a
 //! cycle of a run costs (issue 13).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearscope::analysis::events::{locate_events, EventSettings};
 use gearscope::analysis::static_mesh::{static_equilibrium, StaticSettings};
-use gearscope::analysis::steady_state::{HistorySample, TimeHistory};
 use gearscope::compliance::MeshForceModel;
 use gearscope::dynamics::reference_models::{ContactLimits, InvoluteLinearMesh, LinearMesh};
-use gearscope::dynamics::state::idx;
-use gearscope::dynamics::BearingForces;
 use gearscope::dynamics::{DynamicsOptions, GearTrain, InputDrive, Rk4};
 use gearscope::geometry::modification::{Relief, ReliefShape};
 use gearscope::Params;
@@ -39,7 +37,8 @@ fn setup<'a>(
     (train, y0, TAU / (speed * 20.0) / steps as f64, steps)
 }
 
-/// Locating the events of `cycles` recorded mesh cycles (the work `run --events` adds; each
+/// Locating the events of `cycles` mesh cycles of a run's history at 2000 rpm (the work
+/// `run --events` adds: the steady run's recorded cycles at its own step, 100 per cycle; each
 /// call also builds its own train and kinematics once, which a run of many cycles amortises).
 fn bench_events(
     c: &mut Criterion,
@@ -48,31 +47,20 @@ fn bench_events(
     params: &Params,
     cycles: usize,
 ) {
-    let (mut train, mut y, dt, steps) = setup(model, params);
-    let steps = steps * cycles;
-    let options = *train.options();
-    let mut rk = Rk4::new();
-    let mut history = TimeHistory::default();
-    for i in 0..=steps {
-        let t = i as f64 * dt;
-        let before = y;
-        rk.step_observed(&mut train, t, dt, &mut y, |f| {
-            history.samples.push(HistorySample {
-                time: t,
-                state: before,
-                contacts: f.contacts.clone(),
-                bearing_forces: BearingForces::default(),
-                transmission_error: before.q(idx::GAMMA_P),
-            })
-        })
-        .expect("step");
-    }
-    let n = locate_events(model, params, options, &history, &EventSettings::default())
+    use gearscope::analysis::steady_state::{steady_state, RunSettings};
+    let settings = RunSettings {
+        output_cycles: cycles,
+        ..RunSettings::default()
+    };
+    let run = steady_state(model, params, &settings).expect("run");
+    let options = settings.dynamics_options(run.requested_pinion_speed);
+    let history = &run.history;
+    let n = locate_events(model, params, options, history, &EventSettings::default())
         .expect("events")
         .len();
-    assert!(n >= 2, "{n} events in a mesh cycle");
+    assert!(n >= 2 * cycles, "{n} events in {cycles} mesh cycles");
     c.bench_function(name, |b| {
-        b.iter(|| locate_events(model, params, options, &history, &EventSettings::default()))
+        b.iter(|| locate_events(model, params, options, history, &EventSettings::default()))
     });
 }
 
@@ -141,14 +129,14 @@ fn one_mesh_cycle(c: &mut Criterion) {
     );
     bench_events(
         c,
-        "events of one mesh cycle at 2000 rpm, FE model, tip relief",
+        "events of a run's one recorded mesh cycle at 2000 rpm, FE model, tip relief",
         &fe_relieved,
         &relieved,
         1,
     );
     bench_events(
         c,
-        "events of ten mesh cycles at 2000 rpm, FE model, tip relief",
+        "events of a run's ten recorded mesh cycles at 2000 rpm, FE model, tip relief",
         &fe_relieved,
         &relieved,
         10,

@@ -8,9 +8,13 @@
 //! (t_k+1, y_k+1) a pair whose loaded state differs at the two ends has a root there. The state
 //! in between is the cubic Hermite interpolant of every coordinate q from q and q̇ at both ends
 //! (error O(Δt⁴), the order of the RK4 step itself), and the mesh force model is evaluated on
-//! it ([`GearTrain::evaluate`], back flanks included); bisection on "is this pair loaded"
-//! brackets the root to [`EventSettings::time_tolerance_cycles`] of a mesh period. Nothing of
-//! this runs unless events are asked for: it reads a finished [`TimeHistory`].
+//! it ([`GearTrain::evaluate`], back flanks included). Whether the pair is loaded there
+//! decides which end of the bracket a point replaces, so the root is bracketed as by a
+//! bisection, to [`EventSettings::time_tolerance_cycles`] of a mesh period; the points are
+//! guided by the pair's elastic force, which is continuous across the root and smooth on its
+//! loaded side (the secants of the run's own switch search, [`next_trial`]): 4–5 evaluations
+//! per root where the bisection took 14 on a run's step. Nothing of this runs unless events
+//! are asked for: it reads a finished [`TimeHistory`].
 //!
 //! # Kinds
 //! A working-flank pair that starts carrying load is an `entry` the first time it does in the
@@ -30,6 +34,7 @@ use crate::contact::{
     ContactKind,
 };
 use crate::dynamics::state::{idx, State, COORDINATES};
+use crate::dynamics::switching::{next_trial, Samples};
 use crate::dynamics::{ContactForce, DynamicsOptions, GearTrain};
 use crate::error::{Error, Result};
 use crate::geometry::GearPair;
@@ -276,6 +281,9 @@ pub fn locate_events(
         f64::INFINITY
     };
     let mut transitions = Vec::new();
+    // Each side's latest point: its state and contacts (buffers kept across the roots).
+    let mut lo_side: (State, Vec<ContactForce>) = (State::default(), Vec::new());
+    let mut hi_side: (State, Vec<ContactForce>) = (State::default(), Vec::new());
     for (k, w) in history.samples.windows(2).enumerate() {
         let (a, b) = (&w[0], &w[1]);
         let h = b.time - a.time;
@@ -304,23 +312,48 @@ pub fn locate_events(
             if la == lb {
                 continue;
             }
-            // Bisection on s ∈ [0, 1]: loaded(lo) = la, loaded(hi) = lb.
+            // The bracket s ∈ [lo, hi] of the step, loaded(lo) = la, loaded(hi) = lb, narrowed
+            // at points guided by the pair's elastic force: its values on the loaded side,
+            // signed positive on the later side, meet zero at the root ([`next_trial`]; three
+            // points in a row that do not halve the bracket are followed by a midpoint).
             let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
             let width = (tol * mesh_period / h).min(1.0);
-            let mut lo_side: (State, Vec<ContactForce>) = (a.state, a.contacts.clone());
-            let mut hi_side: (State, Vec<ContactForce>) = (b.state, b.contacts.clone());
+            let sign = if lb { 1.0 } else { -1.0 };
+            let force = |cs: &[ContactForce]| {
+                cs.iter()
+                    .find(|c| key(c) == kk && c.elastic_force > 0.0)
+                    .map(|c| sign * c.elastic_force)
+            };
+            let mut samples = Samples::default();
+            samples.push(0.0, force(&a.contacts), false);
+            samples.push(1.0, force(&b.contacts), true);
+            lo_side.0 = a.state;
+            lo_side.1.clone_from(&a.contacts);
+            hi_side.0 = b.state;
+            hi_side.1.clone_from(&b.contacts);
+            let mut misses = 0;
             while hi - lo > width {
-                let mid = 0.5 * (lo + hi);
-                let y = hermite(&a.state, &b.state, h, mid);
-                train.evaluate(a.time + mid * h, &y)?;
-                let cs = train.forces().contacts.clone();
-                if loaded(&cs, kk) == la {
-                    lo = mid;
-                    lo_side = (y, cs);
+                let before = hi - lo;
+                let trial = next_trial(lo, hi, width, &samples, misses >= 3);
+                let y = hermite(&a.state, &b.state, h, trial);
+                train.evaluate(a.time + trial * h, &y)?;
+                let cs = &train.forces().contacts;
+                let past = loaded(cs, kk) != la;
+                samples.push(trial, force(cs), past);
+                let side = if past {
+                    hi = trial;
+                    &mut hi_side
                 } else {
-                    hi = mid;
-                    hi_side = (y, cs);
-                }
+                    lo = trial;
+                    &mut lo_side
+                };
+                side.0 = y;
+                side.1.clone_from(cs);
+                misses = if hi - lo > 0.5 * before {
+                    misses + 1
+                } else {
+                    0
+                };
             }
             let (loaded_side, before, after) = if lb {
                 (&hi_side, &lo_side.1, &hi_side.1)

@@ -48,7 +48,10 @@ use super::equations::{ContactForce, Forces, GearTrain};
 use super::integrator::Rk4;
 use super::state::{State, STATE_LEN};
 use crate::error::Result;
-use guide::{next_trial, GuideConstants, Track};
+/// The guided search's next point and samples, also used by the contact events' search
+/// ([`crate::analysis::events`]).
+pub(crate) use guide::{next_trial, Samples};
+use guide::{GuideConstants, Track};
 
 /// Bisections that locate an entry inside a step: to 2^−12 ≈ 2.4e-4 of the step (3.7 ns at
 /// 15 µs; the guided search of [`guide`] ends in a bracket as narrow). Between the entry and

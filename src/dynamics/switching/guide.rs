@@ -293,11 +293,11 @@ fn band_edge(before: i8, after: i8, band: f64) -> Indicator {
 }
 
 /// One evaluated point of the search: its fraction of the step and the indicator's value.
-pub(super) type Sample = (f64, f64);
+pub(crate) type Sample = (f64, f64);
 
 /// The indicator's samples so far: the latest two on each side of the switch.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub(super) struct Samples {
+pub(crate) struct Samples {
     /// Before the switch (the regime of the step's start), latest first.
     before: [Option<Sample>; 2],
     /// Past it, latest first.
@@ -306,7 +306,7 @@ pub(super) struct Samples {
 
 impl Samples {
     /// Records a value at `s` (none where the point has no value) on its side of the switch.
-    pub(super) fn push(&mut self, s: f64, value: Option<f64>, past: bool) {
+    pub(crate) fn push(&mut self, s: f64, value: Option<f64>, past: bool) {
         let Some(v) = value else { return };
         let side = if past {
             &mut self.past
@@ -352,7 +352,7 @@ impl Samples {
 /// of `tol` and the bracket's width away from that end, which takes the width to that mean
 /// where the guess holds. The midpoint where there is no guess or `bisect` (the caller's: the
 /// guesses have failed to halve the bracket).
-pub(super) fn next_trial(lo: f64, hi: f64, tol: f64, samples: &Samples, bisect: bool) -> f64 {
+pub(crate) fn next_trial(lo: f64, hi: f64, tol: f64, samples: &Samples, bisect: bool) -> f64 {
     let width = hi - lo;
     let mid = 0.5 * (lo + hi);
     let zero = match samples.zero() {
