@@ -81,6 +81,46 @@ fn halving_the_time_step_moves_each_event_by_less_than_a_thousandth_of_a_mesh_pe
     assert!(worst < 1e-3, "worst shift {worst:e} periods");
 }
 
+/// The guided search keeps each root inside its bracket: a bracket a thousand times narrower
+/// (1e-9 of a mesh period, near the rounding of the time) finds every event within the default
+/// bracket's half-width (5e-7 periods) of the default's, on the FE-free linear mesh and on the
+/// run's own history, where the force guides every point.
+#[test]
+fn a_thousandfold_narrower_bracket_moves_each_event_by_less_than_half_the_default_bracket() {
+    let p = Params::default();
+    let model = LinearMesh::new(&p, K).unwrap();
+    let s = RunSettings {
+        rpm: 2000.0,
+        max_cycles: 3,
+        output_cycles: 2,
+        tolerance: 1e-12,
+        ..RunSettings::default()
+    };
+    let r = steady_state(&model, &p, &s).unwrap();
+    let options = s.dynamics_options(r.requested_pinion_speed);
+    let tol = EventSettings::default().time_tolerance_cycles;
+    let located = |t: f64| {
+        let settings = EventSettings {
+            time_tolerance_cycles: t,
+        };
+        locate_events(&model, &p, options, &r.history, &settings).unwrap()
+    };
+    let (default, fine) = (located(tol), located(1e-3 * tol));
+    let period = TAU / (r.requested_pinion_speed * f64::from(p.pinion.teeth));
+    assert!(default.len() >= 4, "{default:#?}");
+    assert_eq!(default.len(), fine.len());
+    let mut worst = 0.0_f64;
+    for (a, b) in default.iter().zip(&fine) {
+        assert_eq!((a.kind, a.pinion_tooth), (b.kind, b.pinion_tooth));
+        worst = worst.max((a.time.unwrap() - b.time.unwrap()).abs() / period);
+    }
+    eprintln!(
+        "{} events: largest shift {worst:.3e} mesh periods",
+        default.len()
+    );
+    assert!(worst <= 0.5 * tol * (1.0 + 1e-3) + 1e-12, "{worst:e}");
+}
+
 #[test]
 fn at_10_rpm_the_entry_point_agrees_with_the_static_analysis() {
     let p = Params::default();
