@@ -121,6 +121,33 @@ fn a_thousandfold_narrower_bracket_moves_each_event_by_less_than_half_the_defaul
     assert!(worst <= 0.5 * tol * (1.0 + 1e-3) + 1e-12, "{worst:e}");
 }
 
+/// A bracket narrower than the rounding allows, wider than the 1e-3, or not a number
+/// is refused before any work, naming the setting and its range.
+#[test]
+fn an_event_tolerance_outside_its_range_is_refused_naming_it() {
+    let p = Params::default();
+    let model = LinearMesh::new(&p, K).unwrap();
+    let s = RunSettings {
+        max_cycles: 1,
+        output_cycles: 1,
+        tolerance: 1e-12,
+        ..RunSettings::default()
+    };
+    let r = steady_state(&model, &p, &s).unwrap();
+    let options = s.dynamics_options(r.requested_pinion_speed);
+    for t in [0.0, 1e-13, 2e-3, f64::NAN, -1e-6] {
+        let settings = EventSettings {
+            time_tolerance_cycles: t,
+        };
+        let e = locate_events(&model, &p, options, &r.history, &settings).unwrap_err();
+        let text = e.to_string();
+        assert!(
+            text.contains("time_tolerance_cycles") && text.contains("[1e-12, 1e-3]"),
+            "{t}: {text}"
+        );
+    }
+}
+
 #[test]
 fn at_10_rpm_the_entry_point_agrees_with_the_static_analysis() {
     let p = Params::default();

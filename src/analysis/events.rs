@@ -137,11 +137,16 @@ impl ContactEvent {
     }
 }
 
+/// The narrowest bracket [`EventSettings::time_tolerance_cycles`] may ask for: for history
+/// steps of up to a mesh period, at least ten thousand times the rounding of a step's
+/// fraction (1.1e-16), so that every point of the search still narrows the bracket.
+pub const MIN_TIME_TOLERANCE_CYCLES: f64 = 1e-12;
+
 /// Settings of the event location.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EventSettings {
-    /// Width of the final bracket of each root, as a fraction of a mesh period. Default 1e-6
-    /// (the issue asks for 1e-3).
+    /// Width of the final bracket of each root, as a fraction of a mesh period, in
+    /// [[`MIN_TIME_TOLERANCE_CYCLES`], 1e-3]. Default 1e-6 (the issue asks for 1e-3).
     pub time_tolerance_cycles: f64,
 }
 
@@ -261,11 +266,11 @@ pub fn locate_events(
     settings: &EventSettings,
 ) -> Result<Vec<ContactEvent>> {
     let tol = settings.time_tolerance_cycles;
-    if !(tol.is_finite() && tol > 0.0 && tol <= 1e-3) {
+    if !(tol.is_finite() && (MIN_TIME_TOLERANCE_CYCLES..=1e-3).contains(&tol)) {
         return Err(Error::out_of_range(
             "time_tolerance_cycles",
             tol,
-            "in (0, 1e-3]",
+            format!("in [{MIN_TIME_TOLERANCE_CYCLES:e}, 1e-3]"),
         ));
     }
     let pair = GearPair::new(params);
@@ -335,6 +340,10 @@ pub fn locate_events(
             while hi - lo > width {
                 let before = hi - lo;
                 let trial = next_trial(lo, hi, width, &samples, misses >= 3);
+                if !(trial > lo && trial < hi) {
+                    // The bracket is down to the rounding of the step's fraction.
+                    break;
+                }
                 let y = hermite(&a.state, &b.state, h, trial);
                 train.evaluate(a.time + trial * h, &y)?;
                 let cs = &train.forces().contacts;
