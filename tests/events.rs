@@ -15,7 +15,6 @@ use gearscope::analysis::events::{
 use gearscope::analysis::static_mesh::{static_mesh, StaticSettings};
 use gearscope::analysis::steady_state::{steady_state, RunSettings, SteadyState};
 use gearscope::dynamics::reference_models::LinearMesh;
-use gearscope::dynamics::{DynamicsOptions, InputDrive};
 use gearscope::Params;
 use std::f64::consts::TAU;
 use std::process::Command;
@@ -26,15 +25,24 @@ const K: f64 = 2e8;
 
 fn events_of(model: &LinearMesh, p: &Params, s: &RunSettings) -> (SteadyState, Vec<ContactEvent>) {
     let r = steady_state(model, p, s).unwrap();
-    let options = DynamicsOptions {
-        stiff_bearings: s.stiff_bearings,
-        input: InputDrive::ConstantSpeed {
-            speed_rad_s: r.requested_pinion_speed,
-        },
-        friction_velocity_scale: s.friction_velocity_scale,
-    };
-    let e = locate_events(model, p, options, &r.history, &EventSettings::default()).unwrap();
+    let tolerance = EventSettings::default().time_tolerance_cycles;
+    let e = located(model, p, s, &r, tolerance).unwrap();
     (r, e)
+}
+
+/// The events of run `r` (settings `s`) located to a bracket of `tolerance` mesh periods.
+fn located(
+    model: &LinearMesh,
+    p: &Params,
+    s: &RunSettings,
+    r: &SteadyState,
+    tolerance: f64,
+) -> gearscope::error::Result<Vec<ContactEvent>> {
+    let settings = EventSettings {
+        time_tolerance_cycles: tolerance,
+    };
+    let options = s.dynamics_options(r.requested_pinion_speed);
+    locate_events(model, p, options, &r.history, &settings)
 }
 
 #[test]
@@ -96,16 +104,9 @@ fn a_thousandfold_narrower_bracket_moves_each_event_by_less_than_half_the_defaul
         tolerance: 1e-12,
         ..RunSettings::default()
     };
-    let r = steady_state(&model, &p, &s).unwrap();
-    let options = s.dynamics_options(r.requested_pinion_speed);
+    let (r, default) = events_of(&model, &p, &s);
     let tol = EventSettings::default().time_tolerance_cycles;
-    let located = |t: f64| {
-        let settings = EventSettings {
-            time_tolerance_cycles: t,
-        };
-        locate_events(&model, &p, options, &r.history, &settings).unwrap()
-    };
-    let (default, fine) = (located(tol), located(1e-3 * tol));
+    let fine = located(&model, &p, &s, &r, 1e-3 * tol).unwrap();
     let period = TAU / (r.requested_pinion_speed * f64::from(p.pinion.teeth));
     assert!(default.len() >= 4, "{default:#?}");
     assert_eq!(default.len(), fine.len());
@@ -134,12 +135,8 @@ fn an_event_tolerance_outside_its_range_is_refused_naming_it() {
         ..RunSettings::default()
     };
     let r = steady_state(&model, &p, &s).unwrap();
-    let options = s.dynamics_options(r.requested_pinion_speed);
     for t in [0.0, 1e-13, 2e-3, f64::NAN, -1e-6] {
-        let settings = EventSettings {
-            time_tolerance_cycles: t,
-        };
-        let e = locate_events(&model, &p, options, &r.history, &settings).unwrap_err();
+        let e = located(&model, &p, &s, &r, t).unwrap_err();
         let text = e.to_string();
         assert!(
             text.contains("time_tolerance_cycles") && text.contains("[1e-12, 1e-3]"),

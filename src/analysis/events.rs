@@ -12,7 +12,7 @@
 //! decides which end of the bracket a point replaces, so the root is bracketed as by a
 //! bisection, to [`EventSettings::time_tolerance_cycles`] of a mesh period; the points are
 //! guided by the pair's elastic force, which is continuous across the root and smooth on its
-//! loaded side (the secants of the run's own switch search, [`next_trial`]): 4–5 evaluations
+//! loaded side (the secants of the run's own switch search, [`Bracket`]): 4–5 evaluations
 //! per root where the bisection took 14 on a run's step. Nothing of this runs unless events
 //! are asked for: it reads a finished [`TimeHistory`].
 //!
@@ -34,7 +34,7 @@ use crate::contact::{
     ContactKind,
 };
 use crate::dynamics::state::{idx, State, COORDINATES};
-use crate::dynamics::switching::{next_trial, Samples};
+use crate::dynamics::switching::{Bracket, Samples};
 use crate::dynamics::{ContactForce, DynamicsOptions, GearTrain};
 use crate::error::{Error, Result};
 use crate::geometry::GearPair;
@@ -319,9 +319,8 @@ pub fn locate_events(
             }
             // The bracket s ∈ [lo, hi] of the step, loaded(lo) = la, loaded(hi) = lb, narrowed
             // at points guided by the pair's elastic force: its values on the loaded side,
-            // signed positive on the later side, meet zero at the root ([`next_trial`]; three
-            // points in a row that do not halve the bracket are followed by a midpoint).
-            let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+            // signed positive on the later side, meet zero at the root ([`Bracket`]).
+            let mut bracket = Bracket::step();
             let width = (tol * mesh_period / h).min(1.0);
             let sign = if lb { 1.0 } else { -1.0 };
             let force = |cs: &[ContactForce]| {
@@ -336,34 +335,18 @@ pub fn locate_events(
             lo_side.1.clone_from(&a.contacts);
             hi_side.0 = b.state;
             hi_side.1.clone_from(&b.contacts);
-            let mut misses = 0;
-            while hi - lo > width {
-                let before = hi - lo;
-                let trial = next_trial(lo, hi, width, &samples, misses >= 3);
-                if !(trial > lo && trial < hi) {
-                    // The bracket is down to the rounding of the step's fraction.
-                    break;
-                }
+            while let Some(trial) = bracket.trial(width, &samples) {
                 let y = hermite(&a.state, &b.state, h, trial);
                 train.evaluate(a.time + trial * h, &y)?;
                 let cs = &train.forces().contacts;
                 let past = loaded(cs, kk) != la;
                 samples.push(trial, force(cs), past);
-                let side = if past {
-                    hi = trial;
-                    &mut hi_side
-                } else {
-                    lo = trial;
-                    &mut lo_side
-                };
+                bracket.narrow(trial, past);
+                let side = if past { &mut hi_side } else { &mut lo_side };
                 side.0 = y;
                 side.1.clone_from(cs);
-                misses = if hi - lo > 0.5 * before {
-                    misses + 1
-                } else {
-                    0
-                };
             }
+            let Bracket { lo, hi, .. } = bracket;
             let (loaded_side, before, after) = if lb {
                 (&hi_side, &lo_side.1, &hi_side.1)
             } else {

@@ -48,9 +48,9 @@ use super::equations::{ContactForce, Forces, GearTrain};
 use super::integrator::Rk4;
 use super::state::{State, STATE_LEN};
 use crate::error::Result;
-/// The guided search's next point and samples, also used by the contact events' search
+/// The guided search's bracket and samples, also used by the contact events' search
 /// ([`crate::analysis::events`]).
-pub(crate) use guide::{next_trial, Samples};
+pub(crate) use guide::{Bracket, Samples};
 use guide::{GuideConstants, Track};
 
 /// Bisections that locate an entry inside a step: to 2^−12 ≈ 2.4e-4 of the step (3.7 ns at
@@ -394,16 +394,15 @@ impl<'a> SwitchedRk4<'a> {
     fn locate(&mut self, t_a: f64, h: f64, [y0, k0, y1, k1]: [&State; 4]) -> Result<(f64, f64)> {
         let band = self.guide_constants.band;
         self.regime_after.clone_from(&self.regime_end);
-        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        let mut bracket = Bracket::step();
         // The guide's samples and, at a relieved flank's jump, where it lies (learned from the
         // points on the involute's side to guide the next such jump).
         let mut track =
             Track::between(&self.regime_start, &self.regime_after, self.guide_constants);
         track.record(0.0, &self.start_contacts, false);
         track.record(1.0, &self.train.forces().contacts, true);
-        // Three points in a row that do not halve the bracket are followed by a midpoint, so
-        // the search ends within four times the bisection's evaluations.
-        let mut misses = 0;
+        // The bracket's own rule bounds the search to four times the bisection's evaluations;
+        // the count is a backstop.
         for _ in 0..4 * ENTRY_BISECTIONS {
             let bisections = if self.regime_start.has_jump_in(&self.regime_after) {
                 ENTRY_BISECTIONS
@@ -411,34 +410,25 @@ impl<'a> SwitchedRk4<'a> {
                 KINK_BISECTIONS
             };
             let tol = 0.5f64.powi(bisections as i32);
-            let width = hi - lo;
-            if width <= tol {
+            let Some(trial) = bracket.trial(tol, track.samples()) else {
                 break;
-            }
-            let trial = next_trial(lo, hi, tol, track.samples(), misses >= 3);
+            };
             let y_trial = hermite(y0, k0, y1, k1, h, trial);
             self.train.evaluate(t_a + trial * h, &y_trial)?;
             self.evaluations += 1;
             self.regime_end.read(self.train.forces(), band);
             let past = self.regime_end != self.regime_start;
-            if past {
-                hi = trial;
-                if self.regime_end != self.regime_after {
-                    // Another switch lies ahead of the one guided to: guide to it afresh.
-                    self.regime_after.clone_from(&self.regime_end);
-                    track = Track::between(
-                        &self.regime_start,
-                        &self.regime_after,
-                        self.guide_constants,
-                    );
-                    track.record(0.0, &self.start_contacts, false);
-                }
-            } else {
-                lo = trial;
+            if past && self.regime_end != self.regime_after {
+                // Another switch lies ahead of the one guided to: guide to it afresh.
+                self.regime_after.clone_from(&self.regime_end);
+                track =
+                    Track::between(&self.regime_start, &self.regime_after, self.guide_constants);
+                track.record(0.0, &self.start_contacts, false);
             }
+            bracket.narrow(trial, past);
             track.record(trial, &self.train.forces().contacts, past);
-            misses = if hi - lo > 0.5 * width { misses + 1 } else { 0 };
         }
+        let Bracket { lo, hi, .. } = bracket;
         if let Some(([f, d], flank)) = track.learned(lo, hi) {
             self.guide_constants.surface_ends[f][d] = Some(flank);
         }

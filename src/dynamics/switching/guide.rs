@@ -352,7 +352,7 @@ impl Samples {
 /// of `tol` and the bracket's width away from that end, which takes the width to that mean
 /// where the guess holds. The midpoint where there is no guess or `bisect` (the caller's: the
 /// guesses have failed to halve the bracket).
-pub(crate) fn next_trial(lo: f64, hi: f64, tol: f64, samples: &Samples, bisect: bool) -> f64 {
+fn next_trial(lo: f64, hi: f64, tol: f64, samples: &Samples, bisect: bool) -> f64 {
     let width = hi - lo;
     let mid = 0.5 * (lo + hi);
     let zero = match samples.zero() {
@@ -370,6 +370,54 @@ pub(crate) fn next_trial(lo: f64, hi: f64, tol: f64, samples: &Samples, bisect: 
     // Keep the trial strictly inside, where it narrows the bracket.
     let margin = 0.05 * tol.min(width);
     trial.clamp(lo + margin, hi - margin)
+}
+
+/// A bracket [`lo`, `hi`] of a step's fractions about a switch, narrowed at the points of
+/// [`next_trial`] by the side of the switch each lies on. Three points in a row that do not
+/// halve it are followed by a midpoint, so a search ends within four times the bisection's
+/// evaluations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Bracket {
+    pub(crate) lo: f64,
+    pub(crate) hi: f64,
+    misses: u32,
+}
+
+impl Bracket {
+    /// The whole step.
+    pub(crate) fn step() -> Self {
+        Bracket {
+            lo: 0.0,
+            hi: 1.0,
+            misses: 0,
+        }
+    }
+
+    /// The next point to evaluate; none once the bracket is at most `tol` wide, or so narrow
+    /// that no point lies strictly inside (the rounding of the fractions).
+    pub(crate) fn trial(&self, tol: f64, samples: &Samples) -> Option<f64> {
+        let (lo, hi) = (self.lo, self.hi);
+        if hi - lo <= tol {
+            return None;
+        }
+        let trial = next_trial(lo, hi, tol, samples, self.misses >= 3);
+        (trial > lo && trial < hi).then_some(trial)
+    }
+
+    /// Narrows the bracket by the point at `s`, past the switch or before it.
+    pub(crate) fn narrow(&mut self, s: f64, past: bool) {
+        let width = self.hi - self.lo;
+        if past {
+            self.hi = s;
+        } else {
+            self.lo = s;
+        }
+        self.misses = if self.hi - self.lo > 0.5 * width {
+            self.misses + 1
+        } else {
+            0
+        };
+    }
 }
 
 #[cfg(test)]
@@ -597,22 +645,18 @@ mod tests {
         let root = 0.3172;
         let v = |s: f64| 3.0 * (s - root);
         let tol = 2f64.powi(-12);
-        let (mut lo, mut hi) = (0.0, 1.0);
+        let mut bracket = Bracket::step();
         let mut samples = Samples::default();
         samples.push(0.0, Some(v(0.0)), false);
         samples.push(1.0, Some(v(1.0)), true);
         let mut trials = 0;
-        while hi - lo > tol {
-            let s = next_trial(lo, hi, tol, &samples, false);
+        while let Some(s) = bracket.trial(tol, &samples) {
             let past = s > root;
             samples.push(s, Some(v(s)), past);
-            if past {
-                hi = s
-            } else {
-                lo = s
-            }
+            bracket.narrow(s, past);
             trials += 1;
         }
+        let Bracket { lo, hi, .. } = bracket;
         assert_eq!(trials, 2, "bracket [{lo}, {hi}]");
         assert!(lo < root && root < hi);
     }
@@ -625,26 +669,19 @@ mod tests {
         value: impl Fn(f64, bool) -> Option<f64>,
     ) -> (u32, f64, f64) {
         let tol = 2f64.powi(-12);
-        let (mut lo, mut hi) = (0.0, 1.0);
+        let mut bracket = Bracket::step();
         let mut samples = Samples::default();
         samples.push(0.0, value(0.0, false), false);
         samples.push(1.0, value(1.0, true), true);
-        let (mut trials, mut misses) = (0, 0);
-        while hi - lo > tol {
-            let width = hi - lo;
-            let s = next_trial(lo, hi, tol, &samples, misses >= 3);
+        let mut trials = 0;
+        while let Some(s) = bracket.trial(tol, &samples) {
             let side = past(s);
             samples.push(s, value(s, side), side);
-            if side {
-                hi = s
-            } else {
-                lo = s
-            }
-            misses = if hi - lo > 0.5 * width { misses + 1 } else { 0 };
+            bracket.narrow(s, side);
             trials += 1;
             assert!(trials <= 48, "no end");
         }
-        (trials, lo, hi)
+        (trials, bracket.lo, bracket.hi)
     }
 
     /// Trials of a search for the switch at `root` of an indicator `value` that has values only
