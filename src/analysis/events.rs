@@ -142,11 +142,14 @@ impl ContactEvent {
 /// fraction (1.1e-16), so that every point of the search still narrows the bracket.
 pub const MIN_TIME_TOLERANCE_CYCLES: f64 = 1e-12;
 
+/// The widest bracket it may ask for: the issue's 1e-3 of a mesh period.
+pub const MAX_TIME_TOLERANCE_CYCLES: f64 = 1e-3;
+
 /// Settings of the event location.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EventSettings {
     /// Width of the final bracket of each root, as a fraction of a mesh period, in
-    /// [[`MIN_TIME_TOLERANCE_CYCLES`], 1e-3]. Default 1e-6 (the issue asks for 1e-3).
+    /// [[`MIN_TIME_TOLERANCE_CYCLES`], [`MAX_TIME_TOLERANCE_CYCLES`]]. Default 1e-6.
     pub time_tolerance_cycles: f64,
 }
 
@@ -266,11 +269,12 @@ pub fn locate_events(
     settings: &EventSettings,
 ) -> Result<Vec<ContactEvent>> {
     let tol = settings.time_tolerance_cycles;
-    if !(tol.is_finite() && (MIN_TIME_TOLERANCE_CYCLES..=1e-3).contains(&tol)) {
+    let range = MIN_TIME_TOLERANCE_CYCLES..=MAX_TIME_TOLERANCE_CYCLES;
+    if !(tol.is_finite() && range.contains(&tol)) {
         return Err(Error::out_of_range(
             "time_tolerance_cycles",
             tol,
-            format!("in [{MIN_TIME_TOLERANCE_CYCLES:e}, 1e-3]"),
+            format!("in [{MIN_TIME_TOLERANCE_CYCLES:e}, {MAX_TIME_TOLERANCE_CYCLES:e}]"),
         ));
     }
     let pair = GearPair::new(params);
