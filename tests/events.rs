@@ -45,19 +45,28 @@ fn located(
     locate_events(model, p, options, &r.history, &settings)
 }
 
-#[test]
-fn halving_the_time_step_moves_each_event_by_less_than_a_thousandth_of_a_mesh_period() {
-    let p = Params::default();
-    let model = LinearMesh::new(&p, K).unwrap();
-    // A fixed number of cycles (a tolerance no run meets), so that both runs record the same
-    // window of time and differ only by the step.
-    let base = RunSettings {
+/// A run at 2000 rpm of a fixed number of cycles (a settle tolerance no run meets) recording
+/// the last two: runs that differ in one setting record the same window of time.
+fn two_recorded_cycles_at_2000_rpm() -> RunSettings {
+    RunSettings {
         rpm: 2000.0,
         max_cycles: 3,
         output_cycles: 2,
         tolerance: 1e-12,
         ..RunSettings::default()
-    };
+    }
+}
+
+/// The mesh period of run `r` [s].
+fn mesh_period(r: &SteadyState, p: &Params) -> f64 {
+    TAU / (r.requested_pinion_speed * f64::from(p.pinion.teeth))
+}
+
+#[test]
+fn halving_the_time_step_moves_each_event_by_less_than_a_thousandth_of_a_mesh_period() {
+    let p = Params::default();
+    let model = LinearMesh::new(&p, K).unwrap();
+    let base = two_recorded_cycles_at_2000_rpm();
     let (r1, e1) = events_of(&model, &p, &base);
     let fine = RunSettings {
         max_time_step: 0.5 * r1.time_step,
@@ -65,7 +74,7 @@ fn halving_the_time_step_moves_each_event_by_less_than_a_thousandth_of_a_mesh_pe
     };
     let (r2, e2) = events_of(&model, &p, &fine);
     assert_eq!(2 * r1.steps_per_mesh_cycle, r2.steps_per_mesh_cycle);
-    let period = TAU / (r1.requested_pinion_speed * f64::from(p.pinion.teeth));
+    let period = mesh_period(&r1, &p);
     let entries = e1.iter().filter(|e| e.kind == EventKind::Entry).count();
     let exits = e1.iter().filter(|e| e.kind == EventKind::Exit).count();
     // Two mesh cycles: each pair enters and leaves once per cycle.
@@ -97,17 +106,11 @@ fn halving_the_time_step_moves_each_event_by_less_than_a_thousandth_of_a_mesh_pe
 fn a_thousandfold_narrower_bracket_moves_each_event_by_less_than_half_the_default_bracket() {
     let p = Params::default();
     let model = LinearMesh::new(&p, K).unwrap();
-    let s = RunSettings {
-        rpm: 2000.0,
-        max_cycles: 3,
-        output_cycles: 2,
-        tolerance: 1e-12,
-        ..RunSettings::default()
-    };
+    let s = two_recorded_cycles_at_2000_rpm();
     let (r, default) = events_of(&model, &p, &s);
     let tol = EventSettings::default().time_tolerance_cycles;
     let fine = located(&model, &p, &s, &r, 1e-3 * tol).unwrap();
-    let period = TAU / (r.requested_pinion_speed * f64::from(p.pinion.teeth));
+    let period = mesh_period(&r, &p);
     assert!(default.len() >= 4, "{default:#?}");
     assert_eq!(default.len(), fine.len());
     let mut worst = 0.0_f64;
