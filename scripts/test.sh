@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# The test suite (README: "Run the tests"): every test in debug (with the explorer's UI tests), then the long numerical tests
+# The test suite (README: "Run the tests"): every test in debug (every feature: the explorer, its UI tests, recordings, figures), then the long numerical tests
 # (marked #[ignore]) in release, solver only, so that they finish in minutes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 log=target/test-output.log
 mkdir -p target
-cargo test --all-targets --features ui-tests 2>&1 | tee "$log"
+cargo test --all-targets --features full,ui-tests 2>&1 | tee "$log"
 cargo test --release --no-default-features -- --ignored 2>&1 | tee -a "$log"
 # One plain line with the totals of every `test result:` line above.
 # (The #[ignore] tests are counted once, where they run: in the release pass.)

@@ -64,8 +64,8 @@ fn options(q: &BTreeMap<String, String>) -> ExploreOptions {
     ExploreOptions {
         rpm: number("rpm").map(|r| {
             r.clamp(
-                crate::params::limits::PINION_SPEED_RPM.min,
-                crate::params::limits::PINION_SPEED_RPM.max,
+                crate::config::limits::PINION_SPEED_RPM.min,
+                crate::config::limits::PINION_SPEED_RPM.max,
             )
         }),
         exaggeration: number("exaggeration").map(|e| {
@@ -259,7 +259,7 @@ fn mark_names() -> Vec<String> {
     ];
     let mut names: Vec<String> = fixed.iter().map(|n| n.to_string()).collect();
     names.extend(
-        crate::params::table::Section::ALL
+        crate::config::parameter_table::Section::ALL
             .iter()
             .map(|s| marks::section(s.name())),
     );

@@ -867,7 +867,7 @@ fn an_entering_tooth_pair_takes_up_load_from_zero_on_its_tip_rounding() {
 /// The finite-element model's typed errors (issue 10): each failure names where it happened.
 mod fe_errors {
     use super::*;
-    use gearscope::compliance::error::FeError;
+    use gearscope::error::FeError;
     use gearscope::Error;
 
     fn fe_error(r: gearscope::Result<impl std::fmt::Debug>) -> FeError {

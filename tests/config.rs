@@ -1,8 +1,8 @@
 //! The configuration file: the preset is the paper's Table 1, and every malformed input is rejected
 //! with an error that names the offending field.
 
+use gearscope::config::parameter_table::{self, Kind, Limit, ParamSpec, PARAMETERS};
 use gearscope::config::{self, PAPER_PRESET_TOML};
-use gearscope::params::table::{self, Kind, Limit, ParamSpec, PARAMETERS};
 use gearscope::Params;
 
 mod common;
@@ -411,7 +411,7 @@ fn the_readme_parameter_table_is_the_one_the_table_generates() {
     let stop = readme[start..].find(end).expect("end marker") + start;
     assert_eq!(
         &readme[start..stop],
-        table::markdown(),
+        parameter_table::markdown(),
         "regenerate with `gearscope parameters --markdown`"
     );
 }

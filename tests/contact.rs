@@ -654,7 +654,8 @@ fn bearing_frame_forces_of_eqs_26_to_29_point_along_the_contact_normal() {
 fn the_static_scene_carries_the_line_of_action_and_the_sharp_tip_path_of_contact() {
     // |T_p T_g| = a_0 sin α_0 and the path between the tip circles is ε·p_b (closed form in
     // basic.rs); both along (sin α_0, cos α_0).
-    use gearscope::contact::{distance_from_line_of_action, scene_static};
+    use gearscope::contact::distance_from_line_of_action;
+    use gearscope::scene::scene_static;
     for params in [paper(), shifted()] {
         let k = kin(&params);
         let pair = *k.pair();
@@ -759,7 +760,7 @@ fn back_flank_contacts_of_the_mirrored_pair_come_back_on_the_back_line_of_action
                 let p = c.point_pinion;
                 assert!((p[0] * alpha0.cos() + p[1] * alpha0.sin() - gp_base).abs() < 1e-9);
                 // The scene frame measures its distance from that back line, flagged.
-                let frame = gearscope::contact::back_flank_contact_frame(&pair, c, 1.0);
+                let frame = gearscope::scene::back_flank_contact_frame(&pair, c, 1.0);
                 assert!(frame.back_flank && frame.distance_from_line_of_action.abs() < 1e-9);
             }
             let first = back

@@ -45,7 +45,7 @@ mod ui {
     use gearscope::analysis::mesh_model::MeshModelChoice;
     use gearscope::analysis::modes::modes;
     use gearscope::app::explorer::{ExploreOptions, ExplorerApp};
-    use gearscope::app::plots::PlotTab;
+    use gearscope::app::plot_tabs::PlotTab;
     use gearscope::app::worker::{ModelChoice, RunMode};
     use gearscope::compliance::ComplianceSettings;
     use gearscope::Params;

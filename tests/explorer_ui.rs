@@ -39,7 +39,7 @@ mod ui {
     use gearscope::analysis::events::{ContactEvent, EventKind};
     use gearscope::analysis::sweep::SweepRow;
     use gearscope::app::explorer::{ExploreOptions, ExplorerApp};
-    use gearscope::app::plots::PlotTab;
+    use gearscope::app::plot_tabs::PlotTab;
     use gearscope::app::worker::{ModelChoice, RunMode, WorkerEvent};
     use gearscope::Params;
     use std::path::Path;

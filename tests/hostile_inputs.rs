@@ -4,8 +4,8 @@
 //! The config cases run in-process (10 000 of them, a few seconds); the flag cases run the
 //! binary, so there are fewer of them (each is a process start).
 
+use gearscope::config::parameter_table::{self, PARAMETERS};
 use gearscope::config::{self, PAPER_PRESET_TOML};
-use gearscope::params::table::{self, PARAMETERS};
 use proptest::prelude::*;
 
 /// Values a hostile user might write after `key =`.
@@ -30,9 +30,9 @@ fn hostile_value() -> impl Strategy<Value = String> {
 
 /// A table key (`section.name`) names a real parameter or section, or the pair's contact ratio.
 fn names_a_known_field(field: &str) -> bool {
-    table::spec(field).is_some()
+    parameter_table::spec(field).is_some()
         || PARAMETERS.iter().any(|s| s.name() == field)
-        || table::Section::ALL
+        || parameter_table::Section::ALL
             .iter()
             .any(|s| field == s.name() || field.starts_with(&format!("{}.", s.name())))
         || field.starts_with("geometry (")
@@ -95,9 +95,9 @@ proptest! {
                     }
                     // A number outside a fixed range is refused under its own key.
                     if let (Some(key), Ok(v)) = (&mutated_key, value.parse::<f64>()) {
-                        if let Some(spec) = table::spec(key) {
-                            let fixed = matches!(spec.min.limit, table::Limit::Fixed(_))
-                                && matches!(spec.max.limit, table::Limit::Fixed(_));
+                        if let Some(spec) = parameter_table::spec(key) {
+                            let fixed = matches!(spec.min.limit, parameter_table::Limit::Fixed(_))
+                                && matches!(spec.max.limit, parameter_table::Limit::Fixed(_));
                             if fixed && !spec.accepts(&gearscope::Params::default(), v) {
                                 prop_assert!(
                                     e.fields().iter().any(|f| &f.field == key),

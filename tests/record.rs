@@ -10,10 +10,11 @@
 
 mod common;
 use common::rrd::{decode, entity, scalars};
-use gearscope::contact::{scene_static, ContactKind, MeshKinematics};
+use gearscope::contact::{ContactKind, MeshKinematics};
 use gearscope::dynamics::{BearingForce, BearingForces};
 use gearscope::geometry::GearPair;
 use gearscope::record::{self, paths, CriticalSpeed, RecordSettings, SweepPoint};
+use gearscope::scene::scene_static;
 use gearscope::scene::{ContactFrame, Pose, SceneFrame, SceneStatic};
 use gearscope::Params;
 use rerun::log::{Chunk, LogMsg};

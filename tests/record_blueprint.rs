@@ -5,9 +5,10 @@
 //! rectangle, computed here from the gear set (tip circles plus 8 % of the centre distance).
 #![cfg(feature = "rerun")]
 
-use gearscope::contact::{scene_static, MeshKinematics};
+use gearscope::contact::MeshKinematics;
 use gearscope::geometry::GearPair;
 use gearscope::record;
+use gearscope::scene::scene_static;
 use gearscope::Params;
 use rerun::external::re_log_encoding::DecoderApp;
 use rerun::external::re_sdk_types::blueprint::archetypes::{ViewBlueprint, VisualBounds2D};

@@ -32,9 +32,10 @@
 //! [`LIMIT`].
 #![cfg(feature = "rerun")]
 
-use gearscope::contact::{scene_static, MeshKinematics};
+use gearscope::contact::MeshKinematics;
 use gearscope::geometry::GearPair;
 use gearscope::record::style::{palette, Rgba8};
+use gearscope::scene::scene_static;
 use gearscope::Params;
 use std::io::{BufRead, BufReader, Write};
 use std::net::{TcpListener, TcpStream};

@@ -45,8 +45,8 @@ use super::static_mesh::{static_mesh, StaticSettings};
 use super::sweep::SweepRow;
 use crate::compliance::stiffness::iso6336_stiffness;
 use crate::compliance::MeshForceModel;
+use crate::config::parameter_table::Section;
 use crate::geometry::basic::GearPair;
-use crate::params::table::Section;
 use crate::{Error, Params, Result};
 
 /// Settings of the ISO 6336-1 method B dynamic factor beyond the configuration (whose

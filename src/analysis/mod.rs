@@ -11,7 +11,6 @@ pub mod iso_deviations;
 pub mod mesh_model;
 pub mod modes;
 pub mod plausibility;
-pub mod scene_frames;
 pub mod spectrum;
 pub mod static_mesh;
 pub mod steady_state;

@@ -412,7 +412,7 @@ impl RunSettings {
 
 /// The longest period of per-tooth errors a run resolves [mesh cycles]: the longest output
 /// window a run may be asked for (`--cycles`).
-pub const MAX_ERROR_PERIOD_CYCLES: usize = crate::params::limits::OUTPUT_CYCLES.max as usize;
+pub const MAX_ERROR_PERIOD_CYCLES: usize = crate::config::limits::OUTPUT_CYCLES.max as usize;
 
 /// Mesh cycles after which the pair's per-tooth errors repeat: 1 without any (every mesh cycle
 /// then alike, profile modifications being the same on every tooth); the teeth z of the one

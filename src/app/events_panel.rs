@@ -3,7 +3,6 @@
 //! force; the whole event on hover) whose rows jump to that instant, marks at their angles on the
 //! run plots, and rings at their places in the scene.
 
-use super::explorer::Command;
 use super::worker::RunEvents;
 use crate::analysis::events::{ContactEvent, EventKind};
 use crate::scene::SceneFrame;
@@ -35,14 +34,9 @@ pub fn nearest_frame(frames: &[SceneFrame], e: &ContactEvent) -> Option<usize> {
         .map(|(i, _)| i)
 }
 
-/// The list, with a row per shown event; a click on a row pushes [`Command::Seek`] to its
-/// nearest frame.
-pub fn events_ui(
-    ui: &mut egui::Ui,
-    events: &RunEvents,
-    frames: &[SceneFrame],
-    commands: &mut Vec<Command>,
-) {
+/// The list, with a row per shown event. Returns the frame the user asked to see: the nearest
+/// frame of the event whose row was clicked.
+pub fn events_ui(ui: &mut egui::Ui, events: &RunEvents, frames: &[SceneFrame]) -> Option<usize> {
     let events = match events {
         Ok(events) => events,
         Err(why) => {
@@ -50,18 +44,19 @@ pub fn events_ui(
                 egui::Color32::from_rgb(235, 110, 110),
                 format!("events not located: {why}"),
             );
-            return;
+            return None;
         }
     };
     let shown: Vec<&ContactEvent> = events.iter().filter(|e| is_shown(e)).collect();
     if shown.is_empty() {
         ui.label("no contact events in this run");
-        return;
+        return None;
     }
     ui.label(format!(
         "{} events; click one to show that instant",
         shown.len()
     ));
+    let mut seek = None;
     egui::Grid::new("contact_events")
         .striped(true)
         .num_columns(6)
@@ -93,12 +88,11 @@ pub fn events_ui(
                 ui.label(format!("{:.0}", e.total_force));
                 ui.end_row();
                 if row.clicked() {
-                    if let Some(i) = nearest_frame(frames, e) {
-                        commands.push(Command::Seek(i));
-                    }
+                    seek = nearest_frame(frames, e);
                 }
             }
         });
+    seek
 }
 
 /// Marks for the run plots: (pinion angle [deg], kind) of each shown event.

@@ -11,7 +11,8 @@
 
 use super::analysis_tabs::{AnalysisTabs, TabAction, TabInputs};
 use super::params_panel::ParamsPanel;
-use super::plots::{PlotTab, Traces};
+use super::plot_tabs::PlotTab;
+use super::plots::Traces;
 use super::scene_view::{SceneView, Shown};
 use super::sweep_panel::{SweepAction, SweepPanel};
 use super::worker::{ModelChoice, RunMode, RunRequest, RunResult, Worker, WorkerEvent};
@@ -490,7 +491,9 @@ impl ExplorerApp {
             egui::CollapsingHeader::new("Contact events")
                 .default_open(false)
                 .show(ui, |ui| {
-                    super::events_panel::events_ui(ui, &run.events, &run.frames, commands);
+                    if let Some(i) = super::events_panel::events_ui(ui, &run.events, &run.frames) {
+                        commands.push(Command::Seek(i));
+                    }
                 });
         }
         egui::CollapsingHeader::new("Display")
@@ -956,8 +959,8 @@ fn run_controls(
             .add(
                 egui::DragValue::new(&mut c.speed_rpm)
                     .range(
-                        crate::params::limits::PINION_SPEED_RPM.min
-                            ..=crate::params::limits::PINION_SPEED_RPM.max,
+                        crate::config::limits::PINION_SPEED_RPM.min
+                            ..=crate::config::limits::PINION_SPEED_RPM.max,
                     )
                     .speed(10.0),
             )

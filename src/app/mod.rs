@@ -25,6 +25,7 @@ pub mod legend;
 pub mod marks;
 pub mod params_panel;
 pub mod plot_axes;
+pub mod plot_tabs;
 pub mod plots;
 pub mod scene_view;
 pub mod snapshot;

@@ -4,7 +4,8 @@
 //! marked red with the reason and the draft cannot be applied, so the solver only ever sees
 //! valid parameters. Values are shown in engineering units (mm, deg, GPa…) and stored in SI.
 
-use crate::params::table::{FieldError, Kind, ParamSpec, Section};
+use crate::config::parameter_table::{Kind, ParamSpec, Section};
+use crate::error::FieldError;
 use crate::params::Params;
 use eframe::egui;
 use std::path::Path;
@@ -391,7 +392,7 @@ impl ParamsPanel {
 
     /// What a path field's file dialog answers: the chosen file's path, read as if typed.
     pub fn file_chosen(&mut self, key: &str, path: &Path) {
-        let Some(spec) = crate::params::table::spec(key) else {
+        let Some(spec) = crate::config::parameter_table::spec(key) else {
             return;
         };
         let text = path.display().to_string();
@@ -476,7 +477,7 @@ impl ParamsPanel {
             return false;
         };
         self.picking = None;
-        let Some(spec) = crate::params::table::spec(key) else {
+        let Some(spec) = crate::config::parameter_table::spec(key) else {
             return false;
         };
         let Kind::Path(access) = spec.kind else {
@@ -504,10 +505,12 @@ impl ParamsPanel {
         let Some(key) = self.table_open else {
             return false;
         };
-        let Some((spec, access)) = crate::params::table::spec(key).and_then(|s| match s.kind {
-            Kind::ToothList(a) => Some((s, a)),
-            _ => None,
-        }) else {
+        let Some((spec, access)) =
+            crate::config::parameter_table::spec(key).and_then(|s| match s.kind {
+                Kind::ToothList(a) => Some((s, a)),
+                _ => None,
+            })
+        else {
             self.table_open = None;
             return false;
         };
@@ -620,7 +623,7 @@ mod tests {
             .flat_map(|s| s.parameters())
             .map(|s| s.key)
             .collect();
-        let config_keys: Vec<&str> = crate::params::table::PARAMETERS
+        let config_keys: Vec<&str> = crate::config::parameter_table::PARAMETERS
             .iter()
             .map(|s| s.key)
             .collect();

@@ -6,6 +6,7 @@
 //! their kind's colour the run's contact events.
 
 use super::legend::{legend_row, mark_frame, Entry, Hidden};
+use super::plot_tabs::PlotTab;
 use crate::analysis::events::EventKind;
 use crate::scene::SceneFrame;
 use eframe::egui;
@@ -13,39 +14,6 @@ use egui_plot::{Line, Plot, PlotPoints, VLine};
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::Path;
-
-/// Which plot the bottom panel shows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PlotTab {
-    ToothForces,
-    BearingForces,
-    Overlap,
-    TransmissionError,
-    Sweep,
-    /// Spectrum of the current steady-state run ([`super::analysis_tabs`]).
-    Spectrum,
-    /// Spectra over the sweep's speeds as a colour map.
-    Waterfall,
-    /// Natural frequencies and mesh harmonics over speed.
-    Campbell,
-    /// K_v,sim of the sweep beside ISO 6336-1 method B.
-    DynamicFactor,
-}
-
-impl PlotTab {
-    /// Whether the caller draws this tab (the sweep panel, the analysis tabs): the run plots
-    /// are drawn by [`plots_ui`].
-    pub fn drawn_by_caller(self) -> bool {
-        matches!(
-            self,
-            PlotTab::Sweep
-                | PlotTab::Spectrum
-                | PlotTab::Waterfall
-                | PlotTab::Campbell
-                | PlotTab::DynamicFactor
-        )
-    }
-}
 
 /// Plot series of a run, x = pinion angle [deg].
 #[derive(Debug, Clone, Default)]
@@ -176,15 +144,7 @@ pub fn plots_ui(
     cursor_deg: Option<f64>,
     event_marks: &[(f64, EventKind)],
 ) -> bool {
-    ui.horizontal(|ui| {
-        ui.selectable_value(tab, PlotTab::ToothForces, "Tooth forces");
-        ui.selectable_value(tab, PlotTab::BearingForces, "Bearing forces");
-        ui.selectable_value(tab, PlotTab::Overlap, "Overlap δ");
-        ui.selectable_value(tab, PlotTab::TransmissionError, "Transmission error");
-        let sweep = ui.selectable_value(tab, PlotTab::Sweep, "Speed sweep");
-        super::marks::mark(ui.ctx(), super::marks::SWEEP_TAB, sweep.rect);
-        super::analysis_tabs::tab_buttons(ui, tab);
-    });
+    super::plot_tabs::tab_row(ui, tab);
     // The frame shown, and a thin line of its kind's colour at each contact event.
     let marks = |plot: &mut egui_plot::PlotUi<'_>, hidden: &Hidden| {
         for &(x, kind) in event_marks {

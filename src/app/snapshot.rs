@@ -78,7 +78,7 @@ pub fn static_frame(
         &StaticSettings::default(),
         None,
     )?;
-    Ok(crate::analysis::scene_frames::frame_from_static(
+    Ok(crate::scene::frames::frame_from_static(
         source.kinematics.pair(),
         &sol,
     ))

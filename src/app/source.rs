@@ -6,7 +6,7 @@
 use crate::contact::{self, BearingDeflection, MeshKinematics};
 use crate::dynamics::{BearingForce, BearingForces};
 use crate::geometry::GearPair;
-use crate::scene::{SceneFrame, SceneStatic};
+use crate::scene::{self, SceneFrame, SceneStatic};
 use crate::{Params, Result};
 
 /// Longest outline segment asked of the geometry [m]; the renderer refines on screen beyond it.
@@ -27,7 +27,7 @@ impl SceneSource {
     pub fn new(params: &Params) -> Result<Self> {
         let pair = GearPair::new(params);
         let kinematics = MeshKinematics::new(&pair)?;
-        let scene = contact::scene_static(&kinematics, OUTLINE_MAX_SEGMENT);
+        let scene = scene::scene_static(&kinematics, OUTLINE_MAX_SEGMENT);
         Ok(Self {
             params: *params,
             kinematics,
@@ -63,13 +63,13 @@ impl SceneSource {
         SceneFrame {
             time: 0.0,
             pinion_angle: gamma_pinion,
-            pinion_pose: contact::pinion_pose(&self.kinematics, gamma_pinion, &deflection),
-            gear_pose: contact::gear_pose(&self.kinematics, gamma_gear, &deflection),
+            pinion_pose: scene::pinion_pose(&self.kinematics, gamma_pinion, &deflection),
+            gear_pose: scene::gear_pose(&self.kinematics, gamma_gear, &deflection),
             pinion_deflection: [0.0; 2],
             gear_deflection: [0.0; 2],
             contacts: contacts
                 .iter()
-                .map(|c| contact::contact_frame(self.kinematics.pair(), c, 0.0))
+                .map(|c| scene::contact_frame(self.kinematics.pair(), c, 0.0))
                 .collect(),
             bearing_forces: BearingForces {
                 pinion: BearingForce {

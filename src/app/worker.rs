@@ -24,7 +24,6 @@ use crate::analysis::events::{
     events_of_run, static_events, ContactEvent, STATIC_EVENT_ANGLE_TOLERANCE,
 };
 use crate::analysis::modes::{modes, CriticalSpeed, Modes};
-use crate::analysis::scene_frames::{frames_from_history, frames_from_static};
 use crate::analysis::spectrum::{
     amplitude_spectrum, signal_record, Signal, Spectrum, SpectrumSettings,
 };
@@ -40,6 +39,7 @@ use crate::analysis::waterfall::Waterfall;
 use crate::analysis::waterfall::{sweep_with_spectra, WaterfallSettings};
 use crate::compliance::{ComplianceSettings, MeshForceModel};
 use crate::geometry::GearPair;
+use crate::scene::frames::{frames_from_history, frames_from_static};
 use crate::scene::SceneFrame;
 use crate::Params;
 #[cfg(not(target_arch = "wasm32"))]

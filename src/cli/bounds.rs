@@ -1,9 +1,9 @@
-//! clap value parsers for the shared bounds of [`gearscope::params::limits`]: a value outside
+//! clap value parsers for the shared bounds of [`gearscope::config::limits`]: a value outside
 //! is refused while the command line is parsed, before any work, and clap's message names the
 //! flag as the user typed it (`invalid value '1e12' for '--rpm <RPM>': allowed [1, 20000] rpm`),
 //! exit code 2.
 
-use gearscope::params::limits::{self, CountRange, RealRange};
+use gearscope::config::limits::{self, CountRange, RealRange};
 
 fn real(s: &str, range: RealRange) -> Result<f64, String> {
     let v: f64 = s

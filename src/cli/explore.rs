@@ -1,6 +1,6 @@
 //! `gearscope explore`: the interactive explorer window.
 
-use gearscope::app::plots::PlotTab;
+use gearscope::app::plot_tabs::PlotTab;
 use gearscope::app::worker::{ModelChoice, RunMode};
 use gearscope::app::{run_native, ExploreOptions};
 use std::path::PathBuf;

@@ -132,7 +132,7 @@ pub fn with_flag(
     let Some(value) = value else {
         return Ok(params);
     };
-    let spec = gearscope::params::table::spec_by_flag(flag)
+    let spec = gearscope::config::parameter_table::spec_by_flag(flag)
         .ok_or_else(|| anyhow::anyhow!("no parameter is overridden by {flag}"))?;
     if let Some(e) = spec.check_named(flag, &params, value) {
         return Err(gearscope::Error::InvalidFields { errors: vec![e] }.into());

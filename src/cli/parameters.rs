@@ -2,7 +2,7 @@
 //! default (Table 1), allowed range, meaning — as text, as the README's Markdown table, or as a
 //! commented TOML file of the values in use.
 
-use gearscope::params::table::{self, Section};
+use gearscope::config::parameter_table::{self, Section};
 
 #[derive(Debug, Clone, Default, clap::Args)]
 pub struct Args {
@@ -17,7 +17,7 @@ pub struct Args {
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     if args.markdown {
-        return super::emit(&table::markdown());
+        return super::emit(&parameter_table::markdown());
     }
     if args.toml {
         return super::emit(&gearscope::config::to_toml(params)?);

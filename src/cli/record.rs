@@ -2,9 +2,9 @@
 //! running viewer.
 
 use anyhow::Context as _;
-use gearscope::analysis::scene_frames::frames_from_history;
 use gearscope::analysis::steady_state::{steady_state, RunSettings};
 use gearscope::record::{self, RecordSettings};
+use gearscope::scene::frames_from_history;
 use gearscope::scene::{SceneFrame, SceneStatic};
 use std::path::PathBuf;
 use std::time::Duration;
@@ -68,11 +68,11 @@ struct Run {
 const OUTLINE_MAX_SEGMENT: f64 = 0.1e-3;
 
 /// The steady-state run to record: the static scene from the contact module, the frames from
-/// the solver (`analysis::steady_state` → `analysis::scene_frames`).
+/// the solver (`analysis::steady_state` → `scene::frames`).
 fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
     let pair = gearscope::geometry::GearPair::new(params);
     let kin = gearscope::contact::MeshKinematics::new(&pair)?;
-    let scene = gearscope::contact::scene_static(&kin, OUTLINE_MAX_SEGMENT);
+    let scene = gearscope::scene::scene_static(&kin, OUTLINE_MAX_SEGMENT);
     let (model, model_name, mean_stiffness, stiffness_source) =
         super::modes::solver_model(&args.model, params)?;
     let modes = gearscope::analysis::modes::modes(params, mean_stiffness)?;

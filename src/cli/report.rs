@@ -135,7 +135,7 @@ impl Report {
 fn prepare(args: &Args) -> anyhow::Result<SweepSettings> {
     super::check_range("--to", args.to, args.from, 20000.0)?;
     let count = ((args.to - args.from) / args.step + 1e-9).floor() as u64 + 1;
-    gearscope::params::limits::SWEEP_SPEEDS
+    gearscope::config::limits::SWEEP_SPEEDS
         .check("--from/--to/--step (number of speeds)", count)?;
     if args.out.exists() && !args.out.is_dir() {
         return Err(gearscope::Error::out_of_range(

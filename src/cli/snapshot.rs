@@ -42,11 +42,11 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         )
         .into());
     }
-    if !gearscope::params::limits::DEFLECTION_EXAGGERATION.contains(args.exaggeration) {
+    if !gearscope::config::limits::DEFLECTION_EXAGGERATION.contains(args.exaggeration) {
         return Err(gearscope::Error::out_of_range(
             "--exaggeration",
             args.exaggeration,
-            gearscope::params::limits::DEFLECTION_EXAGGERATION.describe(),
+            gearscope::config::limits::DEFLECTION_EXAGGERATION.describe(),
         )
         .into());
     }

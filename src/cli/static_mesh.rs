@@ -192,7 +192,7 @@ fn positions(args: &Args, params: &gearscope::Params) -> usize {
         (None, None) => 241,
         (None, Some(k)) => {
             let cycles = k * f64::from(params.pinion.teeth);
-            let max = gearscope::params::limits::POSITIONS.max as f64;
+            let max = gearscope::config::limits::POSITIONS.max as f64;
             ((12.0 * cycles).ceil() + 1.0).min(max) as usize
         }
     }

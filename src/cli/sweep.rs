@@ -255,7 +255,7 @@ fn checked_settings(args: &Args) -> anyhow::Result<(SweepSettings, usize)> {
         .into());
     }
     let count = ((args.to - args.from) / args.step + 1e-9).floor() as u64 + 1;
-    gearscope::params::limits::SWEEP_SPEEDS
+    gearscope::config::limits::SWEEP_SPEEDS
         .check("--from/--to/--step (number of speeds)", count)?;
     let total = settings.speeds()?.len();
     if let Some(o) = args.max_order {

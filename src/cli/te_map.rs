@@ -78,7 +78,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         (Some(n), _) => n,
         (None, None) => 121,
         (None, Some(k)) => ((12.0 * k * f64::from(params.pinion.teeth)).ceil() + 1.0)
-            .min(gearscope::params::limits::POSITIONS.max as f64)
+            .min(gearscope::config::limits::POSITIONS.max as f64)
             as usize,
     };
     let settings = StaticSettings {

@@ -7,11 +7,10 @@
 //! rebuilt and overwritten, never trusted. Directory: [`ComplianceSettings::cache_dir`], else
 //! `$GEARSCOPE_CACHE_DIR`, else `$XDG_CACHE_HOME/gearscope`, else `~/.cache/gearscope`.
 
-use super::error::FeError;
-use super::model::TableOrigin;
 use super::settings::ComplianceSettings;
 use super::table::{build_table, FlexibilityTable};
 use crate::contact::MeshKinematics;
+use crate::error::FeError;
 use crate::geometry::Member;
 use crate::params::Params;
 use crate::{Error, Result};
@@ -19,6 +18,15 @@ use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 // std's Instant panics in a browser (wasm32); web_time is std's natively.
 use web_time::Instant;
+
+/// How a table was obtained.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TableOrigin {
+    /// Read from the disk cache (else built).
+    pub from_cache: bool,
+    /// Build or load time.
+    pub time: std::time::Duration,
+}
 
 const MAGIC: &[u8] = b"gearscope flexibility table v1\n";
 

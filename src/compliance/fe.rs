@@ -7,7 +7,7 @@
 //! The stiffness K_e = t ∫ Bᵀ D B dA is integrated by the 3-point rule at the mid-sides, exact
 //! for the quadratic integrand of a straight-sided T6. t is the thickness (the face width L).
 
-use super::error::FeError;
+use crate::error::FeError;
 use crate::params::{MaterialParams, PlaneModel};
 use crate::{Error, Result};
 use faer::linalg::solvers::Solve;

@@ -6,8 +6,8 @@
 //! the loaded flank) force small triangles nearby, and the angle limit grows them smoothly into
 //! the body up to `max_area`.
 
-use super::error::FeError;
 use super::fe::Mesh;
+use crate::error::FeError;
 use crate::Result;
 use spade::{
     AngleLimit, ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation,

@@ -7,7 +7,7 @@
 //! - [`solve`]: the complementarity solve of eqs 30–31.
 //! - [`table`]: the flexibility tables α(Δ, s_load, s_eval) of one gear.
 //! - [`settings`]: mesh, grid, depth and cache settings.
-//! - [`error`]: [`error::FeError`], what failed in the finite-element model and where.
+//! - [`FeError`] (in [`crate::error`]): what failed in the finite-element model and where.
 //! - [`cache`]: the disk cache of the tables (hash key + checksum).
 //! - [`model`]: [`FeMesh`], the finite-element [`MeshForceModel`].
 //! - [`stiffness`]: static mesh stiffness over a mesh cycle, ISO 6336-1 cross-check.
@@ -31,7 +31,7 @@
 //!   opposite on the pinion), eqs 30–31.
 
 pub mod cache;
-pub mod error;
+pub use crate::error::FeError;
 pub mod fe;
 pub mod hertz;
 pub mod mesh;

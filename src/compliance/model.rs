@@ -9,6 +9,7 @@
 //! i = j the table's diagonal α_p(0, s, s).
 
 use super::cache;
+pub use super::cache::TableOrigin;
 use super::hertz::{effective_radius, HertzMaterial};
 use super::settings::ComplianceSettings;
 use super::solve::{solve_contact_forces_predicted, ContactLawPoint, NearContactLaw, MAX_CONTACTS};
@@ -19,7 +20,6 @@ use crate::geometry::{GearPair, Member};
 use crate::params::Params;
 use crate::{Error, Result};
 use std::cell::RefCell;
-use std::time::Duration;
 
 /// The working-array size of the common force solve ([`FeMesh::solve_forces_near`]).
 const FEW_CONTACTS: usize = 4;
@@ -47,15 +47,6 @@ fn wrap(d: i32, z: i32) -> i32 {
 pub struct ContactStencils {
     pub pinion: Stencil,
     pub gear: Stencil,
-}
-
-/// How a table was obtained.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TableOrigin {
-    /// Read from the disk cache (else built).
-    pub from_cache: bool,
-    /// Build or load time.
-    pub time: Duration,
 }
 
 /// The finite-element mesh-force model of a gear pair.
@@ -89,7 +80,7 @@ fn check_mesh_size(
         return Ok(());
     }
     let pair = kin.pair();
-    Err(super::error::FeError::MeshTooLarge {
+    Err(crate::error::FeError::MeshTooLarge {
         estimated_elements: pinion + gear,
         limit: MAX_FE_ELEMENTS,
         budget_gb: FE_MEMORY_BUDGET_BYTES / 1e9,

@@ -9,8 +9,8 @@
 //! negative force leaves the set or the most penetrating unloaded one joins it, until neither
 //! happens. Everything lives on the stack: no allocation.
 
-use super::error::FeError;
 use super::hertz::{compression_with_curvature, HertzMaterial};
+use crate::error::FeError;
 use crate::{Error, Result};
 
 /// The most contacts one solve handles.

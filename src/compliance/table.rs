@@ -22,10 +22,10 @@
 //! interpolated by uniform Catmull–Rom cubics in u (bicubic in (s_load, s_eval)), separately on
 //! the involute and on the rounding.
 
-use super::error::FeError;
 use super::fe::{FeModel, MeshPoint};
 use super::mesh::mesh_region;
 use super::settings::ComplianceSettings;
+use crate::error::FeError;
 use crate::geometry::{rotate, ToothProfile};
 use crate::params::MaterialParams;
 use crate::{Error, Result};

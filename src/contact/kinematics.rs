@@ -30,7 +30,7 @@ use super::frames::{gear_deflection_world, pinion_deflection_world};
 use super::rounding::{ceil, floor, round};
 use super::{BearingDeflection, Contact, ContactKind};
 use crate::geometry::profile::rotate;
-use crate::geometry::{GearPair, ToothProfile};
+use crate::geometry::{ActivePath, GearPair, ToothProfile};
 use crate::Result;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -123,26 +123,6 @@ pub struct MeshKinematics {
     modified: Option<Box<modified::Modified>>,
 }
 
-/// Rigid start and end of the active profile, as pinion roll lengths on the line of action [m].
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct ActivePath {
-    /// With the tip roundings: from the gear's involute end to the pinion's.
-    pub start_pinion_roll_length: f64,
-    pub end_pinion_roll_length: f64,
-    /// With sharp tips (tip circles), for comparison: length ε·p_b.
-    pub start_pinion_roll_length_sharp: f64,
-    pub end_pinion_roll_length_sharp: f64,
-}
-
-impl ActivePath {
-    pub fn length(&self) -> f64 {
-        self.end_pinion_roll_length - self.start_pinion_roll_length
-    }
-    pub fn length_sharp(&self) -> f64 {
-        self.end_pinion_roll_length_sharp - self.start_pinion_roll_length_sharp
-    }
-}
-
 impl MeshKinematics {
     /// Builds both tooth profiles (errors as [`ToothProfile::new`]).
     pub fn new(pair: &GearPair) -> Result<Self> {
@@ -177,11 +157,7 @@ impl MeshKinematics {
     /// pinion's at the gear's involute end, the gear's at the pinion's (each at least its form
     /// point). Root reliefs are measured from here.
     pub fn active_start_roll_length(&self, member: crate::geometry::Member) -> f64 {
-        let l0 = self.pair.center_distance * self.pair.working_pressure_angle.sin();
-        match member {
-            crate::geometry::Member::Pinion => (l0 - self.g.rho_end).max(self.p.rho_form),
-            crate::geometry::Member::Gear => (l0 - self.p.rho_end).max(self.g.rho_form),
-        }
+        crate::geometry::active_start_roll_length(&self.pair, &self.pinion, &self.gear, member)
     }
 
     pub fn pair(&self) -> &GearPair {
@@ -216,13 +192,7 @@ impl MeshKinematics {
 
     /// Rigid active path on the line of action (undeflected), with and without the tip roundings.
     pub fn active_path(&self) -> ActivePath {
-        let l0 = self.pair.center_distance * self.pair.working_pressure_angle.sin();
-        ActivePath {
-            start_pinion_roll_length: (l0 - self.g.rho_end).max(self.p.rho_form),
-            end_pinion_roll_length: self.p.rho_end,
-            start_pinion_roll_length_sharp: l0 - self.g.rho_tip,
-            end_pinion_roll_length_sharp: self.p.rho_tip,
-        }
+        crate::geometry::active_path(&self.pair, &self.pinion, &self.gear)
     }
 }
 

@@ -30,13 +30,13 @@ pub mod frames;
 pub mod kinematics;
 mod rounding;
 
+pub use crate::geometry::ActivePath;
 pub use frames::{
-    back_flank_contact_frame, bearing_to_world, contact_frame, distance_from_line_of_action,
-    gear_deflection_world, gear_pose, line_of_action, pinion_deflection_world, pinion_pose,
-    scene_static, world_to_bearing,
+    bearing_to_world, distance_from_line_of_action, gear_deflection_world, line_of_action,
+    pinion_deflection_world, world_to_bearing,
 };
 pub use kinematics::{
-    back_flank_clearance, back_flank_clearance_bound, find_contacts, ActivePath, BackFlankMirror,
+    back_flank_clearance, back_flank_clearance_bound, find_contacts, BackFlankMirror,
     MeshKinematics,
 };
 

@@ -109,13 +109,13 @@ pub fn stable_time_step(params: &Params, stiff_bearings: bool) -> StableStep {
 }
 
 /// The stable step of `params`, or the refusal of a parameter set whose stable step is shorter
-/// than the shortest time step allowed ([`crate::params::limits::MAX_TIME_STEP_S`]), naming
+/// than the shortest time step allowed ([`crate::config::limits::MAX_TIME_STEP_S`]), naming
 /// the stiffness or damping that limits it.
 pub fn check_integrable(params: &Params, stiff_bearings: bool) -> crate::Result<StableStep> {
     let stable = stable_time_step(params, stiff_bearings);
-    let shortest = crate::params::limits::MAX_TIME_STEP_S.min;
+    let shortest = crate::config::limits::MAX_TIME_STEP_S.min;
     if stable.dt.is_nan() || stable.dt < shortest {
-        let shown = crate::params::table::PARAMETERS
+        let shown = crate::config::parameter_table::PARAMETERS
             .iter()
             .find(|s| s.key == stable.limiting_key)
             .map_or_else(String::new, |s| s.format_shown(s.shown(params)));

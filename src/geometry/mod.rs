@@ -7,11 +7,13 @@
 //! - [`modification`]: profile modifications (tip/root relief, a measured deviation) and
 //!   manufacturing deviations (pitch, flank offsets, eccentricity) of a gear.
 
+pub mod active_path;
 pub mod basic;
 pub mod involute;
 pub mod modification;
 pub mod profile;
 
+pub use active_path::{active_path, active_start_roll_length, ActivePath};
 pub use basic::{GearGeometry, GearPair, Member};
 pub use modification::{FlankModification, Relief, ReliefShape};
 pub use profile::{rotate, FlankLimits, FlankPoint, ToothProfile};

@@ -2,11 +2,11 @@
 //!
 //! These are the solver's own, validated, SI structs. The TOML config file (see
 //! [`crate::config`]) uses engineering units in its key names and converts into these.
-//! [`table`] describes every user parameter once (key, unit, range, default, accessor): the
-//! config file, its validation, the explorer's panel, the CLI overrides and the README all read it.
+//! [`crate::config::parameter_table`] describes every user parameter once (key, unit, range,
+//! default, accessor): the config file, its validation, the explorer's panel, the CLI overrides
+//! and the docs all read it. This module is plain data: it imports nothing of the solver.
 
-pub mod limits;
-pub mod table;
+pub mod modification;
 
 use serde::{Deserialize, Serialize};
 
@@ -86,7 +86,7 @@ pub struct GearParams {
     /// Profile modifications and manufacturing deviations (config `[pinion.modification]` /
     /// `[gear.modification]`). Default: none (the paper's ideal involute).
     #[serde(default)]
-    pub modification: crate::geometry::modification::FlankModification,
+    pub modification: modification::FlankModification,
 }
 
 impl GearParams {

@@ -175,7 +175,7 @@ mod tests {
         // point of both tip circles, nominal and displaced, lies inside the viewport.
         let pair = crate::geometry::GearPair::new(&crate::Params::default());
         let kin = crate::contact::MeshKinematics::new(&pair).expect("paper geometry");
-        let scene = crate::contact::scene_static(&kin, 1e-3);
+        let scene = crate::scene::scene_static(&kin, 1e-3);
         let size = [1280.0, 800.0];
         let displacement = [[0.0, -0.012], [0.020, 0.015]];
         let inside = |cam: &Camera| {

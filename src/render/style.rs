@@ -87,8 +87,8 @@ impl Palette {
 
 /// Smallest and largest bearing-deflection exaggeration offered.
 pub const EXAGGERATION_LIMITS: (f64, f64) = (
-    crate::params::limits::DEFLECTION_EXAGGERATION.min,
-    crate::params::limits::DEFLECTION_EXAGGERATION.max,
+    crate::config::limits::DEFLECTION_EXAGGERATION.min,
+    crate::config::limits::DEFLECTION_EXAGGERATION.max,
 );
 
 /// What the scene shows.

@@ -17,7 +17,7 @@ pub mod dynamic_factor;
 pub mod spectrum;
 pub mod waterfall;
 
-use super::plots::PlotTab;
+use super::plot_tabs::PlotTab;
 use super::worker::{RunSpectra, SweepAnalysis};
 use crate::analysis::modes::Modes;
 use crate::analysis::sweep::SweepRow;
@@ -84,7 +84,7 @@ impl AnalysisTabs {
         self.dynamic_factor.set(rows, analysis);
     }
 
-    /// Draws the selected tab (one of [`tab_buttons`]' tabs; others draw nothing).
+    /// Draws the selected tab (one of the analysis tabs; others draw nothing).
     pub fn ui(
         &mut self,
         ui: &mut egui::Ui,
@@ -102,14 +102,6 @@ impl AnalysisTabs {
             _ => None,
         }
     }
-}
-
-/// The analysis tabs' buttons in the plot panel's tab row.
-pub fn tab_buttons(ui: &mut egui::Ui, tab: &mut PlotTab) {
-    ui.selectable_value(tab, PlotTab::Spectrum, "Spectrum");
-    ui.selectable_value(tab, PlotTab::Waterfall, "Waterfall");
-    ui.selectable_value(tab, PlotTab::Campbell, "Campbell");
-    ui.selectable_value(tab, PlotTab::DynamicFactor, "Dynamic factor");
 }
 
 /// A plot's screen ↔ plot mapping of the last frame it was drawn in.

@@ -4,12 +4,13 @@
 //! `Pose { centre: (a_0, 0) + d_g, angle: −Γ_g }`, where the world deflections are
 //! d_p = (−δ_p,y, δ_p,x) and d_g = (δ_g,y, −δ_g,x) (bearing frames of [`crate::dynamics`]).
 
-use super::static_mesh::StaticSolution;
-use super::steady_state::HistorySample;
-use crate::contact::{back_flank_contact_frame, contact_frame, BearingDeflection, Contact};
+use super::build::{back_flank_contact_frame, contact_frame};
+use super::{Pose, SceneFrame};
+use crate::analysis::static_mesh::StaticSolution;
+use crate::analysis::steady_state::HistorySample;
+use crate::contact::{BearingDeflection, Contact};
 use crate::dynamics::state::idx;
 use crate::geometry::GearPair;
-use crate::scene::{Pose, SceneFrame};
 
 /// World-frame deflections (pinion, gear) [m] of the bearing-frame deflections.
 pub fn world_deflections(d: &BearingDeflection) -> ([f64; 2], [f64; 2]) {
@@ -115,11 +116,12 @@ pub fn frames_from_static(pair: &GearPair, rows: &[StaticSolution]) -> Vec<Scene
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::{gear_pose, pinion_pose, MeshKinematics};
+    use crate::contact::MeshKinematics;
+    use crate::scene::{gear_pose, pinion_pose};
     use crate::Params;
 
     #[test]
-    fn poses_agree_with_the_contact_modules_poses() {
+    fn poses_agree_with_the_scene_builders_poses() {
         let pair = GearPair::new(&Params::default());
         let kin = MeshKinematics::new(&pair).unwrap();
         let d = BearingDeflection {

@@ -2,7 +2,7 @@
 //!
 //! The file has one table per [`Section`] (`[geometry]`, `[pinion]`, …); every key carries its
 //! unit (`_mm`, `_deg`, `_gpa`, `_n_per_m`, …). A key that is left out takes the paper's value
-//! (Table 1). Keys, units, ranges and defaults all come from [`crate::params::table`]; the
+//! (Table 1). Keys, units, ranges and defaults all come from [`crate::config::parameter_table`]; the
 //! preset `assets/presets/vedmar_andersson_2003.toml` is [`to_toml`] of the defaults (a test
 //! keeps it so).
 //!
@@ -11,14 +11,18 @@
 //! range in the key's unit); when every field is in range, [`validate`] goes on to check the
 //! feasibility of the pair as a whole.
 
+use crate::error::FieldError;
 use crate::geometry::GearPair;
-use crate::params::table::{self, FieldError, Kind, ParamSpec, Section, PARAMETERS};
+pub mod limits;
+pub mod parameter_table;
+
 use crate::params::Params;
 use crate::{Error, Result};
+use parameter_table::{Kind, ParamSpec, Section, PARAMETERS};
 use std::path::Path;
 
 /// The paper's parameter set as the preset file, embedded so the binary works from any directory.
-pub const PAPER_PRESET_TOML: &str = include_str!("../assets/presets/vedmar_andersson_2003.toml");
+pub const PAPER_PRESET_TOML: &str = include_str!("../../assets/presets/vedmar_andersson_2003.toml");
 
 /// The largest input file (config, CSV) read [bytes]: far above any real config, far below
 /// what could strain memory.
@@ -53,7 +57,7 @@ pub fn parse_in(text: &str, base: Option<&Path>) -> Result<Params> {
         return validate(&params).map(|()| params);
     }
     // Range errors of the fields that were read, beside the key and type errors.
-    let range_errors: Vec<FieldError> = table::field_errors(&params)
+    let range_errors: Vec<FieldError> = parameter_table::field_errors(&params)
         .into_iter()
         .filter(|e| !errors.iter().any(|o| o.field == e.field))
         .collect();
@@ -113,7 +117,7 @@ fn apply_keys(
 ) {
     for (name, value) in keys {
         let key = format!("{prefix}.{name}");
-        match (table::spec(&key), value) {
+        match (parameter_table::spec(&key), value) {
             (Some(spec), _) => {
                 if let Err(e) = apply_value(params, spec, value, base) {
                     errors.push(e);
@@ -148,7 +152,7 @@ pub fn read_profile_deviation(
     }
     let bad = |why: String| FieldError {
         field: spec.key.to_string(),
-        value: table::toml_string(written),
+        value: parameter_table::toml_string(written),
         allowed: why,
     };
     let path = Path::new(written);
@@ -171,7 +175,7 @@ pub fn profile_from_text(
     use crate::geometry::modification::{parse_profile_csv, MeasuredProfile};
     let bad = |why: String| FieldError {
         field: spec.key.to_string(),
-        value: table::toml_string(written),
+        value: parameter_table::toml_string(written),
         allowed: format!("a profile CSV with {why}"),
     };
     let samples = parse_profile_csv(text).map_err(bad)?;
@@ -340,7 +344,7 @@ pub fn apply_overrides(params: &Params, overrides: &[String]) -> Result<Params> 
             errors.push(bad("KEY=VALUE with a config key".into()));
             continue;
         };
-        let Some(spec) = table::spec(key.trim()) else {
+        let Some(spec) = parameter_table::spec(key.trim()) else {
             errors.push(bad(format!(
                 "a config key: {}",
                 PARAMETERS
@@ -425,7 +429,7 @@ pub fn to_toml(params: &Params) -> Result<String> {
 /// Every problem of `params` at once: each field's range, then (when those all hold) the
 /// feasibility of the pair. Empty when valid.
 pub fn problems(p: &Params) -> Vec<FieldError> {
-    let errors = table::field_errors(p);
+    let errors = parameter_table::field_errors(p);
     if errors.is_empty() {
         geometry_problems(p)
     } else {
@@ -465,7 +469,7 @@ fn geometry_problems(p: &Params) -> Vec<FieldError> {
             {
                 errors.push(FieldError {
                     field: format!("{name}.modification.{what}_relief_roll_length_mm"),
-                    value: table::fmt_number(relief.roll_length / MM),
+                    value: limits::fmt_number(relief.roll_length / MM),
                     allowed: format!(
                         "> 0 when {name}.modification.{what}_relief_um > 0 (the relief needs a length)"
                     ),
@@ -518,7 +522,7 @@ fn geometry_problems(p: &Params) -> Vec<FieldError> {
             }
             errors.push(FieldError {
                 field: "geometry.tip_rounding_radius_mm".into(),
-                value: table::fmt_number(r / MM),
+                value: limits::fmt_number(r / MM),
                 allowed: format!(
                     "(0, {:.4}] (the largest rounding the tip of the {name} can hold)",
                     lo / MM
@@ -531,10 +535,10 @@ fn geometry_problems(p: &Params) -> Vec<FieldError> {
         if !(shaft > 0.0 && shaft <= max_shaft) {
             errors.push(FieldError {
                 field: format!("{name}.shaft_radius_mm"),
-                value: table::fmt_number(shaft),
+                value: limits::fmt_number(shaft),
                 allowed: format!(
                     "(0, {}] (root radius less one module: a rim under the teeth)",
-                    table::fmt_number(max_shaft)
+                    limits::fmt_number(max_shaft)
                 ),
             });
         }

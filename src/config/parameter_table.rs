@@ -9,7 +9,9 @@
 //! Values are *shown* in the key's engineering unit (mm, deg, GPa …) and stored in SI in
 //! [`Params`]; [`Conversion`] converts between the two exactly as the config file always did.
 
-use crate::geometry::modification::{MeasuredProfile, ReliefShape, ToothValues, RELIEF_SHAPES};
+use super::limits::fmt_number;
+use crate::error::FieldError;
+use crate::params::modification::{MeasuredProfile, ReliefShape, ToothValues, RELIEF_SHAPES};
 use crate::params::{Params, PlaneModel};
 
 /// The sections of the configuration file, in file order.
@@ -232,35 +234,6 @@ pub struct ParamSpec {
     pub set: fn(&mut Params, f64),
     /// The CLI flag that overrides this parameter on the subcommands that take it.
     pub flag: Option<&'static str>,
-}
-
-/// A parameter whose value is out of its range, or a key that cannot be used: the key (or flag)
-/// as the user wrote it, the value as written, and what is allowed.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct FieldError {
-    pub field: String,
-    pub value: String,
-    pub allowed: String,
-}
-
-impl std::fmt::Display for FieldError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "{} = {} is out of range: {}",
-            self.field, self.value, self.allowed
-        )
-    }
-}
-
-/// A number as the user reads it: `1e13` rather than `10000000000000`.
-pub fn fmt_number(v: f64) -> String {
-    let a = v.abs();
-    if v != 0.0 && a.is_finite() && !(1e-3..1e6).contains(&a) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
 }
 
 impl ParamSpec {
@@ -668,19 +641,22 @@ fn active_profile_mm(p: &Params, pinion: bool) -> f64 {
     ideal.pinion.modification = Default::default();
     ideal.gear.modification = Default::default();
     let pair = crate::geometry::GearPair::new(&ideal);
-    match crate::contact::MeshKinematics::new(&pair) {
-        Ok(kin) => {
-            let member = if pinion {
-                crate::geometry::Member::Pinion
+    let profiles = crate::geometry::ToothProfile::new(&pair.pinion)
+        .and_then(|p| Ok((p, crate::geometry::ToothProfile::new(&pair.gear)?)));
+    match profiles {
+        Ok((pinion_profile, gear_profile)) => {
+            let (member, profile) = if pinion {
+                (crate::geometry::Member::Pinion, &pinion_profile)
             } else {
-                crate::geometry::Member::Gear
+                (crate::geometry::Member::Gear, &gear_profile)
             };
-            let profile = if pinion {
-                kin.pinion_profile()
-            } else {
-                kin.gear_profile()
-            };
-            (profile.involute_roll_range().1 - kin.active_start_roll_length(member)) / 1e-3
+            let start = crate::geometry::active_start_roll_length(
+                &pair,
+                &pinion_profile,
+                &gear_profile,
+                member,
+            );
+            (profile.involute_roll_range().1 - start) / 1e-3
         }
         Err(_) => f64::NAN,
     }
@@ -1162,8 +1138,8 @@ const DRIVE: [ParamSpec; 7] = [
         unit: "N m",
         conversion: SI,
         kind: Kind::Real,
-        min: closed(crate::params::limits::BRAKE_TORQUE_N_M.min),
-        max: closed(crate::params::limits::BRAKE_TORQUE_N_M.max),
+        min: closed(crate::config::limits::BRAKE_TORQUE_N_M.min),
+        max: closed(crate::config::limits::BRAKE_TORQUE_N_M.max),
         doc: "braking torque M_brake on the output (from 0.1 N m: lighter loads deflect the \
               teeth less than double precision resolves)",
         get: |p| p.drive.brake_torque,

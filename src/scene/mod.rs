@@ -8,6 +8,12 @@
 //! the gear's at (a_0, 0). A gear's outline is given in its own local frame; a [`Pose`] maps it
 //! into the world: `world = centre + R(angle) · local`.
 
+mod build;
+pub mod frames;
+
+pub use build::{back_flank_contact_frame, contact_frame, gear_pose, pinion_pose, scene_static};
+pub use frames::{frames_from_history, frames_from_static};
+
 use crate::contact::ContactKind;
 use crate::dynamics::BearingForces;
 use serde::{Deserialize, Serialize};

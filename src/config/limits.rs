@@ -27,7 +27,7 @@ impl RealRange {
     }
     /// The range in words: `[1, 20000] rpm`.
     pub fn describe(&self) -> String {
-        let n = crate::params::table::fmt_number;
+        let n = fmt_number;
         format!("[{}, {}] {}", n(self.min), n(self.max), self.unit)
             .trim_end()
             .to_string()
@@ -137,3 +137,13 @@ pub const STATIC_REVOLUTIONS: RealRange = RealRange {
     max: 100.0,
     unit: "revolutions",
 };
+
+/// A number as the user reads it: `1e13` rather than `10000000000000`.
+pub fn fmt_number(v: f64) -> String {
+    let a = v.abs();
+    if v != 0.0 && a.is_finite() && !(1e-3..1e6).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}

@@ -1,7 +1,10 @@
 //! The library's error type: every failure says where and why.
 
-use crate::compliance::error::FeError;
-use crate::params::table::FieldError;
+mod field;
+mod finite_element;
+
+pub use field::FieldError;
+pub use finite_element::FeError;
 use thiserror::Error;
 
 /// Errors of the gearscope solver.
