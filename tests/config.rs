@@ -401,12 +401,12 @@ fn the_preset_file_is_the_table_written_out_with_the_papers_values() {
 
 #[test]
 fn the_readme_parameter_table_is_the_one_the_table_generates() {
-    let readme = include_str!("../README.md");
+    let readme = include_str!("../docs/parameters.md");
     let begin = "<!-- parameters:begin (gearscope parameters --markdown) -->\n";
     let end = "<!-- parameters:end -->";
     let start = readme
         .find(begin)
-        .expect("README has the parameter table markers")
+        .expect("docs/parameters.md has the parameter table markers")
         + begin.len();
     let stop = readme[start..].find(end).expect("end marker") + start;
     assert_eq!(
