@@ -10,9 +10,14 @@
 //! the panels are drawn (egui's `WrapApp` + `Command` pattern).
 
 use super::analysis_tabs::{AnalysisTabs, TabAction, TabInputs};
+pub use super::command::Command;
+use super::display_panel::{display_controls, flank_controls};
+use super::export_panel::{export_controls, ExportPanel, ShotOutcome};
 use super::params_panel::ParamsPanel;
+use super::playback::{keyboard, playback_controls, Playback};
 use super::plot_tabs::PlotTab;
 use super::plots::Traces;
+use super::run_panel::{run_controls, RunControls};
 use super::scene_view::{SceneView, Shown};
 use super::sweep_panel::{SweepAction, SweepPanel};
 use super::worker::{ModelChoice, RunMode, RunRequest, RunResult, Worker, WorkerEvent};
@@ -28,7 +33,7 @@ use eframe::egui;
 use std::path::Path;
 use std::path::PathBuf;
 use std::sync::atomic::Ordering;
-use std::sync::{Arc, OnceLock};
+use std::sync::Arc;
 // std's Instant panics in a browser; web_time's is std's natively.
 use web_time::Instant;
 
@@ -54,32 +59,6 @@ pub struct ExploreOptions {
     pub plot: Option<PlotTab>,
 }
 
-/// What a panel asked for this frame, carried out by [`ExplorerApp::apply`].
-#[derive(Debug, Clone)]
-pub enum Command {
-    /// Recompute the live view with the current run settings.
-    Restart,
-    /// Use these (validated) parameters, frame the whole pair and recompute.
-    ApplyParams(Box<Params>),
-    /// The run panel's friction coefficient μ: applied at once and kept in the editor's draft.
-    SetFriction(f64),
-    /// Frame the camera on a view.
-    FrameView(View),
-    TogglePlay,
-    /// Pause and step this many frames (wrapping around).
-    Step(i64),
-    /// Pause and show this frame.
-    Seek(usize),
-    Sweep(SweepAction),
-    /// Write the run's traces as CSV to the export path.
-    ExportCsv,
-    /// Write the run as a Rerun recording next to the export path (`.rrd`).
-    #[cfg(feature = "rerun")]
-    ExportRecording,
-    /// Save the window as a PNG.
-    Screenshot(PathBuf),
-}
-
 /// The solver thread and what it last delivered.
 struct Solver {
     worker: Option<Worker>,
@@ -99,103 +78,6 @@ impl Solver {
         self.run.as_ref().map_or(&[][..], |r| r.frames.as_slice())
     }
 }
-
-/// The run panel's settings: what the next run computes.
-struct RunControls {
-    mode: RunMode,
-    model: ModelChoice,
-    /// Pair stiffness of the linear stand-in model, kept while the FE model is chosen [N/m].
-    linear_stiffness: f64,
-    /// Pinion speed [rpm].
-    speed_rpm: f64,
-    stiff_bearings: bool,
-}
-
-/// Playback of the run's frames.
-struct Playback {
-    playing: bool,
-    /// Wall-clock seconds per simulated second.
-    slow_motion: f64,
-    /// Frame position (fractional while playing).
-    cursor: f64,
-    last_tick: Option<Instant>,
-}
-
-impl Playback {
-    /// The frame shown, of `n`.
-    fn index(&self, n: usize) -> usize {
-        if n == 0 {
-            0
-        } else {
-            (self.cursor.floor().max(0.0) as usize).min(n - 1)
-        }
-    }
-
-    /// Pauses and moves `by` frames, wrapping around.
-    fn step(&mut self, by: i64, n: usize) {
-        if n > 0 {
-            self.playing = false;
-            self.cursor = (self.index(n) as f64 + by as f64).rem_euclid(n as f64);
-        }
-    }
-
-    /// Pauses on frame `index`.
-    fn seek(&mut self, index: usize) {
-        self.playing = false;
-        self.cursor = index as f64;
-    }
-
-    /// Moves the cursor by the wall-clock time since the last call, slowed down.
-    fn advance(&mut self, frames: &[SceneFrame]) {
-        let now = Instant::now();
-        let dt = self
-            .last_tick
-            .map_or(0.0, |t| now.duration_since(t).as_secs_f64())
-            .min(0.1);
-        self.last_tick = Some(now);
-        let n = frames.len();
-        if !self.playing || n < 2 {
-            return;
-        }
-        // Simulated time per frame.
-        let dt_frame = (frames[n - 1].time - frames[0].time) / (n - 1) as f64;
-        if dt_frame.is_nan() || dt_frame <= 0.0 {
-            return;
-        }
-        self.cursor += dt / self.slow_motion.max(1.0) / dt_frame;
-        self.cursor = self.cursor.rem_euclid(n as f64);
-    }
-}
-
-/// The export panel: the file name and the last result.
-struct ExportPanel {
-    path: String,
-    message: Option<String>,
-    /// The screenshot asked for and not yet arrived: frames are asked for until it does (in a
-    /// browser the picture comes back asynchronously, and a paused page draws no frame that
-    /// would hand it over).
-    shot: Option<ShotOutcome>,
-}
-
-impl ExportPanel {
-    /// The export path with its `.csv` replaced by `extension` (e.g. ".png").
-    fn sibling(&self, extension: &str) -> PathBuf {
-        PathBuf::from(self.path.replace(".csv", extension))
-    }
-
-    /// The download's name: the last part of [`ExportPanel::sibling`].
-    #[cfg(target_arch = "wasm32")]
-    fn file_name(&self, extension: &str) -> String {
-        let p = self.sibling(extension);
-        p.file_name().map_or_else(
-            || format!("gearscope{extension}"),
-            |n| n.to_string_lossy().into_owned(),
-        )
-    }
-}
-
-/// Whether a screenshot was saved; set once by egui's screenshot callback.
-type ShotOutcome = Arc<OnceLock<bool>>;
 
 /// `gearscope explore --screenshot`: wait for the first run, take one picture, close.
 enum ScreenshotMode {
@@ -847,32 +729,6 @@ fn request_screenshot(ctx: &egui::Context, path: PathBuf) -> ShotOutcome {
     outcome
 }
 
-/// Space: play/pause; ← →: single step; P / M: whole pair / mesh zone.
-fn keyboard(ctx: &egui::Context, frames: usize) -> Vec<Command> {
-    let mut commands = Vec::new();
-    if ctx.egui_wants_keyboard_input() {
-        return commands;
-    }
-    ctx.input(|i| {
-        if i.key_pressed(egui::Key::Space) {
-            commands.push(Command::TogglePlay);
-        }
-        if frames > 0 && i.key_pressed(egui::Key::ArrowRight) {
-            commands.push(Command::Step(1));
-        }
-        if frames > 0 && i.key_pressed(egui::Key::ArrowLeft) {
-            commands.push(Command::Step(-1));
-        }
-        if i.key_pressed(egui::Key::P) {
-            commands.push(Command::FrameView(View::Pair));
-        }
-        if i.key_pressed(egui::Key::M) {
-            commands.push(Command::FrameView(View::Mesh));
-        }
-    });
-    commands
-}
-
 /// The top bar: views, exaggeration, layers, the solver's status.
 fn top_bar(
     ui: &mut egui::Ui,
@@ -917,226 +773,6 @@ fn top_bar(
             ui.weak(r.description.as_str());
         }
     });
-}
-
-/// The run panel's grid: solver, mesh model, speed, friction, bearings, slow motion.
-/// Its own settings change in place; a change that needs a new run pushes [`Command::Restart`].
-fn run_controls(
-    ui: &mut egui::Ui,
-    c: &mut RunControls,
-    playback: &mut Playback,
-    friction: f64,
-    commands: &mut Vec<Command>,
-) {
-    let mut restart = false;
-    egui::Grid::new("run").num_columns(2).show(ui, |ui| {
-        ui.label("solver");
-        egui::ComboBox::from_id_salt("mode")
-            .selected_text(c.mode.name())
-            .show_ui(ui, |ui| {
-                for m in [RunMode::Dynamic, RunMode::Static, RunMode::Kinematic] {
-                    restart |= ui.selectable_value(&mut c.mode, m, m.name()).changed();
-                }
-            });
-        ui.end_row();
-        ui.label("mesh model");
-        restart |= model_choice(ui, c);
-        ui.end_row();
-        if let ModelChoice::Linear { pair_stiffness: k } = &mut c.model {
-            let label = ui.label("pair stiffness [N/m]");
-            if ui
-                .add(egui::DragValue::new(k).range(1e6..=1e11).speed(1e6))
-                .labelled_by(label.id)
-                .changed()
-            {
-                c.linear_stiffness = *k;
-                restart = true;
-            }
-            ui.end_row();
-        }
-        let label = ui.label("speed [rpm]");
-        restart |= ui
-            .add(
-                egui::DragValue::new(&mut c.speed_rpm)
-                    .range(
-                        crate::config::limits::PINION_SPEED_RPM.min
-                            ..=crate::config::limits::PINION_SPEED_RPM.max,
-                    )
-                    .speed(10.0),
-            )
-            .labelled_by(label.id)
-            .on_hover_text("pinion speed")
-            .changed();
-        ui.end_row();
-        let label = ui.label("friction μ");
-        let mut mu = friction;
-        if ui
-            .add(
-                egui::DragValue::new(&mut mu)
-                    .range(0.0..=1.0)
-                    .speed(0.005)
-                    .max_decimals(3),
-            )
-            .labelled_by(label.id)
-            .changed()
-        {
-            commands.push(Command::SetFriction(mu));
-        }
-        ui.end_row();
-        let label = ui.label("stiff bearings");
-        restart |= ui
-            .checkbox(&mut c.stiff_bearings, "")
-            .labelled_by(label.id)
-            .changed();
-        ui.end_row();
-        let label = ui.label("slow motion ×");
-        ui.add(
-            egui::Slider::new(&mut playback.slow_motion, 1.0..=100_000.0)
-                .logarithmic(true)
-                .max_decimals(0),
-        )
-        .labelled_by(label.id)
-        .on_hover_text("wall-clock seconds per simulated second");
-        ui.end_row();
-    });
-    if restart {
-        commands.push(Command::Restart);
-    }
-}
-
-/// The mesh-model combo box; whether the choice changed.
-fn model_choice(ui: &mut egui::Ui, c: &mut RunControls) -> bool {
-    let mut changed = false;
-    let is_fe = matches!(c.model, ModelChoice::FiniteElement);
-    egui::ComboBox::from_id_salt("model")
-        .selected_text(if is_fe {
-            "finite element + Hertz"
-        } else {
-            "linear stand-in"
-        })
-        .show_ui(ui, |ui| {
-            if ui
-                .selectable_label(is_fe, "finite element + Hertz")
-                .clicked()
-                && !is_fe
-            {
-                c.model = ModelChoice::FiniteElement;
-                changed = true;
-            }
-            if ui.selectable_label(!is_fe, "linear stand-in").clicked() && is_fe {
-                c.model = ModelChoice::Linear {
-                    pair_stiffness: c.linear_stiffness,
-                };
-                changed = true;
-            }
-        });
-    changed
-}
-
-/// Play/pause, single steps and the frame slider (`frames` frames in the run).
-fn playback_controls(
-    ui: &mut egui::Ui,
-    playback: &Playback,
-    frames: usize,
-    commands: &mut Vec<Command>,
-) {
-    ui.horizontal(|ui| {
-        let play = ui.button(if playback.playing { "Pause" } else { "Play" });
-        super::marks::mark(ui.ctx(), super::marks::PLAY_PAUSE, play.rect);
-        if play.clicked() {
-            commands.push(Command::TogglePlay);
-        }
-        if ui.button("< step").on_hover_text("step back").clicked() {
-            commands.push(Command::Step(-1));
-        }
-        if ui.button("step >").on_hover_text("single step").clicked() {
-            commands.push(Command::Step(1));
-        }
-    });
-    // Counted from 1, as the scene's readout counts them ("frame i/n").
-    if frames > 1 {
-        let mut number = playback.index(frames) + 1;
-        if ui
-            .add(egui::Slider::new(&mut number, 1..=frames).text("frame"))
-            .changed()
-        {
-            commands.push(Command::Seek(number - 1));
-        }
-    }
-}
-
-/// The modified-flank drawing: on or off, and its magnification.
-fn flank_controls(ui: &mut egui::Ui, flank: &mut super::scene_view::FlankOverlay) {
-    ui.horizontal(|ui| {
-        ui.checkbox(&mut flank.show, "flank modification ×");
-        ui.add_enabled(
-            flank.show,
-            egui::Slider::new(&mut flank.exaggeration, super::scene_view::FLANK_EXAGGERATION)
-                .logarithmic(true),
-        );
-    })
-    .response
-    .on_hover_text(
-        "each modified flank (yellow) with its removal from the involute (grey) magnified; dots: relief starts",
-    );
-}
-
-/// Magnifications of the trace and overlaps, and the force arrows' reference.
-fn display_controls(ui: &mut egui::Ui, options: &mut RenderOptions) {
-    ui.add(
-        egui::Slider::new(&mut options.trace_magnification, 1.0..=1000.0)
-            .logarithmic(true)
-            .text("trace off-line ×"),
-    )
-    .on_hover_text("the trace's distance from the line of action, magnified");
-    let mut show_overlap = options.overlap_magnification > 0.0;
-    ui.horizontal(|ui| {
-        ui.checkbox(&mut show_overlap, "overlap δ ×");
-        let mut m = options.overlap_magnification.max(1.0);
-        ui.add_enabled(
-            show_overlap,
-            egui::DragValue::new(&mut m).range(1.0..=1e5).speed(10.0),
-        );
-        options.overlap_magnification = if show_overlap { m } else { 0.0 };
-    });
-    ui.add(
-        egui::Slider::new(&mut options.reference_force, 100.0..=100_000.0)
-            .logarithmic(true)
-            .text("reference force [N]"),
-    );
-}
-
-/// The export file name and the buttons that write the run (CSV, .rrd) or the window (PNG).
-fn export_controls(ui: &mut egui::Ui, export: &mut ExportPanel, commands: &mut Vec<Command>) {
-    ui.horizontal(|ui| {
-        let label = ui.label("file");
-        ui.text_edit_singleline(&mut export.path)
-            .labelled_by(label.id);
-    });
-    ui.horizontal(|ui| {
-        let csv = ui.button("Export traces (CSV)");
-        super::marks::mark(ui.ctx(), super::marks::EXPORT_CSV, csv.rect);
-        if csv.clicked() {
-            commands.push(Command::ExportCsv);
-        }
-        #[cfg(feature = "rerun")]
-        if ui.button("Export run (Rerun .rrd)").clicked() {
-            commands.push(Command::ExportRecording);
-        }
-        let png = ui.button("Screenshot (PNG)");
-        super::marks::mark(ui.ctx(), super::marks::SCREENSHOT_PNG, png.rect);
-        if png.clicked() {
-            commands.push(Command::Screenshot(export.sibling(".png")));
-        }
-    });
-    #[cfg(target_arch = "wasm32")]
-    ui.weak(
-        "In the browser the files are downloads. Rerun recordings (.rrd) need the desktop \
-         build: `gearscope record` or the desktop explorer's Export.",
-    );
-    if let Some(m) = &export.message {
-        ui.label(m.as_str());
-    }
 }
 
 impl eframe::App for ExplorerApp {
