@@ -20,7 +20,7 @@ after="$(git -C "$repo" rev-parse --short "${2:-HEAD}")"
 rounds="${3:-3}"
 work="${WORK:-/tmp/gearscope-before-after}"
 mkdir -p "$work"
-export CARGO_BUILD_BUILD_DIR="$work/build"
+export CARGO_BUILD_BUILD_DIR="${CARGO_BUILD_BUILD_DIR:-$work/build}"
 export GEARSCOPE_CACHE_DIR="$work/cache"
 
 worktree() { # name commit
