@@ -156,7 +156,8 @@ impl Builder {
         refine_closed(&self.px, viewport, max_segment_px, &mut self.refined);
     }
 
-    /// Builds the draw list of one frame in a viewport of `size_px`.
+    /// Builds the draw list of one frame in a viewport of `size_px`: the layers in drawing order,
+    /// each one a stage below.
     pub fn build(&mut self, input: &SceneInput<'_>, size_px: [u32; 2]) -> &DrawList {
         let mut taken = std::mem::take(&mut self.list);
         let list = &mut taken;
@@ -167,22 +168,34 @@ impl Builder {
         list.lines.clear();
         list.discs.clear();
         list.commands.clear();
-        let size = [f64::from(size_px[0]), f64::from(size_px[1])];
-        let opt = input.options;
-        let pal = &opt.palette;
-        let cam = input.camera;
-        let scene = input.scene;
-        let frame = input.frame;
-        let e = opt.exaggeration.clamp(
-            super::style::EXAGGERATION_LIMITS.0,
-            super::style::EXAGGERATION_LIMITS.1,
-        );
-        let pinion_pose = exaggerated_pose(&frame.pinion_pose, frame.pinion_deflection, e);
-        let gear_pose = exaggerated_pose(&frame.gear_pose, frame.gear_deflection, e);
-        let viewport = [-2.0, -2.0, size[0] + 2.0, size[1] + 2.0];
-        let stroke = opt.outline_width_px * 0.5;
+        let v = FrameView::new(input, size_px);
+        self.push_ghosts(list, &v);
+        self.push_bodies(list, &v);
+        push_reference_circles(list, &v);
+        push_line_of_action(list, &v);
+        self.push_outlines(list, &v);
+        push_centres(list, &v);
+        push_trace(list, &v);
+        push_overlap_bars_and_force_arrows(list, &v);
+        push_contact_markers(list, &v);
+        self.list = taken;
+        &self.list
+    }
 
-        // Ghosts: the undeflected gears (nominal centres, same rotation).
+    /// Ghosts: the undeflected gears (nominal centres, same rotation).
+    fn push_ghosts(&mut self, list: &mut DrawList, v: &FrameView<'_>) {
+        let FrameView {
+            size,
+            opt,
+            cam,
+            scene,
+            frame,
+            e,
+            viewport,
+            stroke,
+            ..
+        } = *v;
+        let pal = &opt.palette;
         let deflected = |d: [f64; 2]| d[0].hypot(d[1]) * e * cam.pixels_per_metre > 0.5;
         if opt.show_ghost
             && (deflected(frame.pinion_deflection) || deflected(frame.gear_deflection))
@@ -204,8 +217,21 @@ impl Builder {
                 push_polyline(list, &self.refined, true, stroke, pal.ghost, viewport);
             }
         }
+    }
 
-        // Bodies.
+    /// Bodies: the two gears filled at their exaggerated poses.
+    fn push_bodies(&mut self, list: &mut DrawList, v: &FrameView<'_>) {
+        let FrameView {
+            size,
+            opt,
+            cam,
+            scene,
+            pinion_pose,
+            gear_pose,
+            viewport,
+            ..
+        } = *v;
+        let pal = &opt.palette;
         for (outline, pose, colour, tip) in [
             (
                 &scene.pinion_outline,
@@ -233,53 +259,22 @@ impl Builder {
                 &mut self.px,
             );
         }
+    }
 
-        // Reference circles, about the displaced centres.
-        if opt.show_circles {
-            for (pose, c) in [
-                (&pinion_pose, &scene.pinion_circles),
-                (&gear_pose, &scene.gear_circles),
-            ] {
-                for (radius, colour) in [
-                    (c.base_radius, pal.base_circle),
-                    (c.pitch_radius, pal.pitch_circle),
-                    (c.tip_radius, pal.tip_circle),
-                ] {
-                    push_circle(
-                        list,
-                        cam.world_to_px(pose.centre, size),
-                        radius * cam.pixels_per_metre,
-                        0.6,
-                        colour,
-                        viewport,
-                    );
-                }
-            }
-        }
-
-        // The theoretical line of action and its active part.
-        if opt.show_line_of_action {
-            let [a, b] = scene.line_of_action;
-            push_segment(
-                list,
-                cam.world_to_px(a, size),
-                cam.world_to_px(b, size),
-                0.9,
-                pal.line_of_action,
-                viewport,
-            );
-            let [a, b] = scene.path_of_contact;
-            push_segment(
-                list,
-                cam.world_to_px(a, size),
-                cam.world_to_px(b, size),
-                1.8,
-                pal.line_of_action,
-                viewport,
-            );
-        }
-
-        // Outlines on top of fills and circles.
+    /// Outlines on top of fills and circles.
+    fn push_outlines(&mut self, list: &mut DrawList, v: &FrameView<'_>) {
+        let FrameView {
+            size,
+            opt,
+            cam,
+            scene,
+            pinion_pose,
+            gear_pose,
+            viewport,
+            stroke,
+            ..
+        } = *v;
+        let pal = &opt.palette;
         for (outline, pose) in [
             (&scene.pinion_outline, &pinion_pose),
             (&scene.gear_outline, &gear_pose),
@@ -287,96 +282,271 @@ impl Builder {
             self.outline_px(outline, pose, cam, size, viewport, opt.max_segment_px);
             push_polyline(list, &self.refined, true, stroke, pal.outline, viewport);
         }
+    }
+}
 
-        // Centres: the true (displaced) one as a disc, a cross at the nominal one.
-        for (pose, nominal) in [
-            (&pinion_pose, scene.pinion_centre),
-            (&gear_pose, scene.gear_centre),
+/// What every layer of one frame needs: the viewport, the options, the scene and the state, and
+/// the poses with their deflections exaggerated (computed once per frame in [`FrameView::new`]).
+#[derive(Clone, Copy)]
+struct FrameView<'a> {
+    /// Viewport [px] as `f64`.
+    size: [f64; 2],
+    opt: &'a RenderOptions,
+    cam: &'a Camera,
+    scene: &'a SceneStatic,
+    frame: &'a SceneFrame,
+    /// Contacts collected over the mesh cycle; may be empty.
+    trace: &'a [ContactFrame],
+    /// Deflection exaggeration, clamped to [`super::style::EXAGGERATION_LIMITS`].
+    e: f64,
+    pinion_pose: Pose,
+    gear_pose: Pose,
+    /// The viewport with a 2 px margin, for clipping [px].
+    viewport: [f64; 4],
+    /// Half the outline stroke width [px].
+    stroke: f64,
+}
+
+impl<'a> FrameView<'a> {
+    /// The frame's view of `input` in a viewport of `size_px`.
+    fn new(input: &SceneInput<'a>, size_px: [u32; 2]) -> Self {
+        let size = [f64::from(size_px[0]), f64::from(size_px[1])];
+        let opt = input.options;
+        let cam = input.camera;
+        let scene = input.scene;
+        let frame = input.frame;
+        let e = opt.exaggeration.clamp(
+            super::style::EXAGGERATION_LIMITS.0,
+            super::style::EXAGGERATION_LIMITS.1,
+        );
+        let pinion_pose = exaggerated_pose(&frame.pinion_pose, frame.pinion_deflection, e);
+        let gear_pose = exaggerated_pose(&frame.gear_pose, frame.gear_deflection, e);
+        let viewport = [-2.0, -2.0, size[0] + 2.0, size[1] + 2.0];
+        let stroke = opt.outline_width_px * 0.5;
+        Self {
+            size,
+            opt,
+            cam,
+            scene,
+            frame,
+            trace: input.trace,
+            e,
+            pinion_pose,
+            gear_pose,
+            viewport,
+            stroke,
+        }
+    }
+}
+
+/// Reference circles, about the displaced centres.
+fn push_reference_circles(list: &mut DrawList, v: &FrameView<'_>) {
+    let FrameView {
+        size,
+        opt,
+        cam,
+        scene,
+        pinion_pose,
+        gear_pose,
+        viewport,
+        ..
+    } = *v;
+    let pal = &opt.palette;
+    if opt.show_circles {
+        for (pose, c) in [
+            (&pinion_pose, &scene.pinion_circles),
+            (&gear_pose, &scene.gear_circles),
         ] {
-            let n = cam.world_to_px(nominal, size);
-            push_segment(
-                list,
-                [n[0] - 6.0, n[1]],
-                [n[0] + 6.0, n[1]],
-                0.6,
-                pal.centre_mark,
-                viewport,
-            );
-            push_segment(
-                list,
-                [n[0], n[1] - 6.0],
-                [n[0], n[1] + 6.0],
-                0.6,
-                pal.centre_mark,
-                viewport,
-            );
-            let c = cam.world_to_px(pose.centre, size);
-            push_disc(list, c, 3.0, 1.0, pal.outline, pal.centre_mark, viewport);
-        }
-
-        // The traced path of contact.
-        if opt.show_trace && !input.trace.is_empty() {
-            let (origin, along, normal) = line_frame(scene.line_of_action);
-            let mag = opt.trace_magnification.max(1.0);
-            for c in input.trace {
-                let p = exaggerated_contact_point(frame, c.point, e);
-                // Magnify the departure from the line of action only.
-                let rel = [p[0] - origin[0], p[1] - origin[1]];
-                let s = rel[0] * along[0] + rel[1] * along[1];
-                let d = rel[0] * normal[0] + rel[1] * normal[1];
-                let q = [
-                    origin[0] + s * along[0] + mag * d * normal[0],
-                    origin[1] + s * along[1] + mag * d * normal[1],
-                ];
-                let mut colour = pal.contact_frame(c);
-                colour[3] = 0.8;
-                push_disc(
+            for (radius, colour) in [
+                (c.base_radius, pal.base_circle),
+                (c.pitch_radius, pal.pitch_circle),
+                (c.tip_radius, pal.tip_circle),
+            ] {
+                push_circle(
                     list,
-                    cam.world_to_px(q, size),
-                    1.6,
-                    0.0,
-                    colour,
+                    cam.world_to_px(pose.centre, size),
+                    radius * cam.pixels_per_metre,
+                    0.6,
                     colour,
                     viewport,
                 );
             }
         }
+    }
+}
 
-        // Contacts: overlap bars and force arrows below the markers.
-        for c in &frame.contacts {
-            let p = cam.world_to_px(exaggerated_contact_point(frame, c.point, e), size);
-            // Normal on screen (y flips).
-            let n = [c.normal[0], -c.normal[1]];
-            if opt.overlap_magnification > 0.0 && c.overlap > 0.0 {
-                let half = 0.5 * c.overlap * opt.overlap_magnification * cam.pixels_per_metre;
-                push_segment(
-                    list,
-                    [p[0] - half * n[0], p[1] - half * n[1]],
-                    [p[0] + half * n[0], p[1] + half * n[1]],
-                    2.0,
-                    pal.overlap_bar,
-                    viewport,
-                );
-            }
-            if opt.show_force_arrows && c.force > 0.0 {
-                let len = opt.arrow_length_px * (c.force / opt.reference_force.max(1e-9)).min(3.0);
-                push_arrow(list, p, n, len, 1.4, pal.force_arrow, viewport);
-            }
+/// The theoretical line of action and its active part.
+fn push_line_of_action(list: &mut DrawList, v: &FrameView<'_>) {
+    let FrameView {
+        size,
+        opt,
+        cam,
+        scene,
+        viewport,
+        ..
+    } = *v;
+    let pal = &opt.palette;
+    if opt.show_line_of_action {
+        let [a, b] = scene.line_of_action;
+        push_segment(
+            list,
+            cam.world_to_px(a, size),
+            cam.world_to_px(b, size),
+            0.9,
+            pal.line_of_action,
+            viewport,
+        );
+        let [a, b] = scene.path_of_contact;
+        push_segment(
+            list,
+            cam.world_to_px(a, size),
+            cam.world_to_px(b, size),
+            1.8,
+            pal.line_of_action,
+            viewport,
+        );
+    }
+}
+
+/// Centres: the true (displaced) one as a disc, a cross at the nominal one.
+fn push_centres(list: &mut DrawList, v: &FrameView<'_>) {
+    let FrameView {
+        size,
+        opt,
+        cam,
+        scene,
+        pinion_pose,
+        gear_pose,
+        viewport,
+        ..
+    } = *v;
+    let pal = &opt.palette;
+    for (pose, nominal) in [
+        (&pinion_pose, scene.pinion_centre),
+        (&gear_pose, scene.gear_centre),
+    ] {
+        let n = cam.world_to_px(nominal, size);
+        push_segment(
+            list,
+            [n[0] - 6.0, n[1]],
+            [n[0] + 6.0, n[1]],
+            0.6,
+            pal.centre_mark,
+            viewport,
+        );
+        push_segment(
+            list,
+            [n[0], n[1] - 6.0],
+            [n[0], n[1] + 6.0],
+            0.6,
+            pal.centre_mark,
+            viewport,
+        );
+        let c = cam.world_to_px(pose.centre, size);
+        push_disc(list, c, 3.0, 1.0, pal.outline, pal.centre_mark, viewport);
+    }
+}
+
+/// The traced path of contact.
+fn push_trace(list: &mut DrawList, v: &FrameView<'_>) {
+    let FrameView {
+        size,
+        opt,
+        cam,
+        scene,
+        frame,
+        trace,
+        e,
+        viewport,
+        ..
+    } = *v;
+    let pal = &opt.palette;
+    if opt.show_trace && !trace.is_empty() {
+        let (origin, along, normal) = line_frame(scene.line_of_action);
+        let mag = opt.trace_magnification.max(1.0);
+        for c in trace {
+            let p = exaggerated_contact_point(frame, c.point, e);
+            // Magnify the departure from the line of action only.
+            let rel = [p[0] - origin[0], p[1] - origin[1]];
+            let s = rel[0] * along[0] + rel[1] * along[1];
+            let d = rel[0] * normal[0] + rel[1] * normal[1];
+            let q = [
+                origin[0] + s * along[0] + mag * d * normal[0],
+                origin[1] + s * along[1] + mag * d * normal[1],
+            ];
+            let mut colour = pal.contact_frame(c);
+            colour[3] = 0.8;
+            push_disc(
+                list,
+                cam.world_to_px(q, size),
+                1.6,
+                0.0,
+                colour,
+                colour,
+                viewport,
+            );
         }
-        for c in &frame.contacts {
-            let p = cam.world_to_px(exaggerated_contact_point(frame, c.point, e), size);
-            let colour = pal.contact_frame(c);
-            let r = opt.marker_radius_px(c.force);
-            if c.force > 0.0 {
-                push_disc(list, p, r, 1.2, colour, pal.outline, viewport);
-            } else {
-                // Geometric contact without load: a ring with a dot.
-                push_disc(list, p, r, 1.6, [0.0; 4], colour, viewport);
-                push_disc(list, p, 1.5, 0.0, colour, colour, viewport);
-            }
+    }
+}
+
+/// Contacts: overlap bars and force arrows below the markers.
+fn push_overlap_bars_and_force_arrows(list: &mut DrawList, v: &FrameView<'_>) {
+    let FrameView {
+        size,
+        opt,
+        cam,
+        frame,
+        e,
+        viewport,
+        ..
+    } = *v;
+    let pal = &opt.palette;
+    for c in &frame.contacts {
+        let p = cam.world_to_px(exaggerated_contact_point(frame, c.point, e), size);
+        // Normal on screen (y flips).
+        let n = [c.normal[0], -c.normal[1]];
+        if opt.overlap_magnification > 0.0 && c.overlap > 0.0 {
+            let half = 0.5 * c.overlap * opt.overlap_magnification * cam.pixels_per_metre;
+            push_segment(
+                list,
+                [p[0] - half * n[0], p[1] - half * n[1]],
+                [p[0] + half * n[0], p[1] + half * n[1]],
+                2.0,
+                pal.overlap_bar,
+                viewport,
+            );
         }
-        self.list = taken;
-        &self.list
+        if opt.show_force_arrows && c.force > 0.0 {
+            let len = opt.arrow_length_px * (c.force / opt.reference_force.max(1e-9)).min(3.0);
+            push_arrow(list, p, n, len, 1.4, pal.force_arrow, viewport);
+        }
+    }
+}
+
+/// Contact markers on top of the bars and arrows: a disc per loaded contact, a ring with a dot
+/// for a geometric contact without load.
+fn push_contact_markers(list: &mut DrawList, v: &FrameView<'_>) {
+    let FrameView {
+        size,
+        opt,
+        cam,
+        frame,
+        e,
+        viewport,
+        ..
+    } = *v;
+    let pal = &opt.palette;
+    for c in &frame.contacts {
+        let p = cam.world_to_px(exaggerated_contact_point(frame, c.point, e), size);
+        let colour = pal.contact_frame(c);
+        let r = opt.marker_radius_px(c.force);
+        if c.force > 0.0 {
+            push_disc(list, p, r, 1.2, colour, pal.outline, viewport);
+        } else {
+            // Geometric contact without load: a ring with a dot.
+            push_disc(list, p, r, 1.6, [0.0; 4], colour, viewport);
+            push_disc(list, p, 1.5, 0.0, colour, colour, viewport);
+        }
     }
 }
 

@@ -217,36 +217,190 @@ fn depth_stencil(stencil: wgpu::StencilState) -> wgpu::DepthStencilState {
     }
 }
 
+/// The vertex attributes of [`FanVertex`] (`shaders/fill_stencil.wgsl`).
+const FAN_ATTRIBUTES: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 => Float32x2];
+/// The vertex attributes of [`CoverVertex`] (`shaders/fill_cover.wgsl`).
+const COVER_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
+    wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x4];
+/// The instance attributes of [`LineInstance`] (`shaders/line.wgsl`).
+const LINE_ATTRIBUTES: [wgpu::VertexAttribute; 4] = wgpu::vertex_attr_array![
+    0 => Float32x2, 1 => Float32x2, 2 => Float32, 3 => Float32x4
+];
+/// The instance attributes of [`DiscInstance`] (`shaders/disc.wgsl`).
+const DISC_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
+    0 => Float32x2, 1 => Float32, 2 => Float32, 3 => Float32x4, 4 => Float32x4
+];
+
+/// What sets one scene pipeline apart; the rest (the view layout, multisampling, alpha blending
+/// into [`COLOUR_FORMAT`], a triangle list without culling) all four share (see
+/// [`PipelineSpec::build`]).
+struct PipelineSpec {
+    /// Label of the pipeline.
+    label: &'static str,
+    /// Label of the shader module.
+    shader_label: &'static str,
+    /// WGSL source with `vs_main` and `fs_main`.
+    shader_source: &'static str,
+    /// The one vertex buffer: stride [bytes], per vertex or per instance, its attributes.
+    array_stride: u64,
+    step_mode: wgpu::VertexStepMode,
+    attributes: &'static [wgpu::VertexAttribute],
+    /// Colour channels written.
+    write_mask: wgpu::ColorWrites,
+    /// How the pipeline uses the stencil.
+    depth_stencil: wgpu::DepthStencilState,
+}
+
+impl PipelineSpec {
+    /// The fill's stencil fan: no colour, the stencil inverted (even–odd rule).
+    fn fill_stencil() -> Self {
+        Self {
+            label: "gearscope fill stencil pipeline",
+            shader_label: "gearscope fill_stencil.wgsl",
+            shader_source: include_str!("../../shaders/fill_stencil.wgsl"),
+            array_stride: std::mem::size_of::<FanVertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &FAN_ATTRIBUTES,
+            write_mask: wgpu::ColorWrites::empty(),
+            depth_stencil: stencil_with(wgpu::StencilFaceState {
+                compare: wgpu::CompareFunction::Always,
+                fail_op: wgpu::StencilOperation::Keep,
+                depth_fail_op: wgpu::StencilOperation::Keep,
+                pass_op: wgpu::StencilOperation::Invert,
+            }),
+        }
+    }
+
+    /// The fill's cover quad: coloured where the stencil is non-zero, which it clears.
+    fn fill_cover() -> Self {
+        Self {
+            label: "gearscope fill cover pipeline",
+            shader_label: "gearscope fill_cover.wgsl",
+            shader_source: include_str!("../../shaders/fill_cover.wgsl"),
+            array_stride: std::mem::size_of::<CoverVertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &COVER_ATTRIBUTES,
+            write_mask: wgpu::ColorWrites::ALL,
+            depth_stencil: stencil_with(wgpu::StencilFaceState {
+                compare: wgpu::CompareFunction::NotEqual,
+                fail_op: wgpu::StencilOperation::Keep,
+                depth_fail_op: wgpu::StencilOperation::Keep,
+                pass_op: wgpu::StencilOperation::Zero,
+            }),
+        }
+    }
+
+    /// Anti-aliased line segments, one instance each, ignoring the stencil.
+    fn line() -> Self {
+        Self {
+            label: "gearscope line pipeline",
+            shader_label: "gearscope line.wgsl",
+            shader_source: include_str!("../../shaders/line.wgsl"),
+            array_stride: std::mem::size_of::<LineInstance>() as u64,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &LINE_ATTRIBUTES,
+            write_mask: wgpu::ColorWrites::ALL,
+            depth_stencil: stencil_ignored(),
+        }
+    }
+
+    /// Anti-aliased discs with a border, one instance each, ignoring the stencil.
+    fn disc() -> Self {
+        Self {
+            label: "gearscope disc pipeline",
+            shader_label: "gearscope disc.wgsl",
+            shader_source: include_str!("../../shaders/disc.wgsl"),
+            array_stride: std::mem::size_of::<DiscInstance>() as u64,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &DISC_ATTRIBUTES,
+            write_mask: wgpu::ColorWrites::ALL,
+            depth_stencil: stencil_ignored(),
+        }
+    }
+
+    /// Compiles the shader and creates the labelled pipeline in `layout` with `multisample`.
+    fn build(
+        self,
+        device: &wgpu::Device,
+        layout: &wgpu::PipelineLayout,
+        multisample: wgpu::MultisampleState,
+    ) -> wgpu::RenderPipeline {
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(self.shader_label),
+            source: wgpu::ShaderSource::Wgsl(self.shader_source.into()),
+        });
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(self.label),
+            layout: Some(layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: self.array_stride,
+                    step_mode: self.step_mode,
+                    attributes: self.attributes,
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: Some(self.depth_stencil),
+            multisample,
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: COLOUR_FORMAT,
+                    blend: alpha_blend(),
+                    write_mask: self.write_mask,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+    }
+}
+
+/// The view uniform buffer, its bind group layout (binding 0, vertex stage) and bind group.
+fn view_binding(device: &wgpu::Device) -> (wgpu::Buffer, wgpu::BindGroupLayout, wgpu::BindGroup) {
+    let view_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("gearscope view uniform"),
+        size: std::mem::size_of::<ViewUniform>() as u64,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let view_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("gearscope view bind group layout"),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::VERTEX,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: NonZeroU64::new(std::mem::size_of::<ViewUniform>() as u64),
+            },
+            count: None,
+        }],
+    });
+    let view_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("gearscope view bind group"),
+        layout: &view_layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: view_buffer.as_entire_binding(),
+        }],
+    });
+    (view_buffer, view_layout, view_bind_group)
+}
+
 impl SceneRenderer {
     /// Creates the pipelines for targets of `sample_count` samples.
     pub fn new(device: &wgpu::Device, sample_count: u32) -> Self {
-        let view_buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("gearscope view uniform"),
-            size: std::mem::size_of::<ViewUniform>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let view_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("gearscope view bind group layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: NonZeroU64::new(std::mem::size_of::<ViewUniform>() as u64),
-                },
-                count: None,
-            }],
-        });
-        let view_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("gearscope view bind group"),
-            layout: &view_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: view_buffer.as_entire_binding(),
-            }],
-        });
+        let (view_buffer, view_layout, view_bind_group) = view_binding(device);
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("gearscope scene pipeline layout"),
             bind_group_layouts: &[Some(&view_layout)],
@@ -257,131 +411,15 @@ impl SceneRenderer {
             mask: !0,
             alpha_to_coverage_enabled: false,
         };
-        let module = |label: &str, src: &str| {
-            device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(label),
-                source: wgpu::ShaderSource::Wgsl(src.into()),
-            })
-        };
-        let stencil_shader = module(
-            "gearscope fill_stencil.wgsl",
-            include_str!("../../shaders/fill_stencil.wgsl"),
-        );
-        let cover_shader = module(
-            "gearscope fill_cover.wgsl",
-            include_str!("../../shaders/fill_cover.wgsl"),
-        );
-        let line_shader = module(
-            "gearscope line.wgsl",
-            include_str!("../../shaders/line.wgsl"),
-        );
-        let disc_shader = module(
-            "gearscope disc.wgsl",
-            include_str!("../../shaders/disc.wgsl"),
-        );
-
-        let pipeline = |label: &str,
-                        shader: &wgpu::ShaderModule,
-                        buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
-                        write_mask: wgpu::ColorWrites,
-                        depth_stencil: wgpu::DepthStencilState| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module: shader,
-                    entry_point: Some("vs_main"),
-                    compilation_options: Default::default(),
-                    buffers,
-                },
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    cull_mode: None,
-                    ..Default::default()
-                },
-                depth_stencil: Some(depth_stencil),
-                multisample,
-                fragment: Some(wgpu::FragmentState {
-                    module: shader,
-                    entry_point: Some("fs_main"),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: COLOUR_FORMAT,
-                        blend: alpha_blend(),
-                        write_mask,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
-
-        let stencil_pipeline = pipeline(
-            "gearscope fill stencil pipeline",
-            &stencil_shader,
-            &[Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<FanVertex>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x2],
-            })],
-            wgpu::ColorWrites::empty(),
-            stencil_with(wgpu::StencilFaceState {
-                compare: wgpu::CompareFunction::Always,
-                fail_op: wgpu::StencilOperation::Keep,
-                depth_fail_op: wgpu::StencilOperation::Keep,
-                pass_op: wgpu::StencilOperation::Invert,
-            }),
-        );
-        let cover_pipeline = pipeline(
-            "gearscope fill cover pipeline",
-            &cover_shader,
-            &[Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<CoverVertex>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x4],
-            })],
-            wgpu::ColorWrites::ALL,
-            stencil_with(wgpu::StencilFaceState {
-                compare: wgpu::CompareFunction::NotEqual,
-                fail_op: wgpu::StencilOperation::Keep,
-                depth_fail_op: wgpu::StencilOperation::Keep,
-                pass_op: wgpu::StencilOperation::Zero,
-            }),
-        );
-        let line_pipeline = pipeline(
-            "gearscope line pipeline",
-            &line_shader,
-            &[Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<LineInstance>() as u64,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &wgpu::vertex_attr_array![
-                    0 => Float32x2, 1 => Float32x2, 2 => Float32, 3 => Float32x4
-                ],
-            })],
-            wgpu::ColorWrites::ALL,
-            stencil_ignored(),
-        );
-        let disc_pipeline = pipeline(
-            "gearscope disc pipeline",
-            &disc_shader,
-            &[Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<DiscInstance>() as u64,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &wgpu::vertex_attr_array![
-                    0 => Float32x2, 1 => Float32, 2 => Float32, 3 => Float32x4, 4 => Float32x4
-                ],
-            })],
-            wgpu::ColorWrites::ALL,
-            stencil_ignored(),
-        );
+        let pipeline = |spec: PipelineSpec| spec.build(device, &layout, multisample);
         Self {
             sample_count,
             view_buffer,
             view_bind_group,
-            stencil_pipeline,
-            cover_pipeline,
-            line_pipeline,
-            disc_pipeline,
+            stencil_pipeline: pipeline(PipelineSpec::fill_stencil()),
+            cover_pipeline: pipeline(PipelineSpec::fill_cover()),
+            line_pipeline: pipeline(PipelineSpec::line()),
+            disc_pipeline: pipeline(PipelineSpec::disc()),
             fan: GrowBuffer::new(device, "gearscope fan vertices"),
             cover: GrowBuffer::new(device, "gearscope cover vertices"),
             lines: GrowBuffer::new(device, "gearscope line instances"),
