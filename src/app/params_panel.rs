@@ -95,7 +95,26 @@ impl ParamsPanel {
 
     /// Draws the editor; returns parameters to apply when the user asks and they are valid.
     pub fn ui(&mut self, ui: &mut egui::Ui, applied: &Params) -> Option<Params> {
-        let mut apply = None;
+        let mut changed = self.preset_row(ui, applied);
+        changed |= self.section_grids(ui);
+        changed |= self.tooth_table(ui.ctx());
+        changed |= self.take_picked_file();
+        if changed {
+            self.errors = validate(&self.draft);
+            self.errors.extend(self.text_errors.iter().cloned());
+        }
+        self.show_errors(ui);
+        let apply = self.apply_row(ui, applied);
+        ui.separator();
+        // In a browser the explorer offers the browser's file dialog and a download instead.
+        #[cfg(not(target_arch = "wasm32"))]
+        self.file_rows(ui, applied);
+        self.show_file_message(ui);
+        apply
+    }
+
+    /// The row of "Paper preset (Table 1)" and "Revert"; returns whether the draft changed.
+    fn preset_row(&mut self, ui: &mut egui::Ui, applied: &Params) -> bool {
         let mut changed = false;
         ui.horizontal(|ui| {
             if ui
@@ -119,6 +138,13 @@ impl ParamsPanel {
                 changed = true;
             }
         });
+        changed
+    }
+
+    /// One collapsing grid per section of the parameter table, each marked for the browser
+    /// page's driver; returns whether the draft changed.
+    fn section_grids(&mut self, ui: &mut egui::Ui) -> bool {
+        let mut changed = false;
         for section in Section::ALL {
             let header = egui::CollapsingHeader::new(section.title())
                 .default_open(section == Section::Geometry)
@@ -139,12 +165,11 @@ impl ParamsPanel {
                 header.rect,
             );
         }
-        changed |= self.tooth_table(ui.ctx());
-        changed |= self.take_picked_file();
-        if changed {
-            self.errors = validate(&self.draft);
-            self.errors.extend(self.text_errors.iter().cloned());
-        }
+        changed
+    }
+
+    /// The problems that keep the draft from being applied, if any.
+    fn show_errors(&self, ui: &mut egui::Ui) {
         if !self.errors.is_empty() {
             ui.colored_label(
                 egui::Color32::from_rgb(235, 90, 90),
@@ -154,6 +179,11 @@ impl ParamsPanel {
                 ui.colored_label(egui::Color32::from_rgb(235, 120, 120), format!("• {msg}"));
             }
         }
+    }
+
+    /// The "Apply" button (enabled for a valid, edited draft); returns the draft when clicked.
+    fn apply_row(&self, ui: &mut egui::Ui, applied: &Params) -> Option<Params> {
+        let mut apply = None;
         let dirty = self.draft != *applied;
         ui.horizontal(|ui| {
             let ok = self.errors.is_empty() && dirty;
@@ -172,15 +202,17 @@ impl ParamsPanel {
                 ui.label("(edited)");
             }
         });
-        ui.separator();
-        // In a browser the explorer offers the browser's file dialog and a download instead.
-        #[cfg(not(target_arch = "wasm32"))]
+        apply
+    }
+
+    /// The configuration file's path and its "Load" and "Save" buttons (the desktop only).
+    #[cfg(not(target_arch = "wasm32"))]
+    fn file_rows(&mut self, ui: &mut egui::Ui, applied: &Params) {
         ui.horizontal(|ui| {
             let label = ui.label("TOML");
             ui.text_edit_singleline(&mut self.file)
                 .labelled_by(label.id);
         });
-        #[cfg(not(target_arch = "wasm32"))]
         ui.horizontal(|ui| {
             if ui.button("Load").clicked() {
                 match load_toml(Path::new(&self.file)) {
@@ -206,6 +238,10 @@ impl ParamsPanel {
                 });
             }
         });
+    }
+
+    /// The last load or save's outcome, green or red.
+    fn show_file_message(&self, ui: &mut egui::Ui) {
         if let Some((ok, msg)) = &self.file_message {
             let c = if *ok {
                 egui::Color32::from_rgb(120, 200, 120)
@@ -214,7 +250,6 @@ impl ParamsPanel {
             };
             ui.colored_label(c, msg);
         }
-        apply
     }
 }
 

@@ -121,6 +121,21 @@ impl SweepPanel {
     }
 
     pub fn ui(&mut self, ui: &mut egui::Ui, stiff_bearings: bool) -> Option<SweepAction> {
+        let mut action = self.controls_row(ui, stiff_bearings);
+        let labels = self.critical_labels(ui, stiff_bearings);
+        let response = self.show_plot(ui, &labels);
+        self.remember_layout(ui, &response, &labels);
+        if let Some(rpm) = response.inner {
+            if rpm > 0.0 {
+                action = Some(SweepAction::JumpTo(rpm));
+            }
+        }
+        action
+    }
+
+    /// The row of controls: the range and step, "Run sweep" (or "Cancel" with the progress while
+    /// a sweep runs), the fractions' checkbox and the last message.
+    fn controls_row(&mut self, ui: &mut egui::Ui, stiff_bearings: bool) -> Option<SweepAction> {
         let mut action = None;
         ui.horizontal(|ui| {
             ui.label("from");
@@ -176,26 +191,31 @@ impl SweepPanel {
                 ui.label(m.as_str());
             }
         });
-        let rows = &self.rows;
-        let curve = |f: fn(&SweepRow) -> f64| -> Vec<[f64; 2]> {
-            rows.iter().map(|r| [r.rpm, f(r)]).collect()
-        };
-        // The critical speeds inside the swept range (the stiff-bearing mode ω_n,0 only with
-        // stiff bearings, the others only without), and their labels' rows: close speeds get
-        // their labels one above the other instead of on top of each other (laid out with the
-        // last frame's scale; the first frame has none and puts them in one row).
-        let in_range = |rpm: f64| rpm >= 0.95 * self.from_rpm && rpm <= 1.05 * self.to_rpm;
+        action
+    }
+
+    /// Whether `rpm` lies in the swept range, widened by 5 % on each side.
+    fn in_range(&self, rpm: f64) -> bool {
+        rpm >= 0.95 * self.from_rpm && rpm <= 1.05 * self.to_rpm
+    }
+
+    /// The critical speeds inside the swept range (the stiff-bearing mode ω_n,0 only with
+    /// stiff bearings, the others only without), and their labels' rows: close speeds get
+    /// their labels one above the other instead of on top of each other (laid out with the
+    /// last frame's scale; the first frame has none and puts them in one row).
+    fn critical_labels(&self, ui: &egui::Ui, stiff_bearings: bool) -> CriticalLabels {
         let shown: Vec<CriticalSpeed> = self
             .critical_speeds
             .iter()
-            .filter(|c| c.name.starts_with("ω_n,0") == stiff_bearings && in_range(c.rpm()))
+            .filter(|c| c.name.starts_with("ω_n,0") == stiff_bearings && self.in_range(c.rpm()))
             .copied()
             .collect();
         let widths: Vec<f32> = shown.iter().map(|c| label_width(ui, c.name)).collect();
         let px_per_rpm = self.transform.as_ref().map_or(0.0, |t| t.dpos_dvalue_x()) as f32;
         let centres: Vec<f32> = shown.iter().map(|c| c.rpm() as f32 * px_per_rpm).collect();
         let rows_of_labels = label_rows(&centres, &widths, LABEL_GAP_PX);
-        let top = rows
+        let top = self
+            .rows
             .iter()
             .map(|r| {
                 r.pinion_normal_pp_n
@@ -209,18 +229,28 @@ impl SweepPanel {
         let row_step = self.transform.as_ref().map_or(0.06 * top, |t| {
             f64::from(LABEL_HEIGHT_PX + 2.0) / t.dpos_dvalue_y().abs().max(1e-12)
         });
-        let label_point =
-            |rpm: f64, row: usize| PlotPoint::new(rpm, 1.04 * top - row_step * row as f64);
-        let mut entries: Vec<Entry> = BEARING_SERIES
-            .iter()
-            .map(|&(n, c)| Entry::new(n, c))
-            .collect();
-        entries.push(Entry::new(CRITICAL_NAME, CRITICAL_COLOUR));
-        if self.show_fractions {
-            entries.push(Entry::new(FRACTIONS_NAME, FRACTIONS_COLOUR));
+        CriticalLabels {
+            shown,
+            widths,
+            rows: rows_of_labels,
+            top,
+            row_step,
         }
-        let hidden = legend_row(ui, "sweep", &entries);
-        let response = super::plot_axes::with_ticks(Plot::new("sweep"))
+    }
+
+    /// The legend row and the plot of the peak-to-peak curves with the critical speeds, their
+    /// fractions and labels; the plot's inner value is the speed clicked [rpm], if any.
+    fn show_plot(
+        &self,
+        ui: &mut egui::Ui,
+        labels: &CriticalLabels,
+    ) -> egui_plot::PlotResponse<Option<f64>> {
+        let rows = &self.rows;
+        let curve = |f: fn(&SweepRow) -> f64| -> Vec<[f64; 2]> {
+            rows.iter().map(|r| [r.rpm, f(r)]).collect()
+        };
+        let hidden = legend_row(ui, "sweep", &self.legend_entries());
+        super::plot_axes::with_ticks(Plot::new("sweep"))
             .x_axis_label("pinion speed [rpm]")
             .y_axis_label("peak-to-peak bearing force [N]")
             .show(ui, |p| {
@@ -235,24 +265,25 @@ impl SweepPanel {
                         p.line(Line::new(name, PlotPoints::from(curve(value))).color(colour));
                     }
                 }
-                for c in shown.iter().filter(|_| !hidden.hides(CRITICAL_NAME)) {
+                for c in labels.shown.iter().filter(|_| !hidden.hides(CRITICAL_NAME)) {
                     p.vline(VLine::new(CRITICAL_NAME, c.rpm()).color(CRITICAL_COLOUR));
                 }
                 let fractions = self.show_fractions && !hidden.hides(FRACTIONS_NAME);
-                for c in shown.iter().filter(|_| fractions) {
-                    for k in (2..=5).filter(|&k| in_range(c.fraction_rpm(k))) {
+                for c in labels.shown.iter().filter(|_| fractions) {
+                    for k in (2..=5).filter(|&k| self.in_range(c.fraction_rpm(k))) {
                         p.vline(
                             VLine::new(FRACTIONS_NAME, c.fraction_rpm(k)).color(FRACTIONS_COLOUR),
                         );
                     }
                 }
-                for (c, row) in shown
+                for (c, row) in labels
+                    .shown
                     .iter()
-                    .zip(&rows_of_labels)
+                    .zip(&labels.rows)
                     .filter(|_| !hidden.hides(CRITICAL_NAME))
                 {
                     p.text(
-                        egui_plot::Text::new("", label_point(c.rpm(), *row), c.name)
+                        egui_plot::Text::new("", labels.point(c.rpm(), *row), c.name)
                             .color(LABEL_COLOUR),
                     );
                 }
@@ -261,26 +292,67 @@ impl SweepPanel {
                 } else {
                     None
                 }
-            });
+            })
+    }
+
+    /// The legend's entries: the four bearing curves, the critical speeds and (when shown)
+    /// their fractions.
+    fn legend_entries(&self) -> Vec<Entry> {
+        let mut entries: Vec<Entry> = BEARING_SERIES
+            .iter()
+            .map(|&(n, c)| Entry::new(n, c))
+            .collect();
+        entries.push(Entry::new(CRITICAL_NAME, CRITICAL_COLOUR));
+        if self.show_fractions {
+            entries.push(Entry::new(FRACTIONS_NAME, FRACTIONS_COLOUR));
+        }
+        entries
+    }
+
+    /// Remembers where this frame drew the plot and the critical speeds' labels (for
+    /// [`Self::screen_position`] and [`Self::label_rects`]) and marks the plot's frame.
+    fn remember_layout(
+        &mut self,
+        ui: &egui::Ui,
+        response: &egui_plot::PlotResponse<Option<f64>>,
+        labels: &CriticalLabels,
+    ) {
         mark_frame(ui, "sweep", response.response.rect);
         self.transform = Some(response.transform);
-        self.label_rects = shown
+        self.label_rects = labels
+            .shown
             .iter()
-            .zip(&rows_of_labels)
-            .zip(&widths)
+            .zip(&labels.rows)
+            .zip(&labels.widths)
             .map(|((c, row), w)| {
                 let centre = response
                     .transform
-                    .position_from_point(&label_point(c.rpm(), *row));
+                    .position_from_point(&labels.point(c.rpm(), *row));
                 egui::Rect::from_center_size(centre, egui::vec2(*w, LABEL_HEIGHT_PX))
             })
             .collect();
-        if let Some(rpm) = response.inner {
-            if rpm > 0.0 {
-                action = Some(SweepAction::JumpTo(rpm));
-            }
-        }
-        action
+    }
+}
+
+/// The critical speeds shown on the sweep plot and where their labels go.
+struct CriticalLabels {
+    /// The critical speeds inside the swept range.
+    shown: Vec<CriticalSpeed>,
+    /// Their labels' widths [pt].
+    widths: Vec<f32>,
+    /// Their labels' rows (0 the top row, see [`label_rows`]).
+    rows: Vec<usize>,
+    /// The largest peak-to-peak bearing force of the sweep [N].
+    top: f64,
+    /// One label row's height in force units [N].
+    row_step: f64,
+}
+
+impl CriticalLabels {
+    /// A label's place: above the curves, each row a label's height (plus 2 pt) lower,
+    /// in force units at the last frame's scale (before it: 6 % of the top value).
+    fn point(&self, rpm: f64, row: usize) -> PlotPoint {
+        PlotPoint::new(rpm, 1.04 * self.top - self.row_step * row as f64)
     }
 }
 

@@ -258,6 +258,34 @@ impl WaterfallTab {
             });
             return None;
         }
+        let signal = self.choose_signal(ui)?;
+        let (grid, texture) = match (&self.grid, &self.texture) {
+            (Some(Ok(g)), Some(t)) => (g, t),
+            (Some(Err(e)), _) => {
+                ui.label(format!("Waterfall: {e}"));
+                return None;
+            }
+            _ => return None,
+        };
+        let (unit, scale) = display_unit(signal);
+        describe_map(ui, signal, grid, self.unconverged, unit, scale);
+        hover_readout(ui, self.hovered, unit, scale);
+        let shown = show_map(ui, grid, texture, inputs);
+        self.plot.drawn(shown.transform);
+        crate::app::legend::mark_frame(ui, "waterfall", shown.response.rect);
+        let (hovered, clicked) = shown.inner;
+        self.hovered = if shown.response.hovered() {
+            hovered
+        } else {
+            None
+        };
+        jump(clicked)
+    }
+
+    /// The signal chooser (the one chosen before if the waterfall still has it, else the
+    /// first); rebuilds the grid and texture when the signal changed or none was built yet.
+    /// `None` when the waterfall has no signal.
+    fn choose_signal(&mut self, ui: &mut egui::Ui) -> Option<Signal> {
         let signals = self.signals();
         let mut signal = self
             .signal
@@ -277,89 +305,7 @@ impl WaterfallTab {
             self.signal = Some(signal);
             self.rebuild(ui.ctx(), signal);
         }
-        let (grid, texture) = match (&self.grid, &self.texture) {
-            (Some(Ok(g)), Some(t)) => (g, t),
-            (Some(Err(e)), _) => {
-                ui.label(format!("Waterfall: {e}"));
-                return None;
-            }
-            _ => return None,
-        };
-        let (unit, scale) = display_unit(signal);
-        ui.label(format!(
-            "Waterfall of the {}: {} speeds × orders up to {:.0}; colour 20 log10(A / A_max) from \
-             -{DYNAMIC_RANGE_DB:.0} dB (dark blue) to 0 dB (red), A_max = {:.4} {unit}; grey: no data{}",
-            signal.label(),
-            grid.columns,
-            grid.rows as f64 * grid.bin_order,
-            grid.largest * scale,
-            if self.unconverged > 0 {
-                format!(" ({} speeds not converged, left out)", self.unconverged)
-            } else {
-                String::new()
-            }
-        ));
-        colour_key(
-            ui,
-            "waterfall",
-            &[
-                ("-60 dB", colour(1e-3, 1.0)),
-                ("-40 dB", colour(1e-2, 1.0)),
-                ("-20 dB", colour(1e-1, 1.0)),
-                ("0 dB", colour(1.0, 1.0)),
-                ("mesh orders k z_p", colours::MESH_ORDER),
-                ("live run's speed", colours::CURRENT),
-            ],
-        );
-        ui.label(match self.hovered {
-            Some(c) => format!(
-                "n = {:.0} rpm, order {:.2}, f = {:.1} Hz, amplitude {}",
-                c.rpm,
-                c.order,
-                c.frequency_hz,
-                c.amplitude.map_or("no data".to_string(), |a| format!(
-                    "{:.4} {unit}",
-                    a * scale
-                ))
-            ),
-            None => "hover over the map for its values; click to run that speed".to_string(),
-        });
-        let (centre, size) = grid.placement();
-        let image = PlotImage::new("waterfall", texture.id(), centre, size);
-        let current = inputs.current_rpm;
-        let z_p = inputs.pinion_teeth;
-        let top = grid.rows as f64 * grid.bin_order;
-        let shown = crate::app::plot_axes::with_ticks(
-            Plot::new("waterfall")
-                .x_axis_label("pinion speed [rpm]")
-                .y_axis_label("order of the pinion rotation [-]"),
-        )
-        .show(ui, |p| {
-            p.image(image);
-            let mut k = 1.0;
-            while k * z_p <= top {
-                p.hline(
-                    HLine::new("mesh orders", k * z_p)
-                        .color(colours::MESH_ORDER.gamma_multiply(0.5))
-                        .width(1.0),
-                );
-                k += 1.0;
-            }
-            if current.is_finite() {
-                p.vline(egui_plot::VLine::new("live run", current).color(colours::CURRENT));
-            }
-            let hovered = p.pointer_coordinate().and_then(|c| grid.cell(c.x, c.y));
-            (hovered, clicked_x(p))
-        });
-        self.plot.drawn(shown.transform);
-        crate::app::legend::mark_frame(ui, "waterfall", shown.response.rect);
-        let (hovered, clicked) = shown.inner;
-        self.hovered = if shown.response.hovered() {
-            hovered
-        } else {
-            None
-        };
-        jump(clicked)
+        Some(signal)
     }
 
     /// The grid and texture of `signal`.
@@ -375,6 +321,98 @@ impl WaterfallTab {
         }
         self.grid = Some(grid);
     }
+}
+
+/// The line that says what the map shows (signal, size, colour scale, A_max in the display
+/// `unit` at `scale` per SI unit, the speeds left out) and the colour key.
+fn describe_map(
+    ui: &mut egui::Ui,
+    signal: Signal,
+    grid: &Grid,
+    unconverged: usize,
+    unit: &str,
+    scale: f64,
+) {
+    ui.label(format!(
+        "Waterfall of the {}: {} speeds × orders up to {:.0}; colour 20 log10(A / A_max) from \
+         -{DYNAMIC_RANGE_DB:.0} dB (dark blue) to 0 dB (red), A_max = {:.4} {unit}; grey: no data{}",
+        signal.label(),
+        grid.columns,
+        grid.rows as f64 * grid.bin_order,
+        grid.largest * scale,
+        if unconverged > 0 {
+            format!(" ({unconverged} speeds not converged, left out)")
+        } else {
+            String::new()
+        }
+    ));
+    colour_key(
+        ui,
+        "waterfall",
+        &[
+            ("-60 dB", colour(1e-3, 1.0)),
+            ("-40 dB", colour(1e-2, 1.0)),
+            ("-20 dB", colour(1e-1, 1.0)),
+            ("0 dB", colour(1.0, 1.0)),
+            ("mesh orders k z_p", colours::MESH_ORDER),
+            ("live run's speed", colours::CURRENT),
+        ],
+    );
+}
+
+/// The hover readout: speed, order, frequency and amplitude (in the display `unit` at `scale`
+/// per SI unit) of the cell `hovered` in the last frame, or how to use the map.
+fn hover_readout(ui: &mut egui::Ui, hovered: Option<Cell>, unit: &str, scale: f64) {
+    ui.label(match hovered {
+        Some(c) => format!(
+            "n = {:.0} rpm, order {:.2}, f = {:.1} Hz, amplitude {}",
+            c.rpm,
+            c.order,
+            c.frequency_hz,
+            c.amplitude.map_or("no data".to_string(), |a| format!(
+                "{:.4} {unit}",
+                a * scale
+            ))
+        ),
+        None => "hover over the map for its values; click to run that speed".to_string(),
+    });
+}
+
+/// The map as one image in the plot, with the mesh orders k z_p and the live run's speed; the
+/// plot's inner value is the cell under the pointer and the speed clicked [rpm], if any.
+fn show_map(
+    ui: &mut egui::Ui,
+    grid: &Grid,
+    texture: &egui::TextureHandle,
+    inputs: &TabInputs<'_>,
+) -> egui_plot::PlotResponse<(Option<Cell>, Option<f64>)> {
+    let (centre, size) = grid.placement();
+    let image = PlotImage::new("waterfall", texture.id(), centre, size);
+    let current = inputs.current_rpm;
+    let z_p = inputs.pinion_teeth;
+    let top = grid.rows as f64 * grid.bin_order;
+    crate::app::plot_axes::with_ticks(
+        Plot::new("waterfall")
+            .x_axis_label("pinion speed [rpm]")
+            .y_axis_label("order of the pinion rotation [-]"),
+    )
+    .show(ui, |p| {
+        p.image(image);
+        let mut k = 1.0;
+        while k * z_p <= top {
+            p.hline(
+                HLine::new("mesh orders", k * z_p)
+                    .color(colours::MESH_ORDER.gamma_multiply(0.5))
+                    .width(1.0),
+            );
+            k += 1.0;
+        }
+        if current.is_finite() {
+            p.vline(egui_plot::VLine::new("live run", current).color(colours::CURRENT));
+        }
+        let hovered = p.pointer_coordinate().and_then(|c| grid.cell(c.x, c.y));
+        (hovered, clicked_x(p))
+    })
 }
 
 #[cfg(test)]
