@@ -473,6 +473,20 @@ pub fn log_frame(
     check_frame(frame)?;
     rec.set_duration_secs(paths::TIME, frame.time);
     rec.set_time_sequence(paths::PINION_ANGLE, millidegrees(frame.pinion_angle));
+    log_gear_poses(rec, scene, frame, settings)?;
+    let points = log_contact_points(rec, scene, frame, settings)?;
+    log_contact_forces(rec, frame, settings, points)?;
+    log_path_of_contact(rec, trail)
+}
+
+/// The two gears' poses: nominal centre plus [`RecordSettings::deflection_exaggeration`] × the
+/// bearing deflection, rotated by the pose angle.
+fn log_gear_poses(
+    rec: &RecordingStream,
+    scene: &SceneStatic,
+    frame: &SceneFrame,
+    settings: &RecordSettings,
+) -> Result<()> {
     let k = settings.deflection_exaggeration;
     rec.log(
         paths::PINION,
@@ -494,7 +508,17 @@ pub fn log_frame(
         ),
     )
     .map_err(|e| sdk_error(paths::GEAR, e))?;
+    Ok(())
+}
 
+/// The contact points, coloured by kind and sized by force; returns the points (for
+/// [`log_contact_forces`]).
+fn log_contact_points(
+    rec: &RecordingStream,
+    scene: &SceneStatic,
+    frame: &SceneFrame,
+    settings: &RecordSettings,
+) -> Result<Vec<[f32; 2]>> {
     let f_ref = settings.reference_force;
     let points: Vec<[f32; 2]> = frame.contacts.iter().map(|c| to_f32(c.point)).collect();
     let colors: Vec<rerun::Color> = frame
@@ -536,6 +560,17 @@ pub fn log_frame(
             .with_draw_order(style::order::CONTACT_POINTS),
     )
     .map_err(|e| sdk_error(paths::CONTACT_POINTS, e))?;
+    Ok(points)
+}
+
+/// The force arrows at the contact `points`, of length proportional to the tooth force.
+fn log_contact_forces(
+    rec: &RecordingStream,
+    frame: &SceneFrame,
+    settings: &RecordSettings,
+    points: Vec<[f32; 2]>,
+) -> Result<()> {
+    let f_ref = settings.reference_force;
     let vectors: Vec<[f32; 2]> = frame
         .contacts
         .iter()
@@ -552,9 +587,12 @@ pub fn log_frame(
             .with_radii([rerun::Radius::new_ui_points(style::width::FORCE_ARROW)])
             .with_draw_order(style::order::FORCE_ARROWS),
     )
-    .map_err(|e| sdk_error(paths::CONTACT_FORCES, e))?;
-    // The path of contact: one entity per tooth meeting, logged again only when it grows (or
-    // shrinks at the window's trailing edge), cleared when it leaves the window.
+    .map_err(|e| sdk_error(paths::CONTACT_FORCES, e))
+}
+
+/// The path of contact: one entity per tooth meeting, logged again only when it grows (or
+/// shrinks at the window's trailing edge), cleared when it leaves the window.
+fn log_path_of_contact(rec: &RecordingStream, trail: &ContactTrail) -> Result<()> {
     for ((p, g), strip) in trail.changed_strips() {
         let path = paths::contact_path_meeting(p, g);
         rec.log(
