@@ -82,6 +82,26 @@ pub fn millidegrees(angle_rad: f64) -> i64 {
     (angle_rad.to_degrees() * 1000.0).round() as i64
 }
 
+/// Sends one scalar series to `path` column-wise: its `style` (`SeriesLines` or `SeriesPoints`)
+/// as static data, then `values` in unit batches at the times of the `timelines` (one entry per
+/// value). The one sender of the run's traces ([`log_traces`]), the sweep's curves and markers
+/// ([`log_sweep`]) and the waterfall's series ([`log_waterfall`]).
+fn send_scalar_series(
+    rec: &rerun::RecordingStream,
+    path: &str,
+    style: &impl rerun::AsComponents,
+    timelines: impl IntoIterator<Item = rerun::TimeColumn>,
+    values: impl IntoIterator<Item = f64>,
+) -> crate::Result<()> {
+    rec.log_static(path, style)
+        .map_err(|e| sdk_error(path, e))?;
+    let columns = rerun::Scalars::new(values)
+        .columns_of_unit_batches()
+        .map_err(|e| sdk_error(path, e))?;
+    rec.send_columns(path, timelines, columns)
+        .map_err(|e| sdk_error(path, e))
+}
+
 /// Maps a Rerun SDK error into the crate's error, saying what was being logged.
 pub(crate) fn sdk_error(
     what: impl Into<String>,

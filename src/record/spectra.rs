@@ -11,7 +11,7 @@
 //!
 //! `<signal>` is [`Signal::name`] (`transmission_error`, `gear_bearing_normal`, …).
 
-use super::{paths, sdk_error};
+use super::{paths, sdk_error, send_scalar_series};
 use crate::analysis::spectrum::{Signal, Spectrum};
 use crate::analysis::waterfall::Waterfall;
 use crate::{Error, Result};
@@ -107,8 +107,9 @@ fn tracks(w: &Waterfall) -> Result<BTreeMap<(usize, String), (Signal, Track)>> {
 pub fn log_waterfall(rec: &RecordingStream, w: &Waterfall) -> Result<()> {
     for (signal, (order, points)) in tracks(w)?.into_values() {
         let path = waterfall_series(signal, order);
-        rec.log_static(
-            path.as_str(),
+        send_scalar_series(
+            rec,
+            &path,
             &rerun::SeriesLines::new().with_names([format!(
                 "{}, order {} [{}]",
                 signal.label(),
@@ -117,20 +118,12 @@ pub fn log_waterfall(rec: &RecordingStream, w: &Waterfall) -> Result<()> {
                     .replace('_', "."),
                 signal.unit()
             )]),
-        )
-        .map_err(|e| sdk_error(&path, e))?;
-        let columns = rerun::Scalars::new(points.iter().map(|p| p.1))
-            .columns_of_unit_batches()
-            .map_err(|e| sdk_error(&path, e))?;
-        rec.send_columns(
-            path.as_str(),
             [rerun::TimeColumn::new_sequence(
                 paths::RPM,
                 points.iter().map(|p| p.0),
             )],
-            columns,
-        )
-        .map_err(|e| sdk_error(&path, e))?;
+            points.iter().map(|p| p.1),
+        )?;
     }
     Ok(())
 }

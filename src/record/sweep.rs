@@ -1,6 +1,6 @@
 //! A speed sweep on the `rpm` timeline, and the critical speeds.
 
-use super::{paths, sdk_error};
+use super::{paths, sdk_error, send_scalar_series};
 use crate::{Error, Result};
 use rerun::RecordingStream;
 
@@ -120,25 +120,18 @@ pub fn log_sweep(
     }
     for (key, name, [r, g, b], get) in CURVES {
         let path = paths::sweep_peak_to_peak(key);
-        rec.log_static(
-            path.as_str(),
+        send_scalar_series(
+            rec,
+            &path,
             &rerun::SeriesLines::new()
                 .with_names([name])
                 .with_colors([rerun::Color::from_rgb(r, g, b)]),
-        )
-        .map_err(|e| sdk_error(&path, e))?;
-        let columns = rerun::Scalars::new(points.iter().map(get))
-            .columns_of_unit_batches()
-            .map_err(|e| sdk_error(&path, e))?;
-        rec.send_columns(
-            path.as_str(),
             [rerun::TimeColumn::new_sequence(
                 paths::RPM,
                 rpms.iter().copied(),
             )],
-            columns,
-        )
-        .map_err(|e| sdk_error(&path, e))?;
+            points.iter().map(get),
+        )?;
     }
     let lo = points.iter().map(|p| p.rpm).fold(f64::INFINITY, f64::min);
     let hi = points
@@ -147,27 +140,20 @@ pub fn log_sweep(
         .fold(f64::NEG_INFINITY, f64::max);
     for s in critical.iter().filter(|s| s.rpm >= lo && s.rpm <= hi) {
         let path = paths::sweep_critical_speed(&s.key);
-        rec.log_static(
-            path.as_str(),
+        send_scalar_series(
+            rec,
+            &path,
             &rerun::SeriesPoints::new()
                 .with_names([format!("{} = {:.0} rpm", s.label, s.rpm)])
                 .with_markers([rerun::components::MarkerShape::Diamond])
                 .with_marker_sizes([6.0])
                 .with_colors([rerun::Color::from_rgb(0, 0, 0)]),
-        )
-        .map_err(|e| sdk_error(&path, e))?;
-        let columns = rerun::Scalars::new([0.0])
-            .columns_of_unit_batches()
-            .map_err(|e| sdk_error(&path, e))?;
-        rec.send_columns(
-            path.as_str(),
             [rerun::TimeColumn::new_sequence(
                 paths::RPM,
                 [rpm_index("critical speed", s.rpm)?],
             )],
-            columns,
-        )
-        .map_err(|e| sdk_error(&path, e))?;
+            [0.0],
+        )?;
     }
     Ok(())
 }

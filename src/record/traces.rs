@@ -1,6 +1,6 @@
 //! The scalar traces, sent column-wise (`send_columns`) on both timelines.
 
-use super::{millidegrees, paths, sdk_error};
+use super::{millidegrees, paths, send_scalar_series};
 use crate::scene::{SceneFrame, SceneStatic};
 use crate::Result;
 use rerun::RecordingStream;
@@ -32,20 +32,16 @@ impl Series {
         if let Some([r, g, b]) = color {
             style = style.with_colors([rerun::Color::from_rgb(r, g, b)]);
         }
-        rec.log_static(path, &style)
-            .map_err(|e| sdk_error(path, e))?;
-        let columns = rerun::Scalars::new(self.values)
-            .columns_of_unit_batches()
-            .map_err(|e| sdk_error(path, e))?;
-        rec.send_columns(
+        send_scalar_series(
+            rec,
             path,
+            &style,
             [
                 rerun::TimeColumn::new_duration_secs(paths::TIME, self.times),
                 rerun::TimeColumn::new_sequence(paths::PINION_ANGLE, self.angles),
             ],
-            columns,
+            self.values,
         )
-        .map_err(|e| sdk_error(path, e))
     }
 }
 
