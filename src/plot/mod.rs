@@ -279,8 +279,7 @@ fn render<DB: DrawingBackend>(chart: &Chart, root: &DrawingArea<DB, Shift>) -> a
 where
     DB::ErrorType: 'static,
 {
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("{e}");
-    root.fill(&WHITE).map_err(err)?;
+    root.fill(&WHITE).map_err(drawing_error)?;
     let ((x0, x1), (y0, y1)) = bounds(chart)?;
     // The legend goes in a strip below the chart, never over the data.
     let entries = legend_entries(chart);
@@ -288,8 +287,34 @@ where
     let strip = legend_strip_height(entries.len(), h);
     let (root, legend_area) = root.split_vertically(h - strip);
     let root = &root;
-    // The secondary axis' range (a unit range when there is none: nothing is drawn on it).
-    let (s0, s1) = match &chart.secondary {
+    let (s0, s1) = secondary_range(chart, (x0, x1))?;
+    let mut c = chart_with_axes(root, chart, (x0, x1), (y0, y1), (s0, s1))?;
+    draw_primary_series(&mut c, chart)?;
+    draw_secondary_axis(&mut c, chart)?;
+    draw_notes(&mut c, chart)?;
+    draw_markers(&mut c, chart, (x0, x1), (y0, y1))?;
+    draw_legend(&legend_area, &entries, w).map_err(drawing_error)?;
+    Ok(())
+}
+
+/// A plotters drawing error as an `anyhow` error with its message.
+fn drawing_error<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> anyhow::Error {
+    anyhow::anyhow!("{e}")
+}
+
+/// The coordinates of either axis of a chart: x and y in `f64`.
+type Coords = plotters::coord::cartesian::Cartesian2d<
+    plotters::coord::types::RangedCoordf64,
+    plotters::coord::types::RangedCoordf64,
+>;
+
+/// A chart with its secondary axis over the same x (a unit range when it has none).
+type DualChart<'a, DB> = plotters::chart::DualCoordChartContext<'a, DB, Coords, Coords>;
+
+/// The secondary axis' range over the x range `(x0, x1)` (a unit range when there is none:
+/// nothing is drawn on it).
+fn secondary_range(chart: &Chart, (x0, x1): (f64, f64)) -> anyhow::Result<(f64, f64)> {
+    let range = match &chart.secondary {
         Some(sec) => {
             bounds(&Chart {
                 series: sec.series.clone(),
@@ -301,6 +326,19 @@ where
         }
         None => (0.0, 1.0),
     };
+    Ok(range)
+}
+
+/// The chart's frame on `root`: caption, label areas (the right one only with a secondary
+/// axis), the primary coordinates `(x0, x1)` × `(y0, y1)`, the secondary `(s0, s1)`, and the
+/// primary mesh with its axis descriptions and ticks.
+fn chart_with_axes<'a, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, Shift>,
+    chart: &Chart,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    (s0, s1): (f64, f64),
+) -> anyhow::Result<DualChart<'a, DB>> {
     let mut c = ChartBuilder::on(root)
         .caption(&chart.title, ("sans-serif", 30))
         .margin(20)
@@ -308,7 +346,7 @@ where
         .y_label_area_size(110)
         .right_y_label_area_size(if chart.secondary.is_some() { 110 } else { 0 })
         .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(err)?
+        .map_err(drawing_error)?
         .set_secondary_coord(x0..x1, s0..s1);
     c.configure_mesh()
         .x_desc(chart.x_label.as_str())
@@ -318,7 +356,15 @@ where
         .y_label_formatter(&|v| format_tick(*v))
         .x_label_formatter(&|v| format_tick(*v))
         .draw()
-        .map_err(err)?;
+        .map_err(drawing_error)?;
+    Ok(c)
+}
+
+/// The series of the primary axis, each in its shape and colour.
+fn draw_primary_series<DB: DrawingBackend>(
+    c: &mut DualChart<'_, DB>,
+    chart: &Chart,
+) -> anyhow::Result<()> {
     for (i, s) in chart.series.iter().enumerate() {
         let (shape, _) = series_shape(s, i);
         match shape {
@@ -332,8 +378,17 @@ where
                     PathElement::new(vec![(x, 0.0), (x, y)], colour.stroke_width(4))
                 })),
         }
-        .map_err(err)?;
+        .map_err(drawing_error)?;
     }
+    Ok(())
+}
+
+/// The secondary axis with its description and ticks, and its series (their colours continue
+/// after the primary ones).
+fn draw_secondary_axis<DB: DrawingBackend>(
+    c: &mut DualChart<'_, DB>,
+    chart: &Chart,
+) -> anyhow::Result<()> {
     if let Some(sec) = &chart.secondary {
         c.configure_secondary_axes()
             .y_desc(sec.label.as_str())
@@ -341,7 +396,7 @@ where
             .label_style(("sans-serif", 20))
             .y_label_formatter(&|v| format_tick(*v))
             .draw()
-            .map_err(err)?;
+            .map_err(drawing_error)?;
         for (i, s) in sec.series.iter().enumerate() {
             let (shape, _) = series_shape(s, chart.series.len() + i);
             match shape {
@@ -358,17 +413,33 @@ where
                     }))
                 }
             }
-            .map_err(err)?;
+            .map_err(drawing_error)?;
         }
     }
+    Ok(())
+}
+
+/// The chart's notes: text at data coordinates.
+fn draw_notes<DB: DrawingBackend>(c: &mut DualChart<'_, DB>, chart: &Chart) -> anyhow::Result<()> {
     for (x, y, text) in &chart.notes {
         c.draw_series(std::iter::once(Text::new(
             text.clone(),
             (*x, *y),
             ("sans-serif", 20).into_font().color(&BLACK),
         )))
-        .map_err(err)?;
+        .map_err(drawing_error)?;
     }
+    Ok(())
+}
+
+/// The markers inside the x range `(x0, x1)`: a grey vertical line over `(y0, y1)` each, with
+/// its label near the top.
+fn draw_markers<DB: DrawingBackend>(
+    c: &mut DualChart<'_, DB>,
+    chart: &Chart,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> anyhow::Result<()> {
     for (i, m) in chart.markers.iter().enumerate() {
         if !(x0..=x1).contains(&m.x) {
             continue;
@@ -378,7 +449,7 @@ where
             vec![(m.x, y0), (m.x, y1)],
             grey.stroke_width(1),
         )))
-        .map_err(err)?;
+        .map_err(drawing_error)?;
         // Stagger the labels so that neighbours do not overlap.
         let frac = 0.97 - 0.05 * (i % 4) as f64;
         c.draw_series(std::iter::once(Text::new(
@@ -386,9 +457,8 @@ where
             (m.x, y0 + frac * (y1 - y0)),
             ("sans-serif", 18).into_font().color(&grey),
         )))
-        .map_err(err)?;
+        .map_err(drawing_error)?;
     }
-    draw_legend(&legend_area, &entries, w).map_err(err)?;
     Ok(())
 }
 
