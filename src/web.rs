@@ -272,60 +272,27 @@ fn mark_names() -> Vec<String> {
 }
 
 impl WebApp {
+    /// Publishes this frame's [`Stats`] as `window.gearscopeStats` (JSON).
     fn publish(&self, ctx: &egui::Context) {
+        let stats = self.stats(ctx);
+        if let (Some(w), Ok(json)) = (web_sys::window(), serde_json::to_string(&stats)) {
+            let _ = js_sys::Reflect::set(&w, &"gearscopeStats".into(), &json.into());
+        }
+    }
+
+    /// This frame's stats: timings, where the marked widgets, the contacts, the gear bodies and
+    /// the sweep's points were drawn, and what the run, the editor and the export section hold.
+    fn stats(&self, ctx: &egui::Context) -> Stats<'_> {
         let app = &self.app;
         let run = app.shown_run();
-        let mut marks_drawn = BTreeMap::new();
-        for name in mark_names() {
-            if let Some(r) = marks::get(ctx, &name) {
-                marks_drawn.insert(name, [r.min.x, r.min.y, r.max.x, r.max.y]);
-            }
-        }
+        let marks_drawn = drawn_marks(ctx);
         let frame = app.shown_frame();
-        let contacts = frame.map_or_else(Vec::new, |f| {
-            f.contacts
-                .iter()
-                .filter_map(|c| {
-                    let p = app.contact_on_screen(c)?;
-                    Some(ContactMark {
-                        kind: c.kind.name().to_string(),
-                        x: p.x,
-                        y: p.y,
-                        force_n: c.force,
-                    })
-                })
-                .collect()
-        });
-        let body = |centre: [f64; 2], shaft: f64, root: f64, side: f64| {
-            let r = 0.5 * (shaft + root);
-            app.world_to_screen([centre[0] + side * r, centre[1]])
-                .map(|p| [p.x, p.y])
-        };
-        let (pinion_body, gear_body) = match (run, frame) {
-            (Some(r), Some(f)) => {
-                let s = &r.source.scene;
-                let p = &r.request.params;
-                (
-                    body(
-                        f.pinion_pose.centre,
-                        p.pinion.shaft_radius,
-                        s.pinion_circles.root_radius,
-                        -1.0,
-                    ),
-                    body(
-                        f.gear_pose.centre,
-                        p.gear.shaft_radius,
-                        s.gear_circles.root_radius,
-                        1.0,
-                    ),
-                )
-            }
-            _ => (None, None),
-        };
+        let contacts = contact_marks(app, frame);
+        let (pinion_body, gear_body) = body_marks(app, run, frame);
         let sweep = app.sweep_panel();
         let editor = app.params_panel();
         let run_params = run.map(|r| &r.request.params);
-        let stats = Stats {
+        Stats {
             frames: self.frames,
             first_frame_ms: self.first_frame_ms,
             steady_state_ms: self.steady_state_ms,
@@ -369,10 +336,72 @@ impl WebApp {
                 .as_ref()
                 .map(|(ok, m)| (*ok, m.as_str())),
             export_message: app.export_message(),
-        };
-        if let (Some(w), Ok(json)) = (web_sys::window(), serde_json::to_string(&stats)) {
-            let _ = js_sys::Reflect::set(&w, &"gearscopeStats".into(), &json.into());
         }
+    }
+}
+
+/// Where each mark of [`mark_names`] was drawn this frame: [min x, min y, max x, max y] [pt].
+fn drawn_marks(ctx: &egui::Context) -> BTreeMap<String, [f32; 4]> {
+    let mut marks_drawn = BTreeMap::new();
+    for name in mark_names() {
+        if let Some(r) = marks::get(ctx, &name) {
+            marks_drawn.insert(name, [r.min.x, r.min.y, r.max.x, r.max.y]);
+        }
+    }
+    marks_drawn
+}
+
+/// The contacts of `frame` drawn on screen: kind, position [pt] and force [N].
+fn contact_marks(app: &ExplorerApp, frame: Option<&crate::scene::SceneFrame>) -> Vec<ContactMark> {
+    frame.map_or_else(Vec::new, |f| {
+        f.contacts
+            .iter()
+            .filter_map(|c| {
+                let p = app.contact_on_screen(c)?;
+                Some(ContactMark {
+                    kind: c.kind.name().to_string(),
+                    x: p.x,
+                    y: p.y,
+                    force_n: c.force,
+                })
+            })
+            .collect()
+    })
+}
+
+/// A point on each gear's body [pt], midway between its shaft and root circles on the
+/// horizontal through its centre (the pinion's to the left, the gear's to the right); `None`
+/// without a run and frame, or off screen.
+fn body_marks(
+    app: &ExplorerApp,
+    run: Option<&crate::app::worker::RunResult>,
+    frame: Option<&crate::scene::SceneFrame>,
+) -> (Option<[f32; 2]>, Option<[f32; 2]>) {
+    let body = |centre: [f64; 2], shaft: f64, root: f64, side: f64| {
+        let r = 0.5 * (shaft + root);
+        app.world_to_screen([centre[0] + side * r, centre[1]])
+            .map(|p| [p.x, p.y])
+    };
+    match (run, frame) {
+        (Some(r), Some(f)) => {
+            let s = &r.source.scene;
+            let p = &r.request.params;
+            (
+                body(
+                    f.pinion_pose.centre,
+                    p.pinion.shaft_radius,
+                    s.pinion_circles.root_radius,
+                    -1.0,
+                ),
+                body(
+                    f.gear_pose.centre,
+                    p.gear.shaft_radius,
+                    s.gear_circles.root_radius,
+                    1.0,
+                ),
+            )
+        }
+        _ => (None, None),
     }
 }
 

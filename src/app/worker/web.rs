@@ -612,15 +612,10 @@ impl Host {
     /// One message of the Worker, as the explorer's events.
     fn handle(&mut self, msg: FromWorker, latest: u64, out: &mut Vec<WorkerEvent>) {
         match msg {
-            FromWorker::Ready => {
-                self.ready = true;
-                if !self.built_tables.is_empty() {
-                    self.send(&ToWorker::Tables(self.built_tables.clone()));
-                }
-            }
+            FromWorker::Ready => self.on_ready(),
             FromWorker::Idle => self.in_flight = None,
             FromWorker::Busy { generation, what } => {
-                out.push(WorkerEvent::Busy { generation, what });
+                out.push(WorkerEvent::Busy { generation, what })
             }
             FromWorker::Run {
                 generation,
@@ -635,31 +630,7 @@ impl Host {
                 if generation != latest {
                     return;
                 }
-                let event = match self.source(&req.params) {
-                    Ok(source) => {
-                        if frames.is_empty() {
-                            WorkerEvent::Failed {
-                                generation,
-                                error: JobError::NoFrames.to_string(),
-                            }
-                        } else {
-                            let critical_speeds = critical_speeds(&req.params, &frames);
-                            WorkerEvent::Run(Box::new(RunResult {
-                                generation,
-                                request: req,
-                                source,
-                                frames,
-                                description,
-                                critical_speeds,
-                                events,
-                            }))
-                        }
-                    }
-                    Err(e) => WorkerEvent::Failed {
-                        generation,
-                        error: e.to_string(),
-                    },
-                };
+                let event = self.run_event(generation, req, frames, description, events);
                 let shown = matches!(event, WorkerEvent::Run(_));
                 out.push(event);
                 if shown {
@@ -670,7 +641,7 @@ impl Host {
                 }
             }
             FromWorker::Failed { generation, error } => {
-                out.push(WorkerEvent::Failed { generation, error });
+                out.push(WorkerEvent::Failed { generation, error })
             }
             FromWorker::RunProgress {
                 generation,
@@ -678,106 +649,186 @@ impl Host {
                 steps,
                 max_steps,
                 cycles,
-            } => {
-                if let Some(InFlight::Run {
-                    generation: g,
-                    steps: s,
-                }) = &mut self.in_flight
-                {
-                    if *g == generation {
-                        *s = Some(steps);
-                    }
-                }
-                out.push(WorkerEvent::RunProgress {
-                    generation,
-                    progress: RunProgress {
-                        stage: if recording {
-                            RunStage::Record
-                        } else {
-                            RunStage::Settle
-                        },
-                        steps,
-                        max_steps,
-                        cycles,
-                    },
-                });
-            }
+            } => self.on_run_progress(generation, recording, steps, max_steps, cycles, out),
             FromWorker::SweepRow {
                 done,
                 total,
                 row,
                 spectra,
-            } => {
-                self.sweep_rows.push(row);
-                self.sweep_columns.push(spectra);
-                out.push(WorkerEvent::SweepProgress(SweepProgress {
-                    done,
-                    total,
-                    rpm: row.rpm,
-                }));
-            }
+            } => self.on_sweep_row(done, total, row, spectra, out),
             FromWorker::SweepDone {
                 mean_stiffness,
                 static_max_tooth_force,
-            } => {
-                let sweep = self.sweep.take();
-                let m = match (sweep, mean_stiffness) {
-                    (Some((r, _)), Some(k)) => modes(&r.params, k).ok(),
-                    _ => None,
-                };
-                out.push(WorkerEvent::SweepDone {
-                    rows: self.take_sweep_rows(),
-                    cancelled: false,
-                    critical_speeds: m.map_or_else(Vec::new, |m| m.critical_speeds().to_vec()),
-                });
-                if let Some((r, step_rpm)) = sweep {
-                    out.push(WorkerEvent::SweepAnalysis(Box::new(SweepAnalysis {
-                        modes: m,
-                        static_max_tooth_force,
-                        iso: iso_method_b(&r.params, &IsoSettings::default())
-                            .map_err(|e| e.report()),
-                        waterfall: Some(self.take_waterfall()),
-                        step_rpm,
-                    })));
-                }
-            }
+            } => self.on_sweep_done(mean_stiffness, static_max_tooth_force, out),
             FromWorker::SweepFailed(e) => {
                 self.sweep = None;
                 out.push(WorkerEvent::SweepFailed(e));
             }
-            FromWorker::Tables(t) => {
-                for bytes in t {
-                    let key = cache::file_key(&bytes);
-                    if key.is_some() && !self.built_tables.iter().any(|b| cache::file_key(b) == key)
-                    {
-                        self.built_tables.push(bytes);
-                    }
-                }
-            }
+            FromWorker::Tables(t) => self.keep_tables(t),
             FromWorker::Note(text) => {
                 web_sys::console::log_1(&format!("gearscope: {text}").into());
             }
-            FromWorker::Panicked(text) => {
-                let what = match self.in_flight {
-                    Some(InFlight::Sweep) => {
-                        out.push(WorkerEvent::SweepFailed(format!(
-                            "the solver failed: {text}"
-                        )));
-                        None
-                    }
-                    Some(InFlight::Run { generation, .. }) => Some(generation),
-                    None => None,
-                };
-                if let Some(generation) = what {
-                    out.push(WorkerEvent::Failed {
+            FromWorker::Panicked(text) => self.on_panicked(text, out),
+        }
+    }
+
+    /// The Worker started: ready for jobs, and given the tables earlier Workers built.
+    fn on_ready(&mut self) {
+        self.ready = true;
+        if !self.built_tables.is_empty() {
+            self.send(&ToWorker::Tables(self.built_tables.clone()));
+        }
+    }
+
+    /// The explorer's event for a finished run of `req`: the run with its scene, or why it
+    /// failed (no scene for its parameters, or no frames).
+    fn run_event(
+        &mut self,
+        generation: u64,
+        req: RunRequest,
+        frames: Vec<SceneFrame>,
+        description: String,
+        events: RunEvents,
+    ) -> WorkerEvent {
+        match self.source(&req.params) {
+            Ok(source) => {
+                if frames.is_empty() {
+                    WorkerEvent::Failed {
                         generation,
-                        error: format!("the solver failed: {text}"),
-                    });
+                        error: JobError::NoFrames.to_string(),
+                    }
+                } else {
+                    let critical_speeds = critical_speeds(&req.params, &frames);
+                    WorkerEvent::Run(Box::new(RunResult {
+                        generation,
+                        request: req,
+                        source,
+                        frames,
+                        description,
+                        critical_speeds,
+                        events,
+                    }))
                 }
-                self.sweep = None;
-                self.respawn();
+            }
+            Err(e) => WorkerEvent::Failed {
+                generation,
+                error: e.to_string(),
+            },
+        }
+    }
+
+    /// A run's progress: remembered for the run in flight (its steps) and passed on.
+    fn on_run_progress(
+        &mut self,
+        generation: u64,
+        recording: bool,
+        steps: u64,
+        max_steps: u64,
+        cycles: u64,
+        out: &mut Vec<WorkerEvent>,
+    ) {
+        if let Some(InFlight::Run {
+            generation: g,
+            steps: s,
+        }) = &mut self.in_flight
+        {
+            if *g == generation {
+                *s = Some(steps);
             }
         }
+        out.push(WorkerEvent::RunProgress {
+            generation,
+            progress: RunProgress {
+                stage: if recording {
+                    RunStage::Record
+                } else {
+                    RunStage::Settle
+                },
+                steps,
+                max_steps,
+                cycles,
+            },
+        });
+    }
+
+    /// One finished speed of the sweep: its row and spectra kept, its progress passed on.
+    fn on_sweep_row(
+        &mut self,
+        done: usize,
+        total: usize,
+        row: SweepRow,
+        spectra: SpeedSpectra,
+        out: &mut Vec<WorkerEvent>,
+    ) {
+        self.sweep_rows.push(row);
+        self.sweep_columns.push(spectra);
+        out.push(WorkerEvent::SweepProgress(SweepProgress {
+            done,
+            total,
+            rpm: row.rpm,
+        }));
+    }
+
+    /// The sweep finished: its rows with the critical speeds (eqs 41–43, from the mean mesh
+    /// stiffness), then its analysis (modes, ISO 6336-1 method B, the waterfall).
+    fn on_sweep_done(
+        &mut self,
+        mean_stiffness: Option<f64>,
+        static_max_tooth_force: Result<f64, String>,
+        out: &mut Vec<WorkerEvent>,
+    ) {
+        let sweep = self.sweep.take();
+        let m = match (sweep, mean_stiffness) {
+            (Some((r, _)), Some(k)) => modes(&r.params, k).ok(),
+            _ => None,
+        };
+        out.push(WorkerEvent::SweepDone {
+            rows: self.take_sweep_rows(),
+            cancelled: false,
+            critical_speeds: m.map_or_else(Vec::new, |m| m.critical_speeds().to_vec()),
+        });
+        if let Some((r, step_rpm)) = sweep {
+            out.push(WorkerEvent::SweepAnalysis(Box::new(SweepAnalysis {
+                modes: m,
+                static_max_tooth_force,
+                iso: iso_method_b(&r.params, &IsoSettings::default()).map_err(|e| e.report()),
+                waterfall: Some(self.take_waterfall()),
+                step_rpm,
+            })));
+        }
+    }
+
+    /// Keeps the finite-element tables a Worker built that are not kept yet (by cache key),
+    /// for the next Worker.
+    fn keep_tables(&mut self, t: Vec<Vec<u8>>) {
+        for bytes in t {
+            let key = cache::file_key(&bytes);
+            if key.is_some() && !self.built_tables.iter().any(|b| cache::file_key(b) == key) {
+                self.built_tables.push(bytes);
+            }
+        }
+    }
+
+    /// The Worker panicked: the job in flight fails, and a fresh Worker takes its place.
+    fn on_panicked(&mut self, text: String, out: &mut Vec<WorkerEvent>) {
+        let what = match self.in_flight {
+            Some(InFlight::Sweep) => {
+                out.push(WorkerEvent::SweepFailed(format!(
+                    "the solver failed: {text}"
+                )));
+                None
+            }
+            Some(InFlight::Run { generation, .. }) => Some(generation),
+            None => None,
+        };
+        if let Some(generation) = what {
+            out.push(WorkerEvent::Failed {
+                generation,
+                error: format!("the solver failed: {text}"),
+            });
+        }
+        self.sweep = None;
+        self.respawn();
     }
 
     fn request_of(&mut self, generation: u64) -> Option<RunRequest> {
