@@ -401,7 +401,11 @@ mod ui {
             if std::env::var("GEARSCOPE_REQUIRE_GPU_TESTS").as_deref() == Ok("1") {
                 panic!("explorer tab test: {e} (GEARSCOPE_REQUIRE_GPU_TESTS=1)");
             }
-            eprintln!("SKIPPED explorer tab test the_waterfall_texture_…: {e}");
+            // Past the harness's capture of a passing test's output, so that `cargo test` shows it.
+            let _ = std::io::Write::write_fmt(
+                &mut std::io::stderr(),
+                format_args!("SKIPPED explorer tab test the_waterfall_texture_…: {e}\n"),
+            );
             return;
         }
         let render_state = egui_kittest::wgpu::create_render_state(

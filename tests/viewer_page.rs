@@ -432,7 +432,8 @@ fn check(theme: &str, seen: &Seen, want: &Expected) {
 fn the_viewer_shows_the_gear_bodies_and_the_contact_markers_in_both_themes() {
     let Some((rerun, version)) = tool("GEARSCOPE_RERUN_BIN", "rerun", &["--version"]) else {
         return unavailable(
-            "no `rerun` (pip install rerun-sdk==0.36.3; or set GEARSCOPE_RERUN_BIN)",
+            "no `rerun` on the PATH: `pip install rerun-sdk==0.36.3`; a `rerun` in a virtual \
+             environment that is not on the PATH runs with GEARSCOPE_RERUN_BIN=VENV/bin/rerun",
         );
     };
     if !version.contains(VERSION) {

@@ -26,6 +26,7 @@
 //! `GEARSCOPE_REQUIRE_WEB_TESTS=1` (CI), where a missing piece fails the test.
 
 use serde_json::Value;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -62,7 +63,12 @@ fn page_or_skip() -> Option<(PathBuf, String)> {
             panic!("GEARSCOPE_REQUIRE_WEB_TESTS=1 but {what} is missing")
         }
         Some(what) => {
-            eprintln!("web_page: SKIPPED — {what} is missing (GEARSCOPE_REQUIRE_WEB_TESTS=1 makes this a failure)");
+            // Past the harness's capture of a passing test's output, so that `cargo test` shows it.
+            let _ = writeln!(
+                std::io::stderr(),
+                "SKIPPED web page test (tests/web_page.rs): {what} is missing \
+                 (GEARSCOPE_REQUIRE_WEB_TESTS=1 makes this a failure)"
+            );
             None
         }
     }
