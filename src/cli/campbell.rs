@@ -8,6 +8,10 @@ use std::path::PathBuf;
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
+#[command(
+    mut_arg("csv", |a| a.help("Write lines and crossings as CSV to FILE")),
+    mut_arg("plot", |a| a.help("Write the Campbell diagram to FILE.png or FILE.svg")),
+)]
 pub struct Args {
     /// Lowest pinion speed [rpm] (the shared speed range, 1 ..= 20 000).
     #[arg(long, default_value_t = 1.0, value_parser = super::bounds::rpm)]
@@ -21,15 +25,8 @@ pub struct Args {
     /// Constant mesh stiffness c [N/m]; default: the mean of the selected mesh model.
     #[arg(long, value_name = "N_PER_M")]
     pub mesh_stiffness: Option<f64>,
-    /// Write lines and crossings as CSV to FILE.
-    #[arg(long, value_name = "FILE")]
-    pub csv: Option<PathBuf>,
-    /// Print JSON instead of the human summary.
-    #[arg(long)]
-    pub json: bool,
-    /// Write the Campbell diagram to FILE.png or FILE.svg.
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub output: super::OutputFlags,
     /// A sweep CSV (`gearscope sweep --csv`): its response is drawn on top of the diagram
     /// (right axis) and its largest peak-to-peak speeds listed beside the crossings.
     #[arg(long, value_name = "FILE.csv")]
@@ -47,8 +44,8 @@ fn validate(args: &Args) -> anyhow::Result<()> {
     if let Some(c) = args.mesh_stiffness {
         super::check_range("--mesh-stiffness", c, 1.0, 1e13)?;
     }
-    super::check_plot_flag(args.plot.as_deref())?;
-    if args.sweep.is_some() && args.plot.is_none() && !args.json {
+    super::check_plot_flag(args.output.plot.as_deref())?;
+    if args.sweep.is_some() && args.output.plot.is_none() && !args.output.json {
         return Err(gearscope::Error::out_of_range(
             "--sweep",
             "without --plot or --json",
@@ -167,13 +164,13 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     };
     let m = modes(params, c)?;
     let d = campbell(&m, args.from, args.to, args.harmonics)?;
-    if let Some(path) = &args.csv {
+    if let Some(path) = &args.output.csv {
         super::write_atomically(path, &csv(&d))?;
     }
-    if let Some(path) = &args.plot {
+    if let Some(path) = &args.output.plot {
         write_plot(path, &d, response.as_ref())?;
     }
-    if args.json {
+    if args.output.json {
         #[derive(serde::Serialize)]
         struct WithSweep<'a> {
             #[serde(flatten)]
@@ -233,25 +230,18 @@ fn human(d: &Campbell, source: &str) -> String {
     o
 }
 
-#[cfg(feature = "plot")]
-fn write_plot(
-    path: &std::path::Path,
-    d: &Campbell,
-    response: Option<&SweepResponse>,
-) -> anyhow::Result<()> {
-    let response = response.map(|r| (r.label.as_str(), r.points.clone()));
-    crate::plot::draw(
-        &crate::plot::figures::campbell_chart(d, response),
-        path,
-        crate::plot::DEFAULT_SIZE,
-    )
-}
-
-#[cfg(not(feature = "plot"))]
-fn write_plot(
-    path: &std::path::Path,
-    _d: &Campbell,
-    _response: Option<&SweepResponse>,
-) -> anyhow::Result<()> {
-    super::check_plot_flag(Some(path))
+super::figure_fn! {
+    "--plot";
+    fn write_plot(
+        path: &std::path::Path,
+        d: &Campbell,
+        response: Option<&SweepResponse>,
+    ) -> anyhow::Result<()> {
+        let response = response.map(|r| (r.label.as_str(), r.points.clone()));
+        crate::plot::draw(
+            &crate::plot::figures::campbell_chart(d, response),
+            path,
+            crate::plot::DEFAULT_SIZE,
+        )
+    }
 }

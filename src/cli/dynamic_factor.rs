@@ -7,11 +7,14 @@ use gearscope::analysis::dynamic_factor::{
 };
 use gearscope::analysis::sweep::{sweep, SweepSettings};
 use std::fmt::Write as _;
-use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
+#[command(
+    mut_arg("json", |a| a.help("Print JSON instead of the table")),
+    mut_arg("plot", |a| a.help("Write the K_v figure to FILE.png or FILE.svg")),
+)]
 pub struct Args {
     /// First pinion speed [rpm] (1 ..= 20 000).
     #[arg(long, default_value_t = 600.0, value_parser = super::bounds::rpm)]
@@ -51,15 +54,8 @@ pub struct Args {
     /// Worker threads (0: one per core; ≤ 256).
     #[arg(long, default_value_t = 0, value_parser = super::bounds::threads)]
     pub threads: usize,
-    /// Write the rows as CSV to FILE.
-    #[arg(long, value_name = "FILE")]
-    pub csv: Option<PathBuf>,
-    /// Print JSON instead of the table.
-    #[arg(long)]
-    pub json: bool,
-    /// Write the K_v figure to FILE.png or FILE.svg.
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub output: super::OutputFlags,
     #[command(flatten)]
     pub model: super::run::ModelArgs,
 }
@@ -83,7 +79,7 @@ fn validate(args: &Args) -> anyhow::Result<IsoSettings> {
             super::check_range(flag, v, 0.0, 500.0)?;
         }
     }
-    super::check_plot_flag(args.plot.as_deref())?;
+    super::check_plot_flag(args.output.plot.as_deref())?;
     Ok(IsoSettings {
         pitch_deviation_um: args.pitch_deviation,
         profile_form_deviation_um: args.profile_deviation,
@@ -125,17 +121,17 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let sweep_rows = sweep(model.as_ref(), &params, &settings, &progress, &cancel)?;
     bar.finish_and_clear();
     let rows = dynamic_factor(&sweep_rows, f_static, &iso);
-    if let Some(path) = &args.csv {
+    if let Some(path) = &args.output.csv {
         let mut t = format!("{}\n", DynamicFactorRow::CSV_HEADER);
         for r in &rows {
             let _ = writeln!(t, "{}", r.csv_line());
         }
         super::write_atomically(path, &t)?;
     }
-    if let Some(path) = &args.plot {
+    if let Some(path) = &args.output.plot {
         write_plot(path, &rows, &iso)?;
     }
-    if args.json {
+    if args.output.json {
         let out = OutputJson {
             model: model_name,
             friction_coefficient: params.mesh.friction_coefficient,
@@ -209,21 +205,14 @@ fn human(rows: &[DynamicFactorRow], iso: &IsoMethodB, f_static: f64, model: &str
     o
 }
 
-#[cfg(feature = "plot")]
-fn write_plot(
-    path: &std::path::Path,
-    rows: &[DynamicFactorRow],
-    iso: &IsoMethodB,
-) -> anyhow::Result<()> {
-    let chart = crate::plot::figures::dynamic_factor_chart(rows, iso);
-    crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
-}
-
-#[cfg(not(feature = "plot"))]
-fn write_plot(
-    path: &std::path::Path,
-    _rows: &[DynamicFactorRow],
-    _iso: &IsoMethodB,
-) -> anyhow::Result<()> {
-    super::check_plot_flag(Some(path))
+super::figure_fn! {
+    "--plot";
+    fn write_plot(
+        path: &std::path::Path,
+        rows: &[DynamicFactorRow],
+        iso: &IsoMethodB,
+    ) -> anyhow::Result<()> {
+        let chart = crate::plot::figures::dynamic_factor_chart(rows, iso);
+        crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
+    }
 }

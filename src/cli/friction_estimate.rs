@@ -151,28 +151,21 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The figure: the estimate's points and the sweep's frictional curves (rpm, pinion, gear).
-#[cfg(feature = "plot")]
-fn write_plot(path: &Path, e: &FrictionEstimate, sweep: &[(f64, f64, f64)]) -> anyhow::Result<()> {
-    let pts = |rpm: &[f64; 4], f: &[f64; 4]| -> Vec<(f64, f64)> {
-        rpm.iter().copied().zip(f.iter().copied()).collect()
-    };
-    let chart = crate::plot::figures::friction_estimate_chart(
-        &sweep.iter().map(|r| (r.0, r.1)).collect::<Vec<_>>(),
-        &sweep.iter().map(|r| (r.0, r.2)).collect::<Vec<_>>(),
-        &pts(&e.pinion_rpm, &e.delta_f_pinion),
-        &pts(&e.gear_rpm, &e.delta_f_gear),
-    );
-    crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
-}
-
-#[cfg(not(feature = "plot"))]
-fn write_plot(
-    path: &Path,
-    _e: &FrictionEstimate,
-    _sweep: &[(f64, f64, f64)],
-) -> anyhow::Result<()> {
-    super::check_plot_flag(Some(path))
+super::figure_fn! {
+    "--plot";
+    /// The figure: the estimate's points and the sweep's frictional curves (rpm, pinion, gear).
+    fn write_plot(path: &Path, e: &FrictionEstimate, sweep: &[(f64, f64, f64)]) -> anyhow::Result<()> {
+        let pts = |rpm: &[f64; 4], f: &[f64; 4]| -> Vec<(f64, f64)> {
+            rpm.iter().copied().zip(f.iter().copied()).collect()
+        };
+        let chart = crate::plot::figures::friction_estimate_chart(
+            &sweep.iter().map(|r| (r.0, r.1)).collect::<Vec<_>>(),
+            &sweep.iter().map(|r| (r.0, r.2)).collect::<Vec<_>>(),
+            &pts(&e.pinion_rpm, &e.delta_f_pinion),
+            &pts(&e.gear_rpm, &e.delta_f_gear),
+        );
+        crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
+    }
 }
 
 /// Largest pinion and gear frictional peak-to-peak forces of the sweep's rows within ±3 % of

@@ -1,6 +1,53 @@
 //! Subcommands of the `gearscope` binary: each parses its flags (clap) and prints what the library
 //! computes, human-readable by default and machine-readable with `--json`/`--csv`.
 
+/// A figure-drawing function of a subcommand, compiled with the `plot` feature as written and
+/// without it as a stub that draws nothing: the one place the subcommands' figures test for the
+/// feature.
+///
+/// `figure_fn! { "--plot"; fn write_plot(path: &Path, data: &T) -> anyhow::Result<()> { .. } }`:
+/// the first parameter is the figure's path; in a build without the feature the function
+/// returns the error [`check_figure_flag`] gives for the flag (`--plot` above) and that path.
+macro_rules! figure_fn {
+    (
+        $flag:literal;
+        $(#[$attr:meta])*
+        fn $name:ident($path:ident: $path_ty:ty $(, $arg:ident: $arg_ty:ty)* $(,)?)
+            -> anyhow::Result<()> $body:block
+    ) => {
+        $(#[$attr])*
+        fn $name($path: $path_ty $(, $arg: $arg_ty)*) -> anyhow::Result<()> {
+            #[cfg(feature = "plot")]
+            {
+                $body
+            }
+            #[cfg(not(feature = "plot"))]
+            {
+                $(let _ = $arg;)*
+                $crate::cli::check_figure_flag($flag, Some($path))
+            }
+        }
+    };
+}
+pub(crate) use figure_fn;
+
+/// Code that only a build with the `plot` feature has: the report's figures (a build without
+/// the feature refuses the report before any work, [`require_plot`]). Items (`figure_only! {
+/// items fn .. }`) or the statements of a block (`figure_only!({ .. })`).
+macro_rules! figure_only {
+    (items $($item:item)*) => {
+        $(
+            #[cfg(feature = "plot")]
+            $item
+        )*
+    };
+    ($block:block) => {
+        #[cfg(feature = "plot")]
+        $block
+    };
+}
+pub(crate) use figure_only;
+
 pub mod bounds;
 pub mod campbell;
 pub mod compare;
@@ -15,6 +62,12 @@ pub mod modes;
 pub mod parameters;
 #[cfg(feature = "rerun")]
 pub mod record;
+// Without the `plot` feature the report refuses at once, so its figure helpers and what only
+// they use are dead code there.
+#[cfg_attr(
+    not(feature = "plot"),
+    allow(dead_code, unused_imports, unused_variables)
+)]
 pub mod report;
 pub mod run;
 #[cfg(feature = "gui")]
@@ -26,6 +79,22 @@ pub mod sweep;
 pub mod te_map;
 
 use gearscope::analysis::mesh_model::MeshModelChoice;
+
+/// The output flags of the subcommands that write a table, a figure and JSON (flattened into
+/// their `Args`). A subcommand whose files hold something else says so in its own help text
+/// (`#[command(mut_arg("csv", |a| a.help(..)))]`); the flags' names and behaviour are these.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct OutputFlags {
+    /// Write the rows as CSV to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<std::path::PathBuf>,
+    /// Print JSON instead of the human summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the figure to FILE.png or FILE.svg.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<std::path::PathBuf>,
+}
 
 /// Which mesh force model the solver subcommands use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -245,11 +314,20 @@ pub fn check_figure_flag(flag: &str, path: Option<&std::path::Path>) -> anyhow::
     }
     #[cfg(not(feature = "plot"))]
     {
-        Err(gearscope::Error::out_of_range(
-            flag,
-            path.display(),
-            "only in a build with the `plot` feature (cargo build --features plot)",
-        )
-        .into())
+        require_plot(flag, path.display())
     }
+}
+
+/// Refuses `value` of `flag` (exit code 2) in a build without the `plot` feature; Ok in a
+/// build with it.
+pub fn require_plot(flag: &str, value: impl std::fmt::Display) -> anyhow::Result<()> {
+    if cfg!(feature = "plot") {
+        return Ok(());
+    }
+    Err(gearscope::Error::out_of_range(
+        flag,
+        value,
+        "only in a build with the `plot` feature (cargo build --features plot)",
+    )
+    .into())
 }

@@ -57,9 +57,9 @@ struct Run {
     /// Critical speeds of eqs 41–43 at the model's mean mesh stiffness.
     critical: Vec<record::CriticalSpeed>,
     critical_source: String,
-    /// Contact events of the recorded window (issue 12).
+    /// Contact events of the recorded window.
     events: Vec<gearscope::analysis::events::ContactEvent>,
-    /// Spectra of the recorded window (issue 14) and the highest order logged (5 z_p).
+    /// Spectra of the recorded window and the highest order logged (5 z_p).
     spectra: Vec<gearscope::analysis::spectrum::Spectrum>,
     max_order: f64,
 }

@@ -11,12 +11,9 @@
 //! Every file is written atomically ([`gearscope::output::write_atomically`], the figures too),
 //! and `index.html` last: Ctrl-C (the default handler of [`super::interrupt`]) removes the file
 //! in flight and leaves only complete files and no index.
-// Without the `plot` feature the command refuses at once (`run`), so the figure helpers and
-// what only they use are dead code there.
-#![cfg_attr(
-    not(feature = "plot"),
-    allow(dead_code, unused_imports, unused_variables)
-)]
+//
+// Without the `plot` feature the command refuses at once (`run`, [`super::require_plot`]): its
+// figure code is compiled only with the feature ([`super::figure_only`]).
 
 use super::run::ModelArgs;
 use gearscope::analysis::campbell::campbell;
@@ -113,20 +110,25 @@ impl Report {
         Ok(())
     }
 
-    #[cfg(feature = "plot")]
-    fn figure<F: crate::plot::Figure>(&self, stem: &str, figure: &F) -> anyhow::Result<()> {
-        for ext in ["png", "svg"] {
-            crate::plot::draw_figure(figure, &self.path(&format!("{stem}.{ext}")), self.size)?;
-        }
-        Ok(())
-    }
-
     fn stage(&self, message: &str) {
         self.bar.set_message(message.to_string());
     }
 
     fn step(&self) {
         self.bar.inc(1);
+    }
+}
+
+super::figure_only! {
+    items
+    impl Report {
+        /// Draws `figure` to `stem.png` and `stem.svg` in the report's folder.
+        fn figure<F: crate::plot::Figure>(&self, stem: &str, figure: &F) -> anyhow::Result<()> {
+            for ext in ["png", "svg"] {
+                crate::plot::draw_figure(figure, &self.path(&format!("{stem}.{ext}")), self.size)?;
+            }
+            Ok(())
+        }
     }
 }
 
@@ -165,14 +167,7 @@ fn prepare(args: &Args) -> anyhow::Result<SweepSettings> {
 pub fn run(args: &Args, params: &Params) -> anyhow::Result<()> {
     // A period of per-tooth errors the run cannot resolve is refused before any work.
     gearscope::analysis::steady_state::resolvable_error_period(params)?;
-    if !cfg!(feature = "plot") {
-        return Err(gearscope::Error::out_of_range(
-            "report",
-            "figures",
-            "only in a build with the `plot` feature (cargo build --features plot)",
-        )
-        .into());
-    }
+    super::require_plot("report", "figures")?;
     let settings = prepare(args)?;
     let speeds = settings.speeds()?.len() as u64;
     let p05 = super::with_friction(params, Some(PAPER_MU))?;
@@ -233,17 +228,18 @@ fn static_section(r: &mut Report, model: &dyn MeshForceModel, p: &Params) -> any
     r.stage("static mesh (Fig. 6)");
     let rows = static_mesh(model, p, &StaticSettings::default())?;
     super::static_mesh::write_csv(&r.path("static.csv"), &rows)?;
-    #[cfg(feature = "plot")]
-    r.figure(
-        "static",
-        &crate::plot::figures::static_chart(
-            &rows,
-            &format!(
-                "Static tooth and bearing forces, μ = {}",
-                p.mesh.friction_coefficient
+    super::figure_only!({
+        r.figure(
+            "static",
+            &crate::plot::figures::static_chart(
+                &rows,
+                &format!(
+                    "Static tooth and bearing forces, μ = {}",
+                    p.mesh.friction_coefficient
+                ),
             ),
-        ),
-    )?;
+        )?;
+    });
     let f_max = rows
         .iter()
         .flat_map(|s| s.contacts.iter().map(|c| c.loaded.force))
@@ -284,11 +280,12 @@ fn run_section(
         );
     }
     super::run::write_csv(&r.path("run.csv"), &run)?;
-    #[cfg(feature = "plot")]
-    r.figure(
-        "run",
-        &crate::plot::figures::run_chart(&run, &format!("Steady state at {rpm} rpm, μ = 0.05")),
-    )?;
+    super::figure_only!({
+        r.figure(
+            "run",
+            &crate::plot::figures::run_chart(&run, &format!("Steady state at {rpm} rpm, μ = 0.05")),
+        )?;
+    });
     r.entries.push(Entry {
         title: format!("Dynamic tooth and bearing forces at {rpm} rpm"),
         paper: "Fig. 7",
@@ -306,8 +303,7 @@ fn run_section(
         "spectrum.csv",
         &super::spectrum::csv_text(&spectra, max_order),
     )?;
-    #[cfg(feature = "plot")]
-    {
+    super::figure_only!({
         let bearings: Vec<_> = spectra
             .iter()
             .filter(|s| SignalGroup::BearingForce.signals().contains(&s.signal))
@@ -317,10 +313,10 @@ fn run_section(
             "spectrum",
             &crate::plot::figures::spectrum_chart(&bearings, max_order, rpm),
         )?;
-    }
+    });
     r.entries.push(Entry {
         title: format!("Spectra of the bearing forces at {rpm} rpm"),
-        paper: "— (issue 14; the paper shows time traces)",
+        paper: "— (the paper shows time traces)",
         what: format!(
             "Amplitudes of the bearing forces over orders of the pinion rotation (the mesh \
              order is z_p = {}), from whole mesh cycles without a window; the CSV holds every \
@@ -391,8 +387,7 @@ fn sweep_sections(
     let (elastic, waterfall) = sweep_with_spectra(model, p05, settings, &ws, &progress, &never)?;
     r.csv("sweep_mu005.csv", &sweep_csv(&elastic))?;
     r.csv("waterfall.csv", &super::sweep::spectra_csv(&waterfall))?;
-    #[cfg(feature = "plot")]
-    {
+    super::figure_only!({
         use crate::plot::figures::{sweep_chart, waterfall_map, waterfall_map_hz};
         r.figure(
             "sweep_mu005",
@@ -408,7 +403,7 @@ fn sweep_sections(
         let map = waterfall_map_hz(&waterfall, Signal::GearBearingNormal)
             .ok_or_else(|| anyhow::anyhow!("the waterfall has no gear bearing force spectra"))?;
         r.figure("waterfall_hz", &map)?;
-    }
+    });
     r.entries.push(Entry {
         title: "Speed sweep, μ = 0.05, elastic bearings".into(),
         paper: "Figs 8–11 and 13",
@@ -421,7 +416,7 @@ fn sweep_sections(
     });
     r.entries.push(Entry {
         title: "Waterfall of the μ = 0.05 sweep".into(),
-        paper: "— (issue 14; the spectra behind Fig. 9)",
+        paper: "— (the spectra behind Fig. 9)",
         what: "The gear bearing force (normal) over speed and order, in dB re 1 N: the mesh \
                order and its harmonics light up where they cross a natural frequency; the CSV \
                holds every signal."
@@ -431,7 +426,7 @@ fn sweep_sections(
     });
     r.entries.push(Entry {
         title: "The same waterfall over speed and frequency".into(),
-        paper: "— (issue 14)",
+        paper: "— (the waterfall above, over frequency)",
         what: "Each speed's orders at order · n / 60 Hz: the mesh harmonics are rays from the \
                origin, and a resonance is a horizontal band at its natural frequency, where \
                the rays light up as they cross it (the Campbell diagram's picture, measured)."
@@ -468,11 +463,12 @@ fn sweep_sections(
         };
         let rows = sweep(model, p, &s, &progress, &never)?;
         r.csv(&format!("{stem}.csv"), &sweep_csv(&rows))?;
-        #[cfg(feature = "plot")]
-        r.figure(
-            stem,
-            &crate::plot::figures::sweep_chart(&rows, &critical(m), title),
-        )?;
+        super::figure_only!({
+            r.figure(
+                stem,
+                &crate::plot::figures::sweep_chart(&rows, &critical(m), title),
+            )?;
+        });
         r.entries.push(Entry {
             title: title.into(),
             paper,
@@ -504,8 +500,7 @@ fn friction_section(
         );
     }
     r.csv("friction_estimate.csv", &t)?;
-    #[cfg(feature = "plot")]
-    {
+    super::figure_only!({
         let pts = |rpm: &[f64; 4], f: &[f64; 4]| -> Vec<(f64, f64)> {
             rpm.iter().copied().zip(f.iter().copied()).collect()
         };
@@ -524,9 +519,7 @@ fn friction_section(
                 &pts(&e.gear_rpm, &e.delta_f_gear),
             ),
         )?;
-    }
-    #[cfg(not(feature = "plot"))]
-    let _ = rows;
+    });
     r.entries.push(Entry {
         title: "Friction estimate against the sweep".into(),
         paper: "eqs 44–47 (§4, beside Figs 10–11)",
@@ -550,8 +543,7 @@ fn campbell_section(r: &mut Report, m: &Modes, rows: &[SweepRow]) -> anyhow::Res
     );
     let d = campbell(m, from.min(to - 1.0).max(1.0), to, 5)?;
     r.csv("campbell.csv", &super::campbell::csv(&d))?;
-    #[cfg(feature = "plot")]
-    {
+    super::figure_only!({
         let response: Vec<(f64, f64)> =
             rows.iter().map(|x| (x.rpm, x.pinion_normal_pp_n)).collect();
         r.figure(
@@ -561,7 +553,7 @@ fn campbell_section(r: &mut Report, m: &Modes, rows: &[SweepRow]) -> anyhow::Res
                 Some(("pinion bearing, normal, μ = 0.05", response)),
             ),
         )?;
-    }
+    });
     r.entries.push(Entry {
         title: "Campbell diagram".into(),
         paper: "eqs 41–43 (the critical speeds of §4)",
@@ -591,11 +583,12 @@ fn dynamic_factor_section(
         let _ = writeln!(t, "{}", row.csv_line());
     }
     r.csv("dynamic_factor.csv", &t)?;
-    #[cfg(feature = "plot")]
-    r.figure(
-        "dynamic_factor",
-        &crate::plot::figures::dynamic_factor_chart(&kv, &iso),
-    )?;
+    super::figure_only!({
+        r.figure(
+            "dynamic_factor",
+            &crate::plot::figures::dynamic_factor_chart(&kv, &iso),
+        )?;
+    });
     r.entries.push(Entry {
         title: "Dynamic factor beside ISO 6336-1".into(),
         paper: "§1 (the introduction's criticism of monotonic dynamic factors)",
@@ -637,8 +630,8 @@ fn index_html(entries: &[Entry], model: &str, args: &Args) -> String {
          <title>gearscope report</title>\n<style>body{{font-family:sans-serif;max-width:1250px;\
          margin:auto;padding:1em}}img{{max-width:100%;border:1px solid #ccc}}\
          .paper{{color:#555}}</style>\n</head>\n<body>\n<h1>gearscope report</h1>\n\
-         <p>The analyses of Vedmar &amp; Andersson (2003) for this configuration: {} mesh \
-         model, sweeps {}–{} rpm in steps of {} rpm, time history at {} rpm.</p>\n",
+         <p>The analyses of Vedmar &amp; Andersson (2003) for this configuration: mesh force model \
+         {}; sweeps {}–{} rpm in steps of {} rpm; time history at {} rpm.</p>\n",
         esc(model),
         args.from,
         args.to,

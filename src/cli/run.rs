@@ -11,6 +11,10 @@ pub use super::{build_model, ModelArgs, ModelKind};
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
+#[command(
+    mut_arg("csv", |a| a.help("Write the history as CSV to FILE")),
+    mut_arg("plot", |a| a.help("Write the figure (tooth and bearing forces over time, paper Fig. 7) to FILE.png or FILE.svg")),
+)]
 pub struct Args {
     /// Pinion speed [rpm].
     #[arg(long, default_value_t = 2000.0, value_parser = super::bounds::rpm)]
@@ -32,15 +36,8 @@ pub struct Args {
     /// Largest time step [s].
     #[arg(long, default_value_t = RunSettings::default().max_time_step, value_parser = super::bounds::max_time_step)]
     pub max_time_step: f64,
-    /// Write the history as CSV to FILE.
-    #[arg(long, value_name = "FILE")]
-    pub csv: Option<PathBuf>,
-    /// Print JSON instead of the human summary.
-    #[arg(long)]
-    pub json: bool,
-    /// Write the figure (tooth and bearing forces over time, paper Fig. 7) to FILE.png or FILE.svg.
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub output: super::OutputFlags,
     /// Write the CSV/JSON even when no steady state was reached (the output then says
     /// `converged: false` / a first comment line); the exit code stays 1.
     #[arg(long)]
@@ -300,14 +297,14 @@ pub(crate) fn write_csv(path: &std::path::Path, r: &SteadyState) -> anyhow::Resu
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let params = super::with_friction(params, args.mu)?;
-    if let Some(path) = &args.csv {
+    if let Some(path) = &args.output.csv {
         super::prepare_output("--csv", path)?;
     }
     if let Some(path) = &args.events {
         super::prepare_output("--events", path)?;
     }
-    super::check_plot_flag(args.plot.as_deref())?;
-    if let Some(path) = &args.plot {
+    super::check_plot_flag(args.output.plot.as_deref())?;
+    if let Some(path) = &args.output.plot {
         super::prepare_output("--plot", path)?;
     }
     let settings = RunSettings {
@@ -343,10 +340,10 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             warnings.extend(super::report_warnings(vec![w]));
         }
     }
-    if let (Some(path), true) = (&args.csv, write_results) {
+    if let (Some(path), true) = (&args.output.csv, write_results) {
         write_csv(path, &r)?;
     }
-    if let (Some(path), true) = (&args.plot, write_results) {
+    if let (Some(path), true) = (&args.output.plot, write_results) {
         let title = format!(
             "Steady state at {} rpm, μ = {}{}",
             args.rpm,
@@ -364,7 +361,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         }
         _ => None,
     };
-    if args.json {
+    if args.output.json {
         if write_results {
             let out = output_json(
                 &r,
@@ -438,7 +435,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             r.min_back_flank_clearance
         ),
     }
-    match &args.csv {
+    match &args.output.csv {
         Some(path) if write_results => println!("  history written to {}", path.display()),
         Some(path) => println!(
             "  {} not written: no steady state (--allow-unconverged writes it anyway)",
@@ -465,13 +462,10 @@ fn unconverged_error(r: &SteadyState) -> anyhow::Result<()> {
     }
 }
 
-#[cfg(feature = "plot")]
-fn write_plot(path: &std::path::Path, r: &SteadyState, title: &str) -> anyhow::Result<()> {
-    let chart = crate::plot::figures::run_chart(r, title);
-    crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
-}
-
-#[cfg(not(feature = "plot"))]
-fn write_plot(path: &std::path::Path, _r: &SteadyState, _title: &str) -> anyhow::Result<()> {
-    super::check_plot_flag(Some(path))
+super::figure_fn! {
+    "--plot";
+    fn write_plot(path: &std::path::Path, r: &SteadyState, title: &str) -> anyhow::Result<()> {
+        let chart = crate::plot::figures::run_chart(r, title);
+        crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
+    }
 }

@@ -4,7 +4,6 @@
 use gearscope::analysis::spectrum::{run_spectra, Signal, SignalGroup, Spectrum, SpectrumSettings};
 use gearscope::analysis::steady_state::{steady_state, RunSettings};
 use std::fmt::Write as _;
-use std::path::PathBuf;
 
 /// `--signal` values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -32,6 +31,10 @@ impl SignalArg {
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
+#[command(
+    mut_arg("csv", |a| a.help("Write the lines (up to --max-order) as long-format CSV to FILE")),
+    mut_arg("plot", |a| a.help("Write the spectrum figure (bars over order) to FILE.png or FILE.svg")),
+)]
 pub struct Args {
     /// Pinion speed [rpm] (1 ..= 20 000).
     #[arg(long, default_value_t = 2000.0, value_parser = super::bounds::rpm)]
@@ -61,15 +64,8 @@ pub struct Args {
     /// Lines printed per signal in the human output (the largest, 1 ..= 1000).
     #[arg(long, default_value_t = 8)]
     pub lines: usize,
-    /// Write the lines (up to --max-order) as long-format CSV to FILE.
-    #[arg(long, value_name = "FILE")]
-    pub csv: Option<PathBuf>,
-    /// Print JSON instead of the human summary.
-    #[arg(long)]
-    pub json: bool,
-    /// Write the spectrum figure (bars over order) to FILE.png or FILE.svg.
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub output: super::OutputFlags,
     #[command(flatten)]
     pub model: super::run::ModelArgs,
 }
@@ -104,7 +100,7 @@ fn validate(args: &Args) -> anyhow::Result<()> {
     if let Some(o) = args.max_order {
         super::check_range("--max-order", o, 1.0, 1e4)?;
     }
-    super::check_plot_flag(args.plot.as_deref())
+    super::check_plot_flag(args.output.plot.as_deref())
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
@@ -130,14 +126,14 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let max_order = args
         .max_order
         .unwrap_or(5.0 * f64::from(params.pinion.teeth));
-    if let Some(path) = &args.csv {
+    if let Some(path) = &args.output.csv {
         let text = csv_text(&spectra, max_order);
         super::write_atomically(path, &text)?;
     }
-    if let Some(path) = &args.plot {
+    if let Some(path) = &args.output.plot {
         write_plot(path, &spectra, max_order, args.rpm)?;
     }
-    if args.json {
+    if args.output.json {
         let out = OutputJson {
             rpm: args.rpm,
             friction_coefficient: params.mesh.friction_coefficient,
@@ -254,23 +250,15 @@ fn human(
     o
 }
 
-#[cfg(feature = "plot")]
-fn write_plot(
-    path: &std::path::Path,
-    spectra: &[Spectrum],
-    max_order: f64,
-    rpm: f64,
-) -> anyhow::Result<()> {
-    let chart = crate::plot::figures::spectrum_chart(spectra, max_order, rpm);
-    crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
-}
-
-#[cfg(not(feature = "plot"))]
-fn write_plot(
-    path: &std::path::Path,
-    _spectra: &[Spectrum],
-    _max_order: f64,
-    _rpm: f64,
-) -> anyhow::Result<()> {
-    super::check_plot_flag(Some(path))
+super::figure_fn! {
+    "--plot";
+    fn write_plot(
+        path: &std::path::Path,
+        spectra: &[Spectrum],
+        max_order: f64,
+        rpm: f64,
+    ) -> anyhow::Result<()> {
+        let chart = crate::plot::figures::spectrum_chart(spectra, max_order, rpm);
+        crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
+    }
 }

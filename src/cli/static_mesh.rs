@@ -5,10 +5,12 @@ use gearscope::analysis::static_mesh::{
     static_mesh, static_revolutions, StaticSettings, StaticSolution,
 };
 use serde::Serialize;
-use std::path::PathBuf;
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
+#[command(
+    mut_arg("plot", |a| a.help("Write the figure (tooth and bearing forces over the pinion angle, paper Fig. 6) to FILE.png or FILE.svg")),
+)]
 pub struct Args {
     /// Friction coefficient μ (default: the configuration's, 0.05 for the paper set).
     #[arg(long)]
@@ -24,15 +26,8 @@ pub struct Args {
     /// deviations, flank offsets, eccentricity).
     #[arg(long, value_name = "K", value_parser = super::bounds::revolutions)]
     pub revolutions: Option<f64>,
-    /// Write the rows as CSV to FILE.
-    #[arg(long, value_name = "FILE")]
-    pub csv: Option<PathBuf>,
-    /// Print JSON instead of the human summary.
-    #[arg(long)]
-    pub json: bool,
-    /// Write the figure (tooth and bearing forces over the pinion angle, paper Fig. 6) to FILE.png or FILE.svg.
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub output: super::OutputFlags,
     #[command(flatten)]
     pub model: ModelArgs,
 }
@@ -200,11 +195,11 @@ fn positions(args: &Args, params: &gearscope::Params) -> usize {
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let params = super::with_friction(params, args.mu)?;
-    if let Some(path) = &args.csv {
+    if let Some(path) = &args.output.csv {
         super::prepare_output("--csv", path)?;
     }
-    super::check_plot_flag(args.plot.as_deref())?;
-    if let Some(path) = &args.plot {
+    super::check_plot_flag(args.output.plot.as_deref())?;
+    if let Some(path) = &args.output.plot {
         super::prepare_output("--plot", path)?;
     }
     let (model, model_name) = build_model(&args.model, &params)?;
@@ -234,10 +229,10 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             "static analysis over {positions} positions found no equilibrium ({hint})"
         ))
     })?;
-    if let Some(path) = &args.csv {
+    if let Some(path) = &args.output.csv {
         write_csv(path, &rows)?;
     }
-    if let Some(path) = &args.plot {
+    if let Some(path) = &args.output.plot {
         let title = format!(
             "Static tooth and bearing forces, μ = {}, M_brake = {} N m",
             params.mesh.friction_coefficient, params.drive.brake_torque
@@ -260,7 +255,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             warnings.extend(super::report_warnings(vec![w]));
         }
     }
-    if args.json {
+    if args.output.json {
         let out = OutputJson {
             friction_coefficient: params.mesh.friction_coefficient,
             stiff_bearings: args.stiff_bearings,
@@ -327,23 +322,16 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             e.roll_length_gear
         );
     }
-    if let Some(path) = &args.csv {
+    if let Some(path) = &args.output.csv {
         println!("  rows written to {}", path.display());
     }
     Ok(())
 }
 
-#[cfg(feature = "plot")]
-fn write_plot(path: &std::path::Path, rows: &[StaticSolution], title: &str) -> anyhow::Result<()> {
-    let chart = crate::plot::figures::static_chart(rows, title);
-    crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
-}
-
-#[cfg(not(feature = "plot"))]
-fn write_plot(
-    path: &std::path::Path,
-    _rows: &[StaticSolution],
-    _title: &str,
-) -> anyhow::Result<()> {
-    super::check_plot_flag(Some(path))
+super::figure_fn! {
+    "--plot";
+    fn write_plot(path: &std::path::Path, rows: &[StaticSolution], title: &str) -> anyhow::Result<()> {
+        let chart = crate::plot::figures::static_chart(rows, title);
+        crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
+    }
 }

@@ -189,25 +189,18 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     Ok(())
 }
 
-#[cfg(feature = "plot")]
-fn write_plot(
-    path: &std::path::Path,
-    points: &[gearscope::compliance::stiffness::StaticMeshPoint],
-    iso_mean: f64,
-) -> anyhow::Result<()> {
-    let chart = crate::plot::figures::stiffness_chart(
-        points,
-        iso_mean,
-        "Mesh stiffness over one mesh cycle at the brake torque",
-    );
-    crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
-}
-
-#[cfg(not(feature = "plot"))]
-fn write_plot(
-    path: &std::path::Path,
-    _points: &[gearscope::compliance::stiffness::StaticMeshPoint],
-    _iso_mean: f64,
-) -> anyhow::Result<()> {
-    super::check_plot_flag(Some(path))
+super::figure_fn! {
+    "--plot";
+    fn write_plot(
+        path: &std::path::Path,
+        points: &[gearscope::compliance::stiffness::StaticMeshPoint],
+        iso_mean: f64,
+    ) -> anyhow::Result<()> {
+        let chart = crate::plot::figures::stiffness_chart(
+            points,
+            iso_mean,
+            "Mesh stiffness over one mesh cycle at the brake torque",
+        );
+        crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
+    }
 }

@@ -12,6 +12,10 @@ use std::sync::atomic::Ordering;
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
+#[command(
+    mut_arg("json", |a| a.help("Print JSON (rows, peaks, critical speeds) instead of a table")),
+    mut_arg("plot", |a| a.help("Write the sweep figure (peak-to-peak curves, critical speeds marked; paper Figs 8–15) to FILE.png or FILE.svg")),
+)]
 pub struct Args {
     /// First pinion speed [rpm].
     #[arg(long, default_value_t = 600.0, value_parser = super::bounds::rpm)]
@@ -33,12 +37,8 @@ pub struct Args {
     /// revolutions and may need more than the default near a once-per-revolution resonance.
     #[arg(long, default_value_t = RunSettings::default().max_cycles, value_parser = super::bounds::max_cycles)]
     pub max_cycles: usize,
-    /// Write the rows as CSV to FILE.
-    #[arg(long, value_name = "FILE")]
-    pub csv: Option<PathBuf>,
-    /// Print JSON (rows, peaks, critical speeds) instead of a table.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub output: super::OutputFlags,
     /// Also save the sweep as a Rerun recording (peak-to-peak curves on an `rpm` timeline,
     /// markers at the critical speeds); needs the `rerun` feature.
     #[arg(long, value_name = "FILE.rrd")]
@@ -47,10 +47,6 @@ pub struct Args {
     /// as long-format CSV to FILE: rpm, signal, order, frequency_hz, amplitude.
     #[arg(long, value_name = "FILE.csv")]
     pub spectra: Option<PathBuf>,
-    /// Write the sweep figure (peak-to-peak curves, critical speeds marked; paper Figs 8–15)
-    /// to FILE.png or FILE.svg.
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
     /// Write the waterfall of --spectra-signal (colour map speed × order, dB) to FILE.png or
     /// FILE.svg.
     #[arg(long, value_name = "FILE")]
@@ -156,7 +152,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         finished: rows.len(),
         requested: total,
     };
-    let csv_written = match &args.csv {
+    let csv_written = match &args.output.csv {
         Some(path) => Some(write_csv(path, &rows, status)?),
         None => None,
     };
@@ -169,7 +165,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         .iter()
         .map(|c| (c.name, rad_s_to_rpm(c.rad_s)))
         .collect();
-    if let Some(path) = &args.plot {
+    if let Some(path) = &args.output.plot {
         let title = figure_title(args, &params, status);
         write_sweep_plot(&status.output_path(path), &rows, &critical, &title)?;
     }
@@ -191,7 +187,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         )?;
     }
     let peaks = reported_peaks(&rows, status);
-    if args.json {
+    if args.output.json {
         let out = SweepJson {
             model: model_name.clone(),
             friction_coefficient: params.mesh.friction_coefficient,
@@ -261,14 +257,14 @@ fn checked_settings(args: &Args) -> anyhow::Result<(SweepSettings, usize)> {
     if let Some(o) = args.max_order {
         super::check_range("--max-order", o, 1.0, 1e4)?;
     }
-    super::check_plot_flag(args.plot.as_deref())?;
+    super::check_plot_flag(args.output.plot.as_deref())?;
     super::check_figure_flag("--spectra-plot", args.spectra_plot.as_deref())?;
     // Every output path is checked with its interrupted-run name too.
     for (flag, path) in [
-        ("--csv", &args.csv),
+        ("--csv", &args.output.csv),
         ("--out", &args.out),
         ("--spectra", &args.spectra),
-        ("--plot", &args.plot),
+        ("--plot", &args.output.plot),
         ("--spectra-plot", &args.spectra_plot),
     ] {
         if let Some(path) = path {
@@ -595,16 +591,18 @@ fn write_spectra_csv(
     Ok(target)
 }
 
-#[cfg(feature = "plot")]
-fn write_sweep_plot(
-    path: &std::path::Path,
-    rows: &[SweepRow],
-    critical: &[(&'static str, f64)],
-    title: &str,
-) -> anyhow::Result<()> {
-    let critical: Vec<(String, f64)> = critical.iter().map(|&(n, r)| (n.to_string(), r)).collect();
-    let chart = crate::plot::figures::sweep_chart(rows, &critical, title);
-    crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
+super::figure_fn! {
+    "--plot";
+    fn write_sweep_plot(
+        path: &std::path::Path,
+        rows: &[SweepRow],
+        critical: &[(&'static str, f64)],
+        title: &str,
+    ) -> anyhow::Result<()> {
+        let critical: Vec<(String, f64)> = critical.iter().map(|&(n, r)| (n.to_string(), r)).collect();
+        let chart = crate::plot::figures::sweep_chart(rows, &critical, title);
+        crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
+    }
 }
 
 /// The y axis of the waterfall figure.
@@ -616,39 +614,21 @@ pub enum SpectraAxis {
     Hz,
 }
 
-#[cfg(feature = "plot")]
-fn write_waterfall_plot(
-    path: &std::path::Path,
-    w: &Waterfall,
-    signal: Signal,
-    axis: SpectraAxis,
-) -> anyhow::Result<()> {
-    let map = match axis {
-        SpectraAxis::Order => crate::plot::figures::waterfall_map(w, signal),
-        SpectraAxis::Hz => crate::plot::figures::waterfall_map_hz(w, signal),
+super::figure_fn! {
+    "--spectra-plot";
+    fn write_waterfall_plot(
+        path: &std::path::Path,
+        w: &Waterfall,
+        signal: Signal,
+        axis: SpectraAxis,
+    ) -> anyhow::Result<()> {
+        let map = match axis {
+            SpectraAxis::Order => crate::plot::figures::waterfall_map(w, signal),
+            SpectraAxis::Hz => crate::plot::figures::waterfall_map_hz(w, signal),
+        }
+        .ok_or_else(|| anyhow::anyhow!("--spectra-plot: no {} spectra to draw", signal.name()))?;
+        crate::plot::draw_figure(&map, path, crate::plot::DEFAULT_SIZE)
     }
-    .ok_or_else(|| anyhow::anyhow!("--spectra-plot: no {} spectra to draw", signal.name()))?;
-    crate::plot::draw_figure(&map, path, crate::plot::DEFAULT_SIZE)
-}
-
-#[cfg(not(feature = "plot"))]
-fn write_sweep_plot(
-    path: &std::path::Path,
-    _rows: &[SweepRow],
-    _critical: &[(&'static str, f64)],
-    _title: &str,
-) -> anyhow::Result<()> {
-    super::check_plot_flag(Some(path))
-}
-
-#[cfg(not(feature = "plot"))]
-fn write_waterfall_plot(
-    path: &std::path::Path,
-    _w: &Waterfall,
-    _signal: Signal,
-    _axis: SpectraAxis,
-) -> anyhow::Result<()> {
-    super::check_figure_flag("--spectra-plot", Some(path))
 }
 
 /// Saves the sweep as a Rerun recording (written to a temporary name, renamed when complete).

@@ -1,12 +1,15 @@
-//! `gearscope te-map`: the loaded static transmission error for a family of torques (issue 12).
+//! `gearscope te-map`: the loaded static transmission error for a family of torques.
 
 use super::run::{build_model, ModelArgs};
 use gearscope::analysis::static_mesh::StaticSettings;
 use gearscope::analysis::te_map::{te_map, torque_steps, TeMapRow};
-use std::path::PathBuf;
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
+#[command(
+    mut_arg("json", |a| a.help("Print JSON instead of the table")),
+    mut_arg("plot", |a| a.help("Draw the map to FILE.png or FILE.svg (with, dashed, the same pair without its modifications when it has any)")),
+)]
 pub struct Args {
     /// Smallest brake torque [N m] (default: a tenth of the configuration's).
     #[arg(long, value_parser = super::bounds::te_map_torque)]
@@ -29,16 +32,8 @@ pub struct Args {
     /// Rigid bearings.
     #[arg(long)]
     pub stiff_bearings: bool,
-    /// Write the rows as CSV to FILE.
-    #[arg(long, value_name = "FILE")]
-    pub csv: Option<PathBuf>,
-    /// Print JSON instead of the table.
-    #[arg(long)]
-    pub json: bool,
-    /// Draw the map to FILE.png or FILE.svg (with, dashed, the same pair without its
-    /// modifications when it has any).
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub output: super::OutputFlags,
     #[command(flatten)]
     pub model: ModelArgs,
 }
@@ -66,11 +61,11 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             format!("≤ --to-torque-n-m = {to}"),
         ));
     }
-    if let Some(path) = &args.csv {
+    if let Some(path) = &args.output.csv {
         super::prepare_output("--csv", path)?;
     }
-    super::check_plot_flag(args.plot.as_deref())?;
-    if let Some(path) = &args.plot {
+    super::check_plot_flag(args.output.plot.as_deref())?;
+    if let Some(path) = &args.output.plot {
         super::prepare_output("--plot", path)?;
     }
     let (model, model_name) = build_model(&args.model, &params)?;
@@ -94,13 +89,13 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         &torques,
         args.revolutions,
     )?;
-    if let Some(path) = &args.csv {
+    if let Some(path) = &args.output.csv {
         gearscope::output::write_text_atomically(path, &csv_text(&rows))?;
     }
-    if let Some(path) = &args.plot {
+    if let Some(path) = &args.output.plot {
         write_plot(path, args, &params, &settings, &torques, &rows)?;
     }
-    if args.json {
+    if args.output.json {
         #[derive(serde::Serialize)]
         struct Out<'a> {
             model: String,
@@ -134,50 +129,40 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     super::emit(&text)
 }
 
-/// The map as a figure; a modified pair is drawn against the same pair without modifications.
-#[cfg(feature = "plot")]
-fn write_plot(
-    path: &std::path::Path,
-    args: &Args,
-    params: &gearscope::Params,
-    settings: &StaticSettings,
-    torques: &[f64],
-    rows: &[TeMapRow],
-) -> anyhow::Result<()> {
-    let modified = !(params.pinion.modification.is_none() && params.gear.modification.is_none());
-    let baseline = if modified {
-        let mut ideal = *params;
-        ideal.pinion.modification = Default::default();
-        ideal.gear.modification = Default::default();
-        let (model, _) = build_model(&args.model, &ideal)?;
-        Some(te_map(
-            model.as_ref(),
-            &ideal,
-            settings,
-            torques,
-            args.revolutions,
-        )?)
-    } else {
-        None
-    };
-    let label = if modified {
-        "modified flanks"
-    } else {
-        "unmodified flanks"
-    };
-    let chart =
-        crate::plot::te_map_chart(rows, baseline.as_deref(), label, params.drive.brake_torque);
-    crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
-}
-
-#[cfg(not(feature = "plot"))]
-fn write_plot(
-    path: &std::path::Path,
-    _args: &Args,
-    _params: &gearscope::Params,
-    _settings: &StaticSettings,
-    _torques: &[f64],
-    _rows: &[TeMapRow],
-) -> anyhow::Result<()> {
-    super::check_plot_flag(Some(path))
+super::figure_fn! {
+    "--plot";
+    /// The map as a figure; a modified pair is drawn against the same pair without modifications.
+    fn write_plot(
+        path: &std::path::Path,
+        args: &Args,
+        params: &gearscope::Params,
+        settings: &StaticSettings,
+        torques: &[f64],
+        rows: &[TeMapRow],
+    ) -> anyhow::Result<()> {
+        let modified = !(params.pinion.modification.is_none() && params.gear.modification.is_none());
+        let baseline = if modified {
+            let mut ideal = *params;
+            ideal.pinion.modification = Default::default();
+            ideal.gear.modification = Default::default();
+            let (model, _) = build_model(&args.model, &ideal)?;
+            Some(te_map(
+                model.as_ref(),
+                &ideal,
+                settings,
+                torques,
+                args.revolutions,
+            )?)
+        } else {
+            None
+        };
+        let label = if modified {
+            "modified flanks"
+        } else {
+            "unmodified flanks"
+        };
+        let chart =
+            crate::plot::te_map_chart(rows, baseline.as_deref(), label, params.drive.brake_torque);
+        crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
+    }
 }
