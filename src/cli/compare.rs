@@ -184,6 +184,23 @@ fn at(axis: compare::Axis, x: f64) -> String {
 fn human(args: &Args, r: &Report) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
+    write_inputs(&mut s, args, r);
+    write_verdict(&mut s, r);
+    write_signals(&mut s, r);
+    write_scalars(&mut s, r);
+    for n in &r.only_in_baseline {
+        let _ = writeln!(s, "✗ {n}: only in the baseline");
+    }
+    for n in &r.only_in_current {
+        let _ = writeln!(s, "✗ {n}: only in the current");
+    }
+    s
+}
+
+/// The inputs: the two files and their formats, the parameter differences, the notes and the
+/// axis and tolerance of the comparison.
+fn write_inputs(s: &mut String, args: &Args, r: &Report) {
+    use std::fmt::Write as _;
     let _ = writeln!(
         s,
         "compare {} ({} {:?}) → {} ({:?})",
@@ -226,6 +243,11 @@ fn human(args: &Args, r: &Report) -> String {
         r.abs_tolerance,
         r.rel_tolerance
     );
+}
+
+/// The verdict (how many signals and scalars moved) and the signal table's header.
+fn write_verdict(s: &mut String, r: &Report) {
+    use std::fmt::Write as _;
     let moved_signals = r.signals.iter().filter(|c| c.moved).count();
     let moved_scalars = r.scalars.iter().filter(|c| c.moved).count();
     let _ = writeln!(
@@ -249,6 +271,11 @@ fn human(args: &Args, r: &Report) -> String {
         "  {:<34} {:>22} {:>12} {:>12} {:>12} {:>9}  baseline → current",
         "signal", "where (largest |Δ|)", "|Δ|", "allowed", "scale", "|Δ|/allow"
     );
+}
+
+/// One line per signal: where its largest |Δ| is, against what it was allowed.
+fn write_signals(s: &mut String, r: &Report) {
+    use std::fmt::Write as _;
     for c in &r.signals {
         let _ = writeln!(
             s,
@@ -266,6 +293,11 @@ fn human(args: &Args, r: &Report) -> String {
             exceeded(r.axis, c)
         );
     }
+}
+
+/// The scalars within tolerance in one line, each moved one in its own.
+fn write_scalars(s: &mut String, r: &Report) {
+    use std::fmt::Write as _;
     let quiet = r.scalars.iter().filter(|c| !c.moved).count();
     if quiet > 0 {
         let largest = r
@@ -295,13 +327,6 @@ fn human(args: &Args, r: &Report) -> String {
             c.unit
         );
     }
-    for n in &r.only_in_baseline {
-        let _ = writeln!(s, "✗ {n}: only in the baseline");
-    }
-    for n in &r.only_in_current {
-        let _ = writeln!(s, "✗ {n}: only in the current");
-    }
-    s
 }
 
 fn fmt_x(axis: compare::Axis, x: f64) -> String {

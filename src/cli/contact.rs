@@ -64,6 +64,42 @@ pub struct PositionReport {
 
 /// Computes the report.
 pub fn report(args: &Args, params: &gearscope::Params) -> anyhow::Result<PositionReport> {
+    check_flags(args)?;
+    let deflection = bearing_deflection(args)?;
+    let pair = GearPair::new(params);
+    let kin = MeshKinematics::new(&pair).context("gear geometry")?;
+    let gamma_p = args.pinion_angle.to_radians();
+    let gamma_g = args
+        .gear_angle
+        .map(f64::to_radians)
+        .unwrap_or_else(|| kin.rigid_gear_angle(gamma_p));
+    let mut found = Vec::with_capacity(8);
+    find_contacts(
+        &kin,
+        gamma_p,
+        gamma_g,
+        &deflection,
+        args.margin_um * 1e-6,
+        &mut found,
+    );
+    let dp = gearscope::contact::pinion_deflection_world(&deflection);
+    let dg = gearscope::contact::gear_deflection_world(&deflection);
+    let a = (pair.center_distance + dg[0] - dp[0]).hypot(dg[1] - dp[1]);
+    let tau = -(dg[1] - dp[1]).atan2(pair.center_distance + dg[0] - dp[0]);
+    let contacts = found.iter().map(|c| contact_report(&kin, c)).collect();
+    Ok(PositionReport {
+        pinion_angle_deg: args.pinion_angle,
+        gear_angle_deg: gamma_g.to_degrees(),
+        center_distance_m: a,
+        tau_deg: tau.to_degrees(),
+        back_flank_clearance_m: back_flank_clearance(&kin, gamma_p, gamma_g, &deflection),
+        contacts,
+    })
+}
+
+/// Refuses a non-finite `--pinion-angle` or `--gear-angle` and a negative or non-finite
+/// `--margin-um`.
+fn check_flags(args: &Args) -> anyhow::Result<()> {
     if !args.pinion_angle.is_finite() {
         return Err(gearscope::Error::out_of_range(
             "--pinion-angle",
@@ -90,6 +126,11 @@ pub fn report(args: &Args, params: &gearscope::Params) -> anyhow::Result<Positio
         )
         .into());
     }
+    Ok(())
+}
+
+/// The bearing deflections of `--deflection-um` [µm → m] (none without the flag).
+fn bearing_deflection(args: &Args) -> anyhow::Result<BearingDeflection> {
     let deflection = match args.deflection_um.as_deref() {
         None => BearingDeflection::default(),
         Some([px, py, gx, gy]) => {
@@ -110,62 +151,34 @@ pub fn report(args: &Args, params: &gearscope::Params) -> anyhow::Result<Positio
         }
         Some(v) => bail!("--deflection-um takes 4 values, got {}", v.len()),
     };
-    let pair = GearPair::new(params);
-    let kin = MeshKinematics::new(&pair).context("gear geometry")?;
-    let gamma_p = args.pinion_angle.to_radians();
-    let gamma_g = args
-        .gear_angle
-        .map(f64::to_radians)
-        .unwrap_or_else(|| kin.rigid_gear_angle(gamma_p));
-    let mut found = Vec::with_capacity(8);
-    find_contacts(
-        &kin,
-        gamma_p,
-        gamma_g,
-        &deflection,
-        args.margin_um * 1e-6,
-        &mut found,
-    );
-    let dp = gearscope::contact::pinion_deflection_world(&deflection);
-    let dg = gearscope::contact::gear_deflection_world(&deflection);
-    let a = (pair.center_distance + dg[0] - dp[0]).hypot(dg[1] - dp[1]);
-    let tau = -(dg[1] - dp[1]).atan2(pair.center_distance + dg[0] - dp[0]);
-    let contacts = found
-        .iter()
-        .map(|c| {
-            let mid = [
-                0.5 * (c.point_pinion[0] + c.point_gear[0]),
-                0.5 * (c.point_pinion[1] + c.point_gear[1]),
-            ];
-            ContactReport {
-                pinion_tooth: c.pinion_tooth,
-                gear_tooth: c.gear_tooth,
-                kind: c.kind.name(),
-                overlap_m: c.overlap,
-                normal_angle_deg: c.normal_angle.to_degrees(),
-                lever_arm_normal_pinion_m: c.lever_arm_normal_pinion,
-                lever_arm_normal_gear_m: c.lever_arm_normal_gear,
-                lever_arm_friction_pinion_m: c.lever_arm_friction_pinion,
-                lever_arm_friction_gear_m: c.lever_arm_friction_gear,
-                point_pinion_m: c.point_pinion,
-                point_gear_m: c.point_gear,
-                normal: c.normal,
-                flank_pinion_m: c.flank_pinion,
-                flank_gear_m: c.flank_gear,
-                curvature_radius_pinion_m: c.curvature_radius_pinion,
-                curvature_radius_gear_m: c.curvature_radius_gear,
-                distance_from_line_of_action_m: distance_from_line_of_action(kin.pair(), mid),
-            }
-        })
-        .collect();
-    Ok(PositionReport {
-        pinion_angle_deg: args.pinion_angle,
-        gear_angle_deg: gamma_g.to_degrees(),
-        center_distance_m: a,
-        tau_deg: tau.to_degrees(),
-        back_flank_clearance_m: back_flank_clearance(&kin, gamma_p, gamma_g, &deflection),
-        contacts,
-    })
+    Ok(deflection)
+}
+
+/// One contact of the search as reported, with its midpoint's distance from the line of action.
+fn contact_report(kin: &MeshKinematics, c: &gearscope::contact::Contact) -> ContactReport {
+    let mid = [
+        0.5 * (c.point_pinion[0] + c.point_gear[0]),
+        0.5 * (c.point_pinion[1] + c.point_gear[1]),
+    ];
+    ContactReport {
+        pinion_tooth: c.pinion_tooth,
+        gear_tooth: c.gear_tooth,
+        kind: c.kind.name(),
+        overlap_m: c.overlap,
+        normal_angle_deg: c.normal_angle.to_degrees(),
+        lever_arm_normal_pinion_m: c.lever_arm_normal_pinion,
+        lever_arm_normal_gear_m: c.lever_arm_normal_gear,
+        lever_arm_friction_pinion_m: c.lever_arm_friction_pinion,
+        lever_arm_friction_gear_m: c.lever_arm_friction_gear,
+        point_pinion_m: c.point_pinion,
+        point_gear_m: c.point_gear,
+        normal: c.normal,
+        flank_pinion_m: c.flank_pinion,
+        flank_gear_m: c.flank_gear,
+        curvature_radius_pinion_m: c.curvature_radius_pinion,
+        curvature_radius_gear_m: c.curvature_radius_gear,
+        distance_from_line_of_action_m: distance_from_line_of_action(kin.pair(), mid),
+    }
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {

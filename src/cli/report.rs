@@ -404,36 +404,7 @@ fn sweep_sections(
             .ok_or_else(|| anyhow::anyhow!("the waterfall has no gear bearing force spectra"))?;
         r.figure("waterfall_hz", &map)?;
     });
-    r.entries.push(Entry {
-        title: "Speed sweep, μ = 0.05, elastic bearings".into(),
-        paper: "Figs 8–11 and 13",
-        what: "Peak-to-peak bearing forces (normal and frictional, pinion and gear) and the \
-               largest tooth force over speed, critical speeds of eqs 41–43 marked: resonances \
-               at the critical speeds and at their integer fractions (parametric excitation)."
-            .into(),
-        figure: Some("sweep_mu005".into()),
-        csv: vec!["sweep_mu005.csv".into()],
-    });
-    r.entries.push(Entry {
-        title: "Waterfall of the μ = 0.05 sweep".into(),
-        paper: "— (the spectra behind Fig. 9)",
-        what: "The gear bearing force (normal) over speed and order, in dB re 1 N: the mesh \
-               order and its harmonics light up where they cross a natural frequency; the CSV \
-               holds every signal."
-            .into(),
-        figure: Some("waterfall".into()),
-        csv: vec!["waterfall.csv".into()],
-    });
-    r.entries.push(Entry {
-        title: "The same waterfall over speed and frequency".into(),
-        paper: "— (the waterfall above, over frequency)",
-        what: "Each speed's orders at order · n / 60 Hz: the mesh harmonics are rays from the \
-               origin, and a resonance is a horizontal band at its natural frequency, where \
-               the rays light up as they cross it (the Campbell diagram's picture, measured)."
-            .into(),
-        figure: Some("waterfall_hz".into()),
-        csv: vec!["waterfall.csv".into()],
-    });
+    push_elastic_sweep_entries(r);
     for (stem, title, paper, p, stiff, what) in [
         (
             "sweep_mu0",
@@ -478,6 +449,40 @@ fn sweep_sections(
         });
     }
     Ok(elastic)
+}
+
+/// The index entries of the μ = 0.05 sweep and of its waterfall over order and over frequency.
+fn push_elastic_sweep_entries(r: &mut Report) {
+    r.entries.push(Entry {
+        title: "Speed sweep, μ = 0.05, elastic bearings".into(),
+        paper: "Figs 8–11 and 13",
+        what: "Peak-to-peak bearing forces (normal and frictional, pinion and gear) and the \
+               largest tooth force over speed, critical speeds of eqs 41–43 marked: resonances \
+               at the critical speeds and at their integer fractions (parametric excitation)."
+            .into(),
+        figure: Some("sweep_mu005".into()),
+        csv: vec!["sweep_mu005.csv".into()],
+    });
+    r.entries.push(Entry {
+        title: "Waterfall of the μ = 0.05 sweep".into(),
+        paper: "— (the spectra behind Fig. 9)",
+        what: "The gear bearing force (normal) over speed and order, in dB re 1 N: the mesh \
+               order and its harmonics light up where they cross a natural frequency; the CSV \
+               holds every signal."
+            .into(),
+        figure: Some("waterfall".into()),
+        csv: vec!["waterfall.csv".into()],
+    });
+    r.entries.push(Entry {
+        title: "The same waterfall over speed and frequency".into(),
+        paper: "— (the waterfall above, over frequency)",
+        what: "Each speed's orders at order · n / 60 Hz: the mesh harmonics are rays from the \
+               origin, and a resonance is a horizontal band at its natural frequency, where \
+               the rays light up as they cross it (the Campbell diagram's picture, measured)."
+            .into(),
+        figure: Some("waterfall_hz".into()),
+        csv: vec!["waterfall.csv".into()],
+    });
 }
 
 /// Eqs 44–47 beside the μ = 0.05 sweep's frictional curves.

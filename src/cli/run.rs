@@ -297,70 +297,12 @@ pub(crate) fn write_csv(path: &std::path::Path, r: &SteadyState) -> anyhow::Resu
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let params = super::with_friction(params, args.mu)?;
-    if let Some(path) = &args.output.csv {
-        super::prepare_output("--csv", path)?;
-    }
-    if let Some(path) = &args.events {
-        super::prepare_output("--events", path)?;
-    }
-    super::check_plot_flag(args.output.plot.as_deref())?;
-    if let Some(path) = &args.output.plot {
-        super::prepare_output("--plot", path)?;
-    }
-    let settings = RunSettings {
-        rpm: args.rpm,
-        stiff_bearings: args.stiff_bearings,
-        output_cycles: args.cycles,
-        max_cycles: args.max_cycles,
-        max_time_step: args.max_time_step,
-        ..RunSettings::default()
-    };
-    // A period of per-tooth errors the run cannot resolve is refused before any work.
-    gearscope::analysis::steady_state::resolvable_error_period(&params)?;
-    if let Some(w) = super::max_cycles_warning(&settings, &params)? {
-        eprintln!("warning: {w}");
-    }
-    let (model, model_name) = build_model(&args.model, &params)?;
-    let early = super::nominal_load_warnings(&params);
-    let r = super::explain_failure(
-        steady_state(model.as_ref(), &params, &settings).map_err(Into::into),
-        &format!("the run at {} rpm", args.rpm),
-        !early.is_empty(),
-    )?;
+    prepare_outputs(args)?;
+    let settings = run_settings(args);
+    let (model, model_name, r, warnings) = solve(args, &params, &settings)?;
     // A transient is never written as a result unless asked for, and then it says so.
     let write_results = r.converged || args.allow_unconverged;
-    // The largest tooth force of the run, where the nominal one did not already warn.
-    let mut warnings = early;
-    let late = gearscope::analysis::plausibility::tooth_force_check(
-        &params,
-        r.peak_to_peak.max_tooth_force,
-    );
-    for w in late {
-        if !warnings.iter().any(|o| o.code == w.code) {
-            warnings.extend(super::report_warnings(vec![w]));
-        }
-    }
-    if let (Some(path), true) = (&args.output.csv, write_results) {
-        write_csv(path, &r)?;
-    }
-    if let (Some(path), true) = (&args.output.plot, write_results) {
-        let title = format!(
-            "Steady state at {} rpm, μ = {}{}",
-            args.rpm,
-            params.mesh.friction_coefficient,
-            if r.converged { "" } else { " (NOT CONVERGED)" }
-        );
-        write_plot(path, &r, &title)?;
-    }
-    let events = match (&args.events, write_results) {
-        (Some(path), true) => {
-            let events =
-                gearscope::analysis::events::events_of_run(model.as_ref(), &params, &settings, &r)?;
-            write_events(path, &events)?;
-            Some((path, events.len()))
-        }
-        _ => None,
-    };
+    let events = write_files(args, &params, model.as_ref(), &settings, &r, write_results)?;
     if args.output.json {
         if write_results {
             let out = output_json(
@@ -374,6 +316,120 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         }
         return unconverged_error(&r);
     }
+    print_summary(args, &params, &model_name, &r, write_results, events);
+    unconverged_error(&r)
+}
+
+/// Before any computing: the `--csv`, `--events` and `--plot` paths checked (writable, a
+/// figure format).
+fn prepare_outputs(args: &Args) -> anyhow::Result<()> {
+    if let Some(path) = &args.output.csv {
+        super::prepare_output("--csv", path)?;
+    }
+    if let Some(path) = &args.events {
+        super::prepare_output("--events", path)?;
+    }
+    super::check_plot_flag(args.output.plot.as_deref())?;
+    if let Some(path) = &args.output.plot {
+        super::prepare_output("--plot", path)?;
+    }
+    Ok(())
+}
+
+/// The run's settings from the flags.
+fn run_settings(args: &Args) -> RunSettings {
+    RunSettings {
+        rpm: args.rpm,
+        stiff_bearings: args.stiff_bearings,
+        output_cycles: args.cycles,
+        max_cycles: args.max_cycles,
+        max_time_step: args.max_time_step,
+        ..RunSettings::default()
+    }
+}
+
+/// The steady-state run (refused first if its error period cannot be resolved), with the
+/// plausibility warnings of the nominal and of the largest tooth force.
+#[allow(clippy::type_complexity)]
+fn solve(
+    args: &Args,
+    params: &gearscope::Params,
+    settings: &RunSettings,
+) -> anyhow::Result<(
+    Box<dyn gearscope::compliance::MeshForceModel>,
+    String,
+    SteadyState,
+    Vec<gearscope::analysis::plausibility::Warning>,
+)> {
+    // A period of per-tooth errors the run cannot resolve is refused before any work.
+    gearscope::analysis::steady_state::resolvable_error_period(params)?;
+    if let Some(w) = super::max_cycles_warning(settings, params)? {
+        eprintln!("warning: {w}");
+    }
+    let (model, model_name) = build_model(&args.model, params)?;
+    let early = super::nominal_load_warnings(params);
+    let r = super::explain_failure(
+        steady_state(model.as_ref(), params, settings).map_err(Into::into),
+        &format!("the run at {} rpm", args.rpm),
+        !early.is_empty(),
+    )?;
+    // The largest tooth force of the run, where the nominal one did not already warn.
+    let mut warnings = early;
+    let late = gearscope::analysis::plausibility::tooth_force_check(
+        params,
+        r.peak_to_peak.max_tooth_force,
+    );
+    for w in late {
+        if !warnings.iter().any(|o| o.code == w.code) {
+            warnings.extend(super::report_warnings(vec![w]));
+        }
+    }
+    Ok((model, model_name, r, warnings))
+}
+
+/// The `--csv` history, the `--plot` figure and the `--events` list, each only for a result
+/// that may be written; returns the events' path and count.
+fn write_files<'a>(
+    args: &'a Args,
+    params: &gearscope::Params,
+    model: &dyn gearscope::compliance::MeshForceModel,
+    settings: &RunSettings,
+    r: &SteadyState,
+    write_results: bool,
+) -> anyhow::Result<Option<(&'a PathBuf, usize)>> {
+    if let (Some(path), true) = (&args.output.csv, write_results) {
+        write_csv(path, r)?;
+    }
+    if let (Some(path), true) = (&args.output.plot, write_results) {
+        let title = format!(
+            "Steady state at {} rpm, μ = {}{}",
+            args.rpm,
+            params.mesh.friction_coefficient,
+            if r.converged { "" } else { " (NOT CONVERGED)" }
+        );
+        write_plot(path, r, &title)?;
+    }
+    let events = match (&args.events, write_results) {
+        (Some(path), true) => {
+            let events = gearscope::analysis::events::events_of_run(model, params, settings, r)?;
+            write_events(path, &events)?;
+            Some((path, events.len()))
+        }
+        _ => None,
+    };
+    Ok(events)
+}
+
+/// The human summary: convergence, time step, peak-to-peak forces, contact loss, back-flank
+/// contact and the files written.
+fn print_summary(
+    args: &Args,
+    params: &gearscope::Params,
+    model_name: &str,
+    r: &SteadyState,
+    write_results: bool,
+    events: Option<(&PathBuf, usize)>,
+) {
     let pp = &r.peak_to_peak;
     println!(
         "steady-state run at {} rpm ({model_name}), μ = {}, {} bearings",
@@ -446,7 +502,6 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     if let Some((path, n)) = events {
         println!("  {n} contact events written to {}", path.display());
     }
-    unconverged_error(&r)
 }
 
 /// Exit code 1 for a run without a steady state, in text and JSON mode alike.

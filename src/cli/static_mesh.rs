@@ -195,13 +195,7 @@ fn positions(args: &Args, params: &gearscope::Params) -> usize {
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let params = super::with_friction(params, args.mu)?;
-    if let Some(path) = &args.output.csv {
-        super::prepare_output("--csv", path)?;
-    }
-    super::check_plot_flag(args.output.plot.as_deref())?;
-    if let Some(path) = &args.output.plot {
-        super::prepare_output("--plot", path)?;
-    }
+    prepare_outputs(args)?;
     let (model, model_name) = build_model(&args.model, &params)?;
     let positions = positions(args, &params);
     let settings = StaticSettings {
@@ -209,36 +203,8 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         positions,
         ..StaticSettings::default()
     };
-    // Loads the face cannot carry are said before the solve, which may then fail on them.
-    let mut warnings =
-        super::report_warnings(gearscope::analysis::plausibility::tooth_force_check(
-            &params,
-            gearscope::analysis::plausibility::nominal_tooth_force(&params),
-        ));
-    let rows = match args.revolutions {
-        Some(k) => static_revolutions(model.as_ref(), &params, &settings, k),
-        None => static_mesh(model.as_ref(), &params, &settings),
-    }
-    .map_err(|e| {
-        let hint = if warnings.is_empty() {
-            "check the load (drive.brake_torque_n_m) and the bearing stiffnesses"
-        } else {
-            "see the warning above"
-        };
-        anyhow::Error::from(e).context(format!(
-            "static analysis over {positions} positions found no equilibrium ({hint})"
-        ))
-    })?;
-    if let Some(path) = &args.output.csv {
-        write_csv(path, &rows)?;
-    }
-    if let Some(path) = &args.output.plot {
-        let title = format!(
-            "Static tooth and bearing forces, μ = {}, M_brake = {} N m",
-            params.mesh.friction_coefficient, params.drive.brake_torque
-        );
-        write_plot(path, &rows, &title)?;
-    }
+    let (rows, mut warnings) = solve(args, model.as_ref(), &params, &settings)?;
+    write_files(args, &params, &rows)?;
     // Entry and exit of pair (0, 0).
     let events = gearscope::analysis::events::static_events(
         model.as_ref(),
@@ -268,6 +234,85 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
+    print_summary(args, &params, &model_name, &rows, &events, largest);
+    Ok(())
+}
+
+/// Before any computing: the `--csv` and `--plot` paths checked (writable, a figure format).
+fn prepare_outputs(args: &Args) -> anyhow::Result<()> {
+    if let Some(path) = &args.output.csv {
+        super::prepare_output("--csv", path)?;
+    }
+    super::check_plot_flag(args.output.plot.as_deref())?;
+    if let Some(path) = &args.output.plot {
+        super::prepare_output("--plot", path)?;
+    }
+    Ok(())
+}
+
+/// The static equilibria over `settings.positions` (one mesh or `--revolutions`), with the
+/// plausibility warnings of the nominal load.
+fn solve(
+    args: &Args,
+    model: &dyn gearscope::compliance::MeshForceModel,
+    params: &gearscope::Params,
+    settings: &StaticSettings,
+) -> anyhow::Result<(
+    Vec<StaticSolution>,
+    Vec<gearscope::analysis::plausibility::Warning>,
+)> {
+    let positions = settings.positions;
+    // Loads the face cannot carry are said before the solve, which may then fail on them.
+    let warnings = super::report_warnings(gearscope::analysis::plausibility::tooth_force_check(
+        params,
+        gearscope::analysis::plausibility::nominal_tooth_force(params),
+    ));
+    let rows = match args.revolutions {
+        Some(k) => static_revolutions(model, params, settings, k),
+        None => static_mesh(model, params, settings),
+    }
+    .map_err(|e| {
+        let hint = if warnings.is_empty() {
+            "check the load (drive.brake_torque_n_m) and the bearing stiffnesses"
+        } else {
+            "see the warning above"
+        };
+        anyhow::Error::from(e).context(format!(
+            "static analysis over {positions} positions found no equilibrium ({hint})"
+        ))
+    })?;
+    Ok((rows, warnings))
+}
+
+/// The `--csv` rows and the `--plot` figure.
+fn write_files(
+    args: &Args,
+    params: &gearscope::Params,
+    rows: &[StaticSolution],
+) -> anyhow::Result<()> {
+    if let Some(path) = &args.output.csv {
+        write_csv(path, rows)?;
+    }
+    if let Some(path) = &args.output.plot {
+        let title = format!(
+            "Static tooth and bearing forces, μ = {}, M_brake = {} N m",
+            params.mesh.friction_coefficient, params.drive.brake_torque
+        );
+        write_plot(path, rows, &title)?;
+    }
+    Ok(())
+}
+
+/// The human summary: largest forces, bearing force ranges, mean stiffness and the entry and
+/// exit of pair (0, 0).
+fn print_summary(
+    args: &Args,
+    params: &gearscope::Params,
+    model_name: &str,
+    rows: &[StaticSolution],
+    events: &[gearscope::analysis::events::ContactEvent],
+    largest: f64,
+) {
     let max_total = rows
         .iter()
         .map(|r| r.total_tooth_force())
@@ -310,7 +355,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     println!("  bearing force, frictional    {bf_min:10.1} … {bf_max:.1} N");
     println!("  mean mesh stiffness (loaded) {mean_k:10.4e} N/m");
     println!("  largest distance of a loaded contact from the line of action {largest:.3e} m");
-    for e in &events {
+    for e in events {
         println!(
             "  {:5} of pair (0, 0) at Γp = {:.4}° ({}): {:.3e} m from the line of action, roll \
              lengths {:.4e} m (pinion) / {:.4e} m (gear)",
@@ -325,7 +370,6 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     if let Some(path) = &args.output.csv {
         println!("  rows written to {}", path.display());
     }
-    Ok(())
 }
 
 super::figure_fn! {

@@ -101,6 +101,44 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     if let Some(path) = &args.plot {
         write_plot(path, &points, c_ga * per_m)?;
     }
+    let fe_model = fe_model_sizes(&model, params);
+    let report = Report {
+        brake_torque_n_m: torque,
+        plane_model: params.material.plane_model,
+        depth_m: settings.depth,
+        mesh_stiffness_n_per_m: MinMeanMax { min, mean, max },
+        single_pair_stiffness_n_per_m: pitch.mesh_stiffness,
+        iso6336: Iso {
+            c_prime_n_per_mm_um: c_prime,
+            c_gamma_alpha_n_per_mm_um: c_ga,
+            c_prime_n_per_m: c_prime * per_m,
+            c_gamma_alpha_n_per_m: c_ga * per_m,
+        },
+        fe_model,
+        positions: points
+            .iter()
+            .map(|p| Position {
+                pinion_angle_deg: p.pinion_angle.to_degrees(),
+                mesh_stiffness_n_per_m: p.mesh_stiffness,
+                transmission_error_m: p.transmission_error,
+                total_force_n: p.total_force,
+                loaded_pairs: p.contacts.iter().filter(|c| c.force > 0.0).count(),
+            })
+            .collect(),
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+        return Ok(());
+    }
+    print_text(&report);
+    Ok(())
+}
+
+/// The finite-element models' sizes, build times and shaft radii, pinion and gear.
+fn fe_model_sizes(
+    model: &FeMesh,
+    params: &gearscope::Params,
+) -> std::collections::BTreeMap<&'static str, FeSize> {
     let mut fe_model = std::collections::BTreeMap::new();
     for (name, member, origin, shaft) in [
         (
@@ -130,51 +168,39 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             },
         );
     }
-    let report = Report {
-        brake_torque_n_m: torque,
-        plane_model: params.material.plane_model,
-        depth_m: settings.depth,
-        mesh_stiffness_n_per_m: MinMeanMax { min, mean, max },
-        single_pair_stiffness_n_per_m: pitch.mesh_stiffness,
-        iso6336: Iso {
-            c_prime_n_per_mm_um: c_prime,
-            c_gamma_alpha_n_per_mm_um: c_ga,
-            c_prime_n_per_m: c_prime * per_m,
-            c_gamma_alpha_n_per_m: c_ga * per_m,
-        },
-        fe_model,
-        positions: points
-            .iter()
-            .map(|p| Position {
-                pinion_angle_deg: p.pinion_angle.to_degrees(),
-                mesh_stiffness_n_per_m: p.mesh_stiffness,
-                transmission_error_m: p.transmission_error,
-                total_force_n: p.total_force,
-                loaded_pairs: p.contacts.iter().filter(|c| c.force > 0.0).count(),
-            })
-            .collect(),
-    };
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
-        return Ok(());
-    }
+    fe_model
+}
+
+/// The human summary of `r`: the mesh stiffness range, the single pair, ISO 6336-1 and the FE
+/// models.
+fn print_text(r: &Report) {
+    let (min, mean, max) = (
+        r.mesh_stiffness_n_per_m.min,
+        r.mesh_stiffness_n_per_m.mean,
+        r.mesh_stiffness_n_per_m.max,
+    );
+    let (c_prime, c_ga) = (
+        r.iso6336.c_prime_n_per_mm_um,
+        r.iso6336.c_gamma_alpha_n_per_mm_um,
+    );
     println!(
-        "Mesh stiffness over one mesh cycle ({} positions, M_brake = {torque} N m, {:?}, h = {} mm):",
-        points.len(),
-        params.material.plane_model,
-        settings.depth * 1e3
+        "Mesh stiffness over one mesh cycle ({} positions, M_brake = {} N m, {:?}, h = {} mm):",
+        r.positions.len(),
+        r.brake_torque_n_m,
+        r.plane_model,
+        r.depth_m * 1e3
     );
     println!("  min  {min:.4e} N/m\n  mean {mean:.4e} N/m\n  max  {max:.4e} N/m");
     println!(
         "Single pair at the pitch point: {:.4e} N/m",
-        pitch.mesh_stiffness
+        r.single_pair_stiffness_n_per_m
     );
     println!(
         "ISO 6336-1: c' = {c_prime:.2} N/(mm µm) = {:.4e} N/m, c_γα = {c_ga:.2} N/(mm µm) = {:.4e} N/m",
-        c_prime * per_m,
-        c_ga * per_m
+        r.iso6336.c_prime_n_per_m,
+        r.iso6336.c_gamma_alpha_n_per_m
     );
-    for (name, s) in &report.fe_model {
+    for (name, s) in &r.fe_model {
         println!(
             "FE {name}: {} nodes, {} T6 elements, {} dofs, {} load positions, shaft r = {} mm, {} in {:.3} s",
             s.nodes,
@@ -186,7 +212,6 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             s.build_time_s
         );
     }
-    Ok(())
 }
 
 super::figure_fn! {

@@ -165,27 +165,15 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         .iter()
         .map(|c| (c.name, rad_s_to_rpm(c.rad_s)))
         .collect();
-    if let Some(path) = &args.output.plot {
-        let title = figure_title(args, &params, status);
-        write_sweep_plot(&status.output_path(path), &rows, &critical, &title)?;
-    }
-    if let (Some(path), Some(w)) = (&args.spectra_plot, &waterfall) {
-        write_waterfall_plot(
-            &status.output_path(path),
-            w,
-            signal_of(&args.spectra_signal),
-            args.spectra_axis,
-        )?;
-    }
-    if let Some(path) = &args.out {
-        write_recording(
-            &status.output_path(path),
-            &rows,
-            waterfall.as_ref(),
-            &m,
-            status,
-        )?;
-    }
+    write_figures(
+        args,
+        &params,
+        status,
+        &rows,
+        waterfall.as_ref(),
+        &critical,
+        &m,
+    )?;
     let peaks = reported_peaks(&rows, status);
     if args.output.json {
         let out = SweepJson {
@@ -220,6 +208,35 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
                 .map(|p| format!(", finished rows written to {}", p.display()))
                 .unwrap_or_default()
         );
+    }
+    Ok(())
+}
+
+/// The `--plot` figure, the `--spectra-plot` waterfall and the `--out` recording, each under
+/// its partial name if the sweep was interrupted ([`SweepStatus::output_path`]).
+fn write_figures(
+    args: &Args,
+    params: &gearscope::Params,
+    status: SweepStatus,
+    rows: &[SweepRow],
+    waterfall: Option<&Waterfall>,
+    critical: &[(&'static str, f64)],
+    m: &gearscope::analysis::modes::Modes,
+) -> anyhow::Result<()> {
+    if let Some(path) = &args.output.plot {
+        let title = figure_title(args, params, status);
+        write_sweep_plot(&status.output_path(path), rows, critical, &title)?;
+    }
+    if let (Some(path), Some(w)) = (&args.spectra_plot, waterfall) {
+        write_waterfall_plot(
+            &status.output_path(path),
+            w,
+            signal_of(&args.spectra_signal),
+            args.spectra_axis,
+        )?;
+    }
+    if let Some(path) = &args.out {
+        write_recording(&status.output_path(path), rows, waterfall, m, status)?;
     }
     Ok(())
 }
