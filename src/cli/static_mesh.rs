@@ -5,10 +5,12 @@ use gearscope::analysis::static_mesh::{
     static_mesh, static_revolutions, StaticSettings, StaticSolution,
 };
 use serde::Serialize;
-use std::path::PathBuf;
 
 /// Arguments of this subcommand.
 #[derive(Debug, clap::Args)]
+#[command(
+    mut_arg("plot", |a| a.help("Write the figure (tooth and bearing forces over the pinion angle, paper Fig. 6) to FILE.png or FILE.svg")),
+)]
 pub struct Args {
     /// Friction coefficient μ (default: the configuration's, 0.05 for the paper set).
     #[arg(long)]
@@ -24,15 +26,8 @@ pub struct Args {
     /// deviations, flank offsets, eccentricity).
     #[arg(long, value_name = "K", value_parser = super::bounds::revolutions)]
     pub revolutions: Option<f64>,
-    /// Write the rows as CSV to FILE.
-    #[arg(long, value_name = "FILE")]
-    pub csv: Option<PathBuf>,
-    /// Print JSON instead of the human summary.
-    #[arg(long)]
-    pub json: bool,
-    /// Write the figure (tooth and bearing forces over the pinion angle, paper Fig. 6) to FILE.png or FILE.svg.
-    #[arg(long, value_name = "FILE")]
-    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub output: super::OutputFlags,
     #[command(flatten)]
     pub model: ModelArgs,
 }
@@ -200,13 +195,7 @@ fn positions(args: &Args, params: &gearscope::Params) -> usize {
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let params = super::with_friction(params, args.mu)?;
-    if let Some(path) = &args.csv {
-        super::prepare_output("--csv", path)?;
-    }
-    super::check_plot_flag(args.plot.as_deref())?;
-    if let Some(path) = &args.plot {
-        super::prepare_output("--plot", path)?;
-    }
+    prepare_outputs(args)?;
     let (model, model_name) = build_model(&args.model, &params)?;
     let positions = positions(args, &params);
     let settings = StaticSettings {
@@ -214,36 +203,8 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         positions,
         ..StaticSettings::default()
     };
-    // Loads the face cannot carry are said before the solve, which may then fail on them.
-    let mut warnings =
-        super::report_warnings(gearscope::analysis::plausibility::tooth_force_check(
-            &params,
-            gearscope::analysis::plausibility::nominal_tooth_force(&params),
-        ));
-    let rows = match args.revolutions {
-        Some(k) => static_revolutions(model.as_ref(), &params, &settings, k),
-        None => static_mesh(model.as_ref(), &params, &settings),
-    }
-    .map_err(|e| {
-        let hint = if warnings.is_empty() {
-            "check the load (drive.brake_torque_n_m) and the bearing stiffnesses"
-        } else {
-            "see the warning above"
-        };
-        anyhow::Error::from(e).context(format!(
-            "static analysis over {positions} positions found no equilibrium ({hint})"
-        ))
-    })?;
-    if let Some(path) = &args.csv {
-        write_csv(path, &rows)?;
-    }
-    if let Some(path) = &args.plot {
-        let title = format!(
-            "Static tooth and bearing forces, μ = {}, M_brake = {} N m",
-            params.mesh.friction_coefficient, params.drive.brake_torque
-        );
-        write_plot(path, &rows, &title)?;
-    }
+    let (rows, mut warnings) = solve(args, model.as_ref(), &params, &settings)?;
+    write_files(args, &params, &rows)?;
     // Entry and exit of pair (0, 0).
     let events = gearscope::analysis::events::static_events(
         model.as_ref(),
@@ -260,7 +221,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             warnings.extend(super::report_warnings(vec![w]));
         }
     }
-    if args.json {
+    if args.output.json {
         let out = OutputJson {
             friction_coefficient: params.mesh.friction_coefficient,
             stiff_bearings: args.stiff_bearings,
@@ -273,6 +234,85 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
+    print_summary(args, &params, &model_name, &rows, &events, largest);
+    Ok(())
+}
+
+/// Before any computing: the `--csv` and `--plot` paths checked (writable, a figure format).
+fn prepare_outputs(args: &Args) -> anyhow::Result<()> {
+    if let Some(path) = &args.output.csv {
+        super::prepare_output("--csv", path)?;
+    }
+    super::check_plot_flag(args.output.plot.as_deref())?;
+    if let Some(path) = &args.output.plot {
+        super::prepare_output("--plot", path)?;
+    }
+    Ok(())
+}
+
+/// The static equilibria over `settings.positions` (one mesh or `--revolutions`), with the
+/// plausibility warnings of the nominal load.
+fn solve(
+    args: &Args,
+    model: &dyn gearscope::compliance::MeshForceModel,
+    params: &gearscope::Params,
+    settings: &StaticSettings,
+) -> anyhow::Result<(
+    Vec<StaticSolution>,
+    Vec<gearscope::analysis::plausibility::Warning>,
+)> {
+    let positions = settings.positions;
+    // Loads the face cannot carry are said before the solve, which may then fail on them.
+    let warnings = super::report_warnings(gearscope::analysis::plausibility::tooth_force_check(
+        params,
+        gearscope::analysis::plausibility::nominal_tooth_force(params),
+    ));
+    let rows = match args.revolutions {
+        Some(k) => static_revolutions(model, params, settings, k),
+        None => static_mesh(model, params, settings),
+    }
+    .map_err(|e| {
+        let hint = if warnings.is_empty() {
+            "check the load (drive.brake_torque_n_m) and the bearing stiffnesses"
+        } else {
+            "see the warning above"
+        };
+        anyhow::Error::from(e).context(format!(
+            "static analysis over {positions} positions found no equilibrium ({hint})"
+        ))
+    })?;
+    Ok((rows, warnings))
+}
+
+/// The `--csv` rows and the `--plot` figure.
+fn write_files(
+    args: &Args,
+    params: &gearscope::Params,
+    rows: &[StaticSolution],
+) -> anyhow::Result<()> {
+    if let Some(path) = &args.output.csv {
+        write_csv(path, rows)?;
+    }
+    if let Some(path) = &args.output.plot {
+        let title = format!(
+            "Static tooth and bearing forces, μ = {}, M_brake = {} N m",
+            params.mesh.friction_coefficient, params.drive.brake_torque
+        );
+        write_plot(path, rows, &title)?;
+    }
+    Ok(())
+}
+
+/// The human summary: largest forces, bearing force ranges, mean stiffness and the entry and
+/// exit of pair (0, 0).
+fn print_summary(
+    args: &Args,
+    params: &gearscope::Params,
+    model_name: &str,
+    rows: &[StaticSolution],
+    events: &[gearscope::analysis::events::ContactEvent],
+    largest: f64,
+) {
     let max_total = rows
         .iter()
         .map(|r| r.total_tooth_force())
@@ -315,7 +355,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     println!("  bearing force, frictional    {bf_min:10.1} … {bf_max:.1} N");
     println!("  mean mesh stiffness (loaded) {mean_k:10.4e} N/m");
     println!("  largest distance of a loaded contact from the line of action {largest:.3e} m");
-    for e in &events {
+    for e in events {
         println!(
             "  {:5} of pair (0, 0) at Γp = {:.4}° ({}): {:.3e} m from the line of action, roll \
              lengths {:.4e} m (pinion) / {:.4e} m (gear)",
@@ -327,23 +367,15 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             e.roll_length_gear
         );
     }
-    if let Some(path) = &args.csv {
+    if let Some(path) = &args.output.csv {
         println!("  rows written to {}", path.display());
     }
-    Ok(())
 }
 
-#[cfg(feature = "plot")]
-fn write_plot(path: &std::path::Path, rows: &[StaticSolution], title: &str) -> anyhow::Result<()> {
-    let chart = crate::plot::figures::static_chart(rows, title);
-    crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
-}
-
-#[cfg(not(feature = "plot"))]
-fn write_plot(
-    path: &std::path::Path,
-    _rows: &[StaticSolution],
-    _title: &str,
-) -> anyhow::Result<()> {
-    super::check_plot_flag(Some(path))
+super::figure_fn! {
+    "--plot";
+    fn write_plot(path: &std::path::Path, rows: &[StaticSolution], title: &str) -> anyhow::Result<()> {
+        let chart = crate::plot::figures::static_chart(rows, title);
+        crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
+    }
 }
