@@ -61,12 +61,39 @@ enum Command {
     /// Save or stream a Rerun recording of a run.
     #[cfg(feature = "rerun")]
     Record(cli::record::Args),
+    /// Save or stream a Rerun recording of a run (this build lacks it: feature `rerun`).
+    #[cfg(not(feature = "rerun"))]
+    Record(NotBuilt),
     /// Open the interactive explorer (the default with no subcommand).
     #[cfg(feature = "gui")]
     Explore(cli::explore::Args),
+    /// Open the interactive explorer (this build lacks it: feature `gui`).
+    #[cfg(not(feature = "gui"))]
+    Explore(NotBuilt),
     /// Render the scene offscreen to a PNG.
     #[cfg(feature = "gui")]
     Snapshot(cli::snapshot::Args),
+    /// Render the scene offscreen to a PNG (this build lacks it: feature `gui`).
+    #[cfg(not(feature = "gui"))]
+    Snapshot(NotBuilt),
+}
+
+/// The arguments of a subcommand this build lacks, taken whole: the user reads which feature
+/// builds it rather than a parse error.
+#[derive(Debug, clap::Args)]
+struct NotBuilt {
+    #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
+    _args: Vec<String>,
+}
+
+/// The message for a subcommand of a feature this build lacks (exit code 2).
+#[allow(dead_code)] // unused where every feature is on
+fn not_built(subcommand: &str, feature: &str) -> ExitCode {
+    eprintln!(
+        "gearscope: this build has no `{subcommand}` (feature `{feature}`): \
+         `cargo run --release --features {feature} -- {subcommand} …` builds and runs it"
+    );
+    ExitCode::from(2)
 }
 
 fn main() -> ExitCode {
@@ -107,10 +134,16 @@ fn main() -> ExitCode {
         Some(Command::Compare(a)) => return cli::compare::run(a),
         #[cfg(feature = "rerun")]
         Some(Command::Record(a)) => cli::record::run(a, &params),
+        #[cfg(not(feature = "rerun"))]
+        Some(Command::Record(_)) => return not_built("record", "rerun"),
         #[cfg(feature = "gui")]
         Some(Command::Explore(a)) => cli::explore::run(a, &params),
+        #[cfg(not(feature = "gui"))]
+        Some(Command::Explore(_)) => return not_built("explore", "gui"),
         #[cfg(feature = "gui")]
         Some(Command::Snapshot(a)) => cli::snapshot::run(a, &params),
+        #[cfg(not(feature = "gui"))]
+        Some(Command::Snapshot(_)) => return not_built("snapshot", "gui"),
         None => no_subcommand(&params),
     };
     match result {
@@ -137,5 +170,8 @@ fn no_subcommand(params: &gearscope::Params) -> anyhow::Result<()> {
 
 #[cfg(not(feature = "gui"))]
 fn no_subcommand(_params: &gearscope::Params) -> anyhow::Result<()> {
-    anyhow::bail!("built without the `gui` feature: run a subcommand (see --help)")
+    anyhow::bail!(
+        "this build has no explorer (feature `gui`): `cargo run --release --features gui` opens \
+         it; `gearscope --help` lists the subcommands"
+    )
 }

@@ -5,19 +5,10 @@
 //!
 //! The files are read when the test runs (not compiled in), so an edit to the docs needs no
 //! rebuild to be checked. Commands behind a feature this build lacks (`explore` and `snapshot`
-//! need `gui`, `record` needs `rerun`) are checked only with that feature on, and the skip is
-//! announced on stderr.
+//! need `gui`, `record` needs `rerun`) must say which feature builds them.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-/// Prints past the test harness's output capture.
-macro_rules! note {
-    ($($t:tt)*) => {{
-        let _ = writeln!(std::io::stderr(), $($t)*);
-    }};
-}
 
 /// The repository root.
 fn root() -> PathBuf {
@@ -96,10 +87,13 @@ fn every_command_of_the_readme_table_exists() {
     for command in &commands {
         if let Some(feature) = feature_of(command) {
             if !enabled(feature) {
-                note!(
-                    "SKIPPED `gearscope {command} --help`: needs the `{feature}` feature, \
-                     which this test build lacks"
-                );
+                // This build lacks the subcommand: it says which feature builds it (exit 2).
+                let (ok, text) = gearscope(&[command]);
+                if ok || !text.contains(&format!("feature `{feature}`")) {
+                    missing.push(format!(
+                        "`gearscope {command}` without the `{feature}` feature does not name it:\n{text}"
+                    ));
+                }
                 continue;
             }
         }
@@ -109,6 +103,25 @@ fn every_command_of_the_readme_table_exists() {
         }
     }
     assert!(missing.is_empty(), "{}", missing.join("\n"));
+}
+
+/// In the solver-only build (the release pass of `scripts/test.sh`, which runs the ignored
+/// tests), the subcommands of the missing features are still listed, and say what builds them.
+#[cfg(not(any(feature = "gui", feature = "rerun")))]
+#[test]
+#[ignore = "runs in the solver-only pass of scripts/test.sh"]
+fn a_solver_only_build_names_the_feature_of_each_missing_subcommand() {
+    for (command, feature) in [("explore", "gui"), ("snapshot", "gui"), ("record", "rerun")] {
+        let (ok, text) = gearscope(&[command, "--out", "x"]);
+        assert!(!ok, "`gearscope {command}` succeeded in a build without `{feature}`");
+        assert!(
+            text.contains(&format!("no `{command}` (feature `{feature}`)"))
+                && text.contains(&format!("--features {feature}")),
+            "{text}"
+        );
+    }
+    let (ok, text) = gearscope(&[]);
+    assert!(!ok && text.contains("feature `gui`"), "{text}");
 }
 
 #[test]
