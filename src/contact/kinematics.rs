@@ -110,6 +110,98 @@ impl Side {
     }
 }
 
+/// The candidate tooth window of a contact search at one position: the pinion teeth (local
+/// indices [`Self::k_lo`]`..=`[`Self::k_hi`], counted from the tooth nearest the pinion's
+/// reduced angle) whose roll length on the line of centres' normal reaches at most
+/// `padding_pitches` base pitches past both gears' sharp tips, with each tooth's world angle,
+/// its pair's gear tooth and both teeth's roll lengths (eqs 3–4 on the normal of eq 5).
+#[derive(Clone, Copy)]
+struct ToothWindow<'a> {
+    p: &'a Side,
+    g: &'a Side,
+    /// Whole pitches and remainder of each gear's angle ([`Side::reduce`]).
+    np: i64,
+    rem_p: f64,
+    ng: i64,
+    rem_g: f64,
+    /// Roll lengths of local tooth 0 of each gear on the line of centres' normal [m].
+    base_p: f64,
+    base_g: f64,
+    /// The normal's length a sin α [m].
+    length: f64,
+    /// First and last candidate pinion tooth (local indices).
+    k_lo: i64,
+    k_hi: i64,
+}
+
+impl<'a> ToothWindow<'a> {
+    /// The window of the teeth at angles Γ_p, Γ_g about the line of centres `c`.
+    #[inline(always)]
+    fn new(
+        kin: &'a MeshKinematics,
+        c: &Centres,
+        gamma_pinion: f64,
+        gamma_gear: f64,
+        padding_pitches: f64,
+    ) -> Self {
+        let (p, g) = (&kin.p, &kin.g);
+        let (np, rem_p) = p.reduce(gamma_pinion);
+        let (ng, rem_g) = g.reduce(gamma_gear);
+        let mut w = Self {
+            p,
+            g,
+            np,
+            rem_p,
+            ng,
+            rem_g,
+            base_p: 0.0,
+            base_g: 0.0,
+            length: c.length,
+            k_lo: 0,
+            k_hi: 0,
+        };
+        w.base_p = p.base * (w.angle_p(0) + p.eta - c.phi);
+        w.base_g = g.base * (w.angle_g(0) + g.eta - c.phi - PI);
+        let padding = padding_pitches * p.base_pitch;
+        let rho_lo = c.length - g.rho_tip - padding;
+        let rho_hi = p.rho_tip + padding;
+        w.k_lo = ceil((rho_lo - w.base_p) * p.inv_base_pitch) as i64;
+        w.k_hi = floor((rho_hi - w.base_p) * p.inv_base_pitch) as i64;
+        w
+    }
+
+    /// World angle of pinion tooth `kl` (local index) [rad].
+    #[inline(always)]
+    fn angle_p(&self, kl: i64) -> f64 {
+        let p = self.p;
+        self.rem_p + p.orientation + kl as f64 * p.pitch_angle
+    }
+
+    /// World angle of gear tooth `jl` (local index) [rad].
+    #[inline(always)]
+    fn angle_g(&self, jl: i64) -> f64 {
+        let g = self.g;
+        -self.rem_g + g.orientation - jl as f64 * g.pitch_angle
+    }
+
+    /// Candidate kl's roll lengths on the line of centres' normal and its gear tooth:
+    /// (ρ_p, jl, ρ_g).
+    #[inline(always)]
+    fn rolls(&self, kl: i64) -> (f64, i64, f64) {
+        let (p, g) = (self.p, self.g);
+        let rho_p = self.base_p + kl as f64 * p.base_pitch;
+        let jl = round((rho_p + self.base_g - self.length) * g.inv_base_pitch) as i64;
+        (rho_p, jl, self.base_g - jl as f64 * g.base_pitch)
+    }
+
+    /// The physical teeth of the local pair (kl, jl) (an integer division each: taken only
+    /// where a per-tooth value is looked up, and for the contacts handed on).
+    #[inline(always)]
+    fn physical(&self, kl: i64, jl: i64) -> Teeth {
+        (self.p.physical(kl, self.np), self.g.physical(jl, self.ng))
+    }
+}
+
 /// Everything the contact search needs, precomputed from the pair and both tooth profiles.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeshKinematics {
@@ -616,24 +708,7 @@ fn search_placed(
         return;
     };
     let (p, g) = (&kin.p, &kin.g);
-    let (np, rem_p) = p.reduce(gamma_pinion);
-    let (ng, rem_g) = g.reduce(gamma_gear);
-    // World angle of pinion tooth `kl` (local index) and of gear tooth `jl`.
-    let ang_p = |kl: i64| rem_p + p.orientation + kl as f64 * p.pitch_angle;
-    let ang_g = |jl: i64| -rem_g + g.orientation - jl as f64 * g.pitch_angle;
-    let base_p = p.base * (ang_p(0) + p.eta - c.phi);
-    let base_g = g.base * (ang_g(0) + g.eta - c.phi - PI);
-    let padding = window.padding_pitches * p.base_pitch;
-    let rho_lo = c.length - g.rho_tip - padding;
-    let rho_hi = p.rho_tip + padding;
-    let k_lo = ceil((rho_lo - base_p) * p.inv_base_pitch) as i64;
-    let k_hi = floor((rho_hi - base_p) * p.inv_base_pitch) as i64;
-    // Candidate kl's roll lengths on the line of centres' normal and its gear tooth.
-    let rolls = |kl: i64| {
-        let rho_p = base_p + kl as f64 * p.base_pitch;
-        let jl = round((rho_p + base_g - c.length) * g.inv_base_pitch) as i64;
-        (rho_p, jl, base_g - jl as f64 * g.base_pitch)
-    };
+    let w = ToothWindow::new(kin, &c, gamma_pinion, gamma_gear, window.padding_pitches);
     // The deepest-only search visits the pairs in involute contact first, then only the tip
     // pairs whose involute overlap could beat the deepest of those: a tip rounding lies inside
     // the sharp tooth, whose deepest point behind the other flank (involutes of one base circle
@@ -652,17 +727,17 @@ fn search_placed(
         &[Pass::Every]
     };
     if window.involute_bound {
-        for kl in k_lo..=k_hi {
-            let (rho_p, jl, rho_g) = rolls(kl);
+        for kl in w.k_lo..=w.k_hi {
+            let (rho_p, jl, rho_g) = w.rolls(kl);
             let geo = c.involute_contact(p, g, rho_p, rho_g);
-            emit(&c, (p.physical(kl, np), g.physical(jl, ng)), geo);
+            emit(&c, w.physical(kl, jl), geo);
         }
         return;
     }
     let mut deepest = f64::NEG_INFINITY;
     for &pass in passes {
-        for kl in k_lo..=k_hi {
-            let (rho_p, jl, rho_g) = rolls(kl);
+        for kl in w.k_lo..=w.k_hi {
+            let (rho_p, jl, rho_g) = w.rolls(kl);
             let tip = rho_p > p.rho_end || rho_g > g.rho_end;
             match pass {
                 Pass::InvoluteContacts if tip => continue,
@@ -672,11 +747,11 @@ fn search_placed(
                 _ => {}
             }
             let (unmodified, tip) = if rho_p > p.rho_end {
-                let geo = tip_contact(kin, &c, TipOf::Pinion, ang_p(kl), rho_g);
+                let geo = tip_contact(kin, &c, TipOf::Pinion, w.angle_p(kl), rho_g);
                 (geo, Some(TipOf::Pinion))
             } else if rho_g > g.rho_end {
                 (
-                    tip_contact(kin, &c, TipOf::Gear, ang_g(jl), rho_p),
+                    tip_contact(kin, &c, TipOf::Gear, w.angle_g(jl), rho_p),
                     Some(TipOf::Gear),
                 )
             } else if rho_p >= p.rho_form && rho_g >= g.rho_form {
@@ -688,11 +763,11 @@ fn search_placed(
             if geo.overlap.is_nan() || geo.overlap <= -margin {
                 continue;
             }
-            let Some(geo) = contact(&c, [ang_p(kl), ang_g(jl)], tip, geo) else {
+            let Some(geo) = contact(&c, [w.angle_p(kl), w.angle_g(jl)], tip, geo) else {
                 continue;
             };
             deepest = deepest.max(geo.overlap);
-            emit(&c, (p.physical(kl, np), g.physical(jl, ng)), geo);
+            emit(&c, w.physical(kl, jl), geo);
         }
     }
 }

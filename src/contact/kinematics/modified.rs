@@ -45,15 +45,15 @@
 
 use super::{
     axes, line_of_centres, small_atan, tangent_from, tip_contact, CandidateWindow, Centres,
-    Geometric, MeshKinematics, Side, Teeth, TipOf,
+    Geometric, MeshKinematics, Side, Teeth, TipOf, ToothWindow,
 };
-use crate::contact::rounding::{ceil, floor, round};
+use crate::contact::rounding::round;
 use crate::contact::{BearingDeflection, ContactKind};
 use crate::geometry::modification::FlankModifier;
 use crate::geometry::profile::rotate;
 use crate::geometry::{Member, ToothProfile};
 use std::cmp::Ordering;
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 
 mod exhaustive;
 mod expansion;
@@ -142,9 +142,40 @@ pub(super) fn search(
     gamma_gear: f64,
     deflection: &BearingDeflection,
     window: CandidateWindow,
-    mut emit: impl FnMut(&Centres, Teeth, Geometric),
+    emit: impl FnMut(&Centres, Teeth, Geometric),
 ) {
     let margin = window.margin;
+    let Some(c) = ring_centres(kin, m, gamma_pinion, gamma_gear, deflection) else {
+        return;
+    };
+    let w = ToothWindow::new(kin, &c, gamma_pinion, gamma_gear, window.padding_pitches);
+    let pairs = PlacedPairs {
+        kin,
+        m,
+        c: &c,
+        w,
+        margin,
+    };
+    if window.involute_bound {
+        return emit_involute_bounds(&pairs, emit);
+    }
+    if window.deepest_only {
+        return emit_deepest(&pairs, window, emit);
+    }
+    emit_within_margin(&pairs, window, emit);
+}
+
+/// The line of centres of the tooth rings as placed: each ring centred off its axis (at the
+/// bearing deflections) by its eccentricity, turning with its gear; none where
+/// [`line_of_centres`] has none.
+#[inline]
+fn ring_centres(
+    kin: &MeshKinematics,
+    m: &Modified,
+    gamma_pinion: f64,
+    gamma_gear: f64,
+    deflection: &BearingDeflection,
+) -> Option<Centres> {
     let (axis_p, axis_g) = axes(kin, deflection);
     // The turn of a zero eccentricity is zero: no sine and cosine for it.
     let ring_offset = |f: &FlankModifier, angle: f64| {
@@ -158,36 +189,29 @@ pub(super) fn search(
     let eg = ring_offset(&m.g, -gamma_gear);
     let ring_p = [axis_p[0] + ep[0], axis_p[1] + ep[1]];
     let ring_g = [axis_g[0] + eg[0], axis_g[1] + eg[1]];
-    let Some(c) = line_of_centres(kin, ring_p, ring_g, axis_p, axis_g) else {
-        return;
-    };
-    let (p, g) = (&kin.p, &kin.g);
-    let (np, rem_p) = p.reduce(gamma_pinion);
-    let (ng, rem_g) = g.reduce(gamma_gear);
-    let ang_p = |kl: i64| rem_p + p.orientation + kl as f64 * p.pitch_angle;
-    let ang_g = |jl: i64| -rem_g + g.orientation - jl as f64 * g.pitch_angle;
-    let base_p = p.base * (ang_p(0) + p.eta - c.phi);
-    let base_g = g.base * (ang_g(0) + g.eta - c.phi - PI);
-    let padding = window.padding_pitches * p.base_pitch;
-    let rho_lo = c.length - g.rho_tip - padding;
-    let rho_hi = p.rho_tip + padding;
-    let k_lo = ceil((rho_lo - base_p) * p.inv_base_pitch) as i64;
-    let k_hi = floor((rho_hi - base_p) * p.inv_base_pitch) as i64;
-    // The candidate pair kl: its teeth, flank angles and offsets, its ideal contact and the
-    // bound on its modified overlap (none where it has no point on both flanks).
-    // The pair kl as placed: its gear tooth's local index, physical teeth, both teeth's turns
-    // by their pitch deviations and their roll lengths on the line of centres' normal.
-    // The physical teeth of the local pair (kl, jl) (an integer division each: taken only
-    // where a per-tooth value is looked up, and for the contacts handed on).
-    let physical = |kl: i64, jl: i64| (p.physical(kl, np), g.physical(jl, ng));
-    // The pair kl as placed: its gear tooth's local index, both teeth's turns by their pitch
-    // deviations and flank offsets, and their roll lengths on the line of centres' normal.
-    let placed = |kl: i64| {
-        let rho_p0 = base_p + kl as f64 * p.base_pitch;
-        let jl = round((rho_p0 + base_g - c.length) * g.inv_base_pitch) as i64;
-        let rho_g0 = base_g - jl as f64 * g.base_pitch;
+    line_of_centres(kin, ring_p, ring_g, axis_p, axis_g)
+}
+
+/// The candidate pairs of [`search`] at one position: the tooth window about the rings' line of
+/// centres, each pair placed by its teeth's pitch deviations and flank offsets.
+struct PlacedPairs<'a> {
+    kin: &'a MeshKinematics,
+    m: &'a Modified,
+    c: &'a Centres,
+    w: ToothWindow<'a>,
+    /// Contacts with overlap ≤ −margin [m] are dropped.
+    margin: f64,
+}
+
+impl PlacedPairs<'_> {
+    /// The pair kl as placed: its gear tooth's local index, both teeth's turns by their pitch
+    /// deviations and flank offsets, and their roll lengths on the line of centres' normal.
+    #[inline(always)]
+    fn placed(&self, kl: i64) -> (i64, (f64, f64), [f64; 2], (f64, f64)) {
+        let (p, g, m) = (&self.kin.p, &self.kin.g, self.m);
+        let (rho_p0, jl, rho_g0) = self.w.rolls(kl);
         let (turns, offsets) = if m.per_tooth {
-            let (kp, kg) = physical(kl, jl);
+            let (kp, kg) = self.w.physical(kl, jl);
             (
                 (m.p.tooth_turn(kp), m.g.tooth_turn(kg)),
                 [m.p.tooth_offset(kp), m.g.tooth_offset(kg)],
@@ -198,18 +222,24 @@ pub(super) fn search(
         // Pitch deviations: a pinion tooth ahead gains roll length, a gear tooth ahead loses it.
         let rho = (rho_p0 + p.base * turns.0, rho_g0 - g.base * turns.1);
         (jl, turns, offsets, rho)
-    };
-    let candidate = |kl: i64| -> Option<Candidate> {
-        let (jl, (turn_p, turn_g), offsets, (rho_p, rho_g)) = placed(kl);
-        let (angle_p, angle_g) = (ang_p(kl) + turn_p, ang_g(jl) - turn_g);
+    }
+
+    /// The candidate pair kl: its teeth, flank angles and offsets, its ideal contact and the
+    /// bound on its modified overlap (none where it has no point on both flanks).
+    #[inline(always)]
+    fn candidate(&self, kl: i64) -> Option<Candidate> {
+        let (kin, m, c) = (self.kin, self.m, self.c);
+        let (p, g) = (&kin.p, &kin.g);
+        let (jl, (turn_p, turn_g), offsets, (rho_p, rho_g)) = self.placed(kl);
+        let (angle_p, angle_g) = (self.w.angle_p(kl) + turn_p, self.w.angle_g(jl) - turn_g);
         let (ideal, tip) = if rho_p > p.rho_end {
             (
-                tip_contact(kin, &c, TipOf::Pinion, angle_p, rho_g),
+                tip_contact(kin, c, TipOf::Pinion, angle_p, rho_g),
                 Some(TipOf::Pinion),
             )
         } else if rho_g > g.rho_end {
             (
-                tip_contact(kin, &c, TipOf::Gear, angle_g, rho_p),
+                tip_contact(kin, c, TipOf::Gear, angle_g, rho_p),
                 Some(TipOf::Gear),
             )
         } else if rho_p >= p.rho_form && rho_g >= g.rho_form {
@@ -220,7 +250,7 @@ pub(super) fn search(
         let ideal = ideal?;
         // No modified overlap can exceed the ideal one less the smallest removals.
         let bound = ideal.overlap - m.min_removal[0] - m.min_removal[1];
-        (!bound.is_nan() && bound > -margin).then_some(Candidate {
+        (!bound.is_nan() && bound > -self.margin).then_some(Candidate {
             local: (kl, jl),
             angles: [angle_p, angle_g],
             offsets,
@@ -228,68 +258,94 @@ pub(super) fn search(
             tip,
             bound,
         })
+    }
+
+    /// The modified contact of candidate `k`, if within the margin.
+    #[inline(always)]
+    fn modified(&self, k: &Candidate, window: CandidateWindow) -> Option<Geometric> {
+        modified_contact(
+            self.kin, self.m, self.c, k.angles, k.offsets, k.tip, &k.ideal, window,
+        )
+    }
+}
+
+/// [`CandidateWindow::involute_bound`]: each pair's involute contact on the line of centres'
+/// normal, less the smallest removals (no modified overlap of a pair exceeds it).
+#[inline]
+fn emit_involute_bounds(pairs: &PlacedPairs, mut emit: impl FnMut(&Centres, Teeth, Geometric)) {
+    let (p, g, c) = (&pairs.kin.p, &pairs.kin.g, pairs.c);
+    let minimum = pairs.m.min_removal[0] + pairs.m.min_removal[1];
+    for kl in pairs.w.k_lo..=pairs.w.k_hi {
+        let (jl, _, _, (rho_p, rho_g)) = pairs.placed(kl);
+        let mut geo = c.involute_contact(p, g, rho_p, rho_g);
+        geo.overlap -= minimum;
+        emit(c, pairs.w.physical(kl, jl), geo);
+    }
+}
+
+/// [`CandidateWindow::deepest_only`]: only the deepest contact matters. As in the ideal search,
+/// the pairs in involute contact first, in the order of their bounds, then the tip pairs whose
+/// involute overlap ρ_p + ρ_g − a sin α could beat the deepest overlap found (a tip rounding
+/// lies inside the sharp tooth, so a pair's contact is at most that, less the removals), each
+/// taken only while its bound, then its contact's, exceeds the deepest found.
+#[inline]
+fn emit_deepest(
+    pairs: &PlacedPairs,
+    window: CandidateWindow,
+    mut emit: impl FnMut(&Centres, Teeth, Geometric),
+) {
+    let (p, g, c) = (&pairs.kin.p, &pairs.kin.g, pairs.c);
+    let margin = pairs.margin;
+    let minimum = pairs.m.min_removal[0] + pairs.m.min_removal[1];
+    let mut order = [(false, f64::NEG_INFINITY, 0_i64); MAX_DEEPEST_CANDIDATES];
+    let mut count = 0;
+    let mut deepest = f64::NEG_INFINITY;
+    let mut visit = |kl: i64, deepest: &mut f64| {
+        let Some(k) = pairs.candidate(kl) else { return };
+        if k.bound > *deepest {
+            if let Some(geo) = pairs.modified(&k, window) {
+                *deepest = deepest.max(geo.overlap);
+                emit(c, pairs.w.physical(k.local.0, k.local.1), geo);
+            }
+        }
     };
-    // Its modified contact, if within the margin.
-    let modified =
-        |k: &Candidate| modified_contact(kin, m, &c, k.angles, k.offsets, k.tip, &k.ideal, window);
-    if window.involute_bound {
-        // No modified overlap of a pair exceeds its involute one less the smallest removals.
-        let minimum = m.min_removal[0] + m.min_removal[1];
-        for kl in k_lo..=k_hi {
-            let (jl, _, _, (rho_p, rho_g)) = placed(kl);
-            let mut geo = c.involute_contact(p, g, rho_p, rho_g);
-            geo.overlap -= minimum;
-            emit(&c, physical(kl, jl), geo);
+    for kl in pairs.w.k_lo..=pairs.w.k_hi {
+        let (_, _, _, (rho_p, rho_g)) = pairs.placed(kl);
+        let bound = rho_p + rho_g - c.length - minimum;
+        if bound.is_nan() || bound <= -margin {
+            continue;
         }
-        return;
+        if count == MAX_DEEPEST_CANDIDATES {
+            // More pairs than the array holds: take this one now, unsorted.
+            visit(kl, &mut deepest);
+            continue;
+        }
+        order[count] = (rho_p > p.rho_end || rho_g > g.rho_end, bound, kl);
+        count += 1;
     }
-    if window.deepest_only {
-        // Only the deepest contact matters. As in the ideal search, the pairs in involute
-        // contact first, in the order of their bounds, then the tip pairs whose involute
-        // overlap ρ_p + ρ_g − a sin α could beat the deepest overlap found (a tip rounding lies
-        // inside the sharp tooth, so a pair's contact is at most that, less the removals),
-        // each taken only while its bound, then its contact's, exceeds the deepest found.
-        let minimum = m.min_removal[0] + m.min_removal[1];
-        let mut order = [(false, f64::NEG_INFINITY, 0_i64); MAX_DEEPEST_CANDIDATES];
-        let mut count = 0;
-        let mut deepest = f64::NEG_INFINITY;
-        let mut visit = |kl: i64, deepest: &mut f64| {
-            let Some(k) = candidate(kl) else { return };
-            if k.bound > *deepest {
-                if let Some(geo) = modified(&k) {
-                    *deepest = deepest.max(geo.overlap);
-                    emit(&c, physical(k.local.0, k.local.1), geo);
-                }
-            }
+    let order = &mut order[..count];
+    // Involute contacts (false) first, each group by falling bound.
+    order.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(b.1.total_cmp(&a.1)));
+    for &(_, bound, kl) in order.iter() {
+        if bound > deepest {
+            visit(kl, &mut deepest);
+        }
+    }
+}
+
+/// Every pair's modified contact within the margin.
+#[inline]
+fn emit_within_margin(
+    pairs: &PlacedPairs,
+    window: CandidateWindow,
+    mut emit: impl FnMut(&Centres, Teeth, Geometric),
+) {
+    for kl in pairs.w.k_lo..=pairs.w.k_hi {
+        let Some(k) = pairs.candidate(kl) else {
+            continue;
         };
-        for kl in k_lo..=k_hi {
-            let (_, _, _, (rho_p, rho_g)) = placed(kl);
-            let bound = rho_p + rho_g - c.length - minimum;
-            if bound.is_nan() || bound <= -margin {
-                continue;
-            }
-            if count == MAX_DEEPEST_CANDIDATES {
-                // More pairs than the array holds: take this one now, unsorted.
-                visit(kl, &mut deepest);
-                continue;
-            }
-            order[count] = (rho_p > p.rho_end || rho_g > g.rho_end, bound, kl);
-            count += 1;
-        }
-        let order = &mut order[..count];
-        // Involute contacts (false) first, each group by falling bound.
-        order.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(b.1.total_cmp(&a.1)));
-        for &(_, bound, kl) in order.iter() {
-            if bound > deepest {
-                visit(kl, &mut deepest);
-            }
-        }
-        return;
-    }
-    for kl in k_lo..=k_hi {
-        let Some(k) = candidate(kl) else { continue };
-        if let Some(geo) = modified(&k) {
-            emit(&c, physical(k.local.0, k.local.1), geo);
+        if let Some(geo) = pairs.modified(&k, window) {
+            emit(pairs.c, pairs.w.physical(k.local.0, k.local.1), geo);
         }
     }
 }
