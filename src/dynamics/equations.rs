@@ -135,6 +135,183 @@ pub fn regularised_sign(v: f64, scale: f64) -> f64 {
     }
 }
 
+impl Forces {
+    /// Eqs 18–19: the shaft torques at state `y`; the mesh torques and tooth force sums
+    /// zeroed for [`Self::add_contact`].
+    #[inline]
+    fn set_shaft_torques(&mut self, p: &Params, y: &State) {
+        let (gamma_1, gamma_p, gamma_g, gamma_2) = (
+            y.q(idx::GAMMA_1),
+            y.q(idx::GAMMA_P),
+            y.q(idx::GAMMA_G),
+            y.q(idx::GAMMA_2),
+        );
+        let (w1, wp, wg, w2) = (
+            y.v(idx::GAMMA_1),
+            y.v(idx::GAMMA_P),
+            y.v(idx::GAMMA_G),
+            y.v(idx::GAMMA_2),
+        );
+        // Eqs 18–19.
+        self.shaft_torque_pinion =
+            p.drive.input_stiffness * (gamma_1 - gamma_p) + p.drive.input_damping * (w1 - wp);
+        self.shaft_torque_gear =
+            p.drive.output_stiffness * (gamma_g - gamma_2) + p.drive.output_damping * (wg - w2);
+        self.mesh_torque_pinion = 0.0;
+        self.mesh_torque_gear = 0.0;
+        self.tooth_force_pinion = [0.0; 2];
+        self.tooth_force_gear = [0.0; 2];
+    }
+
+    /// One contact's force and its summands of eqs 23–29 added to the sums.
+    #[inline]
+    fn add_contact(&mut self, (force, load): (ContactForce, ContactLoad)) {
+        self.mesh_torque_pinion += load.torque_pinion;
+        self.mesh_torque_gear += load.torque_gear;
+        self.tooth_force_pinion[0] += load.force[0];
+        self.tooth_force_pinion[1] += load.force[1];
+        self.tooth_force_gear[0] += load.force[0];
+        self.tooth_force_gear[1] += load.force[1];
+        self.contacts.push(force);
+    }
+
+    /// The bearing forces c δ + d δ̇ at the deflections `d` and their rates `dv`; with stiff
+    /// bearings the tooth force sums.
+    #[inline]
+    fn set_bearing_forces(
+        &mut self,
+        p: &Params,
+        stiff_bearings: bool,
+        d: &crate::contact::BearingDeflection,
+        dv: &crate::contact::BearingDeflection,
+    ) {
+        if stiff_bearings {
+            // The rigid bearing carries the tooth forces (what c δ would be in equilibrium).
+            self.bearing_force_pinion = self.tooth_force_pinion;
+            self.bearing_force_gear = self.tooth_force_gear;
+        } else {
+            let (cp, dp) = (p.pinion.bearing_stiffness, p.pinion.bearing_damping);
+            let (cg, dg) = (p.gear.bearing_stiffness, p.gear.bearing_damping);
+            self.bearing_force_pinion = [
+                cp * d.pinion_x + dp * dv.pinion_x,
+                cp * d.pinion_y + dp * dv.pinion_y,
+            ];
+            self.bearing_force_gear = [
+                cg * d.gear_x + dg * dv.gear_x,
+                cg * d.gear_y + dg * dv.gear_y,
+            ];
+        }
+    }
+}
+
+/// The gears' speeds and the sums of both bearings' deflection rates, as eqs 20–21 use them.
+struct MeshVelocities {
+    wp: f64,
+    wg: f64,
+    sum_vx: f64,
+    sum_vy: f64,
+}
+
+impl MeshVelocities {
+    /// The velocities at state `y`, whose bearing deflection rates are `dv`.
+    #[inline]
+    fn new(y: &State, dv: &crate::contact::BearingDeflection) -> Self {
+        Self {
+            wp: y.v(idx::GAMMA_P),
+            wg: y.v(idx::GAMMA_G),
+            sum_vx: dv.pinion_x + dv.gear_x,
+            sum_vy: dv.pinion_y + dv.gear_y,
+        }
+    }
+
+    /// The relative normal (eq 20) and sliding (eq 21) velocities at contact `c`, whose unit
+    /// normal is (s, co) = (sin(α+τ), cos(α+τ)).
+    #[inline]
+    fn relative(&self, c: &Contact, s: f64, co: f64) -> (f64, f64) {
+        let (wp, wg, sum_vx, sum_vy) = (self.wp, self.wg, self.sum_vx, self.sum_vy);
+        // Eq 20.
+        let dvn = wp * c.lever_arm_normal_pinion + sum_vx * co
+            - sum_vy * s
+            - wg * c.lever_arm_normal_gear;
+        // Eq 21.
+        let dvf = wg * c.lever_arm_friction_gear
+            - wp * c.lever_arm_friction_pinion
+            - sum_vx * s
+            - sum_vy * co;
+        (dvn, dvf)
+    }
+}
+
+/// The contact law of one evaluation: friction coefficient μ, mesh damping d, the friction
+/// sign's velocity scale and the pairs evaluated as before their entry
+/// ([`GearTrain::continue_before_entry`]).
+struct ContactLaw<'a> {
+    mu: f64,
+    damping: f64,
+    friction_velocity_scale: f64,
+    before_entry: &'a [(i32, i32, bool)],
+}
+
+impl ContactLaw<'_> {
+    /// The normal force N = max(0, F + d Δv_n) (F alone for a pair before its entry, 0 for
+    /// F ≤ 0), the friction force μ N sign(Δv_f) and their summands of eqs 23–29 in the loaded
+    /// contact `lc`.
+    #[inline]
+    fn contact_force(
+        &self,
+        lc: &LoadedContact,
+        back_flank: bool,
+        v: &MeshVelocities,
+    ) -> (ContactForce, ContactLoad) {
+        let c = &lc.contact;
+        // (sin(α+τ), cos(α+τ)): the unit normal the contact carries.
+        let [s, co] = c.normal;
+        let (dvn, dvf) = v.relative(c, s, co);
+        let normal = if lc.force <= 0.0 {
+            0.0
+        } else if !self.before_entry.is_empty()
+            && self
+                .before_entry
+                .contains(&(c.pinion_tooth, c.gear_tooth, back_flank))
+        {
+            lc.force
+        } else {
+            (lc.force + self.damping * dvn).max(0.0)
+        };
+        let friction = self.mu * normal * regularised_sign(dvf, self.friction_velocity_scale);
+        let load = contact_load_along(c, normal, friction, s, co);
+        let force = ContactForce {
+            contact: *c,
+            elastic_force: lc.force,
+            normal_force: normal,
+            friction_force: friction,
+            normal_velocity: dvn,
+            sliding_velocity: dvf,
+            back_flank,
+        };
+        (force, load)
+    }
+}
+
+/// An error unless the loaded contact's force and overlap are finite.
+#[inline]
+fn check_finite(lc: &LoadedContact, back_flank: bool, t: f64, gamma_p: f64) -> Result<()> {
+    let c = &lc.contact;
+    if !lc.force.is_finite() || !c.overlap.is_finite() {
+        return Err(Error::NonFinite {
+            quantity: format!(
+                "tooth force of pinion tooth {} / gear tooth {}{}",
+                c.pinion_tooth,
+                c.gear_tooth,
+                if back_flank { " (back flanks)" } else { "" }
+            ),
+            time_s: t,
+            pinion_angle_deg: gamma_p.to_degrees(),
+        });
+    }
+    Ok(())
+}
+
 /// The gear train of Fig. 3 driven through a mesh force model: evaluates eqs 18–29.
 pub struct GearTrain<'a> {
     model: &'a dyn MeshForceModel,
@@ -271,21 +448,41 @@ impl<'a> GearTrain<'a> {
     /// Evaluates every force at state `y` (time `t` only for error messages) into
     /// [`Self::forces`].
     pub fn evaluate(&mut self, t: f64, y: &State) -> Result<()> {
-        let p = &self.params;
-        let (gamma_1, gamma_p, gamma_g, gamma_2) = (
-            y.q(idx::GAMMA_1),
-            y.q(idx::GAMMA_P),
-            y.q(idx::GAMMA_G),
-            y.q(idx::GAMMA_2),
-        );
-        let (w1, wp, wg, w2) = (
-            y.v(idx::GAMMA_1),
-            y.v(idx::GAMMA_P),
-            y.v(idx::GAMMA_G),
-            y.v(idx::GAMMA_2),
-        );
+        let (gamma_p, gamma_g) = (y.q(idx::GAMMA_P), y.q(idx::GAMMA_G));
         let d = y.deflection();
         let dv = y.deflection_rate();
+        self.load_flanks(t, gamma_p, gamma_g, &d)?;
+        let p = &self.params;
+        let f = &mut self.forces;
+        f.contacts.clear();
+        f.set_shaft_torques(p, y);
+        let velocities = MeshVelocities::new(y, &dv);
+        let law = ContactLaw {
+            mu: p.mesh.friction_coefficient,
+            damping: p.mesh.damping,
+            friction_velocity_scale: self.options.friction_velocity_scale,
+            before_entry: &self.before_entry,
+        };
+        let working = self.loaded.iter().map(|lc| (lc, false));
+        let back = self.back_loaded.iter().map(|lc| (lc, true));
+        for (lc, back_flank) in working.chain(back) {
+            check_finite(lc, back_flank, t, gamma_p)?;
+            f.add_contact(law.contact_force(lc, back_flank, &velocities));
+        }
+        f.set_bearing_forces(p, self.options.stiff_bearings, &d, &dv);
+        Ok(())
+    }
+
+    /// The loaded contacts at the pinion and gear angles `gamma_p`, `gamma_g` and the bearing
+    /// deflections `d`: the working flanks' into `loaded`, the back flanks' into `back_loaded`.
+    #[inline]
+    fn load_flanks(
+        &mut self,
+        t: f64,
+        gamma_p: f64,
+        gamma_g: f64,
+        d: &crate::contact::BearingDeflection,
+    ) -> Result<()> {
         let when = |e: Error| match e {
             // The mesh model does not know the time: say when.
             Error::NonFinite { quantity, .. } => Error::NonFinite {
@@ -299,20 +496,14 @@ impl<'a> GearTrain<'a> {
         // solve starts from its forces.
         std::mem::swap(&mut self.loaded, &mut self.previous_loaded);
         self.model
-            .loaded_contacts_near(
-                gamma_p,
-                gamma_g,
-                &d,
-                &self.previous_loaded,
-                &mut self.loaded,
-            )
+            .loaded_contacts_near(gamma_p, gamma_g, d, &self.previous_loaded, &mut self.loaded)
             .map_err(when)?;
         // Back flanks: only while no working flank is loaded (with a positive backlash both
         // cannot touch at once). The mesh model sees them as the working flanks of the mirrored
         // pair; the contacts come back in the real frame, where eqs 20–29 hold unchanged.
         self.back_loaded.clear();
         if !self.loaded.iter().any(|lc| lc.force > 0.0) {
-            let m = self.kinematics.back_flank_mirror(gamma_p, gamma_g, &d);
+            let m = self.kinematics.back_flank_mirror(gamma_p, gamma_g, d);
             self.model
                 .loaded_contacts(
                     m.gamma_pinion,
@@ -326,95 +517,6 @@ impl<'a> GearTrain<'a> {
             for lc in &mut self.back_loaded {
                 lc.contact = m.to_world(&lc.contact);
             }
-        }
-
-        let f = &mut self.forces;
-        f.contacts.clear();
-        // Eqs 18–19.
-        f.shaft_torque_pinion =
-            p.drive.input_stiffness * (gamma_1 - gamma_p) + p.drive.input_damping * (w1 - wp);
-        f.shaft_torque_gear =
-            p.drive.output_stiffness * (gamma_g - gamma_2) + p.drive.output_damping * (wg - w2);
-        f.mesh_torque_pinion = 0.0;
-        f.mesh_torque_gear = 0.0;
-        f.tooth_force_pinion = [0.0; 2];
-        f.tooth_force_gear = [0.0; 2];
-        let mu = p.mesh.friction_coefficient;
-        let damping = p.mesh.damping;
-        let sum_vx = dv.pinion_x + dv.gear_x;
-        let sum_vy = dv.pinion_y + dv.gear_y;
-        let working = self.loaded.iter().map(|lc| (lc, false));
-        let back = self.back_loaded.iter().map(|lc| (lc, true));
-        for (lc, back_flank) in working.chain(back) {
-            let c = &lc.contact;
-            if !lc.force.is_finite() || !c.overlap.is_finite() {
-                return Err(Error::NonFinite {
-                    quantity: format!(
-                        "tooth force of pinion tooth {} / gear tooth {}{}",
-                        c.pinion_tooth,
-                        c.gear_tooth,
-                        if back_flank { " (back flanks)" } else { "" }
-                    ),
-                    time_s: t,
-                    pinion_angle_deg: gamma_p.to_degrees(),
-                });
-            }
-            // (sin(α+τ), cos(α+τ)): the unit normal the contact carries.
-            let [s, co] = c.normal;
-            // Eq 20.
-            let dvn = wp * c.lever_arm_normal_pinion + sum_vx * co
-                - sum_vy * s
-                - wg * c.lever_arm_normal_gear;
-            // Eq 21.
-            let dvf = wg * c.lever_arm_friction_gear
-                - wp * c.lever_arm_friction_pinion
-                - sum_vx * s
-                - sum_vy * co;
-            let normal = if lc.force <= 0.0 {
-                0.0
-            } else if !self.before_entry.is_empty()
-                && self
-                    .before_entry
-                    .contains(&(c.pinion_tooth, c.gear_tooth, back_flank))
-            {
-                lc.force
-            } else {
-                (lc.force + damping * dvn).max(0.0)
-            };
-            let friction =
-                mu * normal * regularised_sign(dvf, self.options.friction_velocity_scale);
-            let load = contact_load_along(c, normal, friction, s, co);
-            f.mesh_torque_pinion += load.torque_pinion;
-            f.mesh_torque_gear += load.torque_gear;
-            f.tooth_force_pinion[0] += load.force[0];
-            f.tooth_force_pinion[1] += load.force[1];
-            f.tooth_force_gear[0] += load.force[0];
-            f.tooth_force_gear[1] += load.force[1];
-            f.contacts.push(ContactForce {
-                contact: *c,
-                elastic_force: lc.force,
-                normal_force: normal,
-                friction_force: friction,
-                normal_velocity: dvn,
-                sliding_velocity: dvf,
-                back_flank,
-            });
-        }
-        if self.options.stiff_bearings {
-            // The rigid bearing carries the tooth forces (what c δ would be in equilibrium).
-            f.bearing_force_pinion = f.tooth_force_pinion;
-            f.bearing_force_gear = f.tooth_force_gear;
-        } else {
-            let (cp, dp) = (p.pinion.bearing_stiffness, p.pinion.bearing_damping);
-            let (cg, dg) = (p.gear.bearing_stiffness, p.gear.bearing_damping);
-            f.bearing_force_pinion = [
-                cp * d.pinion_x + dp * dv.pinion_x,
-                cp * d.pinion_y + dp * dv.pinion_y,
-            ];
-            f.bearing_force_gear = [
-                cg * d.gear_x + dg * dv.gear_x,
-                cg * d.gear_y + dg * dv.gear_y,
-            ];
         }
         Ok(())
     }
