@@ -164,6 +164,57 @@ pub fn solve_contact_forces_predicted<const N: usize>(
     solved: &mut [ContactLawPoint],
 ) -> Result<()> {
     let k = overlap.len();
+    check_problem(overlap, flexibility, laws, start, solved)?;
+    let mut f = [0.0f64; N];
+    let mut active = [false; N];
+    start_active_set(overlap, flexibility, start, k, &mut f, &mut active)?;
+    let delta_scale = overlap[..k].iter().fold(0.0f64, |m, d| m.max(d.abs()));
+    if delta_scale == 0.0 {
+        solved[..k].fill(ContactLawPoint::default());
+        return Ok(());
+    }
+    let mut law = [(0.0, 0.0); N];
+    let problem = Problem {
+        overlap,
+        flexibility,
+        laws,
+        settings,
+    };
+    // Each active-set change either removes a contact with negative force or adds the most
+    // penetrating one; for a monotone problem this terminates in a few rounds.
+    for _round in 0..(4 * N) {
+        newton_on_active_set(&problem, &active, k, &mut f, &mut law)?;
+        if let Some(i) = most_negative_loaded(&active, k, &f) {
+            active[i] = false;
+            f[i] = 0.0;
+            continue;
+        }
+        match most_penetrating_unloaded(&problem, &active, k, &f, delta_scale) {
+            Some(i) => active[i] = true,
+            None => {
+                write_solved(&active, k, &f, &law, solved);
+                return Ok(());
+            }
+        }
+    }
+    Err(Error::NoConvergence {
+        what: "active set of the contact-force solve (eqs 30–31)",
+        iterations: 4 * N,
+        residual: f64::NAN,
+    })
+}
+
+/// An error unless the k = `overlap.len()` contacts fit `N`, each has a law, a start and a
+/// slot in `solved`, and their overlaps and flexibilities are finite with α_ii > 0.
+#[inline]
+fn check_problem<const N: usize>(
+    overlap: &[f64],
+    flexibility: &[[f64; N]; N],
+    laws: &[NearContactLaw],
+    start: &[ContactLawPoint],
+    solved: &[ContactLawPoint],
+) -> Result<()> {
+    let k = overlap.len();
     if k > N || laws.len() < k || solved.len() < k || start.len() < k {
         return Err(Error::out_of_range(
             "number of simultaneous contacts",
@@ -187,8 +238,20 @@ pub fn solve_contact_forces_predicted<const N: usize>(
             ));
         }
     }
-    let mut f = [0.0f64; N];
-    let mut active = [false; N];
+    Ok(())
+}
+
+/// The first active set (the penetrating contacts) and its start `f`: the predicted forces
+/// ([`predict`]) where every penetrating contact has a started law point, else zero.
+#[inline]
+fn start_active_set<const N: usize>(
+    overlap: &[f64],
+    flexibility: &[[f64; N]; N],
+    start: &[ContactLawPoint],
+    k: usize,
+    f: &mut [f64; N],
+    active: &mut [bool; N],
+) -> Result<()> {
     for i in 0..k {
         active[i] = overlap[i] > 0.0;
     }
@@ -197,71 +260,77 @@ pub fn solve_contact_forces_predicted<const N: usize>(
         for i in 0..k {
             f[i] = if active[i] { start[i].force } else { 0.0 };
         }
-        predict(overlap, flexibility, start, &active, k, &mut f)?;
+        predict(overlap, flexibility, start, active, k, f)?;
     }
-    let delta_scale = overlap[..k].iter().fold(0.0f64, |m, d| m.max(d.abs()));
-    if delta_scale == 0.0 {
-        solved[..k].fill(ContactLawPoint::default());
-        return Ok(());
+    Ok(())
+}
+
+/// The active contact with the most negative (or zero) loaded force, if any.
+#[inline]
+fn most_negative_loaded<const N: usize>(
+    active: &[bool; N],
+    k: usize,
+    f: &[f64; N],
+) -> Option<usize> {
+    let mut worst: Option<(usize, f64)> = None;
+    for i in 0..k {
+        if active[i] && f[i] <= 0.0 && worst.is_none_or(|(_, w)| f[i] < w) {
+            worst = Some((i, f[i]));
+        }
     }
-    let mut law = [(0.0, 0.0); N];
-    let problem = Problem {
+    worst.map(|(i, _)| i)
+}
+
+/// The most penetrating unloaded contact, gap_i = Σ_j α_ij F_j − δ_i below −(relative
+/// tolerance × `delta_scale`), if any.
+#[inline]
+fn most_penetrating_unloaded<const N: usize>(
+    problem: &Problem<N>,
+    active: &[bool; N],
+    k: usize,
+    f: &[f64; N],
+    delta_scale: f64,
+) -> Option<usize> {
+    let Problem {
         overlap,
         flexibility,
-        laws,
         settings,
-    };
-    // Each active-set change either removes a contact with negative force or adds the most
-    // penetrating one; for a monotone problem this terminates in a few rounds.
-    for _round in 0..(4 * N) {
-        newton_on_active_set(&problem, &active, k, &mut f, &mut law)?;
-        // Most negative loaded force.
-        let mut worst: Option<(usize, f64)> = None;
-        for i in 0..k {
-            if active[i] && f[i] <= 0.0 && worst.is_none_or(|(_, w)| f[i] < w) {
-                worst = Some((i, f[i]));
-            }
-        }
-        if let Some((i, _)) = worst {
-            active[i] = false;
-            f[i] = 0.0;
-            continue;
-        }
-        // Most penetrating unloaded contact: gap_i = Σ_j α_ij F_j − δ_i < 0.
-        let mut worst: Option<(usize, f64)> = None;
-        for i in 0..k {
-            if !active[i] {
-                let gap: f64 = (0..k).map(|j| flexibility[i][j] * f[j]).sum::<f64>() - overlap[i];
-                if gap < -settings.relative_tolerance * delta_scale
-                    && worst.is_none_or(|(_, w)| gap < w)
-                {
-                    worst = Some((i, gap));
-                }
-            }
-        }
-        match worst {
-            Some((i, _)) => active[i] = true,
-            None => {
-                for i in 0..k {
-                    solved[i] = if active[i] && f[i] > 0.0 {
-                        ContactLawPoint {
-                            force: f[i],
-                            compression: law[i].0,
-                            slope: law[i].1,
-                        }
-                    } else {
-                        ContactLawPoint::default()
-                    };
-                }
-                return Ok(());
+        ..
+    } = *problem;
+    let mut worst: Option<(usize, f64)> = None;
+    for i in 0..k {
+        if !active[i] {
+            let gap: f64 = (0..k).map(|j| flexibility[i][j] * f[j]).sum::<f64>() - overlap[i];
+            if gap < -settings.relative_tolerance * delta_scale
+                && worst.is_none_or(|(_, w)| gap < w)
+            {
+                worst = Some((i, gap));
             }
         }
     }
-    Err(Error::NoConvergence {
-        what: "active set of the contact-force solve (eqs 30–31)",
-        iterations: 4 * N,
-        residual: f64::NAN,
-    })
+    worst.map(|(i, _)| i)
+}
+
+/// The solution: each loaded contact's force with its law point, zero elsewhere.
+#[inline]
+fn write_solved<const N: usize>(
+    active: &[bool; N],
+    k: usize,
+    f: &[f64; N],
+    law: &[(f64, f64); N],
+    solved: &mut [ContactLawPoint],
+) {
+    for i in 0..k {
+        solved[i] = if active[i] && f[i] > 0.0 {
+            ContactLawPoint {
+                force: f[i],
+                compression: law[i].0,
+                slope: law[i].1,
+            }
+        } else {
+            ContactLawPoint::default()
+        };
+    }
 }
 
 /// The predicted start of [`solve_contact_forces_predicted`]: `f` (the old forces on the active
@@ -328,30 +397,92 @@ fn newton_on_active_set<const N: usize>(
     f: &mut [f64; N],
     law: &mut [(f64, f64); N],
 ) -> Result<()> {
-    let Problem {
-        overlap,
-        flexibility,
-        laws,
-        settings,
-    } = *problem;
-    let mut idx = [0usize; N];
-    let mut n = 0;
-    for i in 0..k {
-        law[i] = (0.0, 0.0);
-        if active[i] {
-            idx[n] = i;
-            n += 1;
-        } else {
-            f[i] = 0.0;
-        }
-    }
-    if n == 0 {
+    let Some(set) = ActiveSet::gather(problem, active, k, f, law) else {
         return Ok(());
-    }
+    };
+    let (n, idx) = (set.n, &set.idx);
     let mut m = [[0.0; N]; N];
     // Start from the linear solve with the Hertz term replaced by its secant at the force the
     // contact would carry alone, unless a previous round left positive forces.
     if (0..n).all(|a| f[idx[a]] <= 0.0) {
+        set.secant_start(&mut m, f)?;
+    }
+    let tolerance = set.tolerance();
+    let mut r = Residual::zero();
+    let mut norm = set.residual(f, &mut r);
+    if norm <= tolerance {
+        set.finish(&r, None, law);
+        return Ok(());
+    }
+    for _ in 0..problem.settings.max_newton_iterations {
+        let mut step = [0.0; N];
+        set.newton_step(&r, &mut m, &mut step)?;
+        if set.step_ends_unchecked(f, &r, &step, tolerance) {
+            for a in 0..n {
+                f[idx[a]] += step[a];
+            }
+            set.finish(&r, Some(&step), law);
+            return Ok(());
+        }
+        norm = set.backtrack(f, &step, norm, &mut r);
+        if !norm.is_finite() {
+            break;
+        }
+        if norm <= tolerance {
+            set.finish(&r, None, law);
+            return Ok(());
+        }
+    }
+    Err(Error::NoConvergence {
+        what: "Newton iteration of the contact-force solve (eq 30)",
+        iterations: problem.settings.max_newton_iterations,
+        residual: norm,
+    })
+}
+
+/// The active set of one [`newton_on_active_set`]: its n contacts' indices into the problem.
+struct ActiveSet<'a, const N: usize> {
+    problem: &'a Problem<'a, N>,
+    idx: [usize; N],
+    n: usize,
+}
+
+impl<'a, const N: usize> ActiveSet<'a, N> {
+    /// The active contacts among the first k, with `law` cleared and `f` zeroed off the set;
+    /// none where the set is empty.
+    #[inline]
+    fn gather(
+        problem: &'a Problem<'a, N>,
+        active: &[bool; N],
+        k: usize,
+        f: &mut [f64; N],
+        law: &mut [(f64, f64); N],
+    ) -> Option<Self> {
+        let mut idx = [0usize; N];
+        let mut n = 0;
+        for i in 0..k {
+            law[i] = (0.0, 0.0);
+            if active[i] {
+                idx[n] = i;
+                n += 1;
+            } else {
+                f[i] = 0.0;
+            }
+        }
+        (n != 0).then_some(Self { problem, idx, n })
+    }
+
+    /// The secant start: the linear solve of α F + (u_c(F)/F) F = δ with each secant taken at
+    /// the force the contact would carry alone (at least 1e-3 N), into `f`.
+    #[inline]
+    fn secant_start(&self, m: &mut [[f64; N]; N], f: &mut [f64; N]) -> Result<()> {
+        let Problem {
+            overlap,
+            flexibility,
+            laws,
+            ..
+        } = *self.problem;
+        let (n, idx) = (self.n, &self.idx);
         let mut rhs = [0.0; N];
         for a in 0..n {
             let i = idx[a];
@@ -364,13 +495,31 @@ fn newton_on_active_set<const N: usize>(
             m[a][a] += secant;
             rhs[a] = overlap[i];
         }
-        solve_linear(&mut m, &mut rhs, n)?;
+        solve_linear(m, &mut rhs, n)?;
         for a in 0..n {
             f[idx[a]] = rhs[a];
         }
+        Ok(())
     }
-    // The residual G and u_c, u_c′, u_c″ at f; returns max |G|.
-    let residual = |f: &[f64; N], r: &mut Residual<N>| {
+
+    /// The tolerance on |G|: the relative tolerance of the largest active overlap.
+    #[inline]
+    fn tolerance(&self) -> f64 {
+        let (n, idx, overlap) = (self.n, &self.idx, self.problem.overlap);
+        self.problem.settings.relative_tolerance
+            * (0..n).fold(0.0f64, |m, a| m.max(overlap[idx[a]].abs()))
+    }
+
+    /// The residual G and u_c, u_c′, u_c″ at f; returns max |G|.
+    #[inline]
+    fn residual(&self, f: &[f64; N], r: &mut Residual<N>) -> f64 {
+        let Problem {
+            overlap,
+            flexibility,
+            laws,
+            ..
+        } = *self.problem;
+        let (n, idx) = (self.n, &self.idx);
         let mut norm = 0.0f64;
         for a in 0..n {
             let i = idx[a];
@@ -381,10 +530,13 @@ fn newton_on_active_set<const N: usize>(
             norm = norm.max(r.g[a].abs());
         }
         norm
-    };
-    // The law points at the end: at the last residual's forces, or a step past them (to second
-    // order, the step's own residual estimate).
-    let finish = |r: &Residual<N>, step: Option<&[f64; N]>, law: &mut [(f64, f64); N]| {
+    }
+
+    /// The law points at the end: at the last residual's forces, or a step past them (to second
+    /// order, the step's own residual estimate).
+    #[inline]
+    fn finish(&self, r: &Residual<N>, step: Option<&[f64; N]>, law: &mut [(f64, f64); N]) {
+        let (n, idx) = (self.n, &self.idx);
         for a in 0..n {
             let d = step.map_or(0.0, |s| s[a]);
             law[idx[a]] = (
@@ -392,17 +544,17 @@ fn newton_on_active_set<const N: usize>(
                 r.du[a] + r.d2u[a] * d,
             );
         }
-    };
-    let tolerance =
-        settings.relative_tolerance * (0..n).fold(0.0f64, |m, a| m.max(overlap[idx[a]].abs()));
-    let mut r = Residual::zero();
-    let mut norm = residual(f, &mut r);
-    if norm <= tolerance {
-        finish(&r, None, law);
-        return Ok(());
     }
-    for _ in 0..settings.max_newton_iterations {
-        let mut step = [0.0; N];
+
+    /// The Newton step J⁻¹(−G), J = α_AA + diag(u_c′), at the residual `r`, into `step`.
+    #[inline]
+    fn newton_step(
+        &self,
+        r: &Residual<N>,
+        m: &mut [[f64; N]; N],
+        step: &mut [f64; N],
+    ) -> Result<()> {
+        let (n, idx, flexibility) = (self.n, &self.idx, self.problem.flexibility);
         for a in 0..n {
             for b in 0..n {
                 m[a][b] = flexibility[idx[a]][idx[b]];
@@ -410,21 +562,36 @@ fn newton_on_active_set<const N: usize>(
             m[a][a] += r.du[a];
             step[a] = -r.g[a];
         }
-        solve_linear(&mut m, &mut step, n)?;
+        solve_linear(m, step, n)
+    }
+
+    /// Whether `step` from `f` ends the iteration unchecked: every step small
+    /// ([`UNCHECKED_STEP_LIMIT`]) and the residual it leaves (see [`newton_on_active_set`])
+    /// within half the tolerance.
+    #[inline]
+    fn step_ends_unchecked(
+        &self,
+        f: &[f64; N],
+        r: &Residual<N>,
+        step: &[f64; N],
+        tolerance: f64,
+    ) -> bool {
+        let (n, idx) = (self.n, &self.idx);
         // The residual the step leaves (doc above), where every step is small.
         let left = (0..n).try_fold(0.0f64, |worst, a| {
             let (fa, da) = (f[idx[a]], step[a]);
             (fa > 0.0 && da.abs() <= UNCHECKED_STEP_LIMIT * fa)
                 .then(|| worst.max(0.5 * r.d2u[a].abs() * da * da))
         });
-        if left.is_some_and(|left| left <= 0.5 * tolerance) {
-            for a in 0..n {
-                f[idx[a]] += step[a];
-            }
-            finish(&r, Some(&step), law);
-            return Ok(());
-        }
-        // Backtracking on the max-norm of the residual.
+        left.is_some_and(|left| left <= 0.5 * tolerance)
+    }
+
+    /// Backtracking on the max-norm of the residual: `f` moves along `step`, halved until the
+    /// residual falls below `norm` (or the step below 1e-4 of it); `r` and the returned norm
+    /// are the residual there.
+    #[inline]
+    fn backtrack(&self, f: &mut [f64; N], step: &[f64; N], norm: f64, r: &mut Residual<N>) -> f64 {
+        let (n, idx) = (self.n, &self.idx);
         let mut lambda = 1.0;
         let mut trial = *f;
         let mut rt = Residual::zero();
@@ -433,28 +600,16 @@ fn newton_on_active_set<const N: usize>(
             for a in 0..n {
                 trial[idx[a]] = f[idx[a]] + lambda * step[a];
             }
-            nt = residual(&trial, &mut rt);
+            nt = self.residual(&trial, &mut rt);
             if nt < norm || lambda < 1e-4 {
                 break;
             }
             lambda *= 0.5;
         }
         *f = trial;
-        r = rt;
-        norm = nt;
-        if !norm.is_finite() {
-            break;
-        }
-        if norm <= tolerance {
-            finish(&r, None, law);
-            return Ok(());
-        }
+        *r = rt;
+        nt
     }
-    Err(Error::NoConvergence {
-        what: "Newton iteration of the contact-force solve (eq 30)",
-        iterations: settings.max_newton_iterations,
-        residual: norm,
-    })
 }
 
 /// The data of one solve of eqs 30–31 (see [`solve_contact_forces`]).
