@@ -9,10 +9,11 @@
 use super::error::FeError;
 use super::fe::Mesh;
 use crate::Result;
+use spade::handles::{FixedFaceHandle, FixedVertexHandle, InnerTag};
 use spade::{
     AngleLimit, ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation,
 };
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// The most vertices quality refinement may add to one region (about 2 GB of T6 model).
 pub const MAX_ADDED_VERTICES: usize = 2_000_000;
@@ -50,7 +51,23 @@ pub fn mesh_region(
     max_area: f64,
     min_angle_deg: f64,
 ) -> Result<Vec<PolygonMesh>> {
-    let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
+    let mut cdt = Cdt::new();
+    let all_handles = insert_loops(&mut cdt, loops)?;
+    constrain_loops(&mut cdt, &all_handles)?;
+    let excluded = refine(&mut cdt, max_area, min_angle_deg)?;
+    let (mesh, mid) = quadratic_mesh(&cdt, &excluded)?;
+    loop_meshes(&all_handles, &mid, mesh)
+}
+
+/// The triangulation [`mesh_region`] refines.
+type Cdt = ConstrainedDelaunayTriangulation<Point2<f64>>;
+
+/// Mid-side node of each mesh edge (its end nodes, smaller first).
+type MidNodes = HashMap<(usize, usize), usize>;
+
+/// Every loop's vertices inserted into `cdt`, with their handles (loop by loop); an error for
+/// a loop of fewer than three vertices or a non-finite vertex.
+fn insert_loops(cdt: &mut Cdt, loops: &[&[[f64; 2]]]) -> Result<Vec<Vec<FixedVertexHandle>>> {
     let mut all_handles = Vec::with_capacity(loops.len());
     for polygon in loops {
         if polygon.len() < 3 {
@@ -80,7 +97,13 @@ pub fn mesh_region(
         }
         all_handles.push(handles);
     }
-    for handles in &all_handles {
+    Ok(all_handles)
+}
+
+/// Each loop's segments added as constraint edges; an error for coincident vertices or
+/// segments that cross.
+fn constrain_loops(cdt: &mut Cdt, all_handles: &[Vec<FixedVertexHandle>]) -> Result<()> {
+    for handles in all_handles {
         for i in 0..handles.len() {
             let (a, b) = (handles[i], handles[(i + 1) % handles.len()]);
             if a == b {
@@ -96,6 +119,17 @@ pub fn mesh_region(
             cdt.add_constraint(a, b);
         }
     }
+    Ok(())
+}
+
+/// Quality refinement to triangles of area ≤ `max_area` and smallest angle ≥ `min_angle_deg`
+/// (constraint edges kept, at most [`MAX_ADDED_VERTICES`] added); returns the faces outside
+/// the region.
+fn refine(
+    cdt: &mut Cdt,
+    max_area: f64,
+    min_angle_deg: f64,
+) -> Result<HashSet<FixedFaceHandle<InnerTag>>> {
     let result = cdt.refine(
         RefinementParameters::<f64>::new()
             .exclude_outer_faces(true)
@@ -110,13 +144,21 @@ pub fn mesh_region(
         }
         .into());
     }
-    let excluded: std::collections::HashSet<_> = result.excluded_faces.iter().copied().collect();
+    Ok(result.excluded_faces.iter().copied().collect())
+}
+
+/// The T6 mesh of the region's triangles (those not `excluded`), each counter-clockwise, with
+/// a mid-side node on each edge; an error where no triangle is left.
+fn quadratic_mesh(
+    cdt: &Cdt,
+    excluded: &HashSet<FixedFaceHandle<InnerTag>>,
+) -> Result<(Mesh, MidNodes)> {
     let mut nodes: Vec<[f64; 2]> = vec![[0.0; 2]; cdt.num_vertices()];
     for v in cdt.vertices() {
         let p = v.position();
         nodes[v.fix().index()] = [p.x, p.y];
     }
-    let mut mid: HashMap<(usize, usize), usize> = HashMap::new();
+    let mut mid: MidNodes = HashMap::new();
     let mut elements = Vec::new();
     for f in cdt.inner_faces() {
         if excluded.contains(&f.fix()) {
@@ -146,9 +188,18 @@ pub fn mesh_region(
     if elements.is_empty() {
         return Err(FeError::NoElements.into());
     }
-    let mesh = Mesh { nodes, elements };
+    Ok((Mesh { nodes, elements }, mid))
+}
+
+/// One [`PolygonMesh`] per loop with its boundary nodes and mid-side nodes, `mesh` in the
+/// first; an error where a loop segment is not a mesh edge.
+fn loop_meshes(
+    all_handles: &[Vec<FixedVertexHandle>],
+    mid: &MidNodes,
+    mesh: Mesh,
+) -> Result<Vec<PolygonMesh>> {
     let mut out = Vec::with_capacity(all_handles.len());
-    for handles in &all_handles {
+    for handles in all_handles {
         let boundary_nodes: Vec<usize> = handles.iter().map(|h| h.index()).collect();
         let mut boundary_mid_nodes = Vec::with_capacity(boundary_nodes.len());
         for i in 0..boundary_nodes.len() {

@@ -24,7 +24,7 @@
 
 use super::error::FeError;
 use super::fe::{FeModel, MeshPoint};
-use super::mesh::mesh_region;
+use super::mesh::{mesh_region, PolygonMesh};
 use super::settings::ComplianceSettings;
 use crate::geometry::{rotate, ToothProfile};
 use crate::params::MaterialParams;
@@ -316,9 +316,6 @@ pub fn gear_boundary(
     shaft_radius: f64,
 ) -> Result<GearBoundary> {
     let gear = profile.gear();
-    let z = gear.teeth;
-    let pitch = 2.0 * PI / f64::from(z);
-    let half_space = pitch / 2.0;
     let r_root = gear.root_radius;
     if !(shaft_radius > 0.0 && shaft_radius < 0.9 * r_root) {
         return Err(Error::out_of_range(
@@ -327,123 +324,206 @@ pub fn gear_boundary(
             format!("0 < r_shaft < 0.9 · root radius = {:e} m", 0.9 * r_root),
         ));
     }
-    let g = gear.base_radius;
-    let limits = profile.flank_limits();
-    let rounding = profile.tip_rounding_angle();
-    let theta_max = profile.fillet_parameter_range();
-    let tip_end_angle = polar(profile.rounding_point(rounding).0);
-    let root_start_angle = polar(profile.fillet_point(0.0));
-    let r_tip = gear.tip_radius;
-    let (fine, coarse) = (settings.flank_segment, settings.surface_segment);
+    let half = HalfTooth::new(profile, grid, settings);
+    let (polygon, load_vertices) = half.outline();
+    Ok(GearBoundary {
+        outline: polygon,
+        load_vertices,
+        shaft: shaft_circle(shaft_radius, settings.surface_segment),
+    })
+}
 
-    // The upper (working) half of one tooth, tooth frame, from the tip centre to the space
-    // middle: tip land, rounding, involute, fillet, root land. `loaded` puts the grid in.
-    let upper_half =
-        |loaded: bool, coarse: f64, out: &mut Vec<[f64; 2]>, loads: &mut Vec<usize>| {
-            out.push([r_tip, 0.0]);
-            sample(
-                &|t| {
-                    [
-                        r_tip * (t * tip_end_angle).cos(),
-                        r_tip * (t * tip_end_angle).sin(),
-                    ]
-                },
-                coarse.min(0.3 * r_tip * tip_end_angle.max(1e-9)),
-                out,
-            );
-            if loaded {
-                // Grid positions from the top down, each interval subdivided to `fine`.
-                let m = grid.len();
-                loads.resize(m, 0);
-                loads[m - 1] = out.len() - 1;
-                for i in (0..m - 1).rev() {
-                    let (s0, s1) = (grid.position(i + 1), grid.position(i));
-                    let k = (((s0 - s1) / fine).ceil() as usize).max(1);
-                    for j in 1..=k {
-                        let s = s0 + (s1 - s0) * j as f64 / k as f64;
-                        out.push(profile.flank_point_tooth_frame(s).position);
-                    }
-                    loads[i] = out.len() - 1;
-                }
-                // Below the lowest grid point down to the form point.
-                let s_lo = grid.position(0);
-                if s_lo > limits.form {
-                    let (ra, rb) = ((2.0 * g * s_lo).sqrt(), limits.form_roll_length);
-                    sample(&|t| profile.involute_point(ra + t * (rb - ra)).0, fine, out);
-                }
-            } else {
-                sample(
-                    &|t| profile.rounding_point(rounding * (1.0 - t)).0,
-                    coarse.min(gear.tip_rounding_radius * rounding / 4.0),
-                    out,
-                );
-                let (ra, rb) = (limits.involute_end_roll_length, limits.form_roll_length);
-                sample(
-                    &|t| profile.involute_point(ra + t * (rb - ra)).0,
-                    coarse,
-                    out,
-                );
-            }
-            sample(
-                &|t| profile.fillet_point(theta_max * (1.0 - t)),
-                coarse.min(fine * 3.0 * coarse / settings.surface_segment),
-                out,
-            );
-            sample(
-                &|t| {
-                    let a = root_start_angle + t * (half_space - root_start_angle);
-                    [r_root * a.cos(), r_root * a.sin()]
-                },
-                coarse,
-                out,
-            );
-        };
+/// The upper (working) half of one tooth of [`gear_boundary`], tooth frame, from the tip centre
+/// to the space middle: tip land, rounding, involute, fillet, root land; with the angles and
+/// radii its pieces are sampled between.
+struct HalfTooth<'a> {
+    profile: &'a ToothProfile,
+    grid: &'a FlankGrid,
+    settings: &'a ComplianceSettings,
+    z: u32,
+    pitch: f64,
+    half_space: f64,
+    r_root: f64,
+    g: f64,
+    limits: crate::geometry::profile::FlankLimits,
+    rounding: f64,
+    theta_max: f64,
+    tip_end_angle: f64,
+    root_start_angle: f64,
+    r_tip: f64,
+    fine: f64,
+    coarse: f64,
+}
 
-    let mut polygon: Vec<[f64; 2]> = Vec::new();
-    let mut load_vertices = Vec::new();
-    // Start at the space middle before tooth 0, then tooth 0, 1, …, z − 1 counter-clockwise.
-    polygon.push([r_root * half_space.cos(), -r_root * half_space.sin()]);
-    for k in 0..z {
-        let turn = f64::from(k) * pitch;
-        let mut upper = Vec::new();
-        let mut loads = Vec::new();
-        // Teeth beyond the stored neighbours (±2) only carry the body: coarser outline.
-        let distance = k.min(z - k);
-        let seg = if distance <= 3 {
-            coarse
-        } else {
-            coarse * settings.far_teeth_coarsening
-        };
-        upper_half(k == 0, seg, &mut upper, &mut loads);
-        let mut lower = Vec::new();
-        upper_half(false, seg, &mut lower, &mut Vec::new());
-        // Lower half: mirror, from the space middle (excluded: already in the polygon) up to the tip.
-        for p in lower.iter().rev().skip(1) {
-            polygon.push(rotate([p[0], -p[1]], turn));
-        }
-        let base = polygon.len();
-        // Upper half from the tip centre (skip: it is the lower half's last point).
-        for p in upper.iter().skip(1) {
-            polygon.push(rotate(*p, turn));
-        }
-        if k == 0 {
-            load_vertices = loads.iter().map(|&i| base + i - 1).collect();
+impl<'a> HalfTooth<'a> {
+    fn new(
+        profile: &'a ToothProfile,
+        grid: &'a FlankGrid,
+        settings: &'a ComplianceSettings,
+    ) -> Self {
+        let gear = profile.gear();
+        let z = gear.teeth;
+        let pitch = 2.0 * PI / f64::from(z);
+        let half_space = pitch / 2.0;
+        let r_root = gear.root_radius;
+        let g = gear.base_radius;
+        let limits = profile.flank_limits();
+        let rounding = profile.tip_rounding_angle();
+        let theta_max = profile.fillet_parameter_range();
+        let tip_end_angle = polar(profile.rounding_point(rounding).0);
+        let root_start_angle = polar(profile.fillet_point(0.0));
+        let r_tip = gear.tip_radius;
+        let (fine, coarse) = (settings.flank_segment, settings.surface_segment);
+        Self {
+            profile,
+            grid,
+            settings,
+            z,
+            pitch,
+            half_space,
+            r_root,
+            g,
+            limits,
+            rounding,
+            theta_max,
+            tip_end_angle,
+            root_start_angle,
+            r_tip,
+            fine,
+            coarse,
         }
     }
-    // The last tooth ends on the first point.
-    polygon.pop();
+
+    /// The outline of all z teeth and the outline index of each load position.
+    fn outline(&self) -> (Vec<[f64; 2]>, Vec<usize>) {
+        let (z, pitch, half_space, r_root) = (self.z, self.pitch, self.half_space, self.r_root);
+        let (coarse, settings) = (self.coarse, self.settings);
+        let mut polygon: Vec<[f64; 2]> = Vec::new();
+        let mut load_vertices = Vec::new();
+        // Start at the space middle before tooth 0, then tooth 0, 1, …, z − 1 counter-clockwise.
+        polygon.push([r_root * half_space.cos(), -r_root * half_space.sin()]);
+        for k in 0..z {
+            let turn = f64::from(k) * pitch;
+            let mut upper = Vec::new();
+            let mut loads = Vec::new();
+            // Teeth beyond the stored neighbours (±2) only carry the body: coarser outline.
+            let distance = k.min(z - k);
+            let seg = if distance <= 3 {
+                coarse
+            } else {
+                coarse * settings.far_teeth_coarsening
+            };
+            self.sample(k == 0, seg, &mut upper, &mut loads);
+            let mut lower = Vec::new();
+            self.sample(false, seg, &mut lower, &mut Vec::new());
+            // Lower half: mirror, from the space middle (excluded: already in the polygon) up to the tip.
+            for p in lower.iter().rev().skip(1) {
+                polygon.push(rotate([p[0], -p[1]], turn));
+            }
+            let base = polygon.len();
+            // Upper half from the tip centre (skip: it is the lower half's last point).
+            for p in upper.iter().skip(1) {
+                polygon.push(rotate(*p, turn));
+            }
+            if k == 0 {
+                load_vertices = loads.iter().map(|&i| base + i - 1).collect();
+            }
+        }
+        // The last tooth ends on the first point.
+        polygon.pop();
+        (polygon, load_vertices)
+    }
+
+    /// The half tooth sampled with chords ≤ `coarse` into `out`; `loaded` puts the grid in
+    /// (its vertices' indices into `loads`).
+    fn sample(&self, loaded: bool, coarse: f64, out: &mut Vec<[f64; 2]>, loads: &mut Vec<usize>) {
+        let (profile, settings) = (self.profile, self.settings);
+        let (r_tip, tip_end_angle, r_root) = (self.r_tip, self.tip_end_angle, self.r_root);
+        let (fine, theta_max) = (self.fine, self.theta_max);
+        let (root_start_angle, half_space) = (self.root_start_angle, self.half_space);
+        out.push([r_tip, 0.0]);
+        sample(
+            &|t| {
+                [
+                    r_tip * (t * tip_end_angle).cos(),
+                    r_tip * (t * tip_end_angle).sin(),
+                ]
+            },
+            coarse.min(0.3 * r_tip * tip_end_angle.max(1e-9)),
+            out,
+        );
+        if loaded {
+            self.loaded_flank(out, loads);
+        } else {
+            self.unloaded_flank(coarse, out);
+        }
+        sample(
+            &|t| profile.fillet_point(theta_max * (1.0 - t)),
+            coarse.min(fine * 3.0 * coarse / settings.surface_segment),
+            out,
+        );
+        sample(
+            &|t| {
+                let a = root_start_angle + t * (half_space - root_start_angle);
+                [r_root * a.cos(), r_root * a.sin()]
+            },
+            coarse,
+            out,
+        );
+    }
+
+    /// The loaded flank: grid positions from the top down, each interval subdivided to `fine`,
+    /// then the involute below the lowest grid point down to the form point.
+    fn loaded_flank(&self, out: &mut Vec<[f64; 2]>, loads: &mut Vec<usize>) {
+        let (profile, grid, limits) = (self.profile, self.grid, &self.limits);
+        let (g, fine) = (self.g, self.fine);
+        // Grid positions from the top down, each interval subdivided to `fine`.
+        let m = grid.len();
+        loads.resize(m, 0);
+        loads[m - 1] = out.len() - 1;
+        for i in (0..m - 1).rev() {
+            let (s0, s1) = (grid.position(i + 1), grid.position(i));
+            let k = (((s0 - s1) / fine).ceil() as usize).max(1);
+            for j in 1..=k {
+                let s = s0 + (s1 - s0) * j as f64 / k as f64;
+                out.push(profile.flank_point_tooth_frame(s).position);
+            }
+            loads[i] = out.len() - 1;
+        }
+        // Below the lowest grid point down to the form point.
+        let s_lo = grid.position(0);
+        if s_lo > limits.form {
+            let (ra, rb) = ((2.0 * g * s_lo).sqrt(), limits.form_roll_length);
+            sample(&|t| profile.involute_point(ra + t * (rb - ra)).0, fine, out);
+        }
+    }
+
+    /// An unloaded flank: the tip rounding and the involute, with chords ≤ `coarse`.
+    fn unloaded_flank(&self, coarse: f64, out: &mut Vec<[f64; 2]>) {
+        let (profile, limits, rounding) = (self.profile, &self.limits, self.rounding);
+        sample(
+            &|t| profile.rounding_point(rounding * (1.0 - t)).0,
+            coarse.min(profile.gear().tip_rounding_radius * rounding / 4.0),
+            out,
+        );
+        let (ra, rb) = (limits.involute_end_roll_length, limits.form_roll_length);
+        sample(
+            &|t| profile.involute_point(ra + t * (rb - ra)).0,
+            coarse,
+            out,
+        );
+    }
+}
+
+/// The shaft circle of radius `shaft_radius`, with chords of about 2 × `coarse` (at least 24).
+fn shaft_circle(shaft_radius: f64, coarse: f64) -> Vec<[f64; 2]> {
     let n_shaft = ((2.0 * PI * shaft_radius / (2.0 * coarse)).ceil() as usize).max(24);
-    let shaft = (0..n_shaft)
+    (0..n_shaft)
         .map(|i| {
             let a = 2.0 * PI * i as f64 / n_shaft as f64;
             [shaft_radius * a.cos(), shaft_radius * a.sin()]
         })
-        .collect();
-    Ok(GearBoundary {
-        outline: polygon,
-        load_vertices,
-        shaft,
-    })
+        .collect()
 }
 
 /// The flank grid of a gear from the settings.
@@ -531,15 +611,7 @@ pub fn build_table(
     settings.validate()?;
     let grid = flank_grid(profile, settings)?;
     let boundary = gear_boundary(profile, &grid, settings, shaft_radius)?;
-    let mut loops = mesh_region(
-        &[&boundary.outline, &boundary.shaft],
-        settings.max_element_area,
-        settings.min_angle_deg,
-    )?;
-    let (outer, shaft) = match (loops.len(), loops.pop()) {
-        (2, Some(shaft)) => (loops.remove(0), shaft),
-        (found, _) => return Err(FeError::LostBoundaryLoop { expected: 2, found }.into()),
-    };
+    let (outer, shaft) = mesh_gear(&boundary, settings)?;
     let mut clamped = shaft.boundary_nodes.clone();
     clamped.extend(&shaft.boundary_mid_nodes);
     let load_nodes: Vec<usize> = boundary
@@ -548,56 +620,9 @@ pub fn build_table(
         .map(|&i| outer.boundary_nodes[i])
         .collect();
     let model = FeModel::new(outer.mesh, material, face_width, &clamped)?;
-    let n = grid.len();
     let positions = grid.positions();
-    let pitch = 2.0 * PI / f64::from(profile.gear().teeth);
-    // Load cases: unit force along the inward normal at each grid position of tooth 0.
-    let mut u = model.zero_loads(n);
-    for (i, &s) in positions.iter().enumerate() {
-        let fp = profile.flank_point_tooth_frame(s);
-        model.add_nodal_force(&mut u, i, load_nodes[i], [-fp.normal[0], -fp.normal[1]]);
-    }
-    model.solve_in_place(&mut u);
-    if let Some(load_case) =
-        (0..n).find(|&c| (0..model.free_dofs()).any(|r| !u[(r, c)].is_finite()))
-    {
-        return Err(FeError::NonFiniteDisplacement {
-            load_case,
-            s_m: positions[load_case],
-        }
-        .into());
-    }
-    let mut eval_points = Vec::with_capacity(5);
-    let mut values: Vec<Vec<f64>> = Vec::with_capacity(5);
-    for delta in -2..=2i32 {
-        let turn = f64::from(delta) * pitch;
-        let mut pts = Vec::with_capacity(n);
-        let mut normals = Vec::with_capacity(n);
-        for &s in &positions {
-            let fp = profile.flank_point_tooth_frame(s);
-            let p = [
-                fp.position[0] - settings.depth * fp.normal[0],
-                fp.position[1] - settings.depth * fp.normal[1],
-            ];
-            let p = rotate(p, turn);
-            let mp = model.mesh.locate(p).ok_or(FeError::OutsideMesh {
-                delta,
-                s_m: s,
-                depth_m: settings.depth,
-            })?;
-            pts.push(mp);
-            normals.push(rotate(fp.normal, turn));
-        }
-        let mut v = vec![0.0; n * n];
-        for i in 0..n {
-            for j in 0..n {
-                let d = model.displacement_at(&u, i, &pts[j]);
-                v[i * n + j] = -(d[0] * normals[j][0] + d[1] * normals[j][1]);
-            }
-        }
-        eval_points.push(pts);
-        values.push(v);
-    }
+    let u = unit_load_displacements(&model, profile, &positions, &load_nodes)?;
+    let (eval_points, values) = evaluation_rows(&model, profile, &positions, &u, settings)?;
     let mut it = values.into_iter();
     let (m2, m1, l0, p1, p2) = match (it.next(), it.next(), it.next(), it.next(), it.next()) {
         (Some(a), Some(b), Some(c), Some(d), Some(e)) => (a, b, c, d, e),
@@ -624,4 +649,95 @@ pub fn build_table(
         eval_points,
         load_nodes,
     })
+}
+
+/// The meshed body of the gear and its shaft hole (the two loops of the boundary).
+fn mesh_gear(
+    boundary: &GearBoundary,
+    settings: &ComplianceSettings,
+) -> Result<(PolygonMesh, PolygonMesh)> {
+    let mut loops = mesh_region(
+        &[&boundary.outline, &boundary.shaft],
+        settings.max_element_area,
+        settings.min_angle_deg,
+    )?;
+    match (loops.len(), loops.pop()) {
+        (2, Some(shaft)) => Ok((loops.remove(0), shaft)),
+        (found, _) => Err(FeError::LostBoundaryLoop { expected: 2, found }.into()),
+    }
+}
+
+/// Load cases: unit force along the inward normal at each grid position of tooth 0 (at
+/// `positions`, on `load_nodes`), solved; an error where a displacement is not finite.
+fn unit_load_displacements(
+    model: &FeModel,
+    profile: &ToothProfile,
+    positions: &[f64],
+    load_nodes: &[usize],
+) -> Result<faer::Mat<f64>> {
+    let n = positions.len();
+    // Load cases: unit force along the inward normal at each grid position of tooth 0.
+    let mut u = model.zero_loads(n);
+    for (i, &s) in positions.iter().enumerate() {
+        let fp = profile.flank_point_tooth_frame(s);
+        model.add_nodal_force(&mut u, i, load_nodes[i], [-fp.normal[0], -fp.normal[1]]);
+    }
+    model.solve_in_place(&mut u);
+    if let Some(load_case) =
+        (0..n).find(|&c| (0..model.free_dofs()).any(|r| !u[(r, c)].is_finite()))
+    {
+        return Err(FeError::NonFiniteDisplacement {
+            load_case,
+            s_m: positions[load_case],
+        }
+        .into());
+    }
+    Ok(u)
+}
+
+/// The rows of the table for teeth Δ = −2..=2: the evaluation points at `settings.depth` below
+/// each grid position of tooth Δ and, row-major (load i, point j), the normal displacement
+/// −u_i(p_j)·n_j of each load case `u` there.
+#[allow(clippy::type_complexity)]
+fn evaluation_rows(
+    model: &FeModel,
+    profile: &ToothProfile,
+    positions: &[f64],
+    u: &faer::Mat<f64>,
+    settings: &ComplianceSettings,
+) -> Result<(Vec<Vec<MeshPoint>>, Vec<Vec<f64>>)> {
+    let n = positions.len();
+    let pitch = 2.0 * PI / f64::from(profile.gear().teeth);
+    let mut eval_points = Vec::with_capacity(5);
+    let mut values: Vec<Vec<f64>> = Vec::with_capacity(5);
+    for delta in -2..=2i32 {
+        let turn = f64::from(delta) * pitch;
+        let mut pts = Vec::with_capacity(n);
+        let mut normals = Vec::with_capacity(n);
+        for &s in positions {
+            let fp = profile.flank_point_tooth_frame(s);
+            let p = [
+                fp.position[0] - settings.depth * fp.normal[0],
+                fp.position[1] - settings.depth * fp.normal[1],
+            ];
+            let p = rotate(p, turn);
+            let mp = model.mesh.locate(p).ok_or(FeError::OutsideMesh {
+                delta,
+                s_m: s,
+                depth_m: settings.depth,
+            })?;
+            pts.push(mp);
+            normals.push(rotate(fp.normal, turn));
+        }
+        let mut v = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                let d = model.displacement_at(u, i, &pts[j]);
+                v[i * n + j] = -(d[0] * normals[j][0] + d[1] * normals[j][1]);
+            }
+        }
+        eval_points.push(pts);
+        values.push(v);
+    }
+    Ok((eval_points, values))
 }
