@@ -76,96 +76,81 @@ pub struct FlankLimits {
     pub tip_rounding_end_radius: f64,
 }
 
-/// One rack-generated gear: involute, trochoidal fillet, tip rounding (see the module docs).
-#[derive(Debug, Clone, PartialEq)]
-pub struct ToothProfile {
-    gear: GearGeometry,
-    /// Angle of tooth 0's centre line in the local frame [rad].
-    orientation: f64,
-    /// Turn from tooth k to tooth k+1 in the local frame: +2π/z (pinion) or −2π/z (gear) [rad].
-    tooth_step: f64,
-    /// Polar angle of the working involute's origin in the tooth frame, η = s/(2r) + inv α [rad].
-    involute_origin: f64,
-    /// Roll lengths of the form point and the involute end [m].
-    rho_form: f64,
-    rho_end: f64,
-    /// Angle γ of eq 7: cos γ = g/(R_tip − r) [rad].
+/// An error unless the gear's data are finite, z ≥ 3, m > 0, 0 < α < 90°, the tip rounding
+/// radius positive and the rack root radius not negative.
+fn check_gear(gear: &GearGeometry) -> Result<()> {
+    let g = gear.base_radius;
+    let r_ref = gear.pitch_radius;
+    let alpha = gear.pressure_angle;
+    let r_tip = gear.tip_radius;
+    let r_round = gear.tip_rounding_radius;
+    let rho_f = gear.rack_root_radius;
+    let m = gear.module;
+    let who = gear.member.name();
+    let finite = [
+        g,
+        r_ref,
+        alpha,
+        r_tip,
+        r_round,
+        rho_f,
+        m,
+        gear.thinning_normal,
+    ];
+    if finite.iter().any(|v| !v.is_finite()) || !gear.working_pressure_angle.is_finite() {
+        return Err(Error::out_of_range(
+            format!("geometry ({who})"),
+            "non-finite",
+            "finite module, pressure angle, radii",
+        ));
+    }
+    if !(g > 0.0 && m > 0.0 && gear.teeth >= 3) {
+        return Err(Error::out_of_range(
+            format!("{}.teeth / geometry.module", who),
+            format!("z = {}, m = {m}", gear.teeth),
+            "z ≥ 3 and m > 0",
+        ));
+    }
+    if !(alpha > 0.0 && alpha < FRAC_PI_2) {
+        return Err(Error::out_of_range(
+            format!("geometry.pressure_angle ({who})"),
+            alpha.to_degrees(),
+            "0° < α < 90°",
+        ));
+    }
+    if r_round <= 0.0 {
+        return Err(Error::out_of_range(
+            format!("geometry.tip_rounding_radius ({who})"),
+            r_round,
+            "> 0 (a sharp corner has zero curvature radius)",
+        ));
+    }
+    if rho_f < 0.0 {
+        return Err(Error::out_of_range(
+            format!("geometry.rack.root_radius_factor ({who})"),
+            rho_f / m,
+            "≥ 0",
+        ));
+    }
+    Ok(())
+}
+
+/// The tip rounding of eq 7: its angle γ (cos γ = g/(R_tip − r)), the involute's end roll
+/// length ρ_e = r + g tan γ, the rounding's centre (tooth frame) and the polar angle where the
+/// rounding meets the tip circle.
+struct TipRounding {
     gamma: f64,
-    /// Centre Q of the tip rounding, tooth frame [m].
+    rho_end: f64,
     rounding_centre: [f64; 2],
-    /// Angle the normal turns over the tip rounding, π/2 − γ [rad].
-    rounding_angle: f64,
-    /// Rack tip-rounding centre (u_C, v_C) in the rack frame at zero roll [m], and ρ_f.
-    rack_centre: [f64; 2],
-    rack_root_radius: f64,
-    /// Fillet parameter θ at the form point: π/2 − α [rad].
-    fillet_theta_max: f64,
-    /// Polar angles (tooth frame) where the fillet meets the root circle and where the rounding
-    /// meets the tip circle [rad].
-    root_land_start: f64,
     tip_land_end: f64,
 }
 
-impl ToothProfile {
-    /// Builds the profile of one gear. Errors ([`Error::FieldOutOfRange`]) when the tooth cannot be
-    /// generated: undercut (fewer teeth than the limit for the profile shift), a tip rounding the
-    /// tip cannot hold, a rack root radius too large for the tooth space, no involute left.
-    pub fn new(gear: &GearGeometry) -> Result<Self> {
-        let g = gear.base_radius;
-        let r_ref = gear.pitch_radius;
-        let alpha = gear.pressure_angle;
-        let r_tip = gear.tip_radius;
-        let r_round = gear.tip_rounding_radius;
-        let rho_f = gear.rack_root_radius;
-        let m = gear.module;
+impl TipRounding {
+    /// The rounding of `gear` whose working involute starts at polar angle `involute_origin`;
+    /// an error where its centre lies inside the base circle or the tip land would be negative.
+    fn new(gear: &GearGeometry, involute_origin: f64) -> Result<Self> {
+        let (g, r_tip, r_round) = (gear.base_radius, gear.tip_radius, gear.tip_rounding_radius);
         let who = gear.member.name();
-        let finite = [
-            g,
-            r_ref,
-            alpha,
-            r_tip,
-            r_round,
-            rho_f,
-            m,
-            gear.thinning_normal,
-        ];
-        if finite.iter().any(|v| !v.is_finite()) || !gear.working_pressure_angle.is_finite() {
-            return Err(Error::out_of_range(
-                format!("geometry ({who})"),
-                "non-finite",
-                "finite module, pressure angle, radii",
-            ));
-        }
-        if !(g > 0.0 && m > 0.0 && gear.teeth >= 3) {
-            return Err(Error::out_of_range(
-                format!("{}.teeth / geometry.module", who),
-                format!("z = {}, m = {m}", gear.teeth),
-                "z ≥ 3 and m > 0",
-            ));
-        }
-        if !(alpha > 0.0 && alpha < FRAC_PI_2) {
-            return Err(Error::out_of_range(
-                format!("geometry.pressure_angle ({who})"),
-                alpha.to_degrees(),
-                "0° < α < 90°",
-            ));
-        }
-        if r_round <= 0.0 {
-            return Err(Error::out_of_range(
-                format!("geometry.tip_rounding_radius ({who})"),
-                r_round,
-                "> 0 (a sharp corner has zero curvature radius)",
-            ));
-        }
-        if rho_f < 0.0 {
-            return Err(Error::out_of_range(
-                format!("geometry.rack.root_radius_factor ({who})"),
-                rho_f / m,
-                "≥ 0",
-            ));
-        }
-        let involute_origin = gear.thickness_at_pitch / (2.0 * r_ref) + inv(alpha);
-
         // Tip rounding, eq 7.
         if r_tip - r_round <= g {
             return Err(Error::out_of_range(
@@ -193,7 +178,33 @@ impl ToothProfile {
                  would be negative)",
             ));
         }
+        Ok(Self {
+            gamma,
+            rho_end,
+            rounding_centre,
+            tip_land_end,
+        })
+    }
+}
 
+/// The generating rack's tip rounding: its centre (u_C, v_C) in the rack frame at zero roll and
+/// the roll length ρ_form of the form point it cuts.
+struct RackTip {
+    u_c: f64,
+    v_c: f64,
+    rho_form: f64,
+}
+
+impl RackTip {
+    /// The rack of `gear`; an error for undercut, overlapping rack tip roundings or no involute
+    /// left below `rho_end`.
+    fn new(gear: &GearGeometry, rho_end: f64) -> Result<Self> {
+        let (r_ref, alpha, r_round) = (
+            gear.pitch_radius,
+            gear.pressure_angle,
+            gear.tip_rounding_radius,
+        );
+        let (rho_f, m, who) = (gear.rack_root_radius, gear.module, gear.member.name());
         // Rack generation. Rack frame: u outward from the rolling line (the generating pitch
         // circle), v along it; the rack space that forms the tooth is centred on v = 0.
         let infeed = gear.thinning_normal / (2.0 * alpha.sin());
@@ -230,6 +241,51 @@ impl ToothProfile {
                 "small enough to leave an involute between the form point and the rounding",
             ));
         }
+        Ok(Self { u_c, v_c, rho_form })
+    }
+}
+
+/// One rack-generated gear: involute, trochoidal fillet, tip rounding (see the module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ToothProfile {
+    gear: GearGeometry,
+    /// Angle of tooth 0's centre line in the local frame [rad].
+    orientation: f64,
+    /// Turn from tooth k to tooth k+1 in the local frame: +2π/z (pinion) or −2π/z (gear) [rad].
+    tooth_step: f64,
+    /// Polar angle of the working involute's origin in the tooth frame, η = s/(2r) + inv α [rad].
+    involute_origin: f64,
+    /// Roll lengths of the form point and the involute end [m].
+    rho_form: f64,
+    rho_end: f64,
+    /// Angle γ of eq 7: cos γ = g/(R_tip − r) [rad].
+    gamma: f64,
+    /// Centre Q of the tip rounding, tooth frame [m].
+    rounding_centre: [f64; 2],
+    /// Angle the normal turns over the tip rounding, π/2 − γ [rad].
+    rounding_angle: f64,
+    /// Rack tip-rounding centre (u_C, v_C) in the rack frame at zero roll [m], and ρ_f.
+    rack_centre: [f64; 2],
+    rack_root_radius: f64,
+    /// Fillet parameter θ at the form point: π/2 − α [rad].
+    fillet_theta_max: f64,
+    /// Polar angles (tooth frame) where the fillet meets the root circle and where the rounding
+    /// meets the tip circle [rad].
+    root_land_start: f64,
+    tip_land_end: f64,
+}
+
+impl ToothProfile {
+    /// Builds the profile of one gear. Errors ([`Error::FieldOutOfRange`]) when the tooth cannot be
+    /// generated: undercut (fewer teeth than the limit for the profile shift), a tip rounding the
+    /// tip cannot hold, a rack root radius too large for the tooth space, no involute left.
+    pub fn new(gear: &GearGeometry) -> Result<Self> {
+        check_gear(gear)?;
+        let (r_ref, alpha) = (gear.pitch_radius, gear.pressure_angle);
+        let (rho_f, m, who) = (gear.rack_root_radius, gear.module, gear.member.name());
+        let involute_origin = gear.thickness_at_pitch / (2.0 * r_ref) + inv(alpha);
+        let tip = TipRounding::new(gear, involute_origin)?;
+        let rack = RackTip::new(gear, tip.rho_end)?;
         let orientation_pinion = -(gear.thickness_at_pitch / (2.0 * r_ref) + inv(alpha)
             - inv(gear.working_pressure_angle));
         let (orientation, tooth_step) = match gear.member {
@@ -241,16 +297,16 @@ impl ToothProfile {
             orientation,
             tooth_step,
             involute_origin,
-            rho_form,
-            rho_end,
-            gamma,
-            rounding_centre,
-            rounding_angle: FRAC_PI_2 - gamma,
-            rack_centre: [u_c, v_c],
+            rho_form: rack.rho_form,
+            rho_end: tip.rho_end,
+            gamma: tip.gamma,
+            rounding_centre: tip.rounding_centre,
+            rounding_angle: FRAC_PI_2 - tip.gamma,
+            rack_centre: [rack.u_c, rack.v_c],
             rack_root_radius: rho_f,
             fillet_theta_max: FRAC_PI_2 - alpha,
             root_land_start: 0.0,
-            tip_land_end,
+            tip_land_end: tip.tip_land_end,
         };
         let root_point = profile.fillet_point(0.0);
         profile.root_land_start = root_point[1].atan2(root_point[0]);
