@@ -27,7 +27,7 @@
 //! pairs is followed by a `pairs_in_contact_changed` at the same instant.
 
 use super::static_mesh::{static_equilibrium, StaticSettings, StaticSolution};
-use super::steady_state::{RunSettings, SteadyState, TimeHistory};
+use super::steady_state::{HistorySample, RunSettings, SteadyState, TimeHistory};
 use crate::compliance::MeshForceModel;
 use crate::contact::{
     distance_from_line_of_action, gear_deflection_world, pinion_deflection_world, Contact,
@@ -269,30 +269,13 @@ pub fn locate_events(
     settings: &EventSettings,
 ) -> Result<Vec<ContactEvent>> {
     let tol = settings.time_tolerance_cycles;
-    let range = MIN_TIME_TOLERANCE_CYCLES..=MAX_TIME_TOLERANCE_CYCLES;
-    if !(tol.is_finite() && range.contains(&tol)) {
-        return Err(Error::out_of_range(
-            "time_tolerance_cycles",
-            tol,
-            format!("in [{MIN_TIME_TOLERANCE_CYCLES:e}, {MAX_TIME_TOLERANCE_CYCLES:e}]"),
-        ));
-    }
+    check_time_tolerance(tol)?;
     let pair = GearPair::new(params);
     let mut train = GearTrain::new(model, params, options)?;
-    let speed_guess = history
-        .samples
-        .first()
-        .map(|s| s.state.v(idx::GAMMA_P).abs())
-        .unwrap_or(0.0);
-    let mesh_period = if speed_guess > 0.0 {
-        TAU / (speed_guess * f64::from(params.pinion.teeth))
-    } else {
-        f64::INFINITY
-    };
+    let mesh_period = first_mesh_period(params, history);
     let mut transitions = Vec::new();
     // Each side's latest point: its state and contacts (buffers kept across the roots).
-    let mut lo_side: (State, Vec<ContactForce>) = (State::default(), Vec::new());
-    let mut hi_side: (State, Vec<ContactForce>) = (State::default(), Vec::new());
+    let mut sides = Sides::default();
     for (k, w) in history.samples.windows(2).enumerate() {
         let (a, b) = (&w[0], &w[1]);
         let h = b.time - a.time;
@@ -300,16 +283,6 @@ pub fn locate_events(
         if h.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             continue;
         }
-        let loaded = |cs: &[ContactForce], key_: PairKey| {
-            cs.iter().any(|c| key(c) == key_ && c.elastic_force > 0.0)
-        };
-        // Most windows change nothing: the loaded pairs of each side loaded on the other too
-        // (no allocation, a handful of contacts on each side).
-        let unchanged = |from: &[ContactForce], to: &[ContactForce]| {
-            from.iter()
-                .filter(|c| c.elastic_force > 0.0)
-                .all(|c| loaded(to, key(c)))
-        };
         if unchanged(&a.contacts, &b.contacts) && unchanged(&b.contacts, &a.contacts) {
             continue;
         }
@@ -321,58 +294,144 @@ pub fn locate_events(
             if la == lb {
                 continue;
             }
-            // The bracket s ∈ [lo, hi] of the step, loaded(lo) = la, loaded(hi) = lb, narrowed
-            // at points guided by the pair's elastic force: its values on the loaded side,
-            // signed positive on the later side, meet zero at the root ([`Bracket`]).
-            let mut bracket = Bracket::step();
             let width = (tol * mesh_period / h).min(1.0);
-            let sign = if lb { 1.0 } else { -1.0 };
-            let force = |cs: &[ContactForce]| {
-                cs.iter()
-                    .find(|c| key(c) == kk && c.elastic_force > 0.0)
-                    .map(|c| sign * c.elastic_force)
-            };
-            let mut samples = Samples::default();
-            samples.push(0.0, force(&a.contacts), false);
-            samples.push(1.0, force(&b.contacts), true);
-            lo_side.0 = a.state;
-            lo_side.1.clone_from(&a.contacts);
-            hi_side.0 = b.state;
-            hi_side.1.clone_from(&b.contacts);
-            while let Some(trial) = bracket.trial(width, &samples) {
-                let y = hermite(&a.state, &b.state, h, trial);
-                train.evaluate(a.time + trial * h, &y)?;
-                let cs = &train.forces().contacts;
-                let past = loaded(cs, kk) != la;
-                samples.push(trial, force(cs), past);
-                bracket.narrow(trial, past);
-                let side = if past { &mut hi_side } else { &mut lo_side };
-                side.0 = y;
-                side.1.clone_from(cs);
-            }
-            let Bracket { lo, hi, .. } = bracket;
-            let (loaded_side, before, after) = if lb {
-                (&hi_side, &lo_side.1, &hi_side.1)
-            } else {
-                (&lo_side, &lo_side.1, &hi_side.1)
-            };
-            let Some(contact) = loaded_side.1.iter().find(|c| key(c) == kk).copied() else {
-                continue;
-            };
-            transitions.push(Transition {
-                time: a.time + 0.5 * (lo + hi) * h,
-                state: loaded_side.0,
-                contact,
-                loading: lb,
-                total_force: loaded_side.1.iter().map(|c| c.elastic_force).sum(),
-                pairs_before: loaded_count(before),
-                pairs_after: loaded_count(after),
+            let step = Step {
+                a,
+                b,
+                h,
                 sample: k + 1,
-            });
+            };
+            if let Some(t) = locate_root(&mut train, &step, kk, (la, lb), width, &mut sides)? {
+                transitions.push(t);
+            }
         }
     }
     transitions.sort_by(|x, y| x.time.total_cmp(&y.time));
     Ok(classify(&pair, history, &transitions))
+}
+
+/// An error unless the time tolerance `tol` [mesh cycles] is finite and within
+/// [`MIN_TIME_TOLERANCE_CYCLES`]`..=`[`MAX_TIME_TOLERANCE_CYCLES`].
+fn check_time_tolerance(tol: f64) -> Result<()> {
+    let range = MIN_TIME_TOLERANCE_CYCLES..=MAX_TIME_TOLERANCE_CYCLES;
+    if !(tol.is_finite() && range.contains(&tol)) {
+        return Err(Error::out_of_range(
+            "time_tolerance_cycles",
+            tol,
+            format!("in [{MIN_TIME_TOLERANCE_CYCLES:e}, {MAX_TIME_TOLERANCE_CYCLES:e}]"),
+        ));
+    }
+    Ok(())
+}
+
+/// The mesh period 2π/(|Γ̇_p| z_p) at the history's first sample [s] (infinite at rest or
+/// without samples).
+fn first_mesh_period(params: &Params, history: &TimeHistory) -> f64 {
+    let speed_guess = history
+        .samples
+        .first()
+        .map(|s| s.state.v(idx::GAMMA_P).abs())
+        .unwrap_or(0.0);
+    if speed_guess > 0.0 {
+        TAU / (speed_guess * f64::from(params.pinion.teeth))
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Whether the pair `key_` is loaded among the contacts `cs`.
+fn loaded(cs: &[ContactForce], key_: PairKey) -> bool {
+    cs.iter().any(|c| key(c) == key_ && c.elastic_force > 0.0)
+}
+
+/// Whether every pair loaded in `from` is loaded in `to`. Most windows change nothing: the
+/// loaded pairs of each side loaded on the other too (no allocation, a handful of contacts on
+/// each side).
+fn unchanged(from: &[ContactForce], to: &[ContactForce]) -> bool {
+    from.iter()
+        .filter(|c| c.elastic_force > 0.0)
+        .all(|c| loaded(to, key(c)))
+}
+
+/// One step of the history: its samples `a`, `b`, its length h [s] and the index of `b`.
+struct Step<'a> {
+    a: &'a HistorySample,
+    b: &'a HistorySample,
+    h: f64,
+    sample: usize,
+}
+
+/// Each side's latest point of a root's bracket: its state and contacts (buffers kept across
+/// the roots).
+#[derive(Default)]
+struct Sides {
+    lo: (State, Vec<ContactForce>),
+    hi: (State, Vec<ContactForce>),
+}
+
+/// The root of pair `kk`'s loaded state in `step`, loaded (`la`, `lb`) at its ends (at one
+/// only), to the bracket width `width` (in steps); none where the loaded side has no contact of
+/// the pair.
+fn locate_root(
+    train: &mut GearTrain<'_>,
+    step: &Step,
+    kk: PairKey,
+    (la, lb): (bool, bool),
+    width: f64,
+    sides: &mut Sides,
+) -> Result<Option<Transition>> {
+    let Step { a, b, h, sample } = *step;
+    let Sides {
+        lo: lo_side,
+        hi: hi_side,
+    } = sides;
+    // The bracket s ∈ [lo, hi] of the step, loaded(lo) = la, loaded(hi) = lb, narrowed
+    // at points guided by the pair's elastic force: its values on the loaded side,
+    // signed positive on the later side, meet zero at the root ([`Bracket`]).
+    let mut bracket = Bracket::step();
+    let sign = if lb { 1.0 } else { -1.0 };
+    let force = |cs: &[ContactForce]| {
+        cs.iter()
+            .find(|c| key(c) == kk && c.elastic_force > 0.0)
+            .map(|c| sign * c.elastic_force)
+    };
+    let mut samples = Samples::default();
+    samples.push(0.0, force(&a.contacts), false);
+    samples.push(1.0, force(&b.contacts), true);
+    lo_side.0 = a.state;
+    lo_side.1.clone_from(&a.contacts);
+    hi_side.0 = b.state;
+    hi_side.1.clone_from(&b.contacts);
+    while let Some(trial) = bracket.trial(width, &samples) {
+        let y = hermite(&a.state, &b.state, h, trial);
+        train.evaluate(a.time + trial * h, &y)?;
+        let cs = &train.forces().contacts;
+        let past = loaded(cs, kk) != la;
+        samples.push(trial, force(cs), past);
+        bracket.narrow(trial, past);
+        let side = if past { &mut *hi_side } else { &mut *lo_side };
+        side.0 = y;
+        side.1.clone_from(cs);
+    }
+    let Bracket { lo, hi, .. } = bracket;
+    let (loaded_side, before, after) = if lb {
+        (&*hi_side, &lo_side.1, &hi_side.1)
+    } else {
+        (&*lo_side, &lo_side.1, &hi_side.1)
+    };
+    let Some(contact) = loaded_side.1.iter().find(|c| key(c) == kk).copied() else {
+        return Ok(None);
+    };
+    Ok(Some(Transition {
+        time: a.time + 0.5 * (lo + hi) * h,
+        state: loaded_side.0,
+        contact,
+        loading: lb,
+        total_force: loaded_side.1.iter().map(|c| c.elastic_force).sum(),
+        pairs_before: loaded_count(before),
+        pairs_after: loaded_count(after),
+        sample,
+    }))
 }
 
 /// Kinds of the located roots (module docs) and the `pairs_in_contact_changed` events.
