@@ -11,9 +11,9 @@
 //! range in the key's unit); when every field is in range, [`validate`] goes on to check the
 //! feasibility of the pair as a whole.
 
-use crate::geometry::GearPair;
+use crate::geometry::{GearGeometry, GearPair};
 use crate::params::table::{self, FieldError, Kind, ParamSpec, Section, PARAMETERS};
-use crate::params::Params;
+use crate::params::{GearParams, Params};
 use crate::{Error, Result};
 use std::path::Path;
 
@@ -452,9 +452,22 @@ const MM: f64 = 1e-3;
 /// Feasibility of the rack-generated pair (run after the per-field checks).
 fn geometry_problems(p: &Params) -> Vec<FieldError> {
     let pair = GearPair::new(p);
-    let alpha = p.geometry.pressure_angle;
-    let rack = &p.geometry.rack;
     let mut errors = Vec::new();
+    relief_problems(p, &mut errors);
+    for (name, gear, params) in [
+        ("pinion", &pair.pinion, &p.pinion),
+        ("gear", &pair.gear, &p.gear),
+    ] {
+        undercut_problem(p, name, gear, &mut errors);
+        tip_rounding_problem(name, gear, &mut errors);
+        rim_problem(name, gear, params, &mut errors);
+    }
+    contact_ratio_problem(&pair, &mut errors);
+    errors
+}
+
+/// A tip or root relief with an amount needs a positive roll length.
+fn relief_problems(p: &Params, errors: &mut Vec<FieldError>) {
     for (name, m) in [
         ("pinion", &p.pinion.modification),
         ("gear", &p.gear.modification),
@@ -473,72 +486,82 @@ fn geometry_problems(p: &Params) -> Vec<FieldError> {
             }
         }
     }
-    for (name, gear, params) in [
-        ("pinion", &pair.pinion, &p.pinion),
-        ("gear", &pair.gear, &p.gear),
-    ] {
-        // Undercut: the end of the rack's straight flank, h_fl = h_f* − ρ_f*(1 − sin α) (plus the
-        // thinning infeed) above the shifted reference line, must not pass the interference point:
-        // z ≥ 2 (h_fl − x) / sin² α.
-        let infeed = gear.thinning_normal / (2.0 * alpha.sin()) / gear.module;
-        let h_fl = rack.dedendum_factor - rack.root_radius_factor * (1.0 - alpha.sin()) + infeed;
-        let z_min = 2.0 * (h_fl - gear.profile_shift) / alpha.sin().powi(2);
-        if f64::from(gear.teeth) < z_min {
-            errors.push(FieldError {
-                field: format!("{name}.teeth"),
-                value: gear.teeth.to_string(),
-                allowed: format!(
-                    ">= {} (undercut limit for profile_shift {})",
-                    z_min.ceil(),
-                    gear.profile_shift
-                ),
-            });
-        }
-        // Tip rounding: its centre (radius R_tip − r, on the involute offset by r/g towards the tooth
-        // centre, cf. eq 8) must stay on its own half of the tooth, and on the involute above the base
-        // circle.
-        let r = gear.tip_rounding_radius;
-        let fits = |r: f64| {
-            let rc = gear.tip_radius - r;
-            rc > gear.base_radius && gear.half_tooth_angle_at(rc) - r / gear.base_radius >= 0.0
-        };
-        if !fits(r)
-            && !errors
-                .iter()
-                .any(|e| e.field == "geometry.tip_rounding_radius_mm")
-        {
-            let (mut lo, mut hi) = (0.0, r);
-            for _ in 0..60 {
-                let mid = 0.5 * (lo + hi);
-                if fits(mid) {
-                    lo = mid
-                } else {
-                    hi = mid
-                }
-            }
-            errors.push(FieldError {
-                field: "geometry.tip_rounding_radius_mm".into(),
-                value: table::fmt_number(r / MM),
-                allowed: format!(
-                    "(0, {:.4}] (the largest rounding the tip of the {name} can hold)",
-                    lo / MM
-                ),
-            });
-        }
-        // A rim of at least one module between the root circle and the shaft seat.
-        let max_shaft = (gear.root_radius - gear.module) / MM;
-        let shaft = params.shaft_radius / MM;
-        if !(shaft > 0.0 && shaft <= max_shaft) {
-            errors.push(FieldError {
-                field: format!("{name}.shaft_radius_mm"),
-                value: table::fmt_number(shaft),
-                allowed: format!(
-                    "(0, {}] (root radius less one module: a rim under the teeth)",
-                    table::fmt_number(max_shaft)
-                ),
-            });
-        }
+}
+
+/// Undercut: the end of the rack's straight flank, h_fl = h_f* − ρ_f*(1 − sin α) (plus the
+/// thinning infeed) above the shifted reference line, must not pass the interference point:
+/// z ≥ 2 (h_fl − x) / sin² α.
+fn undercut_problem(p: &Params, name: &str, gear: &GearGeometry, errors: &mut Vec<FieldError>) {
+    let alpha = p.geometry.pressure_angle;
+    let rack = &p.geometry.rack;
+    let infeed = gear.thinning_normal / (2.0 * alpha.sin()) / gear.module;
+    let h_fl = rack.dedendum_factor - rack.root_radius_factor * (1.0 - alpha.sin()) + infeed;
+    let z_min = 2.0 * (h_fl - gear.profile_shift) / alpha.sin().powi(2);
+    if f64::from(gear.teeth) < z_min {
+        errors.push(FieldError {
+            field: format!("{name}.teeth"),
+            value: gear.teeth.to_string(),
+            allowed: format!(
+                ">= {} (undercut limit for profile_shift {})",
+                z_min.ceil(),
+                gear.profile_shift
+            ),
+        });
     }
+}
+
+/// Tip rounding: its centre (radius R_tip − r, on the involute offset by r/g towards the tooth
+/// centre, cf. eq 8) must stay on its own half of the tooth, and on the involute above the base
+/// circle. Reported once, with the largest rounding the tip can hold (bisection).
+fn tip_rounding_problem(name: &str, gear: &GearGeometry, errors: &mut Vec<FieldError>) {
+    let r = gear.tip_rounding_radius;
+    let fits = |r: f64| {
+        let rc = gear.tip_radius - r;
+        rc > gear.base_radius && gear.half_tooth_angle_at(rc) - r / gear.base_radius >= 0.0
+    };
+    if !fits(r)
+        && !errors
+            .iter()
+            .any(|e| e.field == "geometry.tip_rounding_radius_mm")
+    {
+        let (mut lo, mut hi) = (0.0, r);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if fits(mid) {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        errors.push(FieldError {
+            field: "geometry.tip_rounding_radius_mm".into(),
+            value: table::fmt_number(r / MM),
+            allowed: format!(
+                "(0, {:.4}] (the largest rounding the tip of the {name} can hold)",
+                lo / MM
+            ),
+        });
+    }
+}
+
+/// A rim of at least one module between the root circle and the shaft seat.
+fn rim_problem(name: &str, gear: &GearGeometry, params: &GearParams, errors: &mut Vec<FieldError>) {
+    let max_shaft = (gear.root_radius - gear.module) / MM;
+    let shaft = params.shaft_radius / MM;
+    if !(shaft > 0.0 && shaft <= max_shaft) {
+        errors.push(FieldError {
+            field: format!("{name}.shaft_radius_mm"),
+            value: table::fmt_number(shaft),
+            allowed: format!(
+                "(0, {}] (root radius less one module: a rim under the teeth)",
+                table::fmt_number(max_shaft)
+            ),
+        });
+    }
+}
+
+/// The contact ratio must be at least 1.
+fn contact_ratio_problem(pair: &GearPair, errors: &mut Vec<FieldError>) {
     let eps = pair.contact_ratio();
     if eps.is_nan() || eps < 1.0 {
         errors.push(FieldError {
@@ -549,5 +572,4 @@ fn geometry_problems(p: &Params) -> Vec<FieldError> {
                 .into(),
         });
     }
-    errors
 }
