@@ -379,26 +379,7 @@ pub fn compare(
     mut current: Dataset,
     options: &Options,
 ) -> Result<Report, CompareError> {
-    if baseline.kind != current.kind {
-        return Err(CompareError::Incompatible(format!(
-            "different kinds: the baseline is a {} result, the current a {} result",
-            baseline.kind.name(),
-            current.kind.name()
-        )));
-    }
-    if baseline.axis != current.axis {
-        return Err(CompareError::Incompatible(format!(
-            "different axes: {:?} and {:?}",
-            baseline.axis, current.axis
-        )));
-    }
-    if (baseline.format == Format::Rrd) != (current.format == Format::Rrd) {
-        return Err(CompareError::Incompatible(format!(
-            "a recording and a table ({:?} and {:?}): a recording holds decimated frames and other \
-             signals, so compare two recordings or two CSV/JSON results",
-            baseline.format, current.format
-        )));
-    }
+    check_comparable(&baseline, &current)?;
     let mut notes = Vec::new();
     if baseline.format != current.format {
         notes.push(format!(
@@ -406,26 +387,7 @@ pub fn compare(
             baseline.format, current.format
         ));
     }
-    let parameter_differences = match (&baseline.parameters, &current.parameters) {
-        (Some(b), Some(c)) => Some(params::differences(b, c)),
-        (b, c) => {
-            let which = |d: &Dataset, p: &Option<BTreeMap<String, String>>| match (p, d.format) {
-                (Some(_), _) => None,
-                (None, Format::Rrd) => Some("a recording without `config/parameters`"),
-                (None, _) => Some("a CSV file"),
-            };
-            let mut what: Vec<&str> = [which(&baseline, b), which(&current, c)]
-                .into_iter()
-                .flatten()
-                .collect();
-            what.dedup();
-            notes.push(format!(
-                "no parameters to compare ({} carries none): only the data are compared",
-                what.join(", ")
-            ));
-            None
-        }
-    };
+    let parameter_differences = parameter_differences(&baseline, &current, &mut notes);
     if let Some(diffs) = &parameter_differences {
         params::check(diffs, options.allow_different_config).map_err(CompareError::Incompatible)?;
     }
@@ -442,51 +404,23 @@ pub fn compare(
         notes.extend(baseline.notes.iter().map(|n| format!("baseline: {n}")));
         notes.extend(current.notes.iter().map(|n| format!("current: {n}")));
     }
-
-    let mut signals = Vec::new();
     let mut only_in_baseline = Vec::new();
-    for b in &baseline.signals {
-        match current.signals.iter().find(|c| c.name == b.name) {
-            Some(c) => {
-                if let Some(r) = compare_signal(b, c, overlap, &options.tolerance) {
-                    signals.push(r);
-                }
-            }
-            None => only_in_baseline.push(b.name.clone()),
-        }
-    }
-    let mut only_in_current: Vec<String> = current
-        .signals
-        .iter()
-        .filter(|c| !baseline.signals.iter().any(|b| b.name == c.name))
-        .map(|c| c.name.clone())
-        .collect();
-    signals.sort_by(|a, b| b.excess.total_cmp(&a.excess));
-
-    let mut scalars = Vec::new();
-    for b in &baseline.scalars {
-        match current.scalars.iter().find(|c| c.name == b.name) {
-            Some(c) => scalars.push(compare_scalar(b, c, &options.tolerance)),
-            None => only_in_baseline.push(b.name.clone()),
-        }
-    }
-    only_in_current.extend(
-        current
-            .scalars
-            .iter()
-            .filter(|c| !baseline.scalars.iter().any(|b| b.name == c.name))
-            .map(|c| c.name.clone()),
+    let mut only_in_current = Vec::new();
+    let signals = compare_signals(
+        &baseline,
+        &current,
+        overlap,
+        options,
+        (&mut only_in_baseline, &mut only_in_current),
     );
-    scalars.sort_by(|a, b| b.excess.total_cmp(&a.excess));
+    let scalars = compare_scalars(
+        &baseline,
+        &current,
+        options,
+        (&mut only_in_baseline, &mut only_in_current),
+    );
     if signals.is_empty() && scalars.is_empty() {
-        return Err(CompareError::Incompatible(if options.signals.is_empty() {
-            "no signal in common".to_string()
-        } else {
-            format!(
-                "no signal in common matches --signals {}",
-                options.signals.join(",")
-            )
-        }));
+        return Err(nothing_in_common(options));
     }
     Ok(Report {
         kind: baseline.kind,
@@ -507,6 +441,130 @@ pub fn compare(
         only_in_baseline,
         only_in_current,
         notes,
+    })
+}
+
+/// An error unless the two datasets are of one kind, on one axis, and both recordings or
+/// both tables.
+fn check_comparable(baseline: &Dataset, current: &Dataset) -> Result<(), CompareError> {
+    if baseline.kind != current.kind {
+        return Err(CompareError::Incompatible(format!(
+            "different kinds: the baseline is a {} result, the current a {} result",
+            baseline.kind.name(),
+            current.kind.name()
+        )));
+    }
+    if baseline.axis != current.axis {
+        return Err(CompareError::Incompatible(format!(
+            "different axes: {:?} and {:?}",
+            baseline.axis, current.axis
+        )));
+    }
+    if (baseline.format == Format::Rrd) != (current.format == Format::Rrd) {
+        return Err(CompareError::Incompatible(format!(
+            "a recording and a table ({:?} and {:?}): a recording holds decimated frames and other \
+             signals, so compare two recordings or two CSV/JSON results",
+            baseline.format, current.format
+        )));
+    }
+    Ok(())
+}
+
+/// The parameters' differences where both datasets carry parameters; else none, with a note
+/// of which carries none.
+fn parameter_differences(
+    baseline: &Dataset,
+    current: &Dataset,
+    notes: &mut Vec<String>,
+) -> Option<Vec<ParamDiff>> {
+    match (&baseline.parameters, &current.parameters) {
+        (Some(b), Some(c)) => Some(params::differences(b, c)),
+        (b, c) => {
+            let which = |d: &Dataset, p: &Option<BTreeMap<String, String>>| match (p, d.format) {
+                (Some(_), _) => None,
+                (None, Format::Rrd) => Some("a recording without `config/parameters`"),
+                (None, _) => Some("a CSV file"),
+            };
+            let mut what: Vec<&str> = [which(baseline, b), which(current, c)]
+                .into_iter()
+                .flatten()
+                .collect();
+            what.dedup();
+            notes.push(format!(
+                "no parameters to compare ({} carries none): only the data are compared",
+                what.join(", ")
+            ));
+            None
+        }
+    }
+}
+
+/// The signals both datasets carry, compared over `overlap`, largest `excess` first; the names
+/// found in only one of them pushed to (`only_in_baseline`, `only_in_current`).
+fn compare_signals(
+    baseline: &Dataset,
+    current: &Dataset,
+    overlap: (f64, f64),
+    options: &Options,
+    (only_in_baseline, only_in_current): (&mut Vec<String>, &mut Vec<String>),
+) -> Vec<SignalComparison> {
+    let mut signals = Vec::new();
+    for b in &baseline.signals {
+        match current.signals.iter().find(|c| c.name == b.name) {
+            Some(c) => {
+                if let Some(r) = compare_signal(b, c, overlap, &options.tolerance) {
+                    signals.push(r);
+                }
+            }
+            None => only_in_baseline.push(b.name.clone()),
+        }
+    }
+    only_in_current.extend(
+        current
+            .signals
+            .iter()
+            .filter(|c| !baseline.signals.iter().any(|b| b.name == c.name))
+            .map(|c| c.name.clone()),
+    );
+    signals.sort_by(|a, b| b.excess.total_cmp(&a.excess));
+    signals
+}
+
+/// The scalars both datasets carry, compared, largest `excess` first; the names found in only
+/// one of them pushed to (`only_in_baseline`, `only_in_current`).
+fn compare_scalars(
+    baseline: &Dataset,
+    current: &Dataset,
+    options: &Options,
+    (only_in_baseline, only_in_current): (&mut Vec<String>, &mut Vec<String>),
+) -> Vec<ScalarComparison> {
+    let mut scalars = Vec::new();
+    for b in &baseline.scalars {
+        match current.scalars.iter().find(|c| c.name == b.name) {
+            Some(c) => scalars.push(compare_scalar(b, c, &options.tolerance)),
+            None => only_in_baseline.push(b.name.clone()),
+        }
+    }
+    only_in_current.extend(
+        current
+            .scalars
+            .iter()
+            .filter(|c| !baseline.scalars.iter().any(|b| b.name == c.name))
+            .map(|c| c.name.clone()),
+    );
+    scalars.sort_by(|a, b| b.excess.total_cmp(&a.excess));
+    scalars
+}
+
+/// The error for no signal or scalar in common (among those `options` select).
+fn nothing_in_common(options: &Options) -> CompareError {
+    CompareError::Incompatible(if options.signals.is_empty() {
+        "no signal in common".to_string()
+    } else {
+        format!(
+            "no signal in common matches --signals {}",
+            options.signals.join(",")
+        )
     })
 }
 

@@ -271,39 +271,7 @@ fn get_f64(v: &Value, key: &str, at: &str) -> Result<f64, String> {
 /// Reads the JSON printed by `gearscope run --json`, `sweep --json` or `static --json`.
 pub fn read_json(text: &str, run_axis: RunAxis) -> Result<Dataset, String> {
     let root: Value = serde_json::from_str(text).map_err(|e| format!("JSON: {e}"))?;
-    let has = |k: &str| root.get(k).is_some();
-    let (mut rows, items, contacts_key) = if has("samples") && has("peak_to_peak") {
-        let (axis, x) = run_x(run_axis);
-        (
-            Rows::new(Kind::Run, Format::Json, axis, x),
-            "samples",
-            Some("contacts"),
-        )
-    } else if has("rows") && has("critical_speeds_rpm") {
-        (
-            Rows::new(Kind::Sweep, Format::Json, Axis::Rpm, "rpm"),
-            "rows",
-            None,
-        )
-    } else if has("rows") && has("largest_distance_from_line_of_action_m") {
-        (
-            Rows::new(
-                Kind::Static,
-                Format::Json,
-                Axis::PinionAngle,
-                "pinion_angle_deg",
-            ),
-            "rows",
-            Some("tooth_forces_n"),
-        )
-    } else {
-        return Err(
-            "not the JSON of `gearscope run --json`, `sweep --json` or `static --json` (expected \
-             the keys `samples` + `peak_to_peak`, `rows` + `critical_speeds_rpm`, or `rows` + \
-             `largest_distance_from_line_of_action_m`)"
-                .to_string(),
-        );
-    };
+    let (mut rows, items, contacts_key) = json_layout(&root, run_axis)?;
     let list = root
         .get(items)
         .and_then(Value::as_array)
@@ -316,18 +284,7 @@ pub fn read_json(text: &str, run_axis: RunAxis) -> Result<Dataset, String> {
         }
         let mut contacts = Vec::new();
         if let Some(key) = contacts_key {
-            let cs = item
-                .get(key)
-                .and_then(Value::as_array)
-                .ok_or_else(|| format!("{at}: `{key}` is not a list"))?;
-            for (m, c) in cs.iter().enumerate() {
-                let at = format!("{at}.{key}[{m}]");
-                let tooth = c
-                    .get("pinion_tooth")
-                    .and_then(Value::as_i64)
-                    .ok_or_else(|| format!("{at}: `pinion_tooth` missing"))?;
-                contacts.push((tooth, get_f64(c, "force_n", &at)?));
-            }
+            json_contacts(item, key, &at, &mut contacts)?;
         }
         rows.contacts.push(contacts);
     }
@@ -338,45 +295,116 @@ pub fn read_json(text: &str, run_axis: RunAxis) -> Result<Dataset, String> {
     let kind = rows.kind;
     let mut data = rows.into_dataset(Some(parameters))?;
     match kind {
-        Kind::Run => {
-            let pp = root.get("peak_to_peak").cloned().unwrap_or(Value::Null);
-            for key in [
-                "pinion_normal_pp_n",
-                "pinion_frictional_pp_n",
-                "gear_normal_pp_n",
-                "gear_frictional_pp_n",
-                "max_tooth_force_n",
-            ] {
-                let name = key.trim_end_matches("_n").trim_end_matches("_pp");
-                data.scalars.push(Scalar {
-                    name: format!("peak_to_peak/{name}"),
-                    unit: "N",
-                    value: get_f64(&pp, key, "peak_to_peak")?,
-                });
-            }
-        }
-        Kind::Sweep => {
-            let speeds = root
-                .get("critical_speeds_rpm")
-                .and_then(Value::as_array)
-                .ok_or("`critical_speeds_rpm` is not a list")?;
-            for s in speeds {
-                let (Some(name), Some(rpm)) = (
-                    s.get(0).and_then(Value::as_str),
-                    s.get(1).and_then(Value::as_f64),
-                ) else {
-                    return Err("`critical_speeds_rpm`: expected [name, rpm] pairs".to_string());
-                };
-                data.scalars.push(Scalar {
-                    name: format!("critical_speed/{name}"),
-                    unit: "rpm",
-                    value: rpm,
-                });
-            }
-        }
+        Kind::Run => run_json_scalars(&root, &mut data)?,
+        Kind::Sweep => sweep_json_scalars(&root, &mut data)?,
         Kind::Static => {}
     }
     Ok(data)
+}
+
+/// Which result the JSON `root` is, by its keys: its empty rows, the key of its list of rows and
+/// the key of each row's contacts (if any).
+fn json_layout(
+    root: &Value,
+    run_axis: RunAxis,
+) -> Result<(Rows, &'static str, Option<&'static str>), String> {
+    let has = |k: &str| root.get(k).is_some();
+    if has("samples") && has("peak_to_peak") {
+        let (axis, x) = run_x(run_axis);
+        Ok((
+            Rows::new(Kind::Run, Format::Json, axis, x),
+            "samples",
+            Some("contacts"),
+        ))
+    } else if has("rows") && has("critical_speeds_rpm") {
+        Ok((
+            Rows::new(Kind::Sweep, Format::Json, Axis::Rpm, "rpm"),
+            "rows",
+            None,
+        ))
+    } else if has("rows") && has("largest_distance_from_line_of_action_m") {
+        Ok((
+            Rows::new(
+                Kind::Static,
+                Format::Json,
+                Axis::PinionAngle,
+                "pinion_angle_deg",
+            ),
+            "rows",
+            Some("tooth_forces_n"),
+        ))
+    } else {
+        Err(
+            "not the JSON of `gearscope run --json`, `sweep --json` or `static --json` (expected \
+             the keys `samples` + `peak_to_peak`, `rows` + `critical_speeds_rpm`, or `rows` + \
+             `largest_distance_from_line_of_action_m`)"
+                .to_string(),
+        )
+    }
+}
+
+/// The (pinion tooth, force [N]) of each contact in the list `key` of the row `item` (at `at`).
+fn json_contacts(
+    item: &Value,
+    key: &str,
+    at: &str,
+    contacts: &mut Vec<(i64, f64)>,
+) -> Result<(), String> {
+    let cs = item
+        .get(key)
+        .and_then(Value::as_array)
+        .ok_or_else(|| format!("{at}: `{key}` is not a list"))?;
+    for (m, c) in cs.iter().enumerate() {
+        let at = format!("{at}.{key}[{m}]");
+        let tooth = c
+            .get("pinion_tooth")
+            .and_then(Value::as_i64)
+            .ok_or_else(|| format!("{at}: `pinion_tooth` missing"))?;
+        contacts.push((tooth, get_f64(c, "force_n", &at)?));
+    }
+    Ok(())
+}
+
+/// A run's peak-to-peak values, as scalars.
+fn run_json_scalars(root: &Value, data: &mut Dataset) -> Result<(), String> {
+    let pp = root.get("peak_to_peak").cloned().unwrap_or(Value::Null);
+    for key in [
+        "pinion_normal_pp_n",
+        "pinion_frictional_pp_n",
+        "gear_normal_pp_n",
+        "gear_frictional_pp_n",
+        "max_tooth_force_n",
+    ] {
+        let name = key.trim_end_matches("_n").trim_end_matches("_pp");
+        data.scalars.push(Scalar {
+            name: format!("peak_to_peak/{name}"),
+            unit: "N",
+            value: get_f64(&pp, key, "peak_to_peak")?,
+        });
+    }
+    Ok(())
+}
+
+/// A sweep's critical speeds, as scalars.
+fn sweep_json_scalars(root: &Value, data: &mut Dataset) -> Result<(), String> {
+    let speeds = root
+        .get("critical_speeds_rpm")
+        .and_then(Value::as_array)
+        .ok_or("`critical_speeds_rpm` is not a list")?;
+    for s in speeds {
+        let (Some(name), Some(rpm)) = (
+            s.get(0).and_then(Value::as_str),
+            s.get(1).and_then(Value::as_f64),
+        ) else {
+            return Err("`critical_speeds_rpm`: expected [name, rpm] pairs".to_string());
+        };
+        data.scalars.push(Scalar {
+            name: format!("critical_speed/{name}"),
+            unit: "rpm",
+            value: rpm,
+        });
+    }
+    Ok(())
 }
 
 #[cfg(test)]
