@@ -398,12 +398,7 @@ pub fn compare(
     let overlap = overlap(&baseline, &current)?;
     baseline.select(&options.signals);
     current.select(&options.signals);
-    if baseline.notes == current.notes {
-        notes.extend(baseline.notes.iter().map(|n| format!("both: {n}")));
-    } else {
-        notes.extend(baseline.notes.iter().map(|n| format!("baseline: {n}")));
-        notes.extend(current.notes.iter().map(|n| format!("current: {n}")));
-    }
+    dataset_notes(&baseline, &current, &mut notes);
     let mut only_in_baseline = Vec::new();
     let mut only_in_current = Vec::new();
     let signals = compare_signals(
@@ -468,6 +463,16 @@ fn check_comparable(baseline: &Dataset, current: &Dataset) -> Result<(), Compare
         )));
     }
     Ok(())
+}
+
+/// The datasets' own notes: once as both's where they agree, else each with its dataset.
+fn dataset_notes(baseline: &Dataset, current: &Dataset, notes: &mut Vec<String>) {
+    if baseline.notes == current.notes {
+        notes.extend(baseline.notes.iter().map(|n| format!("both: {n}")));
+    } else {
+        notes.extend(baseline.notes.iter().map(|n| format!("baseline: {n}")));
+        notes.extend(current.notes.iter().map(|n| format!("current: {n}")));
+    }
 }
 
 /// The parameters' differences where both datasets carry parameters; else none, with a note
