@@ -3,11 +3,11 @@
 //! dynamics calls it at every Runge–Kutta stage.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use gearscope::compliance::flexibility_table::build_table;
 use gearscope::compliance::hertz::HertzMaterial;
 use gearscope::compliance::solve::{
     solve_contact_forces, ForceSolveSettings, NearContactLaw, MAX_CONTACTS,
 };
-use gearscope::compliance::table::build_table;
 use gearscope::compliance::{ComplianceSettings, FeMesh, MeshForceModel};
 use gearscope::contact::BearingDeflection;
 use gearscope::geometry::{GearPair, ToothProfile};

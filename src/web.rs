@@ -3,7 +3,7 @@
 //!
 //! The page's thread runs eframe's [`eframe::WebRunner`] on a canvas with the same
 //! [`ExplorerApp`] as the desktop window, on the paper preset; the solver runs in a Web Worker
-//! (`crate::app::worker::web`), so no frame waits for it. The page's address may set the
+//! (`crate::app::worker::web_worker`), so no frame waits for it. The page's address may set the
 //! first view: `?rpm=2000&view=mesh&exaggeration=1000&solver=static&model=linear`,
 //! `&sweep_range=FROM,TO,STEP` (the sweep panel's fields) and `&tables=build` (ignore the
 //! finite-element tables shipped with the page and build them in the browser).
@@ -24,7 +24,7 @@ use std::collections::{BTreeMap, VecDeque};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
-pub use crate::app::worker::web::{worker_add_table, worker_message, worker_start};
+pub use crate::app::worker::web_worker::{worker_add_table, worker_message, worker_start};
 
 /// Milliseconds since the page's navigation started (`performance.now()`).
 fn now_ms() -> f64 {

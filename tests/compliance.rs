@@ -478,11 +478,11 @@ fn _mesh_type_is_public(_: Mesh) {}
 // ---------------------------------------------------------------------------------------------
 // The gear model (paper set, Table 1).
 
+use gearscope::compliance::flexibility_table::{build_table, BuiltModel};
 use gearscope::compliance::hertz::effective_radius;
 use gearscope::compliance::stiffness::{
     iso6336_stiffness, mesh_cycle, static_mesh_point, stiffness_summary,
 };
-use gearscope::compliance::table::{build_table, BuiltModel};
 use gearscope::compliance::{ComplianceSettings, FeMesh, MeshForceModel};
 use gearscope::contact::BearingDeflection;
 use gearscope::geometry::{GearPair, ToothProfile};
@@ -937,10 +937,10 @@ mod fe_errors {
 
 #[test]
 fn the_fe_mesh_size_estimate_is_within_five_percent_of_the_mesh_built() {
-    // The estimate that refuses oversized gears before meshing (compliance::table::
+    // The estimate that refuses oversized gears before meshing (compliance::flexibility_table::
     // estimated_elements) against the element count of the paper pinion's production mesh.
     // 5 %: the spread of the fit over z = 26 … 200 (m = 5 and 10 mm), see its docs.
-    use gearscope::compliance::table::estimated_elements;
+    use gearscope::compliance::flexibility_table::estimated_elements;
     let params = Params::default();
     let settings = no_cache();
     let (profile, built) = paper_pinion(&settings, &params);

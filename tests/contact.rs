@@ -7,9 +7,9 @@
 //! with the gears swapped (rotated by π about the midpoint of the centres).
 
 use gearscope::contact::{
-    back_flank_clearance, find_contacts, gear_pose, pinion_pose, BearingDeflection, Contact,
-    ContactKind, MeshKinematics,
+    back_flank_clearance, find_contacts, BearingDeflection, Contact, ContactKind, MeshKinematics,
 };
+use gearscope::scene::{gear_pose, pinion_pose};
 use gearscope::geometry::GearPair;
 use gearscope::Params;
 

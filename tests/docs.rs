@@ -113,7 +113,10 @@ fn every_command_of_the_readme_table_exists() {
 fn a_solver_only_build_names_the_feature_of_each_missing_subcommand() {
     for (command, feature) in [("explore", "gui"), ("snapshot", "gui"), ("record", "rerun")] {
         let (ok, text) = gearscope(&[command, "--out", "x"]);
-        assert!(!ok, "`gearscope {command}` succeeded in a build without `{feature}`");
+        assert!(
+            !ok,
+            "`gearscope {command}` succeeded in a build without `{feature}`"
+        );
         assert!(
             text.contains(&format!("no `{command}` (feature `{feature}`)"))
                 && text.contains(&format!("--features {feature}")),

@@ -232,7 +232,7 @@ struct Expected {
 }
 
 /// The backdrop spans the tip circles plus 8 % of the centre distance a on every side
-/// (record::scene); the gears' centres lie on the x axis.
+/// (record::scene_log); the gears' centres lie on the x axis.
 fn expected() -> Expected {
     let params = Params::default();
     let pair = GearPair::new(&params);

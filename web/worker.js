@@ -1,4 +1,4 @@
-// The solver's Web Worker: the same wasm module as the page (src/app/worker/web.rs).
+// The solver's Web Worker: the same wasm module as the page (src/app/worker/web_worker.rs).
 // The first message is the compiled module; then the finite-element tables shipped with the
 // page (tables/manifest.json, unless the page's address says ?tables=build) are handed to it,
 // and every later message is a job (CBOR bytes).

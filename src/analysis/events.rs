@@ -1,4 +1,4 @@
-//! Contact events (issue 12): the instants at which a tooth pair starts or stops carrying load,
+//! Contact events: the instants at which a tooth pair starts or stops carrying load,
 //! located in time between the integration steps of a run, and the entry and exit points of
 //! the static analysis in the same terms.
 //!

@@ -5,7 +5,7 @@
 //! M_g = M_brake), the mesh is a constant spring c acting along the fixed normal direction given by
 //! the pressure angle α_0, friction and all damping are dropped (eqs 33–38). With the mesh
 //! deformation u = Γ_p g_p − Γ_g g_g + δ_p,n + δ_g,n and the bearing deflections split into the
-//! normal and frictional directions (eqs 39–40, in the bearing frames of `src/scene.rs`: pinion
+//! normal and frictional directions (eqs 39–40, in the bearing frames of `src/contact/frames.rs`: pinion
 //! x_b = +y_world, y_b = −x_world; gear x_b = −y_world, y_b = +x_world), the system separates into
 //!
 //! - eq 41, three coupled normal-direction modes in (u, δ_p,n, δ_g,n):

@@ -1,4 +1,4 @@
-//! Static equilibrium of the gears on their elastic bearings (paper Fig. 6; issue 3's static
+//! Static equilibrium of the gears on their elastic bearings (paper Fig. 6; the static
 //! analysis): eqs 23–29 with zero accelerations and velocities, the gear loaded by M_brake and
 //! the friction direction taken from the *kinematic* sliding direction
 //! sign((z_p/z_g) h_g,f − h_p,f) (eq 21 with rigid-body speeds).

@@ -1,4 +1,4 @@
-//! The loaded transmission-error map (issue 12): the static transmission error
+//! The loaded transmission-error map: the static transmission error
 //! TE = g_p Γ_p − g_g Γ_g ([`super::static_mesh`]) over one mesh cycle, or over whole pinion
 //! revolutions, for a family of brake torques — the map a gear engineer reads a relief from
 //! (its peak-to-peak has a minimum near the design load of a well-chosen tip relief).

@@ -1,4 +1,4 @@
-//! Waterfall of a speed sweep (issue 14): the amplitude spectra of [`super::spectrum`] at every
+//! Waterfall of a speed sweep: the amplitude spectra of [`super::spectrum`] at every
 //! speed of a sweep, amplitude over speed × order (and speed × Hz, f = order · n/60).
 //!
 //! Each speed's spectra are taken from the very steady-state run its [`SweepRow`] comes from

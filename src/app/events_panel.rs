@@ -1,4 +1,4 @@
-//! The run's contact events (issue 12; [`crate::analysis::events`]) in the explorer: a list in
+//! The run's contact events ([`crate::analysis::events`]) in the explorer: a list in
 //! the side panel (kind, time, tooth pair, distance from the line of action, approach speed,
 //! force; the whole event on hover) whose rows jump to that instant, marks at their angles on the
 //! run plots, and rings at their places in the scene.

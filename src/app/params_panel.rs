@@ -651,7 +651,7 @@ mod tests {
 
     #[test]
     fn every_panel_field_is_a_config_key_and_every_config_key_has_a_field() {
-        // The panel draws `Section::parameters()`; the config file reads `table::spec`. Both
+        // The panel draws `Section::parameters()`; the config file reads `parameter_table::spec`. Both
         // lists must be the same set of keys, and each key must be one the config file takes.
         let panel: Vec<&str> = Section::ALL
             .iter()

@@ -33,7 +33,7 @@ pub struct SceneView {
     pub flank: FlankOverlay,
 }
 
-/// The modified working flanks (issue 12; [`crate::contact::flank_view`]): each modified tooth's
+/// The modified working flanks ([`crate::contact::flank_view`]): each modified tooth's
 /// flank with its removal from the involute exaggerated, over the unmodified flank, the relief
 /// starts marked. Drawn only for a gear with a modification.
 #[derive(Debug, Clone, Copy, PartialEq)]

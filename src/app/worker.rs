@@ -51,9 +51,9 @@ use std::sync::Arc;
 use std::sync::Mutex;
 
 #[cfg(target_arch = "wasm32")]
-pub mod web;
+pub mod web_worker;
 #[cfg(target_arch = "wasm32")]
-pub use web::Worker;
+pub use web_worker::Worker;
 
 /// How the live view's frames are computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 /// Arguments of this subcommand.
 #[derive(Debug, Default, clap::Args)]
 pub struct Args {
-    /// Take a screenshot to this PNG after `--frames` frames and exit (for tests and the README).
+    /// Take a screenshot to this PNG after `--frames` frames and exit (for tests and the docs' pictures).
     #[arg(long, value_name = "FILE.png")]
     pub screenshot: Option<PathBuf>,
     /// Frames to show (after the first result arrives) before the screenshot.

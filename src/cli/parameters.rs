@@ -1,12 +1,12 @@
 //! `gearscope parameters`: every user parameter from the one parameter table — config key, unit,
-//! default (Table 1), allowed range, meaning — as text, as the README's Markdown table, or as a
+//! default (Table 1), allowed range, meaning — as text, as the Markdown table of docs/parameters.md, or as a
 //! commented TOML file of the values in use.
 
 use gearscope::config::parameter_table::{self, Section};
 
 #[derive(Debug, Clone, Default, clap::Args)]
 pub struct Args {
-    /// Print the README's parameter table (Markdown).
+    /// Print the parameter table of docs/parameters.md (Markdown).
     #[arg(long, conflicts_with = "toml")]
     pub markdown: bool,
     /// Print the parameters in use (the config file with `--config` and `--set` applied) as a

@@ -33,9 +33,9 @@
 
 mod align;
 mod params;
+mod result_files;
 #[cfg(feature = "rerun")]
 pub mod rrd;
-mod table;
 
 pub use align::{compare_signal, SignalComparison};
 pub use params::{describe as describe_param, flatten_toml, ParamDiff, GEAR_SET_KEYS};
@@ -340,9 +340,9 @@ pub fn load(path: &Path, run_axis: RunAxis) -> Result<Dataset, CompareError> {
             let text =
                 std::fs::read_to_string(path).map_err(|e| CompareError::unreadable(path, e))?;
             if ext == "csv" {
-                table::read_csv(&text, run_axis)
+                result_files::read_csv(&text, run_axis)
             } else {
-                table::read_json(&text, run_axis)
+                result_files::read_json(&text, run_axis)
             }
             .map_err(|e| CompareError::unreadable(path, e))?
         }

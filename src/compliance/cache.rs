@@ -7,8 +7,8 @@
 //! rebuilt and overwritten, never trusted. Directory: [`ComplianceSettings::cache_dir`], else
 //! `$GEARSCOPE_CACHE_DIR`, else `$XDG_CACHE_HOME/gearscope`, else `~/.cache/gearscope`.
 
+use super::flexibility_table::{build_table, FlexibilityTable};
 use super::settings::ComplianceSettings;
-use super::table::{build_table, FlexibilityTable};
 use crate::contact::MeshKinematics;
 use crate::error::FeError;
 use crate::geometry::Member;

@@ -70,7 +70,7 @@ fn bracket(t: f64, nu: f64) -> (f64, f64, f64) {
     (f, df, d2f)
 }
 
-/// u_c(F) [m] of one body at depth h [m] (issue 3 formula), and du_c/dF [m/N].
+/// u_c(F) [m] of one body at depth h [m], and du_c/dF [m/N].
 ///
 /// F ≤ 0 gives (0, +∞-free large slope): the term is extended oddly, u_c(−F) = −u_c(F), so that a
 /// Newton iteration may pass through zero; callers never report a negative force.

@@ -33,17 +33,17 @@
 pub mod cache;
 pub use crate::error::FeError;
 pub mod fe;
+pub mod flexibility_table;
 pub mod hertz;
 pub mod mesh;
 pub mod model;
 pub mod settings;
 pub mod solve;
 pub mod stiffness;
-pub mod table;
 
+pub use flexibility_table::FlexibilityTable;
 pub use model::FeMesh;
 pub use settings::ComplianceSettings;
-pub use table::FlexibilityTable;
 
 use crate::contact::{BearingDeflection, Contact};
 

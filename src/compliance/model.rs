@@ -5,15 +5,15 @@
 //! [0, z), tooth k ahead of tooth k−1 in each gear's direction of rotation). The pinion's
 //! working flank faces its direction of rotation, so its table offset is Δ_p = t_j → t_i wrapped
 //! to (−z/2, z/2]; the gear's working flank faces backwards, so Δ_g = −(t_i' − t_j') wrapped
-//! (see [`super::table`] for the tables' frame). Then α_p,i,j = α_p(Δ_p, s_p,j, s_p,i), and for
+//! (see [`super::flexibility_table`] for the tables' frame). Then α_p,i,j = α_p(Δ_p, s_p,j, s_p,i), and for
 //! i = j the table's diagonal α_p(0, s, s).
 
 use super::cache;
 pub use super::cache::TableOrigin;
+use super::flexibility_table::{FlexibilityTable, Stencil};
 use super::hertz::{effective_radius, HertzMaterial};
 use super::settings::ComplianceSettings;
 use super::solve::{solve_contact_forces_predicted, ContactLawPoint, NearContactLaw, MAX_CONTACTS};
-use super::table::{FlexibilityTable, Stencil};
 use super::{LoadedContact, MeshForceModel};
 use crate::contact::{find_contacts, BearingDeflection, Contact, MeshKinematics};
 use crate::geometry::{GearPair, Member};
@@ -67,13 +67,13 @@ thread_local! {
 }
 
 /// Refuses, before any meshing, gears whose two FE meshes would exceed the memory budget
-/// ([`super::table::MAX_FE_ELEMENTS`]).
+/// ([`super::flexibility_table::MAX_FE_ELEMENTS`]).
 fn check_mesh_size(
     kin: &MeshKinematics,
     params: &Params,
     settings: &ComplianceSettings,
 ) -> Result<()> {
-    use super::table::{estimated_elements, FE_MEMORY_BUDGET_BYTES, MAX_FE_ELEMENTS};
+    use super::flexibility_table::{estimated_elements, FE_MEMORY_BUDGET_BYTES, MAX_FE_ELEMENTS};
     let pinion = estimated_elements(kin.pinion_profile(), params.pinion.shaft_radius, settings)?;
     let gear = estimated_elements(kin.gear_profile(), params.gear.shaft_radius, settings)?;
     if pinion + gear <= MAX_FE_ELEMENTS {

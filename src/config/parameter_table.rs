@@ -2,7 +2,7 @@
 //! default and accessor.
 //!
 //! The configuration file ([`crate::config`]: parsing, validation, writing), the explorer's
-//! parameter panel, the CLI overrides (`--set KEY=VALUE`, `--mu`) and the README's parameter table
+//! parameter panel, the CLI overrides (`--set KEY=VALUE`, `--mu`) and the parameter table of docs/parameters.md
 //! (`gearscope parameters --markdown`) are all generated from [`PARAMETERS`]. A parameter is
 //! added here, and nowhere else.
 //!
@@ -51,7 +51,7 @@ impl Section {
         }
     }
 
-    /// The heading shown in the explorer and the README.
+    /// The heading shown in the explorer and the docs.
     pub fn title(self) -> &'static str {
         match self {
             Section::Geometry => "Geometry",
@@ -64,7 +64,7 @@ impl Section {
         }
     }
 
-    /// What the section holds (a line for the README and the generated TOML).
+    /// What the section holds (a line for the docs and the generated TOML).
     pub fn doc(self) -> &'static str {
         match self {
             Section::Geometry => "shared by both gears",
@@ -286,7 +286,7 @@ impl ParamSpec {
         }
     }
 
-    /// The default as the README shows it.
+    /// The default as the docs show it.
     pub fn default_text(&self) -> String {
         match self.kind {
             Kind::ToothList(_) | Kind::Path(_) => "none".into(),
@@ -452,7 +452,7 @@ pub fn field_errors(p: &Params) -> Vec<FieldError> {
     PARAMETERS.iter().filter_map(|s| s.check(p)).collect()
 }
 
-/// The README's parameter table (Markdown), one row per parameter.
+/// The parameter table of docs/parameters.md (Markdown), one row per parameter.
 pub fn markdown() -> String {
     let mut out = String::from("| key | unit | default (Table 1) | allowed | meaning |\n");
     out.push_str("|---|---|---|---|---|\n");

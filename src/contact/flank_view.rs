@@ -1,4 +1,4 @@
-//! The modified working flank as a picture (issue 12): the flank the contact search meets
+//! The modified working flank as a picture: the flank the contact search meets
 //! ([`super::kinematics`], modified search), its removal from the involute exaggerated so that
 //! micrometres show at the scale of a tooth, beside the unmodified flank, with the relief starts
 //! marked. Gear-local frame, metres; the explorer places it with the gear's pose.

@@ -102,7 +102,7 @@ impl Format {
             _ => Err(gearscope::Error::out_of_range(
                 flag,
                 path.display(),
-                "a file name ending in .png or .svg",
+                "a file name ending in.png or.svg",
             )
             .into()),
         }
@@ -124,11 +124,11 @@ fn register_font() {
     });
 }
 
-/// Checks the figure size flag: each side 200 ..= 8000 px.
+/// Checks the figure size flag: each side 200..= 8000 px.
 pub fn check_size(size: (u32, u32), flag: &str) -> anyhow::Result<()> {
     for v in [size.0, size.1] {
         if !(200..=8000).contains(&v) {
-            return Err(gearscope::Error::out_of_range(flag, v, "200 ..= 8000 px").into());
+            return Err(gearscope::Error::out_of_range(flag, v, "200..= 8000 px").into());
         }
     }
     Ok(())
@@ -566,7 +566,7 @@ fn format_tick(v: f64) -> String {
     }
 }
 
-/// The TE map (issue 12): the loaded transmission error's peak-to-peak over the brake torque
+/// The TE map: the loaded transmission error's peak-to-peak over the brake torque
 /// [µm against N m], solid for `rows`, dashed for `baseline` (the same pair without its
 /// modifications) when given, with a marker at the design torque `design_torque` [N m].
 pub fn te_map_chart(

@@ -1,4 +1,4 @@
-//! The viewer's layout sent with every recording (issue 16): a blueprint, activated and made the
+//! The viewer's layout sent with every recording: a blueprint, activated and made the
 //! default, so that the viewer's "Reset to default blueprint" returns to it.
 //!
 //! Layout: the mesh in a 2-D view (origin at the root, so that the y-up reflection on `world`
@@ -7,7 +7,7 @@
 //! collapsed and the time panel paused on `time`: the viewer then opens at the timeline's start,
 //! which [`super::log_frames`] puts at the first contact entry.
 //!
-//! The 2-D view is framed on the backdrop ([`super::scene::backdrop_rect`]: both gears' tip
+//! The 2-D view is framed on the backdrop ([`super::scene_log::backdrop_rect`]: both gears' tip
 //! circles plus the margin), as a `VisualBounds2D` view property. Without it the viewer's own
 //! framing crops the gear off the right edge. The SDK's `Spatial2DView` (0.36) has no setter for
 //! that property (only `GraphView` has one), so the property is logged into the same blueprint
@@ -122,7 +122,7 @@ fn bounds_messages(
     mesh_path: &EntityPath,
     scene: &SceneStatic,
 ) -> Result<Vec<LogMsg>> {
-    let [[x0, y0], [x1, y1]] = super::scene::backdrop_rect(scene);
+    let [[x0, y0], [x1, y1]] = super::scene_log::backdrop_rect(scene);
     let range = Range2D {
         x_range: Range1D([x0, x1]),
         y_range: Range1D([-y1, -y0]),

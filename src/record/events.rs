@@ -1,5 +1,5 @@
 //! The contact events of a run ([`crate::analysis::events`]) and the flank modifications in a
-//! recording (issue 12):
+//! recording:
 //! - `events/log`: a `TextLog` entry at each event's exact time (on the `time` and
 //!   `pinion_angle` timelines), its level INFO for an entry or exit, WARN for a separation, a
 //!   reimpact or a back-flank contact;

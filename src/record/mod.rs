@@ -32,31 +32,31 @@
 //!   one millidegree resolves 18 000 steps per mesh cycle of the 20-tooth pinion).
 //! * `rpm`: pinion speed of a sweep, a sequence timeline in whole rpm.
 //!
-//! # Entity paths (an interface: the README lists them)
+//! # Entity paths (an interface: docs/recordings.md lists them)
 //! See [`paths`].
 
 mod blueprint;
 mod events;
 pub mod paths;
-mod scene;
+mod scene_log;
 mod settings;
 mod sink;
 pub mod size;
 pub mod spectra;
 pub mod style;
-mod sweep;
+mod sweep_curves;
 mod traces;
 
 pub use blueprint::{log_blueprint, MESH_VIEW};
 pub use events::{log_events, log_modification};
-pub use scene::{log_config, log_frame, log_frames, log_static, ContactTrail};
+pub use scene_log::{log_config, log_frame, log_frames, log_static, ContactTrail};
 pub use settings::{decimate, RecordSettings};
 pub use sink::{
     connect, finish_stream, memory_recording, save_atomically, write_atomically, write_rrd,
     APPLICATION_ID,
 };
 pub use spectra::{log_run_spectra, log_waterfall};
-pub use sweep::{log_critical_speeds, log_sweep, CriticalSpeed, SweepPoint};
+pub use sweep_curves::{log_critical_speeds, log_sweep, CriticalSpeed, SweepPoint};
 pub use traces::log_traces;
 
 /// What [`log_frames`] logged.

@@ -1,5 +1,5 @@
 //! Entity paths and timeline names of a gearscope recording: a noun hierarchy, documented in the
-//! README. A transform on `world/pinion` moves everything below it.
+//! docs/recordings.md. A transform on `world/pinion` moves everything below it.
 //!
 //! | path | archetype | when |
 //! |---|---|---|
@@ -133,7 +133,7 @@ pub fn sweep_critical_speed(label: &str) -> String {
     format!("{SWEEP_CRITICAL_SPEEDS}/{clean}")
 }
 
-/// `events/log`: a TextLog entry at each contact event's time (issue 12).
+/// `events/log`: a TextLog entry at each contact event's time.
 pub const EVENTS_LOG: &str = "events/log";
 /// `world/events`: the contact events' points, one entity per kind.
 pub const EVENT_POINTS: &str = "world/events";

@@ -1,8 +1,8 @@
-//! Spectra in a recording (issue 14): the amplitude spectra of a recorded run as one bar chart
+//! Spectra in a recording: the amplitude spectra of a recorded run as one bar chart
 //! per signal, and the waterfall of a sweep as one scalar series per signal and order on the
 //! `rpm` timeline, so that a viewer plots each order's amplitude over speed.
 //!
-//! Entity paths (an interface: the README's recording table lists them):
+//! Entity paths (an interface: docs/recordings.md lists them):
 //! * `spectra/<signal>`: `BarChart` (static) of the amplitudes A_k [signal unit] of orders
 //!   0 < order ≤ max order, the orders as its abscissa;
 //! * `sweep/spectra/<signal>/order_<order>`: `Scalars` on `rpm` (whole rpm), with a

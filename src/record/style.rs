@@ -1,5 +1,5 @@
 //! How the recorded scene is drawn: the explorer's colours (`render::style::Palette::default()`,
-//! the one colour vocabulary of README, explorer and recording; a test checks that the values
+//! the one colour vocabulary of the docs, explorer and recording; a test checks that the values
 //! agree), line widths in the viewer's UI points (so that they read the same at any zoom, like the
 //! explorer's pixel widths) and the draw order (higher on top).
 //!

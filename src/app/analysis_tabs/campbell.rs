@@ -14,7 +14,7 @@ use crate::analysis::modes::Modes;
 use eframe::egui;
 use egui_plot::{AxisHints, HPlacement, Line, MarkerShape, Plot, PlotPoints, Points, VLine};
 
-/// Mesh harmonics drawn as rays, k = 1 ..= HARMONICS (issue 14: k = 1 … 5).
+/// Mesh harmonics drawn as rays, k = 1 ..= HARMONICS (k = 1 … 5).
 pub const HARMONICS: u32 = 5;
 
 /// State of the Campbell tab.

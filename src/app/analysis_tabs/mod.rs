@@ -1,4 +1,4 @@
-//! The plot panel's analysis tabs (issue 14): *Spectrum* of the current steady-state run,
+//! The plot panel's analysis tabs: *Spectrum* of the current steady-state run,
 //! *Waterfall* of the sweep's spectra, *Campbell* diagram and *Dynamic factor* beside ISO 6336-1.
 //!
 //! What they draw is computed off the UI frame: the spectra and the sweep's static tooth force
