@@ -6,8 +6,8 @@
 #   scripts/before_after.sh BEFORE [AFTER] [ROUNDS]
 #
 # BEFORE and AFTER are commits (AFTER defaults to HEAD). For each, in its own worktree under
-# ${WORK:-/tmp/gearscope-before-after} (release, solver only; the dependencies are built
-# once for both):
+# ${WORK:-/tmp/gearscope-before-after} (release, solver only; each with its own build folder,
+# since cargo would otherwise take one tree's compiled library for the other's):
 # 1. the paper's static analysis, the 2000 rpm run and the paper sweep (641 speeds) as CSV,
 #    compared with `cmp`: identical files are identical results;
 # 2. ROUNDS (default 3) alternating rounds of the criterion bench of ten FE mesh cycles at
@@ -20,7 +20,6 @@ after="$(git -C "$repo" rev-parse --short "${2:-HEAD}")"
 rounds="${3:-3}"
 work="${WORK:-/tmp/gearscope-before-after}"
 mkdir -p "$work"
-export CARGO_BUILD_BUILD_DIR="${CARGO_BUILD_BUILD_DIR:-$work/build}"
 export GEARSCOPE_CACHE_DIR="$work/cache"
 
 worktree() { # name commit
@@ -33,9 +32,14 @@ worktree() { # name commit
   echo "$dir"
 }
 
+in_tree() { # dir command...: cargo in that tree, with its own target and build folders
+  local dir="$1"; shift
+  (cd "$dir" && CARGO_TARGET_DIR="$dir/target" CARGO_BUILD_BUILD_DIR="$dir/target/build" "$@")
+}
+
 build() { # dir
-  (cd "$1" && CARGO_TARGET_DIR="$1/target" cargo build -q --release --no-default-features --bin gearscope \
-    && CARGO_TARGET_DIR="$1/target" cargo bench -q --no-default-features --no-run --bench dynamics >/dev/null 2>&1)
+  in_tree "$1" cargo build -q --release --no-default-features --bin gearscope
+  in_tree "$1" cargo bench -q --no-default-features --no-run --bench dynamics >/dev/null 2>&1
 }
 
 outputs() { # dir
@@ -47,8 +51,8 @@ outputs() { # dir
 }
 
 cycle_bench() { # dir: criterion's mean for ten cycles
-  (cd "$1" && CARGO_TARGET_DIR="$1/target" cargo bench -q --no-default-features --bench dynamics -- \
-    "ten mesh cycles at 2000 rpm, FE model, the run's stepping" 2>/dev/null) \
+  in_tree "$1" cargo bench -q --no-default-features --bench dynamics -- \
+    "ten mesh cycles at 2000 rpm, FE model, the run's stepping" 2>/dev/null \
     | awk '/time:/ { gsub(/\[|\]/, ""); print $4, $5; exit }'
 }
 
