@@ -1,4 +1,4 @@
-//! The blueprint sent with every recording (issue 16; src/record/blueprint.rs), read back from a
+//! The blueprint sent with every recording (src/record/blueprint.rs), read back from a
 //! saved .rrd with the SDK's decoder: the recording carries a blueprint store, the command that
 //! activates it and makes it the default (what the viewer's "Reset to default blueprint"
 //! returns to), the views by name and class, and the 2-D view's bounds on the backdrop's
@@ -119,7 +119,6 @@ fn the_recording_carries_an_activated_default_blueprint_framing_the_mesh_on_the_
         ("2D", record::MESH_VIEW),
         ("TimeSeries", "tooth forces [N]"),
         ("TimeSeries", "bearing forces [N]"),
-        ("TimeSeries", "sweep: peak-to-peak [N]"),
         ("TimeSeries", "transmission error [m]"),
         ("TimeSeries", "mesh stiffness [N/m]"),
         ("TextDocument", "parameters"),
@@ -157,4 +156,62 @@ fn the_recording_carries_an_activated_default_blueprint_framing_the_mesh_on_the_
         close(xr[0], x0) && close(xr[1], x1) && close(yr[0], -y1) && close(yr[1], -y0),
         "bounds x {xr:?} y {yr:?}, backdrop x [{x0}, {x1}] y [{y0}, {y1}]"
     );
+}
+
+/// The view origins of the blueprint in `messages` and the entity paths of its recording's data.
+fn origins_and_data(messages: &[LogMsg]) -> (Vec<String>, Vec<String>) {
+    let (mut origins, mut data) = (Vec::new(), Vec::new());
+    for m in messages {
+        let LogMsg::ArrowMsg(store, arrow) = m else {
+            continue;
+        };
+        let chunk = Chunk::from_arrow_msg(arrow).expect("chunk");
+        if store.is_blueprint() {
+            origins.extend(
+                chunk
+                    .iter_component::<bp::ViewOrigin>(
+                        ViewBlueprint::descriptor_space_origin().component,
+                    )
+                    .flat_map(|v| v.as_slice().to_vec())
+                    .map(|o| o.0 .0.to_string()),
+            );
+        } else {
+            data.push(chunk.entity_path().to_string());
+        }
+    }
+    (origins, data)
+}
+
+#[test]
+fn every_view_of_a_runs_recording_has_data() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("run.rrd");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args([
+            "record", "--rpm", "2000", "--model", "linear", "--cycles", "1", "--out",
+        ])
+        .arg(&path)
+        .env("GEARSCOPE_CACHE_DIR", dir.path().join("cache"))
+        .output()
+        .expect("run gearscope record");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let file = std::fs::File::open(&path).expect("open rrd");
+    let messages: Vec<LogMsg> = DecoderApp::decode_eager(BufReader::new(file))
+        .expect("rrd header")
+        .map(|m| m.expect("decodable message"))
+        .collect();
+    let (origins, data) = origins_and_data(&messages);
+    assert!(origins.len() >= 6, "{origins:?}");
+    for origin in &origins {
+        let prefix = origin.trim_end_matches('/');
+        assert!(
+            data.iter()
+                .any(|p| p == origin || p.starts_with(&format!("{prefix}/"))),
+            "the view on {origin} shows nothing: no data under it in {data:?}"
+        );
+    }
 }

@@ -33,25 +33,61 @@ pub const HALF_WIDTH_LIMIT_MODULES: f64 = 0.1;
 pub const CONTACT_PRESSURE_LIMIT_PA: f64 = 3.0e9;
 
 /// Compares the mean mesh stiffness `mean_stiffness` [N/m] of the model with ISO 6336-1's
-/// c_γα·b (method B, [`iso6336_stiffness`]).
+/// c_γα·b (method B, [`iso6336_stiffness`]). The check is for the shaft seats and the bodies:
+/// where teeth stand off their neighbours by more than the mesh's static deflection
+/// ([`teeth_set_back`]), the teeth set back may carry nothing and the pair may mesh on one
+/// tooth pair at a time, so a low mean is then compared with the single-pair stiffness c′·b.
 pub fn mesh_stiffness_check(params: &Params, mean_stiffness: f64) -> Option<Warning> {
     let pair = GearPair::new(params);
-    let (_, c_ga) = iso6336_stiffness(&pair, params.geometry.rack.dedendum_factor);
-    // c_γα [N/(mm µm)] × b [mm] → N/µm → × 1e6 N/m.
-    let iso = c_ga * params.geometry.face_width * 1e3 * 1e6;
+    let (c_single, c_ga) = iso6336_stiffness(&pair, params.geometry.rack.dedendum_factor);
+    // c [N/(mm µm)] × b [mm] → N/µm → × 1e6 N/m.
+    let per_metre = params.geometry.face_width * 1e3 * 1e6;
+    let iso = c_ga * per_metre;
     let ratio = mean_stiffness / iso;
-    if ratio.is_finite() && (1.0 / STIFFNESS_RATIO_LIMIT..=STIFFNESS_RATIO_LIMIT).contains(&ratio) {
+    let set_back = teeth_set_back(params, iso);
+    let lowest = match set_back {
+        Some(_) => c_single * per_metre / iso / STIFFNESS_RATIO_LIMIT,
+        None => 1.0 / STIFFNESS_RATIO_LIMIT,
+    };
+    if ratio.is_finite() && (lowest..=STIFFNESS_RATIO_LIMIT).contains(&ratio) {
         return None;
     }
+    let why_set_back = set_back.map_or(String::new(), |spread| {
+        format!(
+            " (already allowing for teeth set back by up to {:.0} µm, which may leave one \
+             tooth pair alone in mesh: ISO's single-pair c′·b = {:.3e} N/m)",
+            spread * 1e6,
+            c_single * per_metre
+        )
+    });
     Some(Warning {
         code: "mesh_stiffness_vs_iso",
         message: format!(
             "the finite-element mean mesh stiffness {mean_stiffness:.3e} N/m is {ratio:.2} × \
              ISO 6336-1's c_γα·b = {iso:.3e} N/m (more than a factor {STIFFNESS_RATIO_LIMIT} \
-             off): check the shaft seats (pinion.shaft_radius_mm, gear.shaft_radius_mm — a thin \
-             seat lets the body twist dominate), the face width and the material"
+             off{why_set_back}): check the shaft seats (pinion.shaft_radius_mm, \
+             gear.shaft_radius_mm — a thin seat lets the body twist dominate), the face width \
+             and the material"
         ),
     })
+}
+
+/// The largest spread [m] of one gear's flank offsets or single pitch deviations where it
+/// exceeds the static deflection of the mesh under the nominal load, F/(c_γα·b) (`iso` [N/m]):
+/// teeth that stand that far off their neighbours do not all share the load.
+pub fn teeth_set_back(params: &Params, iso: f64) -> Option<f64> {
+    let spread = |values: &[f64]| {
+        let max = values.iter().copied().fold(0.0_f64, f64::max);
+        let min = values.iter().copied().fold(0.0_f64, f64::min);
+        max - min
+    };
+    let largest = [&params.pinion.modification, &params.gear.modification]
+        .iter()
+        .flat_map(|m| [m.flank_offsets.as_slice(), m.pitch_deviations.as_slice()])
+        .map(spread)
+        .fold(0.0_f64, f64::max);
+    let deflection = nominal_tooth_force(params) / iso;
+    (largest > deflection).then_some(largest)
 }
 
 /// Checks that `force` [N] on one tooth pair at the pitch point stays elastic and small
@@ -104,6 +140,7 @@ pub fn nominal_tooth_force(params: &Params) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::params::modification::ToothValues;
 
     #[test]
     fn the_papers_pair_raises_no_warning() {
@@ -117,6 +154,35 @@ mod tests {
         assert!(mesh_stiffness_check(&p, 0.6 * iso).is_none());
         assert!(mesh_stiffness_check(&p, 0.4 * iso).is_some());
         assert!(mesh_stiffness_check(&p, f64::NAN).is_some());
+    }
+
+    #[test]
+    fn teeth_set_back_on_purpose_are_compared_with_the_single_pair_stiffness() {
+        // One tooth standing 500 µm proud of the others (a measurement set-up that loads one
+        // pair alone): its mean stiffness tends to the single-pair c′·b, and ISO's
+        // c_γα = c′ (0.75 ε_α + 0.25) makes c′·b/c_γα·b = 1/(0.75 ε_α + 0.25).
+        let mut p = Params::default();
+        let offsets: Vec<f64> = (0..p.pinion.teeth)
+            .map(|k| if k == 0 { 0.0 } else { 500e-6 })
+            .collect();
+        p.pinion.modification.flank_offsets = ToothValues::new(&offsets).unwrap();
+        let pair = GearPair::new(&p);
+        let (c_single, c_ga) = iso6336_stiffness(&pair, p.geometry.rack.dedendum_factor);
+        let iso = c_ga * 25.0 * 1e6;
+        assert_eq!(teeth_set_back(&p, iso), Some(500e-6));
+        let single = c_single / c_ga;
+        // 0.44 × ISO (what such a pair gives) is no longer flagged; it was with equal teeth.
+        assert!(mesh_stiffness_check(&p, 0.44 * iso).is_none());
+        assert!(mesh_stiffness_check(&Params::default(), 0.44 * iso).is_some());
+        // Below half the single-pair stiffness (a thin shaft seat) it still is, and says why.
+        let w = mesh_stiffness_check(&p, 0.49 * single * iso).unwrap();
+        assert!(w.message.contains("500 µm") && w.message.contains("shaft_radius_mm"));
+        assert!(mesh_stiffness_check(&p, 0.51 * single * iso).is_none());
+        // Offsets well inside the static deflection (≈ 50 µm here) change nothing.
+        let small: Vec<f64> = offsets.iter().map(|v| v * 1e-3).collect();
+        p.pinion.modification.flank_offsets = ToothValues::new(&small).unwrap();
+        assert_eq!(teeth_set_back(&p, iso), None);
+        assert!(mesh_stiffness_check(&p, 0.44 * iso).is_some());
     }
 
     #[test]

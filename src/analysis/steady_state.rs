@@ -490,6 +490,84 @@ impl RunSettings {
     }
 }
 
+/// The most memory a run's output history may take [bytes]: 1 GiB. A run whose estimate
+/// ([`HistorySize`]) exceeds it is refused before any work, instead of growing its history
+/// until the allocator aborts the process (at 1 rpm one mesh cycle is 200 000 steps of 15 µs).
+pub const MAX_HISTORY_BYTES: usize = 1 << 30;
+
+/// Contacts counted per history sample in [`HistorySize`]: the loaded pairs of a spur mesh of
+/// contact ratio below 3, plus one entering or leaving. A sample holds the contacts that carry
+/// load, so this bounds the usual case from above.
+const CONTACTS_PER_SAMPLE: usize = 4;
+
+/// What a run's output window keeps ([`record`]): its samples and an upper estimate of their
+/// memory.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HistorySize {
+    /// Output mesh cycles, rounded up to whole periods of the teeth's errors.
+    pub output_cycles: usize,
+    /// RK4 steps per mesh cycle at this speed.
+    pub steps_per_mesh_cycle: usize,
+    /// Samples kept (every `output_every`-th step).
+    pub samples: usize,
+    /// Estimated bytes of the samples and their contacts.
+    pub bytes: usize,
+}
+
+impl HistorySize {
+    /// The history of a run of `settings` on `params`, from the run's own time grid.
+    pub fn of(params: &Params, settings: &RunSettings) -> Result<Self> {
+        settings.validate()?;
+        let whole = settings.in_whole_error_periods(params)?;
+        let steps = TimeGrid::new(params, &whole)?.steps;
+        let samples = whole
+            .output_cycles
+            .saturating_mul(steps)
+            .div_ceil(whole.output_every);
+        let per_sample = std::mem::size_of::<HistorySample>()
+            + CONTACTS_PER_SAMPLE * std::mem::size_of::<ContactForce>();
+        Ok(Self {
+            output_cycles: whole.output_cycles,
+            steps_per_mesh_cycle: steps,
+            samples,
+            bytes: samples.saturating_mul(per_sample),
+        })
+    }
+
+    /// The most output cycles whose history fits [`MAX_HISTORY_BYTES`] at this speed (0 where
+    /// not even one does).
+    pub fn max_output_cycles(&self) -> usize {
+        let per_cycle = (self.bytes / self.output_cycles.max(1)).max(1);
+        MAX_HISTORY_BYTES / per_cycle
+    }
+
+    /// An error naming the output window, the speed and what to change where the history
+    /// would exceed [`MAX_HISTORY_BYTES`].
+    pub fn check(&self, rpm: f64) -> Result<()> {
+        if self.bytes <= MAX_HISTORY_BYTES {
+            return Ok(());
+        }
+        let gib = |bytes: usize| bytes as f64 / f64::from(1u32 << 30);
+        let fits = match self.max_output_cycles() {
+            0 => format!("not even one mesh cycle at {rpm} rpm (run faster)"),
+            n => format!("at most {n} mesh cycles at {rpm} rpm"),
+        };
+        Err(Error::out_of_range(
+            "output_cycles",
+            self.output_cycles,
+            format!(
+                "{fits}: the output window keeps {} samples ({} steps a mesh cycle), about \
+                 {:.1} GiB, over the history's limit of {:.0} GiB; record fewer cycles, keep \
+                 every n-th step, or run faster",
+                self.samples,
+                self.steps_per_mesh_cycle,
+                gib(self.bytes),
+                gib(MAX_HISTORY_BYTES),
+            ),
+        ))
+    }
+}
+
 /// Runs the gear train at `settings.rpm` to steady state (see the module docs); not
 /// cancellable. [`steady_state_with`] takes a cancel flag and a progress callback.
 pub fn steady_state(
@@ -524,6 +602,7 @@ pub fn steady_state_from(
     settings.validate()?;
     // Refused before the static start's work, as by [`steady_state_started`].
     resolvable_error_period(params)?;
+    HistorySize::of(params, settings)?.check(settings.rpm)?;
     let statics = StaticStart::new(model, params, settings, control.cancel)?;
     steady_state_started(model, params, settings, control, start, &statics)
 }
@@ -539,6 +618,7 @@ pub fn steady_state_started(
     statics: &StaticStart,
 ) -> Result<SteadyState> {
     settings.validate()?;
+    HistorySize::of(params, settings)?.check(settings.rpm)?;
     let settings = &settings.in_whole_error_periods(params)?;
     let pair = GearPair::new(params);
     let grid = TimeGrid::new(params, settings)?;
@@ -1021,9 +1101,12 @@ fn record(
     pair: &GearPair,
     settled: &Settled,
 ) -> Result<Recorded> {
-    let mut history = TimeHistory::default();
-    let mut ext = settled.extremes.next_window();
     let output_steps = settings.output_cycles * steps;
+    // Sized once: growing by doubling would ask for up to twice the history's memory.
+    let mut history = TimeHistory {
+        samples: Vec::with_capacity(output_steps.div_ceil(settings.output_every)),
+    };
+    let mut ext = settled.extremes.next_window();
     let (gamma_p_start, t_start) = (stepper.y.q(idx::GAMMA_P), stepper.t);
     let (g_p, g_g) = (pair.pinion.base_radius, pair.gear.base_radius);
     let mut unloaded = 0usize;
@@ -1110,6 +1193,42 @@ impl BackFlankWatch {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_history_size_follows_the_time_grid_and_refuses_what_exceeds_its_limit() {
+        let params = Params::default();
+        // 1 rpm, z_p = 20: a mesh period of 60/(1·20) = 3 s in steps of at most 15 µs is
+        // ⌈3 / 15e-6⌉ = 200 000 steps (the stable step of the paper's set is longer).
+        let slow = RunSettings {
+            rpm: 1.0,
+            output_cycles: 200,
+            ..RunSettings::default()
+        };
+        let h = HistorySize::of(&params, &slow).unwrap();
+        assert_eq!(h.steps_per_mesh_cycle, 200_000);
+        assert_eq!(h.samples, 200 * 200_000);
+        let per_sample = std::mem::size_of::<HistorySample>()
+            + CONTACTS_PER_SAMPLE * std::mem::size_of::<ContactForce>();
+        assert_eq!(h.bytes, h.samples * per_sample);
+        let e = h.check(1.0).unwrap_err().to_string();
+        assert!(e.contains("output_cycles") && e.contains("1 rpm"), "{e}");
+        assert!(h.max_output_cycles() * 200_000 * per_sample <= MAX_HISTORY_BYTES);
+        assert!((h.max_output_cycles() + 1) * 200_000 * per_sample > MAX_HISTORY_BYTES);
+        // Every 100th step kept: a hundredth of the samples.
+        let thinned = HistorySize::of(
+            &params,
+            &RunSettings {
+                output_every: 100,
+                ..slow
+            },
+        )
+        .unwrap();
+        assert_eq!(thinned.samples, 200 * 2_000);
+        // The paper's run (2000 rpm, 2 output cycles) is far inside the limit.
+        let paper = HistorySize::of(&params, &RunSettings::default()).unwrap();
+        assert!(paper.check(2000.0).is_ok());
+        assert!(paper.bytes < MAX_HISTORY_BYTES / 1000);
+    }
 
     fn windows(values: &[f64]) -> VecDeque<PeakToPeak> {
         values

@@ -3,7 +3,8 @@
 //!
 //! Layout: the mesh in a 2-D view (origin at the root, so that the y-up reflection on `world`
 //! applies) on three fifths of the width, beside the tooth and bearing forces and, in tabs, the
-//! sweep, the transmission error, the mesh stiffness and the documents. The side panels start
+//! transmission error, the mesh stiffness and the documents: only views that a run's recording
+//! fills (a sweep's recording carries no blueprint; the viewer lays out its curves itself). The side panels start
 //! collapsed and the time panel paused on `time`: the viewer then opens at the timeline's start,
 //! which [`super::log_frames`] puts at the first contact entry.
 //!
@@ -49,9 +50,6 @@ pub fn log_blueprint(rec: &RecordingStream, scene: &SceneStatic) -> Result<()> {
 /// The layout around the mesh view `mesh`.
 fn layout(mesh: ContainerLike) -> Blueprint {
     let more = Tabs::new([
-        TimeSeriesView::new("sweep: peak-to-peak [N]")
-            .with_origin("/sweep")
-            .into(),
         TimeSeriesView::new("transmission error [m]")
             .with_origin("/traces/transmission_error")
             .into(),

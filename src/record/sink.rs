@@ -107,18 +107,48 @@ pub fn connect(addr: Option<&str>, timeout: Duration) -> Result<RecordingStream>
         .to_socket_addrs()
         .map_err(|e| no_viewer(format!("cannot resolve {host_port}: {e}")))?
         .collect();
-    let reachable = addrs
+    let Some(stream) = addrs
         .iter()
-        .any(|a| TcpStream::connect_timeout(a, timeout).is_ok());
-    if !reachable {
+        .find_map(|a| TcpStream::connect_timeout(a, timeout).ok())
+    else {
         return Err(no_viewer(format!(
             "no viewer is listening on {host_port} (connect timeout {} s)",
             timeout.as_secs_f64()
         )));
+    };
+    // A plain-HTTP address must answer as an HTTP/2 server (a viewer's gRPC server does): a
+    // server that accepts and never answers would otherwise take the whole recording silently.
+    if url.starts_with("rerun+http://") || url.starts_with("http://") {
+        answers_http2(stream, timeout).map_err(|why| no_viewer(format!("{host_port} {why}")))?;
     }
     rerun::RecordingStreamBuilder::new(APPLICATION_ID)
         .connect_grpc_opts(url.clone())
         .map_err(|e| no_viewer(e.to_string()))
+}
+
+/// The HTTP/2 client connection preface and an empty SETTINGS frame (RFC 9113 §3.4, §6.5).
+const HTTP2_PREFACE: &[u8] = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n\0\0\0\x04\0\0\0\0\0";
+
+/// Whether the server on `stream` answers the HTTP/2 preface within `timeout` with the frame an
+/// HTTP/2 server sends first, its SETTINGS (frame type 4); else what it did instead.
+fn answers_http2(mut stream: TcpStream, timeout: Duration) -> std::result::Result<(), String> {
+    use std::io::Read as _;
+    let seconds = timeout.as_secs_f64();
+    let io = |e: std::io::Error| match e.kind() {
+        std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut => {
+            format!("accepted the connection but sent nothing within {seconds} s")
+        }
+        _ => format!("closed the connection ({e})"),
+    };
+    stream.set_write_timeout(Some(timeout)).map_err(io)?;
+    stream.set_read_timeout(Some(timeout)).map_err(io)?;
+    stream.write_all(HTTP2_PREFACE).map_err(io)?;
+    let mut header = [0u8; 9];
+    stream.read_exact(&mut header).map_err(io)?;
+    if header[3] != 4 {
+        return Err("answered, but not as a Rerun viewer's gRPC server (HTTP/2)".into());
+    }
+    Ok(())
 }
 
 /// Waits (at most `timeout`) until everything logged to a streaming recording has reached the
