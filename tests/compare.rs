@@ -371,6 +371,71 @@ fn unusable_input_exits_2_and_says_why() {
     assert!(err.contains("absent.csv"), "{err}");
 }
 
+/// `text` with the cell of `column` on data row `row` (1 = the first below the header)
+/// replaced by `cell`.
+fn with_cell(text: &str, column: &str, row: usize, cell: &str) -> String {
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let c = lines[0]
+        .split(',')
+        .position(|h| h == column)
+        .expect("column");
+    let mut cells: Vec<String> = lines[row].split(',').map(str::to_string).collect();
+    cells[c] = cell.to_string();
+    lines[row] = cells.join(",");
+    lines.join("\n") + "\n"
+}
+
+#[test]
+fn a_cell_that_is_not_finite_is_unusable_input_naming_the_file_line_and_column() {
+    let f = fixtures();
+    let dir = tempfile::tempdir().expect("tempdir");
+    let text = std::fs::read_to_string(&f.run_a).expect("run CSV");
+    let column = "pinion_bearing_force_normal_n";
+    let write = |name: &str, cell: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, with_cell(&text, column, 2, cell)).expect("write");
+        p
+    };
+    let (inf, nan, nan_too) = (
+        write("inf.csv", "inf"),
+        write("nan.csv", "NaN"),
+        write("nan2.csv", "nan"),
+    );
+    // An infinite baseline would make every tolerance infinite (and the gate say OK).
+    for (baseline, current, named) in [
+        (&inf, &f.run_a, "inf.csv"),
+        (&f.run_a, &inf, "inf.csv"),
+        (&nan, &nan_too, "nan.csv"),
+    ] {
+        let (code, _, err) = compare(baseline, current, &[]);
+        assert_eq!(code, 2, "{err}");
+        for n in [named, "line 3", column, "not a finite number"] {
+            assert!(err.contains(n), "`{n}` not in: {err}");
+        }
+    }
+}
+
+#[test]
+fn a_run_and_its_csv_compare_only_what_both_carry() {
+    let f = fixtures();
+    for (baseline, current) in [(&f.run_a_json, &f.run_a), (&f.run_a, &f.run_a_json)] {
+        let (code, report, err) = compare(baseline, current, &[]);
+        assert_eq!(code, 0, "{err}\n{report}");
+        assert_eq!(
+            report["only_in_baseline"],
+            serde_json::json!([]),
+            "{report}"
+        );
+        assert_eq!(report["only_in_current"], serde_json::json!([]), "{report}");
+        let notes = report["notes"].to_string();
+        assert!(
+            notes.contains("not compared: peak_to_peak/pinion_normal"),
+            "{notes}"
+        );
+        assert!(!signals(&report).is_empty());
+    }
+}
+
 /// Recordings (feature `rerun`): `gearscope record` output compared.
 #[cfg(feature = "rerun")]
 mod recordings {

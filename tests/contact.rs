@@ -9,8 +9,8 @@
 use gearscope::contact::{
     back_flank_clearance, find_contacts, BearingDeflection, Contact, ContactKind, MeshKinematics,
 };
-use gearscope::scene::{gear_pose, pinion_pose};
 use gearscope::geometry::GearPair;
+use gearscope::scene::{gear_pose, pinion_pose};
 use gearscope::Params;
 
 use common::paper;

@@ -326,7 +326,7 @@ mod ui {
             let gear = table[who].as_table_mut().expect("gear table");
             let teeth = gear["teeth"].as_integer().expect("teeth");
             let csv = dir.join(format!("{who}_profile.csv"));
-            std::fs::write(&csv, "roll_length_mm,deviation_um\n5,0\n15,1.5\n30,3\n").expect("csv");
+            std::fs::write(&csv, "roll_length_mm,deviation_um\n5,0\n15,1.5\n28,3\n").expect("csv");
             let m = gear["modification"]
                 .as_table_mut()
                 .expect("modification table");
@@ -824,7 +824,7 @@ mod ui {
         const KEY: &str = "gear.modification.profile_deviation_csv";
         let dir = tempfile::tempdir().expect("tempdir");
         let good = dir.path().join("measured.csv");
-        std::fs::write(&good, "roll_length_mm,deviation_um\n5,0\n15,1.5\n30,3\n").expect("csv");
+        std::fs::write(&good, "roll_length_mm,deviation_um\n5,0\n15,1.5\n28,3\n").expect("csv");
         let bad = dir.path().join("not_monotone.csv");
         std::fs::write(&bad, "roll_length_mm,deviation_um\n5,0\n4,1\n").expect("csv");
         let saved_path = dir.path().join("saved.toml");

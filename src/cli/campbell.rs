@@ -151,16 +151,17 @@ pub fn read_sweep_csv(path: &std::path::Path, column: &str) -> anyhow::Result<Sw
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     validate(args)?;
+    // The sweep is read (and refused when it is unusable) before any work.
+    let response = match &args.sweep {
+        Some(path) => Some(read_sweep_csv(path, &args.sweep_curve)?),
+        None => None,
+    };
     let (c, source) = match args.mesh_stiffness {
         Some(c) => (c, "--mesh-stiffness".to_string()),
         None => {
             let (_, _, c, source) = super::modes::solver_model(&args.model, params)?;
             (c, source)
         }
-    };
-    let response = match &args.sweep {
-        Some(path) => Some(read_sweep_csv(path, &args.sweep_curve)?),
-        None => None,
     };
     let m = modes(params, c)?;
     let d = campbell(&m, args.from, args.to, args.harmonics)?;

@@ -62,6 +62,13 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         harmonics: args.harmonics,
         ..FrictionEstimateSettings::default()
     };
+    // The sweep is read (and refused when it is unusable) before any work.
+    let curves = match &args.sweep_csv {
+        Some(path) => Some(
+            frictional_curves(path).with_context(|| format!("reading sweep {}", path.display()))?,
+        ),
+        None => None,
+    };
     let (model, model_name, _, _) = super::modes::solver_model(&args.model, params)?;
     let samples = static_frictional_force(
         model.as_ref(),
@@ -70,12 +77,6 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         &settings,
     )?;
     let e = friction_estimate(&samples, params, &settings)?;
-    let curves = match &args.sweep_csv {
-        Some(path) => Some(
-            frictional_curves(path).with_context(|| format!("reading sweep {}", path.display()))?,
-        ),
-        None => None,
-    };
     let from_sweep = curves.as_ref().map(|rows| sweep_peaks(rows, &e));
     if let Some(path) = &args.plot {
         write_plot(path, &e, curves.as_deref().unwrap_or(&[]))?;
@@ -186,36 +187,62 @@ fn sweep_peaks(rows: &[(f64, f64, f64)], e: &FrictionEstimate) -> ([f64; 4], [f6
     (p, g)
 }
 
-/// (rpm, pinion, gear frictional peak-to-peak [N]) of every row of a sweep CSV.
+/// (rpm, pinion, gear frictional peak-to-peak [N]) of every row of a sweep CSV (`#` lines and
+/// blank lines skipped). A missing column, a short line or a value that is not a finite number
+/// is refused naming the file, the line and the column.
 fn frictional_curves(path: &Path) -> anyhow::Result<Vec<(f64, f64, f64)>> {
     let text = gearscope::config::read_input_file(path)?;
-    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
-    let header: Vec<&str> = lines.next().context("empty file")?.split(',').collect();
+    let bad = |line: usize, what: String| -> anyhow::Error {
+        gearscope::Error::InputFile {
+            path: path.display().to_string(),
+            reason: format!("--sweep-csv line {line}: {what}"),
+        }
+        .into()
+    };
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l))
+        .filter(|(_, l)| !l.starts_with('#') && !l.trim().is_empty());
+    let (header_line, header) = lines.next().ok_or_else(|| {
+        bad(
+            1,
+            "no header (a sweep CSV from `gearscope sweep --csv`)".into(),
+        )
+    })?;
+    let header: Vec<&str> = header.split(',').map(str::trim).collect();
     let col = |name: &str| {
         header
             .iter()
-            .position(|h| h.trim() == name)
-            .with_context(|| format!("no column {name}"))
+            .position(|h| *h == name)
+            .ok_or_else(|| bad(header_line, format!("the header has no column `{name}`")))
     };
-    let (c_rpm, c_p, c_g) = (
-        col("rpm")?,
-        col("pinion_frictional_pp_n")?,
-        col("gear_frictional_pp_n")?,
-    );
+    let columns = [
+        ("rpm", col("rpm")?),
+        ("pinion_frictional_pp_n", col("pinion_frictional_pp_n")?),
+        ("gear_frictional_pp_n", col("gear_frictional_pp_n")?),
+    ];
     let mut rows = Vec::new();
-    for (k, line) in lines.enumerate() {
-        if line.trim().is_empty() {
-            continue;
-        }
-        let f: Vec<&str> = line.split(',').collect();
-        let get = |c: usize| -> anyhow::Result<f64> {
-            f.get(c)
-                .context("short line")?
-                .trim()
+    for (line, text) in lines {
+        let fields: Vec<&str> = text.split(',').collect();
+        let mut v = [0.0; 3];
+        for (out, (name, c)) in v.iter_mut().zip(columns) {
+            let field = fields
+                .get(c)
+                .ok_or_else(|| bad(line, format!("no value in column `{name}`")))?
+                .trim();
+            *out = field
                 .parse::<f64>()
-                .with_context(|| format!("line {}", k + 2))
-        };
-        rows.push((get(c_rpm)?, get(c_p)?, get(c_g)?));
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| {
+                    bad(
+                        line,
+                        format!("column `{name}`: `{field}` is not a finite number"),
+                    )
+                })?;
+        }
+        rows.push((v[0], v[1], v[2]));
     }
     Ok(rows)
 }

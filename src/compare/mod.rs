@@ -315,7 +315,9 @@ impl Report {
 }
 
 /// Reads a result file: `.csv`, `.json` or (feature `rerun`) `.rrd`, by extension. Only a
-/// regular file is read; CSV and JSON up to [`MAX_TABLE_BYTES`], recordings streamed.
+/// regular file is read; CSV and JSON no further than [`MAX_TABLE_BYTES`] (whatever size the
+/// file reports), recordings streamed. A number that is not finite is refused, naming the
+/// line (row) and column.
 pub fn load(path: &Path, run_axis: RunAxis) -> Result<Dataset, CompareError> {
     let meta = std::fs::metadata(path).map_err(|e| CompareError::unreadable(path, e))?;
     if !meta.is_file() {
@@ -327,18 +329,10 @@ pub fn load(path: &Path, run_axis: RunAxis) -> Result<Dataset, CompareError> {
         .unwrap_or_default();
     let mut data = match ext.as_str() {
         "csv" | "json" => {
-            if meta.len() > MAX_TABLE_BYTES {
-                return Err(CompareError::unreadable(
-                    path,
-                    format!(
-                        "{} bytes is larger than the {} MiB read for a CSV/JSON file",
-                        meta.len(),
-                        MAX_TABLE_BYTES >> 20
-                    ),
-                ));
-            }
-            let text =
-                std::fs::read_to_string(path).map_err(|e| CompareError::unreadable(path, e))?;
+            let bytes = crate::config::input_file::read_bounded(path, MAX_TABLE_BYTES)
+                .map_err(|e| CompareError::unreadable(path, e))?;
+            let text = String::from_utf8(bytes)
+                .map_err(|_| CompareError::unreadable(path, "not UTF-8 text"))?;
             if ext == "csv" {
                 result_files::read_csv(&text, run_axis)
             } else {
@@ -398,6 +392,7 @@ pub fn compare(
     let overlap = overlap(&baseline, &current)?;
     baseline.select(&options.signals);
     current.select(&options.signals);
+    scalars_both_carry(&mut baseline, &mut current, &mut notes);
     dataset_notes(&baseline, &current, &mut notes);
     let mut only_in_baseline = Vec::new();
     let mut only_in_current = Vec::new();
@@ -463,6 +458,28 @@ fn check_comparable(baseline: &Dataset, current: &Dataset) -> Result<(), Compare
         )));
     }
     Ok(())
+}
+
+/// Leaves out, with a note, the scalars of one dataset when the other's format carries none
+/// (a CSV file holds no single values: a run's peak-to-peak values, a sweep's critical speeds
+/// are in its JSON only), so that a file and its CSV form compare only what both carry.
+fn scalars_both_carry(baseline: &mut Dataset, current: &mut Dataset, notes: &mut Vec<String>) {
+    let carries = |d: &Dataset| d.format != Format::Csv;
+    if carries(baseline) == carries(current) {
+        return;
+    }
+    let (with, side, other) = if carries(baseline) {
+        (baseline, "baseline", current.format)
+    } else {
+        (current, "current", baseline.format)
+    };
+    let names: Vec<String> = with.scalars.drain(..).map(|s| s.name).collect();
+    if !names.is_empty() {
+        notes.push(format!(
+            "not compared: {} (only the {side} carries them; a {other:?} file holds no single values)",
+            names.join(", ")
+        ));
+    }
 }
 
 /// The datasets' own notes: once as both's where they agree, else each with its dataset.

@@ -227,17 +227,24 @@ pub fn read_csv(text: &str, run_axis: RunAxis) -> Result<Dataset, String> {
         slots.push((t, f));
     }
     for (n, record) in reader.records().enumerate() {
-        let line = n + 2;
         let record = record.map_err(|e| format!("CSV: {e}"))?;
+        let line = || record.position().map_or(n as u64 + 2, |p| p.line());
         let field = |i: usize| record.get(i).unwrap_or("");
         let number = |i: usize| -> Result<f64, String> {
-            field(i).trim().parse::<f64>().map_err(|_| {
-                format!(
-                    "line {line}, column `{}`: `{}` is not a number",
-                    header[i],
-                    field(i)
-                )
-            })
+            let text = field(i).trim();
+            let why = match text.parse::<f64>() {
+                Ok(v) if v.is_finite() => return Ok(v),
+                // An infinite baseline makes every tolerance infinite; a NaN compares with
+                // nothing: neither is a result to gate on.
+                Ok(_) => "is not a finite number",
+                Err(_) => "is not a number",
+            };
+            Err(format!(
+                "line {}, column `{}`: `{}` {why}",
+                line(),
+                header[i],
+                field(i)
+            ))
         };
         rows.x.push(number(x_index)?);
         for (k, &i) in value_index.iter().enumerate() {
@@ -250,7 +257,8 @@ pub fn read_csv(text: &str, run_axis: RunAxis) -> Result<Dataset, String> {
             }
             let tooth = field(t).trim().parse::<i64>().map_err(|_| {
                 format!(
-                    "line {line}, column `{}`: `{}` is not a tooth index",
+                    "line {}, column `{}`: `{}` is not a tooth index",
+                    line(),
                     header[t],
                     field(t)
                 )

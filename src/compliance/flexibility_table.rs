@@ -262,6 +262,44 @@ impl FlexibilityTable {
         v
     }
 
+    /// Whether the table can serve a gear whose grid is `grid` at the evaluation depth `depth`
+    /// [m]: the same grid and depth, arrays of `grid.len()²` values, every one finite (a table
+    /// read from a file is checked so before use; the interpolation indexes by the grid).
+    pub fn check_shape(&self, grid: &FlankGrid, depth: f64) -> Result<(), String> {
+        if self.grid != *grid {
+            return Err(format!(
+                "its grid {:?} is not the {:?} the settings give",
+                self.grid, grid
+            ));
+        }
+        if self.depth.to_bits() != depth.to_bits() {
+            return Err(format!(
+                "its depth {} m is not the settings' {depth} m",
+                self.depth
+            ));
+        }
+        let values = grid.len() * grid.len();
+        let arrays = std::iter::once(&self.loaded_tooth).chain(&self.neighbours);
+        for (data, what) in arrays.zip([
+            "loaded tooth",
+            "neighbour",
+            "neighbour",
+            "neighbour",
+            "neighbour",
+        ]) {
+            if data.len() != values {
+                return Err(format!(
+                    "a {what} array of {} values, not {values}",
+                    data.len()
+                ));
+            }
+            if let Some(i) = data.iter().position(|v| !v.is_finite()) {
+                return Err(format!("a {what} value that is not finite (entry {i})"));
+            }
+        }
+        Ok(())
+    }
+
     /// [`Self::self_flexibility`] from the stencil of s [m/N].
     #[inline]
     pub fn self_flexibility_at(&self, at: &Stencil) -> f64 {

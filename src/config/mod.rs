@@ -11,6 +11,7 @@
 //! range in the key's unit); when every field is in range, [`validate`] goes on to check the
 //! feasibility of the pair as a whole.
 
+pub mod input_file;
 pub mod limits;
 pub mod parameter_table;
 
@@ -282,29 +283,22 @@ fn key_list(section: Section) -> String {
     names.join(", ")
 }
 
-/// Reads a text input file (a config, a CSV): only a regular file of at most
-/// [`MAX_INPUT_FILE_BYTES`]; a special file, a directory or a larger file is refused by name.
+/// Reads a text input file (a config, a CSV): only a regular file (a link is followed), read
+/// no further than [`MAX_INPUT_FILE_BYTES`] whatever size it reports; a special file, a
+/// directory, a larger file or one that is not UTF-8 text is refused by name.
 pub fn read_input_file(path: &Path) -> Result<String> {
     let refuse = |reason: String| Error::InputFile {
         path: path.display().to_string(),
         reason,
     };
-    let meta = std::fs::metadata(path).map_err(|e| refuse(e.to_string()))?;
-    if !meta.is_file() {
-        return Err(refuse(if meta.is_dir() {
-            "it is a directory, not a file".into()
-        } else {
-            "not a regular file (a device, pipe or socket)".into()
-        }));
-    }
-    if meta.len() > MAX_INPUT_FILE_BYTES {
-        return Err(refuse(format!(
-            "{} bytes, more than the {} bytes an input file may have",
-            meta.len(),
-            MAX_INPUT_FILE_BYTES
-        )));
-    }
-    std::fs::read_to_string(path).map_err(|e| refuse(e.to_string()))
+    let bytes =
+        input_file::read_bounded(path, MAX_INPUT_FILE_BYTES).map_err(|e| refuse(e.to_string()))?;
+    String::from_utf8(bytes).map_err(|e| {
+        refuse(format!(
+            "not UTF-8 text (byte {} is not)",
+            e.utf8_error().valid_up_to()
+        ))
+    })
 }
 
 /// Reads, parses and validates a configuration file; errors name the file.
@@ -458,6 +452,7 @@ fn geometry_problems(p: &Params) -> Vec<FieldError> {
     let pair = GearPair::new(p);
     let mut errors = Vec::new();
     relief_problems(p, &mut errors);
+    measured_profile_problems(&pair, p, &mut errors);
     for (name, gear, params) in [
         ("pinion", &pair.pinion, &p.pinion),
         ("gear", &pair.gear, &p.gear),
@@ -490,6 +485,42 @@ fn relief_problems(p: &Params, errors: &mut Vec<FieldError>) {
             }
         }
     }
+}
+
+/// A measured profile's roll lengths must name places on the flank: from the base circle
+/// (ρ = 0) to the tip circle, ρ_a = √(r_a² − r_b²). The error names the file, the row and the
+/// column.
+fn measured_profile_problems(pair: &GearPair, p: &Params, errors: &mut Vec<FieldError>) {
+    for (name, gear, m) in [
+        ("pinion", &pair.pinion, &p.pinion.modification),
+        ("gear", &pair.gear, &p.gear.modification),
+    ] {
+        let profile = &m.measured_profile;
+        let tip = (gear.tip_radius.powi(2) - gear.base_radius.powi(2)).sqrt();
+        if profile.is_empty() || !tip.is_finite() {
+            continue;
+        }
+        let (roll, _) = profile.samples();
+        let Some(row) = roll.iter().position(|&r| !(0.0..=tip).contains(&r)) else {
+            continue;
+        };
+        errors.push(FieldError {
+            field: format!("{name}.modification.profile_deviation_csv"),
+            value: parameter_table::toml_string(profile.path()),
+            allowed: format!(
+                "roll_length_mm within [0, {}] mm, from the base circle to the tip circle \
+                 (data row {}, column roll_length_mm: {} mm)",
+                limits::fmt_number(round_down(tip / MM)),
+                row + 1,
+                limits::fmt_number(roll[row] / MM)
+            ),
+        });
+    }
+}
+
+/// `v` rounded down to 4 decimals (a bound shown that is itself inside the range).
+fn round_down(v: f64) -> f64 {
+    (v * 1e4).floor() / 1e4
 }
 
 /// Undercut: the end of the rack's straight flank, h_fl = h_f* − ρ_f*(1 − sin α) (plus the

@@ -37,6 +37,11 @@ pub const MAX_LISTED_TEETH: usize = 256;
 pub const MAX_PROFILE_SAMPLES: usize = 256;
 /// The longest path of a measured profile deviation file [bytes].
 pub const MAX_PATH_BYTES: usize = 256;
+/// The largest |deviation| of a measured profile [m] (1000 µm): the bound of every other
+/// modification amount (reliefs, pitch deviations, flank offsets, eccentricity).
+pub const MAX_PROFILE_DEVIATION: f64 = MAX_PROFILE_DEVIATION_UM * 1e-6;
+/// [`MAX_PROFILE_DEVIATION`] in the CSV file's unit [µm].
+pub const MAX_PROFILE_DEVIATION_UM: f64 = 1000.0;
 
 /// Shape of a relief over its length.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -198,6 +203,13 @@ impl MeasuredProfile {
             if !(rho.is_finite() && dev.is_finite()) {
                 return Err(format!("finite numbers (row {} is not)", i + 1));
             }
+            if dev.abs() > MAX_PROFILE_DEVIATION {
+                return Err(format!(
+                    "deviations within ±{MAX_PROFILE_DEVIATION_UM} µm (row {} has {} µm)",
+                    i + 1,
+                    dev / 1e-6
+                ));
+            }
             if i > 0 && rho <= samples[i - 1].0 {
                 return Err(format!(
                     "roll_length_mm strictly increasing (row {} is not above row {})",
@@ -321,31 +333,63 @@ impl<'de> Deserialize<'de> for MeasuredProfile {
 
 /// Reads a measured profile deviation from CSV text: a header naming the columns
 /// `roll_length_mm` and `deviation_um` (any order, other columns ignored), then one row per
-/// sample. Returns (ρ [m], deviation [m]) pairs; errors (in words) name the row.
+/// sample. Returns (ρ [m], deviation [m]) pairs. Every value must be a finite number, every
+/// deviation within ±[`MAX_PROFILE_DEVIATION`], every roll length ≥ 0; errors (in words) name
+/// the line of the file and the column.
 pub fn parse_profile_csv(text: &str) -> Result<Vec<(f64, f64)>, String> {
-    let mut reader = csv::ReaderBuilder::new()
+    // Comment lines are skipped here, not by the reader: its line count leaves them out.
+    let mut records = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
         .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(text.as_bytes());
-    let headers = reader.headers().map_err(|e| e.to_string())?.clone();
+        .from_reader(text.as_bytes())
+        .into_records()
+        .enumerate()
+        .map(|(i, r)| {
+            r.map_err(|e| format!("readable rows (record {}: {e})", i + 1))
+                .map(|r| {
+                    let line = r.position().map_or(i as u64 + 1, |p| p.line());
+                    (line, r)
+                })
+        })
+        .filter(|r| {
+            r.as_ref()
+                .map_or(true, |(_, r)| !r.get(0).is_some_and(|f| f.starts_with('#')))
+        });
+    let headers = match records.next() {
+        Some(r) => r?.1,
+        None => return Err("a header with the columns roll_length_mm, deviation_um".into()),
+    };
     let column = |name: &str| {
         headers.iter().position(|h| h == name).ok_or_else(|| {
             format!("a header with the columns roll_length_mm, deviation_um (no {name})")
         })
     };
     let (ci, cd) = (column("roll_length_mm")?, column("deviation_um")?);
+    let max_um = MAX_PROFILE_DEVIATION_UM;
     let mut out = Vec::new();
-    for (i, record) in reader.records().enumerate() {
-        let row = i + 1;
-        let record = record.map_err(|e| format!("readable rows (row {row}: {e})"))?;
-        let number = |c: usize| -> Result<f64, String> {
+    for record in records {
+        let (line, record) = record?;
+        let number = |c: usize, name: &str, (lo, hi): (f64, f64), allowed: &str| {
             let text = record.get(c).unwrap_or("");
             text.parse::<f64>()
                 .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("finite numbers (row {row}: \"{text}\")"))
+                .filter(|v| v.is_finite() && (lo..=hi).contains(v))
+                .ok_or_else(|| format!("{name} {allowed} (line {line}, column {name}: \"{text}\")"))
         };
-        out.push((number(ci)? * 1e-3, number(cd)? * 1e-6));
+        let rho = number(
+            ci,
+            "roll_length_mm",
+            (0.0, f64::INFINITY),
+            "a finite number ≥ 0 mm",
+        )?;
+        let deviation = number(
+            cd,
+            "deviation_um",
+            (-max_um, max_um),
+            &format!("within [-{max_um}, {max_um}] µm"),
+        )?;
+        out.push((rho * 1e-3, deviation * 1e-6));
         if out.len() > MAX_PROFILE_SAMPLES {
             return Err(format!("at most {MAX_PROFILE_SAMPLES} rows"));
         }

@@ -275,7 +275,7 @@ fn ensure_fe_model(
             .tables
             .iter()
             .find(|b| cache::file_key(b) == Some(key))
-            .and_then(|b| cache::decode_table(b, &key));
+            .and_then(|b| cache::decode_table(b, &key, &kin, member, &settings));
         let name = match member {
             Member::Pinion => "pinion",
             Member::Gear => "gear",
