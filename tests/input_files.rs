@@ -202,3 +202,23 @@ fn a_sweep_csv_with_a_value_that_is_not_finite_is_refused_naming_the_line_and_co
         ],
     );
 }
+
+#[test]
+fn a_measured_profile_set_without_a_file_is_bounded_too() {
+    // The explorer and a saved state set the samples directly: validation holds the same bounds.
+    use gearscope::params::modification::MeasuredProfile;
+    let mut p = gearscope::Params::default();
+    p.gear.modification.measured_profile =
+        MeasuredProfile::new("set.csv", &[(10e-3, 0.0), (20e-3, 2e-3)]).unwrap();
+    let e = gearscope::config::validate(&p).unwrap_err();
+    let f = &e.fields()[0];
+    assert_eq!(f.field, "gear.modification.profile_deviation_csv");
+    assert!(f.value.contains("set.csv"), "{f:?}");
+    assert!(
+        f.allowed.contains("[-1000, 1000] µm") && f.allowed.contains("data row 2"),
+        "{f:?}"
+    );
+    p.gear.modification.measured_profile =
+        MeasuredProfile::new("set.csv", &[(10e-3, 0.0), (20e-3, 2e-6)]).unwrap();
+    gearscope::config::validate(&p).unwrap();
+}

@@ -487,10 +487,12 @@ fn relief_problems(p: &Params, errors: &mut Vec<FieldError>) {
     }
 }
 
-/// A measured profile's roll lengths must name places on the flank: from the base circle
-/// (ρ = 0) to the tip circle, ρ_a = √(r_a² − r_b²). The error names the file, the row and the
-/// column.
+/// A measured profile's samples must name places on the flank, from the base circle (ρ = 0)
+/// to the tip circle, ρ_a = √(r_a² − r_b²), and deviations within ±1000 µm (the bound of every
+/// modification); the file's reader checks what it can on its own, with the line. The error
+/// names the file, the data row and the column.
 fn measured_profile_problems(pair: &GearPair, p: &Params, errors: &mut Vec<FieldError>) {
+    use crate::params::modification::{MAX_PROFILE_DEVIATION, MAX_PROFILE_DEVIATION_UM};
     for (name, gear, m) in [
         ("pinion", &pair.pinion, &p.pinion.modification),
         ("gear", &pair.gear, &p.gear.modification),
@@ -500,20 +502,31 @@ fn measured_profile_problems(pair: &GearPair, p: &Params, errors: &mut Vec<Field
         if profile.is_empty() || !tip.is_finite() {
             continue;
         }
-        let (roll, _) = profile.samples();
-        let Some(row) = roll.iter().position(|&r| !(0.0..=tip).contains(&r)) else {
-            continue;
-        };
-        errors.push(FieldError {
-            field: format!("{name}.modification.profile_deviation_csv"),
-            value: parameter_table::toml_string(profile.path()),
-            allowed: format!(
+        let (roll, deviation) = profile.samples();
+        let bad_roll = roll.iter().position(|&r| !(0.0..=tip).contains(&r));
+        let bad_deviation = deviation
+            .iter()
+            .position(|d| !(d.abs() <= MAX_PROFILE_DEVIATION));
+        let allowed = match (bad_roll, bad_deviation) {
+            (Some(row), _) => format!(
                 "roll_length_mm within [0, {}] mm, from the base circle to the tip circle \
                  (data row {}, column roll_length_mm: {} mm)",
                 limits::fmt_number(round_down(tip / MM)),
                 row + 1,
                 limits::fmt_number(roll[row] / MM)
             ),
+            (None, Some(row)) => format!(
+                "deviation_um within [-{MAX_PROFILE_DEVIATION_UM}, {MAX_PROFILE_DEVIATION_UM}] µm \
+                 (data row {}, column deviation_um: {} µm)",
+                row + 1,
+                limits::fmt_number(deviation[row] / 1e-6)
+            ),
+            (None, None) => continue,
+        };
+        errors.push(FieldError {
+            field: format!("{name}.modification.profile_deviation_csv"),
+            value: parameter_table::toml_string(profile.path()),
+            allowed,
         });
     }
 }

@@ -203,13 +203,6 @@ impl MeasuredProfile {
             if !(rho.is_finite() && dev.is_finite()) {
                 return Err(format!("finite numbers (row {} is not)", i + 1));
             }
-            if dev.abs() > MAX_PROFILE_DEVIATION {
-                return Err(format!(
-                    "deviations within ±{MAX_PROFILE_DEVIATION_UM} µm (row {} has {} µm)",
-                    i + 1,
-                    dev / 1e-6
-                ));
-            }
             if i > 0 && rho <= samples[i - 1].0 {
                 return Err(format!(
                     "roll_length_mm strictly increasing (row {} is not above row {})",
