@@ -7,8 +7,9 @@
 //! largest table of the key's grid ([`max_file_bytes`]). A file whose key or checksum does not
 //! match, that does not parse, or whose table is not of the grid and depth the settings give
 //! (or holds a value that is not finite) is rebuilt and overwritten, never trusted; so is
-//! anything else at the path (a pipe, a device; a directory is left alone), with a warning. Directory: [`ComplianceSettings::cache_dir`], else
-//! `$GEARSCOPE_CACHE_DIR`, else `$XDG_CACHE_HOME/gearscope`, else `~/.cache/gearscope`.
+//! anything else at the path (a pipe, a device; a directory is left alone), with a warning.
+//! Directory: [`ComplianceSettings::cache_dir`], else `$GEARSCOPE_CACHE_DIR`, else
+//! `$XDG_CACHE_HOME/gearscope`, else `~/.cache/gearscope`.
 
 use super::flexibility_table::{build_table, flank_grid, FlankGrid, FlexibilityTable, NEIGHBOURS};
 use super::settings::ComplianceSettings;
@@ -98,8 +99,9 @@ pub fn cache_path(dir: &Path, key: &[u8; 32]) -> PathBuf {
 /// characters and a comma), with 4 KiB for the grid and the counts. A file larger than this
 /// is not a table of this key and is not read.
 pub fn max_file_bytes(grid: &FlankGrid) -> u64 {
-    let values = (NEIGHBOURS.len() as u64 + 1) * (grid.len() as u64).pow(2);
-    (MAGIC.len() + 64 + 4096) as u64 + 32 * values
+    let points = (grid.involute_points + grid.rounding_points).saturating_sub(1) as u64;
+    let values = (NEIGHBOURS.len() as u64 + 1).saturating_mul(points.saturating_mul(points));
+    ((MAGIC.len() + 64 + 4096) as u64).saturating_add(values.saturating_mul(32))
 }
 
 /// What the cache holds for one key.

@@ -506,7 +506,7 @@ fn measured_profile_problems(pair: &GearPair, p: &Params, errors: &mut Vec<Field
         let bad_roll = roll.iter().position(|&r| !(0.0..=tip).contains(&r));
         let bad_deviation = deviation
             .iter()
-            .position(|d| !(d.abs() <= MAX_PROFILE_DEVIATION));
+            .position(|d| !(-MAX_PROFILE_DEVIATION..=MAX_PROFILE_DEVIATION).contains(d));
         let allowed = match (bad_roll, bad_deviation) {
             (Some(row), _) => format!(
                 "roll_length_mm within [0, {}] mm, from the base circle to the tip circle \
