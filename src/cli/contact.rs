@@ -97,26 +97,13 @@ pub fn report(args: &Args, params: &gearscope::Params) -> anyhow::Result<Positio
     })
 }
 
-/// Refuses a non-finite `--pinion-angle` or `--gear-angle` and a negative or non-finite
-/// `--margin-um`.
+/// Refuses a `--pinion-angle` or `--gear-angle` past a hundred revolutions (or non-finite) and
+/// a negative or non-finite `--margin-um`.
 fn check_flags(args: &Args) -> anyhow::Result<()> {
-    if !args.pinion_angle.is_finite() {
-        return Err(gearscope::Error::out_of_range(
-            "--pinion-angle",
-            args.pinion_angle,
-            "a finite angle in degrees",
-        )
-        .into());
-    }
+    use gearscope::config::limits::ROTATION_ANGLE_DEG;
+    ROTATION_ANGLE_DEG.check("--pinion-angle", args.pinion_angle)?;
     if let Some(g) = args.gear_angle {
-        if !g.is_finite() {
-            return Err(gearscope::Error::out_of_range(
-                "--gear-angle",
-                g,
-                "a finite angle in degrees",
-            )
-            .into());
-        }
+        ROTATION_ANGLE_DEG.check("--gear-angle", g)?;
     }
     if !(args.margin_um.is_finite() && args.margin_um >= 0.0) {
         return Err(gearscope::Error::out_of_range(

@@ -37,7 +37,11 @@ impl RealRange {
         if self.contains(v) {
             Ok(v)
         } else {
-            Err(crate::Error::out_of_range(field, v, self.describe()))
+            Err(crate::Error::out_of_range(
+                field,
+                fmt_number(v),
+                self.describe(),
+            ))
         }
     }
 }
@@ -138,6 +142,15 @@ pub const STATIC_REVOLUTIONS: RealRange = RealRange {
     unit: "revolutions",
 };
 
+/// Largest pinion or gear rotation of one position (`contact --pinion-angle`, `--gear-angle`)
+/// [deg]: a hundred revolutions either way. The contact geometry repeats every angular pitch;
+/// past this the angle in radians loses digits that the contact search needs.
+pub const ROTATION_ANGLE_DEG: RealRange = RealRange {
+    min: -36_000.0,
+    max: 36_000.0,
+    unit: "°",
+};
+
 /// A number as the user reads it: `1e13` rather than `10000000000000`.
 pub fn fmt_number(v: f64) -> String {
     let a = v.abs();
@@ -145,5 +158,83 @@ pub fn fmt_number(v: f64) -> String {
         format!("{v:e}")
     } else {
         format!("{v}")
+    }
+}
+
+/// A number as a message echoes it: [`fmt_number`] of `v` to 12 significant digits, so that a
+/// value converted between units and back (1001 µm → 0.001001 m → 1000.9999999999999 µm)
+/// reads as it was written.
+pub fn fmt_significant(v: f64) -> String {
+    let rounded = format!("{v:.11e}").parse().unwrap_or(v);
+    fmt_number(rounded)
+}
+
+/// `v` to 6 significant digits, rounded towards the inside of a range: up at its lower end
+/// (`is_lower`), down at its upper end, so that the number shown is itself inside. Any finite
+/// `v` (subnormal, or near the largest double) rounds to a finite number; 0 and non-finite
+/// values are returned as they are.
+pub fn round_inward(v: f64, is_lower: bool) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let inside = |r: f64| r.is_finite() && if is_lower { r >= v } else { r <= v };
+    let text = format!("{v:.5e}");
+    let nearest: f64 = text.parse().unwrap_or(v);
+    if inside(nearest) {
+        return nearest;
+    }
+    // One unit of the sixth digit inwards.
+    let Some((mantissa, exponent)) = text.split_once('e') else {
+        return v;
+    };
+    let (Ok(m), Ok(e)) = (mantissa.parse::<f64>(), exponent.parse::<i32>()) else {
+        return v;
+    };
+    let step = if is_lower { 1e-5 } else { -1e-5 };
+    let moved: f64 = format!("{:.5}e{e}", m + step).parse().unwrap_or(v);
+    if inside(moved) {
+        moved
+    } else {
+        v
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rounding_inward_stays_inside_and_finite_at_every_magnitude() {
+        let mut v = f64::MIN_POSITIVE / 1e15; // subnormal
+        while v.is_finite() {
+            let values = [v, -v, v * 1.234_567_891, -v * 9.876_543_21];
+            for x in values.into_iter().filter(|x| x.is_finite()) {
+                let up = round_inward(x, true);
+                let down = round_inward(x, false);
+                assert!(up.is_finite() && up >= x, "{x:e} → {up:e}");
+                assert!(down.is_finite() && down <= x, "{x:e} → {down:e}");
+                // Six digits at most (subnormals carry fewer exact digits; skip them).
+                if x.abs() >= f64::MIN_POSITIVE {
+                    for r in [up, down] {
+                        let text = format!("{r:e}");
+                        let mantissa = text.split('e').next().unwrap_or("");
+                        let digits = mantissa.chars().filter(char::is_ascii_digit).count();
+                        assert!(digits <= 6, "{x:e} → {text}");
+                    }
+                }
+            }
+            v *= 7.3;
+        }
+        assert_eq!(round_inward(2.5, false), 2.5);
+        assert_eq!(round_inward(1.0 / 3.0, false), 0.333333);
+        assert_eq!(round_inward(1.0 / 3.0, true), 0.333334);
+    }
+
+    #[test]
+    fn numbers_converted_between_units_read_as_written() {
+        assert_eq!(fmt_significant(1001.0 / 1e6 * 1e6), "1001");
+        assert_eq!(fmt_significant(0.1 + 0.2), "0.3");
+        assert_eq!(fmt_significant(1e-320), "1e-320");
+        assert_eq!(fmt_significant(f64::NAN), "NaN");
     }
 }
