@@ -345,7 +345,7 @@ fn every_keys_range_is_enforced_at_both_ends() {
                 ));
             }
             checked += 1;
-            if let Limit::Derived(_, why) = bound.limit {
+            if let Limit::Derived(_, why, _) = bound.limit {
                 // A derived end names the field it follows from.
                 assert!(spec.allowed(&defaults).contains(why), "{}", spec.key);
             }

@@ -9,7 +9,7 @@
 //! Values are *shown* in the key's engineering unit (mm, deg, GPa …) and stored in SI in
 //! [`Params`]; [`Conversion`] converts between the two exactly as the config file always did.
 
-use super::limits::fmt_number;
+use super::limits::{fmt_number, fmt_significant, round_inward};
 use crate::error::FieldError;
 use crate::params::modification::{MeasuredProfile, ReliefShape, ToothValues, RELIEF_SHAPES};
 use crate::params::{Params, PlaneModel};
@@ -167,8 +167,9 @@ pub enum Limit {
     None,
     /// A fixed value.
     Fixed(f64),
-    /// A value that follows from other parameters, with the reason shown to the user.
-    Derived(fn(&Params) -> f64, &'static str),
+    /// A value that follows from other parameters, with the reason shown to the user and the
+    /// keys of the parameters it follows from (checked only when those are valid themselves).
+    Derived(fn(&Params) -> f64, &'static str, &'static [&'static str]),
 }
 
 /// One end of a range: the limit and whether it is excluded.
@@ -205,7 +206,7 @@ impl Bound {
         match self.limit {
             Limit::None => None,
             Limit::Fixed(v) => Some(v),
-            Limit::Derived(f, _) => Some(f(p)).filter(|v| v.is_finite()),
+            Limit::Derived(f, ..) => Some(f(p)).filter(|v| v.is_finite()),
         }
     }
 }
@@ -257,14 +258,16 @@ impl ParamSpec {
         self.shown(&Params::default())
     }
 
-    /// The value as it is written in a file or shown in text.
+    /// The value as text shows it: a choice's name, a whole number, or a real number to 12
+    /// significant digits ([`fmt_significant`]: what the user wrote, not the unit conversion's
+    /// last digits).
     pub fn format_shown(&self, shown: f64) -> String {
         match self.kind {
             Kind::Choice(names) => names
                 .get(shown as usize)
                 .map_or_else(|| fmt_number(shown), |n| (*n).to_string()),
             Kind::Integer => format!("{shown}"),
-            Kind::Real | Kind::ToothList(_) | Kind::Path(_) => fmt_number(shown),
+            Kind::Real | Kind::ToothList(_) | Kind::Path(_) => fmt_significant(shown),
         }
     }
 
@@ -295,8 +298,15 @@ impl ParamSpec {
     }
 
     /// The allowed range in words, in the key's unit, for the parameter set `p`:
-    /// `[0, 1)`, `(0, 0.5 × module_mm = 2.5]`, `one of "plane_strain", "plane_stress"`.
+    /// `[0, 1)`, `(0, 2.5 (0.5 × module_mm)]`, `one of "plane_strain", "plane_stress"`; when
+    /// other fields leave the range empty, why ([`ParamSpec::empty_range`]).
     pub fn allowed(&self, p: &Params) -> String {
+        self.allowed_with(p, true)
+    }
+
+    /// [`ParamSpec::allowed`]; with `evaluate` false a derived end is named by its reason
+    /// alone (the fields it follows from are themselves invalid, so its value means nothing).
+    pub fn allowed_with(&self, p: &Params, evaluate: bool) -> String {
         if let Kind::Choice(names) = self.kind {
             let list: Vec<String> = names.iter().map(|n| format!("\"{n}\"")).collect();
             return format!("one of {}", list.join(", "));
@@ -309,28 +319,15 @@ impl ParamSpec {
                 crate::geometry::modification::MAX_PROFILE_SAMPLES
             );
         }
-        let end = |b: &Bound, is_lower: bool| match b.limit {
-            Limit::None => "∞".to_string(),
-            Limit::Fixed(v) => fmt_number(v),
-            // Shown to 6 significant digits, rounded into the range so that the number shown
-            // is itself allowed.
-            Limit::Derived(_, why) => match b.value(p) {
-                Some(v) => format!("{} ({why})", fmt_number(round_inward(v, is_lower))),
-                None => why.to_string(),
-            },
-        };
-        let lo = if self.min.open { "(" } else { "[" };
-        let hi = if self.max.open { ")" } else { "]" };
+        if let Some(why) = self.empty_range(p).filter(|_| evaluate) {
+            return format!("none: {why}");
+        }
         let whole = if self.kind == Kind::Integer {
             ", a whole number"
         } else {
             ""
         };
-        let range = format!(
-            "{lo}{}, {}{hi}{whole}",
-            end(&self.min, true),
-            end(&self.max, false)
-        );
+        let range = format!("{}{whole}", self.interval(p, evaluate));
         match self.kind {
             Kind::ToothList(list) => format!(
                 "[] (none) or one value per tooth ({} values, at most {}), each in {range}",
@@ -339,6 +336,56 @@ impl ParamSpec {
             ),
             _ => range,
         }
+    }
+
+    /// The range as an interval, `[0, 2.5 (0.5 × module_mm)]`: a derived end shown to 6
+    /// significant digits, rounded into the range so that the number shown is itself allowed
+    /// (only its reason where it is not `evaluate`d or cannot be).
+    fn interval(&self, p: &Params, evaluate: bool) -> String {
+        let end = |b: &Bound, is_lower: bool| match b.limit {
+            Limit::None => "∞".to_string(),
+            Limit::Fixed(v) => fmt_number(v),
+            Limit::Derived(_, why, _) => match b.value(p).filter(|_| evaluate) {
+                Some(v) => format!("{} ({why})", fmt_number(round_inward(v, is_lower))),
+                None => why.to_string(),
+            },
+        };
+        let lo = if self.min.open { "(" } else { "[" };
+        let hi = if self.max.open { ")" } else { "]" };
+        format!(
+            "{lo}{}, {}{hi}",
+            end(&self.min, true),
+            end(&self.max, false)
+        )
+    }
+
+    /// Why no value is admissible, when a derived end of the range leaves it empty for `p` (an
+    /// upper end below the lower one): the end, its value, and the fields it follows from.
+    pub fn empty_range(&self, p: &Params) -> Option<String> {
+        let (lo, hi) = (self.min.value(p)?, self.max.value(p)?);
+        let empty = lo > hi || (lo == hi && (self.min.open || self.max.open));
+        let (end, bound, value, other, other_value) = match (self.min.limit, self.max.limit) {
+            (_, Limit::Derived(..)) => ("upper", &self.max, hi, "lower", lo),
+            (Limit::Derived(..), _) => ("lower", &self.min, lo, "upper", hi),
+            _ => return None,
+        };
+        let Limit::Derived(_, why, deps) = bound.limit else {
+            return None;
+        };
+        let unit = if self.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", self.unit)
+        };
+        empty.then(|| {
+            format!(
+                "the {end} end ({why}) is {}{unit} here, past the {other} end {}; it follows \
+                 from {}: change one of those",
+                fmt_number(round_inward(value, end == "lower")),
+                fmt_number(other_value),
+                deps.join(", ")
+            )
+        })
     }
 
     /// Whether `shown` (in the key's unit) lies in the allowed range for the parameter set `p`.
@@ -365,12 +412,15 @@ impl ParamSpec {
     }
 
     /// The error for `shown` under the name `field` (the key, or the CLI flag), if it is out of
-    /// range.
+    /// range (or other fields leave no value in range).
     pub fn check_named(&self, field: &str, p: &Params, shown: f64) -> Option<FieldError> {
-        (!self.accepts(p, shown)).then(|| FieldError {
-            field: field.to_string(),
-            value: self.format_shown(shown),
-            allowed: self.allowed(p),
+        if self.accepts(p, shown) {
+            return None;
+        }
+        let value = self.format_shown(shown);
+        Some(match self.empty_range(p) {
+            Some(why) => FieldError::no_admissible_value(field, value, why),
+            None => FieldError::out_of_range(field, value, self.allowed(p)),
         })
     }
 
@@ -388,10 +438,12 @@ impl ParamSpec {
                 let bad_value = values
                     .iter()
                     .any(|v| !scalar.accepts(p, self.conversion.from_si(*v)));
-                (bad_length || bad_value).then(|| FieldError {
-                    field: self.key.to_string(),
-                    value: format!("{} ({} values)", self.toml_value(p), values.len()),
-                    allowed: self.allowed(p),
+                (bad_length || bad_value).then(|| {
+                    FieldError::out_of_range(
+                        self.key,
+                        format!("{} ({} values)", self.toml_value(p), values.len()),
+                        self.allowed(p),
+                    )
                 })
             }
             // What was read was checked when it was read (see `crate::config`).
@@ -405,9 +457,24 @@ impl ParamSpec {
         matches!(self.min.limit, Limit::Derived(..)) || matches!(self.max.limit, Limit::Derived(..))
     }
 
+    /// The keys of the parameters a derived end of the range follows from (none for fixed ends).
+    pub fn depends_on(&self) -> impl Iterator<Item = &'static str> {
+        let deps = |l: Limit| -> &'static [&'static str] {
+            match l {
+                Limit::Derived(_, _, deps) => deps,
+                _ => &[],
+            }
+        };
+        deps(self.min.limit)
+            .iter()
+            .chain(deps(self.max.limit))
+            .copied()
+    }
+
     /// The error for this parameter's value in `p` against the fixed ends of its range only
-    /// (a derived end is checked once the fields it follows from are valid).
-    fn check_fixed(&self, p: &Params) -> Option<FieldError> {
+    /// (a derived end is checked once the fields it follows from are valid); the range shown
+    /// evaluates a derived end where `deps_valid`.
+    fn check_fixed(&self, p: &Params, deps_valid: bool) -> Option<FieldError> {
         let fixed_only = ParamSpec {
             min: if matches!(self.min.limit, Limit::Derived(..)) {
                 NONE
@@ -422,7 +489,7 @@ impl ParamSpec {
             ..*self
         };
         fixed_only.check(p).map(|e| FieldError {
-            allowed: self.allowed(p),
+            allowed: self.allowed_with(p, deps_valid),
             ..e
         })
     }
@@ -438,18 +505,121 @@ pub fn spec_by_flag(flag: &str) -> Option<&'static ParamSpec> {
     PARAMETERS.iter().find(|s| s.flag == Some(flag))
 }
 
+/// The keys the rack-generated pair ([`crate::geometry::GearPair`]) and its tooth outlines
+/// follow from: every shared geometry key, and each gear's tooth count and profile shift.
+pub const PAIR_KEYS: [&str; 12] = [
+    "geometry.module_mm",
+    "geometry.pressure_angle_deg",
+    "geometry.face_width_mm",
+    "geometry.tip_rounding_radius_mm",
+    "geometry.normal_backlash_mm",
+    "geometry.rack_addendum_factor",
+    "geometry.rack_dedendum_factor",
+    "geometry.rack_root_radius_factor",
+    "pinion.teeth",
+    "pinion.profile_shift",
+    "gear.teeth",
+    "gear.profile_shift",
+];
+
 /// Every parameter whose value in `p` is out of its range (each field on its own; the
 /// feasibility of the pair as a whole is [`crate::config::validate`]'s second step).
-///
-/// Fixed ends first: a derived end (`normal_backlash_mm` ≤ 0.5 × `module_mm`) is checked only
-/// when every fixed end holds, so that one bad module is reported once, not again under each
-/// field whose range follows from it.
 pub fn field_errors(p: &Params) -> Vec<FieldError> {
-    let fixed: Vec<FieldError> = PARAMETERS.iter().filter_map(|s| s.check_fixed(p)).collect();
-    if !fixed.is_empty() {
-        return fixed;
+    field_errors_given(p, &[])
+}
+
+/// [`field_errors`] beside the keys `invalid` already found unusable (a value of the wrong
+/// type): those are not checked again.
+///
+/// Every fixed end is checked; a derived end (`normal_backlash_mm` ≤ 0.5 × `module_mm`) is
+/// checked when every field it follows from is valid, so that one bad module is reported once,
+/// not again under each field whose range follows from it, while a bad field elsewhere (a
+/// friction of 2) hides nothing. The errors come in table order.
+pub fn field_errors_given(p: &Params, invalid: &[&str]) -> Vec<FieldError> {
+    let unchecked = |s: &ParamSpec| !invalid.contains(&s.key);
+    let fixed_bad: Vec<&'static str> = PARAMETERS
+        .iter()
+        .filter(|s| unchecked(s) && s.check_fixed(p, false).is_some())
+        .map(|s| s.key)
+        .collect();
+    let mut bad: Vec<&str> = invalid.iter().copied().chain(fixed_bad.clone()).collect();
+    let mut errors = Vec::new();
+    // Table order: a derived end that follows from another derived end (the rack's root radius
+    // from its dedendum) comes after it.
+    for s in PARAMETERS.iter().filter(|s| unchecked(s)) {
+        let deps_valid = s.depends_on().all(|d| !bad.contains(&d));
+        let error = if fixed_bad.contains(&s.key) {
+            s.check_fixed(p, deps_valid)
+        } else if s.has_derived_limit() && deps_valid {
+            s.check(p)
+        } else {
+            None
+        };
+        if let Some(e) = error {
+            bad.push(s.key);
+            errors.push(e);
+        }
     }
-    PARAMETERS.iter().filter_map(|s| s.check(p)).collect()
+    errors
+}
+
+/// How alike (Jaro–Winkler, 1 = the same) a written name must be to a known one for
+/// [`nearest_key`] and [`nearest_section`] to suggest it.
+const SUGGESTION_SIMILARITY: f64 = 0.8;
+
+/// The key nearest to `name`, a key without its section (`friction`, `modification.tip_relief`),
+/// preferring the keys of `section`; None when none is near enough.
+pub fn nearest_key(section: Option<Section>, name: &str) -> Option<&'static str> {
+    nearest(
+        PARAMETERS
+            .iter()
+            .map(|s| (s.name(), Some(s.section) == section, s.key)),
+        name,
+    )
+}
+
+/// The sub-table of `section` nearest to `name` (`modification`), as `section.table`.
+pub fn nearest_table(section: Section, name: &str) -> Option<String> {
+    let tables = section.parameters().filter_map(|s| {
+        s.name()
+            .rsplit_once('.')
+            .map(|(table, _)| (table, true, table))
+    });
+    nearest(tables, name).map(|table| format!("{}.{table}", section.name()))
+}
+
+/// The section nearest to `name`; None when none is near enough.
+pub fn nearest_section(name: &str) -> Option<Section> {
+    let names = Section::ALL.iter().map(|s| (s.name(), false, *s));
+    nearest(names, name)
+}
+
+/// The longest written name compared for a suggestion [bytes], twice the longest key: the
+/// similarity takes time in proportion to the product of the lengths, and a longer name is
+/// near no key.
+const MAX_SUGGESTED_FROM: usize = 100;
+
+/// The candidate `(name, preferred, what)` whose name is nearest to `written`, the first of
+/// equals; a preferred one wins a near tie.
+fn nearest<T>(
+    candidates: impl Iterator<Item = (&'static str, bool, T)>,
+    written: &str,
+) -> Option<T> {
+    if written.len() > MAX_SUGGESTED_FROM {
+        return None;
+    }
+    let mut best: Option<(f64, T)> = None;
+    for (name, preferred, what) in candidates {
+        let similarity = strsim::jaro_winkler(written, name);
+        if similarity < SUGGESTION_SIMILARITY {
+            continue;
+        }
+        let score = similarity + if preferred { 0.05 } else { 0.0 };
+        if best.as_ref().is_none_or(|(b, _)| score > *b) {
+            best = Some((score, what));
+        }
+    }
+    best.map(|(_, what)| what)
 }
 
 /// The parameter table of docs/parameters.md (Markdown), one row per parameter.
@@ -469,26 +639,6 @@ pub fn markdown() -> String {
         ));
     }
     out
-}
-
-/// `v` to 6 significant digits, rounded towards the inside of the range: up at the lower end,
-/// down at the upper end.
-fn round_inward(v: f64, is_lower: bool) -> f64 {
-    if v == 0.0 || !v.is_finite() {
-        return v;
-    }
-    let scale = 10f64.powi(5 - v.abs().log10().floor() as i32);
-    let r = if is_lower {
-        (v * scale).ceil()
-    } else {
-        (v * scale).floor()
-    } / scale;
-    // Binary rounding of the scaled value can land a hair outside: keep v then.
-    if (is_lower && r < v) || (!is_lower && r > v) {
-        v
-    } else {
-        r
-    }
 }
 
 /// A float as TOML writes it, shortest round-trip form, always with a `.` or an exponent.
@@ -689,7 +839,7 @@ macro_rules! modification_parameters {
                 kind: Kind::Real,
                 min: closed(0.0),
                 max: Bound {
-                    limit: Limit::Derived(|p| active_profile_mm(p, $is_pinion), "the active profile's length"),
+                    limit: Limit::Derived(|p| active_profile_mm(p, $is_pinion), "the active profile's length", &PAIR_KEYS),
                     open: false,
                 },
                 doc: "not in the paper: tip relief length L_a along the line of action, back from the start of the tip rounding (> 0 with a relief)",
@@ -734,7 +884,7 @@ macro_rules! modification_parameters {
                 kind: Kind::Real,
                 min: closed(0.0),
                 max: Bound {
-                    limit: Limit::Derived(|p| active_profile_mm(p, $is_pinion), "the active profile's length"),
+                    limit: Limit::Derived(|p| active_profile_mm(p, $is_pinion), "the active profile's length", &PAIR_KEYS),
                     open: false,
                 },
                 doc: "not in the paper: root relief length L_f along the line of action from the start of the active profile (> 0 with a relief)",
@@ -914,7 +1064,7 @@ const GEOMETRY: [ParamSpec; 8] = [
         kind: Kind::Real,
         min: open(0.0),
         max: Bound {
-            limit: Limit::Derived(|p| p.geometry.module / 1e-3, "module_mm"),
+            limit: Limit::Derived(|p| p.geometry.module / 1e-3, "module_mm", &["geometry.module_mm"]),
             open: false,
         },
         doc: "tooth tip corner rounding radius r (Table 1: 0.05 m); it must also fit the tip",
@@ -931,7 +1081,11 @@ const GEOMETRY: [ParamSpec; 8] = [
         kind: Kind::Real,
         min: closed(0.0),
         max: Bound {
-            limit: Limit::Derived(|p| 0.5 * p.geometry.module / 1e-3, "0.5 × module_mm"),
+            limit: Limit::Derived(
+                |p| 0.5 * p.geometry.module / 1e-3,
+                "0.5 × module_mm",
+                &["geometry.module_mm"],
+            ),
             open: false,
         },
         doc: "normal backlash j_n (Table 1: 0.0725 m), split equally between the gears as tooth thinning",
@@ -961,7 +1115,11 @@ const GEOMETRY: [ParamSpec; 8] = [
         conversion: SI,
         kind: Kind::Real,
         min: Bound {
-            limit: Limit::Derived(|p| p.geometry.rack.addendum_factor, "rack_addendum_factor"),
+            limit: Limit::Derived(
+                |p| p.geometry.rack.addendum_factor,
+                "rack_addendum_factor",
+                &["geometry.rack_addendum_factor"],
+            ),
             open: true,
         },
         max: closed(2.0),
@@ -979,7 +1137,11 @@ const GEOMETRY: [ParamSpec; 8] = [
         kind: Kind::Real,
         min: closed(0.0),
         max: Bound {
-            limit: Limit::Derived(rack_root_radius_limit, "the largest the rack tip holds"),
+            limit: Limit::Derived(
+                rack_root_radius_limit,
+                "the largest the rack tip holds",
+                &["geometry.pressure_angle_deg", "geometry.rack_dedendum_factor"],
+            ),
             open: false,
         },
         doc: "not in the paper: radius of the rack's tip corner rounding ρ_f*, times the module",
@@ -1301,6 +1463,30 @@ mod tests {
                 .collect();
             assert_eq!(changed, vec![s.key]);
         }
+    }
+
+    #[test]
+    fn a_derived_end_that_empties_the_range_is_named_with_the_fields_it_follows_from() {
+        let spec = ParamSpec {
+            max: Bound {
+                limit: Limit::Derived(|_| -1.5, "a test length", &["geometry.module_mm"]),
+                open: false,
+            },
+            ..*spec("geometry.normal_backlash_mm").unwrap()
+        };
+        let p = Params::default();
+        let e = spec.check(&p).expect("no value is admissible");
+        assert_eq!(e.problem, crate::error::FieldProblem::NoAdmissibleValue);
+        assert!(e.allowed.contains("a test length"), "{e}");
+        assert!(e.allowed.contains("-1.5 mm"), "{e}");
+        assert!(e.allowed.contains("geometry.module_mm"), "{e}");
+        assert!(
+            spec.allowed(&p).starts_with("none: "),
+            "{}",
+            spec.allowed(&p)
+        );
+        // Not evaluated (the field it follows from is itself bad): the reason alone.
+        assert_eq!(spec.allowed_with(&p, false), "[0, a test length]");
     }
 
     #[test]

@@ -3,7 +3,7 @@
 mod field;
 mod finite_element;
 
-pub use field::FieldError;
+pub use field::{FieldError, FieldProblem};
 pub use finite_element::FeError;
 use thiserror::Error;
 
