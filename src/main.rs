@@ -99,12 +99,12 @@ fn not_built(subcommand: &str, feature: &str) -> ExitCode {
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
-        Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
-            let _ = e.print();
-            return ExitCode::from(code);
-        }
+        Err(e) => return clap_exit(&e),
     };
+    // Every file the command line reads and writes, checked before any work.
+    if let Err(e) = file_paths(&cli).check() {
+        return report_error(&e);
+    }
     cli::interrupt::install();
     let params = match gearscope::config::load_or_default(cli.config.as_deref())
         .and_then(|p| gearscope::config::apply_overrides(&p, &cli.overrides))
@@ -148,19 +148,67 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("gearscope: {e:#}");
-            // Bad input (a value out of range, a malformed file) is exit code 2; solver failures 1.
-            if e.chain().any(|c| {
-                c.downcast_ref::<gearscope::Error>()
-                    .is_some_and(|e| e.is_bad_input())
-            }) {
-                ExitCode::from(2)
-            } else {
-                ExitCode::FAILURE
-            }
-        }
+        Err(e) => report_error(&e),
     }
+}
+
+/// Prints `e` on stderr; bad input (a value out of range, a malformed file, an unusable output
+/// path) is exit code 2, failures while working 1.
+fn report_error(e: &anyhow::Error) -> ExitCode {
+    eprintln!("gearscope: {e:#}");
+    if e.chain().any(|c| {
+        c.downcast_ref::<gearscope::Error>()
+            .is_some_and(|e| e.is_bad_input())
+    }) {
+        ExitCode::from(2)
+    } else {
+        ExitCode::FAILURE
+    }
+}
+
+/// The exit of a command line clap did not run: help and version (exit code 0; a closed pipe
+/// ends them quietly, any other failure to print them is exit code 1) or a parse error (2).
+fn clap_exit(e: &clap::Error) -> ExitCode {
+    let code = if e.use_stderr() { 2 } else { 0 };
+    match e.print() {
+        Err(io) if code == 0 && io.kind() != std::io::ErrorKind::BrokenPipe => {
+            eprintln!("gearscope: cannot write to stdout: {io}");
+            ExitCode::FAILURE
+        }
+        _ => ExitCode::from(code),
+    }
+}
+
+/// The files the command line reads (`--config` and the subcommand's inputs) and writes.
+fn file_paths(cli: &Cli) -> cli::FilePaths {
+    let paths = match &cli.command {
+        Some(Command::Static(a)) => a.paths(),
+        Some(Command::TeMap(a)) => a.paths(),
+        Some(Command::Stiffness(a)) => a.paths(),
+        Some(Command::FrictionEstimate(a)) => a.paths(),
+        Some(Command::Run(a)) => a.paths(),
+        Some(Command::Sweep(a)) => a.paths(),
+        Some(Command::Spectrum(a)) => a.paths(),
+        Some(Command::Campbell(a)) => a.paths(),
+        Some(Command::DynamicFactor(a)) => a.paths(),
+        Some(Command::Report(a)) => a.paths(),
+        Some(Command::Compare(a)) => a.paths(),
+        #[cfg(feature = "rerun")]
+        Some(Command::Record(a)) => a.paths(),
+        #[cfg(not(feature = "rerun"))]
+        Some(Command::Record(_)) => cli::FilePaths::new(),
+        // These print only; the explorer and the snapshot check their own files.
+        Some(
+            Command::Parameters(_)
+            | Command::Geometry(_)
+            | Command::Contact(_)
+            | Command::Modes(_)
+            | Command::Explore(_)
+            | Command::Snapshot(_),
+        )
+        | None => cli::FilePaths::new(),
+    };
+    paths.input("--config", cli.config.as_deref())
 }
 
 #[cfg(feature = "gui")]

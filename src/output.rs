@@ -5,8 +5,10 @@
 //! untouched (absent, or the previous complete file), never a truncated file under its name.
 //! The temporary files in flight are registered, so that a signal handler can remove them
 //! ([`remove_in_flight`]); [`remove_stale_partials`] removes those an earlier, killed process
-//! left behind. [`check_writable`] lets a command refuse an unusable output path before it
-//! computes anything.
+//! left behind. [`check_writable`] and [`check_folder`] let a command refuse an unusable output
+//! path before it computes anything, and [`same_file`] tells whether two paths name one file
+//! (an output that would overwrite an input or another output). Every output file of gearscope
+//! is written through [`write_atomically`]: one temporary naming scheme, one clean-up.
 
 use crate::{Error, Result};
 use std::fs::File;
@@ -135,7 +137,7 @@ pub fn remove_stale_partials(target: &Path) -> Vec<PathBuf> {
 
 /// Checks, before any computing, that `target` can be written: its folder exists and takes a
 /// new file, and the path is not a folder. The error names `flag` (as the user typed it) and
-/// the path.
+/// the path, and says what is wrong (no such folder, a folder, …).
 pub fn check_writable(flag: &str, target: &Path) -> Result<()> {
     let refuse = |why: String| {
         Error::out_of_range(
@@ -150,21 +152,99 @@ pub fn check_writable(flag: &str, target: &Path) -> Result<()> {
     if target.file_name().is_none() {
         return Err(refuse("no file name".into()));
     }
-    let dir = match target.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
+    let dir = folder_of(target);
+    if !dir.exists() {
+        return Err(refuse(format!("no such folder: {}", dir.display())));
+    }
     if !dir.is_dir() {
-        return Err(refuse(format!(
-            "the folder {} does not exist",
-            dir.display()
-        )));
+        return Err(refuse(format!("{} is a file, not a folder", dir.display())));
     }
     let probe = partial_path(target);
     File::create(&probe)
         .map_err(|e| refuse(format!("cannot create a file in {}: {e}", dir.display())))?;
     let _ = std::fs::remove_file(&probe);
     Ok(())
+}
+
+/// Checks, before any computing, that `dir` is a folder or can be created as one: an existing
+/// path must be a folder; for a missing one, the nearest existing folder above it must be a
+/// folder (not a file). The error names `flag` and the path.
+pub fn check_folder(flag: &str, dir: &Path) -> Result<()> {
+    let refuse = |why: String| {
+        Error::out_of_range(
+            flag,
+            dir.display(),
+            format!("a folder that can be written ({why})"),
+        )
+    };
+    if dir.exists() {
+        return if dir.is_dir() {
+            Ok(())
+        } else {
+            Err(refuse("it is a file".into()))
+        };
+    }
+    let above = dir
+        .ancestors()
+        .skip(1)
+        .map(|a| if a.as_os_str().is_empty() { Path::new(".") } else { a })
+        .find(|a| a.exists());
+    match above {
+        Some(a) if !a.is_dir() => Err(refuse(format!("{} is a file, not a folder", a.display()))),
+        _ => Ok(()),
+    }
+}
+
+/// The folder a file `target` goes in (`.` for a bare file name).
+fn folder_of(target: &Path) -> &Path {
+    match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
+}
+
+/// What a path names on disk, for telling whether two paths name one file.
+#[derive(Debug, PartialEq, Eq)]
+enum Identity {
+    /// An existing file: its device and inode (so hard links are one file), where the platform
+    /// has them, else its canonical path (symbolic links resolved).
+    Existing { device: u64, inode: u64 },
+    #[cfg_attr(unix, allow(dead_code))]
+    ExistingPath(PathBuf),
+    /// A file not there yet: its folder's canonical path and its name.
+    New(PathBuf),
+    /// A path in a folder that does not exist: only the same spelling is the same file.
+    Unresolved(PathBuf),
+}
+
+fn identity(path: &Path) -> Identity {
+    if let Ok(meta) = std::fs::metadata(path) {
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::MetadataExt as _;
+            return Identity::Existing {
+                device: meta.dev(),
+                inode: meta.ino(),
+            };
+        }
+        #[cfg(not(unix))]
+        {
+            let _ = meta;
+            if let Ok(p) = path.canonicalize() {
+                return Identity::ExistingPath(p);
+            }
+        }
+    }
+    match (folder_of(path).canonicalize(), path.file_name()) {
+        (Ok(dir), Some(name)) => Identity::New(dir.join(name)),
+        _ => Identity::Unresolved(path.to_path_buf()),
+    }
+}
+
+/// Whether `a` and `b` name the same file: the same spelling, or after resolving them (`..`,
+/// symbolic links, hard links to one file; for a file not there yet, its folder resolved).
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    a == b || identity(a) == identity(b)
 }
 
 #[cfg(test)]

@@ -38,13 +38,19 @@ pub struct Args {
     pub model: super::run::ModelArgs,
 }
 
+impl Args {
+    /// The files this command line reads and writes (checked before any work).
+    pub fn paths(&self) -> super::FilePaths {
+        self.output.paths().input("--sweep", self.sweep.as_deref())
+    }
+}
+
 fn validate(args: &Args) -> anyhow::Result<()> {
     super::check_range("--to", args.to, args.from + 1e-9, 1e5)?;
     super::check_range("--harmonics", f64::from(args.harmonics), 1.0, 20.0)?;
     if let Some(c) = args.mesh_stiffness {
         super::check_range("--mesh-stiffness", c, 1.0, 1e13)?;
     }
-    super::check_plot_flag(args.output.plot.as_deref())?;
     if args.sweep.is_some() && args.output.plot.is_none() && !args.output.json {
         return Err(gearscope::Error::out_of_range(
             "--sweep",
@@ -165,7 +171,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let m = modes(params, c)?;
     let d = campbell(&m, args.from, args.to, args.harmonics)?;
     if let Some(path) = &args.output.csv {
-        super::write_atomically(path, &csv(&d))?;
+        gearscope::output::write_text_atomically(path, &csv(&d))?;
     }
     if let Some(path) = &args.output.plot {
         write_plot(path, &d, response.as_ref())?;

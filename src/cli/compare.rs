@@ -63,6 +63,21 @@ pub struct Args {
     pub out: Option<PathBuf>,
 }
 
+impl Args {
+    /// The files this command line reads and writes: `--out` must end in `.rrd` and name
+    /// neither input (checked before any work).
+    pub fn paths(&self) -> super::FilePaths {
+        super::FilePaths::new()
+            .input("<BASELINE>", Some(&self.baseline))
+            .input("<CURRENT>", Some(&self.current))
+            .output(
+                "--out",
+                self.out.as_deref(),
+                super::Kind::Extension(&["rrd"]),
+            )
+    }
+}
+
 /// Runs the comparison and maps the outcome to the exit code.
 pub fn run(args: &Args) -> ExitCode {
     match gate(args) {

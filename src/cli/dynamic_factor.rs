@@ -60,6 +60,13 @@ pub struct Args {
     pub model: super::run::ModelArgs,
 }
 
+impl Args {
+    /// The files this command line writes (checked before any work).
+    pub fn paths(&self) -> super::FilePaths {
+        self.output.paths()
+    }
+}
+
 fn validate(args: &Args) -> anyhow::Result<IsoSettings> {
     super::check_range("--to", args.to, args.from, 1e5)?;
     if (args.to - args.from) / args.step > 1e4 {
@@ -79,7 +86,6 @@ fn validate(args: &Args) -> anyhow::Result<IsoSettings> {
             super::check_range(flag, v, 0.0, 500.0)?;
         }
     }
-    super::check_plot_flag(args.output.plot.as_deref())?;
     Ok(IsoSettings {
         pitch_deviation_um: args.pitch_deviation,
         profile_form_deviation_um: args.profile_deviation,
@@ -126,7 +132,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         for r in &rows {
             let _ = writeln!(t, "{}", r.csv_line());
         }
-        super::write_atomically(path, &t)?;
+        gearscope::output::write_text_atomically(path, &t)?;
     }
     if let Some(path) = &args.output.plot {
         write_plot(path, &rows, &iso)?;

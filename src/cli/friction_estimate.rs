@@ -53,11 +53,16 @@ struct EstimateJson {
     sweep_gear_frictional_pp_n: Option<[f64; 4]>,
 }
 
-pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
-    super::check_plot_flag(args.plot.as_deref())?;
-    if let Some(path) = &args.plot {
-        super::prepare_output("--plot", path)?;
+impl Args {
+    /// The files this command line reads and writes (checked before any work).
+    pub fn paths(&self) -> super::FilePaths {
+        super::FilePaths::new()
+            .input("--sweep-csv", self.sweep_csv.as_deref())
+            .output("--plot", self.plot.as_deref(), super::Kind::Figure)
     }
+}
+
+pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let settings = FrictionEstimateSettings {
         harmonics: args.harmonics,
         ..FrictionEstimateSettings::default()
@@ -100,19 +105,37 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             sweep_pinion_frictional_pp_n: from_sweep.map(|s| s.0),
             sweep_gear_frictional_pp_n: from_sweep.map(|s| s.1),
         };
-        println!("{}", serde_json::to_string_pretty(&out)?);
-        return Ok(());
+        return super::emit(&format!("{}\n", serde_json::to_string_pretty(&out)?));
     }
-    println!(
+    super::emit(&human(&e, &model_name, params, paper, from_sweep))
+}
+
+/// Paper or sweep values of ΔF at the four speeds, pinion and gear [N].
+type PerSpeed = ([f64; 4], [f64; 4]);
+
+/// The human table: the Fourier coefficients of the static frictional force, then ΔF at each
+/// speed beside the paper's values and the sweep's.
+fn human(
+    e: &FrictionEstimate,
+    model_name: &str,
+    params: &gearscope::Params,
+    paper: Option<PerSpeed>,
+    from_sweep: Option<PerSpeed>,
+) -> String {
+    use std::fmt::Write as _;
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
         "Frictional-direction bearing force estimate (eqs 44–47), {model_name}, μ = {}",
         params.mesh.friction_coefficient
     );
-    println!("Static frictional bearing force over one mesh period, Fourier coefficients [N]:");
-    println!("  mean a_0 = {:.1}", e.series.mean);
+    let _ = writeln!(o, "Static frictional bearing force over one mesh period, Fourier coefficients [N]:");
+    let _ = writeln!(o, "  mean a_0 = {:.1}", e.series.mean);
     for (k, (a, b)) in e.series.cos.iter().zip(&e.series.sin).enumerate() {
-        println!("  j = {:>2}: b_j = {:>9.1}   a_j = {:>9.1}", k + 1, b, a);
+        let _ = writeln!(o, "  j = {:>2}: b_j = {:>9.1}   a_j = {:>9.1}", k + 1, b, a);
     }
-    println!(
+    let _ = writeln!(
+        o,
         "{:>3} {:>8} {:>11} {:>11} {:>9} {:>10} | {:>8} {:>11} {:>11} {:>9} {:>10}",
         "i",
         "n_p rpm",
@@ -130,7 +153,8 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         let sw = |v: Option<f64>| v.map(|x| format!("{x:.0}")).unwrap_or_else(|| "-".into());
         let paper_p = sw(paper.map(|p| p.0[k]));
         let paper_g = sw(paper.map(|p| p.1[k]));
-        println!(
+        let _ = writeln!(
+        o,
             "{:>3} {:>8.0} {:>11.0} {:>11.0} {:>9} {:>10} | {:>8.0} {:>11.0} {:>11.0} {:>9} {:>10}",
             e.fractions[k],
             e.pinion_rpm[k],
@@ -146,9 +170,9 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         );
     }
     if paper.is_none() {
-        println!("(paper column: only for the paper's configuration, Table 1)");
+        let _ = writeln!(o, "(paper column: only for the paper's configuration, Table 1)");
     }
-    Ok(())
+    o
 }
 
 super::figure_fn! {

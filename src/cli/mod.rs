@@ -55,6 +55,7 @@ pub mod contact;
 pub mod dynamic_factor;
 #[cfg(feature = "gui")]
 pub mod explore;
+pub mod file_paths;
 pub mod friction_estimate;
 pub mod geometry;
 pub mod interrupt;
@@ -74,11 +75,14 @@ pub mod run;
 pub mod snapshot;
 pub mod spectrum;
 pub mod static_mesh;
+pub mod stdout;
 pub mod stiffness;
 pub mod sweep;
 pub mod te_map;
 
+pub use file_paths::{FilePaths, Kind};
 use gearscope::analysis::mesh_model::MeshModelChoice;
+pub use stdout::emit;
 
 /// The output flags of the subcommands that write a table, a figure and JSON (flattened into
 /// their `Args`). A subcommand whose files hold something else says so in its own help text
@@ -94,6 +98,16 @@ pub struct OutputFlags {
     /// Write the figure to FILE.png or FILE.svg.
     #[arg(long, value_name = "FILE")]
     pub plot: Option<std::path::PathBuf>,
+}
+
+impl OutputFlags {
+    /// The files these flags write (`--csv`, the `--plot` figure), to be checked before any
+    /// work with the subcommand's other files.
+    pub fn paths(&self) -> FilePaths {
+        FilePaths::new()
+            .output("--csv", self.csv.as_deref(), Kind::File)
+            .output("--plot", self.plot.as_deref(), Kind::Figure)
+    }
 }
 
 /// Which mesh force model the solver subcommands use.
@@ -211,17 +225,15 @@ pub fn with_flag(
     Ok(params)
 }
 
-/// Before any computing: refuses an output path that cannot be written (naming `flag`), and
-/// removes the temporaries an earlier, killed gearscope left beside it.
-pub fn prepare_output(flag: &str, path: &std::path::Path) -> anyhow::Result<()> {
-    gearscope::output::check_writable(flag, path)?;
+/// Removes the temporaries an earlier, killed gearscope left beside the output `path`, saying
+/// so on stderr.
+pub fn remove_stale_temporaries(path: &std::path::Path) {
     for stale in gearscope::output::remove_stale_partials(path) {
         eprintln!(
             "removed {} (left by an interrupted earlier run)",
             stale.display()
         );
     }
-    Ok(())
 }
 
 /// Prints each plausibility warning on stderr (whatever the output format) and returns them
@@ -269,27 +281,6 @@ pub fn nominal_load_warnings(
     report_warnings(p::tooth_force_check(params, p::nominal_tooth_force(params)))
 }
 
-/// Writes to stdout; a closed pipe (`| head`) ends quietly.
-pub fn emit(text: &str) -> anyhow::Result<()> {
-    use std::io::Write as _;
-    match std::io::stdout().lock().write_all(text.as_bytes()) {
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        r => Ok(r?),
-    }
-}
-
-/// Writes `text` to `path` completely or not at all: to a temporary name beside it, then renamed.
-pub fn write_atomically(path: &std::path::Path, text: &str) -> anyhow::Result<()> {
-    use anyhow::Context as _;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.{}.partial", std::process::id()));
-    std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))
-}
-
 /// Checks that `value` of `flag` is finite and within [lo, hi] (exit code 2 otherwise).
 pub fn check_range(flag: &str, value: f64, lo: f64, hi: f64) -> anyhow::Result<f64> {
     if value.is_finite() && (lo..=hi).contains(&value) {
@@ -299,13 +290,8 @@ pub fn check_range(flag: &str, value: f64, lo: f64, hi: f64) -> anyhow::Result<f
     }
 }
 
-/// Checks a `--plot FILE` flag before any work: `.png` or `.svg`, and a build with the `plot`
-/// feature (exit code 2 otherwise).
-pub fn check_plot_flag(path: Option<&std::path::Path>) -> anyhow::Result<()> {
-    check_figure_flag("--plot", path)
-}
-
-/// [`check_plot_flag`] for a figure flag of another name (`--spectra-plot`).
+/// Checks a figure flag (`--plot FILE`, `--spectra-plot FILE`) before any work: `.png` or
+/// `.svg`, and a build with the `plot` feature (exit code 2 otherwise).
 pub fn check_figure_flag(flag: &str, path: Option<&std::path::Path>) -> anyhow::Result<()> {
     let Some(path) = path else { return Ok(()) };
     #[cfg(feature = "plot")]

@@ -102,14 +102,13 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     };
     let m = modes(params, c)?;
     if args.json {
-        println!(
-            "{}",
+        super::emit(&format!(
+            "{}\n",
             serde_json::to_string_pretty(&to_json(&m, source.clone()))?
-        );
+        ))
     } else {
-        print_table(&m, &source);
+        super::emit(&table(&m, &source))
     }
-    Ok(())
 }
 
 fn to_json(m: &Modes, source: String) -> ModesJson {
@@ -134,22 +133,28 @@ fn to_json(m: &Modes, source: String) -> ModesJson {
     }
 }
 
-fn print_table(m: &Modes, source: &str) {
-    println!(
+fn table(m: &Modes, source: &str) -> String {
+    use std::fmt::Write as _;
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
         "Approximate natural frequencies (eqs 41–43), mesh stiffness c = {:.4e} N/m ({source})",
         m.mesh_stiffness
     );
-    println!(
+    let _ = writeln!(
+        o,
         "Critical pinion speeds = natural frequency / z_p (z_p = {}); fractions n/k excite through \
          the mesh-stiffness variation and the friction harmonics.",
         m.pinion_teeth
     );
-    println!(
+    let _ = writeln!(
+        o,
         "{:<24} {:>11} {:>10} | {:>8} {:>8} {:>8} {:>8} {:>8}",
         "mode", "natural Hz", "n_crit rpm", "n/2", "n/3", "n/4", "n/5", "rad/s"
     );
     for cs in m.critical_speeds() {
-        println!(
+        let _ = writeln!(
+        o,
             "{:<24} {:>11.1} {:>10.0} | {:>8.0} {:>8.0} {:>8.0} {:>8.0} {:>8.1}",
             cs.name,
             natural_frequency_hz(cs.rad_s, m.pinion_teeth),
@@ -161,7 +166,8 @@ fn print_table(m: &Modes, source: &str) {
             cs.rad_s
         );
     }
-    println!("(n_crit: critical pinion speed = natural frequency / z_p; rad/s: the same as ω/z_p)");
+    let _ = writeln!(o, "(n_crit: critical pinion speed = natural frequency / z_p; rad/s: the same as ω/z_p)");
+    o
 }
 
 /// Natural frequency [Hz] of the mode whose critical pinion speed is `critical_rad_s`:

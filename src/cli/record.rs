@@ -49,6 +49,18 @@ pub struct Args {
     pub model: super::run::ModelArgs,
 }
 
+impl Args {
+    /// The recording this command line writes: `--out` ends in `.rrd` (checked before any
+    /// work).
+    pub fn paths(&self) -> super::FilePaths {
+        super::FilePaths::new().output(
+            "--out",
+            self.out.as_deref(),
+            super::Kind::Extension(&["rrd"]),
+        )
+    }
+}
+
 /// What the solver hands the recorder: the static scene, the frames, and a line describing the run.
 struct Run {
     scene: SceneStatic,
@@ -136,9 +148,6 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         ..RecordSettings::default()
     };
     settings.validate()?;
-    if let Some(out) = &args.out {
-        super::prepare_output("--out", out)?;
-    }
     // Before minutes of solving: say when the file would be very large (logged frames are at
     // most --frames-per-cycle per mesh cycle).
     // --cycles is rounded up to whole periods of per-tooth errors, as the run will.

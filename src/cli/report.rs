@@ -9,8 +9,9 @@
 //! top, and the dynamic factor beside ISO 6336-1. One mesh model (built once) serves them all.
 //!
 //! Every file is written atomically ([`gearscope::output::write_atomically`], the figures too),
-//! and `index.html` last: Ctrl-C (the default handler of [`super::interrupt`]) removes the file
-//! in flight and leaves only complete files and no index.
+//! and `index.html` last, after an earlier report's index was removed first: Ctrl-C (the default
+//! handler of [`super::interrupt`]) removes the file in flight and leaves only complete files and
+//! no index.
 //
 // Without the `plot` feature the command refuses at once (`run`, [`super::require_plot`]): its
 // figure code is compiled only with the feature ([`super::figure_only`]).
@@ -63,6 +64,55 @@ pub struct Args {
     pub model: ModelArgs,
 }
 
+/// The figures of the report, each written as `STEM.png` and `STEM.svg`.
+const FIGURES: [&str; 11] = [
+    "static",
+    "run",
+    "spectrum",
+    "sweep_mu005",
+    "waterfall",
+    "waterfall_hz",
+    "sweep_mu0",
+    "sweep_stiff",
+    "friction_estimate",
+    "campbell",
+    "dynamic_factor",
+];
+
+/// The tables of the report.
+const TABLES: [&str; 11] = [
+    "static.csv",
+    "run.csv",
+    "spectrum.csv",
+    "modes.csv",
+    "sweep_mu005.csv",
+    "waterfall.csv",
+    "sweep_mu0.csv",
+    "sweep_stiff.csv",
+    "friction_estimate.csv",
+    "campbell.csv",
+    "dynamic_factor.csv",
+];
+
+/// The index, written last.
+const INDEX: &str = "index.html";
+
+/// Every file the report writes in its folder.
+fn report_files() -> impl Iterator<Item = String> {
+    FIGURES
+        .iter()
+        .flat_map(|stem| [format!("{stem}.png"), format!("{stem}.svg")])
+        .chain(TABLES.iter().map(|t| t.to_string()))
+        .chain([INDEX.to_string()])
+}
+
+impl Args {
+    /// The folder and the files this command line writes (checked before any work).
+    pub fn paths(&self) -> super::FilePaths {
+        super::FilePaths::new().folder("--out", &self.out, report_files())
+    }
+}
+
 /// clap parser of `--size`: `WIDTHxHEIGHT`, each side 200 ..= 8000 px.
 fn figure_size(s: &str) -> Result<(u32, u32), String> {
     let allowed = "allowed: WIDTHxHEIGHT, each 200 ..= 8000 px (e.g. 1200x800)";
@@ -102,6 +152,8 @@ struct Report {
 
 impl Report {
     fn path(&self, name: &str) -> PathBuf {
+        // Every file is in the list checked before any work ([`Args::paths`]).
+        debug_assert!(report_files().any(|f| f == name), "{name} not in report_files");
         self.dir.join(name)
     }
 
@@ -132,21 +184,14 @@ super::figure_only! {
     }
 }
 
-/// Checks the flags and the output folder (created, writable) before any work; returns the
-/// sweep settings with μ left to each sweep.
+/// Checks the flags before any work, creates the output folder (its paths are checked with
+/// [`Args::paths`]) and removes an earlier report's index, so that an index is only ever
+/// beside the figures it names; returns the sweep settings with μ left to each sweep.
 fn prepare(args: &Args) -> anyhow::Result<SweepSettings> {
     super::check_range("--to", args.to, args.from, 20000.0)?;
     let count = ((args.to - args.from) / args.step + 1e-9).floor() as u64 + 1;
     gearscope::config::limits::SWEEP_SPEEDS
         .check("--from/--to/--step (number of speeds)", count)?;
-    if args.out.exists() && !args.out.is_dir() {
-        return Err(gearscope::Error::out_of_range(
-            "--out",
-            args.out.display(),
-            "a folder (this is a file)",
-        )
-        .into());
-    }
     std::fs::create_dir_all(&args.out).map_err(|e| {
         gearscope::Error::out_of_range(
             "--out",
@@ -154,7 +199,7 @@ fn prepare(args: &Args) -> anyhow::Result<SweepSettings> {
             format!("a folder that can be created ({e})"),
         )
     })?;
-    super::prepare_output("--out", &args.out.join("index.html"))?;
+    remove_old_index(&args.out)?;
     Ok(SweepSettings {
         from_rpm: args.from,
         to_rpm: args.to,
@@ -164,16 +209,31 @@ fn prepare(args: &Args) -> anyhow::Result<SweepSettings> {
     })
 }
 
+/// Removes the index of an earlier report in `dir`: until the new index is written last, the
+/// folder has none (an interrupted report leaves no index that names figures of another run).
+fn remove_old_index(dir: &std::path::Path) -> anyhow::Result<()> {
+    let index = dir.join(INDEX);
+    match std::fs::remove_file(&index) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(gearscope::Error::out_of_range(
+            "--out",
+            dir.display(),
+            format!("a folder whose earlier {INDEX} can be removed ({e})"),
+        )
+        .into()),
+        _ => Ok(()),
+    }
+}
+
 pub fn run(args: &Args, params: &Params) -> anyhow::Result<()> {
     // A period of per-tooth errors the run cannot resolve is refused before any work.
     gearscope::analysis::steady_state::resolvable_error_period(params)?;
     super::require_plot("report", "figures")?;
-    let settings = prepare(args)?;
-    let speeds = settings.speeds()?.len() as u64;
     let p05 = super::with_friction(params, Some(PAPER_MU))?;
     let p0 = super::with_friction(params, Some(0.0))?;
     gearscope::dynamics::stability::check_integrable(&p05, false)?;
     gearscope::dynamics::stability::check_integrable(&p05, true)?;
+    let settings = prepare(args)?;
+    let speeds = settings.speeds()?.len() as u64;
     // Units of work: 3 sweeps of `speeds`, and 8 other stages.
     let bar = indicatif::ProgressBar::new(3 * speeds + 8);
     bar.set_style(
@@ -202,7 +262,7 @@ pub fn run(args: &Args, params: &Params) -> anyhow::Result<()> {
     dynamic_factor_section(&mut r, &p05, &elastic, f_static)?;
     r.stage("index");
     let html = index_html(&r.entries, &model_name, args);
-    gearscope::output::write_text_atomically(&r.path("index.html"), &html)?;
+    gearscope::output::write_text_atomically(&r.path(INDEX), &html)?;
     r.step();
     r.bar.finish_and_clear();
     let files = count_files(&r.entries) + 1;

@@ -51,6 +51,17 @@ pub struct Args {
     pub model: ModelArgs,
 }
 
+impl Args {
+    /// The files this command line writes (checked before any work).
+    pub fn paths(&self) -> super::FilePaths {
+        self.output.paths().output(
+            "--events",
+            self.events.as_deref(),
+            super::Kind::Extension(&["csv", "json"]),
+        )
+    }
+}
+
 /// The format of an events file, from its extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EventsFormat {
@@ -297,7 +308,6 @@ pub(crate) fn write_csv(path: &std::path::Path, r: &SteadyState) -> anyhow::Resu
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let params = super::with_friction(params, args.mu)?;
-    prepare_outputs(args)?;
     let settings = run_settings(args);
     let (model, model_name, r, warnings) = solve(args, &params, &settings)?;
     // A transient is never written as a result unless asked for, and then it says so.
@@ -312,28 +322,12 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
                 model_name,
                 warnings,
             );
-            println!("{}", serde_json::to_string_pretty(&out)?);
+            super::emit(&format!("{}\n", serde_json::to_string_pretty(&out)?))?;
         }
         return unconverged_error(&r);
     }
-    print_summary(args, &params, &model_name, &r, write_results, events);
+    super::emit(&summary(args, &params, &model_name, &r, write_results, events))?;
     unconverged_error(&r)
-}
-
-/// Before any computing: the `--csv`, `--events` and `--plot` paths checked (writable, a
-/// figure format).
-fn prepare_outputs(args: &Args) -> anyhow::Result<()> {
-    if let Some(path) = &args.output.csv {
-        super::prepare_output("--csv", path)?;
-    }
-    if let Some(path) = &args.events {
-        super::prepare_output("--events", path)?;
-    }
-    super::check_plot_flag(args.output.plot.as_deref())?;
-    if let Some(path) = &args.output.plot {
-        super::prepare_output("--plot", path)?;
-    }
-    Ok(())
 }
 
 /// The run's settings from the flags.
@@ -422,16 +416,19 @@ fn write_files<'a>(
 
 /// The human summary: convergence, time step, peak-to-peak forces, contact loss, back-flank
 /// contact and the files written.
-fn print_summary(
+fn summary(
     args: &Args,
     params: &gearscope::Params,
     model_name: &str,
     r: &SteadyState,
     write_results: bool,
     events: Option<(&PathBuf, usize)>,
-) {
+) -> String {
+    use std::fmt::Write as _;
+    let mut o = String::new();
     let pp = &r.peak_to_peak;
-    println!(
+    let _ = writeln!(
+        o,
         "steady-state run at {} rpm ({model_name}), μ = {}, {} bearings",
         args.rpm,
         params.mesh.friction_coefficient,
@@ -442,43 +439,51 @@ fn print_summary(
         }
     );
     if r.converged {
-        println!(
+        let _ = writeln!(
+        o,
             "  converged after {} mesh cycles (last change {:.2e})",
             r.cycles, r.last_change
         );
     } else {
-        println!(
+        let _ = writeln!(
+        o,
             "  NOT CONVERGED after {} mesh cycles (last change {:.2e}): the values below are a transient",
             r.cycles, r.last_change
         );
     }
-    println!(
+    let _ = writeln!(
+        o,
         "  time step {:.3e} s ({} per mesh cycle); mean pinion speed {:.4} rad/s (requested {:.4})",
         r.time_step, r.steps_per_mesh_cycle, r.mean_pinion_speed, r.requested_pinion_speed
     );
-    println!("  peak-to-peak over {} output cycles:", r.output_cycles);
-    println!("    pinion bearing, normal     {:10.1} N", pp.pinion_normal);
-    println!(
+    let _ = writeln!(o, "  peak-to-peak over {} output cycles:", r.output_cycles);
+    let _ = writeln!(o, "    pinion bearing, normal     {:10.1} N", pp.pinion_normal);
+    let _ = writeln!(
+        o,
         "    pinion bearing, frictional {:10.1} N",
         pp.pinion_frictional
     );
-    println!("    gear bearing, normal       {:10.1} N", pp.gear_normal);
-    println!(
+    let _ = writeln!(o, "    gear bearing, normal       {:10.1} N", pp.gear_normal);
+    let _ = writeln!(
+        o,
         "    gear bearing, frictional   {:10.1} N",
         pp.gear_frictional
     );
-    println!(
+    let _ = writeln!(
+        o,
         "  largest tooth force          {:10.1} N",
         pp.max_tooth_force
     );
     if r.contact_loss_fraction > 0.0 {
-        println!(
+        let _ = writeln!(
+        o,
             "  loss of contact during {:.1} % of the output window",
             100.0 * r.contact_loss_fraction
         );
     }
-    match &r.back_flank_contact {
-        Some(b) => println!(
+    let _ = match &r.back_flank_contact {
+        Some(b) => writeln!(
+        o,
             "  WARNING: the back flanks touched (backlash closed) at t = {:.4e} s, Γp = {:.3}° \
              (clearance {:.3e} m): rattle; back-flank contact is outside eqs 1–17, modelled by \
              the mirrored flanks",
@@ -486,22 +491,25 @@ fn print_summary(
             b.pinion_angle.to_degrees(),
             b.clearance
         ),
-        None => println!(
+        None => writeln!(
+        o,
             "  smallest back-flank clearance {:.3e} m (no back-flank contact)",
             r.min_back_flank_clearance
         ),
-    }
-    match &args.output.csv {
-        Some(path) if write_results => println!("  history written to {}", path.display()),
-        Some(path) => println!(
+    };
+    let _ = match &args.output.csv {
+        Some(path) if write_results => writeln!(o, "  history written to {}", path.display()),
+        Some(path) => writeln!(
+            o,
             "  {} not written: no steady state (--allow-unconverged writes it anyway)",
             path.display()
         ),
-        None => {}
-    }
+        None => Ok(()),
+    };
     if let Some((path, n)) = events {
-        println!("  {n} contact events written to {}", path.display());
+        let _ = writeln!(o, "  {n} contact events written to {}", path.display());
     }
+    o
 }
 
 /// Exit code 1 for a run without a steady state, in text and JSON mode alike.

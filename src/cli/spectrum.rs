@@ -70,6 +70,13 @@ pub struct Args {
     pub model: super::run::ModelArgs,
 }
 
+impl Args {
+    /// The files this command line writes (checked before any work).
+    pub fn paths(&self) -> super::FilePaths {
+        self.output.paths()
+    }
+}
+
 #[derive(serde::Serialize)]
 struct SpectrumJson<'a> {
     signal: &'static str,
@@ -100,7 +107,7 @@ fn validate(args: &Args) -> anyhow::Result<()> {
     if let Some(o) = args.max_order {
         super::check_range("--max-order", o, 1.0, 1e4)?;
     }
-    super::check_plot_flag(args.output.plot.as_deref())
+    Ok(())
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
@@ -128,7 +135,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         .unwrap_or(5.0 * f64::from(params.pinion.teeth));
     if let Some(path) = &args.output.csv {
         let text = csv_text(&spectra, max_order);
-        super::write_atomically(path, &text)?;
+        gearscope::output::write_text_atomically(path, &text)?;
     }
     if let Some(path) = &args.output.plot {
         write_plot(path, &spectra, max_order, args.rpm)?;

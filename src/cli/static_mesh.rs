@@ -32,6 +32,13 @@ pub struct Args {
     pub model: ModelArgs,
 }
 
+impl Args {
+    /// The files this command line writes (checked before any work).
+    pub fn paths(&self) -> super::FilePaths {
+        self.output.paths()
+    }
+}
+
 #[derive(Serialize)]
 struct ToothForceJson {
     pinion_tooth: i32,
@@ -195,7 +202,6 @@ fn positions(args: &Args, params: &gearscope::Params) -> usize {
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let params = super::with_friction(params, args.mu)?;
-    prepare_outputs(args)?;
     let (model, model_name) = build_model(&args.model, &params)?;
     let positions = positions(args, &params);
     let settings = StaticSettings {
@@ -231,23 +237,9 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             contact_events: events.iter().map(Into::into).collect(),
             rows: rows.iter().map(row_json).collect(),
         };
-        println!("{}", serde_json::to_string_pretty(&out)?);
-        return Ok(());
+        return super::emit(&format!("{}\n", serde_json::to_string_pretty(&out)?));
     }
-    print_summary(args, &params, &model_name, &rows, &events, largest);
-    Ok(())
-}
-
-/// Before any computing: the `--csv` and `--plot` paths checked (writable, a figure format).
-fn prepare_outputs(args: &Args) -> anyhow::Result<()> {
-    if let Some(path) = &args.output.csv {
-        super::prepare_output("--csv", path)?;
-    }
-    super::check_plot_flag(args.output.plot.as_deref())?;
-    if let Some(path) = &args.output.plot {
-        super::prepare_output("--plot", path)?;
-    }
-    Ok(())
+    super::emit(&summary(args, &params, &model_name, &rows, &events, largest))
 }
 
 /// The static equilibria over `settings.positions` (one mesh or `--revolutions`), with the
@@ -305,14 +297,16 @@ fn write_files(
 
 /// The human summary: largest forces, bearing force ranges, mean stiffness and the entry and
 /// exit of pair (0, 0).
-fn print_summary(
+fn summary(
     args: &Args,
     params: &gearscope::Params,
     model_name: &str,
     rows: &[StaticSolution],
     events: &[gearscope::analysis::events::ContactEvent],
     largest: f64,
-) {
+) -> String {
+    use std::fmt::Write as _;
+    let mut o = String::new();
     let max_total = rows
         .iter()
         .map(|r| r.total_tooth_force())
@@ -340,7 +334,8 @@ fn print_summary(
         });
     let loaded: Vec<&StaticSolution> = rows.iter().filter(|r| r.mesh_stiffness > 0.0).collect();
     let mean_k = loaded.iter().map(|r| r.mesh_stiffness).sum::<f64>() / loaded.len().max(1) as f64;
-    println!(
+    let _ = writeln!(
+        o,
         "static mesh ({model_name}), μ = {}, M_brake = {} N m, {} bearings, {} positions from Γp = {:.3}° to {:.3}°",
         params.mesh.friction_coefficient,
         params.drive.brake_torque,
@@ -349,14 +344,15 @@ fn print_summary(
         rows.first().map_or(0.0, |r| r.pinion_angle.to_degrees()),
         rows.last().map_or(0.0, |r| r.pinion_angle.to_degrees()),
     );
-    println!("  largest single tooth force   {max_single:10.1} N");
-    println!("  largest total tooth force    {max_total:10.1} N");
-    println!("  bearing force, normal        {bn_min:10.1} … {bn_max:.1} N");
-    println!("  bearing force, frictional    {bf_min:10.1} … {bf_max:.1} N");
-    println!("  mean mesh stiffness (loaded) {mean_k:10.4e} N/m");
-    println!("  largest distance of a loaded contact from the line of action {largest:.3e} m");
+    let _ = writeln!(o, "  largest single tooth force   {max_single:10.1} N");
+    let _ = writeln!(o, "  largest total tooth force    {max_total:10.1} N");
+    let _ = writeln!(o, "  bearing force, normal        {bn_min:10.1} … {bn_max:.1} N");
+    let _ = writeln!(o, "  bearing force, frictional    {bf_min:10.1} … {bf_max:.1} N");
+    let _ = writeln!(o, "  mean mesh stiffness (loaded) {mean_k:10.4e} N/m");
+    let _ = writeln!(o, "  largest distance of a loaded contact from the line of action {largest:.3e} m");
     for e in events {
-        println!(
+        let _ = writeln!(
+        o,
             "  {:5} of pair (0, 0) at Γp = {:.4}° ({}): {:.3e} m from the line of action, roll \
              lengths {:.4e} m (pinion) / {:.4e} m (gear)",
             e.kind.name(),
@@ -368,8 +364,9 @@ fn print_summary(
         );
     }
     if let Some(path) = &args.output.csv {
-        println!("  rows written to {}", path.display());
+        let _ = writeln!(o, "  rows written to {}", path.display());
     }
+    o
 }
 
 super::figure_fn! {

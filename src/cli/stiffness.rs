@@ -78,11 +78,14 @@ struct Report {
     positions: Vec<Position>,
 }
 
-pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
-    super::check_plot_flag(args.plot.as_deref())?;
-    if let Some(path) = &args.plot {
-        super::prepare_output("--plot", path)?;
+impl Args {
+    /// The files this command line writes (checked before any work).
+    pub fn paths(&self) -> super::FilePaths {
+        super::FilePaths::new().output("--plot", self.plot.as_deref(), super::Kind::Figure)
     }
+}
+
+pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let settings = ComplianceSettings {
         use_cache: !args.no_cache,
         cache_dir: args.cache_dir.clone(),
@@ -127,11 +130,9 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             .collect(),
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
-        return Ok(());
+        return super::emit(&format!("{}\n", serde_json::to_string_pretty(&report)?));
     }
-    print_text(&report);
-    Ok(())
+    super::emit(&text(&report))
 }
 
 /// The finite-element models' sizes, build times and shaft radii, pinion and gear.
@@ -173,7 +174,9 @@ fn fe_model_sizes(
 
 /// The human summary of `r`: the mesh stiffness range, the single pair, ISO 6336-1 and the FE
 /// models.
-fn print_text(r: &Report) {
+fn text(r: &Report) -> String {
+    use std::fmt::Write as _;
+    let mut o = String::new();
     let (min, mean, max) = (
         r.mesh_stiffness_n_per_m.min,
         r.mesh_stiffness_n_per_m.mean,
@@ -183,25 +186,29 @@ fn print_text(r: &Report) {
         r.iso6336.c_prime_n_per_mm_um,
         r.iso6336.c_gamma_alpha_n_per_mm_um,
     );
-    println!(
+    let _ = writeln!(
+        o,
         "Mesh stiffness over one mesh cycle ({} positions, M_brake = {} N m, {:?}, h = {} mm):",
         r.positions.len(),
         r.brake_torque_n_m,
         r.plane_model,
         r.depth_m * 1e3
     );
-    println!("  min  {min:.4e} N/m\n  mean {mean:.4e} N/m\n  max  {max:.4e} N/m");
-    println!(
+    let _ = writeln!(o, "  min  {min:.4e} N/m\n  mean {mean:.4e} N/m\n  max  {max:.4e} N/m");
+    let _ = writeln!(
+        o,
         "Single pair at the pitch point: {:.4e} N/m",
         r.single_pair_stiffness_n_per_m
     );
-    println!(
+    let _ = writeln!(
+        o,
         "ISO 6336-1: c' = {c_prime:.2} N/(mm µm) = {:.4e} N/m, c_γα = {c_ga:.2} N/(mm µm) = {:.4e} N/m",
         r.iso6336.c_prime_n_per_m,
         r.iso6336.c_gamma_alpha_n_per_m
     );
     for (name, s) in &r.fe_model {
-        println!(
+        let _ = writeln!(
+        o,
             "FE {name}: {} nodes, {} T6 elements, {} dofs, {} load positions, shaft r = {} mm, {} in {:.3} s",
             s.nodes,
             s.elements,
@@ -212,6 +219,7 @@ fn print_text(r: &Report) {
             s.build_time_s
         );
     }
+    o
 }
 
 super::figure_fn! {

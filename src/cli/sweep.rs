@@ -69,6 +69,29 @@ pub struct Args {
     pub model: super::run::ModelArgs,
 }
 
+impl Args {
+    /// The files this command line writes, each under its interrupted-sweep name too
+    /// (`NAME.partial.EXT`); checked before any work.
+    pub fn paths(&self) -> super::FilePaths {
+        use super::Kind;
+        let outputs = [
+            ("--csv", &self.output.csv, Kind::File),
+            ("--out", &self.out, Kind::Extension(&["rrd"])),
+            ("--spectra", &self.spectra, Kind::File),
+            ("--plot", &self.output.plot, Kind::Figure),
+            ("--spectra-plot", &self.spectra_plot, Kind::Figure),
+        ];
+        let mut paths = super::FilePaths::new();
+        for (flag, path, kind) in outputs {
+            let partial = path.as_deref().map(partial_name);
+            paths = paths
+                .output(flag, path.as_deref(), kind)
+                .output(flag, partial.as_deref(), kind);
+        }
+        paths
+    }
+}
+
 #[derive(Debug, serde::Serialize)]
 struct PeakJson {
     curve: &'static str,
@@ -187,7 +210,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             warnings,
             rows: &rows,
         };
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        super::emit(&format!("{}\n", serde_json::to_string_pretty(&out)?))?;
     } else {
         let summary = Summary {
             model_name: &model_name,
@@ -196,7 +219,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             elapsed,
             mesh_stiffness: m.mesh_stiffness,
         };
-        print_human(args, &summary, &rows, &critical, &peaks);
+        super::emit(&human(args, &summary, &rows, &critical, &peaks))?;
     }
     warn_back_flank_contact(&rows);
     if interrupted {
@@ -241,8 +264,8 @@ fn write_figures(
     Ok(())
 }
 
-/// The sweep's settings and number of speeds, after every flag and output path is checked
-/// (before any computing; a huge speed count allocates nothing).
+/// The sweep's settings and number of speeds, after every flag is checked (before any
+/// computing; a huge speed count allocates nothing; the output paths are [`Args::paths`]).
 fn checked_settings(args: &Args) -> anyhow::Result<(SweepSettings, usize)> {
     if args.out.is_some() && !cfg!(feature = "rerun") {
         // Say so before the sweep, not after minutes of solving.
@@ -273,21 +296,6 @@ fn checked_settings(args: &Args) -> anyhow::Result<(SweepSettings, usize)> {
     let total = settings.speeds()?.len();
     if let Some(o) = args.max_order {
         super::check_range("--max-order", o, 1.0, 1e4)?;
-    }
-    super::check_plot_flag(args.output.plot.as_deref())?;
-    super::check_figure_flag("--spectra-plot", args.spectra_plot.as_deref())?;
-    // Every output path is checked with its interrupted-run name too.
-    for (flag, path) in [
-        ("--csv", &args.output.csv),
-        ("--out", &args.out),
-        ("--spectra", &args.spectra),
-        ("--plot", &args.output.plot),
-        ("--spectra-plot", &args.spectra_plot),
-    ] {
-        if let Some(path) = path {
-            super::prepare_output(flag, path)?;
-            gearscope::output::check_writable(flag, &partial_name(path))?;
-        }
     }
     Ok((settings, total))
 }
@@ -411,14 +419,17 @@ struct Summary<'a> {
 
 /// The human summary: a title line, the table of rows, the critical speeds, the peaks and the
 /// unconverged speeds and losses of contact.
-fn print_human(
+fn human(
     args: &Args,
     s: &Summary,
     rows: &[SweepRow],
     critical: &[(&'static str, f64)],
     peaks: &[PeakJson],
-) {
-    println!(
+) -> String {
+    use std::fmt::Write as _;
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
         "Sweep {}–{} rpm step {} ({}, μ = {}, {} bearings): {} of {} speeds in {:.1} s",
         args.from,
         args.to,
@@ -434,12 +445,14 @@ fn print_human(
         s.total,
         s.elapsed
     );
-    println!(
+    let _ = writeln!(
+        o,
         "{:>7} {:>11} {:>11} {:>11} {:>11} {:>11} {:>5} {:>6}",
         "rpm", "pin_n_pp", "pin_f_pp", "gear_n_pp", "gear_f_pp", "max_F", "conv", "cycles"
     );
     for r in rows {
-        println!(
+        let _ = writeln!(
+        o,
             "{:>7.0} {:>11.1} {:>11.1} {:>11.1} {:>11.1} {:>11.1} {:>5} {:>6}",
             r.rpm,
             r.pinion_normal_pp_n,
@@ -451,35 +464,40 @@ fn print_human(
             r.cycles
         );
     }
-    println!(
+    let _ = writeln!(
+        o,
         "Critical speeds (eqs 41–43, c = {:.3e} N/m):",
         s.mesh_stiffness
     );
     for (name, rpm) in critical {
-        println!("  {name:<24} {rpm:>7.0} rpm");
+        let _ = writeln!(o, "  {name:<24} {rpm:>7.0} rpm");
     }
-    println!(
+    let _ = writeln!(
+        o,
         "Peaks (prominence ≥ {:.0} % of the median):",
         REPORTED_PROMINENCE * 100.0
     );
     for p in peaks {
-        println!(
+        let _ = writeln!(
+        o,
             "  {:<24} {:>7.0} rpm  {:>10.1} N (prominence {:.1} N)",
             p.curve, p.rpm, p.value_n, p.prominence_n
         );
     }
     let unconverged = rows.iter().filter(|r| !r.converged).count();
     if unconverged > 0 {
-        println!("warning: {unconverged} speeds did not reach the steady-state criterion");
+        let _ = writeln!(o, "warning: {unconverged} speeds did not reach the steady-state criterion");
     }
     let parted = speeds_where(rows, |r| r.contact_loss_fraction > 0.0);
     if !parted.is_empty() {
-        println!(
+        let _ = writeln!(
+        o,
             "loss of contact (teeth parted) at {} speeds: {} rpm",
             parted.len(),
             parted.join(", ")
         );
     }
+    o
 }
 
 /// Back-flank contact is outside eqs 1–17: said on stderr whatever the output format.

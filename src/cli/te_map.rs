@@ -49,6 +49,13 @@ fn csv_text(rows: &[TeMapRow]) -> String {
     out
 }
 
+impl Args {
+    /// The files this command line writes (checked before any work).
+    pub fn paths(&self) -> super::FilePaths {
+        self.output.paths()
+    }
+}
+
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let params = super::with_friction(params, args.mu)?;
     let nominal = params.drive.brake_torque;
@@ -60,13 +67,6 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             from,
             format!("≤ --to-torque-n-m = {to}"),
         ));
-    }
-    if let Some(path) = &args.output.csv {
-        super::prepare_output("--csv", path)?;
-    }
-    super::check_plot_flag(args.output.plot.as_deref())?;
-    if let Some(path) = &args.output.plot {
-        super::prepare_output("--plot", path)?;
     }
     let (model, model_name) = build_model(&args.model, &params)?;
     let positions = match (args.positions, args.revolutions) {
