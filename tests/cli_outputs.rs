@@ -44,7 +44,7 @@ fn strings(args: &[&str]) -> Vec<String> {
 const PRINTING: &[&[&str]] = &[
     &["parameters"],
     &["geometry", "--json"],
-    &["contact"],
+    &["contact", "--pinion-angle", "0"],
     &["static", "--model", "linear", "--positions", "5"],
     &["static", "--model", "linear", "--positions", "5", "--json"],
     &["modes", "--model", "linear"],

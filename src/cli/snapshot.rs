@@ -73,8 +73,8 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     };
     let shot = render_frame(&source, frame, &spec, &mut headless)?;
     shot.image.write_png(&args.out)?;
-    println!(
-        "wrote {} ({}×{} px, {} contact(s), adapter {} [{:?}], {}× MSAA)",
+    super::emit(&format!(
+        "wrote {} ({}×{} px, {} contact(s), adapter {} [{:?}], {}× MSAA)\n",
         args.out.display(),
         args.width,
         args.height,
@@ -82,6 +82,5 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         headless.adapter_info.name,
         headless.adapter_info.device_type,
         headless.sample_count()
-    );
-    Ok(())
+    ))
 }
