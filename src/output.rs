@@ -137,7 +137,7 @@ pub fn remove_stale_partials(target: &Path) -> Vec<PathBuf> {
 
 /// Checks, before any computing, that `target` can be written: its folder exists and takes a
 /// new file, and the path is not a folder. The error names `flag` (as the user typed it) and
-/// the path, and says what is wrong (no such folder, a folder, …).
+/// the path, and says what is wrong (a missing folder, a folder in the way, …).
 pub fn check_writable(flag: &str, target: &Path) -> Result<()> {
     let refuse = |why: String| {
         Error::out_of_range(
@@ -154,7 +154,10 @@ pub fn check_writable(flag: &str, target: &Path) -> Result<()> {
     }
     let dir = folder_of(target);
     if !dir.exists() {
-        return Err(refuse(format!("no such folder: {}", dir.display())));
+        return Err(refuse(format!(
+            "the folder {} does not exist",
+            dir.display()
+        )));
     }
     if !dir.is_dir() {
         return Err(refuse(format!("{} is a file, not a folder", dir.display())));
@@ -187,7 +190,13 @@ pub fn check_folder(flag: &str, dir: &Path) -> Result<()> {
     let above = dir
         .ancestors()
         .skip(1)
-        .map(|a| if a.as_os_str().is_empty() { Path::new(".") } else { a })
+        .map(|a| {
+            if a.as_os_str().is_empty() {
+                Path::new(".")
+            } else {
+                a
+            }
+        })
         .find(|a| a.exists());
     match above {
         Some(a) if !a.is_dir() => Err(refuse(format!("{} is a file, not a folder", a.display()))),
@@ -278,6 +287,39 @@ mod tests {
         let removed = remove_stale_partials(&target);
         assert_eq!(removed, vec![dead.clone()]);
         assert!(!dead.exists() && mine.exists() && other.exists());
+    }
+
+    #[test]
+    fn two_spellings_and_links_of_one_file_are_the_same_file_and_others_are_not() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        std::fs::create_dir(d.join("sub")).unwrap();
+        std::fs::write(d.join("a.toml"), "x").unwrap();
+        std::fs::write(d.join("b.toml"), "x").unwrap();
+        std::os::unix::fs::symlink(d.join("a.toml"), d.join("sym.csv")).unwrap();
+        std::fs::hard_link(d.join("a.toml"), d.join("hard.csv")).unwrap();
+        let a = d.join("a.toml");
+        for same in ["sub/../a.toml", "./a.toml", "sym.csv", "hard.csv"] {
+            assert!(same_file(&a, &d.join(same)), "{same}");
+        }
+        assert!(!same_file(&a, &d.join("b.toml")));
+        // Files not there yet: the same name in the same folder, however spelled.
+        assert!(same_file(&d.join("new.csv"), &d.join("sub/../new.csv")));
+        assert!(!same_file(&d.join("new.csv"), &d.join("sub/new.csv")));
+        assert!(!same_file(&a, &d.join("new.csv")));
+    }
+
+    #[test]
+    fn a_folder_to_create_needs_a_folder_above_it() {
+        let dir = tempfile::tempdir().unwrap();
+        check_folder("--out", &dir.path().join("new/deeper")).unwrap();
+        check_folder("--out", dir.path()).unwrap();
+        let file = dir.path().join("file");
+        std::fs::write(&file, "x").unwrap();
+        for bad in [file.clone(), file.join("below")] {
+            let msg = check_folder("--out", &bad).unwrap_err().to_string();
+            assert!(msg.contains("--out") && msg.contains("is a file"), "{msg}");
+        }
     }
 
     #[test]

@@ -51,15 +51,22 @@ const PRINTING: &[&[&str]] = &[
     &["modes", "--model", "linear", "--json"],
     &["friction-estimate", "--model", "linear"],
     &["campbell", "--model", "linear", "--json"],
-    &["te-map", "--model", "linear", "--steps", "2", "--positions", "5"],
+    &[
+        "te-map",
+        "--model",
+        "linear",
+        "--steps",
+        "2",
+        "--positions",
+        "5",
+    ],
     &["run", "--model", "linear", "--rpm", "3000"],
     &["run", "--model", "linear", "--rpm", "3000", "--json"],
     &[
         "sweep", "--model", "linear", "--from", "3000", "--to", "3100", "--step", "100",
     ],
     &[
-        "sweep", "--model", "linear", "--from", "3000", "--to", "3100", "--step", "100",
-        "--json",
+        "sweep", "--model", "linear", "--from", "3000", "--to", "3100", "--step", "100", "--json",
     ],
 ];
 
@@ -112,9 +119,10 @@ fn the_subcommands_print_only_through_the_one_writer() {
         let text = std::fs::read_to_string(&f).unwrap();
         for (i, line) in text.lines().enumerate() {
             let code = line.split("//").next().unwrap_or("");
-            let prints = ["println!(", "print!("]
-                .iter()
-                .any(|m| code.match_indices(m).any(|(at, _)| !code[..at].ends_with('e')));
+            let prints = ["println!(", "print!("].iter().any(|m| {
+                code.match_indices(m)
+                    .any(|(at, _)| !code[..at].ends_with('e'))
+            });
             assert!(
                 !prints,
                 "{}:{}: print through cli::emit instead: {line}",
@@ -204,14 +212,29 @@ const CASES: &[Case] = &[
     },
     Case {
         args: &[
-            "dynamic-factor", "--model", "linear", "--from", "3000", "--to", "3100", "--step",
+            "dynamic-factor",
+            "--model",
+            "linear",
+            "--from",
+            "3000",
+            "--to",
+            "3100",
+            "--step",
             "100",
         ],
         inputs: &[("--config", Ending::Is("toml"))],
         outputs: &[("--csv", Ending::Any), ("--plot", FIGURE)],
     },
     Case {
-        args: &["te-map", "--model", "linear", "--steps", "2", "--positions", "5"],
+        args: &[
+            "te-map",
+            "--model",
+            "linear",
+            "--steps",
+            "2",
+            "--positions",
+            "5",
+        ],
         inputs: &[("--config", Ending::Is("toml"))],
         outputs: &[("--csv", Ending::Any), ("--plot", FIGURE)],
     },
@@ -224,8 +247,8 @@ const CASES: &[Case] = &[
 
 /// A file that must survive: a valid configuration (so that only the refusal stops the run).
 fn precious(path: &Path) {
-    let preset = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("assets/presets/vedmar_andersson_2003.toml");
+    let preset =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/presets/vedmar_andersson_2003.toml");
     std::fs::copy(preset, path).unwrap();
 }
 
@@ -345,7 +368,13 @@ fn report_refuses_a_folder_whose_files_would_overwrite_the_config() {
     std::fs::create_dir(dir.join("rep")).unwrap();
     precious(&dir.join("rep/run.csv"));
     let args = strings(&[
-        "report", "--out", "rep", "--model", "linear", "--config", "rep/run.csv",
+        "report",
+        "--out",
+        "rep",
+        "--model",
+        "linear",
+        "--config",
+        "rep/run.csv",
     ]);
     assert_refused(dir, &args, ["--out", "--config"], &dir.join("rep/run.csv"));
 }
@@ -372,7 +401,7 @@ fn an_output_in_a_missing_folder_or_onto_a_folder_is_refused_before_any_work() {
         let name = ending.name("x");
         let missing = format!("/nonexistent-gearscope/{name}");
         std::fs::create_dir(dir.join(&name)).unwrap();
-        for (path, why) in [(missing.as_str(), "no such folder"), (&name, "is a folder")] {
+        for (path, why) in [(missing.as_str(), "does not exist"), (&name, "is a folder")] {
             let mut a = args.clone();
             a.extend([flag.to_string(), path.to_string()]);
             let started = Instant::now();
@@ -386,7 +415,10 @@ fn an_output_in_a_missing_folder_or_onto_a_folder_is_refused_before_any_work() {
     let scratch = tempfile::tempdir().unwrap();
     let dir = scratch.path();
     std::fs::create_dir_all(dir.join("rep3/run.svg")).unwrap();
-    let o = run_in(dir, &strings(&["report", "--out", "rep3", "--model", "linear"]));
+    let o = run_in(
+        dir,
+        &strings(&["report", "--out", "rep3", "--model", "linear"]),
+    );
     let e = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{e}");
     assert!(e.contains("--out") && e.contains("run.svg"), "{e}");
@@ -402,7 +434,7 @@ fn a_recording_name_must_end_in_rrd() {
     );
     let e = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{e}");
-    assert!(e.contains("--out") && e.contains(".rrd"), "{e}");
+    assert!(e.contains("--out") && e.contains("ending in .rrd"), "{e}");
 }
 
 #[test]
@@ -412,7 +444,14 @@ fn a_temporary_left_by_a_killed_run_is_removed_at_start_up() {
         &["spectrum", "--model", "linear", "--rpm", "3000"][..],
         &["campbell", "--model", "linear"][..],
         &[
-            "dynamic-factor", "--model", "linear", "--from", "3000", "--to", "3100", "--step",
+            "dynamic-factor",
+            "--model",
+            "linear",
+            "--from",
+            "3000",
+            "--to",
+            "3100",
+            "--step",
             "100",
         ][..],
     ] {
@@ -442,7 +481,15 @@ fn an_interrupted_report_leaves_no_index_of_an_earlier_report() {
     std::fs::write(rep.join("index.html"), "<p>an earlier report</p>").unwrap();
     // Sweeps of 641 speeds: minutes of work after the first files.
     let mut child = gearscope()
-        .args(["report", "--model", "linear", "--step", "10", "--threads", "1"])
+        .args([
+            "report",
+            "--model",
+            "linear",
+            "--step",
+            "10",
+            "--threads",
+            "1",
+        ])
         .arg("--out")
         .arg(&rep)
         .stdout(Stdio::null())

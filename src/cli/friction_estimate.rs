@@ -129,7 +129,10 @@ fn human(
         "Frictional-direction bearing force estimate (eqs 44–47), {model_name}, μ = {}",
         params.mesh.friction_coefficient
     );
-    let _ = writeln!(o, "Static frictional bearing force over one mesh period, Fourier coefficients [N]:");
+    let _ = writeln!(
+        o,
+        "Static frictional bearing force over one mesh period, Fourier coefficients [N]:"
+    );
     let _ = writeln!(o, "  mean a_0 = {:.1}", e.series.mean);
     for (k, (a, b)) in e.series.cos.iter().zip(&e.series.sin).enumerate() {
         let _ = writeln!(o, "  j = {:>2}: b_j = {:>9.1}   a_j = {:>9.1}", k + 1, b, a);
@@ -154,7 +157,7 @@ fn human(
         let paper_p = sw(paper.map(|p| p.0[k]));
         let paper_g = sw(paper.map(|p| p.1[k]));
         let _ = writeln!(
-        o,
+            o,
             "{:>3} {:>8.0} {:>11.0} {:>11.0} {:>9} {:>10} | {:>8.0} {:>11.0} {:>11.0} {:>9} {:>10}",
             e.fractions[k],
             e.pinion_rpm[k],
@@ -170,7 +173,10 @@ fn human(
         );
     }
     if paper.is_none() {
-        let _ = writeln!(o, "(paper column: only for the paper's configuration, Table 1)");
+        let _ = writeln!(
+            o,
+            "(paper column: only for the paper's configuration, Table 1)"
+        );
     }
     o
 }

@@ -154,7 +154,7 @@ fn table(m: &Modes, source: &str) -> String {
     );
     for cs in m.critical_speeds() {
         let _ = writeln!(
-        o,
+            o,
             "{:<24} {:>11.1} {:>10.0} | {:>8.0} {:>8.0} {:>8.0} {:>8.0} {:>8.1}",
             cs.name,
             natural_frequency_hz(cs.rad_s, m.pinion_teeth),
@@ -166,7 +166,10 @@ fn table(m: &Modes, source: &str) -> String {
             cs.rad_s
         );
     }
-    let _ = writeln!(o, "(n_crit: critical pinion speed = natural frequency / z_p; rad/s: the same as ω/z_p)");
+    let _ = writeln!(
+        o,
+        "(n_crit: critical pinion speed = natural frequency / z_p; rad/s: the same as ω/z_p)"
+    );
     o
 }
 

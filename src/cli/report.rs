@@ -153,7 +153,10 @@ struct Report {
 impl Report {
     fn path(&self, name: &str) -> PathBuf {
         // Every file is in the list checked before any work ([`Args::paths`]).
-        debug_assert!(report_files().any(|f| f == name), "{name} not in report_files");
+        debug_assert!(
+            report_files().any(|f| f == name),
+            "{name} not in report_files"
+        );
         self.dir.join(name)
     }
 

@@ -326,7 +326,14 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         }
         return unconverged_error(&r);
     }
-    super::emit(&summary(args, &params, &model_name, &r, write_results, events))?;
+    super::emit(&summary(
+        args,
+        &params,
+        &model_name,
+        &r,
+        write_results,
+        events,
+    ))?;
     unconverged_error(&r)
 }
 
@@ -440,7 +447,7 @@ fn summary(
     );
     if r.converged {
         let _ = writeln!(
-        o,
+            o,
             "  converged after {} mesh cycles (last change {:.2e})",
             r.cycles, r.last_change
         );
@@ -457,13 +464,21 @@ fn summary(
         r.time_step, r.steps_per_mesh_cycle, r.mean_pinion_speed, r.requested_pinion_speed
     );
     let _ = writeln!(o, "  peak-to-peak over {} output cycles:", r.output_cycles);
-    let _ = writeln!(o, "    pinion bearing, normal     {:10.1} N", pp.pinion_normal);
+    let _ = writeln!(
+        o,
+        "    pinion bearing, normal     {:10.1} N",
+        pp.pinion_normal
+    );
     let _ = writeln!(
         o,
         "    pinion bearing, frictional {:10.1} N",
         pp.pinion_frictional
     );
-    let _ = writeln!(o, "    gear bearing, normal       {:10.1} N", pp.gear_normal);
+    let _ = writeln!(
+        o,
+        "    gear bearing, normal       {:10.1} N",
+        pp.gear_normal
+    );
     let _ = writeln!(
         o,
         "    gear bearing, frictional   {:10.1} N",
@@ -476,14 +491,14 @@ fn summary(
     );
     if r.contact_loss_fraction > 0.0 {
         let _ = writeln!(
-        o,
+            o,
             "  loss of contact during {:.1} % of the output window",
             100.0 * r.contact_loss_fraction
         );
     }
     let _ = match &r.back_flank_contact {
         Some(b) => writeln!(
-        o,
+            o,
             "  WARNING: the back flanks touched (backlash closed) at t = {:.4e} s, Γp = {:.3}° \
              (clearance {:.3e} m): rattle; back-flank contact is outside eqs 1–17, modelled by \
              the mirrored flanks",
@@ -492,7 +507,7 @@ fn summary(
             b.clearance
         ),
         None => writeln!(
-        o,
+            o,
             "  smallest back-flank clearance {:.3e} m (no back-flank contact)",
             r.min_back_flank_clearance
         ),

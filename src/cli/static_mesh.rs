@@ -239,7 +239,14 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         };
         return super::emit(&format!("{}\n", serde_json::to_string_pretty(&out)?));
     }
-    super::emit(&summary(args, &params, &model_name, &rows, &events, largest))
+    super::emit(&summary(
+        args,
+        &params,
+        &model_name,
+        &rows,
+        &events,
+        largest,
+    ))
 }
 
 /// The static equilibria over `settings.positions` (one mesh or `--revolutions`), with the
@@ -346,13 +353,22 @@ fn summary(
     );
     let _ = writeln!(o, "  largest single tooth force   {max_single:10.1} N");
     let _ = writeln!(o, "  largest total tooth force    {max_total:10.1} N");
-    let _ = writeln!(o, "  bearing force, normal        {bn_min:10.1} … {bn_max:.1} N");
-    let _ = writeln!(o, "  bearing force, frictional    {bf_min:10.1} … {bf_max:.1} N");
+    let _ = writeln!(
+        o,
+        "  bearing force, normal        {bn_min:10.1} … {bn_max:.1} N"
+    );
+    let _ = writeln!(
+        o,
+        "  bearing force, frictional    {bf_min:10.1} … {bf_max:.1} N"
+    );
     let _ = writeln!(o, "  mean mesh stiffness (loaded) {mean_k:10.4e} N/m");
-    let _ = writeln!(o, "  largest distance of a loaded contact from the line of action {largest:.3e} m");
+    let _ = writeln!(
+        o,
+        "  largest distance of a loaded contact from the line of action {largest:.3e} m"
+    );
     for e in events {
         let _ = writeln!(
-        o,
+            o,
             "  {:5} of pair (0, 0) at Γp = {:.4}° ({}): {:.3e} m from the line of action, roll \
              lengths {:.4e} m (pinion) / {:.4e} m (gear)",
             e.kind.name(),

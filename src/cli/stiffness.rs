@@ -194,7 +194,10 @@ fn text(r: &Report) -> String {
         r.plane_model,
         r.depth_m * 1e3
     );
-    let _ = writeln!(o, "  min  {min:.4e} N/m\n  mean {mean:.4e} N/m\n  max  {max:.4e} N/m");
+    let _ = writeln!(
+        o,
+        "  min  {min:.4e} N/m\n  mean {mean:.4e} N/m\n  max  {max:.4e} N/m"
+    );
     let _ = writeln!(
         o,
         "Single pair at the pitch point: {:.4e} N/m",

@@ -84,9 +84,10 @@ impl Args {
         let mut paths = super::FilePaths::new();
         for (flag, path, kind) in outputs {
             let partial = path.as_deref().map(partial_name);
-            paths = paths
-                .output(flag, path.as_deref(), kind)
-                .output(flag, partial.as_deref(), kind);
+            paths =
+                paths
+                    .output(flag, path.as_deref(), kind)
+                    .output(flag, partial.as_deref(), kind);
         }
         paths
     }
@@ -452,7 +453,7 @@ fn human(
     );
     for r in rows {
         let _ = writeln!(
-        o,
+            o,
             "{:>7.0} {:>11.1} {:>11.1} {:>11.1} {:>11.1} {:>11.1} {:>5} {:>6}",
             r.rpm,
             r.pinion_normal_pp_n,
@@ -479,19 +480,22 @@ fn human(
     );
     for p in peaks {
         let _ = writeln!(
-        o,
+            o,
             "  {:<24} {:>7.0} rpm  {:>10.1} N (prominence {:.1} N)",
             p.curve, p.rpm, p.value_n, p.prominence_n
         );
     }
     let unconverged = rows.iter().filter(|r| !r.converged).count();
     if unconverged > 0 {
-        let _ = writeln!(o, "warning: {unconverged} speeds did not reach the steady-state criterion");
+        let _ = writeln!(
+            o,
+            "warning: {unconverged} speeds did not reach the steady-state criterion"
+        );
     }
     let parted = speeds_where(rows, |r| r.contact_loss_fraction > 0.0);
     if !parted.is_empty() {
         let _ = writeln!(
-        o,
+            o,
             "loss of contact (teeth parted) at {} speeds: {} rpm",
             parted.len(),
             parted.join(", ")
