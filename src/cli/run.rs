@@ -512,6 +512,14 @@ fn summary(
             r.min_back_flank_clearance
         ),
     };
+    o.push_str(&files_written(args, write_results, events));
+    o
+}
+
+/// The summary's lines on the files written (or not: a run without a steady state).
+fn files_written(args: &Args, write_results: bool, events: Option<(&PathBuf, usize)>) -> String {
+    use std::fmt::Write as _;
+    let mut o = String::new();
     let _ = match &args.output.csv {
         Some(path) if write_results => writeln!(o, "  history written to {}", path.display()),
         Some(path) => writeln!(
