@@ -23,6 +23,13 @@ pub struct Args {
     /// Mesh cycles of steady state to record.
     #[arg(long, default_value_t = 3, value_parser = super::bounds::output_cycles)]
     pub cycles: usize,
+    /// Largest number of mesh cycles to reach steady state.
+    #[arg(long, default_value_t = RunSettings::default().max_cycles, value_parser = super::bounds::max_cycles)]
+    pub max_cycles: usize,
+    /// Write the recording even when no steady state was reached (its `config/recording`
+    /// then says `converged: false`); the exit code stays 1.
+    #[arg(long)]
+    pub allow_unconverged: bool,
     /// Friction coefficient μ (default: the configuration's).
     #[arg(long)]
     pub mu: Option<f64>,
@@ -63,6 +70,10 @@ impl Args {
 
 /// What the solver hands the recorder: the static scene, the frames, and a line describing the run.
 struct Run {
+    /// Whether the run settled (an unconverged one is recorded only with --allow-unconverged).
+    converged: bool,
+    /// Mesh cycles run before the output window.
+    cycles: usize,
     scene: SceneStatic,
     frames: Vec<SceneFrame>,
     description: String,
@@ -96,9 +107,20 @@ fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
         rpm: args.rpm,
         stiff_bearings: args.stiff_bearings,
         output_cycles: args.cycles,
+        max_cycles: args.max_cycles,
         ..RunSettings::default()
     };
     let result = steady_state(model.as_ref(), params, &settings)?;
+    // A transient is never recorded as a result unless asked for, and then it says so.
+    if !result.converged && !args.allow_unconverged {
+        anyhow::bail!(
+            "no steady state within {} mesh cycles at {} rpm (last change {:.2e}): nothing \
+             recorded; raise --max-cycles, or --allow-unconverged to record the transient",
+            result.cycles,
+            args.rpm,
+            result.last_change
+        );
+    }
     let frames = frames_from_history(&pair, &result.history.samples);
     let events =
         gearscope::analysis::events::events_of_run(model.as_ref(), params, &settings, &result)?;
@@ -122,10 +144,9 @@ fn simulate(args: &Args, params: &gearscope::Params) -> anyhow::Result<Run> {
             "elastic"
         }
     );
-    if !result.converged {
-        eprintln!("warning: the run did not settle; the recording says so in config/recording");
-    }
     Ok(Run {
+        converged: result.converged,
+        cycles: result.cycles,
         scene,
         frames,
         description,
@@ -196,7 +217,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
             summary.logged.len(),
             run.frames.len()
         );
-        return Ok(());
+        return unconverged_error(&run);
     }
     let out = args
         .out
@@ -213,5 +234,18 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         run.frames.len(),
         settings.frames_per_mesh_cycle
     );
-    Ok(())
+    unconverged_error(&run)
+}
+
+/// Exit code 1 for a recording of a run without a steady state (written only with
+/// --allow-unconverged, and marked so inside).
+fn unconverged_error(run: &Run) -> anyhow::Result<()> {
+    if run.converged {
+        return Ok(());
+    }
+    anyhow::bail!(
+        "no steady state within {} mesh cycles: the recording holds a transient (its \
+         config/recording says converged: false); raise --max-cycles",
+        run.cycles
+    )
 }

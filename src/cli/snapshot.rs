@@ -34,14 +34,7 @@ pub struct Args {
 }
 
 pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
-    if !args.pinion_angle.is_finite() {
-        return Err(gearscope::Error::out_of_range(
-            "--pinion-angle",
-            args.pinion_angle,
-            "a finite angle in degrees",
-        )
-        .into());
-    }
+    gearscope::config::limits::ROTATION_ANGLE_DEG.check("--pinion-angle", args.pinion_angle)?;
     if !gearscope::config::limits::DEFLECTION_EXAGGERATION.contains(args.exaggeration) {
         return Err(gearscope::Error::out_of_range(
             "--exaggeration",

@@ -64,6 +64,10 @@ pub struct Args {
     /// Lines printed per signal in the human output (the largest, 1 ..= 1000).
     #[arg(long, default_value_t = 8)]
     pub lines: usize,
+    /// Write the CSV/JSON/figure even when no steady state was reached (each then says NOT
+    /// CONVERGED / `converged: false`); the exit code stays 1.
+    #[arg(long)]
+    pub allow_unconverged: bool,
     #[command(flatten)]
     pub output: super::OutputFlags,
     #[command(flatten)]
@@ -133,14 +137,25 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     let max_order = args
         .max_order
         .unwrap_or(5.0 * f64::from(params.pinion.teeth));
-    if let Some(path) = &args.output.csv {
-        let text = csv_text(&spectra, max_order);
+    // A transient is never written as a result unless asked for, and then it says so.
+    let write_results = r.converged || args.allow_unconverged;
+    let not_converged = (!r.converged).then(|| {
+        format!(
+            "NOT CONVERGED after {} mesh cycles (last change {:.2e}): a transient, not a steady state",
+            r.cycles, r.last_change
+        )
+    });
+    if let (Some(path), true) = (&args.output.csv, write_results) {
+        let mark = not_converged
+            .as_ref()
+            .map_or(String::new(), |m| format!("# {m}\n"));
+        let text = mark + &csv_text(&spectra, max_order);
         gearscope::output::write_text_atomically(path, &text)?;
     }
-    if let Some(path) = &args.output.plot {
-        write_plot(path, &spectra, max_order, args.rpm)?;
+    if let (Some(path), true) = (&args.output.plot, write_results) {
+        write_plot(path, &spectra, max_order, args.rpm, !r.converged)?;
     }
-    if args.output.json {
+    if args.output.json && write_results {
         let out = OutputJson {
             rpm: args.rpm,
             friction_coefficient: params.mesh.friction_coefficient,
@@ -170,8 +185,13 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
     } else {
         super::emit(&human(&spectra, args, &model_name, r.converged, max_order))?;
     }
-    if !r.converged {
-        anyhow::bail!("no steady state within {} mesh cycles", r.cycles);
+    if let Some(m) = not_converged {
+        let written = if write_results {
+            "the outputs say so"
+        } else {
+            "no file written (--allow-unconverged writes them, marked)"
+        };
+        anyhow::bail!("{m}; {written}; raise --max-cycles");
     }
     Ok(())
 }
@@ -264,8 +284,12 @@ super::figure_fn! {
         spectra: &[Spectrum],
         max_order: f64,
         rpm: f64,
+        unconverged: bool,
     ) -> anyhow::Result<()> {
-        let chart = crate::plot::figures::spectrum_chart(spectra, max_order, rpm);
+        let mut chart = crate::plot::figures::spectrum_chart(spectra, max_order, rpm);
+        if unconverged {
+            chart.title.push_str(" (NOT CONVERGED)");
+        }
         crate::plot::draw(&chart, path, crate::plot::DEFAULT_SIZE)
     }
 }
