@@ -217,6 +217,7 @@ fn folder_of(target: &Path) -> &Path {
 enum Identity {
     /// An existing file: its device and inode (so hard links are one file), where the platform
     /// has them, else its canonical path (symbolic links resolved).
+    #[cfg_attr(not(unix), allow(dead_code))]
     Existing { device: u64, inode: u64 },
     #[cfg_attr(unix, allow(dead_code))]
     ExistingPath(PathBuf),
