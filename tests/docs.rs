@@ -58,11 +58,7 @@ fn feature_of(command: &str) -> Option<&'static str> {
 
 /// Whether this test build has `feature`.
 fn enabled(feature: &str) -> bool {
-    match feature {
-        "gui" => cfg!(feature = "gui"),
-        "rerun" => cfg!(feature = "rerun"),
-        _ => false,
-    }
+    (feature == "gui" && cfg!(feature = "gui")) || (feature == "rerun" && cfg!(feature = "rerun"))
 }
 
 /// `gearscope ARGS`: exit status and stdout + stderr.
