@@ -65,6 +65,13 @@ pub fn static_mesh_point(
     // Bracket: θ_hi from a stiffness guess, doubled until the torque is exceeded.
     let mut lo = 0.0;
     let mut m_lo = moment(lo, &mut out)? - brake_torque;
+    if m_lo >= 0.0 {
+        return Err(flanks_carry_at_rest(
+            pinion_angle,
+            m_lo + brake_torque,
+            brake_torque,
+        ));
+    }
     let mut hi = 2.0 * brake_torque / (3e8 * g_g * g_g);
     let mut m_hi = moment(hi, &mut out)? - brake_torque;
     let mut doublings = 0;
@@ -120,6 +127,23 @@ pub fn static_mesh_point(
         iterations: 200,
         residual: m_hi.abs().min(m_lo.abs()),
     })
+}
+
+/// The error where the flanks carry the brake torque with the gear at its rigid place: the
+/// deflection δ of Σ F/δ would be negative (material added beyond the involute).
+fn flanks_carry_at_rest(pinion_angle: f64, moment: f64, brake_torque: f64) -> Error {
+    Error::AtPosition {
+        pinion_angle_deg: pinion_angle.to_degrees(),
+        source: Box::new(Error::NonPhysical {
+            quantity: "mesh stiffness",
+            why: format!(
+                "with the gear at its rigid place the flanks already carry {moment:.4e} N m, more \
+                 than the brake torque {brake_torque:.4e} N m, so the deflection δ of Σ F/δ would \
+                 be negative: the modifications add material beyond the involute (negative flank \
+                 offsets, pitch or profile deviations); take it away"
+            ),
+        }),
+    }
 }
 
 /// `steps` equally spaced positions over one angular pitch of the pinion, starting at

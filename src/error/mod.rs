@@ -46,6 +46,10 @@ pub enum Error {
         iterations: usize,
         residual: f64,
     },
+    /// A result the model can compute but that has no physical meaning (a negative stiffness,
+    /// say), with why and what to change.
+    #[error("non-physical {quantity}: {why}")]
+    NonPhysical { quantity: &'static str, why: String },
     /// A failure of the static analysis at one pinion position.
     #[error("at pinion angle {pinion_angle_deg:.3}°")]
     AtPosition {
