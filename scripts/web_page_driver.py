@@ -379,7 +379,7 @@ def console_messages(cdp):
 # The brake torque the driver writes into the downloaded TOML before opening it again [N m]
 # (the paper's is 1000), and the measured profile it chooses for the pinion.
 BRAKE_TORQUE_N_M = 637.5
-PROFILE_CSV = "roll_length_mm,deviation_um\n5,0\n12,0.8\n20,1.5\n30,3\n"
+PROFILE_CSV = "roll_length_mm,deviation_um\n5,0\n12,0.8\n20,1.5\n28,3\n"
 
 
 def files(page, result, out, downloads, folder):
