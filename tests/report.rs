@@ -163,6 +163,65 @@ fn report_writes_every_file_its_index_names_and_each_figure_is_a_real_figure() {
         }
     }
     assert!(html.matches("Paper: ").count() >= 10);
+    let text = visible_text(&html);
+    assert_eq!(
+        doubled_words(&text),
+        Vec::<String>::new(),
+        "doubled words in the index"
+    );
+    assert!(
+        !text.to_lowercase().contains("issue ") && !text.contains(" #"),
+        "a ticket reference in the index: {text}"
+    );
+}
+
+/// The page's text without its tags.
+fn visible_text(html: &str) -> String {
+    let mut out = String::new();
+    let mut in_tag = false;
+    for ch in html.chars() {
+        match ch {
+            '<' => in_tag = true,
+            '>' => {
+                in_tag = false;
+                out.push(' ');
+            }
+            c if !in_tag => out.push(c),
+            _ => {}
+        }
+    }
+    out
+}
+
+/// Each word written twice in a row ("mesh mesh"), ignoring case and punctuation.
+fn doubled_words(text: &str) -> Vec<String> {
+    let word = |w: &String| w.chars().count() > 1 && w.chars().all(char::is_alphabetic);
+    let words: Vec<String> = text
+        .split_whitespace()
+        .map(|w| {
+            w.trim_matches(|c: char| !c.is_alphanumeric())
+                .to_lowercase()
+        })
+        .collect();
+    words
+        .windows(2)
+        .filter(|p| word(&p[0]) && p[0] == p[1])
+        .map(|p| format!("{} {}", p[0], p[1]))
+        .collect()
+}
+
+#[test]
+fn the_doubled_word_check_finds_the_words_a_reader_would() {
+    assert_eq!(
+        doubled_words("the finite-element mesh Mesh model, (a) a b, 700 rpm 900 rpm"),
+        ["mesh mesh"]
+    );
+    assert_eq!(
+        visible_text("<p>mesh</p><p>mesh</p>")
+            .split_whitespace()
+            .count(),
+        2
+    );
 }
 
 #[test]
