@@ -169,14 +169,38 @@ fn report_writes_every_file_its_index_names_and_each_figure_is_a_real_figure() {
         Vec::<String>::new(),
         "doubled words in the index"
     );
-    assert!(
-        !text.to_lowercase().contains("issue ") && !text.contains(" #"),
-        "a ticket reference in the index: {text}"
+    assert_eq!(
+        ticket_references(&text),
+        Vec::<String>::new(),
+        "in the index"
     );
 }
 
-/// The page's text without its tags.
+/// Each `issue N`, `issue #N` or `#N` of `text` (a ticket number a user cannot follow).
+fn ticket_references(text: &str) -> Vec<String> {
+    let lower = text.to_lowercase();
+    let digit_at = |i: usize| lower[i..].starts_with(|c: char| c.is_ascii_digit());
+    let mut found = Vec::new();
+    for (i, _) in lower.match_indices("issue") {
+        let rest = lower[i + 5..].trim_start_matches([' ', '#']);
+        if rest.starts_with(|c: char| c.is_ascii_digit()) {
+            found.push(lower[i..].chars().take(12).collect());
+        }
+    }
+    for (i, _) in lower.match_indices('#') {
+        if digit_at(i + 1) {
+            found.push(lower[i..].chars().take(6).collect());
+        }
+    }
+    found
+}
+
+/// The page's text a reader sees: without its tags and its style sheet.
 fn visible_text(html: &str) -> String {
+    let html = match (html.find("<style>"), html.find("</style>")) {
+        (Some(a), Some(b)) if a < b => format!("{}{}", &html[..a], &html[b..]),
+        _ => html.to_string(),
+    };
     let mut out = String::new();
     let mut in_tag = false;
     for ch in html.chars() {
@@ -222,6 +246,12 @@ fn the_doubled_word_check_finds_the_words_a_reader_would() {
             .count(),
         2
     );
+    assert_eq!(
+        ticket_references("(issue 14; see #3) an issue, colour #ccc"),
+        ["issue 14; se", "#3) an"]
+    );
+    let page = "<style>a{color:#555}</style><p>ok</p>";
+    assert_eq!(ticket_references(&visible_text(page)), Vec::<String>::new());
 }
 
 #[test]
