@@ -70,9 +70,13 @@ pub fn te_map(
         let mut p = *params;
         p.drive.brake_torque = torque;
         let rows = match revolutions {
-            Some(k) => static_revolutions(model, &p, settings, k)?,
-            None => static_mesh(model, &p, settings)?,
-        };
+            Some(k) => static_revolutions(model, &p, settings, k),
+            None => static_mesh(model, &p, settings),
+        }
+        .map_err(|e| Error::AtTorque {
+            torque_n_m: torque,
+            source: Box::new(e),
+        })?;
         let (te_pp_m, te_mean_m) = te_statistics(&rows, &pair, revolutions);
         let max_tooth_force_n = rows
             .iter()

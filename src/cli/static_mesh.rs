@@ -1,6 +1,7 @@
 //! `gearscope static`: the static analysis through one tooth mesh (paper Fig. 6).
 
 use super::run::{build_model, ModelArgs};
+use anyhow::Context as _;
 use gearscope::analysis::static_mesh::{
     static_mesh, static_revolutions, StaticSettings, StaticSolution,
 };
@@ -218,6 +219,10 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         &settings,
         &rows,
         gearscope::analysis::events::STATIC_EVENT_ANGLE_TOLERANCE,
+    )
+    .context(
+        "locating where pair (0, 0) enters and leaves contact between the analysed positions \
+         (the positions themselves converged)",
     )?;
     let largest = largest_distance(&rows);
     // After the solve: the stiffness, and the largest real tooth force (reported only where

@@ -50,6 +50,9 @@ pub enum Error {
     /// say), with why and what to change.
     #[error("non-physical {quantity}: {why}")]
     NonPhysical { quantity: &'static str, why: String },
+    /// A failure at one brake torque of a family of them (a transmission-error map).
+    #[error("at brake torque {torque_n_m} N m")]
+    AtTorque { torque_n_m: f64, source: Box<Error> },
     /// A failure of the static analysis at one pinion position.
     #[error("at pinion angle {pinion_angle_deg:.3}°")]
     AtPosition {
@@ -114,6 +117,7 @@ impl Error {
             | Error::InputFile { .. } => true,
             Error::InFile { source, .. }
             | Error::AtSpeed { source, .. }
+            | Error::AtTorque { source, .. }
             | Error::AtPosition { source, .. } => source.is_bad_input(),
             // A gear too large for the FE model is the input's doing, refused before any work.
             Error::FiniteElement(FeError::MeshTooLarge { .. }) => true,
