@@ -556,12 +556,8 @@ pub fn static_events(
         while (hi.pinion_angle - lo.pinion_angle).abs() > angle_tolerance {
             let mid = 0.5 * (lo.pinion_angle + hi.pinion_angle);
             let from = if entering { &hi } else { &lo };
-            let s = static_equilibrium(model, params, mid, settings, Some(from)).map_err(|e| {
-                Error::AtPosition {
-                    pinion_angle_deg: mid.to_degrees(),
-                    source: Box::new(e),
-                }
-            })?;
+            let s = static_equilibrium(model, params, mid, settings, Some(from))
+                .map_err(|e| e.at_position(mid))?;
             if loaded(&s) == loaded(a) {
                 lo = s;
             } else {

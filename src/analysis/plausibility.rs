@@ -76,10 +76,15 @@ pub fn mesh_stiffness_check(params: &Params, mean_stiffness: f64) -> Option<Warn
 /// exceeds the static deflection of the mesh under the nominal load, F/(c_γα·b) (`iso` [N/m]):
 /// teeth that stand that far off their neighbours do not all share the load.
 pub fn teeth_set_back(params: &Params, iso: f64) -> Option<f64> {
+    // The teeth's spread among themselves: a value shared by every tooth only turns the gear.
     let spread = |values: &[f64]| {
-        let max = values.iter().copied().fold(0.0_f64, f64::max);
-        let min = values.iter().copied().fold(0.0_f64, f64::min);
-        max - min
+        let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let min = values.iter().copied().fold(f64::INFINITY, f64::min);
+        if values.is_empty() {
+            0.0
+        } else {
+            max - min
+        }
     };
     let largest = [&params.pinion.modification, &params.gear.modification]
         .iter()

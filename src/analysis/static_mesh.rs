@@ -611,10 +611,10 @@ fn solve_position(
 ) -> Result<StaticSolution> {
     let first = match static_equilibrium(model, params, angle, settings, previous) {
         Err(e @ Error::NoConvergence { .. }) => e,
-        done => return done.map_err(|e| at_position(angle, e)),
+        done => return done.map_err(|e| e.at_position(angle)),
     };
     let Some(previous) = previous else {
-        return Err(at_position(angle, first));
+        return Err(first.at_position(angle));
     };
     if let Ok(sol) = static_equilibrium(model, params, angle, settings, None) {
         return Ok(sol);
@@ -629,18 +629,10 @@ fn solve_position(
         };
         match static_equilibrium(model, params, a, settings, Some(&last)) {
             Ok(sol) => last = sol,
-            Err(_) => return Err(at_position(angle, first)),
+            Err(_) => return Err(first.at_position(angle)),
         }
     }
     Ok(last)
-}
-
-/// The error of the position at pinion angle `angle` [rad], saying where.
-fn at_position(angle: f64, e: Error) -> Error {
-    Error::AtPosition {
-        pinion_angle_deg: angle.to_degrees(),
-        source: Box::new(e),
-    }
 }
 
 /// Pinion angles [rad] of `revolutions` pinion revolutions, from the start of

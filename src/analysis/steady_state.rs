@@ -520,18 +520,24 @@ impl HistorySize {
         settings.validate()?;
         let whole = settings.in_whole_error_periods(params)?;
         let steps = TimeGrid::new(params, &whole)?.steps;
+        Ok(Self::on_grid(&whole, steps))
+    }
+
+    /// The history of `whole` (settings already in whole error periods) on a grid of `steps`
+    /// steps per mesh cycle.
+    fn on_grid(whole: &RunSettings, steps: usize) -> Self {
         let samples = whole
             .output_cycles
             .saturating_mul(steps)
             .div_ceil(whole.output_every);
         let per_sample = std::mem::size_of::<HistorySample>()
             + CONTACTS_PER_SAMPLE * std::mem::size_of::<ContactForce>();
-        Ok(Self {
+        Self {
             output_cycles: whole.output_cycles,
             steps_per_mesh_cycle: steps,
             samples,
             bytes: samples.saturating_mul(per_sample),
-        })
+        }
     }
 
     /// The most output cycles whose history fits [`MAX_HISTORY_BYTES`] at this speed (0 where
@@ -618,10 +624,10 @@ pub fn steady_state_started(
     statics: &StaticStart,
 ) -> Result<SteadyState> {
     settings.validate()?;
-    HistorySize::of(params, settings)?.check(settings.rpm)?;
     let settings = &settings.in_whole_error_periods(params)?;
     let pair = GearPair::new(params);
     let grid = TimeGrid::new(params, settings)?;
+    HistorySize::on_grid(settings, grid.steps).check(settings.rpm)?;
     let static_start = statics.state(params, grid.speed)?;
     let y = match start {
         StartFrom::Static => static_start,
@@ -734,13 +740,8 @@ impl StaticStart {
             ..StaticSettings::default()
         };
         // The start state is the static equilibrium there: its failure says where.
-        let initial =
-            static_equilibrium(model, params, start, &static_settings, None).map_err(|e| {
-                Error::AtPosition {
-                    pinion_angle_deg: start.to_degrees(),
-                    source: Box::new(e),
-                }
-            })?;
+        let initial = static_equilibrium(model, params, start, &static_settings, None)
+            .map_err(|e| e.at_position(start))?;
         let n = settings.mean_torque_positions;
         let excitation = (params.drive.input_stiffness > 0.0 && n > 0)
             .then(|| {

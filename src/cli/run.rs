@@ -248,12 +248,8 @@ pub(crate) fn write_csv(path: &std::path::Path, r: &SteadyState) -> anyhow::Resu
     let max_contacts = samples.iter().map(|s| s.contacts.len()).max().unwrap_or(0);
     use std::fmt::Write as _;
     let mut f = String::new();
-    if !r.converged {
-        writeln!(
-            f,
-            "# NOT CONVERGED after {} mesh cycles (last change {:.2e}): a transient, not a steady state",
-            r.cycles, r.last_change
-        )?;
+    if let Some(note) = not_converged(r) {
+        writeln!(f, "# {note}")?;
     }
     write!(
         f,
@@ -533,6 +529,17 @@ fn files_written(args: &Args, write_results: bool, events: Option<(&PathBuf, usi
         let _ = writeln!(o, "  {n} contact events written to {}", path.display());
     }
     o
+}
+
+/// What a file of a run without a steady state says first (after `# ` in a CSV): `None` for a
+/// converged run.
+pub(crate) fn not_converged(r: &SteadyState) -> Option<String> {
+    (!r.converged).then(|| {
+        format!(
+            "NOT CONVERGED after {} mesh cycles (last change {:.2e}): a transient, not a steady state",
+            r.cycles, r.last_change
+        )
+    })
 }
 
 /// Exit code 1 for a run without a steady state, in text and JSON mode alike.

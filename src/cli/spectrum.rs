@@ -139,12 +139,7 @@ pub fn run(args: &Args, params: &gearscope::Params) -> anyhow::Result<()> {
         .unwrap_or(5.0 * f64::from(params.pinion.teeth));
     // A transient is never written as a result unless asked for, and then it says so.
     let write_results = r.converged || args.allow_unconverged;
-    let not_converged = (!r.converged).then(|| {
-        format!(
-            "NOT CONVERGED after {} mesh cycles (last change {:.2e}): a transient, not a steady state",
-            r.cycles, r.last_change
-        )
-    });
+    let not_converged = super::run::not_converged(&r);
     if let (Some(path), true) = (&args.output.csv, write_results) {
         let mark = not_converged
             .as_ref()

@@ -132,18 +132,16 @@ pub fn static_mesh_point(
 /// The error where the flanks carry the brake torque with the gear at its rigid place: the
 /// deflection δ of Σ F/δ would be negative (material added beyond the involute).
 fn flanks_carry_at_rest(pinion_angle: f64, moment: f64, brake_torque: f64) -> Error {
-    Error::AtPosition {
-        pinion_angle_deg: pinion_angle.to_degrees(),
-        source: Box::new(Error::NonPhysical {
-            quantity: "mesh stiffness",
-            why: format!(
-                "with the gear at its rigid place the flanks already carry {moment:.4e} N m, more \
-                 than the brake torque {brake_torque:.4e} N m, so the deflection δ of Σ F/δ would \
-                 be negative: the modifications add material beyond the involute (negative flank \
-                 offsets, pitch or profile deviations); take it away"
-            ),
-        }),
+    Error::NonPhysical {
+        quantity: "mesh stiffness",
+        why: format!(
+            "with the gear at its rigid place the flanks already carry {moment:.4e} N m, more \
+             than the brake torque {brake_torque:.4e} N m, so the deflection δ of Σ F/δ would \
+             be negative: the modifications add material beyond the involute (negative flank \
+             offsets, pitch or profile deviations); take it away"
+        ),
     }
+    .at_position(pinion_angle)
 }
 
 /// `steps` equally spaced positions over one angular pitch of the pinion, starting at

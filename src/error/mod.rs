@@ -158,6 +158,14 @@ impl Error {
         }
     }
 
+    /// `self` at pinion angle `angle` [rad] ([`Error::AtPosition`]), saying where.
+    pub fn at_position(self, angle: f64) -> Self {
+        Error::AtPosition {
+            pinion_angle_deg: angle.to_degrees(),
+            source: Box::new(self),
+        }
+    }
+
     /// Shorthand for [`Error::FieldOutOfRange`].
     pub fn out_of_range(
         field: impl Into<String>,
