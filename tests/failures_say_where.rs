@@ -1,21 +1,13 @@
 //! A solver failure says where it happened: the stage, the pinion position and, in a family
 //! of loads, the brake torque (they used to come out as a bare "did not converge").
 
-use std::process::Command;
+mod common;
+
+use common::cli::{gearscope, stderr};
 
 fn stderr_of(args: &[&str]) -> (Option<i32>, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .args(args)
-        .env(
-            "GEARSCOPE_CACHE_DIR",
-            std::env::temp_dir().join("gearscope-test-cache"),
-        )
-        .output()
-        .expect("run gearscope");
-    (
-        o.status.code(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
+    let o = gearscope(args);
+    (o.status.code(), stderr(&o))
 }
 
 #[test]

@@ -5,34 +5,11 @@
 //! Each case runs the real binary. Refusals come before any solver work, so these cases are
 //! fast even in a debug build; the runs that do solve use the linear stand-in mesh model.
 
-use std::process::{Command, Output, Stdio};
+mod common;
+
+use common::cli::{gearscope, refused, stderr};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn gearscope(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .args(args)
-        .env(
-            "GEARSCOPE_CACHE_DIR",
-            std::env::temp_dir().join("gearscope-test-cache"),
-        )
-        .output()
-        .expect("run gearscope")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// Asserts exit code 2 and that stderr names every one of `names`.
-fn refused(args: &[&str], names: &[&str]) {
-    let o = gearscope(args);
-    let e = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
-    assert!(!e.contains("panicked"), "{args:?}: {e}");
-    for n in names {
-        assert!(e.contains(n), "{args:?}: `{n}` not named in: {e}");
-    }
-}
 
 #[test]
 fn every_bound_is_refused_naming_the_flag_and_its_range() {

@@ -3,32 +3,12 @@
 //! like every other input. Each case runs the real binary and expects exit code 2, before any
 //! solver work, with a message that names the file (and the line and column of a bad value).
 
+mod common;
+
+use common::cli::refused;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 use std::time::{Duration, Instant};
-
-fn gearscope(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .args(args)
-        .env(
-            "GEARSCOPE_CACHE_DIR",
-            std::env::temp_dir().join("gearscope-test-cache"),
-        )
-        .output()
-        .expect("run gearscope")
-}
-
-/// Asserts exit code 2 without a panic, and that stderr names every one of `names`.
-fn refused(args: &[&str], names: &[&str]) -> String {
-    let o = gearscope(args);
-    let e = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
-    assert!(!e.contains("panicked"), "{args:?}: {e}");
-    for n in names {
-        assert!(e.contains(n), "{args:?}: `{n}` not named in: {e}");
-    }
-    e
-}
 
 fn s(p: &Path) -> &str {
     p.to_str().expect("utf-8 temp path")

@@ -2,22 +2,17 @@
 //! with exit code 0: the mesh stiffness Σ F/δ of flanks that carry the load before the gear has
 //! turned (material added beyond the involute) would be negative.
 
-use std::process::Command;
+mod common;
+
+use common::cli::gearscope;
 
 #[test]
 fn flanks_that_overlap_at_rest_give_no_negative_mesh_stiffness_but_an_error() {
     // Every pinion tooth 1000 µm thicker (the bound of the flank offsets): the flanks overlap by
     // a millimetre at the gear's rigid place, which `stiffness` printed as −4.04e7 N/m.
     let thicker = format!("[{}]", vec!["-1000"; 20].join(","));
-    let out = Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .args(["stiffness", "--set"])
-        .arg(format!("pinion.modification.flank_offsets_um={thicker}"))
-        .env(
-            "GEARSCOPE_CACHE_DIR",
-            std::env::temp_dir().join("gearscope-test-cache"),
-        )
-        .output()
-        .expect("run gearscope stiffness");
+    let set = format!("pinion.modification.flank_offsets_um={thicker}");
+    let out = gearscope(&["stiffness", "--set", &set]);
     let (stdout, stderr) = (
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr),

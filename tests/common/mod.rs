@@ -3,6 +3,7 @@
 //! with `mod common;`; not every file uses every item.
 #![allow(dead_code)]
 
+pub mod cli;
 #[cfg(feature = "rerun")]
 pub mod rrd;
 
